@@ -1,0 +1,24 @@
+//! # pcr-fmu
+//!
+//! Kinetostatics of the 6-RUS parallel continuum robot (PACOMA) with coupled
+//! Cosserat rods, and its FMI 2.0 Co-Simulation interface.
+//!
+//! Layers, each depending only on those above it:
+//! - [`model`]: parameters, layout, rotations (no solver, no FMI);
+//! - [`rod`]: one Cosserat rod and its RK4 integration with sensitivities;
+//! - [`rigid`]: the rigid 6-RUS baseline;
+//! - [`solver`]: the 42-unknown shooting solver, forward and inverse;
+//! - [`fmi`]: the FMI 2.0 C ABI, model description and variable table.
+//!
+//! Units are SI (m, N, N·m, kg, Pa, rad); vectors are in the world frame
+//! (z up) unless a doc says otherwise.
+
+#![warn(missing_docs)]
+
+pub mod model;
+pub mod rigid;
+pub mod rod;
+pub mod solver;
+
+pub use model::{Pose, Robot, RobotParams, Wrench, LEGS};
+pub use solver::{ForwardSolver, InverseSolver, Solution, SolveError};

@@ -1,0 +1,14 @@
+//! One Cosserat rod: the ODE of `model.md` and its fixed-step RK4 integration
+//! with forward sensitivities (tangents).
+//!
+//! State along arc length `s ∈ [0, L]` (m): position `p` (world, m),
+//! orientation `R` (rod frame → world, stored as a quaternion so it stays on
+//! SO(3)), internal moment `m` (world, N·m). The internal force `n` (world, N)
+//! is `n(s) = n(0) - f s` in closed form, because the distributed load
+//! `f = rho A g` is constant.
+
+mod integrate;
+mod ode;
+mod quat;
+
+pub use integrate::{Rod, RodState, RodTangent};

@@ -1,0 +1,120 @@
+//! One leg of the shooting problem: from the leg's base unknowns to the rod
+//! tip, with the tip's derivatives with respect to those unknowns.
+
+use nalgebra::Vector3;
+
+use crate::model::Robot;
+use crate::rod::{Rod, RodState, RodTangent};
+
+/// Unknowns and joint values of one leg.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LegVars {
+    /// Rod base force `n_i(0)`, world frame, N (force of the rod on the crank).
+    pub n0: Vector3<f64>,
+    /// Base moment magnitude `mz_i` along the U-joint normal, N·m.
+    pub mz: f64,
+    /// Motor angle, rad.
+    pub q1: f64,
+    /// First universal-joint angle, rad.
+    pub q2: f64,
+    /// Second universal-joint angle, rad.
+    pub q3: f64,
+}
+
+/// Index of each leg variable in [`LegJacobian`] columns.
+pub(crate) const N0X: usize = 0;
+pub(crate) const MZ: usize = 3;
+pub(crate) const Q1: usize = 4;
+pub(crate) const Q2: usize = 5;
+pub(crate) const Q3: usize = 6;
+/// Number of leg variables.
+pub(crate) const LEG_VARS: usize = 7;
+
+/// Derivatives of the tip position `p(L)` (m) and moment `m(L)` (N·m) with
+/// respect to the leg variables `[n0x, n0y, n0z, mz, q1, q2, q3]`; the tip
+/// force derivative is `∂n(L)/∂n0 = I` and zero otherwise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LegJacobian {
+    pub dp: [Vector3<f64>; LEG_VARS],
+    pub dm: [Vector3<f64>; LEG_VARS],
+}
+
+impl LegVars {
+    /// Rod state at s = 0 for these values.
+    pub fn base_state(&self, robot: &Robot, leg: usize) -> RodState {
+        RodState {
+            p: robot.crank_tip(leg, self.q1),
+            r: robot.base_rotation(leg, self.q2, self.q3),
+            n: self.n0,
+            m: robot.base_moment_dir(leg, self.q2) * self.mz,
+        }
+    }
+
+    /// Base moment `m_i(0)`, world frame, N·m.
+    pub fn base_moment(&self, robot: &Robot, leg: usize) -> Vector3<f64> {
+        robot.base_moment_dir(leg, self.q2) * self.mz
+    }
+
+    /// Motor torque `tau_i = -a_i · ((p_i(0) - M_i) × n_i(0) + m_i(0))`, N·m.
+    pub fn motor_torque(&self, robot: &Robot, leg: usize) -> f64 {
+        let arm = robot.crank_tip(leg, self.q1) - robot.motor_pos[leg];
+        -robot
+            .motor_axis(leg)
+            .dot(&(arm.cross(&self.n0) + self.base_moment(robot, leg)))
+    }
+}
+
+/// Tip state of leg `leg`.
+pub(crate) fn tip(robot: &Robot, rod: &Rod, leg: usize, v: &LegVars) -> RodState {
+    rod.integrate(&v.base_state(robot, leg))
+}
+
+/// Tip state of leg `leg` and its derivatives (forward sensitivities).
+pub(crate) fn tip_with_jacobian(
+    robot: &Robot,
+    rod: &Rod,
+    leg: usize,
+    v: &LegVars,
+) -> (RodState, LegJacobian) {
+    let base = v.base_state(robot, leg);
+    let (s3, c3) = v.q3.sin_cos();
+    let z = Vector3::zeros();
+    let e = |k: usize| Vector3::ith(k, 1.0);
+    let tan = |th: Vector3<f64>, dn: Vector3<f64>, dm: Vector3<f64>| RodTangent {
+        dp: z,
+        theta: th,
+        dn,
+        dm,
+    };
+    // Directions: n0x, n0y, n0z, mz, q2, q3 (q1 only translates the base).
+    let mut dirs = [
+        tan(z, e(0), z),
+        tan(z, e(1), z),
+        tan(z, e(2), z),
+        tan(z, z, robot.base_moment_dir(leg, v.q2)),
+        tan(
+            Vector3::new(0.0, c3, -s3),
+            z,
+            robot.base_moment_dir_dq2(leg, v.q2) * v.mz,
+        ),
+        tan(Vector3::x(), z, z),
+    ];
+    let tip = rod.integrate_with_tangents(&base, &mut dirs);
+    let dq1 = robot.crank_tip_dq1(leg, v.q1);
+    let pick = |f: &dyn Fn(&RodTangent) -> Vector3<f64>, q1: Vector3<f64>| {
+        [
+            f(&dirs[0]),
+            f(&dirs[1]),
+            f(&dirs[2]),
+            f(&dirs[3]),
+            q1,
+            f(&dirs[4]),
+            f(&dirs[5]),
+        ]
+    };
+    let jac = LegJacobian {
+        dp: pick(&|d| d.dp, dq1),
+        dm: pick(&|d| d.dm, z),
+    };
+    (tip, jac)
+}

@@ -1,0 +1,174 @@
+//! The shooting solver of the coupled rods: inverse (pose + wrench → motor
+//! angles) and forward (motor angles + wrench → pose) kinetostatics, 42
+//! unknowns each, Newton with a line search on a structured Jacobian built
+//! from per-leg forward sensitivities.
+//!
+//! [`InverseSolver`] and [`ForwardSolver`] keep the last converged solution
+//! and start the next solve from it (warm start); a failed solve leaves it
+//! untouched.
+
+mod error;
+mod guess;
+mod leg;
+mod newton;
+mod sensitivity;
+mod shooting;
+mod solution;
+mod system;
+mod target;
+
+use nalgebra::Vector3;
+
+pub use error::SolveError;
+pub use leg::LegVars;
+pub use sensitivity::{
+    OutputJacobian, INPUTS, IN_F, IN_M, IN_POSE_OR_Q, IN_RPY, OUTPUTS, OUT_F_LEG, OUT_P, OUT_Q,
+    OUT_QUAT, OUT_Q_U, OUT_RPY, OUT_TAU,
+};
+pub use solution::Solution;
+pub use system::{Mode, Unknowns, DIM};
+
+use crate::model::{Pose, Robot, Wrench, LEGS};
+use shooting::Shooting;
+use target::Target;
+
+/// Inverse kinetostatics: platform pose + external wrench → motor angles.
+#[derive(Clone)]
+pub struct InverseSolver {
+    core: Shooting,
+}
+
+/// Forward kinetostatics: motor angles + external wrench → platform pose.
+#[derive(Clone)]
+pub struct ForwardSolver {
+    core: Shooting,
+}
+
+macro_rules! common_api {
+    () => {
+        /// The robot being solved.
+        pub fn robot(&self) -> &Robot {
+            self.core.robot()
+        }
+
+        /// The last converged solution, if any.
+        pub fn last(&self) -> Option<&Solution> {
+            self.core.last()
+        }
+
+        /// Forget the last solution (the next solve is cold).
+        pub fn reset(&mut self) {
+            self.core.reset()
+        }
+
+        /// Residual vector (42, mixed units; see the module docs of the
+        /// system layout) of `x` under `wrench`.
+        pub fn residual(&self, x: &Unknowns, wrench: &Wrench) -> [f64; DIM] {
+            self.core.system(wrench).residual(x).into()
+        }
+
+        /// Residual and Jacobian (row-major 42×42) of `x` under `wrench`.
+        pub fn residual_jacobian(
+            &self,
+            x: &Unknowns,
+            wrench: &Wrench,
+        ) -> ([f64; DIM], Vec<[f64; DIM]>) {
+            let (r, j) = self.core.system(wrench).residual_jacobian(x);
+            let rows = (0..DIM)
+                .map(|i| std::array::from_fn(|k| j[(i, k)]))
+                .collect();
+            (r.into(), rows)
+        }
+
+        /// `∂outputs/∂inputs` at the last solution (implicit function
+        /// theorem; see [`OutputJacobian`] for the layout).
+        pub fn output_jacobian(&self) -> Result<OutputJacobian, SolveError> {
+            let sol = self.core.last().ok_or(SolveError::NoSolution)?;
+            let wrench = self.last_wrench();
+            sensitivity::output_jacobian(&self.core.system(&wrench), &sol.unknowns)
+        }
+    };
+}
+
+impl InverseSolver {
+    /// Solver for `robot` with no solution yet.
+    pub fn new(robot: Robot) -> Self {
+        Self {
+            core: Shooting::new(robot, Mode::Inverse),
+        }
+    }
+
+    /// Solve for `pose` under `wrench`: warm from the last solution (with
+    /// continuation on failure), cold if there is none.
+    pub fn solve(&mut self, pose: &Pose, wrench: &Wrench) -> Result<&Solution, SolveError> {
+        self.core.solve(Target::Inverse {
+            pose: *pose,
+            wrench: *wrench,
+        })
+    }
+
+    /// Solve from the rigid-model guess, ignoring the last solution.
+    pub fn solve_cold(&mut self, pose: &Pose, wrench: &Wrench) -> Result<&Solution, SolveError> {
+        self.core.solve_cold(Target::Inverse {
+            pose: *pose,
+            wrench: *wrench,
+        })
+    }
+
+    fn last_wrench(&self) -> Wrench {
+        self.core.last_wrench()
+    }
+
+    common_api!();
+}
+
+impl ForwardSolver {
+    /// Solver for `robot` with no solution yet.
+    pub fn new(robot: Robot) -> Self {
+        Self {
+            core: Shooting::new(robot, Mode::Forward),
+        }
+    }
+
+    /// Solve for motor angles `q` (rad) under `wrench`: warm from the last
+    /// solution (with continuation on failure), cold if there is none.
+    pub fn solve(&mut self, q: &[f64; LEGS], wrench: &Wrench) -> Result<&Solution, SolveError> {
+        self.core.solve(Target::Forward {
+            q: *q,
+            wrench: *wrench,
+        })
+    }
+
+    /// Solve from the rigid-model guess, ignoring the last solution.
+    pub fn solve_cold(
+        &mut self,
+        q: &[f64; LEGS],
+        wrench: &Wrench,
+    ) -> Result<&Solution, SolveError> {
+        self.core.solve_cold(Target::Forward {
+            q: *q,
+            wrench: *wrench,
+        })
+    }
+
+    fn last_wrench(&self) -> Wrench {
+        self.core.last_wrench()
+    }
+
+    common_api!();
+}
+
+/// Max-norm of the platform force and moment balance of `sol` under `wrench`
+/// (N, N·m): `|Σ f_leg + W|` and `|Σ s_i × f_leg_i + p_e × W + M|`.
+pub fn equilibrium_error(robot: &Robot, sol: &Solution, wrench: &Wrench) -> (f64, f64) {
+    let w = robot.total_force(wrench);
+    let mut force = w;
+    let mut moment = sol.pose.position.cross(&w) + wrench.moment;
+    for i in 0..LEGS {
+        let s = robot.joint_world(i, &sol.pose);
+        force += sol.f_leg[i];
+        moment += s.cross(&sol.f_leg[i]);
+    }
+    let _: Vector3<f64> = force;
+    (force.amax(), moment.amax())
+}

@@ -1,0 +1,167 @@
+//! Derivatives of the outputs with respect to the inputs at a converged
+//! solution, by the implicit function theorem: `dx/du = -J⁻¹ ∂r/∂u`, then
+//! the analytic derivatives of the output maps.
+//!
+//! Input vector `u` (12): inverse `[p (m), rpy (rad), F (N), M (N·m)]`,
+//! forward `[q (rad, 6), F (N), M (N·m)]`. Output vector `y`
+//! ([`OUTPUTS`] entries), laid out by the `OUT_*` offsets.
+
+use nalgebra::{SMatrix, SVector, Vector3};
+
+use super::error::SolveError;
+use super::leg::{LEG_VARS, MZ, N0X, Q1, Q2, Q3};
+use super::system::{Mode, System, Unknowns};
+use crate::model::rotation::rpy_rate_matrix;
+use crate::model::{Robot, LEGS};
+
+/// Number of inputs.
+pub const INPUTS: usize = 12;
+/// Number of outputs.
+pub const OUTPUTS: usize = 52;
+/// Offset of `p[1..3]` (m) in the output vector.
+pub const OUT_P: usize = 0;
+/// Offset of `rpy[1..3]` (rad).
+pub const OUT_RPY: usize = 3;
+/// Offset of `quat[1..4]` (w, x, y, z).
+pub const OUT_QUAT: usize = 6;
+/// Offset of `q[1..6]` (rad).
+pub const OUT_Q: usize = 10;
+/// Offset of `tau[1..6]` (N·m).
+pub const OUT_TAU: usize = 16;
+/// Offset of `f_leg[1..6, 1..3]` (N), row-major by leg.
+pub const OUT_F_LEG: usize = 22;
+/// Offset of `q_u[1..6, 1..2]` (rad), row-major by leg.
+pub const OUT_Q_U: usize = 40;
+/// Offset of `F[1..3]` in the input vector (both problems).
+pub const IN_F: usize = 6;
+/// Offset of `M[1..3]` in the input vector (both problems).
+pub const IN_M: usize = 9;
+/// Offset of `p[1..3]` (inverse) or `q[1..6]` (forward) in the input vector.
+pub const IN_POSE_OR_Q: usize = 0;
+/// Offset of `rpy[1..3]` in the inverse input vector.
+pub const IN_RPY: usize = 3;
+
+/// `∂y/∂u` at a solution: row = output (`OUT_*`), column = input (`IN_*`).
+pub type OutputJacobian = SMatrix<f64, OUTPUTS, INPUTS>;
+
+type Col42 = SVector<f64, 42>;
+
+/// `∂y/∂u` of the converged configuration `x` of `sys`.
+pub(crate) fn output_jacobian(sys: &System, x: &Unknowns) -> Result<OutputJacobian, SolveError> {
+    let (_, jac) = sys.residual_jacobian(x);
+    let lu = jac.lu();
+    let tips = sys.tips(x);
+    let mut out = OutputJacobian::zeros();
+    for c in 0..INPUTS {
+        let du = SVector::<f64, INPUTS>::ith(c, 1.0);
+        let ru = input_column(sys, x, &tips.map(|t| t.n), c);
+        let dx = -lu.solve(&ru).ok_or(SolveError::Singular { iteration: 0 })?;
+        out.set_column(c, &output_differential(sys, x, &dx, &du));
+    }
+    Ok(out)
+}
+
+/// Column `c` of `∂r/∂u`.
+fn input_column(sys: &System, x: &Unknowns, tip_n: &[Vector3<f64>; LEGS], c: usize) -> Col42 {
+    let robot = sys.robot;
+    let legacy = robot.params().legacy_bcs;
+    let w = robot.total_force(&sys.wrench);
+    let mut r = Col42::zeros();
+    let moment = |r: &mut Col42, v: Vector3<f64>| {
+        let cur = r.fixed_rows::<3>(39).into_owned();
+        r.fixed_rows_mut::<3>(39).copy_from(&(cur + v));
+    };
+    if c >= IN_F {
+        let e = Vector3::ith((c - IN_F) % 3, 1.0);
+        if c < IN_M {
+            r.fixed_rows_mut::<3>(36).copy_from(&(-e));
+            if !legacy {
+                moment(&mut r, -x.pose.position.cross(&e));
+            }
+        } else {
+            moment(&mut r, -e);
+        }
+        return r;
+    }
+    match sys.mode {
+        Mode::Inverse if c < IN_RPY => {
+            let e = Vector3::ith(c, 1.0);
+            for i in 0..LEGS {
+                r.fixed_rows_mut::<3>(6 * i).copy_from(&(-e));
+            }
+            if !legacy {
+                moment(&mut r, w.cross(&e));
+            }
+        }
+        Mode::Inverse => {
+            let omega = rpy_rate_matrix(&x.pose.rpy())
+                .column(c - IN_RPY)
+                .into_owned();
+            for i in 0..LEGS {
+                let arm = x.pose.rotation * robot.joint_pos[i];
+                r.fixed_rows_mut::<3>(6 * i)
+                    .copy_from(&(-omega.cross(&arm)));
+            }
+        }
+        Mode::Forward => {
+            let i = c;
+            let dp = robot.crank_tip_dq1(i, x.legs[i].q1);
+            r.fixed_rows_mut::<3>(6 * i).copy_from(&dp);
+            moment(&mut r, dp.cross(&tip_n[i]));
+        }
+    }
+    r
+}
+
+/// Output differential for the unknown step `dx` and input step `du`.
+fn output_differential(
+    sys: &System,
+    x: &Unknowns,
+    dx: &Col42,
+    du: &SVector<f64, INPUTS>,
+) -> SVector<f64, OUTPUTS> {
+    let robot: &Robot = sys.robot;
+    let mut y = SVector::<f64, OUTPUTS>::zeros();
+    let rpy = x.pose.rpy();
+    let e = rpy_rate_matrix(&rpy);
+    let (dp, omega, drpy) = match sys.mode {
+        Mode::Inverse => {
+            let drpy = du.fixed_rows::<3>(IN_RPY).into_owned();
+            (du.fixed_rows::<3>(0).into_owned(), e * drpy, drpy)
+        }
+        Mode::Forward => {
+            let om = dx.fixed_rows::<3>(39).into_owned();
+            let drpy = e.try_inverse().map_or(Vector3::zeros(), |ei| ei * om);
+            (dx.fixed_rows::<3>(36).into_owned(), om, drpy)
+        }
+    };
+    y.fixed_rows_mut::<3>(OUT_P).copy_from(&dp);
+    y.fixed_rows_mut::<3>(OUT_RPY).copy_from(&drpy);
+    let q = x.pose.quat();
+    let v = Vector3::new(q[1], q[2], q[3]);
+    let dv = (omega * q[0] + omega.cross(&v)) * 0.5;
+    y[OUT_QUAT] = -0.5 * omega.dot(&v);
+    y.fixed_rows_mut::<3>(OUT_QUAT + 1).copy_from(&dv);
+    for i in 0..LEGS {
+        let lv = &x.legs[i];
+        let d = |var: usize| match sys.column(i, var) {
+            Some(col) => dx[col],
+            None => du[IN_POSE_OR_Q + i],
+        };
+        let dvars: [f64; LEG_VARS] = std::array::from_fn(d);
+        let dn0 = Vector3::new(dvars[N0X], dvars[N0X + 1], dvars[N0X + 2]);
+        let arm = robot.crank_tip(i, lv.q1) - robot.motor_pos[i];
+        let darm = robot.crank_tip_dq1(i, lv.q1) * dvars[Q1];
+        let dm0 = robot.base_moment_dir(i, lv.q2) * dvars[MZ]
+            + robot.base_moment_dir_dq2(i, lv.q2) * (lv.mz * dvars[Q2]);
+        let dtau = -robot
+            .motor_axis(i)
+            .dot(&(darm.cross(&lv.n0) + arm.cross(&dn0) + dm0));
+        y[OUT_Q + i] = dvars[Q1];
+        y[OUT_TAU + i] = dtau;
+        y.fixed_rows_mut::<3>(OUT_F_LEG + 3 * i).copy_from(&(-dn0));
+        y[OUT_Q_U + 2 * i] = dvars[Q2];
+        y[OUT_Q_U + 2 * i + 1] = dvars[Q3];
+    }
+    y
+}

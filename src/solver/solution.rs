@@ -1,0 +1,78 @@
+//! A converged configuration with the derived outputs of `model.md`.
+
+use nalgebra::Vector3;
+
+use super::leg::LegVars;
+use super::system::Unknowns;
+use crate::model::{Pose, Robot, LEGS};
+use crate::rod::Rod;
+
+/// A converged solution with its derived outputs. Frames: world unless said.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solution {
+    /// Platform pose.
+    pub pose: Pose,
+    /// Motor angles `q1` of legs 1–6, rad.
+    pub q: [f64; LEGS],
+    /// Universal-joint angles `[q2, q3]` of each leg, rad.
+    pub q_u: [[f64; 2]; LEGS],
+    /// Force of each leg on the platform `f_i = -n_i(L)`, N.
+    pub f_leg: [Vector3<f64>; LEGS],
+    /// Motor torques about `a_i = Rm_i e_x`, N·m.
+    pub tau: [f64; LEGS],
+    /// Force of each rod on its crank tip, `n_i(0)`, N.
+    pub base_force: [Vector3<f64>; LEGS],
+    /// Moment of each rod on its crank tip, `m_i(0)`, N·m.
+    pub base_moment: [Vector3<f64>; LEGS],
+    /// Newton iterations of the solve that produced this solution.
+    pub iterations: u32,
+    /// Max-norm of the final residual (mixed units m, N, N·m).
+    pub residual_norm: f64,
+    /// The raw unknowns (inputs included).
+    pub unknowns: Unknowns,
+}
+
+impl Solution {
+    /// Derive the outputs of the configuration `x` of `robot`.
+    pub(crate) fn new(robot: &Robot, x: &Unknowns, iterations: u32, residual_norm: f64) -> Self {
+        let weight = robot.rod_weight * robot.params().rod_length;
+        let legs = &x.legs;
+        Self {
+            pose: x.pose,
+            q: legs.map(|l| l.q1),
+            q_u: legs.map(|l| [l.q2, l.q3]),
+            f_leg: legs.map(|l| weight - l.n0),
+            tau: std::array::from_fn(|i| legs[i].motor_torque(robot, i)),
+            base_force: legs.map(|l| l.n0),
+            base_moment: std::array::from_fn(|i| legs[i].base_moment(robot, i)),
+            iterations,
+            residual_norm,
+            unknowns: *x,
+        }
+    }
+
+    /// Platform roll, pitch, yaw (ZYX), rad.
+    pub fn rpy(&self) -> Vector3<f64> {
+        self.pose.rpy()
+    }
+
+    /// Platform orientation as a unit quaternion `(w, x, y, z)`, w ≥ 0.
+    pub fn quat(&self) -> [f64; 4] {
+        self.pose.quat()
+    }
+
+    /// Per-leg variables of this solution.
+    pub fn legs(&self) -> &[LegVars; LEGS] {
+        &self.unknowns.legs
+    }
+
+    /// Centre lines of the six rods at the `rod_steps + 1` grid points
+    /// (world frame, m), for plotting.
+    pub fn centerlines(&self, robot: &Robot) -> [Vec<Vector3<f64>>; LEGS] {
+        let rod = Rod::of_robot(robot);
+        std::array::from_fn(|i| {
+            rod.centerline(&self.unknowns.legs[i].base_state(robot, i))
+                .0
+        })
+    }
+}

@@ -1,0 +1,176 @@
+//! The 42×42 shooting system of `model.md` for both problems: unknowns,
+//! residual and structured Jacobian.
+//!
+//! Residual layout (mixed units): for leg i, rows `6i..6i+3` are
+//! `p_i(L) - (p_e + R_e C_i)` (m) and rows `6i+3..6i+6` are `m_i(L)` (N·m);
+//! rows 36..39 are `Σ n_i(L) - W` (N) and rows 39..42 are
+//! `Σ (p_i(L) × n_i(L) + m_i(L)) - p_e × W - M` (N·m; no `p_e × W` with
+//! `legacy_bcs`).
+//!
+//! Unknown layout: inverse, 7 per leg `[n0 (3), mz, q1, q2, q3]`; forward, 6
+//! per leg `[n0 (3), mz, q2, q3]` then `p_e` (3) and a world-frame rotation
+//! increment `θ_e` (3) with `R_e ← exp([θ_e]×) R_e`.
+
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+use super::leg::{self, LegVars, LEG_VARS, MZ, N0X, Q1, Q2, Q3};
+use crate::model::rotation::{exp_so3, skew};
+use crate::model::{Pose, Robot, Wrench, LEGS};
+use crate::rod::{Rod, RodState};
+
+/// Number of unknowns and equations.
+pub const DIM: usize = 42;
+/// Residual or step vector.
+pub(crate) type Vec42 = SVector<f64, DIM>;
+/// Newton matrix.
+pub(crate) type Mat42 = SMatrix<f64, DIM, DIM>;
+
+/// Which of the two problems is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Pose + wrench → motor angles.
+    Inverse,
+    /// Motor angles + wrench → pose.
+    Forward,
+}
+
+/// The full configuration: every leg's variables and the platform pose.
+/// Inputs live here too (the pose for [`Mode::Inverse`], the `q1` for
+/// [`Mode::Forward`]), so a warm start is "previous unknowns, new inputs".
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unknowns {
+    /// Per-leg variables.
+    pub legs: [LegVars; LEGS],
+    /// Platform pose.
+    pub pose: Pose,
+}
+
+/// One instance of the shooting system: robot, rod, problem and load.
+pub(crate) struct System<'a> {
+    pub robot: &'a Robot,
+    pub rod: &'a Rod,
+    pub mode: Mode,
+    pub wrench: Wrench,
+}
+
+impl System<'_> {
+    /// Column of leg variable `var` of leg `leg`, if it is an unknown.
+    pub fn column(&self, leg: usize, var: usize) -> Option<usize> {
+        match self.mode {
+            Mode::Inverse => Some(LEG_VARS * leg + var),
+            Mode::Forward => match var {
+                Q1 => None,
+                Q2 | Q3 => Some(6 * leg + var - 1),
+                _ => Some(6 * leg + var),
+            },
+        }
+    }
+
+    /// Integrate all rods.
+    pub fn tips(&self, x: &Unknowns) -> [RodState; LEGS] {
+        std::array::from_fn(|i| leg::tip(self.robot, self.rod, i, &x.legs[i]))
+    }
+
+    /// Residual of `x` from its rod tips.
+    pub fn residual_from_tips(&self, x: &Unknowns, tips: &[RodState; LEGS]) -> Vec42 {
+        let mut r = Vec42::zeros();
+        let mut force = Vector3::zeros();
+        let mut moment = Vector3::zeros();
+        for (i, tip) in tips.iter().enumerate() {
+            let e = tip.p - self.robot.joint_world(i, &x.pose);
+            r.fixed_rows_mut::<3>(6 * i).copy_from(&e);
+            r.fixed_rows_mut::<3>(6 * i + 3).copy_from(&tip.m);
+            force += tip.n;
+            moment += tip.p.cross(&tip.n) + tip.m;
+        }
+        let w = self.robot.total_force(&self.wrench);
+        r.fixed_rows_mut::<3>(36).copy_from(&(force - w));
+        let mut m_ext = self.wrench.moment;
+        if !self.robot.params().legacy_bcs {
+            m_ext += x.pose.position.cross(&w);
+        }
+        r.fixed_rows_mut::<3>(39).copy_from(&(moment - m_ext));
+        r
+    }
+
+    /// Residual of `x`.
+    pub fn residual(&self, x: &Unknowns) -> Vec42 {
+        self.residual_from_tips(x, &self.tips(x))
+    }
+
+    /// Residual and Jacobian of `x` (forward sensitivities per leg).
+    pub fn residual_jacobian(&self, x: &Unknowns) -> (Vec42, Mat42) {
+        let mut jac = Mat42::zeros();
+        let mut tips = [RodState {
+            p: Vector3::zeros(),
+            r: Matrix3::identity(),
+            n: Vector3::zeros(),
+            m: Vector3::zeros(),
+        }; LEGS];
+        for (i, tip_out) in tips.iter_mut().enumerate() {
+            let (tip, lj) = leg::tip_with_jacobian(self.robot, self.rod, i, &x.legs[i]);
+            *tip_out = tip;
+            for var in 0..LEG_VARS {
+                let Some(col) = self.column(i, var) else {
+                    continue;
+                };
+                let dn = if var < MZ {
+                    Vector3::ith(var - N0X, 1.0)
+                } else {
+                    Vector3::zeros()
+                };
+                let dmom = lj.dp[var].cross(&tip.n) + tip.p.cross(&dn) + lj.dm[var];
+                jac.fixed_view_mut::<3, 1>(6 * i, col)
+                    .copy_from(&lj.dp[var]);
+                jac.fixed_view_mut::<3, 1>(6 * i + 3, col)
+                    .copy_from(&lj.dm[var]);
+                jac.fixed_view_mut::<3, 1>(36, col).copy_from(&dn);
+                jac.fixed_view_mut::<3, 1>(39, col).copy_from(&dmom);
+            }
+        }
+        if self.mode == Mode::Forward {
+            for i in 0..LEGS {
+                let arm = x.pose.rotation * self.robot.joint_pos[i];
+                jac.fixed_view_mut::<3, 3>(6 * i, 36)
+                    .copy_from(&(-Matrix3::identity()));
+                jac.fixed_view_mut::<3, 3>(6 * i, 39).copy_from(&skew(&arm));
+            }
+            if !self.robot.params().legacy_bcs {
+                let w = self.robot.total_force(&self.wrench);
+                jac.fixed_view_mut::<3, 3>(39, 36).copy_from(&skew(&w));
+            }
+        }
+        (self.residual_from_tips(x, &tips), jac)
+    }
+
+    /// `x + alpha · dx` on the unknowns of this problem.
+    pub fn apply(&self, x: &Unknowns, dx: &Vec42, alpha: f64) -> Unknowns {
+        let mut y = *x;
+        for (i, lv) in y.legs.iter_mut().enumerate() {
+            let at = |var: usize| self.column(i, var).map_or(0.0, |c| alpha * dx[c]);
+            lv.n0 += Vector3::new(at(N0X), at(N0X + 1), at(N0X + 2));
+            lv.mz += at(MZ);
+            lv.q1 += at(Q1);
+            lv.q2 += at(Q2);
+            lv.q3 += at(Q3);
+        }
+        if self.mode == Mode::Forward {
+            y.pose.position += dx.fixed_rows::<3>(36) * alpha;
+            let rot = dx.fixed_rows::<3>(39) * alpha;
+            y.pose.rotation = exp_so3(&rot) * y.pose.rotation;
+        }
+        y
+    }
+}
+
+impl Unknowns {
+    /// Motor angles `q1` of the six legs, rad.
+    pub fn motor_angles(&self) -> [f64; LEGS] {
+        self.legs.map(|l| l.q1)
+    }
+
+    /// The pose of these unknowns.
+    pub fn pose(&self) -> &Pose {
+        &self.pose
+    }
+}

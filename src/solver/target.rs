@@ -1,0 +1,103 @@
+//! Inputs of one solve and their checks and interpolation (for continuation).
+
+use nalgebra::{Rotation3, UnitQuaternion, Vector3};
+
+use super::error::SolveError;
+use super::system::Unknowns;
+use crate::model::{Pose, Wrench, LEGS};
+
+/// The inputs of one solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Target {
+    /// Inverse problem: platform pose and external wrench.
+    Inverse { pose: Pose, wrench: Wrench },
+    /// Forward problem: motor angles (rad) and external wrench.
+    Forward { q: [f64; LEGS], wrench: Wrench },
+}
+
+const Q_NAMES: [&str; LEGS] = ["q[1]", "q[2]", "q[3]", "q[4]", "q[5]", "q[6]"];
+const P_NAMES: [&str; 3] = ["p[1]", "p[2]", "p[3]"];
+const R_NAMES: [&str; 9] = [
+    "R[1,1]", "R[2,1]", "R[3,1]", "R[1,2]", "R[2,2]", "R[3,2]", "R[1,3]", "R[2,3]", "R[3,3]",
+];
+const F_NAMES: [&str; 3] = ["F[1]", "F[2]", "F[3]"];
+const M_NAMES: [&str; 3] = ["M[1]", "M[2]", "M[3]"];
+
+fn check<'a>(
+    names: &[&'static str],
+    values: impl IntoIterator<Item = &'a f64>,
+) -> Result<(), SolveError> {
+    for (name, v) in names.iter().zip(values) {
+        if !v.is_finite() {
+            return Err(SolveError::NonFiniteInput { name, value: *v });
+        }
+    }
+    Ok(())
+}
+
+impl Target {
+    /// External wrench.
+    pub fn wrench(&self) -> &Wrench {
+        match self {
+            Target::Inverse { wrench, .. } | Target::Forward { wrench, .. } => wrench,
+        }
+    }
+
+    /// Every input must be finite.
+    pub fn validate(&self) -> Result<(), SolveError> {
+        let w = self.wrench();
+        check(&F_NAMES, w.force.iter())?;
+        check(&M_NAMES, w.moment.iter())?;
+        match self {
+            Target::Inverse { pose, .. } => {
+                check(&P_NAMES, pose.position.iter())?;
+                check(&R_NAMES, pose.rotation.iter())
+            }
+            Target::Forward { q, .. } => check(&Q_NAMES, q.iter()),
+        }
+    }
+
+    /// Put these inputs into `x` (pose for IK, motor angles for FK).
+    pub fn apply_to(&self, x: &Unknowns) -> Unknowns {
+        let mut y = *x;
+        match self {
+            Target::Inverse { pose, .. } => y.pose = *pose,
+            Target::Forward { q, .. } => {
+                for (lv, qi) in y.legs.iter_mut().zip(q) {
+                    lv.q1 = *qi;
+                }
+            }
+        }
+        y
+    }
+
+    /// Point at fraction `t ∈ [0, 1]` from `self` to `to` (same mode):
+    /// linear in position, motor angles and wrench, geodesic in rotation.
+    pub fn lerp(&self, to: &Target, t: f64) -> Target {
+        let lin = |a: &Vector3<f64>, b: &Vector3<f64>| a + (b - a) * t;
+        let wa = self.wrench();
+        let wb = to.wrench();
+        let wrench = Wrench::new(lin(&wa.force, &wb.force), lin(&wa.moment, &wb.moment));
+        match (self, to) {
+            (Target::Inverse { pose: a, .. }, Target::Inverse { pose: b, .. }) => {
+                let qa = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+                    a.rotation,
+                ));
+                let qb = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+                    b.rotation,
+                ));
+                let q = qa.try_slerp(&qb, t, 1e-12).unwrap_or(qb);
+                let pose = Pose {
+                    position: lin(&a.position, &b.position),
+                    rotation: q.to_rotation_matrix().into_inner(),
+                };
+                Target::Inverse { pose, wrench }
+            }
+            (Target::Forward { q: a, .. }, Target::Forward { q: b, .. }) => Target::Forward {
+                q: std::array::from_fn(|i| a[i] + (b[i] - a[i]) * t),
+                wrench,
+            },
+            _ => *to,
+        }
+    }
+}
