@@ -1,46 +1,54 @@
-//! Newton's method with Jacobian reuse and a backtracking line search.
+//! Quasi-Newton iteration with a backtracking line search.
 //!
-//! The Newton matrix is kept factored between iterations and between solves
-//! (a warm start's first steps reuse it as a chord method). It is refreshed
-//! when a reused matrix contracts the residual by less than
-//! [`REFRESH_CONTRACTION`], or when it fails to reduce it at all; with a
-//! fresh matrix the step is halved until the residual 2-norm decreases
-//! (Armijo condition).
-
-use nalgebra::{Const, LU};
+//! The solver keeps an approximation `H ≈ J⁻¹` of the inverse Newton
+//! matrix between iterations and between solves. A fresh `H` comes from the
+//! structured Jacobian (per-leg forward sensitivities) and an LU
+//! factorisation; every accepted step then improves it by Broyden's "good"
+//! rank-one update, so a warm start converges superlinearly without new
+//! Jacobians. `H` is rebuilt when a step with a reused `H` fails to reduce the
+//! residual or contracts it by less than [`REFRESH_CONTRACTION`]. With a fresh
+//! `H` the step is halved until the residual 2-norm decreases (Armijo).
 
 use super::error::SolveError;
-use super::system::{System, Unknowns, Vec42, DIM};
+use super::system::{Mat42, System, Unknowns, Vec42};
 
-/// Factored Newton matrix.
-pub(crate) type Lu = LU<f64, Const<DIM>, Const<DIM>>;
+/// Approximate inverse Newton matrix, carried between solves.
+pub(crate) type InverseJacobian = Mat42;
 
-/// A reused factorisation is refreshed when `|r_new| > REFRESH_CONTRACTION |r_old|`.
-const REFRESH_CONTRACTION: f64 = 0.2;
+/// A reused `H` is rebuilt after a step with `|r_new| > REFRESH_CONTRACTION |r_old|`.
+const REFRESH_CONTRACTION: f64 = 0.5;
 /// Smallest line-search step before giving up.
 const MIN_STEP: f64 = 1.0 / 1024.0;
 
-/// A converged Newton solve.
+/// A converged solve.
 pub(crate) struct Converged {
     pub x: Unknowns,
     pub iterations: u32,
     pub residual: f64,
 }
 
-/// Solve `sys` from `x0` until the residual max-norm is ≤ `tol`, reusing and
-/// updating the factorisation in `lu`.
+/// Fresh `H = J(x)⁻¹` and the residual at `x`.
+pub(crate) fn fresh_inverse(sys: &System, x: &Unknowns) -> Option<(Vec42, InverseJacobian)> {
+    let (r, jac) = sys.residual_jacobian(x);
+    let h = jac.lu().try_inverse()?;
+    h.iter().all(|v| v.is_finite()).then_some((r, h))
+}
+
+/// Solve `sys` from `x0` (residual `r0` there, if already known) until the
+/// residual max-norm is ≤ `tol`, reusing and updating `h`.
 pub(crate) fn solve(
     sys: &System,
     x0: Unknowns,
+    r0: Option<Vec42>,
     tol: f64,
     max_iter: u32,
-    lu: &mut Option<Lu>,
+    h: &mut Option<InverseJacobian>,
 ) -> Result<Converged, SolveError> {
     let mut x = x0;
-    let mut r = sys.residual(&x);
+    let mut r = r0.unwrap_or_else(|| sys.residual(&x));
     let mut best = r.amax();
     if !best.is_finite() {
-        *lu = None;
+        *h = None;
         return Err(SolveError::NotConverged {
             iterations: 0,
             residual: best,
@@ -55,40 +63,37 @@ pub(crate) fn solve(
             });
         }
         iterations += 1;
-        let fresh = lu.is_none();
+        let fresh = h.is_none();
         if fresh {
-            let (r_new, jac) = sys.residual_jacobian(&x);
-            r = r_new;
-            let f = jac.lu();
-            if !f.is_invertible() {
-                return Err(SolveError::Singular {
-                    iteration: iterations,
-                });
-            }
-            *lu = Some(f);
-        }
-        let Some(dx) = lu.as_ref().and_then(|f| f.solve(&r)) else {
-            *lu = None;
-            return Err(SolveError::Singular {
+            let (r_new, inv) = fresh_inverse(sys, &x).ok_or(SolveError::Singular {
                 iteration: iterations,
-            });
+            })?;
+            r = r_new;
+            *h = Some(inv);
+        }
+        let Some(hm) = h.as_mut() else {
+            unreachable!("H was just set")
         };
+        let dx = -(*hm * r);
         match line_search(sys, &x, &r, &dx, fresh) {
-            Some((x_new, r_new, ratio)) => {
+            Some((x_new, r_new, alpha)) => {
+                let ratio = r_new.norm() / r.norm();
+                broyden_update(hm, &(dx * alpha), &(r_new - r));
                 if ratio > REFRESH_CONTRACTION {
-                    *lu = None;
+                    *h = None;
                 }
                 x = x_new;
                 r = r_new;
                 best = r.amax();
             }
             None if fresh => {
+                *h = None;
                 return Err(SolveError::NotConverged {
                     iterations,
                     residual: best,
                 });
             }
-            None => *lu = None,
+            None => *h = None,
         }
     }
     Ok(Converged {
@@ -98,8 +103,19 @@ pub(crate) fn solve(
     })
 }
 
-/// Try `x - α dx`; returns the accepted point, its residual and the
-/// contraction ratio `|r_new| / |r|` (2-norms).
+/// Broyden's good update of the inverse: `H += (s - H y) sᵀ H / (sᵀ H y)`.
+fn broyden_update(h: &mut InverseJacobian, s: &Vec42, y: &Vec42) {
+    let hy = *h * y;
+    let denom = s.dot(&hy);
+    if denom.abs() <= 1e-300 || !denom.is_finite() {
+        return;
+    }
+    let sth = h.tr_mul(s); // (sᵀ H)ᵀ
+    h.ger(1.0 / denom, &(s - hy), &sth, 1.0);
+}
+
+/// Try `x + α dx` for α = 1, ½, ¼, … (only α = 1 with a reused `H`);
+/// returns the accepted point, its residual and α.
 fn line_search(
     sys: &System,
     x: &Unknowns,
@@ -110,11 +126,11 @@ fn line_search(
     let phi0 = r.norm();
     let mut alpha = 1.0;
     while alpha >= MIN_STEP {
-        let xt = sys.apply(x, dx, -alpha);
+        let xt = sys.apply(x, dx, alpha);
         let rt = sys.residual(&xt);
         let phi = rt.norm();
         if phi.is_finite() && phi <= (1.0 - 1e-4 * alpha) * phi0 {
-            return Some((xt, rt, phi / phi0));
+            return Some((xt, rt, alpha));
         }
         if !fresh {
             return None;

@@ -3,7 +3,7 @@
 
 use super::error::SolveError;
 use super::guess;
-use super::newton::{self, Lu};
+use super::newton::{self, InverseJacobian};
 use super::solution::Solution;
 use super::system::{Mode, System, Unknowns};
 use super::target::Target;
@@ -17,7 +17,7 @@ const MAX_CONTINUATION_DEPTH: u32 = 6;
 #[derive(Clone)]
 struct Warm {
     target: Target,
-    lu: Option<Lu>,
+    h: Option<InverseJacobian>,
     solution: Solution,
 }
 
@@ -65,20 +65,32 @@ impl Shooting {
         &self,
         x0: &Unknowns,
         target: &Target,
-        lu: &mut Option<Lu>,
+        lu: &mut Option<InverseJacobian>,
     ) -> Result<newton::Converged, SolveError> {
         let p = self.robot.params();
         let sys = self.system(target.wrench());
-        newton::solve(&sys, target.apply_to(x0), p.tolerance, p.max_iterations, lu)
+        newton::solve(
+            &sys,
+            target.apply_to(x0),
+            None,
+            p.tolerance,
+            p.max_iterations,
+            lu,
+        )
     }
 
-    fn commit(&mut self, c: newton::Converged, target: Target, lu: Option<Lu>) -> &Solution {
+    fn commit(
+        &mut self,
+        c: newton::Converged,
+        target: Target,
+        lu: Option<InverseJacobian>,
+    ) -> &Solution {
         let solution = Solution::new(&self.robot, &c.x, c.iterations, c.residual);
         &self
             .warm
             .insert(Warm {
                 target,
-                lu,
+                h: lu,
                 solution,
             })
             .solution
@@ -91,7 +103,7 @@ impl Shooting {
         let Some(warm) = self.warm.clone() else {
             return self.solve_cold(target);
         };
-        let mut lu = warm.lu.clone();
+        let mut lu = warm.h.clone();
         let first = match self.newton(&warm.solution.unknowns, &target, &mut lu) {
             Ok(c) => return Ok(self.commit(c, target, lu)),
             Err(e) => e,
@@ -100,7 +112,7 @@ impl Shooting {
         for depth in 1..=MAX_CONTINUATION_DEPTH {
             let n = 1u32 << depth;
             let mut x = warm.solution.unknowns;
-            let mut lu = warm.lu.clone();
+            let mut lu = warm.h.clone();
             let mut last = None;
             for k in 1..=n {
                 let tk = warm.target.lerp(&target, f64::from(k) / f64::from(n));
@@ -161,7 +173,7 @@ impl Shooting {
         let saved = self.warm.take();
         self.warm = Some(Warm {
             target: start,
-            lu: None,
+            h: None,
             solution: Solution::new(&self.robot, &c.x, c.iterations, c.residual),
         });
         if self.solve(target).is_err() {

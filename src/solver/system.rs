@@ -68,6 +68,7 @@ impl System<'_> {
 
     /// Integrate all rods.
     pub fn tips(&self, x: &Unknowns) -> [RodState; LEGS] {
+        RES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         std::array::from_fn(|i| leg::tip(self.robot, self.rod, i, &x.legs[i]))
     }
 
@@ -100,6 +101,7 @@ impl System<'_> {
 
     /// Residual and Jacobian of `x` (forward sensitivities per leg).
     pub fn residual_jacobian(&self, x: &Unknowns) -> (Vec42, Mat42) {
+        JAC.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let mut jac = Mat42::zeros();
         let mut tips = [RodState {
             p: Vector3::zeros(),
@@ -174,3 +176,8 @@ impl Unknowns {
         &self.pose
     }
 }
+
+/// probe
+pub static RES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+/// probe
+pub static JAC: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
