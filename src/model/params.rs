@@ -62,14 +62,14 @@ pub struct RobotParams {
     pub tolerance: f64,
     /// Iteration limit of one Newton solve.
     pub max_iterations: u32,
-    /// Fixed number of RK4 steps along each rod.
+    /// Fixed number of Runge-Kutta (Dormand-Prince 5) steps along each rod.
     pub rod_steps: u32,
 }
 
-/// Default number of RK4 steps per rod. The convergence test
+/// Default number of integration steps per rod (order-5 Runge-Kutta). The convergence test
 /// (`tests/rod_convergence.rs`) shows the robot solution then differs from a
 /// 16× finer run by less than 1e-8 m and 1e-8 rad.
-pub const DEFAULT_ROD_STEPS: u32 = 32;
+pub const DEFAULT_ROD_STEPS: u32 = 16;
 
 impl Default for RobotParams {
     /// The PACOMA robot of `model.md`, tolerance 1e-10.

@@ -1,4 +1,4 @@
-//! Fixed-step classical RK4 along one rod, with optional forward
+//! Fixed-step explicit Runge-Kutta (Dormand-Prince, order 5) along one rod, with optional forward
 //! sensitivities and centre-line sampling. The orientation is a quaternion,
 //! renormalised after every step, so `R` stays on SO(3).
 
@@ -125,6 +125,7 @@ impl Rod {
         mut sample: impl FnMut(Vector3<f64>),
     ) -> RodState {
         let c = &self.consts;
+        let tab = &TABLEAU;
         let h = self.length / f64::from(self.steps);
         let n0 = base.n;
         let mut y = Point {
@@ -138,40 +139,49 @@ impl Rod {
             th: dirs[k].theta,
             m: dirs[k].dm,
         });
+        let zero_rate = PointRate {
+            p: Vector3::zeros(),
+            q: Quat {
+                w: 0.0,
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+            },
+            m: Vector3::zeros(),
+        };
         sample(y.p);
         for i in 0..self.steps {
             let s = f64::from(i) * h;
-            let (k1, st1) = c.rate(s, &n0, &y);
-            let t1: [Tan; K] = std::array::from_fn(|k| c.tangent_rate(&st1, &t[k], &dn[k]));
-            let y2 = advance(&y, 0.5 * h, &k1);
-            let t2_in: [Tan; K] = std::array::from_fn(|k| tan_axpy(&t[k], 0.5 * h, &t1[k]));
-            let (k2, st2) = c.rate(s + 0.5 * h, &n0, &y2);
-            let t2: [Tan; K] = std::array::from_fn(|k| c.tangent_rate(&st2, &t2_in[k], &dn[k]));
-            let y3 = advance(&y, 0.5 * h, &k2);
-            let t3_in: [Tan; K] = std::array::from_fn(|k| tan_axpy(&t[k], 0.5 * h, &t2[k]));
-            let (k3, st3) = c.rate(s + 0.5 * h, &n0, &y3);
-            let t3: [Tan; K] = std::array::from_fn(|k| c.tangent_rate(&st3, &t3_in[k], &dn[k]));
-            let y4 = advance(&y, h, &k3);
-            let t4_in: [Tan; K] = std::array::from_fn(|k| tan_axpy(&t[k], h, &t3[k]));
-            let (k4, st4) = c.rate(s + h, &n0, &y4);
-            let h6 = h / 6.0;
-            y = Point {
-                p: y.p + (k1.p + 2.0 * (k2.p + k3.p) + k4.p) * h6,
-                q: y.q
-                    .axpy(h6, k1.q)
-                    .axpy(2.0 * h6, k2.q)
-                    .axpy(2.0 * h6, k3.q)
-                    .axpy(h6, k4.q)
-                    .normalized(),
-                m: y.m + (k1.m + 2.0 * (k2.m + k3.m) + k4.m) * h6,
-            };
-            for k in 0..K {
-                let t4 = c.tangent_rate(&st4, &t4_in[k], &dn[k]);
-                let tk = &mut t[k];
-                tk.p += (t1[k].p + 2.0 * (t2[k].p + t3[k].p) + t4.p) * h6;
-                tk.th += (t1[k].th + 2.0 * (t2[k].th + t3[k].th) + t4.th) * h6;
-                tk.m += (t1[k].m + 2.0 * (t2[k].m + t3[k].m) + t4.m) * h6;
+            let mut ks = [zero_rate; STAGES];
+            let mut kt = [[Tan::default(); K]; STAGES];
+            for j in 0..STAGES {
+                let mut yj = y;
+                let mut tj = t;
+                for l in 0..j {
+                    let w = h * tab.a[j][l];
+                    if w != 0.0 {
+                        yj = advance(&yj, w, &ks[l]);
+                        for k in 0..K {
+                            tj[k] = tan_axpy(&tj[k], w, &kt[l][k]);
+                        }
+                    }
+                }
+                let (kj, st) = c.rate(s + tab.c[j] * h, &n0, &yj);
+                ks[j] = kj;
+                for k in 0..K {
+                    kt[j][k] = c.tangent_rate(&st, &tj[k], &dn[k]);
+                }
             }
+            for j in 0..STAGES {
+                let w = h * tab.b[j];
+                if w != 0.0 {
+                    y = advance(&y, w, &ks[j]);
+                    for k in 0..K {
+                        t[k] = tan_axpy(&t[k], w, &kt[j][k]);
+                    }
+                }
+            }
+            y.q = y.q.normalized();
             sample(y.p);
         }
         for k in 0..K {
@@ -187,6 +197,50 @@ impl Rod {
         }
     }
 }
+
+/// Butcher tableau of an explicit Runge-Kutta method.
+struct Tableau {
+    a: [[f64; STAGES]; STAGES],
+    b: [f64; STAGES],
+    c: [f64; STAGES],
+}
+
+const STAGES: usize = 6;
+/// Dormand-Prince 5(4), fifth-order weights (the error estimate is not used:
+/// the step is fixed).
+const TABLEAU: Tableau = Tableau {
+    a: [
+        [0.0; 6],
+        [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+        [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+        [
+            19372.0 / 6561.0,
+            -25360.0 / 2187.0,
+            64448.0 / 6561.0,
+            -212.0 / 729.0,
+            0.0,
+            0.0,
+        ],
+        [
+            9017.0 / 3168.0,
+            -355.0 / 33.0,
+            46732.0 / 5247.0,
+            49.0 / 176.0,
+            -5103.0 / 18656.0,
+            0.0,
+        ],
+    ],
+    b: [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
+    c: [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0],
+};
 
 #[inline]
 fn advance(y: &Point, h: f64, k: &PointRate) -> Point {

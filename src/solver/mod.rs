@@ -26,7 +26,7 @@ pub use sensitivity::{
     OUT_QUAT, OUT_Q_U, OUT_RPY, OUT_TAU,
 };
 pub use solution::Solution;
-pub use system::{Mode, Unknowns, DIM, JAC, RES};
+pub use system::{Mode, Unknowns, DIM};
 
 use crate::model::{Pose, Robot, Wrench, LEGS};
 use shooting::Shooting;

@@ -3,9 +3,9 @@
 
 use super::error::SolveError;
 use super::guess;
-use super::newton::{self, InverseJacobian};
+use super::newton::{self, Factored, Iterate};
 use super::solution::Solution;
-use super::system::{Mode, System, Unknowns};
+use super::system::{Mode, System};
 use super::target::Target;
 use crate::model::{Pose, Robot, Wrench};
 use crate::rod::Rod;
@@ -17,7 +17,8 @@ const MAX_CONTINUATION_DEPTH: u32 = 6;
 #[derive(Clone)]
 struct Warm {
     target: Target,
-    h: Option<InverseJacobian>,
+    h: Option<Factored>,
+    point: Iterate,
     solution: Solution,
 }
 
@@ -26,14 +27,17 @@ struct Warm {
 pub(crate) struct Shooting {
     robot: Robot,
     rod: Rod,
+    jacobian_rod: Rod,
     mode: Mode,
     warm: Option<Warm>,
 }
 
 impl Shooting {
     pub fn new(robot: Robot, mode: Mode) -> Self {
+        let rod = Rod::of_robot(&robot);
         Self {
-            rod: Rod::of_robot(&robot),
+            jacobian_rod: rod.with_steps(jacobian_steps(robot.params().rod_steps)),
+            rod,
             robot,
             mode,
             warm: None,
@@ -56,41 +60,40 @@ impl Shooting {
         System {
             robot: &self.robot,
             rod: &self.rod,
+            jacobian_rod: &self.jacobian_rod,
             mode: self.mode,
             wrench: *wrench,
         }
     }
 
+    /// Newton from `from` (a converged point of other inputs) towards
+    /// `target`: the first residual comes from `from`'s rod tips.
     fn newton(
         &self,
-        x0: &Unknowns,
+        from: &Iterate,
         target: &Target,
-        lu: &mut Option<InverseJacobian>,
+        h: &mut Option<Factored>,
     ) -> Result<newton::Converged, SolveError> {
         let p = self.robot.params();
         let sys = self.system(target.wrench());
-        newton::solve(
-            &sys,
-            target.apply_to(x0),
-            None,
-            p.tolerance,
-            p.max_iterations,
-            lu,
-        )
+        let x = target.apply_to(&from.x);
+        let tips = sys.shifted_tips(&from.x, &from.tips, &x);
+        let start = Iterate {
+            r: sys.residual_from_tips(&x, &tips),
+            x,
+            tips,
+        };
+        newton::solve(&sys, start, p.tolerance, p.max_iterations, h)
     }
 
-    fn commit(
-        &mut self,
-        c: newton::Converged,
-        target: Target,
-        lu: Option<InverseJacobian>,
-    ) -> &Solution {
-        let solution = Solution::new(&self.robot, &c.x, c.iterations, c.residual);
+    fn commit(&mut self, c: newton::Converged, target: Target, h: Option<Factored>) -> &Solution {
+        let solution = Solution::new(&self.robot, &c.point.x, c.iterations, c.residual);
         &self
             .warm
             .insert(Warm {
                 target,
-                h: lu,
+                h,
+                point: c.point,
                 solution,
             })
             .solution
@@ -103,23 +106,23 @@ impl Shooting {
         let Some(warm) = self.warm.clone() else {
             return self.solve_cold(target);
         };
-        let mut lu = warm.h.clone();
-        let first = match self.newton(&warm.solution.unknowns, &target, &mut lu) {
-            Ok(c) => return Ok(self.commit(c, target, lu)),
+        let mut h = warm.h;
+        let first = match self.newton(&warm.point, &target, &mut h) {
+            Ok(c) => return Ok(self.commit(c, target, h)),
             Err(e) => e,
         };
         let mut iterations = 0;
         for depth in 1..=MAX_CONTINUATION_DEPTH {
             let n = 1u32 << depth;
-            let mut x = warm.solution.unknowns;
-            let mut lu = warm.h.clone();
+            let mut point = warm.point;
+            let mut h = None;
             let mut last = None;
             for k in 1..=n {
                 let tk = warm.target.lerp(&target, f64::from(k) / f64::from(n));
-                match self.newton(&x, &tk, &mut lu) {
+                match self.newton(&point, &tk, &mut h) {
                     Ok(c) => {
                         iterations += c.iterations;
-                        x = c.x;
+                        point = c.point;
                         last = Some(c);
                     }
                     Err(_) => {
@@ -130,7 +133,7 @@ impl Shooting {
             }
             if let Some(mut c) = last {
                 c.iterations = iterations;
-                return Ok(self.commit(c, target, lu));
+                return Ok(self.commit(c, target, h));
             }
         }
         Err(first)
@@ -143,9 +146,10 @@ impl Shooting {
             Target::Inverse { pose, wrench } => guess::at_pose(&self.robot, pose, wrench)?,
             Target::Forward { q, wrench } => guess::at_motor_angles(&self.robot, q, wrench)?,
         };
-        let mut lu = None;
-        match self.newton(&x0, &target, &mut lu) {
-            Ok(c) => Ok(self.commit(c, target, lu)),
+        let start = Iterate::at(&self.system(target.wrench()), x0);
+        let mut h = None;
+        match self.newton(&start, &target, &mut h) {
+            Ok(c) => Ok(self.commit(c, target, h)),
             Err(e) => self.cold_by_continuation(target).ok_or(e),
         }
     }
@@ -161,12 +165,17 @@ impl Shooting {
         };
         let x_home = guess::at_pose(&self.robot, &home_pose, &wrench).ok()?;
         let ik = Shooting::new(self.robot.clone(), Mode::Inverse);
-        let mut lu = None;
-        let c = ik.newton(&x_home, &home_ik, &mut lu).ok()?;
+        let c = ik
+            .newton(
+                &Iterate::at(&ik.system(&wrench), x_home),
+                &home_ik,
+                &mut None,
+            )
+            .ok()?;
         let start = match self.mode {
             Mode::Inverse => home_ik,
             Mode::Forward => Target::Forward {
-                q: c.x.motor_angles(),
+                q: c.point.x.motor_angles(),
                 wrench,
             },
         };
@@ -174,7 +183,8 @@ impl Shooting {
         self.warm = Some(Warm {
             target: start,
             h: None,
-            solution: Solution::new(&self.robot, &c.x, c.iterations, c.residual),
+            solution: Solution::new(&self.robot, &c.point.x, c.iterations, c.residual),
+            point: c.point,
         });
         if self.solve(target).is_err() {
             self.warm = saved;
@@ -191,4 +201,11 @@ impl Shooting {
             .as_ref()
             .map_or(Wrench::default(), |w| *w.target.wrench())
     }
+}
+
+/// Steps of the coarser rod that builds the Newton matrix: an eighth of the
+/// residual's grid (at least 2). Its Jacobian is accurate to about 1e-4
+/// relative, which costs no Newton iterations but a sixth of the work.
+fn jacobian_steps(rod_steps: u32) -> u32 {
+    (rod_steps / 8).max(2)
 }

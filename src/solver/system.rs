@@ -25,6 +25,9 @@ pub(crate) type Vec42 = SVector<f64, DIM>;
 /// Newton matrix.
 pub(crate) type Mat42 = SMatrix<f64, DIM, DIM>;
 
+/// Tip states of the six rods.
+pub(crate) type Tips = [RodState; LEGS];
+
 /// Which of the two problems is solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mode {
@@ -46,9 +49,12 @@ pub struct Unknowns {
 }
 
 /// One instance of the shooting system: robot, rod, problem and load.
+#[derive(Clone, Copy)]
 pub(crate) struct System<'a> {
     pub robot: &'a Robot,
     pub rod: &'a Rod,
+    /// Coarser rod used for the Newton matrix only.
+    pub jacobian_rod: &'a Rod,
     pub mode: Mode,
     pub wrench: Wrench,
 }
@@ -67,8 +73,7 @@ impl System<'_> {
     }
 
     /// Integrate all rods.
-    pub fn tips(&self, x: &Unknowns) -> [RodState; LEGS] {
-        RES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    pub fn tips(&self, x: &Unknowns) -> Tips {
         std::array::from_fn(|i| leg::tip(self.robot, self.rod, i, &x.legs[i]))
     }
 
@@ -99,9 +104,31 @@ impl System<'_> {
         self.residual_from_tips(x, &self.tips(x))
     }
 
-    /// Residual and Jacobian of `x` (forward sensitivities per leg).
+    /// Rod tips of `to`, derived without integration from the tips of
+    /// `from`, where the two differ only in the motor angles: a crank turn
+    /// translates the rod base, and nothing in the rod depends on position.
+    pub fn shifted_tips(&self, from: &Unknowns, tips: &Tips, to: &Unknowns) -> Tips {
+        std::array::from_fn(|i| {
+            let shift =
+                self.robot.crank_tip(i, to.legs[i].q1) - self.robot.crank_tip(i, from.legs[i].q1);
+            RodState {
+                p: tips[i].p + shift,
+                ..tips[i]
+            }
+        })
+    }
+
+    /// Newton matrix at `x` from the coarser [`System::jacobian_rod`].
+    pub fn jacobian(&self, x: &Unknowns) -> Mat42 {
+        let coarse = System {
+            rod: self.jacobian_rod,
+            ..*self
+        };
+        coarse.residual_jacobian(x).1
+    }
+
+    /// Residual and exact Jacobian of `x` (forward sensitivities per leg).
     pub fn residual_jacobian(&self, x: &Unknowns) -> (Vec42, Mat42) {
-        JAC.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let mut jac = Mat42::zeros();
         let mut tips = [RodState {
             p: Vector3::zeros(),
@@ -176,8 +203,3 @@ impl Unknowns {
         &self.pose
     }
 }
-
-/// probe
-pub static RES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-/// probe
-pub static JAC: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
