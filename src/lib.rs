@@ -15,6 +15,7 @@
 
 #![warn(missing_docs)]
 
+pub mod fmi;
 pub mod model;
 pub mod rigid;
 pub mod rod;

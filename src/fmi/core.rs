@@ -1,0 +1,106 @@
+//! The bridge from the FMU's flat input/output vectors to the core solvers.
+//!
+//! Inputs are the solver's 12-vector (`IN_*` layout: PcrInverse `[p (m),
+//! rpy (rad), F (N), M (N·m)]`, PcrForward `[q (rad, 6), F, M]`), outputs
+//! its 52-vector (`OUT_*` layout). The solvers keep the warm start.
+
+use nalgebra::Vector3;
+
+use super::variables::Model;
+use crate::model::{Pose, Robot, Wrench, LEGS};
+use crate::solver::{
+    ForwardSolver, InverseSolver, OutputJacobian, Solution, SolveError, INPUTS, IN_F, IN_M,
+    IN_POSE_OR_Q, IN_RPY, OUTPUTS, OUT_F_LEG, OUT_P, OUT_Q, OUT_QUAT, OUT_Q_U, OUT_RPY, OUT_TAU,
+};
+
+/// Motor limits of `model.md`, rad: `-20° ≤ q1 ≤ 90°`.
+pub const MOTOR_LIMITS: (f64, f64) = (
+    -20.0 * std::f64::consts::PI / 180.0,
+    std::f64::consts::FRAC_PI_2,
+);
+
+/// The solver of one model, with its warm start.
+#[derive(Clone)]
+pub enum Core {
+    /// PcrForward.
+    Forward(ForwardSolver),
+    /// PcrInverse.
+    Inverse(InverseSolver),
+}
+
+/// The result of a converged solve, flattened.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solved {
+    /// Outputs in the `OUT_*` layout.
+    pub outputs: [f64; OUTPUTS],
+    /// Newton iterations.
+    pub iterations: u32,
+    /// Residual max-norm (mixed units).
+    pub residual_norm: f64,
+}
+
+fn vec3(u: &[f64; INPUTS], at: usize) -> Vector3<f64> {
+    Vector3::new(u[at], u[at + 1], u[at + 2])
+}
+
+impl Core {
+    /// A solver for `model` on `robot`, without a solution yet.
+    pub fn new(model: Model, robot: Robot) -> Self {
+        match model {
+            Model::Forward => Core::Forward(ForwardSolver::new(robot)),
+            Model::Inverse => Core::Inverse(InverseSolver::new(robot)),
+        }
+    }
+
+    /// Solve for the inputs `u` (warm start, continuation on failure).
+    pub fn solve(&mut self, u: &[f64; INPUTS]) -> Result<Solved, SolveError> {
+        let wrench = Wrench::new(vec3(u, IN_F), vec3(u, IN_M));
+        let sol = match self {
+            Core::Forward(s) => {
+                let q: [f64; LEGS] = std::array::from_fn(|i| u[IN_POSE_OR_Q + i]);
+                s.solve(&q, &wrench)?
+            }
+            Core::Inverse(s) => {
+                let pose = Pose::from_rpy(vec3(u, IN_POSE_OR_Q), vec3(u, IN_RPY));
+                s.solve(&pose, &wrench)?
+            }
+        };
+        Ok(Solved {
+            outputs: outputs_of(sol),
+            iterations: sol.iterations,
+            residual_norm: sol.residual_norm,
+        })
+    }
+
+    /// `∂outputs/∂inputs` (52×12) at the last converged solution.
+    pub fn jacobian(&self) -> Result<OutputJacobian, SolveError> {
+        match self {
+            Core::Forward(s) => s.output_jacobian(),
+            Core::Inverse(s) => s.output_jacobian(),
+        }
+    }
+}
+
+/// The 52 outputs of `sol` in the `OUT_*` layout.
+pub fn outputs_of(sol: &Solution) -> [f64; OUTPUTS] {
+    let mut y = [0.0; OUTPUTS];
+    y[OUT_P..OUT_P + 3].copy_from_slice(sol.pose.position.as_slice());
+    y[OUT_RPY..OUT_RPY + 3].copy_from_slice(sol.rpy().as_slice());
+    y[OUT_QUAT..OUT_QUAT + 4].copy_from_slice(&sol.quat());
+    y[OUT_Q..OUT_Q + LEGS].copy_from_slice(&sol.q);
+    y[OUT_TAU..OUT_TAU + LEGS].copy_from_slice(&sol.tau);
+    for i in 0..LEGS {
+        y[OUT_F_LEG + 3 * i..OUT_F_LEG + 3 * i + 3].copy_from_slice(sol.f_leg[i].as_slice());
+        y[OUT_Q_U + 2 * i..OUT_Q_U + 2 * i + 2].copy_from_slice(&sol.q_u[i]);
+    }
+    y
+}
+
+/// The legs whose motor angle (rad) lies outside [`MOTOR_LIMITS`], 1-based.
+pub fn legs_outside_limits(q: &[f64]) -> Vec<usize> {
+    let (lo, hi) = MOTOR_LIMITS;
+    (0..q.len())
+        .filter(|&i| !(lo..=hi).contains(&q[i]))
+        .map(|i| i + 1)
+        .collect()
+}

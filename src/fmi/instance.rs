@@ -1,0 +1,298 @@
+//! The model instance behind an `fmi2Component`: its data (everything an FMU
+//! state captures), its logger, the life cycle and the lazy solve.
+//!
+//! Quasi-static semantics: outputs are an algebraic function of the inputs.
+//! Setting an input marks the outputs dirty; the first read (or
+//! `fmi2DoStep`, or `fmi2ExitInitializationMode`) solves once, warm from the
+//! last converged solution. Time only advances in `fmi2DoStep`.
+
+use super::core::{legs_outside_limits, Core, Solved};
+use super::ffi_types::fmi2Status;
+use super::logging::{Category, Logger};
+use super::state::FmiState;
+use super::status::{self, FmiError, FmiResult, Outcome, SolveContext};
+use super::variables::{table, Model, VarType, HOME_P, HOME_Q};
+use crate::model::{ParamError, Robot, RobotParams};
+use crate::solver::{OutputJacobian, SolveError, INPUTS, IN_POSE_OR_Q, OUTPUTS, OUT_Q};
+
+/// Marker at the start of every [`Instance`], checked on each call.
+pub const INSTANCE_MAGIC: u64 = 0x5043_525f_494e_5354; // "PCR_INST"
+
+/// Everything an FMU state holds: the FMI state, parameters, inputs, time,
+/// the last converged outputs and the solver with its warm start.
+#[derive(Clone)]
+pub struct ModelData {
+    /// FMI state.
+    pub state: FmiState,
+    /// Real parameters and `legacy_bcs` (the integer fields are below).
+    pub params: RobotParams,
+    /// `max_iterations` as set (may be invalid until checked).
+    pub max_iterations: i32,
+    /// `rod_steps` as set (may be invalid until checked).
+    pub rod_steps: i32,
+    /// `continue_on_failure` (tunable).
+    pub continue_on_failure: bool,
+    /// Inputs in the solver's `IN_*` layout.
+    pub inputs: [f64; INPUTS],
+    /// The solver, built from `core_params` once the parameters are known.
+    pub core: Option<Core>,
+    /// Parameters the solver was built from.
+    pub core_params: Option<RobotParams>,
+    /// Last converged outputs (`OUT_*` layout).
+    pub outputs: [f64; OUTPUTS],
+    /// Iterations of the last solve.
+    pub iterations: i32,
+    /// Residual max-norm of the last solve.
+    pub residual_norm: f64,
+    /// Whether the last solve converged.
+    pub converged: bool,
+    /// Error of the last solve, if it failed.
+    pub last_error: Option<SolveError>,
+    /// Inputs of the last converged solve (None before the first).
+    pub solved_inputs: Option<[f64; INPUTS]>,
+    /// Inputs (or parameters) changed since the last solve attempt.
+    pub dirty: bool,
+    /// Current communication point, s.
+    pub time: f64,
+    /// Stop time of `fmi2SetupExperiment`, s.
+    pub stop_time: Option<f64>,
+    /// End of the last successful step, s.
+    pub last_successful_time: f64,
+    /// The slave asks the master to end the simulation.
+    pub terminated: bool,
+    /// Cache of `∂outputs/∂inputs` at the last converged solution.
+    pub jacobian: Option<Box<OutputJacobian>>,
+}
+
+impl ModelData {
+    /// The data right after `fmi2Instantiate` / `fmi2Reset`: start values.
+    pub fn start(model: Model) -> Self {
+        let params = RobotParams::default();
+        let mut inputs = [0.0; INPUTS];
+        match model {
+            Model::Forward => inputs[IN_POSE_OR_Q..IN_POSE_OR_Q + 6].copy_from_slice(&HOME_Q),
+            Model::Inverse => inputs[IN_POSE_OR_Q..IN_POSE_OR_Q + 3].copy_from_slice(&HOME_P),
+        }
+        Self {
+            state: FmiState::Instantiated,
+            params,
+            max_iterations: params.max_iterations as i32,
+            rod_steps: params.rod_steps as i32,
+            continue_on_failure: false,
+            inputs,
+            core: None,
+            core_params: None,
+            outputs: [0.0; OUTPUTS],
+            iterations: 0,
+            residual_norm: 0.0,
+            converged: false,
+            last_error: None,
+            solved_inputs: None,
+            dirty: true,
+            time: 0.0,
+            stop_time: None,
+            last_successful_time: 0.0,
+            terminated: false,
+            jacobian: None,
+        }
+    }
+
+    /// The complete, checked robot parameters.
+    pub fn robot_params(&self) -> Result<RobotParams, ParamError> {
+        let int = |name: &'static str, v: i32| {
+            u32::try_from(v).map_err(|_| ParamError::OutOfRange {
+                name,
+                value: f64::from(v),
+                min: 0.0,
+                max: f64::from(u32::MAX),
+            })
+        };
+        let p = RobotParams {
+            max_iterations: int("max_iterations", self.max_iterations)?,
+            rod_steps: int("rod_steps", self.rod_steps)?,
+            ..self.params
+        };
+        p.validate()?;
+        Ok(p)
+    }
+}
+
+/// One FMU instance.
+pub struct Instance {
+    /// Always [`INSTANCE_MAGIC`].
+    pub magic: u64,
+    /// Which FMU.
+    pub model: Model,
+    /// Instance name given to `fmi2Instantiate`.
+    pub name: String,
+    /// The importer's logger.
+    pub log: Logger,
+    /// The state-carrying data.
+    pub data: ModelData,
+}
+
+impl Instance {
+    /// A fresh instance of `model`.
+    pub fn new(model: Model, name: &str, log: Logger) -> Self {
+        Self {
+            magic: INSTANCE_MAGIC,
+            model,
+            name: name.to_string(),
+            log,
+            data: ModelData::start(model),
+        }
+    }
+
+    /// Log a warning (also used by the accessors).
+    pub fn warn(&self, message: &str) {
+        self.log
+            .log(fmi2Status::fmi2Warning, Category::StatusWarning, message);
+    }
+
+    /// `fmi2SetupExperiment`: start and stop time, s.
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> FmiResult {
+        if !start.is_finite() || stop.is_some_and(|s| !s.is_finite() || s < start) {
+            return Err(FmiError::Invalid(format!(
+                "startTime = {start}, stopTime = {stop:?}: times must be finite, stop >= start"
+            )));
+        }
+        self.data.time = start;
+        self.data.last_successful_time = start;
+        self.data.stop_time = stop;
+        Ok(Outcome::Ok)
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_initialization(&mut self) -> FmiResult {
+        self.data.state = FmiState::InitializationMode;
+        Ok(Outcome::Ok)
+    }
+
+    /// `fmi2ExitInitializationMode`: build the robot (a bad parameter is an
+    /// error naming it; the instance stays in initialization mode) and solve
+    /// at the start inputs.
+    pub fn exit_initialization(&mut self) -> FmiResult {
+        self.ensure_core()?;
+        let outcome = self.ensure_solved(SolveContext::Read)?;
+        self.data.state = FmiState::StepComplete;
+        self.data.last_successful_time = self.data.time;
+        Ok(outcome)
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) -> FmiResult {
+        self.data.state = FmiState::Terminated;
+        Ok(Outcome::Ok)
+    }
+
+    /// `fmi2Reset`: back to the start values in state instantiated.
+    pub fn reset(&mut self) -> FmiResult {
+        self.data = ModelData::start(self.model);
+        Ok(Outcome::Ok)
+    }
+
+    /// Build (or rebuild, after a parameter change) the solver.
+    fn ensure_core(&mut self) -> Result<(), FmiError> {
+        let p = self.data.robot_params()?;
+        if self.data.core.is_some() && self.data.core_params == Some(p) {
+            return Ok(());
+        }
+        let robot = Robot::new(p)?;
+        self.data.core = Some(Core::new(self.model, robot));
+        self.data.core_params = Some(p);
+        self.data.solved_inputs = None;
+        self.data.dirty = true;
+        Ok(())
+    }
+
+    /// Solve if inputs or parameters changed since the last attempt. A
+    /// failure keeps the last converged outputs (`converged = false`) and is
+    /// mapped by [`status::solve_failure`]; without any converged solution it
+    /// is an error.
+    pub fn ensure_solved(&mut self, ctx: SolveContext) -> FmiResult {
+        let can_solve = matches!(
+            self.data.state,
+            FmiState::InitializationMode | FmiState::StepComplete
+        );
+        if can_solve {
+            self.ensure_core()?;
+        }
+        if !self.data.dirty || !can_solve {
+            return Ok(Outcome::Ok);
+        }
+        self.data.dirty = false;
+        self.data.jacobian = None;
+        let u = self.data.inputs;
+        let Some(core) = self.data.core.as_mut() else {
+            unreachable!("ensure_core built the solver")
+        };
+        match core.solve(&u) {
+            Ok(s) => Ok(self.accept(s, u)),
+            Err(e) => self.reject(ctx, e),
+        }
+    }
+
+    fn accept(&mut self, s: Solved, u: [f64; INPUTS]) -> Outcome {
+        let d = &mut self.data;
+        d.outputs = s.outputs;
+        d.iterations = i32::try_from(s.iterations).unwrap_or(i32::MAX);
+        d.residual_norm = s.residual_norm;
+        d.converged = true;
+        d.last_error = None;
+        d.solved_inputs = Some(u);
+        if self.log.enabled(Category::Solver) {
+            let msg = format!(
+                "t = {}: converged in {} iterations, residual max-norm {:e}",
+                d.time, s.iterations, s.residual_norm
+            );
+            self.log.log(fmi2Status::fmi2OK, Category::Solver, &msg);
+        }
+        if self.model == Model::Inverse {
+            let legs = legs_outside_limits(&s.outputs[OUT_Q..OUT_Q + 6]);
+            if !legs.is_empty() {
+                self.warn(&format!(
+                    "motor angles of legs {legs:?} lie outside -20 deg .. 90 deg: q = {:?}",
+                    &s.outputs[OUT_Q..OUT_Q + 6]
+                ));
+                return Outcome::Warning;
+            }
+        }
+        Outcome::Ok
+    }
+
+    fn reject(&mut self, ctx: SolveContext, e: SolveError) -> FmiResult {
+        self.data.converged = false;
+        self.data.last_error = Some(e);
+        if let SolveError::NotConverged { iterations, .. } = e {
+            self.data.iterations = i32::try_from(iterations).unwrap_or(i32::MAX);
+        }
+        if self.data.solved_inputs.is_none() {
+            return Err(FmiError::Solve(e));
+        }
+        let outcome = status::solve_failure(ctx, &e)?;
+        self.log_failure(outcome, &e);
+        Ok(outcome)
+    }
+
+    /// Log a failed solve that left the last converged outputs in place.
+    pub fn log_failure(&self, outcome: Outcome, e: &SolveError) {
+        let (st, cat) = match outcome {
+            Outcome::Discard => (fmi2Status::fmi2Discard, Category::StatusDiscard),
+            _ => (fmi2Status::fmi2Warning, Category::StatusWarning),
+        };
+        let msg = format!(
+            "t = {}: solve failed ({e}); outputs keep the last converged values, converged = false",
+            self.data.time
+        );
+        self.log.log(st, cat, &msg);
+    }
+
+    /// Whether any of the value references of type `ty` is an output.
+    pub fn reads_outputs(&self, vrs: &[u32], ty: VarType) -> bool {
+        let t = table(self.model);
+        vrs.iter().any(|&vr| {
+            t.find(vr, ty)
+                .is_some_and(|v| v.causality == super::variables::Causality::Output)
+        })
+    }
+}

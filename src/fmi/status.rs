@@ -1,0 +1,131 @@
+//! The ONE place where errors of the core ([`SolveError`], [`ParamError`])
+//! and of the FMI layer ([`FmiError`]) become an `fmi2Status`.
+//!
+//! - bad arguments, bad call order, bad parameters, non-finite inputs:
+//!   `fmi2Error`;
+//! - a solve that does not converge (or has no initial guess):
+//!   `fmi2Discard` from `fmi2DoStep`, `fmi2Warning` from a read that
+//!   triggered the solve or with `continue_on_failure`; outputs keep the last
+//!   converged values. Without any converged solution yet it is `fmi2Error`.
+
+use thiserror::Error;
+
+use super::ffi_types::fmi2Status;
+use crate::model::ParamError;
+use crate::solver::SolveError;
+
+/// How a call that did not fail ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Outcome {
+    /// `fmi2OK`.
+    Ok,
+    /// `fmi2Warning` (logged where it arose).
+    Warning,
+    /// `fmi2Discard` (logged where it arose).
+    Discard,
+}
+
+/// Why a call failed (`fmi2Error`).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum FmiError {
+    /// The function may not be called in the current state.
+    #[error("illegal call in state {state}")]
+    IllegalCall {
+        /// State name.
+        state: &'static str,
+    },
+    /// A pointer argument is NULL.
+    #[error("argument `{0}` is NULL")]
+    Null(&'static str),
+    /// No variable of this type has the value reference.
+    #[error("unknown value reference {vr} for an {ty} variable")]
+    UnknownReference {
+        /// The value reference.
+        vr: u32,
+        /// `fmi2Real`, `fmi2Integer`, ...
+        ty: &'static str,
+    },
+    /// The variable may not be set in this state (or never: outputs).
+    #[error("variable `{name}` cannot be set in state {state}")]
+    NotSettable {
+        /// Variable name.
+        name: String,
+        /// State name.
+        state: &'static str,
+    },
+    /// A Real input or parameter set to NaN or ±inf.
+    #[error("variable `{name}` = {value} is not finite")]
+    NonFinite {
+        /// Variable name.
+        name: String,
+        /// Offending value.
+        value: f64,
+    },
+    /// An invalid parameter, found when the robot is built.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// A solve failed where no last converged solution exists.
+    #[error("solve failed with no converged solution to fall back to: {0}")]
+    Solve(SolveError),
+    /// A bad argument value (time, step size, category, size ...).
+    #[error("{0}")]
+    Invalid(String),
+    /// A serialized or saved FMU state that does not fit this instance.
+    #[error("FMU state refused: {0}")]
+    BadFmuState(String),
+    /// A feature this FMU does not provide.
+    #[error("not supported: {0}")]
+    Unsupported(String),
+    /// A panic inside the FMU (a bug); the instance goes to the error state.
+    #[error("internal error (panic): {0}")]
+    Panic(String),
+}
+
+/// Result of every instance operation behind an exported function.
+pub type FmiResult = Result<Outcome, FmiError>;
+
+/// The `fmi2Status` of a result.
+pub fn to_status(r: &FmiResult) -> fmi2Status {
+    match r {
+        Ok(Outcome::Ok) => fmi2Status::fmi2OK,
+        Ok(Outcome::Warning) => fmi2Status::fmi2Warning,
+        Ok(Outcome::Discard) => fmi2Status::fmi2Discard,
+        Err(_) => fmi2Status::fmi2Error,
+    }
+}
+
+/// Which call triggered a solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolveContext {
+    /// `fmi2DoStep`; with `continue_on_failure` a failure only warns.
+    DoStep {
+        /// The `continue_on_failure` parameter.
+        continue_on_failure: bool,
+    },
+    /// A `fmi2Get*` (or directional derivative) after inputs changed.
+    Read,
+}
+
+/// Whether a solve error is a failure to converge (a physical limit: the
+/// pose is unreachable, the load beyond buckling) rather than bad data.
+pub fn is_convergence_failure(e: &SolveError) -> bool {
+    matches!(
+        e,
+        SolveError::NotConverged { .. }
+            | SolveError::Singular { .. }
+            | SolveError::NoInitialGuess(_)
+    )
+}
+
+/// Outcome of a failed solve in `ctx`, when last converged outputs exist.
+pub fn solve_failure(ctx: SolveContext, e: &SolveError) -> FmiResult {
+    if !is_convergence_failure(e) {
+        return Err(FmiError::Solve(*e));
+    }
+    match ctx {
+        SolveContext::DoStep {
+            continue_on_failure: false,
+        } => Ok(Outcome::Discard),
+        SolveContext::DoStep { .. } | SolveContext::Read => Ok(Outcome::Warning),
+    }
+}
