@@ -14,6 +14,7 @@ use pcr_fmu::fmi::ffi_types::*;
 use pcr_fmu::fmi::model_description::guid;
 use pcr_fmu::fmi::variables::{table, Model, VarType};
 
+#[allow(unused_imports)]
 pub use pcr_fmu::fmi::ffi_types::fmi2Status::{
     fmi2Discard as DISCARD, fmi2Error as ERROR, fmi2OK as OK, fmi2Warning as WARNING,
 };

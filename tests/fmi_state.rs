@@ -1,0 +1,180 @@
+//! FMU state: get/set/free, serialize/deserialize round trips, refused blobs.
+
+mod fmi_common;
+
+use std::ptr::null_mut;
+
+use fmi_common::*;
+use pcr_fmu::fmi::api_state::*;
+use pcr_fmu::fmi::ffi_types::fmi2FMUstate;
+use pcr_fmu::fmi::variables::Model;
+
+const POSE: [&str; 6] = ["p[1]", "p[2]", "p[3]", "rpy[1]", "rpy[2]", "rpy[3]"];
+
+fn pose(k: usize) -> [f64; 6] {
+    let s = k as f64 * 0.1;
+    [
+        0.01 * s,
+        -0.005 * s,
+        0.5 - 0.003 * s,
+        0.01 * s,
+        -0.01 * s,
+        0.02 * s,
+    ]
+}
+
+fn run(f: &Fmu, from: usize, to: usize) -> Vec<u64> {
+    let all = f.real_outputs();
+    let mut bits = Vec::new();
+    for k in from..to {
+        assert_eq!(f.set_real(&POSE, &pose(k)), OK);
+        assert_eq!(f.step(k as f64 * 0.1, 0.1), OK);
+        bits.extend(f.get_real_vr(&all).1.iter().map(|v| v.to_bits()));
+    }
+    bits
+}
+
+fn get_state(f: &Fmu) -> fmi2FMUstate {
+    let mut s: fmi2FMUstate = null_mut();
+    // SAFETY: live instance, writable slot.
+    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, OK);
+    s
+}
+
+fn blob(f: &Fmu, s: fmi2FMUstate) -> Vec<u8> {
+    let mut size = 0;
+    // SAFETY: live instance and state; buffer of the reported size.
+    unsafe {
+        assert_eq!(fmi2SerializedFMUstateSize(f.c, s, &mut size), OK);
+        let mut b = vec![0u8; size];
+        assert_eq!(
+            fmi2SerializeFMUstate(f.c, s, b.as_mut_ptr().cast(), size),
+            OK
+        );
+        assert_eq!(
+            fmi2SerializeFMUstate(f.c, s, b.as_mut_ptr().cast(), size - 1),
+            ERROR
+        );
+        b
+    }
+}
+
+fn deserialize(f: &Fmu, b: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+    let mut s: fmi2FMUstate = null_mut();
+    // SAFETY: live instance, readable bytes, writable slot.
+    let st = unsafe { fmi2DeSerializeFMUstate(f.c, b.as_ptr().cast(), b.len(), &mut s) };
+    (st, s)
+}
+
+use pcr_fmu::fmi::ffi_types::fmi2Status;
+
+fn free(f: &Fmu, mut s: fmi2FMUstate) {
+    // SAFETY: a live state of this FMU.
+    assert_eq!(unsafe { fmi2FreeFMUstate(f.c, &mut s) }, OK);
+    assert!(s.is_null());
+}
+
+#[test]
+fn restored_state_reproduces_outputs_and_next_steps_bit_for_bit() {
+    let f = Fmu::new(Model::Inverse);
+    assert_eq!(f.init(), OK);
+    run(&f, 0, 3);
+    let s = get_state(&f);
+    let (_, now) = f.get_real_vr(&f.real_outputs());
+    let ahead = run(&f, 3, 6);
+    // SAFETY: live state.
+    assert_eq!(unsafe { fmi2SetFMUstate(f.c, s) }, OK);
+    assert_eq!(f.get_real_vr(&f.real_outputs()).1, now);
+    assert_eq!(run(&f, 3, 6), ahead);
+    // Getting into an existing state overwrites it.
+    let mut again = s;
+    // SAFETY: live instance and state.
+    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut again) }, OK);
+    assert_eq!(again, s);
+    free(&f, s);
+}
+
+#[test]
+fn rollback_after_discard_continues_stepping() {
+    let f = Fmu::new(Model::Inverse);
+    assert_eq!(f.init(), OK);
+    let s = get_state(&f);
+    assert_eq!(f.set_real(&["p[3]"], &[1.6]), OK);
+    assert_eq!(f.step(0.0, 0.1), DISCARD);
+    // SAFETY: live state.
+    assert_eq!(unsafe { fmi2SetFMUstate(f.c, s) }, OK);
+    assert_eq!(f.set_real(&["p[3]"], &[0.49]), OK);
+    assert_eq!(f.step(0.0, 0.1), OK);
+    assert_eq!(f.get_bool("converged"), (OK, true));
+    free(&f, s);
+}
+
+#[test]
+fn serialized_state_restores_in_another_instance() {
+    for model in Model::ALL {
+        let a = Fmu::new(model);
+        assert_eq!(a.set_real(&["m_platform"], &[0.3]), OK);
+        assert_eq!(a.init(), OK);
+        if model == Model::Inverse {
+            run(&a, 0, 3);
+        } else {
+            assert_eq!(a.set_real(&["q[2]", "F[1]"], &[0.42, 0.7]), OK);
+            assert_eq!(a.step(0.0, 0.3), OK);
+        }
+        let s = get_state(&a);
+        let b1 = blob(&a, s);
+        let (_, want) = a.get_real_vr(&a.real_outputs());
+
+        let b = Fmu::new(model);
+        let (st, restored) = deserialize(&b, &b1);
+        assert_eq!(st, OK, "{:?}", b.lines());
+        // SAFETY: live state.
+        assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, OK);
+        assert_eq!(
+            b.get_real_vr(&b.real_outputs()).1,
+            want,
+            "outputs bit for bit"
+        );
+        assert_eq!(b.get_real(&["m_platform"]).1, vec![0.3]);
+        assert_eq!(blob(&b, restored), b1, "re-serialization is identical");
+        // The next step agrees within the solver tolerance.
+        if model == Model::Inverse {
+            let na = run(&a, 3, 4);
+            let nb = run(&b, 3, 4);
+            for (x, y) in na.iter().zip(&nb) {
+                let (x, y) = (f64::from_bits(*x), f64::from_bits(*y));
+                assert!((x - y).abs() <= 1e-8 * (1.0 + x.abs()), "{x} vs {y}");
+            }
+        }
+        free(&a, s);
+        free(&b, restored);
+    }
+}
+
+#[test]
+fn blobs_of_another_model_version_or_corrupt_are_refused() {
+    let fwd = Fmu::new(Model::Forward);
+    let inv = Fmu::new(Model::Inverse);
+    assert_eq!(inv.init(), OK);
+    let s = get_state(&inv);
+    let good = blob(&inv, s);
+    assert_eq!(deserialize(&fwd, &good).0, ERROR);
+    assert!(fwd.logged(ERROR, "not of PcrForward"));
+    let mut flipped = good.clone();
+    let mid = flipped.len() / 2;
+    flipped[mid] ^= 0x40;
+    assert_eq!(deserialize(&inv, &flipped).0, ERROR);
+    let mut version = good.clone();
+    version[8] = 99;
+    assert_eq!(deserialize(&inv, &version).0, ERROR);
+    assert!(inv.logged(ERROR, "format version 99"));
+    assert_eq!(deserialize(&inv, &good[..good.len() - 1]).0, ERROR);
+    assert_eq!(deserialize(&inv, b"").0, ERROR);
+    // An in-memory state of another model is refused too.
+    // SAFETY: live state (of the other model).
+    assert_eq!(unsafe { fmi2SetFMUstate(fwd.c, s) }, ERROR);
+    let (ok, back) = deserialize(&inv, &good);
+    assert_eq!(ok, OK);
+    free(&inv, back);
+    free(&inv, s);
+}
