@@ -29,6 +29,7 @@ pub mod fmu_state;
 pub mod instance;
 pub mod logging;
 pub mod model_description;
+pub mod packaging;
 pub mod resource;
 pub mod state;
 pub mod status;

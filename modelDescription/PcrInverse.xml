@@ -1,0 +1,372 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{b0315be7-0420-5d0d-b1ab-ee20e72b7d10}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="PcrInverse" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="1/m">
+      <BaseUnit m="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="calls that return fmi2Discard"/>
+    <Category name="logStatusError" description="calls that return fmi2Error"/>
+    <Category name="logStatusFatal" description="calls that return fmi2Fatal"/>
+    <Category name="logSolver" description="solver iterations and residuals of every solve"/>
+    <Category name="logCalls" description="every FMI call"/>
+    <Category name="logAll" description="all categories"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.01"/>
+  <ModelVariables>
+    <ScalarVariable name="p[1]" valueReference="0" description="platform position p_e, x component, world frame" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="p[2]" valueReference="1" description="platform position p_e, y component, world frame" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="p[3]" valueReference="2" description="platform position p_e, z component, world frame" causality="input" variability="continuous">
+      <Real unit="m" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="rpy[1]" valueReference="3" description="platform orientation, roll (about world x), ZYX convention R_e = Rz(yaw) Ry(pitch) Rx(roll)" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="rpy[2]" valueReference="4" description="platform orientation, pitch (about world y), ZYX convention R_e = Rz(yaw) Ry(pitch) Rx(roll)" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="rpy[3]" valueReference="5" description="platform orientation, yaw (about world z), ZYX convention R_e = Rz(yaw) Ry(pitch) Rx(roll)" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[1]" valueReference="10" description="motor angle q1 of leg 1 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[2]" valueReference="11" description="motor angle q1 of leg 2 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[3]" valueReference="12" description="motor angle q1 of leg 3 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[4]" valueReference="13" description="motor angle q1 of leg 4 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[5]" valueReference="14" description="motor angle q1 of leg 5 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[6]" valueReference="15" description="motor angle q1 of leg 6 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau[1]" valueReference="16" description="torque of motor 1 about its axis a_i = Rm_i e_x holding the crank in equilibrium" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau[2]" valueReference="17" description="torque of motor 2 about its axis a_i = Rm_i e_x holding the crank in equilibrium" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau[3]" valueReference="18" description="torque of motor 3 about its axis a_i = Rm_i e_x holding the crank in equilibrium" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau[4]" valueReference="19" description="torque of motor 4 about its axis a_i = Rm_i e_x holding the crank in equilibrium" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau[5]" valueReference="20" description="torque of motor 5 about its axis a_i = Rm_i e_x holding the crank in equilibrium" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau[6]" valueReference="21" description="torque of motor 6 about its axis a_i = Rm_i e_x holding the crank in equilibrium" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[1,1]" valueReference="22" description="force of leg 1 on the platform f_i = -n_i(L), x component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[1,2]" valueReference="23" description="force of leg 1 on the platform f_i = -n_i(L), y component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[1,3]" valueReference="24" description="force of leg 1 on the platform f_i = -n_i(L), z component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[2,1]" valueReference="25" description="force of leg 2 on the platform f_i = -n_i(L), x component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[2,2]" valueReference="26" description="force of leg 2 on the platform f_i = -n_i(L), y component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[2,3]" valueReference="27" description="force of leg 2 on the platform f_i = -n_i(L), z component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[3,1]" valueReference="28" description="force of leg 3 on the platform f_i = -n_i(L), x component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[3,2]" valueReference="29" description="force of leg 3 on the platform f_i = -n_i(L), y component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[3,3]" valueReference="30" description="force of leg 3 on the platform f_i = -n_i(L), z component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[4,1]" valueReference="31" description="force of leg 4 on the platform f_i = -n_i(L), x component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[4,2]" valueReference="32" description="force of leg 4 on the platform f_i = -n_i(L), y component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[4,3]" valueReference="33" description="force of leg 4 on the platform f_i = -n_i(L), z component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[5,1]" valueReference="34" description="force of leg 5 on the platform f_i = -n_i(L), x component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[5,2]" valueReference="35" description="force of leg 5 on the platform f_i = -n_i(L), y component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[5,3]" valueReference="36" description="force of leg 5 on the platform f_i = -n_i(L), z component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[6,1]" valueReference="37" description="force of leg 6 on the platform f_i = -n_i(L), x component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[6,2]" valueReference="38" description="force of leg 6 on the platform f_i = -n_i(L), y component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_leg[6,3]" valueReference="39" description="force of leg 6 on the platform f_i = -n_i(L), z component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_u[1,1]" valueReference="40" description="universal-joint angle q2 of leg 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_u[1,2]" valueReference="41" description="universal-joint angle q3 of leg 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_u[2,1]" valueReference="42" description="universal-joint angle q2 of leg 2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_u[2,2]" valueReference="43" description="universal-joint angle q3 of leg 2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_u[3,1]" valueReference="44" description="universal-joint angle q2 of leg 3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_u[3,2]" valueReference="45" description="universal-joint angle q3 of leg 3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_u[4,1]" valueReference="46" description="universal-joint angle q2 of leg 4" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_u[4,2]" valueReference="47" description="universal-joint angle q3 of leg 4" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_u[5,1]" valueReference="48" description="universal-joint angle q2 of leg 5" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_u[5,2]" valueReference="49" description="universal-joint angle q3 of leg 5" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_u[6,1]" valueReference="50" description="universal-joint angle q2 of leg 6" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_u[6,2]" valueReference="51" description="universal-joint angle q3 of leg 6" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="F[1]" valueReference="52" description="external force on the platform at its origin, x component, world frame" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="F[2]" valueReference="53" description="external force on the platform at its origin, y component, world frame" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="F[3]" valueReference="54" description="external force on the platform at its origin, z component, world frame" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="M[1]" valueReference="55" description="external moment on the platform about its origin, x component, world frame" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="M[2]" valueReference="56" description="external moment on the platform about its origin, y component, world frame" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="M[3]" valueReference="57" description="external moment on the platform about its origin, z component, world frame" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="residual_norm" valueReference="58" description="max-norm of the residual of the last solve (mixed units m, N, N.m)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="iterations" valueReference="59" description="Newton iterations of the last solve" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="converged" valueReference="60" description="true if the last solve met the tolerance; false: outputs hold the last converged values" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="b" valueReference="100" description="edge of the base triangle" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.21841"/>
+    </ScalarVariable>
+    <ScalarVariable name="D" valueReference="101" description="half spacing of a motor pair" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0675"/>
+    </ScalarVariable>
+    <ScalarVariable name="t" valueReference="102" description="edge of the end-effector triangle" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.29711"/>
+    </ScalarVariable>
+    <ScalarVariable name="d" valueReference="103" description="half spacing of a spherical-joint pair on the platform" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.05374"/>
+    </ScalarVariable>
+    <ScalarVariable name="l1" valueReference="104" description="crank length (rigid)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.23164"/>
+    </ScalarVariable>
+    <ScalarVariable name="L" valueReference="105" description="rod length (stress-free arc length)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.53"/>
+    </ScalarVariable>
+    <ScalarVariable name="r" valueReference="106" description="rod radius (solid circular section)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.002"/>
+    </ScalarVariable>
+    <ScalarVariable name="E" valueReference="107" description="Young's modulus of the rods" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="1.103e11"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu" valueReference="108" description="Poisson's ratio of the rods, G = E / (2 (1 + nu))" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.31"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho" valueReference="109" description="density of the rods" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" start="4428.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="kappa" valueReference="110" description="rod precurvature about the rod's local x axis, u* = (kappa, 0, 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/m" start="3.3333333333333335"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_platform" valueReference="111" description="platform mass m_e, acting at the platform origin" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gravity[1]" valueReference="112" description="gravitational acceleration, x component, world frame" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gravity[2]" valueReference="113" description="gravitational acceleration, y component, world frame" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gravity[3]" valueReference="114" description="gravitational acceleration, z component, world frame" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="-9.81"/>
+    </ScalarVariable>
+    <ScalarVariable name="tolerance" valueReference="115" description="solver acceptance bound on the residual max-norm (mixed units m, N, N.m)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-10"/>
+    </ScalarVariable>
+    <ScalarVariable name="max_iterations" valueReference="116" description="iteration limit of one Newton solve" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="rod_steps" valueReference="117" description="fixed number of RK4 integration steps along each rod" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="32"/>
+    </ScalarVariable>
+    <ScalarVariable name="legacy_bcs" valueReference="118" description="use the authors' script boundary conditions (base moment (0, 0, mz), no p_e x W term)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="continue_on_failure" valueReference="119" description="on a failed solve, fmi2DoStep holds the last converged outputs and returns fmi2Warning instead of fmi2Discard" causality="parameter" variability="tunable" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="7" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="8" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="55" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="56" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="7" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="8" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="55" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="56" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
