@@ -53,7 +53,7 @@ fn outputs_equal_the_library_bit_for_bit() {
     let w = Wrench::new(Vector3::new(0.5, 0.0, -3.0), Vector3::new(0.0, 0.1, 0.0));
     lib.solve(&Pose::home(), &Wrench::default()).unwrap();
     let pose = helix(3);
-    let want = lib
+    let want = *lib
         .solve(
             &Pose::from_rpy(
                 Vector3::new(pose[0], pose[1], pose[2]),
@@ -61,8 +61,7 @@ fn outputs_equal_the_library_bit_for_bit() {
             ),
             &w,
         )
-        .unwrap()
-        .clone();
+        .unwrap();
     assert_eq!(f.set_real(&POSE, &pose), OK);
     assert_eq!(f.set_real(&["F[1]", "F[3]", "M[2]"], &[0.5, -3.0, 0.1]), OK);
     let (s, v) = f.get_real(&["q[1]", "q[6]", "tau[2]", "f_leg[3,2]", "q_u[4,2]"]);

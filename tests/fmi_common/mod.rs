@@ -63,11 +63,19 @@ pub fn logger() -> fmi2CallbackLogger {
         fmi2String,
         fmi2String,
     );
+    type Variadic = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        ...
+    );
     let f: Fixed = capture;
     // SAFETY: on the C ABIs this crate targets (x86_64 SysV, aarch64 Linux)
     // the fixed arguments of a variadic call are passed exactly as in a
     // non-variadic call, and `capture` reads only those five.
-    Some(unsafe { std::mem::transmute::<Fixed, _>(f) })
+    Some(unsafe { std::mem::transmute::<Fixed, Variadic>(f) })
 }
 
 /// An instance owned by a test; freed on drop.
