@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Every test of the project: Rust (fmt, clippy, docs, unit/integration
+# tests), the FMUs and C programs, and the Python tests through fmpy.
+# Usage: scripts/test.sh        (installs what it needs: a Python venv)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+step() { printf '\n==> %s\n' "$*"; }
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+step "cargo clippy --all-targets -- -D warnings"
+cargo clippy --quiet --all-targets -- -D warnings
+
+step "cargo doc --no-deps"
+RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps
+
+step "cargo test"
+cargo test --quiet 2>&1 | tee target/cargo-test.log
+grep -E '^test result: ' target/cargo-test.log | awk '{p+=$4; f+=$6} END {printf "Rust: %d passed, %d failed\n", p, f}'
+
+if [ -x scripts/build_fmus.sh ]; then
+  step "build the FMUs"
+  scripts/build_fmus.sh
+fi
+
+if [ -x tests/c/run.sh ]; then
+  step "C programs"
+  tests/c/run.sh
+fi
+
+if [ -d tests/python ]; then
+  step "Python tests (fmpy)"
+  PY="$(scripts/venv.sh)"
+  "$PY" -m pytest -q tests/python
+fi
+
+step "all tests passed"
