@@ -8,7 +8,7 @@
 //! - [`rod`]: one Cosserat rod and its RK4 integration with sensitivities;
 //! - [`rigid`]: the rigid 6-RUS baseline;
 //! - [`solver`]: the 42-unknown shooting solver, forward and inverse;
-//! - [`fmi`]: the FMI 2.0 C ABI, model description and variable table.
+//! - `fmi`: the FMI 2.0 C ABI, model description and variable table.
 //!
 //! Units are SI (m, N, N·m, kg, Pa, rad); vectors are in the world frame
 //! (z up) unless a doc says otherwise.

@@ -17,7 +17,6 @@ mod solution;
 mod system;
 mod target;
 
-use nalgebra::Vector3;
 
 pub use error::SolveError;
 pub use leg::LegVars;
@@ -169,6 +168,5 @@ pub fn equilibrium_error(robot: &Robot, sol: &Solution, wrench: &Wrench) -> (f64
         force += sol.f_leg[i];
         moment += s.cross(&sol.f_leg[i]);
     }
-    let _: Vector3<f64> = force;
     (force.amax(), moment.amax())
 }
