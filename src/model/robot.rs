@@ -2,6 +2,7 @@
 //! platform joints) and rod constants, and the pose/wrench value types.
 
 use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
 
 use super::rotation::{matrix_to_quat_wxyz, matrix_to_rpy, rpy_to_matrix, rx, ry, rz};
 use super::{ParamError, RobotParams};
@@ -11,7 +12,7 @@ pub const LEGS: usize = 6;
 
 /// Platform pose: position `p_e` (world, m) and orientation `R_e`
 /// (platform frame → world).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Pose {
     /// Platform origin in the world frame, m.
     pub position: Vector3<f64>,
@@ -48,7 +49,7 @@ impl Pose {
 }
 
 /// External wrench on the platform, applied at its origin, world frame.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Wrench {
     /// Force, N.
     pub force: Vector3<f64>,

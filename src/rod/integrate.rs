@@ -3,13 +3,14 @@
 //! renormalised after every step, so `R` stays on SO(3).
 
 use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
 
 use super::ode::{Point, PointRate, RodConstants, Tan};
 use super::quat::Quat;
 use crate::model::Robot;
 
 /// Full rod state at one arc length, world frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RodState {
     /// Centre-line position, m.
     pub p: Vector3<f64>,

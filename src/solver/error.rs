@@ -37,6 +37,9 @@ pub enum SolveError {
     /// The robot parameters are invalid.
     #[error(transparent)]
     Params(#[from] ParamError),
+    /// A solver snapshot of the other problem (forward vs inverse).
+    #[error("the snapshot belongs to the other problem (forward vs inverse)")]
+    WrongSnapshot,
     /// A derivative was asked for before any solve converged.
     #[error("no converged solution yet")]
     NoSolution,

@@ -2,12 +2,13 @@
 //! tip, with the tip's derivatives with respect to those unknowns.
 
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 use crate::model::Robot;
 use crate::rod::{Rod, RodState, RodTangent};
 
 /// Unknowns and joint values of one leg.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct LegVars {
     /// Rod base force `n_i(0)`, world frame, N (force of the rod on the crank).
     pub n0: Vector3<f64>,

@@ -17,7 +17,6 @@ mod solution;
 mod system;
 mod target;
 
-
 pub use error::SolveError;
 pub use leg::LegVars;
 pub use sensitivity::{
@@ -29,6 +28,7 @@ pub use system::{Mode, Unknowns, DIM};
 
 use crate::model::{Pose, Robot, Wrench, LEGS};
 use shooting::Shooting;
+pub use shooting::Snapshot;
 use target::Target;
 
 /// Inverse kinetostatics: platform pose + external wrench → motor angles.
@@ -58,6 +58,18 @@ macro_rules! common_api {
         /// Forget the last solution (the next solve is cold).
         pub fn reset(&mut self) {
             self.core.reset()
+        }
+
+        /// The warm state as plain, serialisable data (`None` before the
+        /// first converged solve). See [`Snapshot`].
+        pub fn snapshot(&self) -> Option<Snapshot> {
+            self.core.snapshot()
+        }
+
+        /// Restore a [`Snapshot`] of a solver of the same problem and robot:
+        /// the next solve is then bit-identical to the original's.
+        pub fn restore(&mut self, snapshot: &Snapshot) -> Result<(), SolveError> {
+            self.core.restore(snapshot)
         }
 
         /// Residual vector (42, mixed units; see the module docs of the

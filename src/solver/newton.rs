@@ -11,11 +11,21 @@
 
 use super::error::SolveError;
 use nalgebra::{Const, LU};
+use serde::{Deserialize, Serialize};
 
 use super::system::{System, Tips, Unknowns, Vec42, DIM};
+use crate::model::Wrench;
 
-/// LU-factored Newton matrix.
-pub(crate) type Factored = LU<f64, Const<DIM>, Const<DIM>>;
+/// LU-factored Newton matrix and where it was built: the configuration and
+/// load, from which the same factorisation can be rebuilt bit for bit.
+#[derive(Clone)]
+pub(crate) struct Factored {
+    lu: LU<f64, Const<DIM>, Const<DIM>>,
+    /// Configuration at which the Jacobian was evaluated.
+    pub at: Unknowns,
+    /// Load of the system it was evaluated for.
+    pub wrench: Wrench,
+}
 
 /// A reused `H` is rebuilt after a step with `|r_new| > REFRESH_CONTRACTION |r_old|`.
 const REFRESH_CONTRACTION: f64 = 3e-3;
@@ -23,7 +33,7 @@ const REFRESH_CONTRACTION: f64 = 3e-3;
 const MIN_STEP: f64 = 1.0 / 1024.0;
 
 /// A point with its residual and rod tips.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub(crate) struct Iterate {
     pub x: Unknowns,
     pub r: Vec42,
@@ -50,13 +60,17 @@ pub(crate) struct Converged {
 }
 
 /// Fresh factored Newton matrix at `x`.
-fn factor(sys: &System, x: &Unknowns) -> Option<Factored> {
+pub(crate) fn factor(sys: &System, x: &Unknowns) -> Option<Factored> {
     let jac = sys.jacobian(x);
     if !jac.iter().all(|v| v.is_finite()) {
         return None;
     }
     let lu = jac.lu();
-    lu.is_invertible().then_some(lu)
+    lu.is_invertible().then_some(Factored {
+        lu,
+        at: *x,
+        wrench: sys.wrench,
+    })
 }
 
 /// Iterate from `start` until the residual max-norm is ≤ `tol`, reusing
@@ -93,7 +107,7 @@ pub(crate) fn solve(
                 iteration: iterations,
             })?),
         };
-        let Some(dx) = hm.solve(&(-it.r)) else {
+        let Some(dx) = hm.lu.solve(&(-it.r)) else {
             *h = None;
             return Err(SolveError::Singular {
                 iteration: iterations,

@@ -5,10 +5,11 @@ use super::error::SolveError;
 use super::guess;
 use super::newton::{self, Factored, Iterate};
 use super::solution::Solution;
-use super::system::{Mode, System};
+use super::system::{Mode, System, Unknowns};
 use super::target::Target;
 use crate::model::{Pose, Robot, Wrench};
 use crate::rod::Rod;
+use serde::{Deserialize, Serialize};
 
 /// Deepest continuation: the input jump is split into up to 2^6 = 64 steps.
 const MAX_CONTINUATION_DEPTH: u32 = 6;
@@ -20,6 +21,20 @@ struct Warm {
     h: Option<Factored>,
     point: Iterate,
     solution: Solution,
+}
+
+/// Everything a solver carries from one solve to the next, as plain data
+/// (no pointers): restoring it with `restore` makes the next solve
+/// bit-identical to the one the original solver would have made. The Newton
+/// matrix is stored as the configuration and load it was built at and is
+/// rebuilt on restore.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    mode: Mode,
+    target: Target,
+    point: Iterate,
+    solution: Solution,
+    jacobian_at: Option<(Unknowns, Wrench)>,
 }
 
 /// Solver core: robot, rod and the last converged solution.
@@ -54,6 +69,39 @@ impl Shooting {
 
     pub fn reset(&mut self) {
         self.warm = None;
+    }
+
+    /// The warm state as plain data (`None` before the first solve).
+    pub fn snapshot(&self) -> Option<Snapshot> {
+        self.warm.as_ref().map(|w| Snapshot {
+            mode: self.mode,
+            target: w.target,
+            point: w.point,
+            solution: w.solution,
+            jacobian_at: w.h.as_ref().map(|h| (h.at, h.wrench)),
+        })
+    }
+
+    /// Restore a [`Snapshot`] taken from a solver of the same problem and
+    /// robot; a snapshot of the other problem is refused.
+    pub fn restore(&mut self, snap: &Snapshot) -> Result<(), SolveError> {
+        if snap.mode != self.mode {
+            return Err(SolveError::WrongSnapshot);
+        }
+        let h = match &snap.jacobian_at {
+            Some((at, wrench)) => Some(
+                newton::factor(&self.system(wrench), at)
+                    .ok_or(SolveError::Singular { iteration: 0 })?,
+            ),
+            None => None,
+        };
+        self.warm = Some(Warm {
+            target: snap.target,
+            h,
+            point: snap.point,
+            solution: snap.solution,
+        });
+        Ok(())
     }
 
     pub(crate) fn system(&self, wrench: &Wrench) -> System<'_> {

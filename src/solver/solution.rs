@@ -1,6 +1,7 @@
 //! A converged configuration with the derived outputs of `model.md`.
 
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 use super::leg::LegVars;
 use super::system::Unknowns;
@@ -8,7 +9,7 @@ use crate::model::{Pose, Robot, LEGS};
 use crate::rod::Rod;
 
 /// A converged solution with its derived outputs. Frames: world unless said.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Solution {
     /// Platform pose.
     pub pose: Pose,

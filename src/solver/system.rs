@@ -12,6 +12,7 @@
 //! increment `θ_e` (3) with `R_e ← exp([θ_e]×) R_e`.
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use serde::{Deserialize, Serialize};
 
 use super::leg::{self, LegVars, LEG_VARS, MZ, N0X, Q1, Q2, Q3};
 use crate::model::rotation::{exp_so3, skew};
@@ -29,7 +30,7 @@ pub(crate) type Mat42 = SMatrix<f64, DIM, DIM>;
 pub(crate) type Tips = [RodState; LEGS];
 
 /// Which of the two problems is solved.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Mode {
     /// Pose + wrench → motor angles.
     Inverse,
@@ -40,7 +41,7 @@ pub enum Mode {
 /// The full configuration: every leg's variables and the platform pose.
 /// Inputs live here too (the pose for [`Mode::Inverse`], the `q1` for
 /// [`Mode::Forward`]), so a warm start is "previous unknowns, new inputs".
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Unknowns {
     /// Per-leg variables.
     pub legs: [LegVars; LEGS],

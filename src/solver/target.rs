@@ -1,13 +1,14 @@
 //! Inputs of one solve and their checks and interpolation (for continuation).
 
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
 
 use super::error::SolveError;
 use super::system::Unknowns;
 use crate::model::{Pose, Wrench, LEGS};
 
 /// The inputs of one solve.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub(crate) enum Target {
     /// Inverse problem: platform pose and external wrench.
     Inverse { pose: Pose, wrench: Wrench },
