@@ -187,19 +187,27 @@ impl Shooting {
         Err(first)
     }
 
-    /// Solve from the rigid-model guess, ignoring the last solution.
+    /// Solve from the rigid-model guess, ignoring the last solution; where
+    /// that guess does not exist or does not converge, by continuation from
+    /// the unloaded home configuration.
     pub fn solve_cold(&mut self, target: Target) -> Result<&Solution, SolveError> {
         target.validate()?;
-        let x0 = match &target {
-            Target::Inverse { pose, wrench } => guess::at_pose(&self.robot, pose, wrench)?,
-            Target::Forward { q, wrench } => guess::at_motor_angles(&self.robot, q, wrench)?,
+        let guess = match &target {
+            Target::Inverse { pose, wrench } => guess::at_pose(&self.robot, pose, wrench),
+            Target::Forward { q, wrench } => guess::at_motor_angles(&self.robot, q, wrench),
         };
-        let start = Iterate::at(&self.system(target.wrench()), x0);
-        let mut h = None;
-        match self.newton(&start, &target, &mut h) {
-            Ok(c) => Ok(self.commit(c, target, h)),
-            Err(e) => self.cold_by_continuation(target).ok_or(e),
-        }
+        let first = match guess {
+            Ok(x0) => {
+                let start = Iterate::at(&self.system(target.wrench()), x0);
+                let mut h = None;
+                match self.newton(&start, &target, &mut h) {
+                    Ok(c) => return Ok(self.commit(c, target, h)),
+                    Err(e) => e,
+                }
+            }
+            Err(e) => SolveError::NoInitialGuess(e),
+        };
+        self.cold_by_continuation(target).ok_or(first)
     }
 
     /// Fallback of a cold solve: reach the target from the unloaded home
