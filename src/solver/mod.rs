@@ -17,8 +17,6 @@ mod solution;
 mod system;
 mod target;
 
-use nalgebra::Vector3;
-
 pub use error::SolveError;
 pub use leg::LegVars;
 pub use sensitivity::{
@@ -26,10 +24,11 @@ pub use sensitivity::{
     OUT_QUAT, OUT_Q_U, OUT_RPY, OUT_TAU,
 };
 pub use solution::Solution;
-pub use system::{Mode, Unknowns, DIM, JAC, RES};
+pub use system::{Mode, Unknowns, DIM};
 
 use crate::model::{Pose, Robot, Wrench, LEGS};
 use shooting::Shooting;
+pub use shooting::Snapshot;
 use target::Target;
 
 /// Inverse kinetostatics: platform pose + external wrench → motor angles.
@@ -59,6 +58,18 @@ macro_rules! common_api {
         /// Forget the last solution (the next solve is cold).
         pub fn reset(&mut self) {
             self.core.reset()
+        }
+
+        /// The warm state as plain, serialisable data (`None` before the
+        /// first converged solve). See [`Snapshot`].
+        pub fn snapshot(&self) -> Option<Snapshot> {
+            self.core.snapshot()
+        }
+
+        /// Restore a [`Snapshot`] of a solver of the same problem and robot:
+        /// the next solve is then bit-identical to the original's.
+        pub fn restore(&mut self, snapshot: &Snapshot) -> Result<(), SolveError> {
+            self.core.restore(snapshot)
         }
 
         /// Residual vector (42, mixed units; see the module docs of the
@@ -169,6 +180,5 @@ pub fn equilibrium_error(robot: &Robot, sol: &Solution, wrench: &Wrench) -> (f64
         force += sol.f_leg[i];
         moment += s.cross(&sol.f_leg[i]);
     }
-    let _: Vector3<f64> = force;
     (force.amax(), moment.amax())
 }
