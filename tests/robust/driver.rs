@@ -270,6 +270,12 @@ struct Inst {
     errors_logged: bool,
     /// The stop time is known (unknown after restoring a foreign state).
     stop_known: bool,
+    /// Inputs outside the driver's valid sets were accepted.
+    inputs_odd: bool,
+    /// A solve at such inputs may have converged: the FMU's last converged
+    /// solution is no longer one a fresh instance passes through (another
+    /// assembly mode may be reached from it), so the warm check is off.
+    moved: bool,
     /// Saved states with what the importer knows about them.
     states: Vec<(State, Meta)>,
 }
@@ -392,6 +398,15 @@ fn observe(c: Comp, model: Model) -> (c_int, Vec<u64>) {
     (s1.max(s2).max(s3), bits)
 }
 
+/// `converged` as the FMU reports it now (`fmi2GetBoolean`).
+fn converged_now(c: Comp, model: Model) -> bool {
+    let vr = [model.md().vr("converged")];
+    let mut v: c_int = -1;
+    // SAFETY: one-element arrays, live component.
+    let s = unsafe { abi::fmi2GetBoolean(c, vr.as_ptr(), 1, &mut v) };
+    s <= abi::WARNING && v == 1
+}
+
 /// The canonical valid run on an instance in state instantiated: setup,
 /// initialization with inputs `k1`, a step, inputs `k2`, a step; what is
 /// observed after each solve. Panics if a call fails.
@@ -487,7 +502,7 @@ impl World {
             self.trace
                 .iter()
                 .rev()
-                .take(25)
+                .take(70)
                 .rev()
                 .cloned()
                 .collect::<Vec<_>>()
@@ -498,7 +513,8 @@ impl World {
     /// Record a call's status and check the common invariants.
     fn status(&mut self, slot: Option<usize>, what: &str, s: c_int) -> c_int {
         self.stats.calls += 1;
-        self.trace.push(format!("{what} -> {s}"));
+        let ph = slot.and_then(|i| self.phase(i));
+        self.trace.push(format!("[{}:{ph:?}] {what} -> {s}", slot.map_or(9, |i| i)));
         if self.trace.len() > 200 {
             self.trace.drain(..100);
         }
@@ -516,6 +532,9 @@ impl World {
             let has_logger = inst.has_logger && inst.errors_logged;
             let cats = categories(model);
             for r in &log {
+                if r.status != abi::OK {
+                    self.trace.push(format!("    log [{}] {}", r.category, r.message));
+                }
                 if !cats.contains(&r.category) {
                     self.fail(format!("{what}: message under undeclared category {r:?}"));
                 }
@@ -531,6 +550,26 @@ impl World {
             }
         }
         s
+    }
+
+    /// After a call that may have solved at odd inputs: did it converge?
+    fn note_solve(&mut self, slot: usize, status: c_int) {
+        let Some(i) = self.slots[slot].as_ref() else { return };
+        if !i.inputs_odd || !matches!(i.phase, Phase::Init | Phase::Step) {
+            return;
+        }
+        let moved = status == abi::OK || (status == abi::WARNING && converged_now(i.c, i.model));
+        let _ = i.sink.take();
+        self.slots[slot].as_mut().unwrap().moved |= moved;
+    }
+
+    /// A violation that is a known, reported bug of the FMI layer: fails
+    /// unless `PCR_FUZZ_ALLOW` names it (to explore past it).
+    fn known_bug(&self, key: &str, msg: &str) {
+        let allowed = std::env::var("PCR_FUZZ_ALLOW").unwrap_or_default();
+        if !allowed.split(',').any(|k| k == key) {
+            self.fail(format!("[{key}] {msg}"));
+        }
     }
 
     fn expect(&self, what: &str, got: c_int, ok: &[c_int]) {
@@ -639,8 +678,14 @@ impl World {
 
     fn op(&mut self, inp: &mut Input) {
         let slot = inp.below(2);
+        if self.slots[slot].is_none() && inp.below(8) != 0 {
+            return self.op_instantiate(inp, slot, true);
+        }
+        if inp.below(100) < 40 {
+            return self.op_progress(inp, slot);
+        }
         match inp.below(24) {
-            0 => self.op_instantiate(inp, slot),
+            0 => self.op_instantiate(inp, slot, false),
             1 => self.op_free(inp, slot),
             2 => self.op_setup(inp, slot),
             3 => self.op_enter(slot),
@@ -665,10 +710,45 @@ impl World {
         }
     }
 
-    fn op_instantiate(&mut self, inp: &mut Input, slot: usize) {
+    /// The next step of a normal life cycle in the current state (biasing
+    /// the random walk towards step mode, where most of the code is).
+    fn op_progress(&mut self, inp: &mut Input, slot: usize) {
+        let Some(phase) = self.phase(slot) else {
+            return self.op_instantiate(inp, slot, true);
+        };
+        let model = self.model(slot).unwrap();
+        let c = self.comp(slot);
+        match (phase, inp.below(4)) {
+            (Phase::Instantiated, 0) => {
+                // SAFETY: live component.
+                let r = unsafe { abi::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) };
+                let r = self.status(Some(slot), "fmi2SetupExperiment(nice)", r);
+                self.expect("fmi2SetupExperiment(nice)", r, &[abi::OK]);
+                let i = self.inst(slot);
+                (i.time, i.stop, i.stop_known) = (Some(0.0), None, true);
+            }
+            (Phase::Instantiated, _) => self.op_enter(slot),
+            (Phase::Init, 0) | (Phase::Step, 0) => {
+                let k = inp.below(N_VALID);
+                let r = set_inputs(c, model, k);
+                let r = self.status(Some(slot), "fmi2SetReal(valid inputs)", r);
+                self.expect("fmi2SetReal(valid inputs)", r, &[abi::OK]);
+                self.inst(slot).inputs_odd = false;
+            }
+            (Phase::Init, _) => self.op_exit(slot),
+            (Phase::Step, 1) => self.op_set_real(inp, slot),
+            (Phase::Step, 2) => self.op_get_real(inp, slot),
+            (Phase::Step, _) => self.op_do_step(inp, slot),
+            (Phase::StepFailed, 0) => self.op_terminate(slot),
+            (Phase::StepFailed, 1) => self.op_set_free_state(inp, slot),
+            (_, _) => self.op_reset(slot),
+        }
+    }
+
+    fn op_instantiate(&mut self, inp: &mut Input, slot: usize, valid: bool) {
         self.free_slot(slot);
         let model = Model::ALL[inp.below(2)];
-        let guid_kind = inp.below(8);
+        let guid_kind = if valid { 0 } else { inp.below(8) };
         let guid: Option<CString> = match guid_kind {
             0..=2 => Some(abi::cstr(&model.md().guid)),
             3 => None,
@@ -680,7 +760,7 @@ impl World {
             6 => Some(abi::cstr("{00000000-0000-0000-0000-000000000000}")),
             _ => Some(abi::cstr(&model.md().guid.to_uppercase().replace('{', "("))),
         };
-        let ty = match inp.below(6) {
+        let ty = match if valid { 5 } else { inp.below(6) } {
             0 => abi::MODEL_EXCHANGE,
             1 => [2, -1, i32::MAX, i32::MIN][inp.below(4)],
             _ => abi::CO_SIMULATION,
@@ -695,14 +775,14 @@ impl World {
             6 => Some(abi::cstr("%%%%%ZZ")),
             _ => Some(abi::cstr("file:///tmp/pcr-robust/resources")),
         };
-        let name: Option<CString> = match inp.below(6) {
+        let name: Option<CString> = match if valid { 5 } else { inp.below(6) } {
             0 => None,
             1 => Some(abi::cstr("")),
             2 => Some(abi::cstr("100% %s %n name")),
             _ => Some(abi::cstr("fuzz")),
         };
         let sink = Box::new(LogSink::default());
-        let cb_kind = inp.below(5);
+        let cb_kind = if valid { 2 + inp.below(3) } else { inp.below(5) };
         let mut cb = Box::new(abi::callbacks(&sink));
         if cb_kind == 1 {
             cb.logger = None;
@@ -717,7 +797,7 @@ impl World {
         };
         self.stats.calls += 1;
         self.trace.push(format!(
-            "fmi2Instantiate({model:?}, guid#{guid_kind}, type {ty}, cb#{cb_kind}) -> {c:?}"
+            "[{slot}] fmi2Instantiate({model:?}, guid#{guid_kind}, type {ty}, cb#{cb_kind}) -> {c:?}"
         ));
         if panics() != 0 {
             self.fail("a panic happened inside fmi2Instantiate".into());
@@ -749,6 +829,8 @@ impl World {
             tainted: false,
             errors_logged: true,
             stop_known: true,
+            inputs_odd: false,
+            moved: false,
             states: Vec::new(),
         });
     }
@@ -816,12 +898,22 @@ impl World {
         // SAFETY: live component or NULL.
         let s = unsafe { abi::fmi2ExitInitializationMode(c) };
         let s = self.status(Some(slot), "fmi2ExitInitializationMode", s);
+        self.note_solve(slot, s);
         if self.gate(slot, F::ExitInit, "fmi2ExitInitializationMode", s) {
             // bad parameters or unsolvable start inputs: fmi2Error, the
             // instance stays in initialization mode.
             self.expect("fmi2ExitInitializationMode", s, &[abi::OK, abi::WARNING, abi::ERROR]);
             if s <= abi::WARNING {
                 self.inst(slot).phase = Phase::Step;
+                // step mode starts from a converged solution
+                if !self.inst(slot).tainted && !converged_now(c, self.model(slot).unwrap()) {
+                    self.known_bug(
+                        "exit-init",
+                        "fmi2ExitInitializationMode returned OK but converged = false: step \
+                         mode without any solution (a retry after a failed exit)",
+                    );
+                    self.inst(slot).tainted = true;
+                }
             }
         }
     }
@@ -851,6 +943,7 @@ impl World {
             i.stop_known = true;
             i.params_changed = false;
             i.tainted = false;
+            (i.inputs_odd, i.moved) = (false, false);
         }
     }
 
@@ -914,6 +1007,9 @@ impl World {
             if vars.iter().flatten().any(|m| m.causality == "parameter") {
                 self.inst(slot).params_changed = true;
             }
+            if vars.iter().flatten().any(|m| m.causality == "input") {
+                self.inst(slot).inputs_odd = true;
+            }
         }
     }
 
@@ -950,6 +1046,7 @@ impl World {
         let s = unsafe { abi::fmi2GetReal(c, pv, vr.len(), pval) };
         let what = format!("fmi2GetReal({vr:?}, null#{null})");
         let s = self.status(Some(slot), &what, s);
+        self.note_solve(slot, s);
         if !self.gate(slot, F::Get, &what, s) {
             return;
         }
@@ -964,6 +1061,16 @@ impl World {
             // in initialization mode a read of outputs solves; with bad
             // parameters or no solution yet that is an error
             self.expect(&what, s, &[abi::OK, abi::WARNING, abi::ERROR]);
+            let reads_outputs = vr.iter().any(|x| model.md().real_outputs().contains(x));
+            if s == abi::OK && reads_outputs && !tainted && !converged_now(c, model) {
+                self.known_bug(
+                    "init-read",
+                    "fmi2GetReal of outputs in initialization mode returned OK with \
+                     converged = false: values that were never computed (a retry after a \
+                     failed read)",
+                );
+                self.inst(slot).tainted = true;
+            }
         } else {
             // a read that triggers a failed solve warns; never Discard
             self.expect(&what, s, &[abi::OK, abi::WARNING]);
@@ -1021,6 +1128,9 @@ impl World {
             if boolean { "Boolean" } else { "Integer" }
         );
         let s = self.status(Some(slot), &what, s);
+        if !set {
+            self.note_solve(slot, s);
+        }
         if !self.gate(slot, if set { F::Set } else { F::Get }, &what, s) {
             return;
         }
@@ -1106,6 +1216,7 @@ impl World {
         let s = unsafe { abi::fmi2DoStep(c, t, h, flag) };
         let what = format!("fmi2DoStep({t}, {h}) at time {time:?}");
         let s = self.status(Some(slot), &what, s);
+        self.note_solve(slot, s);
         if !self.gate(slot, F::DoStep, &what, s) {
             return;
         }
@@ -1497,6 +1608,7 @@ impl World {
         };
         let what = format!("fmi2GetDirectionalDerivative({unk:?}, {kn:?}, {dk:?}, null#{null})");
         let r = self.status(Some(slot), &what, r);
+        self.note_solve(slot, r);
         if !self.gate(slot, F::DirDer, &what, r) {
             return;
         }
@@ -1686,13 +1798,14 @@ impl World {
         i.stop_known = true;
         i.params_changed = false;
         i.tainted = false;
+        (i.inputs_odd, i.moved) = (false, false);
     }
 
     /// Recovery without reset: a valid input in step mode gives the fresh
     /// instance's outputs within the solver tolerance.
     fn op_check_warm(&mut self, inp: &mut Input, slot: usize) {
         let Some(i) = self.slots[slot].as_ref() else { return };
-        if i.phase != Phase::Step || i.params_changed || i.tainted {
+        if i.phase != Phase::Step || i.params_changed || i.tainted || i.moved {
             return;
         }
         let (model, c) = (i.model, i.c);

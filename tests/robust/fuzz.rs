@@ -14,7 +14,11 @@ fn executions() -> u64 {
 #[test]
 fn seeded_fuzz_of_the_c_abi_keeps_every_invariant() {
     let n = executions();
-    let seeds = [0x5EED_0001u64, 0x5EED_0002];
+    let base = std::env::var("PCR_FUZZ_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0x5EED_0000u64);
+    let seeds = [base + 1, base + 2];
     let mut total = Stats::default();
     let t0 = std::time::Instant::now();
     for &seed in &seeds {
