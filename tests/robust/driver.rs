@@ -464,7 +464,7 @@ fn fresh_reference(model: Model, k1: usize, k2: usize) -> Vec<u64> {
 fn categories(model: Model) -> &'static [String] {
     static CATS: OnceLock<Vec<String>> = OnceLock::new();
     CATS.get_or_init(|| {
-        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        let path = super::md::root()
             .join("modelDescription")
             .join(format!("{}.xml", model.id()));
         let text = std::fs::read_to_string(path).expect("model description");

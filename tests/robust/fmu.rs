@@ -323,3 +323,100 @@ pub fn name(s: c_int) -> &'static str {
         _ => "<invalid>",
     }
 }
+
+/// Names of the pose-or-motor inputs of `model` (PcrInverse `p[1..3]`,
+/// `rpy[1..3]`; PcrForward `q[1..6]`), in model-description order.
+pub fn motion_inputs(model: Model) -> Vec<String> {
+    model
+        .md()
+        .input_starts()
+        .into_iter()
+        .map(|(n, _)| n)
+        .filter(|n| !n.starts_with('F') && !n.starts_with('M'))
+        .collect()
+}
+
+/// Start values of [`motion_inputs`].
+pub fn motion_starts(model: Model) -> Vec<f64> {
+    model
+        .md()
+        .input_starts()
+        .into_iter()
+        .filter(|(n, _)| !n.starts_with('F') && !n.starts_with('M'))
+        .map(|(_, s)| s)
+        .collect()
+}
+
+/// A smooth closed trajectory of the motion inputs through the start values:
+/// step `k` of a path with period `period` steps and amplitude `amp`
+/// (m and rad for PcrInverse, rad for PcrForward), phase-shifted by `phase`.
+pub fn trajectory(model: Model, k: usize, period: usize, amp: f64, phase: f64) -> Vec<f64> {
+    let s = std::f64::consts::TAU * k as f64 / period as f64 + phase;
+    motion_starts(model)
+        .iter()
+        .enumerate()
+        .map(|(j, x0)| {
+            let w = 1.0 + j as f64 * 0.37;
+            let a = match model {
+                // positions (m) move less than angles (rad)
+                Model::Inverse if j < 3 => 0.4 * amp,
+                _ => amp,
+            };
+            x0 + a * (w * s).sin() * (0.5 + 0.5 * (s + j as f64).cos())
+        })
+        .collect()
+}
+
+impl Fmu {
+    /// Set the motion inputs.
+    pub fn set_motion(&mut self, v: &[f64]) -> Status {
+        let names = motion_inputs(self.model);
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        self.set_real(&names, v)
+    }
+
+    /// `residual_norm` and the parameter `tolerance`.
+    pub fn residual_and_tolerance(&mut self) -> (f64, f64) {
+        let (s, v) = self.get_real(&["residual_norm", "tolerance"]);
+        assert!(s.ok_or_warning());
+        (v[0], v[1])
+    }
+
+    /// `fmi2GetBooleanStatus(fmi2Terminated)`.
+    pub fn terminated_status(&mut self) -> (Status, bool) {
+        let mut v: c_int = -1;
+        // SAFETY: live component, valid out pointer.
+        let s = unsafe { abi::fmi2GetBooleanStatus(self.c, abi::TERMINATED, &mut v) };
+        (Status(st(s, "fmi2GetBooleanStatus")), v == 1)
+    }
+
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.
+    pub fn last_successful_time(&mut self) -> (Status, f64) {
+        let mut v = f64::NAN;
+        // SAFETY: live component, valid out pointer.
+        let s = unsafe { abi::fmi2GetRealStatus(self.c, abi::LAST_SUCCESSFUL_TIME, &mut v) };
+        (Status(st(s, "fmi2GetRealStatus")), v)
+    }
+
+    /// Messages of status Error/Warning/Discard logged since the last call.
+    pub fn messages(&self) -> Vec<String> {
+        self.log()
+            .into_iter()
+            .filter(|r| r.status != abi::OK)
+            .map(|r| format!("[{}] {}", r.category, r.message))
+            .collect()
+    }
+}
+
+/// Bits of a vector of reals, for exact comparisons.
+pub fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// Largest |a - b| / (1 + |b|).
+pub fn max_rel(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs() / (1.0 + y.abs()))
+        .fold(0.0, f64::max)
+}

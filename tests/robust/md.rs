@@ -9,6 +9,16 @@ use std::sync::OnceLock;
 use quick_xml::events::Event;
 use quick_xml::Reader;
 
+/// The repository root (the fuzz crate lives one level below it).
+pub fn root() -> PathBuf {
+    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    if here.join("modelDescription").is_dir() {
+        here
+    } else {
+        here.join("..")
+    }
+}
+
 /// The two FMUs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Model {
@@ -91,9 +101,7 @@ pub struct Md {
 
 impl Md {
     fn load(model: Model) -> Md {
-        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("modelDescription")
-            .join(format!("{}.xml", model.id()));
+        let path = root().join("modelDescription").join(format!("{}.xml", model.id()));
         let text = std::fs::read_to_string(&path)
             .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
         Md::parse(&text)
