@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PcrForward" guid="{764991bc-87ab-5ad7-8be9-5aaba4cfcd28}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PcrForward" guid="{f1a09c4a-ea76-58db-bd10-d800842fbd93}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PcrForward" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -72,22 +72,22 @@
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="q[1]" valueReference="10" description="motor angle q1 of leg 1 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="input" variability="continuous">
-      <Real unit="rad" start="0.3949592857042595"/>
+      <Real unit="rad" start="0.3949593281571099"/>
     </ScalarVariable>
     <ScalarVariable name="q[2]" valueReference="11" description="motor angle q1 of leg 2 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="input" variability="continuous">
-      <Real unit="rad" start="0.3949592857042595"/>
+      <Real unit="rad" start="0.3949593281571099"/>
     </ScalarVariable>
     <ScalarVariable name="q[3]" valueReference="12" description="motor angle q1 of leg 3 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="input" variability="continuous">
-      <Real unit="rad" start="0.3949592857042595"/>
+      <Real unit="rad" start="0.3949593281571099"/>
     </ScalarVariable>
     <ScalarVariable name="q[4]" valueReference="13" description="motor angle q1 of leg 4 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="input" variability="continuous">
-      <Real unit="rad" start="0.3949592857042595"/>
+      <Real unit="rad" start="0.3949593281571099"/>
     </ScalarVariable>
     <ScalarVariable name="q[5]" valueReference="14" description="motor angle q1 of leg 5 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="input" variability="continuous">
-      <Real unit="rad" start="0.3949592857042595"/>
+      <Real unit="rad" start="0.3949593281571099"/>
     </ScalarVariable>
     <ScalarVariable name="q[6]" valueReference="15" description="motor angle q1 of leg 6 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="input" variability="continuous">
-      <Real unit="rad" start="0.3949592857042595"/>
+      <Real unit="rad" start="0.3949593281571099"/>
     </ScalarVariable>
     <ScalarVariable name="tau[1]" valueReference="16" description="torque of motor 1 about its axis a_i = Rm_i e_x holding the crank in equilibrium" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
@@ -276,7 +276,7 @@
       <Integer start="50"/>
     </ScalarVariable>
     <ScalarVariable name="rod_steps" valueReference="117" description="fixed number of RK4 integration steps along each rod" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="32"/>
+      <Integer start="16"/>
     </ScalarVariable>
     <ScalarVariable name="legacy_bcs" valueReference="118" description="use the authors' script boundary conditions (base moment (0, 0, mz), no p_e x W term)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>

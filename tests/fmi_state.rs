@@ -137,14 +137,18 @@ fn serialized_state_restores_in_another_instance() {
         );
         assert_eq!(b.get_real(&["m_platform"]).1, vec![0.3]);
         assert_eq!(blob(&b, restored), b1, "re-serialization is identical");
-        // The next step agrees within the solver tolerance.
+        // The next steps are bit-identical too.
         if model == Model::Inverse {
-            let na = run(&a, 3, 4);
-            let nb = run(&b, 3, 4);
-            for (x, y) in na.iter().zip(&nb) {
-                let (x, y) = (f64::from_bits(*x), f64::from_bits(*y));
-                assert!((x - y).abs() <= 1e-8 * (1.0 + x.abs()), "{x} vs {y}");
+            assert_eq!(run(&a, 3, 6), run(&b, 3, 6));
+        } else {
+            for f in [&a, &b] {
+                assert_eq!(f.set_real(&["q[3]", "M[2]"], &[0.37, -0.05]), OK);
+                assert_eq!(f.step(0.3, 0.1), OK);
             }
+            assert_eq!(
+                a.get_real_vr(&a.real_outputs()),
+                b.get_real_vr(&b.real_outputs())
+            );
         }
         free(&a, s);
         free(&b, restored);

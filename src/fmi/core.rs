@@ -9,8 +9,9 @@ use nalgebra::Vector3;
 use super::variables::Model;
 use crate::model::{Pose, Robot, Wrench, LEGS};
 use crate::solver::{
-    ForwardSolver, InverseSolver, OutputJacobian, Solution, SolveError, INPUTS, IN_F, IN_M,
-    IN_POSE_OR_Q, IN_RPY, OUTPUTS, OUT_F_LEG, OUT_P, OUT_Q, OUT_QUAT, OUT_Q_U, OUT_RPY, OUT_TAU,
+    ForwardSolver, InverseSolver, OutputJacobian, Snapshot, Solution, SolveError, INPUTS, IN_F,
+    IN_M, IN_POSE_OR_Q, IN_RPY, OUTPUTS, OUT_F_LEG, OUT_P, OUT_Q, OUT_QUAT, OUT_Q_U, OUT_RPY,
+    OUT_TAU,
 };
 
 /// Motor limits of `model.md`, rad: `-20° ≤ q1 ≤ 90°`.
@@ -70,6 +71,23 @@ impl Core {
             iterations: sol.iterations,
             residual_norm: sol.residual_norm,
         })
+    }
+
+    /// The solver's warm state as plain data (None before the first solve).
+    pub fn snapshot(&self) -> Option<Snapshot> {
+        match self {
+            Core::Forward(s) => s.snapshot(),
+            Core::Inverse(s) => s.snapshot(),
+        }
+    }
+
+    /// Restore a warm state of [`Core::snapshot`]: the next solve is then
+    /// bit-identical to the original solver's.
+    pub fn restore(&mut self, snap: &Snapshot) -> Result<(), SolveError> {
+        match self {
+            Core::Forward(s) => s.restore(snap),
+            Core::Inverse(s) => s.restore(snap),
+        }
     }
 
     /// `∂outputs/∂inputs` (52×12) at the last converged solution.

@@ -8,11 +8,10 @@
 //! is refused.
 //!
 //! In memory a saved state is a clone of the instance data, solver warm
-//! start included, so a restored state reproduces the outputs and the next
-//! step bit for bit. A deserialized state carries the outputs bit for bit;
-//! its solver is rebuilt by a cold solve at the inputs of the last converged
-//! solution (the core has no API to export its warm start), so the next
-//! step agrees to within the solver tolerance.
+//! start included. Serialized, the warm start is the solver's
+//! [`crate::solver::Snapshot`] (JSON, exact floats) in the record `solver`.
+//! Either way a restored state reproduces the outputs and the next step bit
+//! for bit.
 
 use std::collections::HashMap;
 
@@ -23,7 +22,7 @@ use super::state::FmiState;
 use super::status::{FmiError, FmiResult, Outcome};
 use super::variables::{Model, RealParam};
 use crate::model::{Robot, RobotParams};
-use crate::solver::{INPUTS, OUTPUTS};
+use crate::solver::{Snapshot, INPUTS, OUTPUTS};
 
 /// Marker of a saved state in memory.
 pub const STATE_MAGIC: u64 = 0x5043_525f_5354_4154; // "PCR_STAT"
@@ -102,6 +101,7 @@ enum Value {
     I(i64),
     B(bool),
     A(Vec<f64>),
+    S(Vec<u8>),
 }
 
 #[derive(Default)]
@@ -127,6 +127,12 @@ impl Writer {
                 for x in xs {
                     self.0.extend_from_slice(&x.to_le_bytes());
                 }
+            }
+            Value::S(bytes) => {
+                self.0.push(b's');
+                self.0
+                    .extend_from_slice(&(bytes.len() as u32).to_le_bytes());
+                self.0.extend_from_slice(&bytes);
             }
         }
     }
@@ -154,6 +160,14 @@ pub fn serialize(s: &SavedState) -> Vec<u8> {
     w.put("converged", Value::B(d.converged));
     if let Some(u) = d.solved_inputs.filter(|_| fresh_core) {
         w.put("solved_inputs", Value::A(u.to_vec()));
+    }
+    let snapshot = d
+        .core
+        .as_ref()
+        .filter(|_| fresh_core)
+        .and_then(Core::snapshot);
+    if let Some(json) = snapshot.and_then(|s| serde_json::to_vec(&s).ok()) {
+        w.put("solver", Value::S(json));
     }
     w.put("dirty", Value::B(d.dirty || !fresh_core));
     w.put("time", Value::F(d.time));
@@ -224,6 +238,10 @@ fn records(payload: &[u8]) -> Result<HashMap<String, Value>, FmiError> {
             b'f' => Value::F(f64::from_bits(r.u64()?)),
             b'i' => Value::I(r.u64()? as i64),
             b'b' => Value::B(r.u8()? != 0),
+            b's' => {
+                let len = r.u32()? as usize;
+                Value::S(r.take(len)?.to_vec())
+            }
             b'a' => {
                 let len = r.u16()? as usize;
                 Value::A(
@@ -265,6 +283,12 @@ impl Fields {
     fn b(&self, name: &str) -> Result<bool, FmiError> {
         match self.get(name)? {
             Value::B(x) => Ok(*x),
+            _ => Err(bad(name)),
+        }
+    }
+    fn s(&self, name: &str) -> Result<&[u8], FmiError> {
+        match self.get(name)? {
+            Value::S(x) => Ok(x),
             _ => Err(bad(name)),
         }
     }
@@ -347,11 +371,13 @@ fn decode(model: Model, f: &Fields) -> Result<ModelData, FmiError> {
             .map_err(|e| bad(&format!("parameters: {e}")))?;
         let robot = Robot::new(p).map_err(|e| bad(&format!("parameters: {e}")))?;
         let mut core = Core::new(model, robot);
-        if let Ok(u) = f.a::<INPUTS>("solved_inputs") {
-            core.solve(&u)
-                .map_err(|e| bad(&format!("the saved solution cannot be rebuilt: {e}")))?;
-            d.solved_inputs = Some(u);
+        if let Ok(json) = f.s("solver") {
+            let snap: Snapshot =
+                serde_json::from_slice(json).map_err(|e| bad(&format!("solver: {e}")))?;
+            core.restore(&snap)
+                .map_err(|e| bad(&format!("the solver state cannot be restored: {e}")))?;
         }
+        d.solved_inputs = f.a::<INPUTS>("solved_inputs").ok();
         d.core = Some(core);
         d.core_params = Some(p);
     }

@@ -21,7 +21,7 @@ use crate::solver::{
 /// `rpy = 0`, default (PACOMA) parameters: the start values of PcrForward's
 /// inputs `q[1..6]`. `tests/fmi_table.rs` checks that they equal the inverse
 /// solution of the home pose.
-pub const HOME_Q: [f64; LEGS] = [0.394_959_285_704_259_5; LEGS];
+pub const HOME_Q: [f64; LEGS] = [0.394_959_328_157_109_9; LEGS];
 
 /// Home platform position (m, world frame), PcrInverse's start of `p`.
 pub const HOME_P: [f64; 3] = [0.0, 0.0, 0.5];
