@@ -20,6 +20,7 @@ mod concurrency;
 mod faults;
 mod fuzz;
 mod params;
+mod regressions;
 mod state;
 
 /// Whether the long versions were asked for.
