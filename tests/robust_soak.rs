@@ -70,7 +70,10 @@ fn soak_and_instantiate_free_cycles_keep_memory_flat() {
     let cycles = env_or("PCR_SOAK_CYCLES", 10_000);
     let (a, b) = instantiate_free_cycles(cycles);
     eprintln!("instantiate/free x {cycles}: VmRSS {a} kB -> {b} kB");
-    assert!(b <= a + 512, "instantiate/free cycles grew RSS from {a} kB to {b} kB");
+    assert!(
+        b <= a + 512,
+        "instantiate/free cycles grew RSS from {a} kB to {b} kB"
+    );
 
     let steps = env_or("PCR_SOAK_STEPS", 5_000);
     let model = match std::env::var("PCR_SOAK_MODEL").as_deref() {

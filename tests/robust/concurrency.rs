@@ -47,7 +47,11 @@ fn run(i: usize, steps: usize, start: Option<&Barrier>) -> (Vec<u64>, Vec<f64>) 
         let (s, out) = f.get_real_vr(&vr);
         assert!(s.ok_or_warning());
         let mut h = 0xcbf2_9ce4_8422_2325u64;
-        for x in out.iter().map(|x| x.to_bits()).chain([f.converged() as u64]) {
+        for x in out
+            .iter()
+            .map(|x| x.to_bits())
+            .chain([f.converged() as u64])
+        {
             h = (h ^ x).wrapping_mul(0x0000_0100_0000_01b3);
         }
         hashes.push(h);
@@ -80,7 +84,10 @@ fn eight_instances_on_eight_threads_equal_single_threaded_runs_bit_for_bit() {
         let (hs, ys) = &serial[i];
         let (hp, yp) = &parallel[i];
         if let Some(k) = (0..n).find(|&k| hs[k] != hp[k]) {
-            panic!("instance {i} ({:?}): step {k} differs between threads and serial", model_of(i));
+            panic!(
+                "instance {i} ({:?}): step {k} differs between threads and serial",
+                model_of(i)
+            );
         }
         assert_eq!(crate::fmu::bits(ys), crate::fmu::bits(yp));
     }

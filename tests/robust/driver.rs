@@ -119,7 +119,20 @@ const ODD_F64: [f64; 26] = [
     1e9,
 ];
 
-const ODD_I32: [c_int; 12] = [0, 1, -1, 2, 3, 4, 8, 16, 100_001, i32::MAX, i32::MIN, 10_001];
+const ODD_I32: [c_int; 12] = [
+    0,
+    1,
+    -1,
+    2,
+    3,
+    4,
+    8,
+    16,
+    100_001,
+    i32::MAX,
+    i32::MIN,
+    10_001,
+];
 
 /// Integers a fuzzed parameter may take: garbage, and valid values that keep
 /// one solve cheap (the valid ranges allow 100,000 rod steps and 10,000
@@ -167,6 +180,8 @@ pub struct Stats {
     /// Valid blobs of the right model that were refused (their saved
     /// solution could not be rebuilt).
     pub valid_blobs_refused: u64,
+    /// Longest execution, ms, and its index.
+    pub slowest: (f64, u64),
 }
 
 impl Stats {
@@ -181,6 +196,9 @@ impl Stats {
         self.warm_checks += o.warm_checks;
         self.warm_discards += o.warm_discards;
         self.valid_blobs_refused += o.valid_blobs_refused;
+        if o.slowest.0 > self.slowest.0 {
+            self.slowest = o.slowest;
+        }
     }
 }
 
@@ -317,8 +335,10 @@ pub struct World {
     blobs: Vec<(Model, Vec<u8>, Meta)>,
     /// Counters.
     pub stats: Stats,
-    /// The model of the current instance, for the report of a failure.
+    /// The last calls, for the report of a failure.
     trace: Vec<String>,
+    /// Print every call as it is made (replay of one execution).
+    pub verbose: bool,
 }
 
 const MAX_STATES: usize = 4;
@@ -493,6 +513,7 @@ impl World {
             blobs: Vec::new(),
             stats: Stats::default(),
             trace: Vec::new(),
+            verbose: false,
         }
     }
 
@@ -514,12 +535,18 @@ impl World {
     fn status(&mut self, slot: Option<usize>, what: &str, s: c_int) -> c_int {
         self.stats.calls += 1;
         let ph = slot.and_then(|i| self.phase(i));
-        self.trace.push(format!("[{}:{ph:?}] {what} -> {s}", slot.map_or(9, |i| i)));
+        self.trace
+            .push(format!("[{}:{ph:?}] {what} -> {s}", slot.map_or(9, |i| i)));
+        if self.verbose {
+            eprintln!("{}", self.trace.last().unwrap());
+        }
         if self.trace.len() > 200 {
             self.trace.drain(..100);
         }
         if !(abi::OK..=abi::ERROR).contains(&s) {
-            self.fail(format!("{what} returned {s} (no fmi2Status, or Fatal/Pending)"));
+            self.fail(format!(
+                "{what} returned {s} (no fmi2Status, or Fatal/Pending)"
+            ));
         }
         self.stats.by_status[s as usize] += 1;
         if panics() != 0 {
@@ -533,7 +560,8 @@ impl World {
             let cats = categories(model);
             for r in &log {
                 if r.status != abi::OK {
-                    self.trace.push(format!("    log [{}] {}", r.category, r.message));
+                    self.trace
+                        .push(format!("    log [{}] {}", r.category, r.message));
                 }
                 if !cats.contains(&r.category) {
                     self.fail(format!("{what}: message under undeclared category {r:?}"));
@@ -542,9 +570,7 @@ impl World {
                     self.fail(format!("{what}: bad log record {r:?}"));
                 }
             }
-            if s == abi::ERROR
-                && has_logger
-                && !log.iter().any(|r| r.category == "logStatusError")
+            if s == abi::ERROR && has_logger && !log.iter().any(|r| r.category == "logStatusError")
             {
                 self.fail(format!("{what} returned fmi2Error without a logged reason"));
             }
@@ -554,7 +580,9 @@ impl World {
 
     /// After a call that may have solved at odd inputs: did it converge?
     fn note_solve(&mut self, slot: usize, status: c_int) {
-        let Some(i) = self.slots[slot].as_ref() else { return };
+        let Some(i) = self.slots[slot].as_ref() else {
+            return;
+        };
         if !i.inputs_odd || !matches!(i.phase, Phase::Init | Phase::Step) {
             return;
         }
@@ -782,7 +810,11 @@ impl World {
             _ => Some(abi::cstr("fuzz")),
         };
         let sink = Box::new(LogSink::default());
-        let cb_kind = if valid { 2 + inp.below(3) } else { inp.below(5) };
+        let cb_kind = if valid {
+            2 + inp.below(3)
+        } else {
+            inp.below(5)
+        };
         let mut cb = Box::new(abi::callbacks(&sink));
         if cb_kind == 1 {
             cb.logger = None;
@@ -902,7 +934,11 @@ impl World {
         if self.gate(slot, F::ExitInit, "fmi2ExitInitializationMode", s) {
             // bad parameters or unsolvable start inputs: fmi2Error, the
             // instance stays in initialization mode.
-            self.expect("fmi2ExitInitializationMode", s, &[abi::OK, abi::WARNING, abi::ERROR]);
+            self.expect(
+                "fmi2ExitInitializationMode",
+                s,
+                &[abi::OK, abi::WARNING, abi::ERROR],
+            );
             if s <= abi::WARNING {
                 self.inst(slot).phase = Phase::Step;
                 // step mode starts from a converged solution
@@ -966,12 +1002,28 @@ impl World {
             // a whole input vector at once, odd values among valid ones
             for (name, s) in md.input_starts() {
                 vr.push(md.vr(&name));
-                v.push(if inp.below(4) == 0 { self.odd_f64(inp, model) } else { s });
+                v.push(if inp.below(4) == 0 {
+                    self.odd_f64(inp, model)
+                } else {
+                    s
+                });
             }
         } else {
             for _ in 0..n {
                 vr.push(self.odd_vr(inp, model));
                 v.push(self.odd_f64(inp, model));
+            }
+        }
+        // Finding 3 (docs/robustness.md): a huge but finite geometry (e.g.
+        // b = 1e300) passes validation and then hangs the rigid FK in
+        // nalgebra's unbounded `from_matrix`; until that is fixed the driver
+        // keeps parameter magnitudes <= 1e3 (`PCR_FUZZ_ALLOW=hang` lifts it).
+        let allow_hang = std::env::var("PCR_FUZZ_ALLOW").is_ok_and(|a| a.contains("hang"));
+        if !allow_hang {
+            for (x, val) in vr.iter().zip(v.iter_mut()) {
+                if *x >= 100 && val.is_finite() && val.abs() > 1e3 {
+                    *val = val.signum() * 1e3;
+                }
             }
         }
         let null = inp.below(12);
@@ -996,8 +1048,7 @@ impl World {
         let unknown = vars.iter().any(Option::is_none);
         let settable = vars.iter().flatten().all(|m| {
             m.causality == "input"
-                || (m.causality == "parameter"
-                    && (p != Phase::Step || m.variability == "tunable"))
+                || (m.causality == "parameter" && (p != Phase::Step || m.variability == "tunable"))
         });
         let finite = v.iter().all(|x| x.is_finite());
         if !vr.is_empty() && null < 2 || unknown || !settable || !finite {
@@ -1160,7 +1211,9 @@ impl World {
         } else {
             self.expect(&what, s, &[abi::OK, abi::WARNING]);
             if boolean && v.iter().any(|&b| b != 0 && b != 1) {
-                self.fail(format!("{what}: a Boolean that is neither fmi2True nor fmi2False"));
+                self.fail(format!(
+                    "{what}: a Boolean that is neither fmi2True nor fmi2False"
+                ));
             }
         }
     }
@@ -1197,9 +1250,11 @@ impl World {
 
     fn op_do_step(&mut self, inp: &mut Input, slot: usize) {
         let model = self.model_of(slot, inp);
-        let (time, stop, tainted) = self.slots[slot].as_ref().map_or((Some(0.0), None, false), |i| {
-            (i.time, i.stop, i.tainted || !i.stop_known)
-        });
+        let (time, stop, tainted) = self.slots[slot]
+            .as_ref()
+            .map_or((Some(0.0), None, false), |i| {
+                (i.time, i.stop, i.tainted || !i.stop_known)
+            });
         let nice = inp.below(3) != 0;
         let t = match time {
             Some(now) if nice || inp.bool() => now,
@@ -1342,17 +1397,35 @@ impl World {
             return;
         }
         let (state, meta, what, same_model) = match picked {
-            None => (ptr::null_mut(), Meta::UNKNOWN, "fmi2SetFMUstate(NULL)".to_string(), false),
+            None => (
+                ptr::null_mut(),
+                Meta::UNKNOWN,
+                "fmi2SetFMUstate(NULL)".to_string(),
+                false,
+            ),
             Some((from, k)) => {
                 let same = self.model(from) == self.model(slot);
                 let (st, meta) = self.inst(from).states[k];
-                (st, meta, format!("fmi2SetFMUstate(state of slot {from})"), same)
+                (
+                    st,
+                    meta,
+                    format!("fmi2SetFMUstate(state of slot {from})"),
+                    same,
+                )
             }
         };
         // SAFETY: a live state of this FMU, or NULL.
         let r = unsafe { abi::fmi2SetFMUstate(c, state) };
         let r = self.status(Some(slot), &what, r);
-        self.expect(&what, r, if same_model { &[abi::OK] } else { &[abi::ERROR] });
+        self.expect(
+            &what,
+            r,
+            if same_model {
+                &[abi::OK]
+            } else {
+                &[abi::ERROR]
+            },
+        );
         if r == abi::OK {
             self.relearn_phase(slot, meta);
         }
@@ -1365,7 +1438,9 @@ impl World {
     /// initialization and step mode).
     fn relearn_phase(&mut self, slot: usize, meta: Meta) {
         let c = self.comp(slot);
-        let vr = [self.inst(slot).model.md().vr("residual_norm")];
+        // a parameter: reading it never solves (an output read in
+        // initialization mode may fail on bad parameters)
+        let vr = [self.inst(slot).model.md().vr("tolerance")];
         let (mut v, mut lst, mut term) = (0.0, f64::NAN, 0 as c_int);
         // SAFETY (block): live component, valid arrays and out pointers.
         let (get, status, set0, bstat) = unsafe {
@@ -1399,7 +1474,11 @@ impl World {
         i.phase = phase;
         i.params_changed = true;
         i.tainted = meta.forged;
-        i.time = if status == abi::OK { Some(lst) } else { meta.time };
+        i.time = if status == abi::OK {
+            Some(lst)
+        } else {
+            meta.time
+        };
         i.stop = meta.stop;
         i.stop_known = meta.stop_known;
     }
@@ -1407,8 +1486,9 @@ impl World {
     fn op_serialize(&mut self, inp: &mut Input, slot: usize) {
         let c = self.comp(slot);
         let picked = self.pick_state(inp, slot);
-        let (state, meta) =
-            picked.map_or((ptr::null_mut(), Meta::UNKNOWN), |(f, k)| self.inst(f).states[k]);
+        let (state, meta) = picked.map_or((ptr::null_mut(), Meta::UNKNOWN), |(f, k)| {
+            self.inst(f).states[k]
+        });
         let mut size = usize::MAX;
         let null_size = inp.below(10) == 0;
         // SAFETY: a live state or NULL; size pointer or NULL.
@@ -1416,7 +1496,11 @@ impl World {
             abi::fmi2SerializedFMUstateSize(
                 c,
                 state,
-                if null_size { ptr::null_mut() } else { &mut size },
+                if null_size {
+                    ptr::null_mut()
+                } else {
+                    &mut size
+                },
             )
         };
         let what = "fmi2SerializedFMUstateSize";
@@ -1443,7 +1527,11 @@ impl World {
             abi::fmi2SerializeFMUstate(
                 c,
                 state,
-                if null_buf { ptr::null_mut() } else { buf.as_mut_ptr() as *mut c_char },
+                if null_buf {
+                    ptr::null_mut()
+                } else {
+                    buf.as_mut_ptr() as *mut c_char
+                },
                 given,
             )
         };
@@ -1519,7 +1607,11 @@ impl World {
                     let mut b = b;
                     for _ in 0..1 + inp.below(4) {
                         let k = 12 + inp.below(n - 16);
-                        b[k] = if inp.bool() { inp.u8() } else { b[k] ^ (1 << inp.below(8)) };
+                        b[k] = if inp.bool() {
+                            inp.u8()
+                        } else {
+                            b[k] ^ (1 << inp.below(8))
+                        };
                     }
                     fix_crc(&mut b);
                     (b, m != model, forged, "forged")
@@ -1528,14 +1620,24 @@ impl World {
         };
         let null_out = inp.below(10) == 0;
         let reuse = inp.below(3) == 0
-            && self.slots[slot].as_ref().is_some_and(|i| !i.states.is_empty());
-        let mut s: State = if reuse { self.inst(slot).states[0].0 } else { ptr::null_mut() };
+            && self.slots[slot]
+                .as_ref()
+                .is_some_and(|i| !i.states.is_empty());
+        let mut s: State = if reuse {
+            self.inst(slot).states[0].0
+        } else {
+            ptr::null_mut()
+        };
         let null_blob = inp.below(15) == 0;
         // SAFETY: a buffer of blob.len() bytes (or NULL), out pointer or NULL.
         let r = unsafe {
             abi::fmi2DeSerializeFMUstate(
                 c,
-                if null_blob { ptr::null() } else { blob.as_ptr() as *const c_char },
+                if null_blob {
+                    ptr::null()
+                } else {
+                    blob.as_ptr() as *const c_char
+                },
                 blob.len(),
                 if null_out { ptr::null_mut() } else { &mut s },
             )
@@ -1603,7 +1705,11 @@ impl World {
                 p(1, kn.as_ptr()),
                 kn.len(),
                 if null == 2 { ptr::null() } else { dk.as_ptr() },
-                if null == 3 { ptr::null_mut() } else { du.as_mut_ptr() },
+                if null == 3 {
+                    ptr::null_mut()
+                } else {
+                    du.as_mut_ptr()
+                },
             )
         };
         let what = format!("fmi2GetDirectionalDerivative({unk:?}, {kn:?}, {dk:?}, null#{null})");
@@ -1641,18 +1747,30 @@ impl World {
         // SAFETY: arrays of n elements, some NULL.
         let r = unsafe {
             let pv = if null == 0 { ptr::null() } else { vr.as_ptr() };
-            let po = if null == 1 { ptr::null() } else { order.as_ptr() };
+            let po = if null == 1 {
+                ptr::null()
+            } else {
+                order.as_ptr()
+            };
             if set {
                 let pval = if null == 2 { ptr::null() } else { v.as_ptr() };
                 abi::fmi2SetRealInputDerivatives(c, pv, n, po, pval)
             } else {
-                let pval = if null == 2 { ptr::null_mut() } else { v.as_mut_ptr() };
+                let pval = if null == 2 {
+                    ptr::null_mut()
+                } else {
+                    v.as_mut_ptr()
+                };
                 abi::fmi2GetRealOutputDerivatives(c, pv, n, po, pval)
             }
         };
         let what = format!(
             "fmi2{}({vr:?}, {order:?})",
-            if set { "SetRealInputDerivatives" } else { "GetRealOutputDerivatives" }
+            if set {
+                "SetRealInputDerivatives"
+            } else {
+                "GetRealOutputDerivatives"
+            }
         );
         let r = self.status(Some(slot), &what, r);
         let f = if set { F::SetInputDer } else { F::GetOutputDer };
@@ -1736,9 +1854,20 @@ impl World {
         let c = self.comp(slot);
         // SAFETY: n strings or NULL entries, or a NULL array.
         let r = unsafe {
-            abi::fmi2SetDebugLogging(c, on, n, if null_array { ptr::null() } else { ptrs.as_ptr() })
+            abi::fmi2SetDebugLogging(
+                c,
+                on,
+                n,
+                if null_array {
+                    ptr::null()
+                } else {
+                    ptrs.as_ptr()
+                },
+            )
         };
-        let all_known = names.iter().all(|s| cats.iter().any(|c| c.as_bytes() == s.as_bytes()));
+        let all_known = names
+            .iter()
+            .all(|s| cats.iter().any(|c| c.as_bytes() == s.as_bytes()));
         let what = format!("fmi2SetDebugLogging({on}, {names:?}, null {null_entry}/{null_array})");
         let r = self.status(Some(slot), &what, r);
         if self.gate(slot, F::DebugLogging, &what, r) {
@@ -1787,8 +1916,12 @@ impl World {
             self.fail(format!(
                 "after fmi2Reset the canonical run ({k1}->{k2}) of {model:?} differs from a fresh \
                  instance's at observed entries {diff:?}: got {:?} want {:?}",
-                diff.iter().map(|&i| f64::from_bits(got[i])).collect::<Vec<_>>(),
-                diff.iter().map(|&i| f64::from_bits(want[i])).collect::<Vec<_>>()
+                diff.iter()
+                    .map(|&i| f64::from_bits(got[i]))
+                    .collect::<Vec<_>>(),
+                diff.iter()
+                    .map(|&i| f64::from_bits(want[i]))
+                    .collect::<Vec<_>>()
             ));
         }
         let i = self.inst(slot);
@@ -1804,7 +1937,9 @@ impl World {
     /// Recovery without reset: a valid input in step mode gives the fresh
     /// instance's outputs within the solver tolerance.
     fn op_check_warm(&mut self, inp: &mut Input, slot: usize) {
-        let Some(i) = self.slots[slot].as_ref() else { return };
+        let Some(i) = self.slots[slot].as_ref() else {
+            return;
+        };
         if i.phase != Phase::Step || i.params_changed || i.tainted || i.moved {
             return;
         }
@@ -1864,7 +1999,11 @@ pub fn crc32(data: &[u8]) -> u32 {
     for &b in data {
         crc ^= b as u32;
         for _ in 0..8 {
-            crc = if crc & 1 != 0 { (crc >> 1) ^ 0xEDB8_8320 } else { crc >> 1 };
+            crc = if crc & 1 != 0 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
         }
     }
     !crc
@@ -1894,9 +2033,24 @@ impl Rng {
 pub fn seeded(seed: u64, executions: u64) -> Stats {
     let mut rng = Rng(seed);
     let mut world = World::new();
-    for _ in 0..executions {
+    for i in 0..executions {
         let data = rng.bytes(600);
+        if std::env::var_os("PCR_FUZZ_PRINT").is_some() {
+            eprintln!("seed {seed} execution {i}");
+        }
+        if let Ok(only) = std::env::var("PCR_FUZZ_REPLAY") {
+            // "seed:execution": replay one execution, printing its calls
+            if only != format!("{seed}:{i}") {
+                continue;
+            }
+            world.verbose = true;
+        }
+        let t0 = std::time::Instant::now();
         world.run(&data);
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        if ms > world.stats.slowest.0 {
+            world.stats.slowest = (ms, i);
+        }
     }
     world.stats.clone()
 }

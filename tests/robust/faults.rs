@@ -31,17 +31,72 @@ fn faults() -> Vec<Fault> {
     use Model::*;
     let q = |v: [f64; 6]| Some(v.to_vec());
     vec![
-        Fault { name: "pose 2 m above the base", model: Inverse, motion: pose([0.0, 0.0, 2.0], [0.0; 3]), load: None },
-        Fault { name: "pose 1 m sideways", model: Inverse, motion: pose([1.0, 0.0, 0.5], [0.0; 3]), load: None },
-        Fault { name: "yaw of 2.5 rad", model: Inverse, motion: pose([0.0, 0.0, 0.5], [0.0, 0.0, 2.5]), load: None },
-        Fault { name: "5 kN down (beyond buckling)", model: Inverse, motion: None, load: Some([0.0, 0.0, -5000.0, 0.0, 0.0, 0.0]) },
-        Fault { name: "500 N.m about z", model: Inverse, motion: None, load: Some([0.0, 0.0, 0.0, 0.0, 0.0, 500.0]) },
-        Fault { name: "workspace jump", model: Inverse, motion: pose([0.1, -0.1, 0.42], [0.25, -0.25, 0.4]), load: None },
-        Fault { name: "q = 3 rad (far above 90 deg)", model: Forward, motion: q([3.0; 6]), load: None },
-        Fault { name: "q = -2.5 rad (far below -20 deg)", model: Forward, motion: q([-2.5; 6]), load: None },
-        Fault { name: "alternating 1.5 / -0.3 rad", model: Forward, motion: q([1.5, -0.3, 1.5, -0.3, 1.5, -0.3]), load: None },
-        Fault { name: "5 kN down (beyond buckling)", model: Forward, motion: None, load: Some([0.0, 0.0, -5000.0, 0.0, 0.0, 0.0]) },
-        Fault { name: "jump of all motors to 1.3 rad", model: Forward, motion: q([1.3; 6]), load: None },
+        Fault {
+            name: "pose 2 m above the base",
+            model: Inverse,
+            motion: pose([0.0, 0.0, 2.0], [0.0; 3]),
+            load: None,
+        },
+        Fault {
+            name: "pose 1 m sideways",
+            model: Inverse,
+            motion: pose([1.0, 0.0, 0.5], [0.0; 3]),
+            load: None,
+        },
+        Fault {
+            name: "yaw of 2.5 rad",
+            model: Inverse,
+            motion: pose([0.0, 0.0, 0.5], [0.0, 0.0, 2.5]),
+            load: None,
+        },
+        Fault {
+            name: "5 kN down (beyond buckling)",
+            model: Inverse,
+            motion: None,
+            load: Some([0.0, 0.0, -5000.0, 0.0, 0.0, 0.0]),
+        },
+        Fault {
+            name: "500 N.m about z",
+            model: Inverse,
+            motion: None,
+            load: Some([0.0, 0.0, 0.0, 0.0, 0.0, 500.0]),
+        },
+        Fault {
+            name: "workspace jump",
+            model: Inverse,
+            motion: pose([0.1, -0.1, 0.42], [0.25, -0.25, 0.4]),
+            load: None,
+        },
+        Fault {
+            name: "q = 3 rad (far above 90 deg)",
+            model: Forward,
+            motion: q([3.0; 6]),
+            load: None,
+        },
+        Fault {
+            name: "q = -2.5 rad (far below -20 deg)",
+            model: Forward,
+            motion: q([-2.5; 6]),
+            load: None,
+        },
+        Fault {
+            name: "alternating 1.5 / -0.3 rad",
+            model: Forward,
+            motion: q([1.5, -0.3, 1.5, -0.3, 1.5, -0.3]),
+            load: None,
+        },
+        Fault {
+            name: "5 kN down (beyond buckling)",
+            model: Forward,
+            motion: None,
+            load: Some([0.0, 0.0, -5000.0, 0.0, 0.0, 0.0]),
+        },
+        Fault {
+            name: "jump of all motors to 1.3 rad",
+            model: Forward,
+            motion: q([1.3; 6]),
+            load: None,
+        },
     ]
 }
 
@@ -86,9 +141,15 @@ fn fresh_good(model: Model) -> Vec<f64> {
 fn check_converged(f: &mut Fmu, what: &str) {
     assert!(f.converged(), "{what}: status OK but converged = false");
     let (res, tol) = f.residual_and_tolerance();
-    assert!(res <= tol, "{what}: converged with residual {res} > tolerance {tol}");
+    assert!(
+        res <= tol,
+        "{what}: converged with residual {res} > tolerance {tol}"
+    );
     let (_, y) = f.outputs();
-    assert!(y.iter().all(|x| x.is_finite()), "{what}: non-finite outputs");
+    assert!(
+        y.iter().all(|x| x.is_finite()),
+        "{what}: non-finite outputs"
+    );
 }
 
 /// Walk from the start to the fault's inputs in `n` small steps (the
@@ -151,16 +212,27 @@ fn discard_and_rollback(fault: &Fault, tally: &mut Tally) {
             tally.discarded.push(what.clone());
             assert!(!f.converged(), "{what}: fmi2Discard with converged = true");
             let (_, y) = f.outputs();
-            assert_eq!(bits(&y), bits(&y0), "{what}: outputs changed by a discarded step");
+            assert_eq!(
+                bits(&y),
+                bits(&y0),
+                "{what}: outputs changed by a discarded step"
+            );
             let msgs = f.messages();
             assert!(
-                msgs.iter().any(|m| m.contains("residual") || m.contains("iterations")),
+                msgs.iter()
+                    .any(|m| m.contains("residual") || m.contains("iterations")),
                 "{what}: the discard log gives no residual: {msgs:?}"
             );
             let (s, term) = f.terminated_status();
-            assert!(s.0 == abi::OK && term, "{what}: fmi2Terminated after a discard");
+            assert!(
+                s.0 == abi::OK && term,
+                "{what}: fmi2Terminated after a discard"
+            );
             let (s, lst) = f.last_successful_time();
-            assert!(s.0 == abi::OK && lst == t0, "{what}: last successful time {lst} vs {t0}");
+            assert!(
+                s.0 == abi::OK && lst == t0,
+                "{what}: last successful time {lst} vs {t0}"
+            );
             // stepFailed: no more steps, inputs not settable
             f.step(H).expect_error("fmi2DoStep in stepFailed");
             // master rollback, then the good input
@@ -186,7 +258,8 @@ fn discard_and_rollback(fault: &Fault, tally: &mut Tally) {
 fn continue_and_recover(fault: &Fault) {
     let what = format!("{:?} / {} (continue_on_failure)", fault.model, fault.name);
     let mut f = Fmu::new(fault.model);
-    f.set_bool(&["continue_on_failure"], &[true]).expect_ok("set continue");
+    f.set_bool(&["continue_on_failure"], &[true])
+        .expect_ok("set continue");
     f.init().expect_ok("init");
     f.step(H).expect_ok("first step");
     let (_, y0) = f.outputs();
@@ -203,7 +276,10 @@ fn continue_and_recover(fault: &Fault) {
     check_converged(&mut f, &what);
     let (_, y) = f.outputs();
     let d = max_rel(&y, &fresh_good(fault.model));
-    assert!(d < 1e-8, "{what}: recovered outputs differ from a fresh instance's by {d:e}");
+    assert!(
+        d < 1e-8,
+        "{what}: recovered outputs differ from a fresh instance's by {d:e}"
+    );
 }
 
 /// A read that triggers the failed solve: fmi2Warning, outputs kept; the
@@ -217,15 +293,26 @@ fn read_and_recover(fault: &Fault) {
     let (st, y) = f.outputs();
     assert!(st.ok_or_warning(), "{what}: read returned {st:?}");
     if !f.converged() {
-        assert_eq!(st.0, abi::WARNING, "{what}: failed solve read without a warning");
-        assert_eq!(bits(&y), bits(&y0), "{what}: outputs changed by a failed solve");
+        assert_eq!(
+            st.0,
+            abi::WARNING,
+            "{what}: failed solve read without a warning"
+        );
+        assert_eq!(
+            bits(&y),
+            bits(&y0),
+            "{what}: outputs changed by a failed solve"
+        );
     }
     set_good(&mut f);
     let (st, y) = f.outputs();
     st.expect_ok("read at the good input");
     check_converged(&mut f, &what);
     let d = max_rel(&y, &fresh_good(fault.model));
-    assert!(d < 1e-8, "{what}: recovered outputs differ from a fresh instance's by {d:e}");
+    assert!(
+        d < 1e-8,
+        "{what}: recovered outputs differ from a fresh instance's by {d:e}"
+    );
 }
 
 #[test]
@@ -236,9 +323,15 @@ fn solver_faults_discard_or_converge_and_the_next_good_input_recovers() {
         continue_and_recover(&fault);
         read_and_recover(&fault);
     }
-    eprintln!("converged: {:?}\ndiscarded: {:?}", tally.converged, tally.discarded);
+    eprintln!(
+        "converged: {:?}\ndiscarded: {:?}",
+        tally.converged, tally.discarded
+    );
     // the cases are chosen so that both outcomes occur in both models
     for m in ["Inverse", "Forward"] {
-        assert!(tally.discarded.iter().any(|w| w.starts_with(m)), "no discard in {m}");
+        assert!(
+            tally.discarded.iter().any(|w| w.starts_with(m)),
+            "no discard in {m}"
+        );
     }
 }

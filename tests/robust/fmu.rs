@@ -128,7 +128,10 @@ impl Fmu {
     /// `fmi2DoStep(time, h)`; advances the tracked time on OK/Warning.
     pub fn step(&mut self, h: f64) -> Status {
         // SAFETY: live component.
-        let s = st(unsafe { abi::fmi2DoStep(self.c, self.time, h, 0) }, "fmi2DoStep");
+        let s = st(
+            unsafe { abi::fmi2DoStep(self.c, self.time, h, 0) },
+            "fmi2DoStep",
+        );
         if s <= abi::WARNING {
             self.time += h;
         }
@@ -198,7 +201,10 @@ impl Fmu {
         let mut v: c_int = -7;
         // SAFETY: one-element arrays.
         let s = unsafe { abi::fmi2GetBoolean(self.c, vr.as_ptr(), 1, &mut v) };
-        assert!(st(s, "fmi2GetBoolean") <= abi::WARNING, "get converged: {s}");
+        assert!(
+            st(s, "fmi2GetBoolean") <= abi::WARNING,
+            "get converged: {s}"
+        );
         assert!(v == 0 || v == 1, "converged = {v}, no fmi2Boolean");
         v == 1
     }
@@ -214,7 +220,10 @@ impl Fmu {
     /// `fmi2SetFMUstate`.
     pub fn set_state(&mut self, s: abi::State) -> Status {
         // SAFETY: live component; s came from this FMU (or is NULL).
-        Status(st(unsafe { abi::fmi2SetFMUstate(self.c, s) }, "fmi2SetFMUstate"))
+        Status(st(
+            unsafe { abi::fmi2SetFMUstate(self.c, s) },
+            "fmi2SetFMUstate",
+        ))
     }
 
     /// `fmi2FreeFMUstate`.
@@ -234,9 +243,8 @@ impl Fmu {
         Status(st(r, "fmi2SerializedFMUstateSize")).expect_ok("size");
         let mut buf = vec![0u8; size];
         // SAFETY: buffer of `size` bytes.
-        let r = unsafe {
-            abi::fmi2SerializeFMUstate(self.c, state, buf.as_mut_ptr() as *mut _, size)
-        };
+        let r =
+            unsafe { abi::fmi2SerializeFMUstate(self.c, state, buf.as_mut_ptr() as *mut _, size) };
         Status(st(r, "fmi2SerializeFMUstate")).expect_ok("serialize");
         self.free_state(state).expect_ok("free state");
         buf
@@ -296,13 +304,23 @@ impl Status {
     /// Panics unless `fmi2OK`.
     #[track_caller]
     pub fn expect_ok(self, what: &str) {
-        assert_eq!(self.0, abi::OK, "{what}: expected fmi2OK, got {}", name(self.0));
+        assert_eq!(
+            self.0,
+            abi::OK,
+            "{what}: expected fmi2OK, got {}",
+            name(self.0)
+        );
     }
 
     /// Panics unless `fmi2Error`.
     #[track_caller]
     pub fn expect_error(self, what: &str) {
-        assert_eq!(self.0, abi::ERROR, "{what}: expected fmi2Error, got {}", name(self.0));
+        assert_eq!(
+            self.0,
+            abi::ERROR,
+            "{what}: expected fmi2Error, got {}",
+            name(self.0)
+        );
     }
 
     /// OK or Warning.

@@ -26,7 +26,7 @@ fn seeded_fuzz_of_the_c_abi_keeps_every_invariant() {
     }
     eprintln!(
         "seeded fuzz: {} executions, {} calls in {:.1} s; statuses OK/Warning/Discard/Error = \
-         {:?}; reset checks {}, warm checks {} ({} discarded), valid blobs refused {}",
+         {:?}; reset checks {}, warm checks {} ({} discarded), valid blobs refused {}, slowest execution {:.0} ms (#{})",
         total.executions,
         total.calls,
         t0.elapsed().as_secs_f64(),
@@ -34,10 +34,18 @@ fn seeded_fuzz_of_the_c_abi_keeps_every_invariant() {
         total.reset_checks,
         total.warm_checks,
         total.warm_discards,
-        total.valid_blobs_refused
+        total.valid_blobs_refused,
+        total.slowest.0,
+        total.slowest.1
     );
     assert_eq!(driver::panics(), 0, "a panic happened");
     // the driver reaches the interesting places
-    assert!(total.reset_checks > 10, "too few recovery checks: {total:?}");
-    assert!(total.by_status.iter().all(|&n| n > 0), "some status never seen: {total:?}");
+    assert!(
+        total.reset_checks > 10,
+        "too few recovery checks: {total:?}"
+    );
+    assert!(
+        total.by_status.iter().all(|&n| n > 0),
+        "some status never seen: {total:?}"
+    );
 }

@@ -101,7 +101,9 @@ pub struct Md {
 
 impl Md {
     fn load(model: Model) -> Md {
-        let path = root().join("modelDescription").join(format!("{}.xml", model.id()));
+        let path = root()
+            .join("modelDescription")
+            .join(format!("{}.xml", model.id()));
         let text = std::fs::read_to_string(&path)
             .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
         Md::parse(&text)
@@ -119,9 +121,9 @@ impl Md {
                 Event::Start(e) | Event::Empty(e) => {
                     let tag = e.name().as_ref().to_string();
                     let attr = |k: &str| {
-                        e.attributes().flatten().find_map(|a| {
-                            (a.key.as_ref() == k).then(|| a.value.to_string())
-                        })
+                        e.attributes()
+                            .flatten()
+                            .find_map(|a| (a.key.as_ref() == k).then(|| a.value.to_string()))
                     };
                     match tag.as_str() {
                         "fmiModelDescription" => guid = attr("guid").expect("guid"),
@@ -156,7 +158,10 @@ impl Md {
                 _ => {}
             }
         }
-        assert!(!guid.is_empty() && !vars.is_empty(), "empty model description");
+        assert!(
+            !guid.is_empty() && !vars.is_empty(),
+            "empty model description"
+        );
         Md { guid, vars }
     }
 
@@ -188,12 +193,18 @@ impl Md {
 
     /// Value references of the Real outputs, in document order.
     pub fn real_outputs(&self) -> Vec<u32> {
-        self.select("output", Ty::Real).iter().map(|v| v.vr).collect()
+        self.select("output", Ty::Real)
+            .iter()
+            .map(|v| v.vr)
+            .collect()
     }
 
     /// Value references of the Real inputs, in document order.
     pub fn real_inputs(&self) -> Vec<u32> {
-        self.select("input", Ty::Real).iter().map(|v| v.vr).collect()
+        self.select("input", Ty::Real)
+            .iter()
+            .map(|v| v.vr)
+            .collect()
     }
 
     /// `(name, start)` of the Real inputs.

@@ -86,9 +86,13 @@ fn out_of_range_parameters_are_refused_at_exit_initialization_naming_them() {
                     && m.contains(&format!("`{name}`"))
                     && m.contains(&value_text(&v))
             });
-            assert!(named, "{what}: no message naming `{name}` and its value: {msgs:?}");
+            assert!(
+                named,
+                "{what}: no message naming `{name}` and its value: {msgs:?}"
+            );
             // still not in step mode
-            f.step(0.01).expect_error(&format!("{what}: fmi2DoStep after the refusal"));
+            f.step(0.01)
+                .expect_error(&format!("{what}: fmi2DoStep after the refusal"));
             recovers(&mut f);
         }
     }
@@ -105,7 +109,9 @@ fn the_same_parameters_set_in_initialization_mode_are_refused_too() {
             set(&mut f, name, &v).expect_ok(&what);
             f.exit_init().expect_error(&what);
             assert!(
-                f.messages().iter().any(|m| m.contains(&format!("`{name}`"))),
+                f.messages()
+                    .iter()
+                    .any(|m| m.contains(&format!("`{name}`"))),
                 "{what}: not named"
             );
             recovers(&mut f);
@@ -120,10 +126,12 @@ fn non_finite_parameters_are_refused_when_set_naming_the_variable() {
             for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
                 let mut f = Fmu::new(model);
                 let _ = f.log();
-                f.set_real(&[name], &[x]).expect_error(&format!("{model:?}: {name} = {x}"));
+                f.set_real(&[name], &[x])
+                    .expect_error(&format!("{model:?}: {name} = {x}"));
                 let msgs = f.messages();
                 assert!(
-                    msgs.iter().any(|m| m.contains(&format!("`{name}`")) && m.contains(&format!("{x}"))),
+                    msgs.iter()
+                        .any(|m| m.contains(&format!("`{name}`")) && m.contains(&format!("{x}"))),
                     "{model:?}: {name} = {x}: {msgs:?}"
                 );
                 // the value did not get in: the default still initializes
@@ -152,7 +160,8 @@ fn a_geometry_where_no_pose_is_reachable_is_refused_at_exit_initialization() {
             let msgs = f.messages();
             assert_eq!(s.0, abi::ERROR, "{what}: exit returned {s:?}; log {msgs:?}");
             assert!(
-                msgs.iter().any(|m| m.contains("fmi2ExitInitializationMode")),
+                msgs.iter()
+                    .any(|m| m.contains("fmi2ExitInitializationMode")),
                 "{what}: no reason logged: {msgs:?}"
             );
             eprintln!("{what}: {}", msgs.last().unwrap());

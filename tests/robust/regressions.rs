@@ -23,7 +23,8 @@ fn unsolvable(model: Model) -> Fmu {
 fn a_retried_exit_initialization_does_not_enter_step_mode_without_a_solution() {
     for model in Model::ALL {
         let mut f = unsolvable(model);
-        f.exit_init().expect_error("first fmi2ExitInitializationMode");
+        f.exit_init()
+            .expect_error("first fmi2ExitInitializationMode");
         let again = f.exit_init();
         assert!(
             again.0 == abi::ERROR || f.converged(),
@@ -47,5 +48,34 @@ fn a_retried_read_in_initialization_mode_returns_no_uncomputed_outputs() {
              outputs that were never computed: {:?}",
             &y[..3]
         );
+    }
+}
+
+/// Finding 3: a huge but finite geometry parameter passes `validate()`;
+/// PcrForward's cold start then calls the rigid FK, whose
+/// `rotation::orthonormalize` uses nalgebra's `UnitQuaternion::from_matrix`,
+/// which iterates without bound (`max_iter = 0`) and never ends on a
+/// non-finite matrix: `fmi2ExitInitializationMode` hangs the host. It must
+/// return (fmi2Error) within seconds.
+#[test]
+fn a_huge_geometry_is_refused_and_does_not_hang_exit_initialization() {
+    for model in Model::ALL {
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let mut f = Fmu::new(model);
+            f.set_real(&["b"], &[1e300]).expect_ok("b");
+            f.setup(0.0).expect_ok("setup");
+            f.enter_init().expect_ok("enter");
+            let s = f.exit_init();
+            let _ = tx.send(s.0);
+            // a hung instance is leaked with its thread; a returned one is freed
+        });
+        match rx.recv_timeout(std::time::Duration::from_secs(30)) {
+            Ok(s) => assert_eq!(s, abi::ERROR, "{model:?}: b = 1e300 accepted"),
+            Err(_) => panic!(
+                "{model:?}: fmi2ExitInitializationMode with b = 1e300 did not return within 30 s \
+                 (hang in the rigid FK: nalgebra from_matrix without an iteration bound)"
+            ),
+        }
     }
 }

@@ -18,7 +18,8 @@ use crate::md::Model;
 fn moved(model: Model, steps: usize) -> (Fmu, Vec<u8>) {
     let mut f = Fmu::initialized(model);
     for k in 0..steps {
-        f.set_motion(&trajectory(model, k, 200, 0.04, 0.3)).expect_ok("set");
+        f.set_motion(&trajectory(model, k, 200, 0.04, 0.3))
+            .expect_ok("set");
         f.step(0.01).expect_ok("step");
     }
     let blob = f.serialize();
@@ -69,7 +70,11 @@ fn blobs_of_the_other_model_and_another_version_are_refused() {
     for model in Model::ALL {
         let (_, blob) = moved(model.other(), 5);
         let mut f = Fmu::initialized(model);
-        let msgs = refused(&mut f, &blob, &format!("{:?} blob into {model:?}", model.other()));
+        let msgs = refused(
+            &mut f,
+            &blob,
+            &format!("{:?} blob into {model:?}", model.other()),
+        );
         assert!(msgs.iter().any(|m| m.contains("GUID")), "{msgs:?}");
         let (_, mut blob) = moved(model, 5);
         for v in [0u32, 2, 7, u32::MAX] {
@@ -95,7 +100,11 @@ fn random_bytes_every_truncation_and_every_bit_flip_are_refused() {
             }
         }
         for cut in 0..blob.len() {
-            refused(&mut f, &blob[..cut], &format!("{model:?} cut at {cut} of {}", blob.len()));
+            refused(
+                &mut f,
+                &blob[..cut],
+                &format!("{model:?} cut at {cut} of {}", blob.len()),
+            );
         }
         let mut b = blob.clone();
         b.push(0);
@@ -104,7 +113,11 @@ fn random_bytes_every_truncation_and_every_bit_flip_are_refused() {
             for bit in 0..8 {
                 let mut b = blob.clone();
                 b[k] ^= 1 << bit;
-                refused(&mut f, &b, &format!("{model:?} bit {bit} of byte {k} flipped"));
+                refused(
+                    &mut f,
+                    &b,
+                    &format!("{model:?} bit {bit} of byte {k} flipped"),
+                );
             }
         }
         // the instance is unharmed: its own blob still restores
@@ -163,10 +176,13 @@ fn a_state_restored_in_the_error_state_accepts_only_what_the_standard_allows() {
         f.free_state(st).expect_ok("free");
         // refused in the error state
         f.step(0.01).expect_error("fmi2DoStep in error");
-        f.set_motion(&trajectory(model, 0, 10, 0.0, 0.0)).expect_error("fmi2SetReal in error");
+        f.set_motion(&trajectory(model, 0, 10, 0.0, 0.0))
+            .expect_error("fmi2SetReal in error");
         f.terminate().expect_error("fmi2Terminate in error");
-        f.enter_init().expect_error("fmi2EnterInitializationMode in error");
-        f.exit_init().expect_error("fmi2ExitInitializationMode in error");
+        f.enter_init()
+            .expect_error("fmi2EnterInitializationMode in error");
+        f.exit_init()
+            .expect_error("fmi2ExitInitializationMode in error");
         // allowed: reads for diagnostics, FMU states, reset
         let (s, y) = f.outputs();
         s.expect_ok("fmi2GetReal in error");
