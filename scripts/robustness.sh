@@ -90,6 +90,10 @@ if [ "${VALGRIND:-1}" != 0 ] && command -v valgrind >/dev/null; then
       --show-leak-kinds=definite)
   echo "under valgrind memcheck (errors, definite leaks: failure)"
 fi
+# The library stays loaded until exit, as importers keep it: after dlclose
+# the FMU's lazily built statics (variable tables, GUIDs; ~150 kB) show as
+# "definitely lost" (see docs/robustness.md, finding 5).
+export HARNESS_KEEP_LOADED=1
 "${vg[@]}" "$out/robust_harness" life "$so" "$gf" "$gi" 10000
 for m in F I; do
   g=$gf; [ $m = I ] && g=$gi

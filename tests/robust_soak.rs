@@ -45,7 +45,7 @@ fn instantiate_free_cycles(n: usize) -> (u64, u64) {
     let cycle = |k: usize| {
         let model = Model::ALL[k % 2];
         let mut f = Fmu::new(model);
-        if k % 10 == 0 {
+        if k.is_multiple_of(10) {
             // now and then a full life with a solve and an FMU state
             f.init().expect_ok("init");
             let (s, st) = f.get_state();

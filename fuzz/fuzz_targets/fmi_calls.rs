@@ -4,6 +4,7 @@
 //! FMU catches) aborts, and AddressSanitizer reports memory errors.
 
 #![no_main]
+#![allow(dead_code)]
 
 extern crate pcr_fmu;
 

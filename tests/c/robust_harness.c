@@ -395,6 +395,6 @@ int main(int argc, char **argv) {
         fprintf(stderr, "bad arguments\n");
         return 2;
     }
-    dlclose(lib);
+    if (!getenv("HARNESS_KEEP_LOADED")) dlclose(lib);
     return failures == 0 ? 0 : 1;
 }

@@ -7,7 +7,7 @@
 //! The symbols are the `#[no_mangle]` exports of the `pcr_fmu` library,
 //! linked statically into the test (or fuzz) binary.
 
-#![allow(non_snake_case, dead_code)]
+#![allow(non_snake_case)]
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::sync::Mutex;

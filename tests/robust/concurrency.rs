@@ -19,7 +19,7 @@ fn steps() -> usize {
 }
 
 fn model_of(i: usize) -> Model {
-    if i % 2 == 0 {
+    if i.is_multiple_of(2) {
         Model::Inverse
     } else {
         Model::Forward

@@ -24,8 +24,6 @@
 //!   step mode (default parameters) gives the fresh instance's outputs within
 //!   the solver tolerance.
 
-#![allow(dead_code)]
-
 use std::collections::HashMap;
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::ptr;
@@ -454,7 +452,8 @@ fn canonical_run(c: Comp, model: Model, k1: usize, k2: usize) -> Vec<u64> {
 
 /// What a fresh default instance observes on the canonical run (cached).
 fn fresh_reference(model: Model, k1: usize, k2: usize) -> Vec<u64> {
-    static CACHE: OnceLock<Mutex<HashMap<(Model, usize, usize), Vec<u64>>>> = OnceLock::new();
+    type Cache = Mutex<HashMap<(Model, usize, usize), Vec<u64>>>;
+    static CACHE: OnceLock<Cache> = OnceLock::new();
     let cache = CACHE.get_or_init(Default::default);
     if let Some(v) = cache.lock().unwrap().get(&(model, k1, k2)) {
         return v.clone();
@@ -868,7 +867,7 @@ impl World {
     }
 
     fn op_free(&mut self, inp: &mut Input, slot: usize) {
-        if inp.u8() % 4 == 0 {
+        if inp.u8().is_multiple_of(4) {
             // SAFETY: NULL is ignored by the standard's FMUs.
             unsafe { abi::fmi2FreeInstance(ptr::null_mut()) };
             self.trace.push("fmi2FreeInstance(NULL)".into());
@@ -1151,10 +1150,9 @@ impl World {
         // keep fuzzed runs fast: never set rod_steps / max_iterations to a
         // valid but expensive value
         for (x, val) in vr.iter().zip(v.iter_mut()) {
-            if !boolean && (*x == md.vr("rod_steps") || *x == md.vr("max_iterations")) {
-                if (17..=100_000).contains(val) || *val == 10_001 {
-                    *val = 16;
-                }
+            let costly = (17..=100_000).contains(val) || *val == 10_001;
+            if !boolean && (*x == md.vr("rod_steps") || *x == md.vr("max_iterations")) && costly {
+                *val = 16;
             }
         }
         let null = inp.below(12);
@@ -1695,7 +1693,7 @@ impl World {
         let mut du = vec![f64::NAN; unk.len()];
         let null = inp.below(16);
         let c = self.comp(slot);
-        let p = |k: usize, x: *const u32| if null == k as usize { ptr::null() } else { x };
+        let p = |k: usize, x: *const u32| if null == k { ptr::null() } else { x };
         // SAFETY: arrays of the stated sizes, some NULL.
         let r = unsafe {
             abi::fmi2GetDirectionalDerivative(

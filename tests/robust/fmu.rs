@@ -2,8 +2,6 @@
 //! the usual life cycle, and reads/writes by variable name. Every status is
 //! checked to be a valid `fmi2Status` before it is returned.
 
-#![allow(dead_code)]
-
 use std::ffi::{c_int, c_void};
 use std::ptr;
 

@@ -8,6 +8,8 @@
 //! Long versions: `PCR_ROBUST_LONG=1 cargo test --release --test robust`
 //! (see `docs/robustness.md`).
 
+#![allow(dead_code)] // helpers are shared with the soak test and the fuzz target
+
 // Link the library that exports the fmi2 symbols.
 extern crate pcr_fmu;
 

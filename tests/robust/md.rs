@@ -1,8 +1,6 @@
 //! The committed model descriptions (`modelDescription/<Model>.xml`), read
 //! as an importer reads them: the GUID and the scalar variables.
 
-#![allow(dead_code)]
-
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
