@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Build the coupling FMUs (pythonfmu, FMI 2.0 Co-Simulation) into target/fmu/:
+#   ServoMotors.fmu     six DC motors with gearbox
+#   PidControllers.fmu  six PID position controllers
+#   HelixReference.fmu  the helix reference pose
+# and check them with fmpy's validate_fmu. They need the pythonfmu runtime,
+# i.e. the importer runs in the project's venv (scripts/venv.sh).
+# Usage: scripts/build_coupling_fmus.sh
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+PY="${PY:-$("$root/scripts/venv.sh")}"
+src="$root/scripts/coupling"
+out="$root/target/fmu"
+mkdir -p "$out"
+for model in ServoMotors PidControllers HelixReference; do
+  PYTHONPATH="$src" "$PY" -m pythonfmu build -f "$src/fmus/$model.py" -d "$out" "$src/drive_math.py" >/dev/null
+  "$PY" "$src/postprocess_fmu.py" "$out/$model.fmu"
+  "$PY" - "$out/$model.fmu" <<'PYEOF'
+import sys
+from fmpy.validation import validate_fmu
+problems = validate_fmu(sys.argv[1])
+if problems:
+    sys.exit("validate_fmu(%s):\n  %s" % (sys.argv[1], "\n  ".join(problems)))
+PYEOF
+  echo "$out/$model.fmu"
+done
