@@ -6,7 +6,7 @@ Pure numpy, no FMI. Units SI: V, A, Ohm, H, N.m, rad, rad/s, kg.m^2, s.
   an ideal gearbox, referred to the output shaft (the crank), and its exact
   zero-order-hold discretisation.
 * :class:`PidParams`, :func:`pid_gains` -- a PID position controller (voltage
-  out, derivative on the measurement, filtered) and its pole placement.
+  out, D part on the measured speed) and its pole placement.
 * :class:`HelixParams`, :func:`helix_pose` -- the reference pose trajectory
   of the paper (helix R = 0.25 m, z 0.40 .. 0.55 m, one turn).
 * :func:`predicted_error` -- the quasi-steady tracking error that the gains
@@ -122,19 +122,22 @@ def zoh(A: np.ndarray, B: np.ndarray, h: float):
 # --------------------------------------------------------------------------
 @dataclass
 class PidParams:
-    """u = sat(Kp e + Ki int(e) - Kd d/dt q_filtered), e = q_ref - q."""
+    """u = sat(Kp e + Ki int(e) dt - Kd w), e = q_ref - q, w = dq/dt.
+
+    The D part acts on the measured speed (derivative on the measurement,
+    taken from the drive's speed signal): no derivative kick on set-point
+    steps and no filter state."""
 
     Kp: float = 170.0  # V/rad
     Ki: float = 3400.0  # V/(rad.s)
     Kd: float = 0.48  # V.s/rad
-    T_f: float = 1.0e-3  # derivative filter time constant, s
     u_max: float = 24.0  # supply voltage (saturation), V
 
     def as_dict(self):
         return asdict(self)
 
 
-def pid_gains(m: MotorParams, omega: float, u_max: float = 24.0, T_f: float = 1e-3) -> PidParams:
+def pid_gains(m: MotorParams, omega: float, u_max: float = 24.0) -> PidParams:
     """Gains that put the three closed-loop poles of the reduced plant
     K_vel / (s (tau_mech s + 1)) (inductance neglected) at s = -omega:
     tau s^3 + (1 + K Kd) s^2 + K Kp s + K Ki = tau (s + omega)^3."""
@@ -143,7 +146,6 @@ def pid_gains(m: MotorParams, omega: float, u_max: float = 24.0, T_f: float = 1e
         Kp=3 * omega**2 * tau / K,
         Ki=omega**3 * tau / K,
         Kd=(3 * omega * tau - 1) / K,
-        T_f=T_f,
         u_max=u_max,
     )
 
@@ -152,38 +154,29 @@ class DiscretePid:
     """Six discrete PID channels, sampled at the communication points.
 
     The output is an algebraic function of the current inputs and the state
-    (direct feedthrough): ``output(q_ref, q)``; ``advance(h)`` moves the state
-    (integral, derivative filter) over one step with the inputs held.
+    (direct feedthrough): ``output(q_ref, q, w)``; ``advance(...)`` moves the
+    integral over one step with the inputs held (forward Euler, conditional
+    integration as anti-windup).
     """
 
     def __init__(self, p: PidParams, n: int = N_MOTORS):
         self.p = p
         self.integral = np.zeros(n)
-        self.filt = None  # derivative filter state (q filtered), set on first step
 
-    def parts(self, q_ref, q):
-        q_ref = np.asarray(q_ref, float)
-        q = np.asarray(q, float)
-        e = q_ref - q
-        d = np.zeros_like(q) if self.filt is None else (q - self.filt) / self.p.T_f
-        v = self.p.Kp * e + self.integral - self.p.Kd * d
+    def parts(self, q_ref, q, w):
+        e = np.asarray(q_ref, float) - np.asarray(q, float)
+        v = self.p.Kp * e + self.integral - self.p.Kd * np.asarray(w, float)
         return e, v
 
-    def output(self, q_ref, q):
-        _, v = self.parts(q_ref, q)
+    def output(self, q_ref, q, w):
+        _, v = self.parts(q_ref, q, w)
         return np.clip(v, -self.p.u_max, self.p.u_max)
 
-    def advance(self, q_ref, q, h: float):
-        e, v = self.parts(q_ref, q)
-        q = np.asarray(q, float)
-        # Conditional integration (anti-windup): freeze where saturated and
-        # the error would drive further into saturation.
+    def advance(self, q_ref, q, w, h: float):
+        e, v = self.parts(q_ref, q, w)
+        # Freeze where saturated and the error would drive further into it.
         sat = (np.abs(v) >= self.p.u_max) & (np.sign(e) == np.sign(v))
         self.integral = self.integral + np.where(sat, 0.0, self.p.Ki * h * e)
-        if self.filt is None:
-            self.filt = q.copy()
-        a = math.exp(-h / self.p.T_f)
-        self.filt = q + (self.filt - q) * a
 
 
 # --------------------------------------------------------------------------

@@ -4,7 +4,8 @@ pythonfmu 0.7 lists the outputs in <ModelStructure> without `dependencies`,
 which tells an importer "depends on every input" (FMI 2.0, 2.2.8). For the
 coupling FMUs we know better and a master that sorts by dependencies needs it:
 ServoMotors and HelixReference outputs are states (no feedthrough); a
-PidControllers output u[i]/e[i] depends on q_ref[i] and q[i] only.
+PidControllers output u[i] depends on q_ref[i], q[i], w[i] only, e[i] on
+q_ref[i], q[i].
 
 Usage: python postprocess_fmu.py FMU  (rewrites modelDescription.xml in place)
 """
@@ -22,7 +23,8 @@ def dependencies(model_name, outputs, index_of):
     for name in outputs:
         if model_name == "PidControllers":
             k = re.search(r"\[(\d+)\]", name).group(1)
-            deps[name] = [index_of[f"q_ref[{k}]"], index_of[f"q[{k}]"]]
+            deps[name] = [index_of[f"q_ref[{k}]"], index_of[f"q[{k}]"]] + (
+                [index_of[f"w[{k}]"]] if name.startswith("u") else [])
         else:
             deps[name] = []
     return deps

@@ -18,8 +18,9 @@ from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
 
 from drive_math import N_MOTORS, MotorParams, motor_matrices, zoh
 
-# Home motor angles of PcrInverse at p = (0, 0, 0.5), no load (default start).
-Q_HOME = [0.4] * N_MOTORS
+# Default start: the motor angles of PcrInverse at the home pose p = (0, 0, 0.5),
+# no rotation, no load (PACOMA defaults). A master sets q0 from PcrInverse.
+Q_HOME = [0.39495928570426] * N_MOTORS
 
 
 class ServoMotors(Fmi2Slave):
