@@ -232,18 +232,36 @@ def helix_pose(hp: HelixParams, t: float):
 # --------------------------------------------------------------------------
 # Predicted tracking error
 # --------------------------------------------------------------------------
-def predicted_error(m: MotorParams, c: PidParams, t, q_ref, tau_load):
+def predicted_error(m: MotorParams, c: PidParams, t, q_ref, tau_load, h: float = 0.0):
     """Quasi-steady joint tracking error e = q_ref - q implied by the gains.
 
-    At low frequency the loop (PID with derivative on the measurement, plant
-    K_vel/(s (tau s + 1))) is of type 2: a ramp is followed without error, an
-    acceleration costs e = (1 + K_vel Kd)/(K_vel Ki) * q_ref'' and a load that
-    changes at a rate tau' costs e = R/(N k_t Ki) * tau' (the load acts as an
-    input voltage R tau/(N k_t), which the integral term has to build up).
-    Arrays: t (n,), q_ref and tau_load (n, 6); derivatives by finite differences.
+    Plant K/(s (T s + 1)) from voltage to angle (K = K_vel, T = tau_mech plus
+    h/2 for the hold of a sampled controller, inductance neglected), control
+    u = Kp e + Ki/s e - Kd s q. The load torque acts as an input voltage
+    d = R tau_load/(N k_t). With P(s) = s^2 (T s + 1 + K Kd) + K Kp s + K Ki:
+
+        e = s^2 (T s + 1 + K Kd)/P r + s K/P d
+
+    The loop is of type 2: a ramp is followed without error, a constant load
+    costs none. Expanded in s (slow references), to the first two orders:
+
+        e = a2 r2 + a3 r3 + (d1 - (Kp/Ki) d2) / Ki
+        a2 = (1 + K Kd)/(K Ki),  a3 = T/(K Ki) - (1 + K Kd) Kp/(K Ki^2)
+
+    with r2, r3 the 2nd and 3rd time derivatives of q_ref and d1, d2 the 1st
+    and 2nd of d. Arrays: t (n,), q_ref and tau_load (n, 6); derivatives by
+    finite differences. Valid once the start transient has died out.
     """
     t = np.asarray(t)
-    acc = np.gradient(np.gradient(q_ref, t, axis=0), t, axis=0)
-    dtau = np.gradient(tau_load, t, axis=0)
-    K = m.K_vel
-    return (1 + K * c.Kd) / (K * c.Ki) * acc + m.R / (m.N * m.k_t * c.Ki) * dtau
+    K, Ki, Kp = m.K_vel, c.Ki, c.Kp
+    T = m.tau_mech + h / 2
+
+    def der(x):
+        return np.gradient(x, t, axis=0)
+
+    r2 = der(der(q_ref))
+    r3 = der(r2)
+    d = m.R * np.asarray(tau_load) / (m.N * m.k_t)
+    a2 = (1 + K * c.Kd) / (K * Ki)
+    a3 = T / (K * Ki) - (1 + K * c.Kd) * Kp / (K * Ki**2)
+    return a2 * r2 + a3 * r3 + (der(d) - Kp / Ki * der(der(d))) / Ki
