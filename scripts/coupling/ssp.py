@@ -3,7 +3,7 @@ fmpy.ssp.simulate_ssp (fmpy 0.3.32).
 
 Archive layout:
 
-    SystemStructure.ssd          the system: 5 components, 39 connections,
+    SystemStructure.ssd          the system: 5 components, 42 connections,
                                  parameter bindings inline, units
     resources/HelixReference.fmu, PcrInverse.fmu, PidControllers.fmu,
     resources/ServoMotors.fmu, PcrForward.fmu

@@ -1,0 +1,138 @@
+"""The PCR FMUs in a closed loop with pythonfmu motor and PID FMUs (issue 5),
+in the fast mode (4 ms steps, helix in 3 s): Python master, SSP file run by
+fmpy.ssp.simulate_ssp, and the C program.
+
+Needs target/fmu/{PcrForward,PcrInverse}.fmu (scripts/build_fmus.sh) and
+builds the coupling FMUs (scripts/build_coupling_fmus.sh) when missing.
+Run: "$(scripts/venv.sh)" -m pytest tests/python/test_coupling.py
+"""
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "scripts", "coupling"))
+
+from cosim import run_loop  # noqa: E402
+from drive_math import predicted_error  # noqa: E402
+from run import PAYLOAD, c_columns, fast_config, path_error, run_c, ssp_positions  # noqa: E402
+from ssp import run_ssp, write_ssp  # noqa: E402
+
+FMU_DIR = os.path.join(ROOT, "target", "fmu")
+COUPLING_FMUS = ("ServoMotors", "PidControllers", "HelixReference")
+
+
+@pytest.fixture(scope="module")
+def fmu_dir():
+    for m in ("PcrForward", "PcrInverse"):
+        if not os.path.exists(os.path.join(FMU_DIR, f"{m}.fmu")):
+            subprocess.run(["bash", os.path.join(ROOT, "scripts", "build_fmus.sh")], check=True)
+    env = dict(os.environ, PY=sys.executable)
+    subprocess.run(["bash", os.path.join(ROOT, "scripts", "build_coupling_fmus.sh")], check=True, env=env,
+                   stdout=subprocess.DEVNULL)
+    return FMU_DIR
+
+
+@pytest.fixture(scope="module")
+def runs(fmu_dir):
+    return {
+        "no load": run_loop(fast_config(fmu_dir)),
+        "payload": run_loop(fast_config(fmu_dir, payload=PAYLOAD)),
+    }
+
+
+def test_coupling_fmus_pass_fmpy_validation(fmu_dir):
+    from fmpy.validation import validate_fmu
+
+    for m in COUPLING_FMUS:
+        assert validate_fmu(os.path.join(fmu_dir, f"{m}.fmu")) == [], m
+
+
+def test_loop_tracks_the_helix_with_the_error_the_gains_imply(runs):
+    r = runs["no load"]
+    cfg = fast_config(FMU_DIR)
+    assert r["converged"].all()
+    e = r["q_ref"] - r["q"]
+    ep = predicted_error(cfg.motor, cfg.pid, r["t"], r["q_ref"], r["tau"], h=cfg.h)
+    moving = r["t"] > 0.2  # after the start transient
+    # The error follows the quasi-steady value of the type-2 loop ...
+    assert np.abs(e - ep)[moving].max() < 0.2 * np.abs(e).max()
+    assert 0.8 < np.abs(e).max() / np.abs(ep).max() < 1.2
+    # ... which is zero at rest: the integral takes the load.
+    assert np.abs(e[-1]).max() < 1e-6
+    # and the platform stays on the path to a few mm.
+    assert path_error(r).max() < 6e-3
+    assert path_error(r)[-1] < 1e-6
+
+
+def test_payload_raises_motor_torques_by_the_statics(runs):
+    r0, r5 = runs["no load"], runs["payload"]
+    assert r5["converged"].all()
+    rise_motor = r5["tau_m"] - r0["tau_m"]  # N k_t i_a
+    rise_statics = r5["tau_ref"] - r0["tau_ref"]  # PcrInverse at the reference pose
+    assert np.abs(rise_statics).max() > 0.3  # 5 N on 0.23 m cranks: a real rise
+    # At rest (end of the hold) the motors carry exactly the static torque.
+    hold = r0["t"] > r0["t"][-1] - 0.25
+    assert np.abs(rise_motor - rise_statics)[hold].max() < 1e-6
+    # While moving, inertia and tracking error change it by a few percent only.
+    moving = r0["t"] > 0.2
+    assert np.abs(rise_motor - rise_statics)[moving].max() < 0.05 * np.abs(rise_statics).max()
+
+
+@pytest.fixture(scope="module")
+def ssp_run(fmu_dir, tmp_path_factory):
+    path = str(tmp_path_factory.mktemp("ssp") / "PcrClosedLoop.ssp")
+    cfg = fast_config(fmu_dir)
+    write_ssp(path, cfg)
+    return path, run_ssp(path, cfg.h)
+
+
+def test_ssp_is_a_valid_archive_that_fmpy_reads(ssp_run):
+    from fmpy.ssp.ssd import find_components, read_ssd
+
+    path, _ = ssp_run
+    ssd = read_ssd(path, validate=True)  # schema validation
+    names = [c.name for c in find_components(ssd.system)]
+    assert names == ["reference", "inverse", "controllers", "motors", "forward"]
+    assert len(ssd.system.connections) == 42  # 6 pose + 6 x 6 joint signals
+
+
+def test_ssp_run_is_the_jacobi_master_and_agrees_with_gauss_seidel(fmu_dir, ssp_run, runs):
+    _, res = ssp_run
+    jac = run_loop(fast_config(fmu_dir, schedule="jacobi"))
+    n = min(len(res), len(jac["t"]))
+    # Same system, same schedule: equal to rounding and solver tolerance.
+    assert np.abs(ssp_positions(res)[:n] - jac["p"][:n]).max() < 1e-8
+    q_ssp = np.stack([res[f"motors.q[{k}]"] for k in range(1, 7)], axis=1)
+    assert np.abs(q_ssp[:n] - jac["q"][:n]).max() < 1e-8
+    # Against the Gauss-Seidel master: fmpy delays each connection by a step,
+    # so the platform lags by about a step: bound 2 v_max h.
+    gs = runs["no load"]
+    h = fast_config(fmu_dir).h
+    v_max = np.linalg.norm(np.gradient(gs["p_ref"], gs["t"], axis=0), axis=1).max()
+    d = np.linalg.norm(ssp_positions(res)[1:n] - gs["p"][1:n], axis=1)
+    assert d.max() < 2 * v_max * h
+    assert d[-1] < 1e-6  # both at rest at the end point
+
+
+def test_c_program_runs_green_and_matches_the_python_master(fmu_dir, runs, tmp_path):
+    import fmpy
+
+    gcc = shutil.which("gcc") or shutil.which("cc")
+    assert gcc, "a C compiler is needed"
+    exe = str(tmp_path / "coupled_loop")
+    include = os.path.join(os.path.dirname(fmpy.__file__), "c-code")
+    src = os.path.join(ROOT, "tests", "c", "coupled_loop.c")
+    subprocess.run([gcc, "-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-I", include, src, "-ldl", "-lm",
+                    "-o", exe], check=True)
+    cfg = fast_config(fmu_dir, payload=PAYLOAD)
+    proc, data = run_c(exe, fmu_dir, cfg, PAYLOAD[2])
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    r = runs["payload"]
+    assert len(data) == len(r["t"])
+    assert np.abs(c_columns(data, "p", 3) - r["p"]).max() < 1e-8
+    assert np.abs(c_columns(data, "tau_m", 6) - r["tau_m"]).max() < 1e-6
