@@ -14,6 +14,6 @@ fi
 bash "$root/scripts/build_coupling_fmus.sh" >/dev/null
 mkdir -p "$root/target/coupling"
 include="$("$PY" -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')"
-gcc -std=c11 -O2 -Wall -Wextra -I "$include" "$root/tests/c/coupled_loop.c" -ldl -lm \
+gcc -std=c11 -O2 -Wall -Wextra -I "$include" "$root/scripts/coupling/c/coupled_loop.c" -ldl -lm \
     -o "$root/target/coupling/coupled_loop"
 "$PY" "$root/scripts/coupling/run.py" --c-program "$root/target/coupling/coupled_loop" "$@"

@@ -126,7 +126,7 @@ def test_c_program_runs_green_and_matches_the_python_master(fmu_dir, runs, tmp_p
     assert gcc, "a C compiler is needed"
     exe = str(tmp_path / "coupled_loop")
     include = os.path.join(os.path.dirname(fmpy.__file__), "c-code")
-    src = os.path.join(ROOT, "tests", "c", "coupled_loop.c")
+    src = os.path.join(ROOT, "scripts", "coupling", "c", "coupled_loop.c")
     subprocess.run([gcc, "-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-I", include, src, "-ldl", "-lm",
                     "-o", exe], check=True)
     cfg = fast_config(fmu_dir, payload=PAYLOAD)
