@@ -252,7 +252,8 @@ def _jacobi(cfg, fmus, progress):
     outputs = {c: [] for c in ORDER}
     for (a, b) in CONNECTIONS:
         value[a] = value[b] = 0.0
-        outputs[a[0]].append(a[1]) if a[1] not in outputs[a[0]] else None
+        if a[1] not in outputs[a[0]]:
+            outputs[a[0]].append(a[1])
         inputs[b[0]].append(b[1])
     rec = {k: np.zeros((n, c)) for k, (_, _, c) in RECORD.items()}
     conv = np.zeros((n, 2), bool)

@@ -19,7 +19,7 @@ the motor it is a load torque: at rest ``N k_t i = tau`` (plus friction).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, asdict
+from dataclasses import dataclass, asdict
 
 import numpy as np
 
