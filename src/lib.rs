@@ -5,7 +5,7 @@
 //!
 //! Layers, each depending only on those above it:
 //! - [`model`]: parameters, layout, rotations (no solver, no FMI);
-//! - [`rod`]: one Cosserat rod and its RK4 integration with sensitivities;
+//! - [`rod`]: one Cosserat rod and its Runge-Kutta integration with sensitivities;
 //! - [`rigid`]: the rigid 6-RUS baseline;
 //! - [`solver`]: the 42-unknown shooting solver, forward and inverse;
 //! - `fmi`: the FMI 2.0 C ABI, model description and variable table.

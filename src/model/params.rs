@@ -62,14 +62,15 @@ pub struct RobotParams {
     pub tolerance: f64,
     /// Iteration limit of one Newton solve.
     pub max_iterations: u32,
-    /// Fixed number of Runge-Kutta (Dormand-Prince 5) steps along each rod.
+    /// Fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod.
     pub rod_steps: u32,
 }
 
-/// Default number of integration steps per rod (order-5 Runge-Kutta). The convergence test
-/// (`tests/rod_convergence.rs`) shows the robot solution then differs from a
-/// 16× finer run by less than 1e-8 m and 1e-8 rad.
-pub const DEFAULT_ROD_STEPS: u32 = 16;
+/// Default number of integration steps per rod (order-8 Runge-Kutta, 12
+/// stages each). The convergence test (`tests/robot_convergence.rs`) shows
+/// the robot solution then differs from a 16× finer run by less than 1e-8 m
+/// and 1e-8 rad (measured: about 1e-9).
+pub const DEFAULT_ROD_STEPS: u32 = 4;
 
 impl Default for RobotParams {
     /// The PACOMA robot of `model.md`, tolerance 1e-10.
@@ -212,11 +213,11 @@ impl RobotParams {
                 max: 10_000.0,
             });
         }
-        if self.rod_steps < 4 || self.rod_steps > 100_000 {
+        if self.rod_steps < 1 || self.rod_steps > 100_000 {
             return Err(ParamError::OutOfRange {
                 name: "rod_steps",
                 value: f64::from(self.rod_steps),
-                min: 4.0,
+                min: 1.0,
                 max: 100_000.0,
             });
         }

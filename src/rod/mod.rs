@@ -1,4 +1,4 @@
-//! One Cosserat rod: the ODE of `model.md` and its fixed-step RK4 integration
+//! One Cosserat rod: the ODE of `model.md` and its fixed-step Runge-Kutta integration
 //! with forward sensitivities (tangents).
 //!
 //! State along arc length `s ∈ [0, L]` (m): position `p` (world, m),

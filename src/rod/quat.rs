@@ -1,6 +1,6 @@
 //! Minimal quaternion arithmetic for the rod integrator (w, x, y, z).
 //!
-//! Kept separate from nalgebra's `UnitQuaternion` because the RK4 stages need
+//! Kept separate from nalgebra's `UnitQuaternion` because the Runge-Kutta stages need
 //! non-unit quaternions and the matrix formula used here is exact for any
 //! non-zero scale.
 

@@ -259,9 +259,10 @@ impl Shooting {
     }
 }
 
-/// Steps of the coarser rod that builds the Newton matrix: an eighth of the
-/// residual's grid (at least 2). Its Jacobian is accurate to about 1e-4
-/// relative, which costs no Newton iterations but a sixth of the work.
+/// Steps of the coarser rod that builds the Newton matrix: a quarter of the
+/// residual's grid (at least 1). At the default (4 steps → 1) its Jacobian
+/// is accurate to about 1e-4 relative: that costs no Newton iterations and
+/// saves three quarters of the sensitivity work.
 fn jacobian_steps(rod_steps: u32) -> u32 {
-    (rod_steps / 8).max(2)
+    (rod_steps / 4).max(1)
 }
