@@ -1,0 +1,232 @@
+//! Command-line arguments of `pcr` (clap derive) and their value parsers.
+//!
+//! Every vector argument is a comma-separated list of finite numbers in SI
+//! units (m, rad, N, N·m); a wrong count, a non-number or a NaN/inf is a
+//! usage error (exit code 2).
+
+use std::path::PathBuf;
+
+use clap::{ArgGroup, Args, Parser, Subcommand};
+
+const ABOUT: &str = "Statics of the 6-RUS parallel continuum robot (PACOMA) with Cosserat rods";
+
+const LONG_ABOUT: &str = "\
+Statics (kinetostatics) of the 6-RUS parallel continuum robot (PACOMA) with
+coupled Cosserat rods: inverse (pose + wrench -> motor angles) and forward
+(motor angles + wrench -> pose), tolerance 1e-10 by default.
+
+Units are SI: m, rad, N, N.m, kg. Angles are in radians.
+
+Frames: the world frame has z up, its origin at the centre of the base
+triangle (the motors lie in the plane z = 0); gravity is (0, 0, -9.81) m/s^2.
+The platform pose is the position p (m, world) of the platform origin and the
+orientation R = Rz(yaw) Ry(pitch) Rx(roll) (roll, pitch, yaw about the fixed
+world axes x, y, z: the ZYX convention). The external force F (N) and moment
+M (N.m) act on the platform at its origin, world frame; the platform weight
+m_platform * g is added to F.
+
+Output of a single solve: one JSON object whose keys are the FMU variable
+names:
+  q[6]        motor angles q1 of legs 1-6, rad
+  p[3]        platform position, m (world)
+  rpy[3]      platform roll, pitch, yaw (ZYX), rad
+  quat[4]     platform orientation, unit quaternion (w, x, y, z), w >= 0
+  tau[6]      motor torques about the motor axes, N.m
+  f_leg[6][3] force of leg i on the platform, N (world)
+  q_u[6][2]   universal-joint angles q2, q3 of leg i, rad
+  converged   true (a single solve that fails prints no JSON, see exit codes)
+  iterations  Newton iterations of the solve
+  residual_norm  max-norm of the final residual (mixed units m, N, N.m)
+  centerlines[6][N][3]  (with --centerlines) rod centre lines, m (world)
+
+Batch mode (ik --poses, fk --qs) writes CSV; see `pcr ik --help`.
+
+Exit codes: 0 success; 1 a solve did not converge (the reason on stderr; in
+batch mode after all rows are written); 2 bad arguments, robot file or input
+file (one line on stderr).";
+
+const BATCH_HELP: &str = "\
+Batch mode: the rows of the input CSV are solved in order, each warm-started
+from the last converged row (--cold: every row from the rigid-model guess).
+The CSV output on stdout has one row per input row and the columns
+  q[1]..q[6], p[1]..p[3], rpy[1]..rpy[3], quat[1]..quat[4], tau[1]..tau[6],
+  f_leg[1,1]..f_leg[6,3] (leg-major), q_u[1,1]..q_u[6,2],
+  converged, iterations, residual_norm
+(units as for the JSON output). Without wrench columns in the input, every
+row uses --force/--moment (default zero); with them, --force/--moment are not
+allowed.
+
+A row that does not converge is written with converged = 0 and, like the FMU
+that keeps its last good state, the values of the last converged row (NaN if
+no row has converged yet); iterations and residual_norm are those of the
+failed attempt (residual_norm NaN if unknown). The reason is printed on
+stderr, the later rows are still solved (warm from the last converged row),
+and the exit code is 1.
+
+Robot file (--robot FILE.json): a JSON object with any of the fields b, D, t,
+d, l1, L, r, E, nu, rho, kappa, m_platform, gravity, legacy_bcs, tolerance,
+max_iterations, rod_steps (SI units, defaults: PACOMA); unknown fields are an
+error. --platform-mass and --legacy-bcs override the file.";
+
+/// `pcr`: command line of the 6-RUS PCR statics solver.
+#[derive(Debug, Parser)]
+#[command(name = "pcr", version, about = ABOUT, long_about = LONG_ABOUT)]
+pub struct Cli {
+    /// The problem to solve.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The two problems.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Inverse statics: platform pose (+ wrench) -> motor angles.
+    #[command(after_long_help = BATCH_HELP)]
+    Ik(IkArgs),
+    /// Forward statics: motor angles (+ wrench) -> platform pose.
+    #[command(after_long_help = BATCH_HELP)]
+    Fk(FkArgs),
+}
+
+/// Arguments of `pcr ik`.
+#[derive(Debug, Args)]
+#[command(group(ArgGroup::new("input").required(true).args(["pose", "batch"])))]
+pub struct IkArgs {
+    /// Platform pose: position x,y,z (m, world) and roll,pitch,yaw (rad, ZYX).
+    #[arg(
+        long,
+        value_name = "X,Y,Z,ROLL,PITCH,YAW",
+        value_parser = parse_vec::<6>,
+        allow_hyphen_values = true
+    )]
+    pub pose: Option<[f64; 6]>,
+    /// Batch: CSV with header x,y,z,roll,pitch,yaw[,fx,fy,fz,mx,my,mz].
+    #[arg(long = "poses", id = "batch", value_name = "FILE.csv")]
+    pub poses: Option<PathBuf>,
+    /// Options shared with `fk`.
+    #[command(flatten)]
+    pub common: Common,
+}
+
+/// Arguments of `pcr fk`.
+#[derive(Debug, Args)]
+#[command(group(ArgGroup::new("input").required(true).args(["q", "batch"])))]
+pub struct FkArgs {
+    /// Motor angles q1 of legs 1-6, rad (q1 = 0: crank horizontal, outwards).
+    #[arg(
+        long,
+        value_name = "Q1,...,Q6",
+        value_parser = parse_vec::<6>,
+        allow_hyphen_values = true
+    )]
+    pub q: Option<[f64; 6]>,
+    /// Batch: CSV with header q1,q2,q3,q4,q5,q6[,fx,fy,fz,mx,my,mz].
+    #[arg(long = "qs", id = "batch", value_name = "FILE.csv")]
+    pub qs: Option<PathBuf>,
+    /// Options shared with `ik`.
+    #[command(flatten)]
+    pub common: Common,
+}
+
+/// Options of both problems.
+#[derive(Debug, Args)]
+pub struct Common {
+    /// External force F on the platform at its origin, N (world) [default: 0,0,0].
+    #[arg(
+        long,
+        value_name = "FX,FY,FZ",
+        value_parser = parse_vec::<3>,
+        allow_hyphen_values = true
+    )]
+    pub force: Option<[f64; 3]>,
+    /// External moment M on the platform, N.m (world) [default: 0,0,0].
+    #[arg(
+        long,
+        value_name = "MX,MY,MZ",
+        value_parser = parse_vec::<3>,
+        allow_hyphen_values = true
+    )]
+    pub moment: Option<[f64; 3]>,
+    /// Platform mass m_platform, kg, acting at the platform origin (overrides --robot).
+    #[arg(long, value_name = "KG", value_parser = parse_number, allow_hyphen_values = true)]
+    pub platform_mass: Option<f64>,
+    /// Use the authors' script boundary conditions (model.md; overrides --robot).
+    #[arg(long)]
+    pub legacy_bcs: bool,
+    /// Robot parameters as JSON (field names of model.md; missing fields: PACOMA defaults).
+    #[arg(long, value_name = "FILE.json")]
+    pub robot: Option<PathBuf>,
+    /// Batch only: solve every row cold (from the rigid-model guess), no warm start.
+    #[arg(long)]
+    pub cold: bool,
+    /// Single solve only: add the rods' centre lines (6 x N x 3, m, world) as `centerlines`.
+    #[arg(long, conflicts_with = "batch")]
+    pub centerlines: bool,
+    /// Single solve only: pretty-print the JSON.
+    #[arg(long, conflicts_with = "batch")]
+    pub pretty: bool,
+}
+
+/// Parse `N` comma-separated finite numbers, e.g. `0,0,0.5,0,0,0`.
+pub fn parse_vec<const N: usize>(s: &str) -> Result<[f64; N], String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != N {
+        return Err(format!(
+            "expected {N} comma-separated numbers, got {}",
+            parts.len()
+        ));
+    }
+    let mut out = [0.0; N];
+    for (slot, part) in out.iter_mut().zip(parts) {
+        *slot = parse_number(part)?;
+    }
+    Ok(out)
+}
+
+/// Parse one finite number (surrounding blanks allowed).
+pub fn parse_number(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    match t.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(format!("`{t}` is not finite")),
+        Err(_) => Err(format!("`{t}` is not a number")),
+    }
+}
+
+/// A clap error as one line: the message part, its lines joined (the usage
+/// and tip paragraphs are left out).
+pub fn one_line(err: &clap::Error) -> String {
+    let text = err.to_string();
+    let head = text.split("\n\n").next().unwrap_or("");
+    let line = head
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ");
+    if line.is_empty() {
+        "error: invalid arguments (see pcr --help)".to_owned()
+    } else {
+        line
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn cli_definition_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn vectors_need_the_right_count_and_finite_numbers() {
+        assert_eq!(parse_vec::<3>("1, -2,3e-1"), Ok([1.0, -2.0, 0.3]));
+        assert!(parse_vec::<3>("1,2").is_err());
+        assert!(parse_vec::<3>("1,2,x").is_err());
+        assert!(parse_vec::<3>("1,2,NaN").is_err());
+        assert!(parse_vec::<3>("1,2,inf").is_err());
+    }
+}

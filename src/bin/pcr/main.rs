@@ -1,0 +1,121 @@
+//! `pcr`: command line of the 6-RUS parallel continuum robot statics.
+//!
+//! `pcr ik --pose x,y,z,roll,pitch,yaw` and `pcr fk --q q1,...,q6` print the
+//! solution as JSON with the FMU variable names; `--poses FILE.csv` and
+//! `--qs FILE.csv` solve a CSV of rows (warm-started) and write CSV. Units
+//! SI (m, rad, N, N·m, kg), world frame; see `pcr --help`. Exit codes: 0
+//! success, 1 a solve failed, 2 bad arguments or input.
+
+mod args;
+mod batch;
+mod output;
+mod problem;
+
+use std::io::Write;
+use std::process::ExitCode;
+
+use clap::error::ErrorKind;
+use clap::Parser;
+use pcr_fmu::{ForwardSolver, InverseSolver};
+
+use args::{Cli, Command, Common};
+use output::Outputs;
+use problem::{Failure, Solver};
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_exit(&e),
+    };
+    match run(cli) {
+        Ok(code) => code,
+        Err(f) => {
+            eprintln!("error: {f}");
+            f.exit_code()
+        }
+    }
+}
+
+/// Help and version go to stdout with exit code 0; any other parse error is
+/// one line on stderr with exit code 2.
+fn clap_exit(e: &clap::Error) -> ExitCode {
+    match e.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+            let _ = e.print();
+            ExitCode::SUCCESS
+        }
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            eprintln!("error: a subcommand is required: `pcr ik` or `pcr fk` (see pcr --help)");
+            ExitCode::from(2)
+        }
+        _ => {
+            eprintln!("{}", args::one_line(e));
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<ExitCode, Failure> {
+    let (single, batch_file, common, columns) = match &cli.command {
+        Command::Ik(a) => (a.pose, a.poses.as_deref(), &a.common, &batch::POSE_COLUMNS),
+        Command::Fk(a) => (a.q, a.qs.as_deref(), &a.common, &batch::Q_COLUMNS),
+    };
+    if common.cold && batch_file.is_none() {
+        return Err(Failure::Usage(
+            "--cold applies to batch mode only (--poses/--qs); a single solve is always cold"
+                .into(),
+        ));
+    }
+    let robot = problem::robot(common)?;
+    let wrench = problem::wrench(common);
+    let mut solver = match &cli.command {
+        Command::Ik(_) => Solver::Inverse(InverseSolver::new(robot)),
+        Command::Fk(_) => Solver::Forward(ForwardSolver::new(robot)),
+    };
+    if let Some(path) = batch_file {
+        let given = common.force.is_some() || common.moment.is_some();
+        let rows = batch::read(path, columns, wrench, given)?;
+        let stdout = std::io::stdout().lock();
+        let failed = batch::run(&mut solver, &rows, common.cold, stdout)?;
+        if failed > 0 {
+            eprintln!(
+                "pcr {}: {failed} of {} rows did not converge",
+                solver.name(),
+                rows.len()
+            );
+            return Ok(ExitCode::from(1));
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    // clap's required group guarantees one of the two inputs.
+    let input = single.ok_or_else(|| Failure::Usage("no input given".into()))?;
+    single_solve(&mut solver, &input, &wrench, common)
+}
+
+fn single_solve(
+    solver: &mut Solver,
+    input: &[f64; 6],
+    wrench: &pcr_fmu::Wrench,
+    common: &Common,
+) -> Result<ExitCode, Failure> {
+    let name = solver.name();
+    let robot = solver.robot().clone();
+    let sol = *solver
+        .solve(input, wrench, true)
+        .map_err(|e| Failure::solve(name, e))?;
+    let mut out = Outputs::of(&sol);
+    if common.centerlines {
+        out = out.with_centerlines(&sol, &robot);
+    }
+    let json = if common.pretty {
+        serde_json::to_string_pretty(&out)
+    } else {
+        serde_json::to_string(&out)
+    }
+    .map_err(|e| Failure::Run(format!("serialising the output: {e}")))?;
+    let mut stdout = std::io::stdout().lock();
+    writeln!(stdout, "{json}")
+        .and_then(|()| stdout.flush())
+        .map_err(|e| Failure::Run(format!("writing stdout: {e}")))?;
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,191 @@
+//! The outputs of one solve under the FMU variable names
+//! (`fmu-interface.md`): as a JSON object (single solve) or as one CSV row
+//! with FMI structured column names, 1-based (batch mode).
+
+use pcr_fmu::{Robot, Solution, LEGS};
+use serde::Serialize;
+
+/// Outputs of one solve, SI units, world frame. Field order = JSON key order
+/// = CSV column order.
+#[derive(Debug, Clone, Serialize)]
+pub struct Outputs {
+    /// Motor angles q1 of legs 1–6, rad.
+    pub q: [f64; LEGS],
+    /// Platform position, m.
+    pub p: [f64; 3],
+    /// Platform roll, pitch, yaw (ZYX), rad.
+    pub rpy: [f64; 3],
+    /// Platform orientation, unit quaternion (w, x, y, z).
+    pub quat: [f64; 4],
+    /// Motor torques about the motor axes, N·m.
+    pub tau: [f64; LEGS],
+    /// Force of leg i on the platform, N.
+    pub f_leg: [[f64; 3]; LEGS],
+    /// Universal-joint angles q2, q3 of leg i, rad.
+    pub q_u: [[f64; 2]; LEGS],
+    /// The solve met the tolerance.
+    pub converged: bool,
+    /// Newton iterations of the solve.
+    pub iterations: u32,
+    /// Max-norm of the final residual (mixed units m, N, N·m).
+    pub residual_norm: f64,
+    /// Rod centre lines, `[leg][point][xyz]`, m (only on request).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub centerlines: Option<Vec<Vec<[f64; 3]>>>,
+}
+
+impl Outputs {
+    /// Outputs of a converged solution.
+    pub fn of(sol: &Solution) -> Self {
+        let p = sol.pose.position;
+        let rpy = sol.rpy();
+        Self {
+            q: unsigned_zero(sol.q),
+            p: unsigned_zero([p.x, p.y, p.z]),
+            rpy: unsigned_zero([rpy.x, rpy.y, rpy.z]),
+            quat: unsigned_zero(sol.quat()),
+            tau: unsigned_zero(sol.tau),
+            f_leg: sol.f_leg.map(|f| unsigned_zero([f.x, f.y, f.z])),
+            q_u: sol.q_u.map(unsigned_zero),
+            converged: true,
+            iterations: sol.iterations,
+            residual_norm: sol.residual_norm,
+            centerlines: None,
+        }
+    }
+
+    /// Outputs of a failed solve: the values of `last_good` (NaN without
+    /// one), `converged = false`, and the failed attempt's diagnostics.
+    pub fn failed(last_good: Option<&Solution>, iterations: u32, residual_norm: f64) -> Self {
+        let mut out = match last_good {
+            Some(sol) => Self::of(sol),
+            None => Self::nan(),
+        };
+        out.converged = false;
+        out.iterations = iterations;
+        out.residual_norm = residual_norm;
+        out
+    }
+
+    fn nan() -> Self {
+        let n = f64::NAN;
+        Self {
+            q: [n; LEGS],
+            p: [n; 3],
+            rpy: [n; 3],
+            quat: [n; 4],
+            tau: [n; LEGS],
+            f_leg: [[n; 3]; LEGS],
+            q_u: [[n; 2]; LEGS],
+            converged: false,
+            iterations: 0,
+            residual_norm: n,
+            centerlines: None,
+        }
+    }
+
+    /// Add the six rods' centre lines of `sol` (m, world).
+    pub fn with_centerlines(mut self, sol: &Solution, robot: &Robot) -> Self {
+        let lines = sol.centerlines(robot);
+        self.centerlines = Some(
+            lines
+                .iter()
+                .map(|l| l.iter().map(|p| [p.x, p.y, p.z]).collect())
+                .collect(),
+        );
+        self
+    }
+
+    /// CSV column names: `q[1]`..`q[6]`, `p[1]`.., `rpy[1]`.., `quat[1]`..,
+    /// `tau[1]`.., `f_leg[1,1]`..`f_leg[6,3]`, `q_u[1,1]`..`q_u[6,2]`,
+    /// `converged`, `iterations`, `residual_norm`.
+    pub fn csv_header() -> Vec<String> {
+        let mut h = Vec::with_capacity(COLUMNS);
+        let vector = |h: &mut Vec<String>, name: &str, n: usize| {
+            h.extend((1..=n).map(|i| format!("{name}[{i}]")));
+        };
+        let matrix = |h: &mut Vec<String>, name: &str, cols: usize| {
+            for i in 1..=LEGS {
+                h.extend((1..=cols).map(|j| format!("{name}[{i},{j}]")));
+            }
+        };
+        vector(&mut h, "q", LEGS);
+        vector(&mut h, "p", 3);
+        vector(&mut h, "rpy", 3);
+        vector(&mut h, "quat", 4);
+        vector(&mut h, "tau", LEGS);
+        matrix(&mut h, "f_leg", 3);
+        matrix(&mut h, "q_u", 2);
+        h.extend(["converged", "iterations", "residual_norm"].map(String::from));
+        h
+    }
+
+    /// The CSV row matching [`Outputs::csv_header`]; `converged` is 1 or 0,
+    /// numbers are written so that they parse back to the same f64.
+    pub fn csv_record(&self) -> Vec<String> {
+        let mut r: Vec<String> = Vec::with_capacity(COLUMNS);
+        let nums = self
+            .q
+            .iter()
+            .chain(&self.p)
+            .chain(&self.rpy)
+            .chain(&self.quat)
+            .chain(&self.tau)
+            .chain(self.f_leg.iter().flatten())
+            .chain(self.q_u.iter().flatten());
+        r.extend(nums.map(|x| number(*x)));
+        r.push(if self.converged { "1" } else { "0" }.to_owned());
+        r.push(self.iterations.to_string());
+        r.push(number(self.residual_norm));
+        r
+    }
+}
+
+/// The values with `-0` turned into `0` (cosmetic; `x + 0.0` changes nothing else).
+fn unsigned_zero<const N: usize>(a: [f64; N]) -> [f64; N] {
+    a.map(|x| x + 0.0)
+}
+
+/// Number of CSV columns.
+const COLUMNS: usize = 6 + 3 + 3 + 4 + 6 + 18 + 12 + 3;
+
+/// Shortest round-trip decimal of `x`; exponent form for very small or large
+/// magnitudes, `NaN` for NaN.
+fn number(x: f64) -> String {
+    let x = x + 0.0; // -0 -> 0
+    let a = x.abs();
+    if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn header_and_record_have_the_same_width() {
+        let out = Outputs::nan();
+        assert_eq!(Outputs::csv_header().len(), COLUMNS);
+        assert_eq!(out.csv_record().len(), COLUMNS);
+        assert_eq!(Outputs::csv_header()[24], "f_leg[1,3]");
+    }
+
+    #[test]
+    fn numbers_round_trip() {
+        for x in [
+            0.0,
+            1.0,
+            -0.48785652,
+            1e-12,
+            3.5e-7,
+            1e20,
+            f64::MIN_POSITIVE,
+        ] {
+            assert_eq!(number(x).parse::<f64>().unwrap(), x, "{}", number(x));
+        }
+        assert_eq!(number(f64::NAN), "NaN");
+    }
+}

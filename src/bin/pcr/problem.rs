@@ -1,0 +1,149 @@
+//! The robot, the wrench and the solver of one `pcr` run, built from the
+//! common options; errors mapped to the exit codes.
+
+use std::fmt;
+use std::path::Path;
+use std::process::ExitCode;
+
+use nalgebra::Vector3;
+use pcr_fmu::{
+    ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Solution, SolveError, Wrench,
+};
+
+use crate::args::Common;
+
+/// Why a run failed, with its exit code.
+#[derive(Debug)]
+pub enum Failure {
+    /// Bad arguments, robot file or input file: exit code 2.
+    Usage(String),
+    /// A solve failed, or stdout could not be written: exit code 1.
+    Run(String),
+}
+
+impl Failure {
+    /// Exit code: 2 for usage errors, 1 otherwise.
+    pub fn exit_code(&self) -> ExitCode {
+        match self {
+            Failure::Usage(_) => ExitCode::from(2),
+            Failure::Run(_) => ExitCode::from(1),
+        }
+    }
+
+    /// A failed solve: bad inputs or parameters are usage errors, the rest
+    /// (no convergence, singular Jacobian, no initial guess) run errors.
+    pub fn solve(what: &str, e: SolveError) -> Self {
+        match e {
+            SolveError::NonFiniteInput { .. } | SolveError::Params(_) => {
+                Failure::Usage(format!("{what}: {e}"))
+            }
+            _ => Failure::Run(format!("{what} failed: {e}")),
+        }
+    }
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Failure::Usage(m) | Failure::Run(m) => f.write_str(m),
+        }
+    }
+}
+
+/// Iterations and residual max-norm of a failed solve (0 / NaN when the
+/// error does not carry them).
+pub fn failure_diagnostics(e: &SolveError) -> (u32, f64) {
+    match *e {
+        SolveError::NotConverged {
+            iterations,
+            residual,
+        } => (iterations, residual),
+        SolveError::Singular { iteration } => (iteration, f64::NAN),
+        _ => (0, f64::NAN),
+    }
+}
+
+/// Robot parameters from `--robot` (or the PACOMA defaults), with
+/// `--platform-mass` and `--legacy-bcs` applied, validated.
+pub fn robot(common: &Common) -> Result<Robot, Failure> {
+    let mut params = match &common.robot {
+        Some(path) => read_params(path)?,
+        None => RobotParams::default(),
+    };
+    if let Some(m) = common.platform_mass {
+        params.platform_mass = m;
+    }
+    if common.legacy_bcs {
+        params.legacy_bcs = true;
+    }
+    Robot::new(params).map_err(|e| Failure::Usage(format!("invalid robot parameters: {e}")))
+}
+
+fn read_params(path: &Path) -> Result<RobotParams, Failure> {
+    let shown = path.display();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Failure::Usage(format!("cannot read --robot {shown}: {e}")))?;
+    serde_json::from_str(&text).map_err(|e| Failure::Usage(format!("--robot {shown}: {e}")))
+}
+
+/// The wrench of `--force` and `--moment` (N, N·m, world), zero if absent.
+pub fn wrench(common: &Common) -> Wrench {
+    let v = |a: Option<[f64; 3]>| Vector3::from(a.unwrap_or([0.0; 3]));
+    Wrench::new(v(common.force), v(common.moment))
+}
+
+/// Which problem, with its stateful solver.
+pub enum Solver {
+    /// Inputs: `x, y, z` (m), `roll, pitch, yaw` (rad, ZYX).
+    Inverse(InverseSolver),
+    /// Inputs: motor angles `q1..q6` (rad).
+    Forward(ForwardSolver),
+}
+
+impl Solver {
+    /// Short name for messages: `ik` or `fk`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Solver::Inverse(_) => "ik",
+            Solver::Forward(_) => "fk",
+        }
+    }
+
+    /// The robot being solved.
+    pub fn robot(&self) -> &Robot {
+        match self {
+            Solver::Inverse(s) => s.robot(),
+            Solver::Forward(s) => s.robot(),
+        }
+    }
+
+    /// Solve for the six inputs under `wrench`: warm from the last converged
+    /// solve, or cold (rigid-model guess) if `cold`.
+    pub fn solve(
+        &mut self,
+        input: &[f64; 6],
+        wrench: &Wrench,
+        cold: bool,
+    ) -> Result<&Solution, SolveError> {
+        match self {
+            Solver::Inverse(s) => {
+                let pose = Pose::from_rpy(
+                    Vector3::new(input[0], input[1], input[2]),
+                    Vector3::new(input[3], input[4], input[5]),
+                );
+                if cold {
+                    s.solve_cold(&pose, wrench)
+                } else {
+                    s.solve(&pose, wrench)
+                }
+            }
+            Solver::Forward(s) => {
+                if cold {
+                    s.solve_cold(input, wrench)
+                } else {
+                    s.solve(input, wrench)
+                }
+            }
+        }
+    }
+}
