@@ -1,1 +1,160 @@
-fn main() {}
+//! Solver benchmarks (criterion), one thread:
+//! - warm-started IK and FK along the paper's helix: radius 0.25 m, z from
+//!   0.4 to 0.55 m over one turn, zero orientation, 500 steps of about 3 mm;
+//!   FK takes the IK motor angles, without load and with F = (0, 0, -5) N.
+//!   One iteration is the 500 solves, so criterion's throughput
+//!   (elem/s) is solves per second and time / 500 is the time per solve;
+//! - cold IK and cold FK at the home pose (rigid-model guess);
+//! - one rod integration at the default step count, without and with six
+//!   tangent directions.
+//!
+//! Run with `cargo bench --bench solver`; measurement times are short so the
+//! whole run takes about a minute.
+
+use std::f64::consts::PI;
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion, SamplingMode, Throughput};
+use nalgebra::Vector3;
+use pcr_fmu::rod::{Rod, RodTangent};
+use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Wrench, LEGS};
+
+/// Solves per helix run.
+const HELIX_STEPS: usize = 500;
+
+fn robot() -> Robot {
+    Robot::new(RobotParams::default()).expect("default robot")
+}
+
+/// The helix at `HELIX_STEPS + 1` points: point 0 is the warm start, the
+/// benchmark solves points 1..=HELIX_STEPS.
+fn helix() -> Vec<Pose> {
+    (0..=HELIX_STEPS)
+        .map(|k| {
+            let t = k as f64 / HELIX_STEPS as f64;
+            let a = 2.0 * PI * t;
+            Pose::from_rpy(
+                Vector3::new(0.25 * a.cos(), 0.25 * a.sin(), 0.4 + 0.15 * t),
+                Vector3::zeros(),
+            )
+        })
+        .collect()
+}
+
+/// IK motor angles along the helix (unloaded), rad.
+fn helix_motor_angles(poses: &[Pose]) -> Vec<[f64; LEGS]> {
+    let mut ik = InverseSolver::new(robot());
+    poses
+        .iter()
+        .map(|p| ik.solve(p, &Wrench::default()).expect("helix IK").q)
+        .collect()
+}
+
+fn helix_benches(c: &mut Criterion) {
+    let poses = helix();
+    let qs = helix_motor_angles(&poses);
+    let none = Wrench::default();
+    let load = Wrench::new(Vector3::new(0.0, 0.0, -5.0), Vector3::zeros());
+
+    let mut g = c.benchmark_group("helix_warm");
+    g.sampling_mode(SamplingMode::Flat)
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3))
+        .throughput(Throughput::Elements(HELIX_STEPS as u64));
+
+    let mut ik0 = InverseSolver::new(robot());
+    ik0.solve(&poses[0], &none).expect("IK at the helix start");
+    g.bench_function("ik_500", |b| {
+        b.iter_batched(
+            || ik0.clone(),
+            |mut ik| {
+                for p in &poses[1..] {
+                    black_box(ik.solve(p, &none).expect("warm IK").q);
+                }
+                ik
+            },
+            BatchSize::PerIteration,
+        )
+    });
+
+    for (name, wrench) in [("fk_500", none), ("fk_500_load_5N", load)] {
+        let mut fk0 = ForwardSolver::new(robot());
+        fk0.solve(&qs[0], &wrench).expect("FK at the helix start");
+        g.bench_function(name, |b| {
+            b.iter_batched(
+                || fk0.clone(),
+                |mut fk| {
+                    for q in &qs[1..] {
+                        black_box(fk.solve(q, &wrench).expect("warm FK").pose);
+                    }
+                    fk
+                },
+                BatchSize::PerIteration,
+            )
+        });
+    }
+    g.finish();
+}
+
+fn cold_benches(c: &mut Criterion) {
+    let home = Pose::home();
+    let none = Wrench::default();
+    let mut ik = InverseSolver::new(robot());
+    let q_home = ik.solve_cold(&home, &none).expect("home IK").q;
+    let mut fk = ForwardSolver::new(robot());
+
+    let mut g = c.benchmark_group("cold_home");
+    g.sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
+    g.bench_function("ik", |b| {
+        b.iter(|| black_box(ik.solve_cold(black_box(&home), &none).expect("cold IK").q))
+    });
+    g.bench_function("fk", |b| {
+        b.iter(|| {
+            black_box(
+                fk.solve_cold(black_box(&q_home), &none)
+                    .expect("cold FK")
+                    .pose,
+            )
+        })
+    });
+    g.finish();
+}
+
+fn rod_benches(c: &mut Criterion) {
+    let robot = robot();
+    let mut ik = InverseSolver::new(robot.clone());
+    let sol = ik
+        .solve(&Pose::home(), &Wrench::default())
+        .expect("home IK");
+    let base = sol.legs()[0].base_state(&robot, 0);
+    let rod = Rod::of_robot(&robot);
+    let unit = |k: usize| Vector3::from_fn(|i, _| if i == k % 3 { 1.0 } else { 0.0 });
+    let dirs: [RodTangent; 6] = std::array::from_fn(|k| RodTangent {
+        dn: if k < 3 { unit(k) } else { Vector3::zeros() },
+        theta: if k >= 3 { unit(k) } else { Vector3::zeros() },
+        ..RodTangent::default()
+    });
+
+    let mut g = c.benchmark_group(format!("rod_{}_steps", robot.params().rod_steps));
+    g.sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
+    g.bench_function("integrate", |b| {
+        b.iter(|| black_box(rod.integrate(black_box(&base))))
+    });
+    g.bench_function("integrate_with_6_tangents", |b| {
+        b.iter(|| {
+            let mut d = dirs;
+            let tip = rod.integrate_with_tangents(black_box(&base), &mut d);
+            black_box((tip, d))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, helix_benches, cold_benches, rod_benches);
+criterion_main!(benches);
