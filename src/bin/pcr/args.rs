@@ -41,8 +41,13 @@ names:
 
 Batch mode (ik --poses, fk --qs) writes CSV; see `pcr ik --help`.
 
+Examples:
+  pcr ik --pose 0,0,0.5,0.1745,0,0 --legacy-bcs
+  pcr fk --q 0.39,0.39,0.39,0.39,0.39,0.39 --force=0,0,-5 --pretty
+  pcr ik --poses path.csv > solution.csv
+
 Exit codes: 0 success; 1 a solve did not converge (the reason on stderr; in
-batch mode after all rows are written); 2 bad arguments, robot file or input
+batch mode after all rows are written) or stdout could not be written; 2 bad arguments, robot file or input
 file (one line on stderr).";
 
 const BATCH_HELP: &str = "\
@@ -52,7 +57,9 @@ The CSV output on stdout has one row per input row and the columns
   q[1]..q[6], p[1]..p[3], rpy[1]..rpy[3], quat[1]..quat[4], tau[1]..tau[6],
   f_leg[1,1]..f_leg[6,3] (leg-major), q_u[1,1]..q_u[6,2],
   converged, iterations, residual_norm
-(units as for the JSON output). Without wrench columns in the input, every
+(units as for the JSON output; names containing a comma are quoted, as CSV
+requires). The optional wrench columns fx,fy,fz (N) and mx,my,mz (N.m) are
+world-frame, at the platform origin. Without wrench columns in the input, every
 row uses --force/--moment (default zero); with them, --force/--moment are not
 allowed.
 

@@ -109,7 +109,10 @@ pub fn run(
     cold: bool,
     out: impl Write,
 ) -> Result<usize, Failure> {
-    let io = |e: csv::Error| Failure::Run(format!("writing stdout: {e}"));
+    let io = |e: csv::Error| match e.into_kind() {
+        csv::ErrorKind::Io(e) => Failure::from(e),
+        other => Failure::Run(format!("writing stdout: {other:?}")),
+    };
     let mut writer = csv::Writer::from_writer(out);
     writer.write_record(Outputs::csv_header()).map_err(io)?;
     let mut last_good: Option<Solution> = None;
@@ -135,8 +138,6 @@ pub fn run(
         };
         writer.write_record(outputs.csv_record()).map_err(io)?;
     }
-    writer
-        .flush()
-        .map_err(|e| Failure::Run(format!("writing stdout: {e}")))?;
+    writer.flush()?;
     Ok(failed)
 }

@@ -30,7 +30,9 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(code) => code,
         Err(f) => {
-            eprintln!("error: {f}");
+            if !matches!(f, Failure::Closed) {
+                eprintln!("error: {f}");
+            }
             f.exit_code()
         }
     }
@@ -114,8 +116,6 @@ fn single_solve(
     }
     .map_err(|e| Failure::Run(format!("serialising the output: {e}")))?;
     let mut stdout = std::io::stdout().lock();
-    writeln!(stdout, "{json}")
-        .and_then(|()| stdout.flush())
-        .map_err(|e| Failure::Run(format!("writing stdout: {e}")))?;
+    writeln!(stdout, "{json}").and_then(|()| stdout.flush())?;
     Ok(ExitCode::SUCCESS)
 }

@@ -19,6 +19,8 @@ pub enum Failure {
     Usage(String),
     /// A solve failed, or stdout could not be written: exit code 1.
     Run(String),
+    /// The reader closed stdout (e.g. `pcr ... | head`): exit code 1, no message.
+    Closed,
 }
 
 impl Failure {
@@ -26,7 +28,7 @@ impl Failure {
     pub fn exit_code(&self) -> ExitCode {
         match self {
             Failure::Usage(_) => ExitCode::from(2),
-            Failure::Run(_) => ExitCode::from(1),
+            Failure::Run(_) | Failure::Closed => ExitCode::from(1),
         }
     }
 
@@ -42,10 +44,22 @@ impl Failure {
     }
 }
 
+impl From<std::io::Error> for Failure {
+    /// A failed write to stdout.
+    fn from(e: std::io::Error) -> Self {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            Failure::Closed
+        } else {
+            Failure::Run(format!("writing stdout: {e}"))
+        }
+    }
+}
+
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Failure::Usage(m) | Failure::Run(m) => f.write_str(m),
+            Failure::Closed => f.write_str("stdout closed"),
         }
     }
 }
