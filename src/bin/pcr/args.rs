@@ -107,7 +107,7 @@ pub struct IkArgs {
         allow_hyphen_values = true
     )]
     pub pose: Option<[f64; 6]>,
-    /// Batch: CSV with header x,y,z,roll,pitch,yaw[,fx,fy,fz,mx,my,mz].
+    /// Batch: CSV with header x,y,z,roll,pitch,yaw, optionally then fx,fy,fz,mx,my,mz.
     #[arg(long = "poses", id = "batch", value_name = "FILE.csv")]
     pub poses: Option<PathBuf>,
     /// Options shared with `fk`.
@@ -127,7 +127,7 @@ pub struct FkArgs {
         allow_hyphen_values = true
     )]
     pub q: Option<[f64; 6]>,
-    /// Batch: CSV with header q1,q2,q3,q4,q5,q6[,fx,fy,fz,mx,my,mz].
+    /// Batch: CSV with header q1,q2,q3,q4,q5,q6, optionally then fx,fy,fz,mx,my,mz.
     #[arg(long = "qs", id = "batch", value_name = "FILE.csv")]
     pub qs: Option<PathBuf>,
     /// Options shared with `ik`.
