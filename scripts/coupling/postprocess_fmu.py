@@ -9,6 +9,7 @@ q_ref[i], q[i].
 
 Usage: python postprocess_fmu.py FMU  (rewrites modelDescription.xml in place)
 """
+import os
 import re
 import shutil
 import sys
@@ -56,6 +57,7 @@ def main(path):
         for n, data in items.items():
             z.writestr(n, data)
     shutil.move(tmp.name, path)
+    os.chmod(path, 0o644)
 
 
 if __name__ == "__main__":

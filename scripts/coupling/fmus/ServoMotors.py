@@ -20,7 +20,7 @@ from drive_math import N_MOTORS, MotorParams, motor_matrices, zoh
 
 # Default start: the motor angles of PcrInverse at the home pose p = (0, 0, 0.5),
 # no rotation, no load (PACOMA defaults). A master sets q0 from PcrInverse.
-Q_HOME = [0.39495928570426] * N_MOTORS
+Q_HOME = [0.3949593287118365] * N_MOTORS
 
 
 class ServoMotors(Fmi2Slave):
