@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Build and run the C examples of the PCR FMUs (issue 3), with gcc
+# -Wall -Wextra -Werror against the FMI 2.0 headers that ship with fmpy:
+#   cosim_dlopen  dlopen of the unpacked FMUs' binaries/linux64/<id>.so,
+#                 full co-simulation life cycle of PcrInverse + PcrForward;
+#   link_direct   linked with -lpcr_fmu (target/release/libpcr_fmu.so).
+# Both also run under valgrind memcheck when valgrind is installed.
+# Builds the FMUs (scripts/build_fmus.sh) if they are missing or stale.
+# Usage: tests/c/run.sh        Last line: "C: N passed, M failed".
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+root="$(pwd)"
+
+fmus=(target/fmu/PcrInverse.fmu target/fmu/PcrForward.fmu target/release/libpcr_fmu.so)
+stale=0
+for f in "${fmus[@]}"; do
+  if [ ! -f "$f" ] || [ -n "$(find src modelDescription Cargo.toml Cargo.lock -newer "$f" -print -quit)" ]; then
+    stale=1
+  fi
+done
+if [ "$stale" = 1 ]; then
+  scripts/build_fmus.sh >/dev/null
+fi
+
+PY="$(scripts/venv.sh)"
+inc="$("$PY" -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+
+for m in PcrInverse PcrForward; do
+  "$PY" -c 'import sys, zipfile; zipfile.ZipFile(sys.argv[1]).extractall(sys.argv[2])' \
+    "target/fmu/$m.fmu" "$tmp/$m"
+done
+guid() { sed -n 's/.*guid="\({[^"]*}\)".*/\1/p' "$tmp/$1/modelDescription.xml" | head -n 1; }
+inv_guid="$(guid PcrInverse)"
+fwd_guid="$(guid PcrForward)"
+resources="file://$tmp/PcrInverse/resources"
+
+cflags=(-std=c11 -O1 -g -Wall -Wextra -Werror -I"$inc")
+gcc "${cflags[@]}" tests/c/cosim_dlopen.c -o "$tmp/cosim_dlopen" -ldl -lm
+gcc "${cflags[@]}" tests/c/link_direct.c -o "$tmp/link_direct" \
+  -L"$root/target/release" -lpcr_fmu -Wl,-rpath,"$root/target/release" -lm
+
+passed=0
+failed=0
+run() {
+  local name="$1"
+  shift
+  if "$@"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "C: $name FAILED" >&2
+  fi
+}
+
+dlopen_args=("$tmp/PcrInverse/binaries/linux64/PcrInverse.so" "$inv_guid"
+  "$tmp/PcrForward/binaries/linux64/PcrForward.so" "$fwd_guid" "$resources")
+run cosim_dlopen "$tmp/cosim_dlopen" "${dlopen_args[@]}"
+run "cosim_dlopen --dlclose" "$tmp/cosim_dlopen" "${dlopen_args[@]}" --dlclose
+run link_direct "$tmp/link_direct" "$inv_guid" "$fwd_guid"
+
+if command -v valgrind >/dev/null; then
+  vg=(valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite)
+  run "cosim_dlopen (valgrind)" "${vg[@]}" "$tmp/cosim_dlopen" "${dlopen_args[@]}"
+  run "link_direct (valgrind)" "${vg[@]}" "$tmp/link_direct" "$inv_guid" "$fwd_guid"
+  # Known issue (src/fmi, reported): unloading the library leaks its static
+  # caches (variable tables, model description). Not counted; flags the fix.
+  if "${vg[@]}" "$tmp/cosim_dlopen" "${dlopen_args[@]}" --dlclose >/dev/null 2>&1; then
+    echo "C: note: dlclose no longer leaks under valgrind; make --dlclose the default in run.sh"
+  else
+    echo "C: known issue: dlclose of the FMU binary leaks its static caches (valgrind: definitely lost)"
+  fi
+else
+  echo "valgrind not found: memcheck runs skipped"
+fi
+
+echo "C: $passed passed, $failed failed"
+[ "$failed" = 0 ]
