@@ -219,21 +219,19 @@ def test_fmpy_validation_reports_no_problems(pcr_fmus, model):
 
 
 @pytest.mark.parametrize("model", MODELS)
-def test_archive_holds_the_binary_docs_and_license_and_needs_only_system_libraries(pcr_fmus, model):
+def test_archive_holds_the_binary_docs_and_license_and_needs_only_system_libraries(pcr_fmus, model, tmp_path):
     with zipfile.ZipFile(pcr_fmus[model]) as z:
         names = set(z.namelist())
         assert {"modelDescription.xml", f"binaries/linux64/{model}.so", "documentation/index.html"} <= names
         assert any(n.startswith("licenses/") for n in names)
         doc = z.read("documentation/index.html").decode()
-        so = z.read(f"binaries/linux64/{model}.so")
-    for name, _, _, unit in spec_variables(model):
+        z.extract(f"binaries/linux64/{model}.so", tmp_path)
+    for name, *_ in spec_variables(model):
         assert name in doc, f"documentation/index.html does not describe {name}"
     if not shutil.which("readelf"):
         pytest.skip("no readelf")
-    with open(os.path.join(os.environ.get("TMPDIR", "/tmp"), f"pcr-{os.getpid()}-{model}.so"), "wb") as f:
-        f.write(so)
-    dyn = subprocess.run(["readelf", "-d", f.name], capture_output=True, text=True, check=True).stdout
-    os.remove(f.name)
+    so = tmp_path / "binaries" / "linux64" / f"{model}.so"
+    dyn = subprocess.run(["readelf", "-d", str(so)], capture_output=True, text=True, check=True).stdout
     needed = {line.split("[")[1].split("]")[0] for line in dyn.splitlines() if "(NEEDED)" in line}
     # glibc's libraries, plus libgcc_s (the unwinder of Rust's catch_unwind).
     system = {"libc.so.6", "libm.so.6", "libdl.so.2", "libpthread.so.0", "librt.so.1",
@@ -587,15 +585,15 @@ def test_with_continue_on_failure_an_unreachable_pose_warns_holds_and_recovers(s
 
 def test_in_step_mode_a_failing_read_warns_and_the_next_reachable_input_recovers(slaves):
     s = slaves("PcrForward")
-    q_good = s.real(POSE)
+    pose_good = s.real(POSE)
     s.set({"q[1]": 1.5, "q[2]": -0.3})  # pulls the platform apart
     status, held = s.raw_get_real(POSE)
-    assert status == fmi2Warning and held.tobytes() == q_good.tobytes()
+    assert status == fmi2Warning and held.tobytes() == pose_good.tobytes()
     assert not s.boolean("converged")
     s.set({"q[1]": HOME_Q + 0.01, "q[2]": HOME_Q})
     status, pose = s.raw_get_real(POSE)
     assert status == fmi2OK and s.boolean("converged")
-    assert 0 < np.abs(pose - q_good).max() < 0.01
+    assert 0 < np.abs(pose - pose_good).max() < 0.01
 
 
 def test_simulate_fmu_ends_cleanly_at_the_last_successful_time(pcr_fmus):
