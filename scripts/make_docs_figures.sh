@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Regenerate the README's study figures under docs/figures/ (one small PNG
+# per study) from full runs of the five studies, and docs/figures/numbers.json
+# with the summaries they came from.
+#   scripts/make_docs_figures.sh [--fast]
+# Needs the FMUs (built here) and uses the pcr CLI for the rod centre lines.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/build_fmus.sh
+cargo build --release --quiet --bin pcr
+PY="$(scripts/venv.sh)"
+export PCR_CLI="$PWD/target/release/pcr"
+run_dir="out/docs-run"
+"$PY" scripts/run_studies.py all --out "$run_dir" "$@"
+"$PY" - "$run_dir" <<'PYEOF'
+import json, sys
+from pathlib import Path
+from PIL import Image
+
+run = Path(sys.argv[1])
+dest = Path("docs/figures")
+dest.mkdir(parents=True, exist_ok=True)
+picks = {
+    "trajectories": "helix_path3d.png",
+    "stiffness": "kz.png",
+    "rotation": "motor_angles.png",
+    "workspace": "workspace_3d.png",
+    "rigid": "circle_200mm.png",
+}
+numbers = {}
+for study, fig in picks.items():
+    img = Image.open(run / study / fig).convert("RGB")
+    img.thumbnail((720, 720))
+    out = dest / f"{study}.png"
+    img.save(out, optimize=True)
+    numbers[study] = json.loads((run / study / "summary.json").read_text())
+    print(f"{out}  ({img.size[0]}x{img.size[1]}, {out.stat().st_size // 1024} KiB)")
+(dest / "numbers.json").write_text(json.dumps(numbers, indent=1) + "\n")
+print(f"{dest / 'numbers.json'}")
+PYEOF

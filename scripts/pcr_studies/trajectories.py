@@ -1,0 +1,161 @@
+"""Study 1: trajectory following (ARK 2024 slides, "Trajectory following" / "under constant load").
+
+Circle R = 0.25 m at z = 0.4 m and helix R = 0.25 m with z rising from 0.4
+to 0.55 m over one turn, 500 samples each, zero orientation.
+
+1. PcrInverse without load gives the motor angles along the path;
+2. PcrForward with those angles and a 0.5 kg platform (4.9 N, the paper's
+   5 N load) gives the pose the robot actually reaches: the deviation;
+3. PcrForward with the same angles and no load gives the FK(IK) round trip,
+   whose error must be at the solver's tolerance.
+
+All three runs are fmpy `simulate_fmu` runs over input tables, one sample per
+communication step (the FMUs warm-start each step from the previous one). A
+short straight lead-in from the home pose to the path's start keeps the
+solution branch of the home pose; it is not part of the analysed samples.
+"""
+
+from __future__ import annotations
+
+import time
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from . import draw
+from .fmu import input_table, simulate_table, stack
+from .geometry import HOME_POSITION, Layout
+from .output import StudyOutput
+
+RADIUS = 0.25
+PLATFORM_MASS = 0.5  # kg: 4.905 N, the paper's "5 N load"
+PAPER_ROUND_TRIP = 1e-7  # m, the order of the paper's FK(IK) error
+
+
+def path_points(kind: str, n: int) -> np.ndarray:
+    """Reference positions (n, 3) in m: 'circle' (z = 0.4) or 'helix' (z 0.4 -> 0.55), one turn."""
+    theta = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+    if kind == "circle":
+        z = np.full(n, 0.4)
+    elif kind == "helix":
+        z = 0.4 + 0.15 * np.linspace(0.0, 1.0, n)
+    else:
+        raise ValueError(f"unknown path {kind!r}")
+    return np.stack([RADIUS * np.cos(theta), RADIUS * np.sin(theta), z], axis=1)
+
+
+def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: int) -> dict:
+    """Run one path through both FMUs; write its CSV and figures; return its summary."""
+    ref = path_points(kind, samples)
+    lead = HOME_POSITION + np.linspace(0.0, 1.0, lead_in, endpoint=False)[:, None] * (ref[0] - HOME_POSITION)
+    p_all = np.vstack([lead, ref])
+    n_all = len(p_all)
+    t = np.arange(n_all, dtype=float)
+    zeros3 = np.zeros((n_all, 3))
+
+    # 1. IK, no load
+    t0 = time.perf_counter()
+    ik = simulate_table("inverse", input_table(t, {"p": p_all, "rpy": zeros3, "F": zeros3, "M": zeros3}))
+    t_ik = time.perf_counter() - t0
+    q_all = stack(ik, "q", 6)
+    sl = slice(lead_in, None)
+    q, tau0 = q_all[sl], stack(ik, "tau", 6)[sl]
+
+    # 2. FK with the 0.5 kg platform; 3. FK without load (round trip)
+    fk_table = input_table(t, {"q": q_all, "F": zeros3, "M": zeros3})
+    t0 = time.perf_counter()
+    fk_load = simulate_table("forward", fk_table, params={"m_platform": PLATFORM_MASS})
+    t_fk = time.perf_counter() - t0
+    fk_free = simulate_table("forward", fk_table)
+    p_load = stack(fk_load, "p", 3)[sl]
+    rpy_load = stack(fk_load, "rpy", 3)[sl]
+    tau_load = stack(fk_load, "tau", 6)[sl]
+    p_rt = stack(fk_free, "p", 3)[sl]
+    rpy_rt = stack(fk_free, "rpy", 3)[sl]
+
+    dev = np.linalg.norm(p_load - ref, axis=1)
+    rt = np.linalg.norm(p_rt - ref, axis=1)
+    rt_rot = np.max(np.abs(rpy_rt), axis=1)
+    converged = bool(np.all(ik["converged"][sl]) and np.all(fk_load["converged"][sl])
+                     and np.all(fk_free["converged"][sl]))
+
+    header = (["sample", "x_ref", "y_ref", "z_ref"] + [f"q{i}" for i in range(1, 7)]
+              + [f"tau{i}_unloaded" for i in range(1, 7)]
+              + ["x_loaded", "y_loaded", "z_loaded", "roll_loaded", "pitch_loaded", "yaw_loaded"]
+              + [f"tau{i}_loaded" for i in range(1, 7)] + ["deviation", "round_trip_error"])
+    rows = np.column_stack([np.arange(samples), ref, q, tau0, p_load, rpy_load, tau_load, dev, rt])
+    out.csv(f"{kind}", header, rows)
+
+    # figures
+    layout = Layout()
+    idx = np.linspace(0, samples - 1, n_robots, dtype=int) if n_robots else []
+    fig = plt.figure(figsize=(7.5, 6.5))
+    ax = fig.add_subplot(projection="3d")
+    sources = set()
+    for n, k in enumerate(idx):
+        ref_lines = draw.robot_lines(layout, q[k], ref[k], (0, 0, 0), "inverse", [*ref[k], 0, 0, 0])
+        load_lines = draw.robot_lines(layout, q[k], p_load[k], rpy_load[k], "forward", q[k],
+                                      params={"m_platform": PLATFORM_MASS})
+        draw.draw_robot(ax, ref_lines, color="C0", alpha=0.35, base=(n == 0))
+        draw.draw_robot(ax, load_lines, color="C3", alpha=0.8,
+                        label="robot under load" if n == 0 else None, base=False)
+        sources |= {ref_lines["rods_from"], load_lines["rods_from"]}
+    ax.plot(*ref.T, color="C0", lw=2, label="reference (IK, no load)")
+    ax.plot(*p_load.T, color="C3", lw=1.5, ls="--", label=f"FK with {PLATFORM_MASS} kg platform")
+    draw.equal_axes(ax, np.vstack([ref, p_load, layout.motors]))
+    ax.set_title(f"{kind}: R = {RADIUS} m, {samples} samples")
+    ax.legend(loc="upper left", fontsize=8)
+    out.figure(f"{kind}_path3d", fig)
+
+    fig, ax = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+    ax[0].plot(dev * 1e3, color="C3")
+    ax[0].set_ylabel("deviation under load [mm]")
+    ax[0].set_title(f"{kind}: Euclidean distance reference vs FK ({PLATFORM_MASS} kg platform)")
+    ax[1].semilogy(np.maximum(rt, 1e-18), color="C2")
+    ax[1].axhline(PAPER_ROUND_TRIP, color="0.5", ls=":", label="paper's order (1e-7 m)")
+    ax[1].set_ylabel("FK(IK) error, no load [m]")
+    ax[1].set_xlabel("sample")
+    ax[1].legend(fontsize=8)
+    out.figure(f"{kind}_deviation", fig)
+
+    fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for i in range(6):
+        ax[0].plot(np.rad2deg(q[:, i]), color=f"C{i}", label=f"q{i + 1}")
+        ax[1].plot(tau_load[:, i], color=f"C{i}", label=f"leg {i + 1}, {PLATFORM_MASS} kg")
+        ax[1].plot(tau0[:, i], color=f"C{i}", ls=":", lw=0.9)
+    ax[0].set_ylabel("motor angle [deg]")
+    ax[0].legend(ncol=6, fontsize=7)
+    ax[1].set_ylabel("motor torque [N m]")
+    ax[1].set_xlabel("sample")
+    ax[1].set_title("solid: with the platform load, dotted: no load", fontsize=9)
+    out.figure(f"{kind}_motors", fig)
+
+    return {
+        "samples": samples,
+        "lead_in_samples": lead_in,
+        "converged": converged,
+        "deviation_max_m": dev.max(),
+        "deviation_mean_m": dev.mean(),
+        "deviation_min_m": dev.min(),
+        "round_trip_error_max_m": rt.max(),
+        "round_trip_rotation_error_max_rad": rt_rot.max(),
+        "ik_residual_max": float(np.max(ik["residual_norm"][sl])),
+        "q_range_deg": [np.rad2deg(q.min()), np.rad2deg(q.max())],
+        "tau_loaded_max_abs_Nm": np.abs(tau_load).max(),
+        "time_per_sample_ik_s": t_ik / n_all,
+        "time_per_sample_fk_s": t_fk / n_all,
+        "rods_drawn_from": sorted(sources),
+    }
+
+
+def run(out_dir, fast: bool = False, paths=("circle", "helix")) -> dict:
+    """Run the trajectory study for the given paths; return the summary (also in summary.json)."""
+    out = StudyOutput(out_dir, "trajectories")
+    samples, lead_in, robots = (40, 8, 2) if fast else (500, 30, 4)
+    summary = {"fast": fast, "platform_mass_kg": PLATFORM_MASS, "load_N": PLATFORM_MASS * 9.81,
+               "paper_round_trip_m": PAPER_ROUND_TRIP}
+    for kind in paths:
+        summary[kind] = run_path(kind, out, samples, lead_in, robots)
+    out.summary(summary)
+    print(out.report())
+    return summary

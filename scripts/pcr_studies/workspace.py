@@ -1,0 +1,191 @@
+"""Study 4: reachable workspace (ARK 2024 slides, "Reachable workspace evaluation").
+
+The paper's sampling: heights 0.40 .. 0.70 m in 0.02 m steps (16 levels),
+250 uniformly random points per level inside a disc of radius
+[0.4, 0.4, 0.35 x7, 0.3, 0.3, 0.2 x3, 0.1, 0.05] m, zero orientation, no
+load: 4000 points. A point is reachable when the IK converges with every
+residual <= 5e-10 and every motor angle within -20 deg .. 90 deg.
+
+Each of two worker processes (multiprocessing, one PcrInverse instance per
+process) takes every other level; within a level the points are visited in
+nearest-neighbour order so that each solve warm-starts from a close
+neighbour (the FMU walks from the last converged pose by continuation when
+the step is large, and keeps its last good state when a point is not
+reachable). The time per point is the wall time of its set-inputs/doStep/
+get-outputs in the worker.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import time
+
+import matplotlib.pyplot as plt
+import numpy as np
+from tqdm import tqdm
+
+from .fmu import PcrFmu
+from .geometry import HOME_POSITION, Q_MAX, Q_MIN
+from .output import SHOW_PROGRESS, StudyOutput
+
+HEIGHTS = 0.40 + 0.02 * np.arange(16)
+RADII = np.array([0.4, 0.4] + [0.35] * 7 + [0.3, 0.3] + [0.2] * 3 + [0.1, 0.05])
+ACCEPT = 5e-10  # residual bound of the slides
+PAPER_TIME = {"scripts_s_per_point": [3.82, 1.15], "slides_s_per_point": [2.7, 2.1]}
+#: Extra probes: the home pose must be reachable, a point far outside must not.
+FAR_POINT = np.array([0.9, 0.0, 0.5])
+
+_FMU: PcrFmu | None = None
+
+
+def sample_points(per_level: int, seed: int = 2024) -> np.ndarray:
+    """(16 * per_level, 4) rows (level, x, y, z), uniform in each level's disc."""
+    rng = np.random.default_rng(seed)
+    rows = []
+    for lev, (z, r) in enumerate(zip(HEIGHTS, RADII)):
+        rad = r * np.sqrt(rng.random(per_level))
+        th = 2.0 * np.pi * rng.random(per_level)
+        pts = np.column_stack([np.full(per_level, lev), rad * np.cos(th), rad * np.sin(th), np.full(per_level, z)])
+        rows.append(pts[nearest_neighbour_order(pts[:, 1:3])])
+    return np.vstack(rows)
+
+
+def nearest_neighbour_order(xy: np.ndarray) -> np.ndarray:
+    """Greedy tour from the point nearest the centre, always to the nearest unvisited point."""
+    left = list(range(len(xy)))
+    cur = int(np.argmin(np.linalg.norm(xy, axis=1)))
+    order = [cur]
+    left.remove(cur)
+    while left:
+        d = np.linalg.norm(xy[left] - xy[cur], axis=1)
+        cur = left.pop(int(np.argmin(d)))
+        order.append(cur)
+    return np.array(order)
+
+
+def _init_worker():
+    global _FMU
+    _FMU = PcrFmu("inverse", instance_name=f"workspace_{mp.current_process().pid}")
+
+
+def solve_point(xyz) -> tuple:
+    """IK of one point in this worker's FMU: (reachable, converged, residual, q[6], seconds)."""
+    t0 = time.perf_counter()
+    out = _FMU.solve({"p": xyz, "rpy": [0.0, 0.0, 0.0]})
+    dt = time.perf_counter() - t0
+    q = out["q"]
+    ok = bool(out["converged"] and out["residual_norm"] <= ACCEPT)
+    reach = ok and bool(np.all(q >= Q_MIN) and np.all(q <= Q_MAX))
+    return reach, ok, out["residual_norm"], q, dt
+
+
+def _solve_levels(chunk: np.ndarray):
+    return [solve_point(row[1:]) for row in chunk]
+
+
+def run(out_dir, fast: bool = False, processes: int = 2) -> dict:
+    """Run the workspace study; return the summary (also in summary.json)."""
+    out = StudyOutput(out_dir, "workspace")
+    per_level = 12 if fast else 250
+    pts = sample_points(per_level)
+    # every other level per worker, in chunks of one level so the bar moves
+    chunks = [pts[pts[:, 0] == lev] for lev in range(len(HEIGHTS))]
+    order = list(range(0, 16, 2)) + list(range(1, 16, 2))
+    t0 = time.perf_counter()
+    results = [None] * len(chunks)
+    ctx = mp.get_context("fork")
+    with ctx.Pool(processes, initializer=_init_worker) as pool:
+        jobs = {lev: pool.apply_async(_solve_levels, (chunks[lev],)) for lev in order}
+        with tqdm(total=len(pts), desc="workspace", unit="pt", disable=not SHOW_PROGRESS) as bar:
+            for lev in order:
+                results[lev] = jobs[lev].get()
+                bar.update(len(chunks[lev]))
+        probes = pool.apply(_probe)
+    wall = time.perf_counter() - t0
+    flat = [r for lev in range(len(chunks)) for r in results[lev]]
+    reach = np.array([r[0] for r in flat])
+    conv = np.array([r[1] for r in flat])
+    resid = np.array([r[2] for r in flat])
+    q = np.array([r[3] for r in flat])
+    dt = np.array([r[4] for r in flat])
+
+    header = ["level", "x", "y", "z", "reachable", "converged", "residual_norm"] + \
+             [f"q{i}" for i in range(1, 7)] + ["seconds"]
+    out.csv("points", header, np.column_stack([pts, reach, conv, resid, q, dt]))
+    per_level_rows = []
+    for lev, (z, r) in enumerate(zip(HEIGHTS, RADII)):
+        sel = pts[:, 0] == lev
+        per_level_rows.append([lev, z, r, int(sel.sum()), int(reach[sel].sum()), reach[sel].mean()])
+    out.csv("levels", ["level", "z", "disc_radius", "points", "reachable", "fraction"], per_level_rows)
+
+    _figures(out, pts, reach, q)
+    summary = {
+        "fast": fast,
+        "points": len(pts),
+        "points_per_level": per_level,
+        "reachable": int(reach.sum()),
+        "reachable_fraction": reach.mean(),
+        "converged_but_outside_motor_limits": int((conv & ~reach).sum()),
+        "not_converged": int((~conv).sum()),
+        "time_per_point_mean_s": dt.mean(),
+        "time_per_point_std_s": dt.std(),
+        "time_per_point_median_s": float(np.median(dt)),
+        "time_per_point_max_s": dt.max(),
+        "time_per_reachable_point_mean_s": dt[reach].mean() if reach.any() else None,
+        "wall_time_s": wall,
+        "processes": processes,
+        "paper": PAPER_TIME,
+        "speedup_vs_paper_scripts": PAPER_TIME["scripts_s_per_point"][0] / dt.mean(),
+        "home_reachable": probes["home"],
+        "far_point": FAR_POINT,
+        "far_point_reachable": probes["far"],
+        "levels": per_level_rows,
+    }
+    out.summary(summary)
+    print(out.report())
+    return summary
+
+
+def _probe() -> dict:
+    """Home pose and a point far outside, solved fresh in a worker (after the home pose)."""
+    home = solve_point(HOME_POSITION)[0]
+    far = solve_point(FAR_POINT)[0]
+    return {"home": home, "far": far}
+
+
+def _figures(out: StudyOutput, pts, reach, q):
+    fig = plt.figure(figsize=(7, 6))
+    ax = fig.add_subplot(projection="3d")
+    sc = ax.scatter(pts[reach, 1], pts[reach, 2], pts[reach, 3], c=pts[reach, 3], s=4, cmap="viridis")
+    ax.scatter(pts[~reach, 1], pts[~reach, 2], pts[~reach, 3], color="0.7", s=1, alpha=0.3)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.set_title(f"reachable workspace: {reach.sum()} of {len(pts)} points")
+    fig.colorbar(sc, ax=ax, shrink=0.6, label="z [m]")
+    out.figure("workspace_3d", fig)
+
+    fig, axes = plt.subplots(4, 4, figsize=(11, 11), sharex=True, sharey=True)
+    for lev, ax in enumerate(axes.flat):
+        sel = pts[:, 0] == lev
+        ok = sel & reach
+        bad = sel & ~reach
+        ax.scatter(pts[bad, 1], pts[bad, 2], s=3, color="0.75")
+        ax.scatter(pts[ok, 1], pts[ok, 2], s=3, color="C2")
+        ax.add_patch(plt.Circle((0, 0), RADII[lev], fill=False, color="0.4", lw=0.6))
+        ax.set_title(f"z = {HEIGHTS[lev]:.2f} m: {ok.sum()}/{sel.sum()}", fontsize=8)
+        ax.set_aspect("equal")
+    fig.suptitle("slices: reachable (green), not reachable (grey)")
+    out.figure("workspace_slices", fig)
+
+    fig, ax = plt.subplots(figsize=(9, 4))
+    idx = np.flatnonzero(reach)
+    for i in range(6):
+        ax.plot(np.arange(len(idx)), np.rad2deg(q[idx, i]), ".", ms=1.5, color=f"C{i}", label=f"q{i + 1}")
+    ax.axhline(np.rad2deg(Q_MIN), color="0.4", ls=":")
+    ax.axhline(np.rad2deg(Q_MAX), color="0.4", ls=":")
+    ax.set_xlabel("reachable point (ordered by level)")
+    ax.set_ylabel("motor angle [deg]")
+    ax.legend(ncol=6, fontsize=7, markerscale=6)
+    ax.set_title("motor-angle pattern over the workspace")
+    out.figure("motor_angles", fig)
