@@ -42,10 +42,12 @@ def run_cli(args: list[str], params: dict | None = None, timeout: float = 30.0) 
 
 
 def centerlines(kind: str, inputs, force=(0.0, 0.0, 0.0), moment=(0.0, 0.0, 0.0),
-                params: dict | None = None):
+                params: dict | None = None, expect=None):
     """Rod centre lines (6, N, 3) in m from the CLI, or None if the CLI is missing or fails.
 
     kind "inverse": inputs = (x, y, z, roll, pitch, yaw); "forward": inputs = q[6].
+    expect: the FMU's solution {'q': (6,), 'q_u': (6, 2)}; a CLI solve (cold)
+    that landed on another branch than the FMU (warm) is refused (None).
     """
     if cli_path() is None:
         return None
@@ -57,4 +59,11 @@ def centerlines(kind: str, inputs, force=(0.0, 0.0, 0.0), moment=(0.0, 0.0, 0.0)
     except (RuntimeError, FileNotFoundError, json.JSONDecodeError, subprocess.TimeoutExpired):
         return None
     lines = out.get("centerlines")
-    return None if lines is None else np.asarray(lines, dtype=float)
+    if lines is None:
+        return None
+    if expect is not None:
+        gap = max(np.abs(np.asarray(out["q"]) - np.asarray(expect["q"])).max(),
+                  np.abs(np.asarray(out["q_u"]) - np.asarray(expect["q_u"]).reshape(6, 2)).max())
+        if not gap < 1e-6:
+            return None
+    return np.asarray(lines, dtype=float)

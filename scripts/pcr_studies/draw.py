@@ -4,21 +4,26 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import cli
+from . import cli, rod
 from .geometry import Layout, rpy_to_matrix, straight_legs
 
 
-def robot_lines(layout: Layout, q, position, rpy, kind: str, inputs, force=(0, 0, 0),
+def robot_lines(layout: Layout, sol: dict, position, rpy, kind: str, inputs, force=(0, 0, 0),
                 moment=(0, 0, 0), params: dict | None = None):
-    """Everything needed to draw one configuration.
+    """Everything needed to draw one FMU solution `sol` (with q, q_u, f_leg).
 
-    Rods come from the CLI's centre lines (`pcr ... --centerlines`) when the
-    CLI is available, else straight crank-tip-to-joint lines. Returns a dict
-    with motors, tips, joints (world, m), rods (6, N, 3) and 'rods_from'.
+    Rods: the CLI's centre lines (`pcr ... --centerlines`) when the CLI is
+    built and its (cold) solve lands on the FMU's branch; else the rods
+    rebuilt from the FMU's outputs (rod.centerlines); else straight
+    crank-tip-to-joint lines. Returns a dict with motors, tips, joints
+    (world, m), rods (6, N, 3) and 'rods_from'.
     """
     rot = rpy_to_matrix(rpy)
-    rods = cli.centerlines(kind, inputs, force, moment, params)
-    source = "cli"
+    q = np.asarray(sol["q"])
+    rods, source = cli.centerlines(kind, inputs, force, moment, params, expect=sol), "cli"
+    if rods is None:
+        rods, source = rod.centerlines(layout, q, sol["q_u"], sol["f_leg"], position, rpy,
+                                       params=params, steps=32), "rebuilt"
     if rods is None:
         rods, source = straight_legs(layout, q, position, rot, n=2), "straight"
     return {

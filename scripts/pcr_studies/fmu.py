@@ -16,13 +16,17 @@ max_iterations, rod_steps) plus `gravity` as a 3-vector.
 from __future__ import annotations
 
 import atexit
+import collections
+import ctypes
+import ctypes.util
 import shutil
 from pathlib import Path
 
 import numpy as np
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave, fmi2Discard
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Discard)
 
 from .paths import fmu_path
 
@@ -73,6 +77,34 @@ KIND_ARRAYS = {
 }
 
 
+_LIBC = ctypes.CDLL(ctypes.util.find_library("c"))
+_LIBC.calloc.restype = ctypes.c_void_p
+_LIBC.calloc.argtypes = [ctypes.c_size_t, ctypes.c_size_t]
+_LIBC.free.argtypes = [ctypes.c_void_p]
+_LIBC.free.restype = None
+_STATUS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
+
+
+def _quiet_callbacks(log: collections.deque):
+    """fmi2CallbackFunctions whose logger stores the FMU's messages in `log` instead of printing."""
+
+    def logger(_env, _name, status, category, message):
+        label = _STATUS[status] if 0 <= status < len(_STATUS) else str(status)
+        log.append(f"[{label}] {(category or b'').decode()}: {(message or b'').decode(errors='replace')}")
+
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(logger)
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(_LIBC.calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(_LIBC.free)
+    try:  # fmpy's proxy formats the printf-style message before it reaches Python
+        from fmpy.logging import addLoggerProxy
+
+        addLoggerProxy(ctypes.byref(cb))
+    except Exception:  # noqa: BLE001 - without the proxy, the raw format string is logged
+        pass
+    return cb
+
+
 class SolveFailed(RuntimeError):
     """The FMU did not converge (fmi2Discard / converged = false)."""
 
@@ -88,7 +120,7 @@ class PcrFmu:
     """
 
     def __init__(self, kind: str, params: dict | None = None, path: Path | None = None,
-                 instance_name: str | None = None, logging: bool = False):
+                 instance_name: str | None = None, logging: bool = False, recover: bool = True):
         if kind not in KIND_ARRAYS:
             raise ValueError(f"kind must be 'forward' or 'inverse', not {kind!r}")
         self.kind = kind
@@ -103,10 +135,26 @@ class PcrFmu:
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName=instance_name or f"pcr_{kind}",
         )
-        self.slave.instantiate(loggingOn=logging)
+        #: The FMU's last log messages (it logs through the callback, never to stdout).
+        self.log: collections.deque = collections.deque(maxlen=200)
+        self._callbacks = _quiet_callbacks(self.log)
+        self.slave.instantiate(loggingOn=logging, callbacks=self._callbacks)
         self.slave.setupExperiment(startTime=0.0)
         self.slave.enterInitializationMode()
-        self.set_values(start_values(params))
+        values = start_values(params)
+        # After fmi2Discard the FMI 2.0 state machine only allows getters,
+        # fmi2SetFMUstate, reset and terminate. For loops that go on after a
+        # failed point, either the FMU holds its last good outputs and warns
+        # (its continue_on_failure parameter), or we restore the last good
+        # FMU state ourselves.
+        self._snapshot = None
+        self._keep_snapshots = False
+        if recover:
+            if "continue_on_failure" in self.vars:
+                values.setdefault("continue_on_failure", True)
+            else:
+                self._keep_snapshots = True
+        self.set_values(values)
         self.slave.exitInitializationMode()
         self.time = 0.0
         self.params = dict(params or {})
@@ -158,10 +206,16 @@ class PcrFmu:
         try:
             self.slave.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
         except FMICallException as exc:
-            if exc.status == fmi2Discard:
-                return False
-            raise
+            if exc.status != fmi2Discard:
+                raise
+            if self._keep_snapshots and self._snapshot is not None:
+                self.set_state(self._snapshot)  # back to the last good step
+            return False
         self.time += h
+        if self._keep_snapshots:
+            if self._snapshot is not None:
+                self.free_state(self._snapshot)
+            self._snapshot = self.get_state()
         return True
 
     def outputs(self) -> dict:
@@ -200,16 +254,17 @@ class PcrFmu:
         return np.array(cols, dtype=float).T
 
     def get_state(self):
-        """fmi2GetFMUstate (free it with free_state)."""
-        return self.slave.getFMUstate()
+        """fmi2GetFMUstate with the communication time it belongs to (free it with free_state)."""
+        return (self.slave.getFMUstate(), self.time)
 
     def set_state(self, state):
-        """fmi2SetFMUstate: restore a saved state (inputs and the warm start)."""
-        self.slave.setFMUstate(state)
+        """fmi2SetFMUstate: restore a saved state (inputs, warm start and time)."""
+        self.slave.setFMUstate(state[0])
+        self.time = state[1]
 
     def free_state(self, state):
         """fmi2FreeFMUstate."""
-        self.slave.freeFMUstate(state)
+        self.slave.freeFMUstate(state[0])
 
     def close(self):
         """Terminate and free the instance."""

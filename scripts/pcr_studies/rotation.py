@@ -114,7 +114,7 @@ def run(out_dir, fast: bool = False) -> dict:
     for n, (y_ext, label) in enumerate(((yaw_min, "min"), (yaw_max, "max"))):
         k = int(np.argmin(np.abs(yaw - y_ext)))
         ax3 = fig.add_subplot(1, 2, n + 1, projection="3d")
-        lines = draw.robot_lines(layout, q[k], HOME_POSITION, (0, 0, yaw[k]), "inverse",
+        lines = draw.robot_lines(layout, samples[k][1], HOME_POSITION, (0, 0, yaw[k]), "inverse",
                                  [*HOME_POSITION, 0, 0, yaw[k]])
         draw.draw_robot(ax3, lines, color="C0")
         draw.equal_axes(ax3, np.vstack([layout.motors, lines["rods"].reshape(-1, 3)]))

@@ -7,10 +7,11 @@ and a limit near 267 N.
 Here: the motor angles of the home pose (PcrInverse, no load) are held
 fixed and PcrForward is loaded with F_z = 0, -dF, -2 dF, ... (continuation in
 the load: each FMU solve warm-starts from the previous load). A step that
-finds no equilibrium is halved until it is below the resolution; a step
-whose equilibrium is unstable (the tangent Cartesian stiffness, from the
-FMU's directional derivatives, is no longer positive definite: buckling) is
-treated the same way. The last stable load is the load limit.
+finds no equilibrium is halved until it is below the resolution: the end
+of the equilibrium branch (a fold). Along the branch the tangent Cartesian
+stiffness K (from the FMU's directional derivatives) is checked: the load
+where it stops being positive definite is the buckling (stability) limit;
+beyond it the symmetric branch goes on, but unstable.
 
 k_z is reported three ways: the tangent k_z = 1 / (dz/dF_z) at zero load
 from the directional derivative, the slope of a straight-line fit of F_z
@@ -37,6 +38,7 @@ from .output import SHOW_PROGRESS, StudyOutput
 
 PAPER_KZ = 990.0  # N/m, over 10-300 N
 PAPER_LIMIT = 267.0  # N
+_ARRAYS = ("force", "z", "dz_dfz", "min_eig")
 POSE_OUT = names("p", 3) + names("rpy", 3)
 WRENCH_IN = names("F", 3) + names("M", 3)
 
@@ -75,12 +77,19 @@ def stable(c: np.ndarray) -> tuple[bool, float]:
 
 
 def load_sweep(q_home, params: dict, step: float, resolution: float, cap: float, progress: bool):
-    """Continuation in F_z from 0 to -cap; returns the accepted points and how it stopped."""
+    """Continuation in F_z from 0 to -cap along the equilibrium branch of the home pose.
+
+    Every accepted load is kept with its outputs, its compliance C and the
+    smallest eigenvalue of the symmetric part of K = C^-1 (its sign is
+    independent of the mixed units, Sylvester's law of inertia). A load with
+    no equilibrium halves the step until it is below `resolution`: the
+    branch's end (a fold). Returns (rows, why it stopped, solve times).
+    """
     fk = PcrFmu("forward", params)
     out = fk.solve({"q": q_home, "F": [0.0, 0.0, 0.0], "M": [0.0, 0.0, 0.0]}, strict=True)
     c = compliance(fk)
-    rows = [(0.0, out, c)]
-    load, stop, times = 0.0, "load cap reached", []
+    rows = [(0.0, out, c, stable(c)[1])]
+    load, stop, times = 0.0, f"load cap {cap:.0f} N reached", []
     state = fk.get_state()
     bar = tqdm(total=cap, desc="load sweep [N]", disable=not progress, leave=False,
                bar_format="{l_bar}{bar}| {n:.0f}/{total:.0f} N")
@@ -89,22 +98,16 @@ def load_sweep(q_home, params: dict, step: float, resolution: float, cap: float,
         t0 = time.perf_counter()
         out = fk.solve({"F": [0.0, 0.0, -trial]})
         times.append(time.perf_counter() - t0)
-        ok = out["converged"]
-        if ok:
+        if out["converged"]:
             c = compliance(fk)
-            ok, _ = stable(c)
-            why = "tangent stiffness no longer positive definite (buckling)"
-        else:
-            why = "no equilibrium found (the FMU's continuation failed)"
-        if ok:
-            rows.append((trial, out, c))
+            rows.append((trial, out, c, stable(c)[1]))
             bar.update(trial - load)
             load = trial
             fk.free_state(state)
             state = fk.get_state()
             continue
-        fk.set_state(state)  # back to the last stable equilibrium
-        stop = why
+        fk.set_state(state)  # back to the last equilibrium
+        stop = f"no equilibrium found beyond {load:.2f} N (the FMU's continuation failed)"
         if step <= resolution:
             break
         step = max(step / 2.0, resolution)
@@ -119,31 +122,53 @@ def fit_kz(force: np.ndarray, z: np.ndarray, lo: float, hi: float) -> float:
     sel = (force >= lo - 1e-9) & (force <= hi + 1e-9)
     if sel.sum() < 2:
         return float("nan")
-    slope = np.polyfit(z[sel], -force[sel], 1)[0]
-    return float(-slope)
+    # force is the compressive magnitude: it grows as z drops, k_z = -d(force)/dz
+    return float(-np.polyfit(z[sel], force[sel], 1)[0])
 
 
 def analyse(rows, stop: str) -> dict:
     force = np.array([r[0] for r in rows])  # compressive load magnitude, N
     z = np.array([r[1]["p"][2] for r in rows])
     cz = np.array([r[2][2, 2] for r in rows])  # dz/dF_z, m/N
-    limit = force.max()
+    mineig = np.array([r[3] for r in rows])
+    end = force.max()
+    ks = [np.linalg.inv(r[2]) for r in rows]
+    asym = max(np.abs(k - k.T).max() / np.abs(k).max() for k in ks)
+    # stability limit: the first sign change of min eig(K_sym), interpolated
+    # linearly. It is only meaningful for a symmetric (conservative) K: with
+    # legacy_bcs the base moment (0, 0, mz) is not a conservative condition.
+    bad = np.flatnonzero(mineig <= 0.0)
+    note = None
+    if asym > 1e-6:
+        bad, note = [], f"K is not symmetric (relative asymmetry {asym:.2g}): no stability limit computed"
+    if len(bad) and bad[0] > 0:
+        k = bad[0]
+        f0, f1, e0, e1 = force[k - 1], force[k], mineig[k - 1], mineig[k]
+        buckling = float(f0 + (f1 - f0) * e0 / (e0 - e1))
+    else:
+        buckling = None
+    kz_b = None if buckling is None else float(1.0 / np.interp(buckling, force, cz))
     return {
-        "force": force, "z": z, "dz_dfz": cz,
+        "force": force, "z": z, "dz_dfz": cz, "min_eig": mineig,
         "kz_tangent_at_zero_N_per_m": 1.0 / cz[0],
-        "kz_fit_10_300_N_per_m": fit_kz(force, z, 10.0, min(300.0, limit)),
-        "kz_fit_range_N": [10.0, min(300.0, limit)],
-        "kz_tangent_at_limit_N_per_m": 1.0 / cz[-1],
-        "load_limit_N": limit,
-        "z_drop_at_limit_m": z[0] - z[-1],
+        "kz_fit_10_300_N_per_m": fit_kz(force, z, 10.0, min(300.0, end)),
+        "kz_fit_range_N": [10.0, min(300.0, end)],
+        "buckling_load_N": buckling,
+        "kz_tangent_at_buckling_N_per_m": kz_b,
+        "z_drop_at_buckling_m": None if buckling is None else float(z[0] - np.interp(buckling, force, z)),
+        "branch_end_load_N": end,
+        "kz_tangent_at_branch_end_N_per_m": 1.0 / cz[-1],
+        "z_drop_at_branch_end_m": z[0] - z[-1],
         "stopped_because": stop,
+        "K_max_rel_asymmetry_on_branch": asym,
+        "stability_note": note,
     }
 
 
 def run(out_dir, fast: bool = False) -> dict:
     """Run the stiffness study; return the summary (also in summary.json)."""
     out = StudyOutput(out_dir, "stiffness")
-    step, resolution, cap = (20.0, 20.0, 100.0) if fast else (2.0, 0.05, 1500.0)
+    step, resolution, cap = (20.0, 20.0, 100.0) if fast else (2.0, 0.05, 1000.0)
     with PcrFmu("inverse") as ik:
         q_home = ik.solve({"p": HOME_POSITION, "rpy": [0, 0, 0]}, strict=True)["q"]
 
@@ -168,11 +193,11 @@ def run(out_dir, fast: bool = False) -> dict:
 
     # CSV
     header = ["load_N", "F_z_N", "z_m", "dz_m", "kz_secant_N_per_m", "kz_tangent_N_per_m",
-              "min_eig_K_sym"] + [f"tau{i}_Nm" for i in range(1, 7)]
+              "min_eig_K_sym", "stable"] + [f"tau{i}_Nm" for i in range(1, 7)]
     table = []
-    for (f, o, c) in rows:
+    for (f, o, c, e) in rows:
         dz = res["z"][0] - o["p"][2]
-        table.append([f, -f, o["p"][2], dz, f / dz if dz > 0 else np.nan, 1.0 / c[2, 2], stable(c)[1],
+        table.append([f, -f, o["p"][2], dz, f / dz if dz > 0 else np.nan, 1.0 / c[2, 2], e, e > 0,
                       *o["tau"]])
     out.csv("load_sweep", header, table)
     labels = ["x", "y", "z", "roll", "pitch", "yaw"]
@@ -181,9 +206,15 @@ def run(out_dir, fast: bool = False) -> dict:
 
     # figures
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
-    ax[0].plot(res["force"], res["z"] * 1e3, "C0.-", ms=3, label="pcr-fmu (corrected BCs)")
+    st = (res["min_eig"] > 0) if res["buckling_load_N"] else np.ones(len(res["force"]), bool)
+    ax[0].plot(res["force"][st], res["z"][st] * 1e3, "C0.-", ms=3, label="pcr-fmu, stable")
+    ax[0].plot(res["force"][~st], res["z"][~st] * 1e3, "C0.", ms=2, alpha=0.4,
+               label="same branch, unstable (K not positive definite)")
+    if res["buckling_load_N"]:
+        ax[0].axvline(res["buckling_load_N"], color="C3", ls="--", lw=1,
+                      label=f"buckling {res['buckling_load_N']:.0f} N")
     if legacy:
-        ax[0].plot(legacy["force"], legacy["z"] * 1e3, "C1--", label="legacy_bcs (authors' scripts)")
+        ax[0].plot(legacy["force"], legacy["z"] * 1e3, "C1--", lw=1, label="legacy_bcs (authors' scripts)")
     ax[0].axvline(PAPER_LIMIT, color="0.5", ls=":", label=f"paper's limit {PAPER_LIMIT:.0f} N")
     ax[0].set_xlabel("compressive load -F_z [N]")
     ax[0].set_ylabel("platform z [mm]")
@@ -205,8 +236,9 @@ def run(out_dir, fast: bool = False) -> dict:
     ax3 = fig.add_subplot(projection="3d")
     pts = [layout.motors]
     for n, k in enumerate(picks):
-        f, o, _ = rows[k]
-        lines = draw.robot_lines(layout, q_home, o["p"], o["rpy"], "forward", q_home, force=(0, 0, -f))
+        f, o, _, _ = rows[k]
+        lines = draw.robot_lines(layout, {**o, "q": q_home}, o["p"], o["rpy"], "forward", q_home,
+                                 force=(0, 0, -f))
         draw.draw_robot(ax3, lines, color=plt.cm.viridis(n / max(1, len(picks) - 1)), base=(n == 0),
                         label=f"{f:.0f} N")
         pts.append(lines["rods"].reshape(-1, 3))
@@ -228,9 +260,8 @@ def run(out_dir, fast: bool = False) -> dict:
     summary = {
         "fast": fast,
         "q_home_rad": q_home,
-        "corrected_bcs": {k: v for k, v in res.items() if k not in ("force", "z", "dz_dfz")},
-        "legacy_bcs": None if legacy is None else {k: v for k, v in legacy.items()
-                                                   if k not in ("force", "z", "dz_dfz")},
+        "corrected_bcs": {k: v for k, v in res.items() if k not in _ARRAYS},
+        "legacy_bcs": None if legacy is None else {k: v for k, v in legacy.items() if k not in _ARRAYS},
         "paper": {"kz_N_per_m": PAPER_KZ, "kz_range_N": [10, 300], "limit_N": PAPER_LIMIT},
         "sweep_points": len(rows),
         "sweep_time_s": t_sweep,

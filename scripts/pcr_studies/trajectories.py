@@ -60,6 +60,7 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
     q_all = stack(ik, "q", 6)
     sl = slice(lead_in, None)
     q, tau0 = q_all[sl], stack(ik, "tau", 6)[sl]
+    qu0, fl0 = stack(ik, "q_u", 6, 2)[sl], stack(ik, "f_leg", 6, 3)[sl]
 
     # 2. FK with the 0.5 kg platform; 3. FK without load (round trip)
     fk_table = input_table(t, {"q": q_all, "F": zeros3, "M": zeros3})
@@ -70,6 +71,7 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
     p_load = stack(fk_load, "p", 3)[sl]
     rpy_load = stack(fk_load, "rpy", 3)[sl]
     tau_load = stack(fk_load, "tau", 6)[sl]
+    qu_load, fl_load = stack(fk_load, "q_u", 6, 2)[sl], stack(fk_load, "f_leg", 6, 3)[sl]
     p_rt = stack(fk_free, "p", 3)[sl]
     rpy_rt = stack(fk_free, "rpy", 3)[sl]
 
@@ -92,17 +94,21 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
     fig = plt.figure(figsize=(7.5, 6.5))
     ax = fig.add_subplot(projection="3d")
     sources = set()
+    pts = [ref, p_load, layout.motors]
     for n, k in enumerate(idx):
-        ref_lines = draw.robot_lines(layout, q[k], ref[k], (0, 0, 0), "inverse", [*ref[k], 0, 0, 0])
-        load_lines = draw.robot_lines(layout, q[k], p_load[k], rpy_load[k], "forward", q[k],
+        sol_ref = {"q": q[k], "q_u": qu0[k], "f_leg": fl0[k]}
+        sol_load = {"q": q[k], "q_u": qu_load[k], "f_leg": fl_load[k]}
+        ref_lines = draw.robot_lines(layout, sol_ref, ref[k], (0, 0, 0), "inverse", [*ref[k], 0, 0, 0])
+        load_lines = draw.robot_lines(layout, sol_load, p_load[k], rpy_load[k], "forward", q[k],
                                       params={"m_platform": PLATFORM_MASS})
+        pts.append(ref_lines["rods"].reshape(-1, 3))
         draw.draw_robot(ax, ref_lines, color="C0", alpha=0.35, base=(n == 0))
         draw.draw_robot(ax, load_lines, color="C3", alpha=0.8,
                         label="robot under load" if n == 0 else None, base=False)
         sources |= {ref_lines["rods_from"], load_lines["rods_from"]}
     ax.plot(*ref.T, color="C0", lw=2, label="reference (IK, no load)")
     ax.plot(*p_load.T, color="C3", lw=1.5, ls="--", label=f"FK with {PLATFORM_MASS} kg platform")
-    draw.equal_axes(ax, np.vstack([ref, p_load, layout.motors]))
+    draw.equal_axes(ax, np.vstack(pts))
     ax.set_title(f"{kind}: R = {RADIUS} m, {samples} samples")
     ax.legend(loc="upper left", fontsize=8)
     out.figure(f"{kind}_path3d", fig)

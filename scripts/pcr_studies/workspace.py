@@ -63,19 +63,36 @@ def nearest_neighbour_order(xy: np.ndarray) -> np.ndarray:
     return np.array(order)
 
 
+_GOOD = None  # FMU state after the last reachable point of this worker
+
+
 def _init_worker():
-    global _FMU
+    global _FMU, _GOOD
     _FMU = PcrFmu("inverse", instance_name=f"workspace_{mp.current_process().pid}")
+    _FMU.solve({"p": HOME_POSITION, "rpy": [0.0, 0.0, 0.0]}, strict=True)
+    _GOOD = _FMU.get_state()
 
 
 def solve_point(xyz) -> tuple:
     """IK of one point in this worker's FMU: (reachable, converged, residual, q[6], seconds)."""
     t0 = time.perf_counter()
-    out = _FMU.solve({"p": xyz, "rpy": [0.0, 0.0, 0.0]})
-    dt = time.perf_counter() - t0
+    try:
+        out = _FMU.solve({"p": xyz, "rpy": [0.0, 0.0, 0.0]})
+    except Exception as exc:  # FMI errors do not pickle: report, never hang the pool
+        raise RuntimeError(f"workspace point {list(xyz)}: {exc}") from None
     q = out["q"]
     ok = bool(out["converged"] and out["residual_norm"] <= ACCEPT)
     reach = ok and bool(np.all(q >= Q_MIN) and np.all(q <= Q_MAX))
+    # Warm starts come from the last reachable point only: a converged
+    # solution outside the motor limits may lie on another branch (a crank
+    # turned over), and continuing from it would lose the home branch.
+    global _GOOD
+    if reach:
+        _FMU.free_state(_GOOD)
+        _GOOD = _FMU.get_state()
+    else:
+        _FMU.set_state(_GOOD)
+    dt = time.perf_counter() - t0
     return reach, ok, out["residual_norm"], q, dt
 
 
