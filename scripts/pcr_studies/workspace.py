@@ -32,6 +32,11 @@ HEIGHTS = 0.40 + 0.02 * np.arange(16)
 RADII = np.array([0.4, 0.4] + [0.35] * 7 + [0.3, 0.3] + [0.2] * 3 + [0.1, 0.05])
 ACCEPT = 5e-10  # residual bound of the slides
 PAPER_TIME = {"scripts_s_per_point": [3.82, 1.15], "slides_s_per_point": [2.7, 2.1]}
+#: Solver settings of the workspace run: a warm start from a neighbour
+#: converges in a few Newton iterations; a point outside the workspace fails
+#: through the FMU's whole continuation cascade, whose cost scales with the
+#: iteration limit.
+SOLVER = {"max_iterations": 50}
 #: Extra probes: the home pose must be reachable, a point far outside must not.
 FAR_POINT = np.array([0.9, 0.0, 0.5])
 
@@ -64,12 +69,14 @@ def nearest_neighbour_order(xy: np.ndarray) -> np.ndarray:
 
 
 _GOOD = None  # FMU state after the last reachable point of this worker
+_HOME = None  # FMU state at the home pose
 
 
-def _init_worker():
-    global _FMU, _GOOD
-    _FMU = PcrFmu("inverse", instance_name=f"workspace_{mp.current_process().pid}")
+def _init_worker(params):
+    global _FMU, _GOOD, _HOME
+    _FMU = PcrFmu("inverse", params, instance_name=f"workspace_{mp.current_process().pid}")
     _FMU.solve({"p": HOME_POSITION, "rpy": [0.0, 0.0, 0.0]}, strict=True)
+    _HOME = _FMU.get_state()
     _GOOD = _FMU.get_state()
 
 
@@ -96,7 +103,14 @@ def solve_point(xyz) -> tuple:
     return reach, ok, out["residual_norm"], q, dt
 
 
-def _solve_levels(chunk: np.ndarray):
+def _solve_level(chunk: np.ndarray):
+    """One level: from home straight up/down to the level's centre (a stepping stone, not a
+    sample), then the points in their nearest-neighbour order."""
+    global _GOOD
+    _FMU.set_state(_HOME)
+    _FMU.free_state(_GOOD)
+    _GOOD = _FMU.get_state()
+    solve_point(np.array([0.0, 0.0, chunk[0, 3]]))
     return [solve_point(row[1:]) for row in chunk]
 
 
@@ -111,8 +125,8 @@ def run(out_dir, fast: bool = False, processes: int = 2) -> dict:
     t0 = time.perf_counter()
     results = [None] * len(chunks)
     ctx = mp.get_context("fork")
-    with ctx.Pool(processes, initializer=_init_worker) as pool:
-        jobs = {lev: pool.apply_async(_solve_levels, (chunks[lev],)) for lev in order}
+    with ctx.Pool(processes, initializer=_init_worker, initargs=(SOLVER,)) as pool:
+        jobs = {lev: pool.apply_async(_solve_level, (chunks[lev],)) for lev in order}
         with tqdm(total=len(pts), desc="workspace", unit="pt", disable=not SHOW_PROGRESS) as bar:
             for lev in order:
                 results[lev] = jobs[lev].get()
@@ -165,8 +179,11 @@ def run(out_dir, fast: bool = False, processes: int = 2) -> dict:
 
 def _probe() -> dict:
     """Home pose and a point far outside, solved fresh in a worker (after the home pose)."""
-    home = solve_point(HOME_POSITION)[0]
+    _FMU.set_state(_HOME)
     far = solve_point(FAR_POINT)[0]
+    _FMU.set_state(_HOME)
+    _FMU.solve({"p": [0.1, 0.1, 0.45], "rpy": [0.0, 0.0, 0.0]})  # away from home, then back
+    home = solve_point(HOME_POSITION)[0]
     return {"home": home, "far": far}
 
 

@@ -116,13 +116,19 @@ def test_trajectories_load_pushes_the_platform_down(run_fast):
 
 
 def test_stiffness_kz_and_the_6x6_matrix(run_fast):
-    s, _ = run_fast("stiffness")
+    s, folder = run_fast("stiffness")
     c = s["corrected_bcs"]
     for key in ("kz_tangent_at_zero_N_per_m", "kz_fit_10_300_N_per_m"):
         assert np.isfinite(c[key]) and c[key] > 0.0
-    # tangent at zero and the fit over the first loads describe the same spring within 30 %
-    assert abs(c["kz_fit_10_300_N_per_m"] / c["kz_tangent_at_zero_N_per_m"] - 1.0) < 0.3
-    assert c["load_limit_N"] > 0.0
+    with (folder / "load_sweep.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    tangent = np.array([float(r["kz_tangent_N_per_m"]) for r in rows])
+    secant = np.array([float(r["kz_secant_N_per_m"]) for r in rows[1:]])
+    # compression softens the robot: the tangent stiffness falls with the load, and
+    # each secant lies between the tangent at zero and the tangent at its load
+    assert len(tangent) >= 3 and np.all(np.diff(tangent) < 0.0)
+    assert np.all(secant < tangent[0]) and np.all(secant > tangent[1:])
+    assert 0.0 < c["buckling_load_N"] < c["branch_end_load_N"]
     k = np.array(s["K_home_directional"])
     assert np.all(np.linalg.eigvalsh(0.5 * (k + k.T)) > 0.0)
     assert s["C_rel_diff_dd_vs_fd"] < 1e-4
