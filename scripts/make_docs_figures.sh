@@ -32,6 +32,7 @@ for study, fig in picks.items():
     img = Image.open(run / study / fig).convert("RGB")
     img.thumbnail((720, 720))
     out = dest / f"{study}.png"
+    img = img.quantize(colors=128, method=Image.Quantize.MEDIANCUT)  # small palette PNG
     img.save(out, optimize=True)
     numbers[study] = json.loads((run / study / "summary.json").read_text())
     print(f"{out}  ({img.size[0]}x{img.size[1]}, {out.stat().st_size // 1024} KiB)")
