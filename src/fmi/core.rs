@@ -14,11 +14,7 @@ use crate::solver::{
     OUT_TAU,
 };
 
-/// Motor limits of `model.md`, rad: `-20° ≤ q1 ≤ 90°`.
-pub const MOTOR_LIMITS: (f64, f64) = (
-    -20.0 * std::f64::consts::PI / 180.0,
-    std::f64::consts::FRAC_PI_2,
-);
+pub use crate::model::MOTOR_LIMITS;
 
 /// The solver of one model, with its warm start.
 #[derive(Clone)]

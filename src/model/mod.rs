@@ -10,4 +10,4 @@ pub mod rotation;
 
 pub use error::ParamError;
 pub use params::{RobotParams, DEFAULT_ROD_STEPS};
-pub use robot::{Pose, Robot, Wrench, LEGS};
+pub use robot::{Pose, Robot, Wrench, LEGS, MOTOR_LIMITS};

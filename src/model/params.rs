@@ -143,8 +143,38 @@ impl RobotParams {
                 max: 0.5,
             });
         }
+        self.validate_magnitudes()?;
         self.validate_layout()?;
         self.validate_solver()
+    }
+
+    /// Upper (and for the radius, lower) bounds far outside any real robot,
+    /// so that every derived constant is finite.
+    fn validate_magnitudes(&self) -> Result<(), ParamError> {
+        let bounds = [
+            ("b", self.base_edge, 0.0, MAX_LENGTH),
+            ("t", self.platform_edge, 0.0, MAX_LENGTH),
+            ("l1", self.crank_length, 0.0, MAX_LENGTH),
+            ("L", self.rod_length, 0.0, MAX_LENGTH),
+            ("r", self.rod_radius, MIN_RADIUS, MAX_LENGTH),
+            ("E", self.youngs_modulus, MIN_MODULUS, MAX_MODULUS),
+            ("rho", self.density, 0.0, MAX_DENSITY),
+            ("m_platform", self.platform_mass, 0.0, MAX_MASS),
+            ("gravity[1]", self.gravity[0], -MAX_GRAVITY, MAX_GRAVITY),
+            ("gravity[2]", self.gravity[1], -MAX_GRAVITY, MAX_GRAVITY),
+            ("gravity[3]", self.gravity[2], -MAX_GRAVITY, MAX_GRAVITY),
+        ];
+        for (name, value, min, max) in bounds {
+            if value < min || value > max {
+                return Err(ParamError::OutOfRange {
+                    name,
+                    value,
+                    min,
+                    max,
+                });
+            }
+        }
+        Ok(())
     }
 
     fn validate_layout(&self) -> Result<(), ParamError> {
@@ -165,6 +195,25 @@ impl RobotParams {
                 max: self.platform_edge,
             });
         }
+        // A rod longer than ten times the whole layout cannot be meant.
+        let span = self.base_edge + self.platform_edge + self.crank_length;
+        if self.rod_length > 10.0 * span {
+            return Err(ParamError::OutOfRange {
+                name: "L",
+                value: self.rod_length,
+                min: 0.0,
+                max: 10.0 * span,
+            });
+        }
+        // A crank longer than ten times the triangles cannot be meant either.
+        if self.crank_length > 10.0 * (self.base_edge + self.platform_edge) {
+            return Err(ParamError::OutOfRange {
+                name: "l1",
+                value: self.crank_length,
+                min: 0.0,
+                max: 10.0 * (self.base_edge + self.platform_edge),
+            });
+        }
         // The stress-free arc must not close on itself (kappa L < 2 pi), and a
         // slender rod is what the Cosserat model describes (L > 10 r).
         if self.precurvature * self.rod_length >= 2.0 * std::f64::consts::PI {
@@ -181,16 +230,6 @@ impl RobotParams {
                 value: self.rod_radius,
                 min: 0.0,
                 max: self.rod_length / 10.0,
-            });
-        }
-        // A rod longer than ten times the whole layout cannot be meant.
-        let span = self.base_edge + self.platform_edge + self.crank_length;
-        if self.rod_length > 10.0 * span {
-            return Err(ParamError::OutOfRange {
-                name: "L",
-                value: self.rod_length,
-                min: 0.0,
-                max: 10.0 * span,
             });
         }
         Ok(())
@@ -226,3 +265,17 @@ impl RobotParams {
 }
 
 const GRAVITY_NAMES: [&str; 3] = ["gravity[1]", "gravity[2]", "gravity[3]"];
+/// Largest accepted length (`b`, `t`, `l1`, `L`, `r`), m.
+const MAX_LENGTH: f64 = 100.0;
+/// Smallest accepted rod radius, m.
+const MIN_RADIUS: f64 = 1e-6;
+/// Accepted range of Young's modulus, Pa (rubber to far beyond diamond, so
+/// that "rigid" test rods fit).
+const MIN_MODULUS: f64 = 1e3;
+const MAX_MODULUS: f64 = 1e16;
+/// Largest accepted density, kg/m³.
+const MAX_DENSITY: f64 = 1e6;
+/// Largest accepted platform mass, kg.
+const MAX_MASS: f64 = 1e6;
+/// Largest accepted gravity component, m/s².
+const MAX_GRAVITY: f64 = 1e3;

@@ -10,6 +10,12 @@ use super::{ParamError, RobotParams};
 /// Number of legs.
 pub const LEGS: usize = 6;
 
+/// Motor limits of `model.md`, rad: `-20° ≤ q1 ≤ 90°`.
+pub const MOTOR_LIMITS: (f64, f64) = (
+    -20.0 * std::f64::consts::PI / 180.0,
+    std::f64::consts::FRAC_PI_2,
+);
+
 /// Platform pose: position `p_e` (world, m) and orientation `R_e`
 /// (platform frame → world).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

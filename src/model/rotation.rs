@@ -1,7 +1,7 @@
 //! Rotation helpers: elementary rotations, the ZYX roll-pitch-yaw convention
 //! of `model.md`, skew matrices and the SO(3) exponential.
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// Rotation by `a` (rad) about x.
 pub fn rx(a: f64) -> Matrix3<f64> {
@@ -55,15 +55,21 @@ pub fn exp_so3(w: &Vector3<f64>) -> Matrix3<f64> {
         .into_inner()
 }
 
-/// Re-orthonormalise a rotation matrix (nearest rotation, via quaternion).
+/// Unit quaternion of a (nearly) orthonormal matrix, in closed form (no
+/// iteration, so a non-finite input gives a non-finite output, never a hang).
+fn quat_of(r: &Matrix3<f64>) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*r))
+}
+
+/// Re-orthonormalise a nearly orthonormal rotation matrix (via its
+/// quaternion).
 pub fn orthonormalize(r: &Matrix3<f64>) -> Matrix3<f64> {
-    let q = UnitQuaternion::from_matrix(r);
-    q.to_rotation_matrix().into_inner()
+    quat_of(r).to_rotation_matrix().into_inner()
 }
 
 /// Unit quaternion `(w, x, y, z)` of a rotation matrix, sign chosen with w ≥ 0.
 pub fn matrix_to_quat_wxyz(r: &Matrix3<f64>) -> [f64; 4] {
-    let q = UnitQuaternion::from_matrix(r);
+    let q = quat_of(r);
     let c = q.quaternion().coords; // (x, y, z, w)
     let s = if c.w < 0.0 { -1.0 } else { 1.0 };
     [s * c.w, s * c.x, s * c.y, s * c.z]

@@ -37,6 +37,9 @@ impl RigidRobot {
             if residual < FK_TOL {
                 return Ok(pose);
             }
+            if !residual.is_finite() {
+                break;
+            }
             let dx = jac.lu().solve(&(-r)).ok_or(RigidError::Singular)?;
             let step = dx.fixed_rows::<3>(0).into_owned();
             let rot = dx.fixed_rows::<3>(3).into_owned();

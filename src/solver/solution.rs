@@ -62,6 +62,12 @@ impl Solution {
         self.pose.quat()
     }
 
+    /// Whether every motor angle lies within [`crate::model::MOTOR_LIMITS`].
+    pub fn within_motor_limits(&self) -> bool {
+        let (lo, hi) = crate::model::MOTOR_LIMITS;
+        self.q.iter().all(|q| (lo..=hi).contains(q))
+    }
+
     /// Per-leg variables of this solution.
     pub fn legs(&self) -> &[LegVars; LEGS] {
         &self.unknowns.legs
