@@ -56,13 +56,13 @@ fn default_steps_within_1e_8_of_16x_finer() {
     let mut fk_f = ForwardSolver::new(fine);
     let (mut dq, mut dqu, mut dp, mut drpy) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for (pose, wrench) in cases() {
-        let a = ik_c.solve_cold(&pose, &wrench).unwrap().clone();
-        let b = ik_f.solve_cold(&pose, &wrench).unwrap().clone();
+        let a = *ik_c.solve_cold(&pose, &wrench).unwrap();
+        let b = *ik_f.solve_cold(&pose, &wrench).unwrap();
         dq = dq.max(max_abs_diff(&a.q, &b.q));
         dqu = dqu.max(max_abs_diff(a.q_u.as_flattened(), b.q_u.as_flattened()));
         // FK of the same motor angles (those of the coarse IK) in both.
-        let fa = fk_c.solve_cold(&a.q, &wrench).unwrap().clone();
-        let fb = fk_f.solve_cold(&a.q, &wrench).unwrap().clone();
+        let fa = *fk_c.solve_cold(&a.q, &wrench).unwrap();
+        let fb = *fk_f.solve_cold(&a.q, &wrench).unwrap();
         dp = dp.max((fa.pose.position - fb.pose.position).amax());
         drpy = drpy.max((fa.rpy() - fb.rpy()).amax());
         dqu = dqu.max(max_abs_diff(fa.q_u.as_flattened(), fb.q_u.as_flattened()));
