@@ -1,0 +1,331 @@
+//! The structured Jacobian of the shooting residual and the output Jacobian
+//! against central finite differences.
+//!
+//! Why a relative bound of ~1e-5 and not tighter: the structured Jacobian
+//! integrates the variational (tangent) equations of the *continuous* rod
+//! with the same RK4 stages, which is not exactly the derivative of the
+//! *discrete* RK4 map that the finite differences see (the quaternion stages
+//! are renormalised and parametrised differently from the tangent θ). The
+//! two differ by the discretisation error, O((κ h)^4) relative (measured
+//! 5e-8 at 32 RK4 steps, 2e-10 at 128). The central differences themselves
+//! are accurate to (h/scale)² + ε|r|/h ≈ 1e-8 with the steps chosen below.
+//! The bound 1e-5 leaves room for another integrator whose tangents are
+//! not the exact discrete derivative, and still catches any wrong or missing
+//! term (those are O(1) relative). A finer rod must shrink the mismatch by
+//! about 16 per halving of the step (checked).
+
+mod common;
+
+use common::{robot_with, rot, test_poses, test_wrenches};
+use nalgebra::Vector3;
+use pcr_fmu::model::rotation::exp_so3;
+use pcr_fmu::solver::{
+    OutputJacobian, Unknowns, DIM, INPUTS, IN_F, IN_M, IN_POSE_OR_Q, IN_RPY, OUTPUTS, OUT_F_LEG,
+    OUT_P, OUT_Q, OUT_QUAT, OUT_Q_U, OUT_RPY, OUT_TAU,
+};
+use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, Solution, Wrench, LEGS};
+
+/// Finite-difference step of each kind of unknown: forces (N), moment
+/// magnitude (N·m), angles (rad), position (m). The residual is smooth on
+/// scales EI/L² ≈ 5 N, EI/L ≈ 2.6 N·m, 1 rad, 0.1 m, so the truncation
+/// error (h/scale)² is ≤ 1e-8.
+const H_FORCE: f64 = 1e-3;
+const H_MOMENT: f64 = 1e-4;
+const H_ANGLE: f64 = 1e-5;
+const H_POS: f64 = 1e-5;
+
+/// A non-solution point: a converged configuration with every leg's
+/// unknowns moved (forces by ~0.5 N, moments by 0.01 N·m, angles by
+/// ~0.02 rad) and, for FK, the pose moved and turned.
+fn off_solution(sol: &Solution, forward: bool) -> Unknowns {
+    let mut x = sol.unknowns;
+    for (i, lv) in x.legs.iter_mut().enumerate() {
+        let s = i as f64;
+        lv.n0 += Vector3::new(0.3 - 0.1 * s, -0.2 + 0.05 * s, 0.5);
+        lv.mz += 0.01 * (s - 2.5);
+        lv.q2 += 0.01 * (1.0 - 0.3 * s);
+        lv.q3 += 0.015;
+        if !forward {
+            lv.q1 += 0.02 - 0.005 * s;
+        }
+    }
+    if forward {
+        x.pose.position += Vector3::new(0.004, -0.003, 0.002);
+        x.pose.rotation = rot(0.01, -0.02, 0.015) * x.pose.rotation;
+    }
+    x
+}
+
+/// Perturb unknown column `c` of `x` by `h` (inverse layout: 7 per leg
+/// `[n0, mz, q1, q2, q3]`; forward: 6 per leg `[n0, mz, q2, q3]`, then `p_e`
+/// and the world-frame rotation increment `R_e ← exp([θ]×) R_e`).
+fn perturb(x: &Unknowns, c: usize, h: f64, forward: bool) -> Unknowns {
+    let mut y = *x;
+    let per_leg = if forward { 6 } else { 7 };
+    if c < per_leg * LEGS {
+        let lv = &mut y.legs[c / per_leg];
+        match (c % per_leg, forward) {
+            (k @ 0..=2, _) => lv.n0[k] += h,
+            (3, _) => lv.mz += h,
+            (4, false) => lv.q1 += h,
+            (5, false) | (4, true) => lv.q2 += h,
+            _ => lv.q3 += h,
+        }
+    } else if c < per_leg * LEGS + 3 {
+        y.pose.position[c - per_leg * LEGS] += h;
+    } else {
+        let th = Vector3::ith(c - per_leg * LEGS - 3, h);
+        y.pose.rotation = exp_so3(&th) * y.pose.rotation;
+    }
+    y
+}
+
+fn step_for(c: usize, forward: bool) -> f64 {
+    let per_leg = if forward { 6 } else { 7 };
+    if c >= per_leg * LEGS {
+        return if c < per_leg * LEGS + 3 {
+            H_POS
+        } else {
+            H_ANGLE
+        };
+    }
+    match c % per_leg {
+        0..=2 => H_FORCE,
+        3 => H_MOMENT,
+        _ => H_ANGLE,
+    }
+}
+
+/// Largest column-relative error `|J_c - FD_c|∞ / |FD_c|∞` over all columns,
+/// with the residual function `res` and the analytic rows `jac`.
+fn worst_column_error(
+    x: &Unknowns,
+    forward: bool,
+    res: impl Fn(&Unknowns) -> [f64; DIM],
+    jac: &[[f64; DIM]],
+) -> f64 {
+    let mut worst: f64 = 0.0;
+    for c in 0..DIM {
+        let h = step_for(c, forward);
+        let rp = res(&perturb(x, c, h, forward));
+        let rm = res(&perturb(x, c, -h, forward));
+        let fd: Vec<f64> = (0..DIM).map(|i| (rp[i] - rm[i]) / (2.0 * h)).collect();
+        let scale = fd.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        assert!(scale > 0.0, "column {c} has no effect on the residual");
+        let err = (0..DIM).fold(0.0f64, |a, i| a.max((jac[i][c] - fd[i]).abs()));
+        worst = worst.max(err / scale);
+    }
+    worst
+}
+
+fn inverse_case(robot: Robot, pose: &Pose, wrench: &Wrench) -> f64 {
+    let mut ik = InverseSolver::new(robot);
+    let sol = *ik.solve(pose, wrench).unwrap();
+    let x = off_solution(&sol, false);
+    let (r, jac) = ik.residual_jacobian(&x, wrench);
+    assert_eq!(r, ik.residual(&x, wrench), "same residual both ways");
+    assert!(r.iter().any(|v| v.abs() > 1e-4), "not a solution point");
+    worst_column_error(&x, false, |y| ik.residual(y, wrench), &jac)
+}
+
+fn forward_case(robot: Robot, q: &[f64; LEGS], wrench: &Wrench) -> f64 {
+    let mut fk = ForwardSolver::new(robot);
+    let sol = *fk.solve(q, wrench).unwrap();
+    let x = off_solution(&sol, true);
+    let (r, jac) = fk.residual_jacobian(&x, wrench);
+    assert_eq!(r, fk.residual(&x, wrench), "same residual both ways");
+    assert!(r.iter().any(|v| v.abs() > 1e-4), "not a solution point");
+    worst_column_error(&x, true, |y| fk.residual(y, wrench), &jac)
+}
+
+#[test]
+fn inverse_residual_jacobian_matches_central_differences() {
+    let wrench = test_wrenches()[3];
+    let mut worst: f64 = 0.0;
+    for legacy in [false, true] {
+        for pose in [test_poses()[0], test_poses()[4]] {
+            let robot = robot_with(|p| {
+                p.legacy_bcs = legacy;
+                p.platform_mass = 0.2;
+            });
+            worst = worst.max(inverse_case(robot, &pose, &wrench));
+        }
+    }
+    eprintln!("IK Jacobian vs FD: worst column-relative error {worst:.2e}");
+    assert!(worst < 1e-5, "worst column-relative error {worst:e}");
+}
+
+#[test]
+fn forward_residual_jacobian_matches_central_differences() {
+    let wrench = test_wrenches()[3];
+    let q = [0.3, 0.5, 0.4, 0.2, 0.6, 0.35];
+    let mut worst: f64 = 0.0;
+    for legacy in [false, true] {
+        let robot = robot_with(|p| {
+            p.legacy_bcs = legacy;
+            p.platform_mass = 0.2;
+        });
+        worst = worst.max(forward_case(robot, &q, &wrench));
+    }
+    eprintln!("FK Jacobian vs FD: worst column-relative error {worst:.2e}");
+    assert!(worst < 1e-5, "worst column-relative error {worst:e}");
+}
+
+/// The mismatch is discretisation, not a wrong derivative: at 4× the steps
+/// it is at least 30× smaller (4⁴ = 256 for order 4, less FD noise).
+#[test]
+fn jacobian_mismatch_shrinks_with_rod_steps() {
+    let wrench = test_wrenches()[3];
+    let pose = test_poses()[4];
+    let steps = pcr_fmu::RobotParams::default().rod_steps;
+    let coarse = inverse_case(robot_with(|_| {}), &pose, &wrench);
+    let fine = inverse_case(robot_with(|p| p.rod_steps = 4 * steps), &pose, &wrench);
+    eprintln!(
+        "IK Jacobian mismatch: {steps} steps {coarse:.2e}, {} steps {fine:.2e}",
+        4 * steps
+    );
+    assert!(
+        fine < 1e-7 || coarse / fine > 30.0,
+        "{coarse:e} -> {fine:e}"
+    );
+}
+
+/// The outputs of a solution as the vector laid out by `OUT_*`.
+fn outputs(sol: &Solution) -> [f64; OUTPUTS] {
+    let mut y = [0.0; OUTPUTS];
+    let rpy = sol.rpy();
+    let quat = sol.quat();
+    for k in 0..3 {
+        y[OUT_P + k] = sol.pose.position[k];
+        y[OUT_RPY + k] = rpy[k];
+    }
+    y[OUT_QUAT..OUT_QUAT + 4].copy_from_slice(&quat);
+    for i in 0..LEGS {
+        y[OUT_Q + i] = sol.q[i];
+        y[OUT_TAU + i] = sol.tau[i];
+        for k in 0..3 {
+            y[OUT_F_LEG + 3 * i + k] = sol.f_leg[i][k];
+        }
+        y[OUT_Q_U + 2 * i] = sol.q_u[i][0];
+        y[OUT_Q_U + 2 * i + 1] = sol.q_u[i][1];
+    }
+    y
+}
+
+/// Output groups: name, offset, length.
+const GROUPS: [(&str, usize, usize); 7] = [
+    ("p", OUT_P, 3),
+    ("rpy", OUT_RPY, 3),
+    ("quat", OUT_QUAT, 4),
+    ("q", OUT_Q, 6),
+    ("tau", OUT_TAU, 6),
+    ("f_leg", OUT_F_LEG, 18),
+    ("q_u", OUT_Q_U, 12),
+];
+
+/// Compare `jac` with central differences `fd_col(c)` of re-solved outputs,
+/// per column and output group: `|J - FD| ≤ 1e-5 |FD_group|∞ + 1e-7`.
+/// The re-solves use tolerance 1e-13, so their noise divided by 2h is
+/// ≤ 1e-13 × cond / 2e-5 ≈ 1e-8 (the absolute floor 1e-7, in the group's
+/// unit per input unit); the relative part is the 1e-5 of the module docs.
+fn compare_output_jacobian(jac: &OutputJacobian, fd_col: impl Fn(usize) -> [f64; OUTPUTS]) {
+    let mut worst: f64 = 0.0;
+    for c in 0..INPUTS {
+        let fd = fd_col(c);
+        for (name, off, len) in GROUPS {
+            let scale = (off..off + len).fold(0.0f64, |a, i| a.max(fd[i].abs()));
+            for i in off..off + len {
+                let err = (jac[(i, c)] - fd[i]).abs();
+                worst = worst.max(err / (1e-5 * scale + 1e-7));
+                assert!(
+                    err <= 1e-5 * scale + 1e-7,
+                    "d{name}[{}]/du[{c}]: analytic {} vs FD {} (group scale {scale:e})",
+                    i - off,
+                    jac[(i, c)],
+                    fd[i]
+                );
+            }
+        }
+    }
+    eprintln!("output Jacobian: worst error / bound = {worst:.2e}");
+}
+
+#[test]
+fn inverse_output_jacobian_matches_resolved_differences() {
+    let robot = robot_with(|p| {
+        p.tolerance = 1e-13;
+        p.platform_mass = 0.2;
+    });
+    let pose = test_poses()[4];
+    let wrench = test_wrenches()[3];
+    let mut ik = InverseSolver::new(robot);
+    ik.solve(&pose, &wrench).unwrap();
+    let jac = ik.output_jacobian().unwrap();
+    let p0 = pose.position;
+    let rpy0 = pose.rpy();
+    let solve_at = |c: usize, h: f64| {
+        let mut s = ik.clone();
+        let (mut p, mut rpy, mut w) = (p0, rpy0, wrench);
+        match c {
+            _ if c < IN_RPY => p[c - IN_POSE_OR_Q] += h,
+            _ if c < IN_F => rpy[c - IN_RPY] += h,
+            _ if c < IN_M => w.force[c - IN_F] += h,
+            _ => w.moment[c - IN_M] += h,
+        }
+        outputs(s.solve(&Pose::from_rpy(p, rpy), &w).unwrap())
+    };
+    let h_of = |c: usize| match c {
+        _ if c < IN_RPY => H_POS,
+        _ if c < IN_F => H_ANGLE,
+        _ if c < IN_M => H_FORCE,
+        _ => H_MOMENT,
+    };
+    compare_output_jacobian(&jac, |c| {
+        let h = h_of(c);
+        let (a, b) = (solve_at(c, h), solve_at(c, -h));
+        std::array::from_fn(|i| (a[i] - b[i]) / (2.0 * h))
+    });
+}
+
+#[test]
+fn forward_output_jacobian_matches_resolved_differences() {
+    let robot = robot_with(|p| {
+        p.tolerance = 1e-13;
+        p.platform_mass = 0.2;
+    });
+    let q0 = [0.3, 0.5, 0.4, 0.2, 0.6, 0.35];
+    let wrench = test_wrenches()[3];
+    let mut fk = ForwardSolver::new(robot);
+    fk.solve(&q0, &wrench).unwrap();
+    let jac = fk.output_jacobian().unwrap();
+    let solve_at = |c: usize, h: f64| {
+        let mut s = fk.clone();
+        let (mut q, mut w) = (q0, wrench);
+        match c {
+            _ if c < IN_F => q[c - IN_POSE_OR_Q] += h,
+            _ if c < IN_M => w.force[c - IN_F] += h,
+            _ => w.moment[c - IN_M] += h,
+        }
+        outputs(s.solve(&q, &w).unwrap())
+    };
+    let h_of = |c: usize| match c {
+        _ if c < IN_F => H_ANGLE,
+        _ if c < IN_M => H_FORCE,
+        _ => H_MOMENT,
+    };
+    compare_output_jacobian(&jac, |c| {
+        let h = h_of(c);
+        let (a, b) = (solve_at(c, h), solve_at(c, -h));
+        std::array::from_fn(|i| (a[i] - b[i]) / (2.0 * h))
+    });
+}
+
+/// Before any solve there is no output Jacobian.
+#[test]
+fn output_jacobian_needs_a_solution() {
+    let ik = InverseSolver::new(robot_with(|_| {}));
+    assert_eq!(
+        ik.output_jacobian().unwrap_err(),
+        pcr_fmu::SolveError::NoSolution
+    );
+}
