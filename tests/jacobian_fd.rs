@@ -112,7 +112,10 @@ fn worst_column_error(
         let fd: Vec<f64> = (0..DIM).map(|i| (rp[i] - rm[i]) / (2.0 * h)).collect();
         let scale = fd.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         assert!(scale > 0.0, "column {c} has no effect on the residual");
-        let err = (0..DIM).fold(0.0f64, |a, i| a.max((jac[i][c] - fd[i]).abs()));
+        let err = jac
+            .iter()
+            .zip(&fd)
+            .fold(0.0f64, |a, (row, f)| a.max((row[c] - f).abs()));
         worst = worst.max(err / scale);
     }
     worst

@@ -123,13 +123,13 @@ fn rigid_statics_balance_the_platform() {
             let w = robot.total_force(&wrench);
             let mut force = w;
             let mut moment = pose.position.cross(&w) + wrench.moment;
-            for i in 0..LEGS {
+            for (i, &qi) in q.iter().enumerate() {
                 let s = robot.joint_world(i, pose);
-                let leg = (robot.crank_tip(i, q[i]) - s).normalize();
+                let leg = (robot.crank_tip(i, qi) - s).normalize();
                 force += st.f_leg[i];
                 moment += s.cross(&st.f_leg[i]);
                 assert!((st.f_leg[i] - leg * st.tension[i]).amax() < 1e-12);
-                let arm = robot.crank_tip(i, q[i]) - robot.motor_pos[i];
+                let arm = robot.crank_tip(i, qi) - robot.motor_pos[i];
                 let tau = -robot.motor_axis(i).dot(&arm.cross(&(-st.f_leg[i])));
                 assert!((tau - st.tau[i]).abs() < 1e-12);
             }
