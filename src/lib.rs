@@ -5,16 +5,17 @@
 //!
 //! Layers, each depending only on those above it:
 //! - [`model`]: parameters, layout, rotations (no solver, no FMI);
-//! - [`rod`]: one Cosserat rod and its RK4 integration with sensitivities;
+//! - [`rod`]: one Cosserat rod and its Runge-Kutta integration with sensitivities;
 //! - [`rigid`]: the rigid 6-RUS baseline;
 //! - [`solver`]: the 42-unknown shooting solver, forward and inverse;
-//! - [`fmi`]: the FMI 2.0 C ABI, model description and variable table.
+//! - `fmi`: the FMI 2.0 C ABI, model description and variable table.
 //!
 //! Units are SI (m, N, N·m, kg, Pa, rad); vectors are in the world frame
 //! (z up) unless a doc says otherwise.
 
 #![warn(missing_docs)]
 
+pub mod fmi;
 pub mod model;
 pub mod rigid;
 pub mod rod;

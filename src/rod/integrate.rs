@@ -1,15 +1,16 @@
-//! Fixed-step classical RK4 along one rod, with optional forward
+//! Fixed-step explicit Runge-Kutta (Dormand-Prince, order 8) along one rod, with optional forward
 //! sensitivities and centre-line sampling. The orientation is a quaternion,
 //! renormalised after every step, so `R` stays on SO(3).
 
 use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
 
 use super::ode::{Point, PointRate, RodConstants, Tan};
 use super::quat::Quat;
 use crate::model::Robot;
 
 /// Full rod state at one arc length, world frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RodState {
     /// Centre-line position, m.
     pub p: Vector3<f64>,
@@ -63,7 +64,7 @@ impl Rod {
     /// A rod from raw constants: inverse stiffness diagonals `kse_inv` (1/N:
     /// shear x, shear y, extension) and `kbt_inv` (1/(N·m²): bending x,
     /// bending y, torsion), precurvature `kappa` about local x (1/m),
-    /// distributed load `weight` (world, N/m), `length` (m) and RK4 `steps`.
+    /// distributed load `weight` (world, N/m), `length` (m) and Runge-Kutta `steps`.
     pub fn new(
         kse_inv: Vector3<f64>,
         kbt_inv: Vector3<f64>,
@@ -125,6 +126,7 @@ impl Rod {
         mut sample: impl FnMut(Vector3<f64>),
     ) -> RodState {
         let c = &self.consts;
+        let tab = &TABLEAU;
         let h = self.length / f64::from(self.steps);
         let n0 = base.n;
         let mut y = Point {
@@ -138,40 +140,49 @@ impl Rod {
             th: dirs[k].theta,
             m: dirs[k].dm,
         });
+        let zero_rate = PointRate {
+            p: Vector3::zeros(),
+            q: Quat {
+                w: 0.0,
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+            },
+            m: Vector3::zeros(),
+        };
         sample(y.p);
         for i in 0..self.steps {
             let s = f64::from(i) * h;
-            let (k1, st1) = c.rate(s, &n0, &y);
-            let t1: [Tan; K] = std::array::from_fn(|k| c.tangent_rate(&st1, &t[k], &dn[k]));
-            let y2 = advance(&y, 0.5 * h, &k1);
-            let t2_in: [Tan; K] = std::array::from_fn(|k| tan_axpy(&t[k], 0.5 * h, &t1[k]));
-            let (k2, st2) = c.rate(s + 0.5 * h, &n0, &y2);
-            let t2: [Tan; K] = std::array::from_fn(|k| c.tangent_rate(&st2, &t2_in[k], &dn[k]));
-            let y3 = advance(&y, 0.5 * h, &k2);
-            let t3_in: [Tan; K] = std::array::from_fn(|k| tan_axpy(&t[k], 0.5 * h, &t2[k]));
-            let (k3, st3) = c.rate(s + 0.5 * h, &n0, &y3);
-            let t3: [Tan; K] = std::array::from_fn(|k| c.tangent_rate(&st3, &t3_in[k], &dn[k]));
-            let y4 = advance(&y, h, &k3);
-            let t4_in: [Tan; K] = std::array::from_fn(|k| tan_axpy(&t[k], h, &t3[k]));
-            let (k4, st4) = c.rate(s + h, &n0, &y4);
-            let h6 = h / 6.0;
-            y = Point {
-                p: y.p + (k1.p + 2.0 * (k2.p + k3.p) + k4.p) * h6,
-                q: y.q
-                    .axpy(h6, k1.q)
-                    .axpy(2.0 * h6, k2.q)
-                    .axpy(2.0 * h6, k3.q)
-                    .axpy(h6, k4.q)
-                    .normalized(),
-                m: y.m + (k1.m + 2.0 * (k2.m + k3.m) + k4.m) * h6,
-            };
-            for k in 0..K {
-                let t4 = c.tangent_rate(&st4, &t4_in[k], &dn[k]);
-                let tk = &mut t[k];
-                tk.p += (t1[k].p + 2.0 * (t2[k].p + t3[k].p) + t4.p) * h6;
-                tk.th += (t1[k].th + 2.0 * (t2[k].th + t3[k].th) + t4.th) * h6;
-                tk.m += (t1[k].m + 2.0 * (t2[k].m + t3[k].m) + t4.m) * h6;
+            let mut ks = [zero_rate; STAGES];
+            let mut kt = [[Tan::default(); K]; STAGES];
+            for j in 0..STAGES {
+                let mut yj = y;
+                let mut tj = t;
+                for l in 0..j {
+                    let w = h * tab.a[j][l];
+                    if w != 0.0 {
+                        yj = advance(&yj, w, &ks[l]);
+                        for k in 0..K {
+                            tj[k] = tan_axpy(&tj[k], w, &kt[l][k]);
+                        }
+                    }
+                }
+                let (kj, st) = c.rate(s + tab.c[j] * h, &n0, &yj);
+                ks[j] = kj;
+                for k in 0..K {
+                    kt[j][k] = c.tangent_rate(&st, &tj[k], &dn[k]);
+                }
             }
+            for j in 0..STAGES {
+                let w = h * tab.b[j];
+                if w != 0.0 {
+                    y = advance(&y, w, &ks[j]);
+                    for k in 0..K {
+                        t[k] = tan_axpy(&t[k], w, &kt[j][k]);
+                    }
+                }
+            }
+            y.q = y.q.normalized();
             sample(y.p);
         }
         for k in 0..K {
@@ -187,6 +198,206 @@ impl Rod {
         }
     }
 }
+
+/// Butcher tableau of an explicit Runge-Kutta method.
+struct Tableau {
+    a: [[f64; STAGES]; STAGES],
+    b: [f64; STAGES],
+    c: [f64; STAGES],
+}
+
+const STAGES: usize = 12;
+/// Dormand-Prince 8(5,3) ("DOP853"), eighth-order weights, coefficients of
+/// Hairer, Nørsett and Wanner, Solving ODEs I (the error estimators are not
+/// used: the step is fixed).
+#[allow(clippy::excessive_precision)]
+const TABLEAU: Tableau = Tableau {
+    a: [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [
+            5.26001519587677318785587544488e-2,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            1.97250569845378994544595329183e-2,
+            5.91751709536136983633785987549e-2,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            2.95875854768068491816892993775e-2,
+            0.0,
+            8.87627564304205475450678981324e-2,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            2.41365134159266685502369798665e-1,
+            0.0,
+            -8.84549479328286085344864962717e-1,
+            9.24834003261792003115737966543e-1,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            3.7037037037037037037037037037e-2,
+            0.0,
+            0.0,
+            1.70828608729473871279604482173e-1,
+            1.25467687566822425016691814123e-1,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            3.7109375e-2,
+            0.0,
+            0.0,
+            1.70252211019544039314978060272e-1,
+            6.02165389804559606850219397283e-2,
+            -1.7578125e-2,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            3.70920001185047927108779319836e-2,
+            0.0,
+            0.0,
+            1.70383925712239993810214054705e-1,
+            1.07262030446373284651809199168e-1,
+            -1.53194377486244017527936158236e-2,
+            8.27378916381402288758473766002e-3,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            6.24110958716075717114429577812e-1,
+            0.0,
+            0.0,
+            -3.36089262944694129406857109825,
+            -8.68219346841726006818189891453e-1,
+            2.75920996994467083049415600797e1,
+            2.01540675504778934086186788979e1,
+            -4.34898841810699588477366255144e1,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            4.77662536438264365890433908527e-1,
+            0.0,
+            0.0,
+            -2.48811461997166764192642586468,
+            -5.90290826836842996371446475743e-1,
+            2.12300514481811942347288949897e1,
+            1.52792336328824235832596922938e1,
+            -3.32882109689848629194453265587e1,
+            -2.03312017085086261358222928593e-2,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            -9.3714243008598732571704021658e-1,
+            0.0,
+            0.0,
+            5.18637242884406370830023853209,
+            1.09143734899672957818500254654,
+            -8.14978701074692612513997267357,
+            -1.85200656599969598641566180701e1,
+            2.27394870993505042818970056734e1,
+            2.49360555267965238987089396762,
+            -3.0467644718982195003823669022,
+            0.0,
+            0.0,
+        ],
+        [
+            2.27331014751653820792359768449,
+            0.0,
+            0.0,
+            -1.05344954667372501984066689879e1,
+            -2.00087205822486249909675718444,
+            -1.79589318631187989172765950534e1,
+            2.79488845294199600508499808837e1,
+            -2.85899827713502369474065508674,
+            -8.87285693353062954433549289258,
+            1.23605671757943030647266201528e1,
+            6.43392746015763530355970484046e-1,
+            0.0,
+        ],
+    ],
+    b: [
+        5.42937341165687622380535766363e-2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        4.45031289275240888144113950566,
+        1.89151789931450038304281599044,
+        -5.8012039600105847814672114227,
+        3.1116436695781989440891606237e-1,
+        -1.52160949662516078556178806805e-1,
+        2.01365400804030348374776537501e-1,
+        4.47106157277725905176885569043e-2,
+    ],
+    c: [
+        0.0,
+        0.526001519587677318785587544488e-01,
+        0.789002279381515978178381316732e-01,
+        0.118350341907227396726757197510,
+        0.281649658092772603273242802490,
+        0.333333333333333333333333333333,
+        0.25,
+        0.307692307692307692307692307692,
+        0.651282051282051282051282051282,
+        0.6,
+        0.857142857142857142857142857142,
+        1.0,
+    ],
+};
 
 #[inline]
 fn advance(y: &Point, h: f64, k: &PointRate) -> Point {
