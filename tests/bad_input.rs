@@ -162,12 +162,6 @@ fn bad_parameter_table() -> Vec<(&'static str, Edit, Kind, &'static str)> {
             "rod_steps",
         ),
         (
-            "rod_steps = 2",
-            |p| p.rod_steps = 2,
-            OutOfRange,
-            "rod_steps",
-        ),
-        (
             "rod_steps huge",
             |p| p.rod_steps = u32::MAX,
             OutOfRange,

@@ -3,11 +3,12 @@
 //!
 //! Why a relative bound of ~1e-5 and not tighter: the structured Jacobian
 //! integrates the variational (tangent) equations of the *continuous* rod
-//! with the same RK4 stages, which is not exactly the derivative of the
-//! *discrete* RK4 map that the finite differences see (the quaternion stages
+//! with the same stages, which is not exactly the derivative of the
+//! *discrete* map that the finite differences see (the quaternion stages
 //! are renormalised and parametrised differently from the tangent θ). The
-//! two differ by the discretisation error, O((κ h)^4) relative (measured
-//! 5e-8 at 32 RK4 steps, 2e-10 at 128). The central differences themselves
+//! two differ by the discretisation error, O((κ h)^p) relative (measured
+//! 5e-8 at 32 RK4 steps, 2e-10 at 128; 3.4e-10 at 4 Dormand-Prince 8 steps,
+//! where the FD error floor of ~2e-10 dominates). The central differences themselves
 //! are accurate to (h/scale)² + ε|r|/h ≈ 1e-8 with the steps chosen below.
 //! The bound 1e-5 leaves room for another integrator whose tangents are
 //! not the exact discrete derivative, and still catches any wrong or missing
@@ -175,7 +176,8 @@ fn forward_residual_jacobian_matches_central_differences() {
 }
 
 /// The mismatch is discretisation, not a wrong derivative: at 4× the steps
-/// it is at least 30× smaller (4⁴ = 256 for order 4, less FD noise).
+/// it is at least 30× smaller (4⁴ = 256 for order 4, less FD noise), or
+/// already at the FD floor (< 1e-7).
 #[test]
 fn jacobian_mismatch_shrinks_with_rod_steps() {
     let wrench = test_wrenches()[3];

@@ -145,8 +145,9 @@ fn rigid_statics_balance_the_platform() {
 /// Without weight and load the stress-free precurved rod is an exact
 /// continuum solution, and it is the chord leg of the default rigid model
 /// (`model.md`): same q1 and q2, q3 turned back by kappa L / 2, no force.
-/// Bound 1e-8 rad: the RK4 error of the 32-step arc is 9.7e-9 m (see
-/// `rod_closed_form.rs`), i.e. ≈ 4e-8 rad over the crank l1 = 0.23 m at most.
+/// With 128 steps the arc's discretisation error is ≤ 1e-8 m × (32/128)⁴
+/// ≈ 4e-11 m for any integrator of order ≥ 4 (see `rod_closed_form.rs`),
+/// ≈ 2e-10 rad over the crank l1 = 0.23 m; bound 1e-9 rad (and N).
 #[test]
 fn weightless_unloaded_continuum_is_the_chord_model() {
     let robot = robot_with(|p| {
@@ -160,7 +161,6 @@ fn weightless_unloaded_continuum_is_the_chord_model() {
         let sol = *ik.solve(pose, &Wrench::default()).unwrap();
         let angles = rigid.ik(pose).unwrap();
         for (i, a) in angles.iter().enumerate() {
-            // 128 steps: arc error (κh)^4 scaled down 256× from 32 steps.
             assert!((sol.q[i] - a.q1).abs() < 1e-9, "pose {k} leg {i} q1");
             assert!((sol.q_u[i][0] - a.q2).abs() < 1e-9, "pose {k} leg {i} q2");
             assert!(

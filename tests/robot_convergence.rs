@@ -3,7 +3,7 @@
 //!
 //! Issue 2 requires the default step count to keep the discretisation error
 //! of the robot solution below 1e-8 m in position and 1e-8 rad in angle. The
-//! 16× finer run has an error 16⁴ ≈ 65000 times smaller (order 4), so the
+//! 16× finer run has an error 16⁴ ≈ 65000 times smaller (order ≥ 4), so the
 //! difference is the error of the default run. The solver tolerance is set to
 //! 1e-12 in both runs so that the solver's own error (≈ residual × compliance,
 //! < 1e-11) cannot hide or fake a discretisation error.
@@ -42,11 +42,10 @@ fn cases() -> Vec<(pcr_fmu::Pose, Wrench)> {
     out
 }
 
-// Measured on the current core (RK4, rod_steps = 32) against 512 steps:
-// IK max |dq| 9.55e-8 rad, max |dq_u| 7.64e-8 rad, FK max |dp| 3.54e-8 m,
-// max |drpy| 8.12e-8 rad. With the same RK4: 48 steps 1.9e-8 rad, 64 steps
-// 6.0e-9 rad (worst of all), 96 steps 1.2e-9 rad.
-#[ignore = "fails at rod_steps = 32 (RK4): IK |dq| 9.6e-8 rad, FK |dp| 3.5e-8 m, |drpy| 8.1e-8 rad vs 16x finer; bound 1e-8; integrator being switched"]
+// Measured, worst of all cases: with 32 RK4 steps vs 512: IK |dq| 9.55e-8
+// rad, |dq_u| 7.64e-8 rad, FK |dp| 3.54e-8 m, |drpy| 8.12e-8 rad (failed; the
+// integrator was changed). With 4 Dormand-Prince 8 steps vs 64: IK |dq|
+// 1.02e-9 rad, |dq_u| 1.15e-9 rad, FK |dp| 5.49e-10 m, |drpy| 1.28e-9 rad.
 #[test]
 fn default_steps_within_1e_8_of_16x_finer() {
     let (coarse, fine, steps) = robots();

@@ -3,11 +3,13 @@
 //! 1/kappa), large-deflection cantilever against the published elastica
 //! values, Euler buckling of a pinned-pinned rod, and step convergence.
 //!
-//! Error budget: the rod is integrated by a fixed-step scheme of order 4, so
-//! the global error in the tip state is about `C (κ h)^4 L` for a rod of
-//! curvature κ and step `h = L / steps` (C of order 0.01–1). Each tolerance
-//! below is that estimate for the chosen step count, with margin, unless
-//! another error (rounding of published digits) dominates.
+//! Error budget: the rod is integrated by a fixed-step scheme of order
+//! p ≥ 4 (classical RK4 at first, Dormand–Prince 8 now), so the global error
+//! in the tip state is about `C (κ h)^p L ≤ C (κ h)^4 L` for a rod of
+//! curvature κ and step `h = L / steps` with κ h < 1 (C of order 0.01–1).
+//! Each tolerance below is the order-4 estimate for the chosen step count,
+//! with margin, so it holds for any such integrator, unless another error
+//! (rounding of published digits) dominates.
 
 mod common;
 
@@ -148,7 +150,7 @@ fn pure_torque_twists_straight_rod() {
     let tip = rod.integrate(&base);
     let p_err = (tip.p - r0.column(2).into_owned()).norm();
     let r_err = rotation_angle_between(&tip.r, &(r0 * rz(torque / GJ)));
-    // Exact for any step count up to the RK4 phase error ((0.6/50)^5 ≈ 2e-10
+    // Exact for any step count up to the order-4 phase error ((0.6/50)^5 ≈ 2e-10
     // per unit of rotation) and rounding.
     assert!(p_err < 1e-12, "position error {p_err:e} m");
     assert!(r_err < 1e-9, "rotation error {r_err:e} rad");
@@ -173,10 +175,10 @@ fn precurved_stress_free_rod_is_arc_of_radius_one_over_kappa() {
     );
     let rod = Rod::of_robot(&robot);
     let steps = robot.params().rod_steps;
-    // κ L = 1.77 rad. Default steps (32): (κ h)^4 L ≈ 5e-6 · 0.53 · C; with
-    // RK4 the observed error is 9.7e-9 m / 8.6e-9 rad, just inside the bound
-    // 1e-8 (the accuracy the crate promises for the robot solution).
-    // 16× finer: (κ h)^4 is 65536× smaller, bound 1e-12.
+    // κ L = 1.77 rad. At the default step count the bound is 1e-8, the
+    // accuracy the crate promises for the robot solution (observed: 9.7e-9 m
+    // / 8.6e-9 rad with 32 RK4 steps, 4.5e-12 m / 6.4e-13 rad with 4 DP8
+    // steps). 16× finer: (κ h)^4 is 65536× smaller, bound 1e-12.
     let (p_err, r_err) = check_arc(&rod, &base, kappa, false);
     eprintln!("stress-free arc, {steps} steps: {p_err:.2e} m, {r_err:.2e} rad");
     assert!(
@@ -235,7 +237,7 @@ fn cantilever_matches_published_elastica() {
     let shortening = (len - tip.p.z) / len;
     let angle = rotation_angle_between(&tip.r, &Matrix3::identity());
     eprintln!("elastica: deflection {deflection:.7}, shortening {shortening:.7}, angle {angle:.7}");
-    // Published to 5 decimals: rounding ≤ 5e-6. RK4 with 400 steps at
+    // Published to 5 decimals: rounding ≤ 5e-6. Order ≥ 4, 400 steps at
     // curvature ≤ PL/EI = 1.25 1/m: (κ h)^4 ≈ 4e-12, negligible. Bound 6e-6.
     assert!(
         (deflection - 0.30172).abs() < 6e-6,
@@ -329,7 +331,7 @@ fn euler_buckling_load_of_pinned_pinned_rod() {
         let p_cr = bisect(0.5 * euler, 1.5 * euler, slope);
         let want = reissner_critical_load(ga, ea, len);
         eprintln!("buckling GA={ga}: P_cr {p_cr:.10} formula {want:.10} Euler {euler:.10}");
-        // RK4, 200 steps, k h = π/200: relative error of the zero of sin(kL)
+        // Order ≥ 4, 200 steps, k h = π/200: relative error of the zero of sin(kL)
         // ≈ (π/200)^4 / 30 ≈ 2e-9. Bound 1e-7.
         assert!(
             ((p_cr - want) / want).abs() < 1e-7,
@@ -381,7 +383,7 @@ fn buckled_branch_exists_only_above_critical_load() {
     assert!(tip.m.norm() < 1e-10, "m(L) = {:?}", tip.m);
     // The rod is really bent: the tip moves towards the base.
     assert!(tip.p.z < 0.95 * len, "tip z {}", tip.p.z);
-    // Elastica amplitude. RK4 at 400 steps on curvature ≤ 2 1/m: ~1e-11;
+    // Elastica amplitude. Order ≥ 4, 400 steps, curvature ≤ 2 1/m: ~1e-11;
     // compliance 1e-10: ~1e-9. Bound 1e-7 rad.
     let want = bisect(0.05, 3.0, |t| {
         2.0 * elliptic_k((t / 2.0).sin()) - len * (above / EI).sqrt()
@@ -397,9 +399,10 @@ fn buckled_branch_exists_only_above_critical_load() {
 /// a 16× finer run. The bound is the accuracy the crate promises for the
 /// robot (1e-8 m, 1e-8 rad); the moment is compared relative to the lever
 /// |n| L (1e-8 m × |n|).
-// Measured with the current core (RK4, 32 steps) vs 512 steps, worst case:
-// tip position 2.06e-8 m, rotation 2.94e-8 rad, moment/|n| 1.99e-8 m.
-#[ignore = "fails at rod_steps = 32 (RK4): tip position 2.1e-8 m, rotation 2.9e-8 rad vs 16x finer; bound 1e-8; integrator being switched"]
+// Measured, worst case: 32 RK4 steps vs 512: tip position 2.06e-8 m,
+// rotation 2.94e-8 rad, moment/|n| 1.99e-8 m (failed, so the integrator was
+// changed); 4 Dormand-Prince 8 steps vs 64: 1.13e-9 m, 1.17e-9 rad,
+// 1.07e-9 m.
 #[test]
 fn rod_tip_converges_with_default_steps() {
     let robot = Robot::new(RobotParams::default()).unwrap();
