@@ -23,7 +23,7 @@ pub use sensitivity::{
     OutputJacobian, INPUTS, IN_F, IN_M, IN_POSE_OR_Q, IN_RPY, OUTPUTS, OUT_F_LEG, OUT_P, OUT_Q,
     OUT_QUAT, OUT_Q_U, OUT_RPY, OUT_TAU,
 };
-pub use solution::Solution;
+pub use solution::{Solution, CENTERLINE_POINTS};
 pub use system::{Mode, Unknowns, DIM};
 
 use crate::model::{Pose, Robot, Wrench, LEGS};

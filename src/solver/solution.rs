@@ -8,6 +8,9 @@ use super::system::Unknowns;
 use crate::model::{Pose, Robot, LEGS};
 use crate::rod::Rod;
 
+/// Fewest points per rod returned by [`Solution::centerlines`].
+pub const CENTERLINE_POINTS: u32 = 33;
+
 /// A converged solution with its derived outputs. Frames: world unless said.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Solution {
@@ -73,10 +76,13 @@ impl Solution {
         &self.unknowns.legs
     }
 
-    /// Centre lines of the six rods at the `rod_steps + 1` grid points
-    /// (world frame, m), for plotting.
+    /// Centre lines of the six rods (world frame, m), for plotting: at
+    /// [`CENTERLINE_POINTS`] points, or `rod_steps + 1` if that is more.
+    /// The finer grid moves the points by less than the discretisation
+    /// error of the solve (about 1e-9 m).
     pub fn centerlines(&self, robot: &Robot) -> [Vec<Vector3<f64>>; LEGS] {
-        let rod = Rod::of_robot(robot);
+        let steps = robot.params().rod_steps.max(CENTERLINE_POINTS - 1);
+        let rod = Rod::of_robot(robot).with_steps(steps);
         std::array::from_fn(|i| {
             rod.centerline(&self.unknowns.legs[i].base_state(robot, i))
                 .0
