@@ -164,7 +164,8 @@ fn centerlines_are_six_rods_from_crank_tip_to_joint() {
     let v = json(&["ik", "--pose", "0,0,0.5,0,0,0", "--centerlines"]);
     let lines = v["centerlines"].as_array().expect("centerlines");
     assert_eq!(lines.len(), 6);
-    let steps = RobotParams::default().rod_steps as usize;
+    let steps = (RobotParams::default().rod_steps as usize)
+        .max(pcr_fmu::solver::CENTERLINE_POINTS as usize - 1);
     for line in lines {
         let pts = line.as_array().unwrap();
         assert_eq!(pts.len(), steps + 1);
