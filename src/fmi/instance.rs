@@ -267,6 +267,10 @@ impl Instance {
             self.data.iterations = i32::try_from(iterations).unwrap_or(i32::MAX);
         }
         if self.data.solved_inputs.is_none() {
+            // Nothing has converged yet, so there are no outputs to keep: a
+            // retried call must solve again (and fail again), not read
+            // outputs that were never computed.
+            self.data.dirty = true;
             return Err(FmiError::Solve(e));
         }
         let outcome = status::solve_failure(ctx, &e)?;
