@@ -82,7 +82,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
             ));
         }
         let Some(model) = guid.as_deref().and_then(model_by_guid) else {
-            return refuse(format!("unknown GUID {guid:?}"));
+            return refuse(match guid.as_deref() {
+                Some(g) => format!("unknown GUID {g:?}"),
+                None => "no GUID given (NULL)".to_string(),
+            });
         };
         let inst = Instance::new(model, &name, log);
         if inst.log.enabled(Category::Calls) {

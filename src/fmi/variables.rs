@@ -582,7 +582,7 @@ fn parameters(b: &mut Builder) {
     b.push(
         "rod_steps".into(),
         117,
-        "fixed number of RK4 integration steps along each rod".into(),
+        "fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod".into(),
         par,
         int,
         None,

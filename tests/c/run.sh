@@ -64,13 +64,8 @@ if command -v valgrind >/dev/null; then
   vg=(valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite)
   run "cosim_dlopen (valgrind)" "${vg[@]}" "$tmp/cosim_dlopen" "${dlopen_args[@]}"
   run "link_direct (valgrind)" "${vg[@]}" "$tmp/link_direct" "$inv_guid" "$fwd_guid"
-  # Known issue (src/fmi, reported): unloading the library leaks its static
-  # caches (variable tables, model description). Not counted; flags the fix.
-  if "${vg[@]}" "$tmp/cosim_dlopen" "${dlopen_args[@]}" --dlclose >/dev/null 2>&1; then
-    echo "C: note: dlclose no longer leaks under valgrind; make --dlclose the default in run.sh"
-  else
-    echo "C: known issue: dlclose of the FMU binary leaks its static caches (valgrind: definitely lost)"
-  fi
+  # Unloading must not leak either (the library is linked -z nodelete).
+  run "cosim_dlopen --dlclose (valgrind)" "${vg[@]}" "$tmp/cosim_dlopen" "${dlopen_args[@]}" --dlclose
 else
   echo "valgrind not found: memcheck runs skipped"
 fi
