@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{d04c3f54-7f67-5344-9b9d-a5d7d7c45b9d}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{18c34695-5293-5bc0-9f09-6b48c25f1aa0}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PcrInverse" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -263,8 +263,8 @@
     <ScalarVariable name="max_iterations" valueReference="116" description="iteration limit of one Newton solve" causality="parameter" variability="fixed" initial="exact">
       <Integer start="50"/>
     </ScalarVariable>
-    <ScalarVariable name="rod_steps" valueReference="117" description="fixed number of RK4 integration steps along each rod" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="16"/>
+    <ScalarVariable name="rod_steps" valueReference="117" description="fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="4"/>
     </ScalarVariable>
     <ScalarVariable name="legacy_bcs" valueReference="118" description="use the authors' script boundary conditions (base moment (0, 0, mz), no p_e x W term)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>

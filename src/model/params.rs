@@ -62,14 +62,15 @@ pub struct RobotParams {
     pub tolerance: f64,
     /// Iteration limit of one Newton solve.
     pub max_iterations: u32,
-    /// Fixed number of Runge-Kutta (Dormand-Prince 5) steps along each rod.
+    /// Fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod.
     pub rod_steps: u32,
 }
 
-/// Default number of integration steps per rod (order-5 Runge-Kutta). The convergence test
-/// (`tests/rod_convergence.rs`) shows the robot solution then differs from a
-/// 16× finer run by less than 1e-8 m and 1e-8 rad.
-pub const DEFAULT_ROD_STEPS: u32 = 16;
+/// Default number of integration steps per rod (order-8 Runge-Kutta, 12
+/// stages each). The convergence test (`tests/robot_convergence.rs`) shows
+/// the robot solution then differs from a 16× finer run by less than 1e-8 m
+/// and 1e-8 rad (measured: about 1e-9).
+pub const DEFAULT_ROD_STEPS: u32 = 4;
 
 impl Default for RobotParams {
     /// The PACOMA robot of `model.md`, tolerance 1e-10.
@@ -142,8 +143,38 @@ impl RobotParams {
                 max: 0.5,
             });
         }
+        self.validate_magnitudes()?;
         self.validate_layout()?;
         self.validate_solver()
+    }
+
+    /// Upper (and for the radius, lower) bounds far outside any real robot,
+    /// so that every derived constant is finite.
+    fn validate_magnitudes(&self) -> Result<(), ParamError> {
+        let bounds = [
+            ("b", self.base_edge, 0.0, MAX_LENGTH),
+            ("t", self.platform_edge, 0.0, MAX_LENGTH),
+            ("l1", self.crank_length, 0.0, MAX_LENGTH),
+            ("L", self.rod_length, 0.0, MAX_LENGTH),
+            ("r", self.rod_radius, MIN_RADIUS, MAX_LENGTH),
+            ("E", self.youngs_modulus, MIN_MODULUS, MAX_MODULUS),
+            ("rho", self.density, 0.0, MAX_DENSITY),
+            ("m_platform", self.platform_mass, 0.0, MAX_MASS),
+            ("gravity[1]", self.gravity[0], -MAX_GRAVITY, MAX_GRAVITY),
+            ("gravity[2]", self.gravity[1], -MAX_GRAVITY, MAX_GRAVITY),
+            ("gravity[3]", self.gravity[2], -MAX_GRAVITY, MAX_GRAVITY),
+        ];
+        for (name, value, min, max) in bounds {
+            if value < min || value > max {
+                return Err(ParamError::OutOfRange {
+                    name,
+                    value,
+                    min,
+                    max,
+                });
+            }
+        }
+        Ok(())
     }
 
     fn validate_layout(&self) -> Result<(), ParamError> {
@@ -164,6 +195,25 @@ impl RobotParams {
                 max: self.platform_edge,
             });
         }
+        // A rod longer than ten times the whole layout cannot be meant.
+        let span = self.base_edge + self.platform_edge + self.crank_length;
+        if self.rod_length > 10.0 * span {
+            return Err(ParamError::OutOfRange {
+                name: "L",
+                value: self.rod_length,
+                min: 0.0,
+                max: 10.0 * span,
+            });
+        }
+        // A crank longer than ten times the triangles cannot be meant either.
+        if self.crank_length > 10.0 * (self.base_edge + self.platform_edge) {
+            return Err(ParamError::OutOfRange {
+                name: "l1",
+                value: self.crank_length,
+                min: 0.0,
+                max: 10.0 * (self.base_edge + self.platform_edge),
+            });
+        }
         // The stress-free arc must not close on itself (kappa L < 2 pi), and a
         // slender rod is what the Cosserat model describes (L > 10 r).
         if self.precurvature * self.rod_length >= 2.0 * std::f64::consts::PI {
@@ -180,16 +230,6 @@ impl RobotParams {
                 value: self.rod_radius,
                 min: 0.0,
                 max: self.rod_length / 10.0,
-            });
-        }
-        // A rod longer than ten times the whole layout cannot be meant.
-        let span = self.base_edge + self.platform_edge + self.crank_length;
-        if self.rod_length > 10.0 * span {
-            return Err(ParamError::OutOfRange {
-                name: "L",
-                value: self.rod_length,
-                min: 0.0,
-                max: 10.0 * span,
             });
         }
         Ok(())
@@ -212,11 +252,11 @@ impl RobotParams {
                 max: 10_000.0,
             });
         }
-        if self.rod_steps < 4 || self.rod_steps > 100_000 {
+        if self.rod_steps < 1 || self.rod_steps > 100_000 {
             return Err(ParamError::OutOfRange {
                 name: "rod_steps",
                 value: f64::from(self.rod_steps),
-                min: 4.0,
+                min: 1.0,
                 max: 100_000.0,
             });
         }
@@ -225,3 +265,17 @@ impl RobotParams {
 }
 
 const GRAVITY_NAMES: [&str; 3] = ["gravity[1]", "gravity[2]", "gravity[3]"];
+/// Largest accepted length (`b`, `t`, `l1`, `L`, `r`), m.
+const MAX_LENGTH: f64 = 100.0;
+/// Smallest accepted rod radius, m.
+const MIN_RADIUS: f64 = 1e-6;
+/// Accepted range of Young's modulus, Pa (rubber to far beyond diamond, so
+/// that "rigid" test rods fit).
+const MIN_MODULUS: f64 = 1e3;
+const MAX_MODULUS: f64 = 1e16;
+/// Largest accepted density, kg/m³.
+const MAX_DENSITY: f64 = 1e6;
+/// Largest accepted platform mass, kg.
+const MAX_MASS: f64 = 1e6;
+/// Largest accepted gravity component, m/s².
+const MAX_GRAVITY: f64 = 1e3;
