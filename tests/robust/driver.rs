@@ -1288,6 +1288,14 @@ impl World {
             // a solve that fails is fmi2Discard, never fmi2Error
             self.expect(&what, s, &[abi::OK, abi::WARNING, abi::DISCARD]);
         }
+        if s <= abi::WARNING && !end.is_finite() {
+            self.known_bug(
+                "inf-time",
+                "fmi2DoStep accepted a step whose end time t + h is not finite; the FMU time is \
+                 now +inf and no step is possible any more",
+            );
+            self.inst(slot).tainted = true;
+        }
         let i = self.inst(slot);
         match s {
             abi::OK | abi::WARNING => i.time = Some(end),

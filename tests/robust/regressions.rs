@@ -79,3 +79,25 @@ fn a_huge_geometry_is_refused_and_does_not_hang_exit_initialization() {
         }
     }
 }
+
+/// Finding 7: `fmi2DoStep` checks that `t` and `h` are finite but not
+/// `t + h`: from t = 1.7e308 a step of 1.7e308 is accepted, the FMU time
+/// and `fmi2LastSuccessfulTime` become +inf, and every later step is refused.
+#[test]
+fn a_step_whose_end_time_overflows_is_refused() {
+    for model in Model::ALL {
+        let mut f = Fmu::initialized(model);
+        let big = f64::MAX;
+        let s = f.step(big);
+        assert!(
+            s.ok_or_warning(),
+            "{model:?}: a step of f64::MAX from 0: {s:?}"
+        );
+        let s = f.step(big);
+        let (_, t) = f.last_successful_time();
+        assert!(
+            s.0 == abi::ERROR && t.is_finite(),
+            "{model:?}: a step from {big} by {big} returned {s:?}; last successful time {t}"
+        );
+    }
+}
