@@ -174,6 +174,14 @@ impl Instance {
     pub fn exit_initialization(&mut self) -> FmiResult {
         self.ensure_core()?;
         let outcome = self.ensure_solved(SolveContext::Read)?;
+        if !self.data.converged {
+            // Initialization ends only on a solution of the current inputs,
+            // whatever an earlier read in initialization mode solved; a
+            // retry solves again.
+            self.data.dirty = true;
+            let e = self.data.last_error.unwrap_or(SolveError::NoSolution);
+            return Err(FmiError::InitialSolve(e));
+        }
         self.data.state = FmiState::StepComplete;
         self.data.last_successful_time = self.data.time;
         Ok(outcome)

@@ -67,6 +67,9 @@ pub enum FmiError {
     /// A solve failed where no last converged solution exists.
     #[error("solve failed with no converged solution to fall back to: {0}")]
     Solve(SolveError),
+    /// The inputs at the end of initialization cannot be solved.
+    #[error("the inputs at the end of initialization cannot be solved: {0}")]
+    InitialSolve(SolveError),
     /// A bad argument value (time, step size, category, size ...).
     #[error("{0}")]
     Invalid(String),

@@ -30,6 +30,11 @@ impl Instance {
             )));
         }
         let mut end = t + h;
+        if !end.is_finite() {
+            return Err(FmiError::Invalid(format!(
+                "currentCommunicationPoint + communicationStepSize = {t} + {h} is not finite"
+            )));
+        }
         if let Some(stop) = self.data.stop_time {
             let stol = TIME_RTOL * stop.abs().max(h);
             if end > stop + stol {

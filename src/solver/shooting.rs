@@ -11,8 +11,12 @@ use crate::model::{Pose, Robot, Wrench};
 use crate::rod::Rod;
 use serde::{Deserialize, Serialize};
 
-/// Deepest continuation: the input jump is split into up to 2^6 = 64 steps.
+/// Continuation doublings after a failed walk: up to 2^6 = 64 times the
+/// first number of increments.
 const MAX_CONTINUATION_DEPTH: u32 = 6;
+/// No retry walks in more increments than this (bounds the cost of an
+/// unreachable target).
+const MAX_INCREMENTS: u32 = 256;
 
 /// Last converged state, the warm start of the next solve.
 #[derive(Clone)]
@@ -147,44 +151,82 @@ impl Shooting {
             .solution
     }
 
-    /// Warm solve from the last solution; on failure, continuation from the
-    /// last converged inputs; without a last solution, a cold solve.
+    /// Warm solve from the last solution. An input jump larger than a safe
+    /// step ([`Target::substeps_to`]) is walked in that many increments, so
+    /// the solution stays on its branch; on failure the walk is retried with
+    /// 2, 4, … times as many increments ([`MAX_CONTINUATION_DEPTH`]
+    /// doublings, at most [`MAX_INCREMENTS`]); if no walk arrives, a cold
+    /// solve. Without a last solution, a cold solve.
     pub fn solve(&mut self, target: Target) -> Result<&Solution, SolveError> {
         target.validate()?;
-        let Some(warm) = self.warm.clone() else {
+        if self.warm.is_none() {
             return self.solve_cold(target);
-        };
-        let mut h = warm.h;
-        let first = match self.newton(&warm.point, &target, &mut h) {
-            Ok(c) => return Ok(self.commit(c, target, h)),
+        }
+        let first = match self.solve_warm(&target) {
+            Ok(()) => return self.last().ok_or(SolveError::NoSolution),
             Err(e) => e,
         };
-        let mut iterations = 0;
-        for depth in 1..=MAX_CONTINUATION_DEPTH {
-            let n = 1u32 << depth;
-            let mut point = warm.point;
-            let mut h = None;
-            let mut last = None;
-            for k in 1..=n {
-                let tk = warm.target.lerp(&target, f64::from(k) / f64::from(n));
-                match self.newton(&point, &tk, &mut h) {
-                    Ok(c) => {
-                        iterations += c.iterations;
-                        point = c.point;
-                        last = Some(c);
-                    }
-                    Err(_) => {
-                        last = None;
-                        break;
-                    }
+        // The last solution may lie on a branch that does not reach the
+        // target (say, after a jump to a crank pointing down): try afresh.
+        let saved = self.warm.take();
+        if self.solve_cold(target).is_err() {
+            self.warm = saved;
+            return Err(first);
+        }
+        self.last().ok_or(SolveError::NoSolution)
+    }
+
+    /// The walks of [`Shooting::solve`] from the last solution (which must
+    /// exist), without the cold fallback.
+    fn solve_warm(&mut self, target: &Target) -> Result<(), SolveError> {
+        let Some(warm) = self.warm.clone() else {
+            return Err(SolveError::NoSolution);
+        };
+        let n0 = warm.target.substeps_to(target);
+        let mut first = None;
+        for depth in 0..=MAX_CONTINUATION_DEPTH {
+            let n = n0.saturating_mul(1 << depth);
+            if depth > 0 && n > MAX_INCREMENTS {
+                break;
+            }
+            let mut h = if depth == 0 { warm.h.clone() } else { None };
+            match self.walk(&warm, target, n, &mut h) {
+                Ok(c) => {
+                    self.commit(c, *target, h);
+                    return Ok(());
+                }
+                Err(e) => {
+                    first.get_or_insert(e);
                 }
             }
-            if let Some(mut c) = last {
-                c.iterations = iterations;
-                return Ok(self.commit(c, target, h));
-            }
         }
-        Err(first)
+        Err(first.unwrap_or(SolveError::NoSolution))
+    }
+
+    /// Walk from `warm` to `target` in `n` equal increments of the inputs.
+    fn walk(
+        &self,
+        warm: &Warm,
+        target: &Target,
+        n: u32,
+        h: &mut Option<Factored>,
+    ) -> Result<newton::Converged, SolveError> {
+        let mut point = warm.point;
+        let mut iterations = 0;
+        for k in 1..=n {
+            let tk = if k == n {
+                *target
+            } else {
+                warm.target.lerp(target, f64::from(k) / f64::from(n))
+            };
+            let c = self.newton(&point, &tk, h)?;
+            iterations += c.iterations;
+            if k == n {
+                return Ok(newton::Converged { iterations, ..c });
+            }
+            point = c.point;
+        }
+        unreachable!("n >= 1 increments")
     }
 
     /// Solve from the rigid-model guess, ignoring the last solution; where
@@ -242,7 +284,7 @@ impl Shooting {
             solution: Solution::new(&self.robot, &c.point.x, c.iterations, c.residual),
             point: c.point,
         });
-        if self.solve(target).is_err() {
+        if self.solve_warm(&target).is_err() {
             self.warm = saved;
             return None;
         }

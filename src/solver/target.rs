@@ -16,6 +16,17 @@ pub(crate) enum Target {
     Forward { q: [f64; LEGS], wrench: Wrench },
 }
 
+/// Safe platform travel per increment, m.
+const MAX_TRAVEL_STEP: f64 = 0.02;
+/// Safe rotation (platform or motor) per increment, rad.
+const MAX_ANGLE_STEP: f64 = 0.1;
+/// Safe force change per increment, N.
+const MAX_FORCE_STEP: f64 = 10.0;
+/// Safe moment change per increment, N·m.
+const MAX_MOMENT_STEP: f64 = 1.0;
+/// Most increments of a first walk.
+const MAX_SUBSTEPS: u32 = 256;
+
 const Q_NAMES: [&str; LEGS] = ["q[1]", "q[2]", "q[3]", "q[4]", "q[5]", "q[6]"];
 const P_NAMES: [&str; 3] = ["p[1]", "p[2]", "p[3]"];
 const R_NAMES: [&str; 9] = [
@@ -70,6 +81,35 @@ impl Target {
             }
         }
         y
+    }
+
+    /// Number of increments in which to walk from `self` to `to` so that
+    /// no increment exceeds a safe step: 0.02 m of platform travel, 0.1 rad
+    /// of platform or motor rotation, 10 N of force, 1 N·m of moment. A warm
+    /// Newton solve over such a step stays on the solution branch.
+    pub fn substeps_to(&self, to: &Target) -> u32 {
+        let (wa, wb) = (self.wrench(), to.wrench());
+        let mut d = ((wb.force - wa.force).norm() / MAX_FORCE_STEP)
+            .max((wb.moment - wa.moment).norm() / MAX_MOMENT_STEP);
+        match (self, to) {
+            (Target::Inverse { pose: a, .. }, Target::Inverse { pose: b, .. }) => {
+                let rel = Rotation3::from_matrix_unchecked(a.rotation.transpose() * b.rotation);
+                d = d
+                    .max((b.position - a.position).norm() / MAX_TRAVEL_STEP)
+                    .max(rel.angle() / MAX_ANGLE_STEP);
+            }
+            (Target::Forward { q: a, .. }, Target::Forward { q: b, .. }) => {
+                for (x, y) in a.iter().zip(b) {
+                    d = d.max((y - x).abs() / MAX_ANGLE_STEP);
+                }
+            }
+            _ => {}
+        }
+        if d.is_finite() {
+            (d.ceil() as u32).clamp(1, MAX_SUBSTEPS)
+        } else {
+            MAX_SUBSTEPS
+        }
     }
 
     /// Point at fraction `t ∈ [0, 1]` from `self` to `to` (same mode):

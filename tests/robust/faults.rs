@@ -266,20 +266,54 @@ fn continue_and_recover(fault: &Fault) {
     apply(&mut f, fault);
     let st = f.step(H);
     assert!(st.ok_or_warning(), "{what}: {st:?}, expected OK or Warning");
-    if !f.converged() {
+    let fault_converged = f.converged();
+    if !fault_converged {
         assert_eq!(st.0, abi::WARNING, "{what}: failed solve without a warning");
         let (_, y) = f.outputs();
         assert_eq!(bits(&y), bits(&y0), "{what}: held outputs changed");
     }
     set_good(&mut f);
-    f.step(H).expect_ok("good step");
+    let _ = f.log();
+    let st = f.step(H);
+    assert_eq!(
+        st.0,
+        abi::OK,
+        "{what}: good step returned {st:?}; log {:?}",
+        f.messages()
+    );
     check_converged(&mut f, &what);
     let (_, y) = f.outputs();
-    let d = max_rel(&y, &fresh_good(fault.model));
+    expect_recovered(&what, fault, fault_converged, &y);
+}
+
+/// After a fault that failed, the state is the one before it, so the good
+/// input gives a fresh instance's outputs. After a fault that converged, the
+/// solver follows the solution branch continuously from there, which may
+/// end on another assembly mode than a fresh instance's (the quasi-static
+/// answer is path-dependent): it must then equal walking the same path.
+fn expect_recovered(what: &str, fault: &Fault, fault_converged: bool, y: &[f64]) {
+    let reference = if fault_converged {
+        walked_back(fault)
+    } else {
+        fresh_good(fault.model)
+    };
+    let d = max_rel(y, &reference);
     assert!(
         d < 1e-8,
-        "{what}: recovered outputs differ from a fresh instance's by {d:e}"
+        "{what}: recovered outputs differ from the reference by {d:e}"
     );
+}
+
+/// Outputs of a fresh instance that steps to the fault's inputs, then to the
+/// good inputs.
+fn walked_back(fault: &Fault) -> Vec<f64> {
+    let mut f = Fmu::initialized(fault.model);
+    f.step(H).expect_ok("first step");
+    apply(&mut f, fault);
+    assert!(f.step(H).ok_or_warning(), "fault step of the reference");
+    set_good(&mut f);
+    f.step(H).expect_ok("good step of the reference");
+    f.outputs().1
 }
 
 /// A read that triggers the failed solve: fmi2Warning, outputs kept; the
@@ -292,7 +326,8 @@ fn read_and_recover(fault: &Fault) {
     apply(&mut f, fault);
     let (st, y) = f.outputs();
     assert!(st.ok_or_warning(), "{what}: read returned {st:?}");
-    if !f.converged() {
+    let fault_converged = f.converged();
+    if !fault_converged {
         assert_eq!(
             st.0,
             abi::WARNING,
@@ -308,11 +343,7 @@ fn read_and_recover(fault: &Fault) {
     let (st, y) = f.outputs();
     st.expect_ok("read at the good input");
     check_converged(&mut f, &what);
-    let d = max_rel(&y, &fresh_good(fault.model));
-    assert!(
-        d < 1e-8,
-        "{what}: recovered outputs differ from a fresh instance's by {d:e}"
-    );
+    expect_recovered(&what, fault, fault_converged, &y);
 }
 
 #[test]

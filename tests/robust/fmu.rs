@@ -193,6 +193,20 @@ impl Fmu {
         self.get_real_vr(&vr)
     }
 
+    /// `fmi2GetBoolean` of `converged`, or `None` when the read is refused
+    /// with `fmi2Error` (no converged solution exists to report on).
+    pub fn try_converged(&mut self) -> Option<bool> {
+        let vr = [self.model.md().vr("converged")];
+        let mut v: c_int = -7;
+        // SAFETY: one-element arrays.
+        let s = unsafe { abi::fmi2GetBoolean(self.c, vr.as_ptr(), 1, &mut v) };
+        if st(s, "fmi2GetBoolean") == abi::ERROR {
+            return None;
+        }
+        assert!(v == 0 || v == 1, "converged = {v}, no fmi2Boolean");
+        Some(v == 1)
+    }
+
     /// `fmi2GetBoolean` of `converged`.
     pub fn converged(&mut self) -> bool {
         let vr = [self.model.md().vr("converged")];

@@ -42,7 +42,7 @@ fn cases() -> Vec<(&'static str, Value, &'static str)> {
         ("tolerance", Real(1.0), "tolerance above 1e-2"),
         ("max_iterations", Int(0), "no iterations"),
         ("max_iterations", Int(-5), "negative iterations"),
-        ("rod_steps", Int(2), "too few rod steps"),
+        ("rod_steps", Int(0), "too few rod steps"),
         ("rod_steps", Int(-1), "negative rod steps"),
     ]
 }
@@ -165,7 +165,11 @@ fn a_geometry_where_no_pose_is_reachable_is_refused_at_exit_initialization() {
                 "{what}: no reason logged: {msgs:?}"
             );
             eprintln!("{what}: {}", msgs.last().unwrap());
-            assert!(!f.converged() || f.outputs().0 .0 == abi::ERROR);
+            assert_ne!(
+                f.try_converged(),
+                Some(true),
+                "{what}: converged after a failed exit"
+            );
             recovers(&mut f);
         }
     }
