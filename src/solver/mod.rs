@@ -112,18 +112,12 @@ impl InverseSolver {
     /// Solve for `pose` under `wrench`: warm from the last solution (with
     /// continuation on failure), cold if there is none.
     pub fn solve(&mut self, pose: &Pose, wrench: &Wrench) -> Result<&Solution, SolveError> {
-        self.core.solve(Target::Inverse {
-            pose: *pose,
-            wrench: *wrench,
-        })
+        self.core.solve(Target::inverse(*pose, *wrench))
     }
 
     /// Solve from the rigid-model guess, ignoring the last solution.
     pub fn solve_cold(&mut self, pose: &Pose, wrench: &Wrench) -> Result<&Solution, SolveError> {
-        self.core.solve_cold(Target::Inverse {
-            pose: *pose,
-            wrench: *wrench,
-        })
+        self.core.solve_cold(Target::inverse(*pose, *wrench))
     }
 
     fn last_wrench(&self) -> Wrench {
@@ -144,10 +138,7 @@ impl ForwardSolver {
     /// Solve for motor angles `q` (rad) under `wrench`: warm from the last
     /// solution (with continuation on failure), cold if there is none.
     pub fn solve(&mut self, q: &[f64; LEGS], wrench: &Wrench) -> Result<&Solution, SolveError> {
-        self.core.solve(Target::Forward {
-            q: *q,
-            wrench: *wrench,
-        })
+        self.core.solve(Target::forward(*q, *wrench))
     }
 
     /// Solve from the rigid-model guess, ignoring the last solution.
@@ -156,10 +147,7 @@ impl ForwardSolver {
         q: &[f64; LEGS],
         wrench: &Wrench,
     ) -> Result<&Solution, SolveError> {
-        self.core.solve_cold(Target::Forward {
-            q: *q,
-            wrench: *wrench,
-        })
+        self.core.solve_cold(Target::forward(*q, *wrench))
     }
 
     fn last_wrench(&self) -> Wrench {

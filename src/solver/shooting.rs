@@ -235,8 +235,13 @@ impl Shooting {
     pub fn solve_cold(&mut self, target: Target) -> Result<&Solution, SolveError> {
         target.validate()?;
         let guess = match &target {
-            Target::Inverse { pose, wrench } => guess::at_pose(&self.robot, pose, wrench),
-            Target::Forward { q, wrench } => guess::at_motor_angles(&self.robot, q, wrench),
+            Target {
+                mode: Mode::Inverse,
+                pose,
+                wrench,
+                ..
+            } => guess::at_pose(&self.robot, pose, wrench),
+            Target { q, wrench, .. } => guess::at_motor_angles(&self.robot, q, wrench),
         };
         let first = match guess {
             Ok(x0) => {
@@ -257,10 +262,7 @@ impl Shooting {
     fn cold_by_continuation(&mut self, target: Target) -> Option<&Solution> {
         let home_pose = Pose::home();
         let wrench = Wrench::default();
-        let home_ik = Target::Inverse {
-            pose: home_pose,
-            wrench,
-        };
+        let home_ik = Target::inverse(home_pose, wrench);
         let x_home = guess::at_pose(&self.robot, &home_pose, &wrench).ok()?;
         let ik = Shooting::new(self.robot.clone(), Mode::Inverse);
         let c = ik
@@ -272,10 +274,7 @@ impl Shooting {
             .ok()?;
         let start = match self.mode {
             Mode::Inverse => home_ik,
-            Mode::Forward => Target::Forward {
-                q: c.point.x.motor_angles(),
-                wrench,
-            },
+            Mode::Forward => Target::forward(c.point.x.motor_angles(), wrench),
         };
         let saved = self.warm.take();
         self.warm = Some(Warm {

@@ -4,16 +4,22 @@ use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::error::SolveError;
-use super::system::Unknowns;
+use super::system::{Mode, Unknowns};
 use crate::model::{Pose, Wrench, LEGS};
 
-/// The inputs of one solve.
+/// The inputs of one solve. A plain struct rather than an enum, so that
+/// every byte is initialised whatever the problem (the unused input keeps a
+/// neutral value): `pose` is used by [`Mode::Inverse`], `q` by
+/// [`Mode::Forward`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub(crate) enum Target {
-    /// Inverse problem: platform pose and external wrench.
-    Inverse { pose: Pose, wrench: Wrench },
-    /// Forward problem: motor angles (rad) and external wrench.
-    Forward { q: [f64; LEGS], wrench: Wrench },
+pub(crate) struct Target {
+    pub mode: Mode,
+    /// Platform pose (inverse problem).
+    pub pose: Pose,
+    /// Motor angles, rad (forward problem).
+    pub q: [f64; LEGS],
+    /// External wrench.
+    pub wrench: Wrench,
 }
 
 /// Safe platform travel per increment, m.
@@ -48,34 +54,51 @@ fn check<'a>(
 }
 
 impl Target {
+    /// Inverse problem: platform pose and external wrench.
+    pub fn inverse(pose: Pose, wrench: Wrench) -> Self {
+        Self {
+            mode: Mode::Inverse,
+            pose,
+            q: [0.0; LEGS],
+            wrench,
+        }
+    }
+
+    /// Forward problem: motor angles (rad) and external wrench.
+    pub fn forward(q: [f64; LEGS], wrench: Wrench) -> Self {
+        Self {
+            mode: Mode::Forward,
+            pose: Pose::home(),
+            q,
+            wrench,
+        }
+    }
+
     /// External wrench.
     pub fn wrench(&self) -> &Wrench {
-        match self {
-            Target::Inverse { wrench, .. } | Target::Forward { wrench, .. } => wrench,
-        }
+        &self.wrench
     }
 
     /// Every input must be finite.
     pub fn validate(&self) -> Result<(), SolveError> {
-        let w = self.wrench();
-        check(&F_NAMES, w.force.iter())?;
-        check(&M_NAMES, w.moment.iter())?;
-        match self {
-            Target::Inverse { pose, .. } => {
-                check(&P_NAMES, pose.position.iter())?;
-                check(&R_NAMES, pose.rotation.iter())
+        check(&F_NAMES, self.wrench.force.iter())?;
+        check(&M_NAMES, self.wrench.moment.iter())?;
+        match self.mode {
+            Mode::Inverse => {
+                check(&P_NAMES, self.pose.position.iter())?;
+                check(&R_NAMES, self.pose.rotation.iter())
             }
-            Target::Forward { q, .. } => check(&Q_NAMES, q.iter()),
+            Mode::Forward => check(&Q_NAMES, self.q.iter()),
         }
     }
 
     /// Put these inputs into `x` (pose for IK, motor angles for FK).
     pub fn apply_to(&self, x: &Unknowns) -> Unknowns {
         let mut y = *x;
-        match self {
-            Target::Inverse { pose, .. } => y.pose = *pose,
-            Target::Forward { q, .. } => {
-                for (lv, qi) in y.legs.iter_mut().zip(q) {
+        match self.mode {
+            Mode::Inverse => y.pose = self.pose,
+            Mode::Forward => {
+                for (lv, qi) in y.legs.iter_mut().zip(&self.q) {
                     lv.q1 = *qi;
                 }
             }
@@ -91,19 +114,19 @@ impl Target {
         let (wa, wb) = (self.wrench(), to.wrench());
         let mut d = ((wb.force - wa.force).norm() / MAX_FORCE_STEP)
             .max((wb.moment - wa.moment).norm() / MAX_MOMENT_STEP);
-        match (self, to) {
-            (Target::Inverse { pose: a, .. }, Target::Inverse { pose: b, .. }) => {
+        match self.mode {
+            Mode::Inverse => {
+                let (a, b) = (&self.pose, &to.pose);
                 let rel = Rotation3::from_matrix_unchecked(a.rotation.transpose() * b.rotation);
                 d = d
                     .max((b.position - a.position).norm() / MAX_TRAVEL_STEP)
                     .max(rel.angle() / MAX_ANGLE_STEP);
             }
-            (Target::Forward { q: a, .. }, Target::Forward { q: b, .. }) => {
-                for (x, y) in a.iter().zip(b) {
+            Mode::Forward => {
+                for (x, y) in self.q.iter().zip(&to.q) {
                     d = d.max((y - x).abs() / MAX_ANGLE_STEP);
                 }
             }
-            _ => {}
         }
         if d.is_finite() {
             (d.ceil() as u32).clamp(1, MAX_SUBSTEPS)
@@ -116,11 +139,13 @@ impl Target {
     /// linear in position, motor angles and wrench, geodesic in rotation.
     pub fn lerp(&self, to: &Target, t: f64) -> Target {
         let lin = |a: &Vector3<f64>, b: &Vector3<f64>| a + (b - a) * t;
-        let wa = self.wrench();
-        let wb = to.wrench();
-        let wrench = Wrench::new(lin(&wa.force, &wb.force), lin(&wa.moment, &wb.moment));
-        match (self, to) {
-            (Target::Inverse { pose: a, .. }, Target::Inverse { pose: b, .. }) => {
+        let wrench = Wrench::new(
+            lin(&self.wrench.force, &to.wrench.force),
+            lin(&self.wrench.moment, &to.wrench.moment),
+        );
+        match self.mode {
+            Mode::Inverse => {
+                let (a, b) = (&self.pose, &to.pose);
                 let qa = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
                     a.rotation,
                 ));
@@ -132,13 +157,12 @@ impl Target {
                     position: lin(&a.position, &b.position),
                     rotation: q.to_rotation_matrix().into_inner(),
                 };
-                Target::Inverse { pose, wrench }
+                Target::inverse(pose, wrench)
             }
-            (Target::Forward { q: a, .. }, Target::Forward { q: b, .. }) => Target::Forward {
-                q: std::array::from_fn(|i| a[i] + (b[i] - a[i]) * t),
+            Mode::Forward => Target::forward(
+                std::array::from_fn(|i| self.q[i] + (to.q[i] - self.q[i]) * t),
                 wrench,
-            },
-            _ => *to,
+            ),
         }
     }
 }
