@@ -584,16 +584,16 @@ def test_with_continue_on_failure_an_unreachable_pose_warns_holds_and_recovers(s
 
 
 def test_in_step_mode_a_failing_read_warns_and_the_next_reachable_input_recovers(slaves):
-    s = slaves("PcrForward")
-    pose_good = s.real(POSE)
-    s.set({"q[1]": 1.5, "q[2]": -0.3})  # pulls the platform apart
-    status, held = s.raw_get_real(POSE)
-    assert status == fmi2Warning and held.tobytes() == pose_good.tobytes()
+    s = slaves("PcrInverse")
+    q_good = s.real(Q)
+    s.set({"p[3]": 1.5})  # far above what the rods can reach
+    status, held = s.raw_get_real(Q)
+    assert status == fmi2Warning and held.tobytes() == q_good.tobytes()
     assert not s.boolean("converged")
-    s.set({"q[1]": HOME_Q + 0.01, "q[2]": HOME_Q})
-    status, pose = s.raw_get_real(POSE)
+    s.set({"p[3]": 0.49})
+    status, q = s.raw_get_real(Q)
     assert status == fmi2OK and s.boolean("converged")
-    assert 0 < np.abs(pose - pose_good).max() < 0.01
+    assert 0 < np.abs(q - q_good).max() < 0.1
 
 
 def test_simulate_fmu_ends_cleanly_at_the_last_successful_time(pcr_fmus):
