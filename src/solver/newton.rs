@@ -27,7 +27,7 @@ pub(crate) struct Factored {
     pub wrench: Wrench,
 }
 
-/// A reused `H` is rebuilt after a step with `|r_new| > REFRESH_CONTRACTION |r_old|`.
+/// A reused factorisation is rebuilt after a step with `|r_new| > REFRESH_CONTRACTION |r_old|`.
 const REFRESH_CONTRACTION: f64 = 3e-3;
 /// Smallest line-search step before giving up.
 const MIN_STEP: f64 = 1.0 / 1024.0;
@@ -74,7 +74,7 @@ pub(crate) fn factor(sys: &System, x: &Unknowns) -> Option<Factored> {
 }
 
 /// Iterate from `start` until the residual max-norm is ≤ `tol`, reusing
-/// and updating `h` (`None`: start with a fresh matrix).
+/// and updating the factorisation `h` (`None`: start with a fresh one).
 pub(crate) fn solve(
     sys: &System,
     start: Iterate,
@@ -139,7 +139,7 @@ pub(crate) fn solve(
     })
 }
 
-/// Try `x + α dx` for α = 1, ½, ¼, … (only α = 1 with a reused `H`).
+/// Try `x + α dx` for α = 1, ½, ¼, … (only α = 1 with a reused factorisation).
 fn line_search(sys: &System, it: &Iterate, dx: &Vec42, fresh: bool) -> Option<(Iterate, f64)> {
     let phi0 = it.r.norm();
     let mut alpha = 1.0;

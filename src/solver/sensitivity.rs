@@ -10,7 +10,7 @@ use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::error::SolveError;
 use super::leg::{LEG_VARS, MZ, N0X, Q1, Q2, Q3};
-use super::system::{Mode, System, Unknowns};
+use super::system::{Mode, System, Unknowns, Vec42};
 use crate::model::rotation::rpy_rate_matrix;
 use crate::model::{Robot, LEGS};
 
@@ -44,8 +44,6 @@ pub const IN_RPY: usize = 3;
 /// `∂y/∂u` at a solution: row = output (`OUT_*`), column = input (`IN_*`).
 pub type OutputJacobian = SMatrix<f64, OUTPUTS, INPUTS>;
 
-type Col42 = SVector<f64, 42>;
-
 /// `∂y/∂u` of the converged configuration `x` of `sys`.
 pub(crate) fn output_jacobian(sys: &System, x: &Unknowns) -> Result<OutputJacobian, SolveError> {
     let (_, jac) = sys.residual_jacobian(x);
@@ -62,12 +60,12 @@ pub(crate) fn output_jacobian(sys: &System, x: &Unknowns) -> Result<OutputJacobi
 }
 
 /// Column `c` of `∂r/∂u`.
-fn input_column(sys: &System, x: &Unknowns, tip_n: &[Vector3<f64>; LEGS], c: usize) -> Col42 {
+fn input_column(sys: &System, x: &Unknowns, tip_n: &[Vector3<f64>; LEGS], c: usize) -> Vec42 {
     let robot = sys.robot;
     let legacy = robot.params().legacy_bcs;
     let w = robot.total_force(&sys.wrench);
-    let mut r = Col42::zeros();
-    let moment = |r: &mut Col42, v: Vector3<f64>| {
+    let mut r = Vec42::zeros();
+    let moment = |r: &mut Vec42, v: Vector3<f64>| {
         let cur = r.fixed_rows::<3>(39).into_owned();
         r.fixed_rows_mut::<3>(39).copy_from(&(cur + v));
     };
@@ -117,7 +115,7 @@ fn input_column(sys: &System, x: &Unknowns, tip_n: &[Vector3<f64>; LEGS], c: usi
 fn output_differential(
     sys: &System,
     x: &Unknowns,
-    dx: &Col42,
+    dx: &Vec42,
     du: &SVector<f64, INPUTS>,
 ) -> SVector<f64, OUTPUTS> {
     let robot: &Robot = sys.robot;

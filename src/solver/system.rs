@@ -198,9 +198,4 @@ impl Unknowns {
     pub fn motor_angles(&self) -> [f64; LEGS] {
         self.legs.map(|l| l.q1)
     }
-
-    /// The pose of these unknowns.
-    pub fn pose(&self) -> &Pose {
-        &self.pose
-    }
 }
