@@ -3,7 +3,9 @@
 //!   0.4 to 0.55 m over one turn, zero orientation, 500 steps of about 3 mm;
 //!   FK takes the IK motor angles, without load and with F = (0, 0, -5) N.
 //!   One iteration is the 500 solves, so criterion's throughput
-//!   (elem/s) is solves per second and time / 500 is the time per solve;
+//!   (elem/s) is solves per second and time / 500 is the time per solve.
+//!   Each runs with the default qualities (error estimate and stability
+//!   check) and, as `*_checks_off`, without them;
 //! - cold IK and cold FK at the home pose (rigid-model guess);
 //! - one rod integration at the default step count, without and with six
 //!   tangent directions.
@@ -18,6 +20,7 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, SamplingMode, Throughput};
 use nalgebra::Vector3;
 use pcr_fmu::rod::{Rod, RodTangent};
+use pcr_fmu::solver::Checks;
 use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Wrench, LEGS};
 
 /// Solves per helix run.
@@ -64,36 +67,44 @@ fn helix_benches(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(3))
         .throughput(Throughput::Elements(HELIX_STEPS as u64));
 
-    let mut ik0 = InverseSolver::new(robot());
-    ik0.solve(&poses[0], &none).expect("IK at the helix start");
-    g.bench_function("ik_500", |b| {
-        b.iter_batched(
-            || ik0.clone(),
-            |mut ik| {
-                for p in &poses[1..] {
-                    black_box(ik.solve(p, &none).expect("warm IK").q);
-                }
-                ik
-            },
-            BatchSize::PerIteration,
-        )
-    });
-
-    for (name, wrench) in [("fk_500", none), ("fk_500_load_5N", load)] {
-        let mut fk0 = ForwardSolver::new(robot());
-        fk0.solve(&qs[0], &wrench).expect("FK at the helix start");
-        g.bench_function(name, |b| {
+    let off = Checks {
+        error_estimate: false,
+        stability: false,
+    };
+    for (suffix, checks) in [("", Checks::default()), ("_checks_off", off)] {
+        let mut ik0 = InverseSolver::new(robot());
+        ik0.set_checks(checks);
+        ik0.solve(&poses[0], &none).expect("IK at the helix start");
+        g.bench_function(format!("ik_500{suffix}"), |b| {
             b.iter_batched(
-                || fk0.clone(),
-                |mut fk| {
-                    for q in &qs[1..] {
-                        black_box(fk.solve(q, &wrench).expect("warm FK").pose);
+                || ik0.clone(),
+                |mut ik| {
+                    for p in &poses[1..] {
+                        black_box(ik.solve(p, &none).expect("warm IK").q);
                     }
-                    fk
+                    ik
                 },
                 BatchSize::PerIteration,
             )
         });
+
+        for (name, wrench) in [("fk_500", none), ("fk_500_load_5N", load)] {
+            let mut fk0 = ForwardSolver::new(robot());
+            fk0.set_checks(checks);
+            fk0.solve(&qs[0], &wrench).expect("FK at the helix start");
+            g.bench_function(format!("{name}{suffix}"), |b| {
+                b.iter_batched(
+                    || fk0.clone(),
+                    |mut fk| {
+                        for q in &qs[1..] {
+                            black_box(fk.solve(q, &wrench).expect("warm FK").pose);
+                        }
+                        fk
+                    },
+                    BatchSize::PerIteration,
+                )
+            });
+        }
     }
     g.finish();
 }
@@ -139,7 +150,7 @@ fn rod_benches(c: &mut Criterion) {
         ..RodTangent::default()
     });
 
-    let mut g = c.benchmark_group(format!("rod_{}_steps", robot.params().rod_steps));
+    let mut g = c.benchmark_group(format!("rod_{}_steps", robot.params().initial_rod_steps()));
     g.sample_size(20)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));

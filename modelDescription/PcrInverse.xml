@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{18c34695-5293-5bc0-9f09-6b48c25f1aa0}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{adbd59f2-4115-583c-a4c2-ece51ba23a05}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PcrInverse" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -28,6 +28,18 @@
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N/rad">
+      <BaseUnit kg="1" m="1" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="N.m/m">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -212,6 +224,18 @@
     <ScalarVariable name="converged" valueReference="60" description="true if the last solve met the tolerance; false: outputs hold the last converged values" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
+    <ScalarVariable name="stable" valueReference="61" description="true if the last converged solution is a stable equilibrium with the motors held: platform stiffness K positive definite and no rod unstable under its end constraints" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="stability_margin" valueReference="62" description="smallest eigenvalue of the symmetric part of K with rotations scaled by the platform radius t/sqrt(3) (negative: unstable)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="error_estimate" valueReference="63" description="estimated discretisation error of the primary outputs, max-norm: q (rad) for PcrInverse, p (m) and rpy (rad) for PcrForward" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="branch_changed" valueReference="64" description="true if the last solve did not continue the branch of the previous solution (a cold restart or a jump of a joint angle by more than 0.5 rad)" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
     <ScalarVariable name="b" valueReference="100" description="edge of the base triangle" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.21841"/>
     </ScalarVariable>
@@ -263,14 +287,197 @@
     <ScalarVariable name="max_iterations" valueReference="116" description="iteration limit of one Newton solve" causality="parameter" variability="fixed" initial="exact">
       <Integer start="50"/>
     </ScalarVariable>
-    <ScalarVariable name="rod_steps" valueReference="117" description="fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="4"/>
+    <ScalarVariable name="rod_steps" valueReference="117" description="Runge-Kutta (Dormand-Prince 8) steps along each rod; 0: chosen automatically so that error_estimate &lt;= 1e-9" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="0"/>
     </ScalarVariable>
     <ScalarVariable name="legacy_bcs" valueReference="118" description="use the authors' script boundary conditions (base moment (0, 0, mz), no p_e x W term)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="continue_on_failure" valueReference="119" description="on a failed solve, fmi2DoStep holds the last converged outputs and returns fmi2Warning instead of fmi2Discard" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="discard_unstable" valueReference="120" description="an unstable solution makes fmi2DoStep return fmi2Discard (keeping the last stable state) instead of fmi2Warning" causality="parameter" variability="tunable" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[1,1]" valueReference="200" description="platform stiffness with the motors held, dF_x/dx: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[1,2]" valueReference="201" description="platform stiffness with the motors held, dF_x/dy: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[1,3]" valueReference="202" description="platform stiffness with the motors held, dF_x/dz: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[1,4]" valueReference="203" description="platform stiffness with the motors held, dF_x/dtheta_x: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[1,5]" valueReference="204" description="platform stiffness with the motors held, dF_x/dtheta_y: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[1,6]" valueReference="205" description="platform stiffness with the motors held, dF_x/dtheta_z: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[2,1]" valueReference="206" description="platform stiffness with the motors held, dF_y/dx: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[2,2]" valueReference="207" description="platform stiffness with the motors held, dF_y/dy: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[2,3]" valueReference="208" description="platform stiffness with the motors held, dF_y/dz: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[2,4]" valueReference="209" description="platform stiffness with the motors held, dF_y/dtheta_x: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[2,5]" valueReference="210" description="platform stiffness with the motors held, dF_y/dtheta_y: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[2,6]" valueReference="211" description="platform stiffness with the motors held, dF_y/dtheta_z: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[3,1]" valueReference="212" description="platform stiffness with the motors held, dF_z/dx: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[3,2]" valueReference="213" description="platform stiffness with the motors held, dF_z/dy: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[3,3]" valueReference="214" description="platform stiffness with the motors held, dF_z/dz: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[3,4]" valueReference="215" description="platform stiffness with the motors held, dF_z/dtheta_x: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[3,5]" valueReference="216" description="platform stiffness with the motors held, dF_z/dtheta_y: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[3,6]" valueReference="217" description="platform stiffness with the motors held, dF_z/dtheta_z: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[4,1]" valueReference="218" description="platform stiffness with the motors held, dM_x/dx: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[4,2]" valueReference="219" description="platform stiffness with the motors held, dM_x/dy: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[4,3]" valueReference="220" description="platform stiffness with the motors held, dM_x/dz: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[4,4]" valueReference="221" description="platform stiffness with the motors held, dM_x/dtheta_x: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[4,5]" valueReference="222" description="platform stiffness with the motors held, dM_x/dtheta_y: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[4,6]" valueReference="223" description="platform stiffness with the motors held, dM_x/dtheta_z: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[5,1]" valueReference="224" description="platform stiffness with the motors held, dM_y/dx: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[5,2]" valueReference="225" description="platform stiffness with the motors held, dM_y/dy: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[5,3]" valueReference="226" description="platform stiffness with the motors held, dM_y/dz: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[5,4]" valueReference="227" description="platform stiffness with the motors held, dM_y/dtheta_x: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[5,5]" valueReference="228" description="platform stiffness with the motors held, dM_y/dtheta_y: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[5,6]" valueReference="229" description="platform stiffness with the motors held, dM_y/dtheta_z: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[6,1]" valueReference="230" description="platform stiffness with the motors held, dM_z/dx: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[6,2]" valueReference="231" description="platform stiffness with the motors held, dM_z/dy: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[6,3]" valueReference="232" description="platform stiffness with the motors held, dM_z/dz: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[6,4]" valueReference="233" description="platform stiffness with the motors held, dM_z/dtheta_x: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[6,5]" valueReference="234" description="platform stiffness with the motors held, dM_z/dtheta_y: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[6,6]" valueReference="235" description="platform stiffness with the motors held, dM_z/dtheta_z: change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m/rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[1,1]" valueReference="236" description="base force n_i(0) of rod 1 (force of the rod on its crank tip), x component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[1,2]" valueReference="237" description="base force n_i(0) of rod 1 (force of the rod on its crank tip), y component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[1,3]" valueReference="238" description="base force n_i(0) of rod 1 (force of the rod on its crank tip), z component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[2,1]" valueReference="239" description="base force n_i(0) of rod 2 (force of the rod on its crank tip), x component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[2,2]" valueReference="240" description="base force n_i(0) of rod 2 (force of the rod on its crank tip), y component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[2,3]" valueReference="241" description="base force n_i(0) of rod 2 (force of the rod on its crank tip), z component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[3,1]" valueReference="242" description="base force n_i(0) of rod 3 (force of the rod on its crank tip), x component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[3,2]" valueReference="243" description="base force n_i(0) of rod 3 (force of the rod on its crank tip), y component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[3,3]" valueReference="244" description="base force n_i(0) of rod 3 (force of the rod on its crank tip), z component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[4,1]" valueReference="245" description="base force n_i(0) of rod 4 (force of the rod on its crank tip), x component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[4,2]" valueReference="246" description="base force n_i(0) of rod 4 (force of the rod on its crank tip), y component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[4,3]" valueReference="247" description="base force n_i(0) of rod 4 (force of the rod on its crank tip), z component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[5,1]" valueReference="248" description="base force n_i(0) of rod 5 (force of the rod on its crank tip), x component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[5,2]" valueReference="249" description="base force n_i(0) of rod 5 (force of the rod on its crank tip), y component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[5,3]" valueReference="250" description="base force n_i(0) of rod 5 (force of the rod on its crank tip), z component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[6,1]" valueReference="251" description="base force n_i(0) of rod 6 (force of the rod on its crank tip), x component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[6,2]" valueReference="252" description="base force n_i(0) of rod 6 (force of the rod on its crank tip), y component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n0[6,3]" valueReference="253" description="base force n_i(0) of rod 6 (force of the rod on its crank tip), z component, world frame" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="mz[1]" valueReference="254" description="base moment magnitude mz of rod 1: m_i(0) = mz Rm_i Ry(q2) e_z (world frame)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="mz[2]" valueReference="255" description="base moment magnitude mz of rod 2: m_i(0) = mz Rm_i Ry(q2) e_z (world frame)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="mz[3]" valueReference="256" description="base moment magnitude mz of rod 3: m_i(0) = mz Rm_i Ry(q2) e_z (world frame)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="mz[4]" valueReference="257" description="base moment magnitude mz of rod 4: m_i(0) = mz Rm_i Ry(q2) e_z (world frame)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="mz[5]" valueReference="258" description="base moment magnitude mz of rod 5: m_i(0) = mz Rm_i Ry(q2) e_z (world frame)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="mz[6]" valueReference="259" description="base moment magnitude mz of rod 6: m_i(0) = mz Rm_i Ry(q2) e_z (world frame)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -320,53 +527,181 @@
       <Unknown index="55" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
       <Unknown index="56" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
       <Unknown index="57" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="58" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="59" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="60" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="61" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="83" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="86" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="87" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="88" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="90" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="91" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="92" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="93" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="94" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="95" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="96" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="97" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="98" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="99" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="100" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="101" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="102" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="103" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="104" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="105" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="106" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="107" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="108" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="109" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="110" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="111" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="112" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="113" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="114" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="115" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="116" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="117" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="118" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="119" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="120" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="121" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="122" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="123" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="124" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="125" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="126" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="127" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="128" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="129" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="130" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="131" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="132" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="133" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="134" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="135" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="136" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="137" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="138" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="139" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="140" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="141" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="142" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="8" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="9" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="10" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="11" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="14" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="15" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="18" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="19" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="20" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="21" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="22" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="23" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="24" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="25" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="34" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="39" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="40" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="41" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="42" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="43" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="44" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="45" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="46" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="47" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="48" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="55" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="56" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="57" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="7" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="8" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="55" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="56" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="58" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="59" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="60" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="61" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="83" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="86" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="87" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="88" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="90" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="91" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="92" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="93" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="94" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="95" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="96" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="97" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="98" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="99" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="100" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="101" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="102" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="103" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="104" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="105" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="106" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="107" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="108" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="109" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="110" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="111" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="112" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="113" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="114" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="115" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="116" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="117" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="118" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="119" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="120" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="121" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="122" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="123" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="124" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="125" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="126" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="127" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="128" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="129" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="130" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="131" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="132" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="133" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="134" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="135" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="136" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="137" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="138" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="139" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="140" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="141" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="142" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -23,7 +23,7 @@ dest.mkdir(parents=True, exist_ok=True)
 picks = {
     "trajectories": "helix_path3d.png",
     "stiffness": "kz.png",
-    "rotation": "motor_angles.png",
+    "rotation": "stability_margin.png",
     "workspace": "workspace_3d.png",
     "rigid": "circle_200mm.png",
 }

@@ -156,8 +156,8 @@ fn bad_parameter_table() -> Vec<(&'static str, Edit, Kind, &'static str)> {
             "max_iterations",
         ),
         (
-            "rod_steps = 0",
-            |p| p.rod_steps = 0,
+            "rod_steps above 100000",
+            |p| p.rod_steps = 100_001,
             OutOfRange,
             "rod_steps",
         ),

@@ -98,6 +98,21 @@ fn expected_header() -> Vec<String> {
         }
     }
     h.extend(["converged", "iterations", "residual_norm"].map(String::from));
+    h.extend(
+        [
+            "stable",
+            "stability_margin",
+            "error_estimate",
+            "branch_changed",
+        ]
+        .map(String::from),
+    );
+    for (name, rows, cols) in [("K", 6, 6), ("n0", 6, 3)] {
+        for i in 1..=rows {
+            h.extend((1..=cols).map(|j| format!("{name}[{i},{j}]")));
+        }
+    }
+    h.extend((1..=6).map(|i| format!("mz[{i}]")));
     h
 }
 
@@ -164,7 +179,7 @@ fn centerlines_are_six_rods_from_crank_tip_to_joint() {
     let v = json(&["ik", "--pose", "0,0,0.5,0,0,0", "--centerlines"]);
     let lines = v["centerlines"].as_array().expect("centerlines");
     assert_eq!(lines.len(), 6);
-    let steps = (RobotParams::default().rod_steps as usize)
+    let steps = (RobotParams::default().initial_rod_steps() as usize)
         .max(pcr_fmu::solver::CENTERLINE_POINTS as usize - 1);
     for line in lines {
         let pts = line.as_array().unwrap();
@@ -232,14 +247,30 @@ fn batch_ik_and_fk_warm_and_cold_agree_and_honour_the_wrench() {
     let (h_cold, cold) = run_csv(&["ik", "--poses", poses, "--cold"]);
     assert_eq!(h_cold, h);
     let values = |rows: &[Vec<String>], name: &str| column(&h, rows, name);
+    let quality = |n: &str| n.starts_with("K[") || n == "stability_margin" || n == "error_estimate";
     for name in h
         .iter()
-        .filter(|n| *n != "iterations" && *n != "residual_norm")
+        .filter(|n| *n != "iterations" && *n != "residual_norm" && !quality(n))
     {
         let d = max_diff(&values(&warm, name), &values(&cold, name));
         assert!(d < 1e-9, "column {name}: warm and cold differ by {d:e}");
     }
+    // the stiffness agrees to the accuracy of its grid (relative 1e-6)
+    for name in h
+        .iter()
+        .filter(|n| n.starts_with("K[") || *n == "stability_margin")
+    {
+        let d = max_diff(&values(&warm, name), &values(&cold, name));
+        assert!(
+            d < 1e-6 * 2000.0,
+            "column {name}: warm and cold differ by {d:e}"
+        );
+    }
     assert!(values(&warm, "converged").iter().all(|c| *c == 1.0));
+    assert!(values(&warm, "stable").iter().all(|c| *c == 1.0));
+    assert!(values(&warm, "error_estimate")
+        .iter()
+        .all(|e| *e > 0.0 && *e <= 1e-9));
 
     // Each row equals a single solve with the row's wrench as options, and
     // differs from the unloaded solve.

@@ -71,7 +71,7 @@ fn check(robot: &Robot, sol: &Solution, wrench: &Wrench, residual: &[f64; 42], w
     }
 
     // Independent integration of each rod from the reported base state.
-    let rod = Rod::of_robot(robot);
+    let rod = Rod::of_robot(robot).with_steps(sol.quality.rod_steps);
     for (i, lv) in sol.legs().iter().enumerate() {
         let base = lv.base_state(robot, i);
         assert_eq!(base.n, sol.base_force[i]);

@@ -5,7 +5,7 @@ mod fmi_common;
 
 use fmi_common::*;
 use pcr_fmu::fmi::api_derivatives::fmi2GetDirectionalDerivative;
-use pcr_fmu::fmi::variables::{table, Causality, Model, VarType};
+use pcr_fmu::fmi::variables::{table, Binding, Causality, Model, VarType};
 
 /// Inputs of `model` with their finite-difference steps.
 fn inputs(model: Model) -> Vec<(String, f64)> {
@@ -22,6 +22,36 @@ fn inputs(model: Model) -> Vec<(String, f64)> {
             (v.name.clone(), h)
         })
         .collect()
+}
+
+/// Quality outputs (stability, stiffness, error estimate, rod base loads)
+/// have no directional derivative.
+fn is_quality(model: Model, vr: u32) -> bool {
+    let t = table(model);
+    let v = t.vars.iter().find(|v| v.vr == vr).unwrap();
+    matches!(v.binding, Binding::Quality(_))
+}
+
+#[test]
+fn quality_outputs_refuse_directional_derivatives() {
+    let f = Fmu::new(Model::Inverse);
+    assert_eq!(f.init(), OK);
+    let unknown = [f.vr("K[1,1]")];
+    let known = [f.vr("p[1]")];
+    let mut d = [0.0];
+    // SAFETY: a live instance, arrays of the lengths passed.
+    let s = unsafe {
+        fmi2GetDirectionalDerivative(
+            f.c,
+            unknown.as_ptr(),
+            1,
+            known.as_ptr(),
+            1,
+            [1.0].as_ptr(),
+            d.as_mut_ptr(),
+        )
+    };
+    assert_eq!(s, ERROR);
 }
 
 fn check(model: Model) {
@@ -44,7 +74,7 @@ fn check(model: Model) {
     let unknown: Vec<u32> = f
         .real_outputs()
         .into_iter()
-        .filter(|&vr| vr != f.vr("residual_norm"))
+        .filter(|&vr| vr != f.vr("residual_norm") && !is_quality(model, vr))
         .collect();
     let (_, y0) = f.get_real_vr(&unknown);
     for (name, h) in inputs(model) {

@@ -182,7 +182,7 @@ fn forward_residual_jacobian_matches_central_differences() {
 fn jacobian_mismatch_shrinks_with_rod_steps() {
     let wrench = test_wrenches()[3];
     let pose = test_poses()[4];
-    let steps = pcr_fmu::RobotParams::default().rod_steps;
+    let steps = pcr_fmu::RobotParams::default().initial_rod_steps();
     let coarse = inverse_case(robot_with(|_| {}), &pose, &wrench);
     let fine = inverse_case(robot_with(|p| p.rod_steps = 4 * steps), &pose, &wrench);
     eprintln!(

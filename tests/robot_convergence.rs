@@ -17,8 +17,11 @@ use pcr_fmu::{ForwardSolver, InverseSolver, Robot, RobotParams, Wrench};
 const BOUND: f64 = 1e-8;
 
 fn robots() -> (Robot, Robot, u32) {
-    let steps = RobotParams::default().rod_steps;
-    let coarse = robot_with(|p| p.tolerance = 1e-12);
+    let steps = RobotParams::default().initial_rod_steps();
+    let coarse = robot_with(|p| {
+        p.tolerance = 1e-12;
+        p.rod_steps = steps;
+    });
     let fine = robot_with(|p| {
         p.tolerance = 1e-12;
         p.rod_steps = 16 * steps;

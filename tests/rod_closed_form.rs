@@ -174,7 +174,7 @@ fn precurved_stress_free_rod_is_arc_of_radius_one_over_kappa() {
         Vector3::zeros(),
     );
     let rod = Rod::of_robot(&robot);
-    let steps = robot.params().rod_steps;
+    let steps = robot.params().initial_rod_steps();
     // κ L = 1.77 rad. At the default step count the bound is 1e-8, the
     // accuracy the crate promises for the robot solution (observed: 9.7e-9 m
     // / 8.6e-9 rad with 32 RK4 steps, 4.5e-12 m / 6.4e-13 rad with 4 DP8
@@ -406,7 +406,7 @@ fn buckled_branch_exists_only_above_critical_load() {
 #[test]
 fn rod_tip_converges_with_default_steps() {
     let robot = Robot::new(RobotParams::default()).unwrap();
-    let steps = robot.params().rod_steps;
+    let steps = robot.params().initial_rod_steps();
     let coarse = Rod::of_robot(&robot);
     let fine = coarse.with_steps(16 * steps);
     let cases = [
@@ -446,7 +446,7 @@ fn rod_tip_converges_with_default_steps() {
 #[test]
 fn rod_integrator_is_at_least_fourth_order() {
     let robot = Robot::new(RobotParams::default()).unwrap();
-    let steps = robot.params().rod_steps;
+    let steps = robot.params().initial_rod_steps();
     let rod = Rod::of_robot(&robot);
     let base = state(
         Vector3::new(0.1, 0.2, 0.0),

@@ -15,8 +15,15 @@ use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Solution, 
 
 const TOL: f64 = 1e-9;
 
+/// The default robot on the fixed 4-step grid: both problems then solve the
+/// same discrete model (an automatic grid may refine one side's grid and
+/// not the other's, adding up to twice the 1e-9 discretisation bound).
 fn default_robot() -> Robot {
-    Robot::new(RobotParams::default()).unwrap()
+    Robot::new(RobotParams {
+        rod_steps: 4,
+        ..RobotParams::default()
+    })
+    .unwrap()
 }
 
 fn assert_same_pose(a: &Pose, b: &Pose, what: &str) {
@@ -62,7 +69,10 @@ fn fk_of_ik_is_identity_cold() {
 fn fk_of_ik_is_identity_warm() {
     // One IK and one FK solver walk through all cases, each solve warm
     // started from the previous one (as in a co-simulation).
-    let robot = robot_with(|p| p.platform_mass = 0.3);
+    let robot = robot_with(|p| {
+        p.platform_mass = 0.3;
+        p.rod_steps = 4;
+    });
     let mut ik = InverseSolver::new(robot.clone());
     let mut fk = ForwardSolver::new(robot);
     for wrench in test_wrenches() {
@@ -122,7 +132,10 @@ fn ik_of_fk_is_identity_cold_and_warm() {
 
 #[test]
 fn round_trips_hold_with_legacy_bcs() {
-    let robot = robot_with(|p| p.legacy_bcs = true);
+    let robot = robot_with(|p| {
+        p.legacy_bcs = true;
+        p.rod_steps = 4;
+    });
     let mut ik = InverseSolver::new(robot.clone());
     let mut fk = ForwardSolver::new(robot);
     let wrench = test_wrenches()[3];

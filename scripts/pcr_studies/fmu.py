@@ -70,6 +70,13 @@ def start_values(params: dict | None) -> dict:
 
 #: Output arrays of both FMUs with their shapes.
 COMMON_OUTPUTS = {"tau": (6,), "f_leg": (6, 3), "q_u": (6, 2)}
+#: Quality outputs (docs/model.md): platform stiffness K (6x6, rows F, M;
+#: columns p, theta), rod base forces n0 (N) and moments mz (N.m), and the
+#: scalars stable, stability_margin (N/m), error_estimate (rad or m),
+#: branch_changed.
+QUALITY_ARRAYS = {"K": (6, 6), "n0": (6, 3), "mz": (6,)}
+QUALITY_REALS = ("stability_margin", "error_estimate")
+QUALITY_BOOLEANS = ("stable", "branch_changed")
 #: Kind-specific arrays: inputs and pose/angle outputs.
 KIND_ARRAYS = {
     "forward": {"inputs": {"q": (6,)}, "outputs": {"p": (3,), "rpy": (3,), "quat": (4,)}},
@@ -226,6 +233,13 @@ class PcrFmu:
         out["converged"] = bool(self.slave.getBoolean([self.vr["converged"]])[0])
         out["iterations"] = int(self.slave.getInteger([self.vr["iterations"]])[0])
         out["residual_norm"] = float(self.get_real(["residual_norm"])[0])
+        if "stable" in self.vr:
+            for base, shape in QUALITY_ARRAYS.items():
+                out[base] = self.get_array(base, *shape)
+            for name, value in zip(QUALITY_REALS, self.get_real(list(QUALITY_REALS))):
+                out[name] = float(value)
+            flags = self.slave.getBoolean([self.vr[n] for n in QUALITY_BOOLEANS])
+            out.update({n: bool(v) for n, v in zip(QUALITY_BOOLEANS, flags)})
         return out
 
     def solve(self, inputs: dict, strict: bool = False) -> dict:
@@ -317,6 +331,7 @@ def simulate_table(kind: str, table: np.ndarray, params: dict | None = None,
     if record is None:
         record = [v for base, shape in arrays.items() for v in names(base, *shape)]
         record += ["converged", "iterations", "residual_norm"]
+        record += list(QUALITY_REALS) + list(QUALITY_BOOLEANS)
     res = simulate_fmu(
         str(path),
         fmi_type="CoSimulation",

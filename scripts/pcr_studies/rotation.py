@@ -5,6 +5,13 @@ directions (each solve warm-started from the previous yaw) until a motor
 angle leaves -20 deg .. 90 deg or the IK finds no equilibrium. The last step
 is then bisected to locate the limit. The FMU state at yaw = 0
 (fmi2GetFMUstate) is restored before the second direction.
+
+Stability under rotation (the paper's "stability analysis of the PCR under
+rotation about the z-axis"): at every IK solution of the sweep, the FMU's
+`stability_margin` is that of the robot with its motors held at those
+angles (docs/model.md). Where it crosses zero, linearly interpolated between
+samples, the twisted pose can no longer be held; the stable yaw range ends
+there, usually well before a motor reaches its limit.
 """
 
 from __future__ import annotations
@@ -74,6 +81,22 @@ def sweep(ik: PcrFmu, direction: int, step: float, bisections: int, times: list)
     return samples, direction * yaw, why
 
 
+def stability_limit(yaw: np.ndarray, margin: np.ndarray, direction: int):
+    """First zero crossing of the margin going out from yaw = 0 in `direction`, interpolated
+    linearly (rad), or None if the margin stays positive."""
+    order = np.argsort(direction * yaw)
+    y, m = yaw[order], margin[order]
+    keep = direction * y >= 0.0
+    y, m = y[keep], m[keep]
+    bad = np.flatnonzero(~(m > 0.0))
+    if not len(bad):
+        return None
+    k = int(bad[0])
+    if k == 0:
+        return float(y[0])
+    return float(y[k - 1] + (y[k] - y[k - 1]) * m[k - 1] / (m[k - 1] - m[k]))
+
+
 def run(out_dir, fast: bool = False) -> dict:
     """Run the rotation study; return the summary (also in summary.json)."""
     out = StudyOutput(out_dir, "rotation")
@@ -92,9 +115,30 @@ def run(out_dir, fast: bool = False) -> dict:
     yaw = np.array([s[0] for s in samples])
     q = np.array([s[1]["q"] for s in samples])
     tau = np.array([s[1]["tau"] for s in samples])
+    margin = np.array([s[1]["stability_margin"] for s in samples])
+    stable = np.array([s[1]["stable"] for s in samples])
+    st_max, st_min = stability_limit(yaw, margin, +1), stability_limit(yaw, margin, -1)
 
-    header = ["yaw_rad", "yaw_deg"] + [f"q{i}_rad" for i in range(1, 7)] + [f"tau{i}_Nm" for i in range(1, 7)]
-    out.csv("yaw_sweep", header, np.column_stack([yaw, np.rad2deg(yaw), q, tau]))
+    header = ["yaw_rad", "yaw_deg"] + [f"q{i}_rad" for i in range(1, 7)] + \
+        [f"tau{i}_Nm" for i in range(1, 7)] + ["stability_margin_N_per_m", "stable"]
+    out.csv("yaw_sweep", header, np.column_stack([yaw, np.rad2deg(yaw), q, tau, margin, stable]))
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.plot(np.rad2deg(yaw), margin, "C0-", lw=1.2, label="stability margin, motors held")
+    ax.plot(np.rad2deg(yaw[~stable]), margin[~stable], "C3.", ms=3, label="unstable")
+    ax.axhline(0.0, color="0.3", lw=0.8)
+    for y in (st_min, st_max):
+        if y is not None:
+            ax.axvline(np.rad2deg(y), color="C3", ls="--", lw=1)
+    for y in (yaw_min, yaw_max):
+        ax.axvline(np.rad2deg(y), color="0.5", ls=":", lw=1)
+    ax.set_xlabel("platform yaw [deg]")
+    ax.set_ylabel("stability margin [N/m]")
+    fmt = lambda y: "-" if y is None else f"{np.rad2deg(y):.1f}"  # noqa: E731
+    ax.set_title(f"stable yaw {fmt(st_min)} .. {fmt(st_max)} deg (red); "
+                 f"motor limit {np.rad2deg(yaw_min):.1f} .. {np.rad2deg(yaw_max):.1f} deg (grey)", fontsize=9)
+    ax.legend(fontsize=8)
+    out.figure("stability_margin", fig)
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for i in range(6):
@@ -130,6 +174,12 @@ def run(out_dir, fast: bool = False) -> dict:
         "yaw_range_deg": np.rad2deg(yaw_max - yaw_min),
         "limited_min_by": why_min,
         "limited_max_by": why_max,
+        "stable_yaw_min_deg": None if st_min is None else np.rad2deg(st_min),
+        "stable_yaw_max_deg": None if st_max is None else np.rad2deg(st_max),
+        "stable_yaw_range_deg": None if st_min is None or st_max is None else np.rad2deg(st_max - st_min),
+        "stability_lost_before_motor_limit": bool(st_max is not None and st_max < yaw_max
+                                                  and st_min is not None and st_min > yaw_min),
+        "margin_at_home_N_per_m": float(margin[np.argmin(np.abs(yaw))]),
         "solves": len(times),
         "time_per_solve_s": float(np.mean(times)),
         "wall_time_s": wall,

@@ -38,7 +38,7 @@ from .output import SHOW_PROGRESS, StudyOutput
 
 PAPER_KZ = 990.0  # N/m, over 10-300 N
 PAPER_LIMIT = 267.0  # N
-_ARRAYS = ("force", "z", "dz_dfz", "min_eig")
+_ARRAYS = ("force", "z", "dz_dfz", "min_eig", "stable", "stability_margin")
 POSE_OUT = names("p", 3) + names("rpy", 3)
 WRENCH_IN = names("F", 3) + names("M", 3)
 
@@ -117,6 +117,32 @@ def load_sweep(q_home, params: dict, step: float, resolution: float, cap: float,
     return rows, stop, np.array(times)
 
 
+def stability_crossing(q_home, params: dict, lo: float, hi: float, tol: float = 0.01,
+                       eigenvalue: bool = False) -> float:
+    """The load (N) where the FMU's `stable` output turns false, by bisection between a stable
+    load `lo` and an unstable one `hi` (compressive magnitudes), walking from zero load to `lo`
+    first so that the symmetric branch is followed. With `eigenvalue`, the load where the
+    smallest eigenvalue of the symmetric part of K = C^-1 (C from the directional derivatives)
+    crosses zero instead: the independent check of the stability output."""
+    with PcrFmu("forward", params) as fk:
+        fk.solve({"q": q_home, "F": [0.0, 0.0, 0.0], "M": [0.0, 0.0, 0.0]}, strict=True)
+        for f in np.linspace(0.0, lo, int(np.ceil(lo / 5.0)) + 1)[1:]:
+            fk.solve({"F": [0.0, 0.0, -f]}, strict=True)
+        state = fk.get_state()
+        while hi - lo > tol:
+            mid = 0.5 * (lo + hi)
+            fk.set_state(state)
+            out = fk.solve({"F": [0.0, 0.0, -mid]}, strict=True)
+            if (stable(compliance(fk))[0] if eigenvalue else out["stable"]):
+                lo = mid
+                fk.free_state(state)
+                state = fk.get_state()
+            else:
+                hi = mid
+        fk.free_state(state)
+    return 0.5 * (lo + hi)
+
+
 def fit_kz(force: np.ndarray, z: np.ndarray, lo: float, hi: float) -> float:
     """Slope -dF/dz of a straight-line fit over loads lo..hi N (NaN if fewer than 2 points)."""
     sel = (force >= lo - 1e-9) & (force <= hi + 1e-9)
@@ -148,7 +174,12 @@ def analyse(rows, stop: str) -> dict:
     else:
         buckling = None
     kz_b = None if buckling is None else float(1.0 / np.interp(buckling, force, cz))
+    stable_flag = np.array([r[1].get("stable", True) for r in rows])
+    margin = np.array([r[1].get("stability_margin", np.nan) for r in rows])
+    first_unstable = np.flatnonzero(~stable_flag)
     return {
+        "stable": stable_flag, "stability_margin": margin,
+        "first_unstable_load_on_sweep_N": float(force[first_unstable[0]]) if len(first_unstable) else None,
         "force": force, "z": z, "dz_dfz": cz, "min_eig": mineig,
         "kz_tangent_at_zero_N_per_m": 1.0 / cz[0],
         "kz_fit_10_300_N_per_m": fit_kz(force, z, 10.0, min(300.0, end)),
@@ -176,6 +207,20 @@ def run(out_dir, fast: bool = False) -> dict:
     rows, stop, times = load_sweep(q_home, {}, step, resolution, cap, SHOW_PROGRESS)
     t_sweep = time.perf_counter() - t0
     res = analyse(rows, stop)
+    # the same limit from the FMU's own stability output, by bisection
+    k = res["first_unstable_load_on_sweep_N"]
+    if k is not None and k > 0:
+        prev = float(res["force"][np.flatnonzero(res["force"] < k)[-1]])
+        res["buckling_load_from_stable_output_N"] = stability_crossing(q_home, {}, prev, k)
+    if res["buckling_load_N"] is not None:
+        # the eigenvalue crossing, refined by bisection between its sweep bracket
+        bad = int(np.flatnonzero(res["min_eig"] <= 0.0)[0])
+        res["buckling_load_interpolated_N"] = res["buckling_load_N"]
+        res["buckling_load_N"] = stability_crossing(q_home, {}, float(res["force"][bad - 1]),
+                                                    float(res["force"][bad]), eigenvalue=True)
+        if res.get("buckling_load_from_stable_output_N") is not None:
+            res["buckling_load_difference_N"] = abs(res["buckling_load_from_stable_output_N"]
+                                                    - res["buckling_load_N"])
     legacy = None
     if not fast:
         rows_l, stop_l, _ = load_sweep(q_home, {"legacy_bcs": True}, step, resolution, cap, SHOW_PROGRESS)
@@ -193,12 +238,13 @@ def run(out_dir, fast: bool = False) -> dict:
 
     # CSV
     header = ["load_N", "F_z_N", "z_m", "dz_m", "kz_secant_N_per_m", "kz_tangent_N_per_m",
-              "min_eig_K_sym", "stable"] + [f"tau{i}_Nm" for i in range(1, 7)]
+              "min_eig_K_sym", "stable", "stability_margin_N_per_m", "stable_output"] + \
+        [f"tau{i}_Nm" for i in range(1, 7)]
     table = []
     for (f, o, c, e) in rows:
         dz = res["z"][0] - o["p"][2]
         table.append([f, -f, o["p"][2], dz, f / dz if dz > 0 else np.nan, 1.0 / c[2, 2], e, e > 0,
-                      *o["tau"]])
+                      o.get("stability_margin", np.nan), o.get("stable", True), *o["tau"]])
     out.csv("load_sweep", header, table)
     labels = ["x", "y", "z", "roll", "pitch", "yaw"]
     out.csv("stiffness_6x6_directional", ["row"] + labels, [[lab, *r] for lab, r in zip(labels, k_dd)])
@@ -229,6 +275,18 @@ def run(out_dir, fast: bool = False) -> dict:
     ax[1].set_ylim(bottom=0)
     ax[1].legend(fontsize=8)
     out.figure("kz", fig)
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(res["force"], res["stability_margin"], "C0.-", ms=3, label="stability_margin (FMU output)")
+    ax.axhline(0.0, color="0.4", lw=0.8)
+    if res.get("buckling_load_from_stable_output_N"):
+        ax.axvline(res["buckling_load_from_stable_output_N"], color="C3", ls="--", lw=1,
+                   label=f"stable -> unstable at {res['buckling_load_from_stable_output_N']:.2f} N")
+    ax.set_xlabel("compressive load -F_z [N]")
+    ax.set_ylabel("stability margin [N/m]")
+    ax.set_title("home motor angles held: margin along the symmetric branch")
+    ax.legend(fontsize=8)
+    out.figure("stability_margin", fig)
 
     layout = Layout()
     picks = np.unique(np.linspace(0, len(rows) - 1, 4 if not fast else 2).astype(int))

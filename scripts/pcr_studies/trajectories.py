@@ -72,6 +72,9 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
     rpy_load = stack(fk_load, "rpy", 3)[sl]
     tau_load = stack(fk_load, "tau", 6)[sl]
     qu_load, fl_load = stack(fk_load, "q_u", 6, 2)[sl], stack(fk_load, "f_leg", 6, 3)[sl]
+    margin_load = np.asarray(fk_load["stability_margin"])[sl]
+    stable_load = np.asarray(fk_load["stable"])[sl].astype(bool)
+    error_load = np.asarray(fk_load["error_estimate"])[sl]
     p_rt = stack(fk_free, "p", 3)[sl]
     rpy_rt = stack(fk_free, "rpy", 3)[sl]
 
@@ -84,8 +87,10 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
     header = (["sample", "x_ref", "y_ref", "z_ref"] + [f"q{i}" for i in range(1, 7)]
               + [f"tau{i}_unloaded" for i in range(1, 7)]
               + ["x_loaded", "y_loaded", "z_loaded", "roll_loaded", "pitch_loaded", "yaw_loaded"]
-              + [f"tau{i}_loaded" for i in range(1, 7)] + ["deviation", "round_trip_error"])
-    rows = np.column_stack([np.arange(samples), ref, q, tau0, p_load, rpy_load, tau_load, dev, rt])
+              + [f"tau{i}_loaded" for i in range(1, 7)] + ["deviation", "round_trip_error"]
+              + ["stability_margin_loaded", "stable_loaded", "error_estimate_loaded"])
+    rows = np.column_stack([np.arange(samples), ref, q, tau0, p_load, rpy_load, tau_load, dev, rt,
+                            margin_load, stable_load, error_load])
     out.csv(f"{kind}", header, rows)
 
     # figures
@@ -112,6 +117,16 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
     ax.set_title(f"{kind}: R = {RADIUS} m, {samples} samples")
     ax.legend(loc="upper left", fontsize=8)
     out.figure(f"{kind}_path3d", fig)
+
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    ax.plot(margin_load, color="C0")
+    ax.axhline(0.0, color="0.3", lw=0.8)
+    ax.set_xlabel("sample")
+    ax.set_ylabel("stability margin [N/m]")
+    ax.set_ylim(bottom=min(0.0, float(margin_load.min())))
+    ax.set_title(f"{kind} with the {PLATFORM_MASS} kg platform: margin, motors held "
+                 f"(min {margin_load.min():.1f} N/m)", fontsize=9)
+    out.figure(f"{kind}_stability", fig)
 
     fig, ax = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
     ax[0].plot(dev * 1e3, color="C3")
@@ -148,6 +163,10 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
         "ik_residual_max": float(np.max(ik["residual_norm"][sl])),
         "q_range_deg": [np.rad2deg(q.min()), np.rad2deg(q.max())],
         "tau_loaded_max_abs_Nm": np.abs(tau_load).max(),
+        "stability_margin_loaded_min_N_per_m": float(margin_load.min()),
+        "stability_margin_loaded_max_N_per_m": float(margin_load.max()),
+        "stable_loaded_everywhere": bool(stable_load.all()),
+        "error_estimate_loaded_max": float(error_load.max()),
         "time_per_sample_ik_s": t_ik / n_all,
         "time_per_sample_fk_s": t_fk / n_all,
         "rods_drawn_from": sorted(sources),

@@ -4,7 +4,10 @@ The paper's sampling: heights 0.40 .. 0.70 m in 0.02 m steps (16 levels),
 250 uniformly random points per level inside a disc of radius
 [0.4, 0.4, 0.35 x7, 0.3, 0.3, 0.2 x3, 0.1, 0.05] m, zero orientation, no
 load: 4000 points. A point is reachable when the IK converges with every
-residual <= 5e-10 and every motor angle within -20 deg .. 90 deg.
+residual <= 5e-10, every motor angle lies within -20 deg .. 90 deg, and the
+equilibrium is stable with the motors held (the FMU's `stable` output,
+docs/model.md). Every other point is counted by its class: not converged,
+outside the motor limits, or unstable.
 
 Each of two worker processes (multiprocessing, one PcrInverse instance per
 process) takes every other level; within a level the points are visited in
@@ -81,7 +84,8 @@ def _init_worker(params):
 
 
 def solve_point(xyz) -> tuple:
-    """IK of one point in this worker's FMU: (reachable, converged, residual, q[6], seconds)."""
+    """IK of one point in this worker's FMU:
+    (reachable, converged, residual, q[6], seconds, stable, stability margin)."""
     t0 = time.perf_counter()
     try:
         out = _FMU.solve({"p": xyz, "rpy": [0.0, 0.0, 0.0]})
@@ -89,18 +93,21 @@ def solve_point(xyz) -> tuple:
         raise RuntimeError(f"workspace point {list(xyz)}: {exc}") from None
     q = out["q"]
     ok = bool(out["converged"] and out["residual_norm"] <= ACCEPT)
-    reach = ok and bool(np.all(q >= Q_MIN) and np.all(q <= Q_MAX))
-    # Warm starts come from the last reachable point only: a converged
-    # solution outside the motor limits may lie on another branch (a crank
-    # turned over), and continuing from it would lose the home branch.
+    within = ok and bool(np.all(q >= Q_MIN) and np.all(q <= Q_MAX))
+    stable = bool(out.get("stable", True))
+    reach = within and stable
+    # Warm starts come from the last point within the motor limits only: a
+    # converged solution outside them may lie on another branch (a crank
+    # turned over), and continuing from it would lose the home branch. An
+    # unstable point within the limits is on the same branch.
     global _GOOD
-    if reach:
+    if within:
         _FMU.free_state(_GOOD)
         _GOOD = _FMU.get_state()
     else:
         _FMU.set_state(_GOOD)
     dt = time.perf_counter() - t0
-    return reach, ok, out["residual_norm"], q, dt
+    return reach, ok, out["residual_norm"], q, dt, stable, out.get("stability_margin", np.nan)
 
 
 def _solve_level(chunk: np.ndarray):
@@ -139,25 +146,32 @@ def run(out_dir, fast: bool = False, processes: int = 2) -> dict:
     resid = np.array([r[2] for r in flat])
     q = np.array([r[3] for r in flat])
     dt = np.array([r[4] for r in flat])
+    stable = np.array([r[5] for r in flat])
+    margin = np.array([r[6] for r in flat])
+    within = conv & np.all(q >= Q_MIN, axis=1) & np.all(q <= Q_MAX, axis=1)
+    unstable = within & ~stable
 
     header = ["level", "x", "y", "z", "reachable", "converged", "residual_norm"] + \
-             [f"q{i}" for i in range(1, 7)] + ["seconds"]
-    out.csv("points", header, np.column_stack([pts, reach, conv, resid, q, dt]))
+             [f"q{i}" for i in range(1, 7)] + ["seconds", "stable", "stability_margin"]
+    out.csv("points", header, np.column_stack([pts, reach, conv, resid, q, dt, stable, margin]))
     per_level_rows = []
     for lev, (z, r) in enumerate(zip(HEIGHTS, RADII)):
         sel = pts[:, 0] == lev
         per_level_rows.append([lev, z, r, int(sel.sum()), int(reach[sel].sum()), reach[sel].mean()])
     out.csv("levels", ["level", "z", "disc_radius", "points", "reachable", "fraction"], per_level_rows)
 
-    _figures(out, pts, reach, q)
+    _figures(out, pts, reach, q, unstable)
     summary = {
         "fast": fast,
         "points": len(pts),
         "points_per_level": per_level,
         "reachable": int(reach.sum()),
         "reachable_fraction": reach.mean(),
-        "converged_but_outside_motor_limits": int((conv & ~reach).sum()),
+        "converged_but_outside_motor_limits": int((conv & ~within).sum()),
+        "unstable_within_motor_limits": int(unstable.sum()),
         "not_converged": int((~conv).sum()),
+        "classes": {"reachable": int(reach.sum()), "unstable": int(unstable.sum()),
+                    "outside_motor_limits": int((conv & ~within).sum()), "not_converged": int((~conv).sum())},
         "time_per_point_mean_s": dt.mean(),
         "time_per_point_std_s": dt.std(),
         "time_per_point_median_s": float(np.median(dt)),
@@ -187,15 +201,17 @@ def _probe() -> dict:
     return {"home": home, "far": far}
 
 
-def _figures(out: StudyOutput, pts, reach, q):
+def _figures(out: StudyOutput, pts, reach, q, unstable):
     fig = plt.figure(figsize=(7, 6))
     ax = fig.add_subplot(projection="3d")
     sc = ax.scatter(pts[reach, 1], pts[reach, 2], pts[reach, 3], c=pts[reach, 3], s=4, cmap="viridis")
-    ax.scatter(pts[~reach, 1], pts[~reach, 2], pts[~reach, 3], color="0.7", s=1, alpha=0.3)
+    other = ~reach & ~unstable
+    ax.scatter(pts[other, 1], pts[other, 2], pts[other, 3], color="0.7", s=1, alpha=0.3)
+    ax.scatter(pts[unstable, 1], pts[unstable, 2], pts[unstable, 3], color="C3", s=3, label="unstable")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
-    ax.set_title(f"reachable workspace: {reach.sum()} of {len(pts)} points")
+    ax.set_title(f"reachable workspace: {reach.sum()} of {len(pts)} points ({unstable.sum()} unstable)")
     fig.colorbar(sc, ax=ax, shrink=0.6, label="z [m]")
     out.figure("workspace_3d", fig)
 
@@ -203,13 +219,15 @@ def _figures(out: StudyOutput, pts, reach, q):
     for lev, ax in enumerate(axes.flat):
         sel = pts[:, 0] == lev
         ok = sel & reach
-        bad = sel & ~reach
+        bad = sel & ~reach & ~unstable
+        shaky = sel & unstable
         ax.scatter(pts[bad, 1], pts[bad, 2], s=3, color="0.75")
+        ax.scatter(pts[shaky, 1], pts[shaky, 2], s=3, color="C3")
         ax.scatter(pts[ok, 1], pts[ok, 2], s=3, color="C2")
         ax.add_patch(plt.Circle((0, 0), RADII[lev], fill=False, color="0.4", lw=0.6))
         ax.set_title(f"z = {HEIGHTS[lev]:.2f} m: {ok.sum()}/{sel.sum()}", fontsize=8)
         ax.set_aspect("equal")
-    fig.suptitle("slices: reachable (green), not reachable (grey)")
+    fig.suptitle("slices: reachable (green), unstable (red), not converged or outside the motor limits (grey)")
     out.figure("workspace_slices", fig)
 
     fig, ax = plt.subplots(figsize=(9, 4))

@@ -59,6 +59,7 @@ impl Instance {
                 Binding::Input(i) => d.inputs[i],
                 Binding::Output(k) => d.outputs[k],
                 Binding::ResidualNorm => d.residual_norm,
+                Binding::Quality(k) => d.quality[k],
                 Binding::Real(p) => p.get(&d.params),
                 _ => unreachable!("the table has only these Real bindings"),
             }
@@ -82,6 +83,8 @@ impl Instance {
                 Binding::Converged => s.data.converged,
                 Binding::LegacyBcs => s.data.params.legacy_bcs,
                 Binding::ContinueOnFailure => s.data.continue_on_failure,
+                Binding::DiscardUnstable => s.data.discard_unstable,
+                Binding::Quality(k) => s.data.quality[k] != 0.0,
                 _ => unreachable!("the table has only these Boolean bindings"),
             })
         })
@@ -175,6 +178,7 @@ impl Instance {
             match v.binding {
                 Binding::LegacyBcs => self.data.params.legacy_bcs = x != 0,
                 Binding::ContinueOnFailure => self.data.continue_on_failure = x != 0,
+                Binding::DiscardUnstable => self.data.discard_unstable = x != 0,
                 _ => unreachable!("only parameters are settable"),
             }
         }

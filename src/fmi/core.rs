@@ -25,11 +25,32 @@ pub enum Core {
     Inverse(InverseSolver),
 }
 
+/// Number of quality outputs ([`quality_of`]).
+pub const QUALITY: usize = 64;
+/// `stable` (1 or 0) in the quality vector.
+pub const Q_STABLE: usize = 0;
+/// `stability_margin`, N/m.
+pub const Q_MARGIN: usize = 1;
+/// `error_estimate`, rad or m.
+pub const Q_ERROR: usize = 2;
+/// `branch_changed` (1 or 0).
+pub const Q_BRANCH: usize = 3;
+/// `K[1..6, 1..6]`, row-major.
+pub const Q_K: usize = 4;
+/// `n0[1..6, 1..3]` (N, world frame), row-major by leg.
+pub const Q_N0: usize = 40;
+/// `mz[1..6]`, N·m.
+pub const Q_MZ: usize = 58;
+
 /// The result of a converged solve, flattened.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Solved {
     /// Outputs in the `OUT_*` layout.
     pub outputs: [f64; OUTPUTS],
+    /// Quality outputs in the `Q_*` layout.
+    pub quality: [f64; QUALITY],
+    /// Per leg, the arc length (m) of a conjugate point of the rod, if any.
+    pub conjugate_points: [Option<f64>; LEGS],
     /// Newton iterations.
     pub iterations: u32,
     /// Residual max-norm (mixed units).
@@ -64,6 +85,11 @@ impl Core {
         };
         Ok(Solved {
             outputs: outputs_of(sol),
+            quality: quality_of(sol),
+            conjugate_points: sol
+                .quality
+                .stability
+                .map_or([None; LEGS], |s| s.conjugate_points),
             iterations: sol.iterations,
             residual_norm: sol.residual_norm,
         })
@@ -106,6 +132,31 @@ pub fn outputs_of(sol: &Solution) -> [f64; OUTPUTS] {
     for i in 0..LEGS {
         y[OUT_F_LEG + 3 * i..OUT_F_LEG + 3 * i + 3].copy_from_slice(sol.f_leg[i].as_slice());
         y[OUT_Q_U + 2 * i..OUT_Q_U + 2 * i + 2].copy_from_slice(&sol.q_u[i]);
+    }
+    y
+}
+
+/// The quality outputs of `sol` in the `Q_*` layout: stability (NaN
+/// margin and K, `stable` false, when the check is off), error estimate,
+/// branch flag, rod base forces `n0` and moments `mz`.
+pub fn quality_of(sol: &Solution) -> [f64; QUALITY] {
+    let mut y = [f64::NAN; QUALITY];
+    let q = &sol.quality;
+    let st = q.stability;
+    y[Q_STABLE] = f64::from(u8::from(st.is_some_and(|s| s.stable)));
+    y[Q_MARGIN] = st.map_or(f64::NAN, |s| s.margin);
+    y[Q_ERROR] = q.error_estimate;
+    y[Q_BRANCH] = f64::from(u8::from(q.branch_changed));
+    if let Some(s) = st {
+        for r in 0..6 {
+            for c in 0..6 {
+                y[Q_K + 6 * r + c] = s.stiffness[(r, c)];
+            }
+        }
+    }
+    for i in 0..LEGS {
+        y[Q_N0 + 3 * i..Q_N0 + 3 * i + 3].copy_from_slice(sol.base_force[i].as_slice());
+        y[Q_MZ + i] = sol.legs()[i].mz;
     }
     y
 }

@@ -29,6 +29,10 @@ impl Instance {
             .map(|&vr| match t.find(vr, VarType::Real).map(|v| v.binding) {
                 Some(Binding::Output(k)) => Ok(Some(k)),
                 Some(Binding::ResidualNorm) => Ok(None),
+                Some(Binding::Quality(_)) => Err(FmiError::Unsupported(format!(
+                    "value reference {vr} is a quality output (stability, stiffness, error \
+                     estimate, rod base loads): it has no directional derivative"
+                ))),
                 _ => Err(FmiError::Invalid(format!(
                     "value reference {vr} is no Real output (an unknown of a directional derivative)"
                 ))),

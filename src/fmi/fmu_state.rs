@@ -15,7 +15,7 @@
 
 use std::collections::HashMap;
 
-use super::core::Core;
+use super::core::{Core, QUALITY};
 use super::instance::{Instance, ModelData};
 use super::model_description::guid;
 use super::state::FmiState;
@@ -28,7 +28,7 @@ use crate::solver::{Snapshot, INPUTS, OUTPUTS};
 pub const STATE_MAGIC: u64 = 0x5043_525f_5354_4154; // "PCR_STAT"
 const BLOB_MAGIC: &[u8; 8] = b"PCRFMUST";
 /// Version of the blob format.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// A saved FMU state (`fmi2FMUstate` points to one).
 #[derive(Clone)]
@@ -151,10 +151,12 @@ pub fn serialize(s: &SavedState) -> Vec<u8> {
     w.put("max_iterations", Value::I(d.max_iterations.into()));
     w.put("rod_steps", Value::I(d.rod_steps.into()));
     w.put("continue_on_failure", Value::B(d.continue_on_failure));
+    w.put("discard_unstable", Value::B(d.discard_unstable));
     w.put("inputs", Value::A(d.inputs.to_vec()));
     let fresh_core = d.core.is_some() && d.core_params == d.robot_params().ok();
     w.put("core", Value::B(fresh_core));
     w.put("outputs", Value::A(d.outputs.to_vec()));
+    w.put("quality", Value::A(d.quality.to_vec()));
     w.put("iterations", Value::I(d.iterations.into()));
     w.put("residual_norm", Value::F(d.residual_norm));
     w.put("converged", Value::B(d.converged));
@@ -355,8 +357,10 @@ fn decode(model: Model, f: &Fields) -> Result<ModelData, FmiError> {
     d.max_iterations = f.i32("max_iterations")?;
     d.rod_steps = f.i32("rod_steps")?;
     d.continue_on_failure = f.b("continue_on_failure")?;
+    d.discard_unstable = f.b("discard_unstable")?;
     d.inputs = f.a::<INPUTS>("inputs")?;
     d.outputs = f.a::<OUTPUTS>("outputs")?;
+    d.quality = f.a::<QUALITY>("quality")?;
     d.iterations = f.i32("iterations")?;
     d.residual_norm = f.f("residual_norm")?;
     d.converged = f.b("converged")?;

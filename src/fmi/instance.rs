@@ -6,14 +6,16 @@
 //! `fmi2DoStep`, or `fmi2ExitInitializationMode`) solves once, warm from the
 //! last converged solution. Time only advances in `fmi2DoStep`.
 
-use super::core::{legs_outside_limits, Core, Solved};
+use super::core::{legs_outside_limits, Core, Solved, QUALITY, Q_BRANCH, Q_MARGIN, Q_STABLE};
 use super::ffi_types::fmi2Status;
 use super::logging::{Category, Logger};
 use super::state::FmiState;
 use super::status::{self, FmiError, FmiResult, Outcome, SolveContext};
 use super::variables::{table, Model, VarType, HOME_P, HOME_Q};
 use crate::model::{ParamError, Robot, RobotParams};
-use crate::solver::{OutputJacobian, SolveError, INPUTS, IN_POSE_OR_Q, OUTPUTS, OUT_Q};
+use crate::solver::{
+    OutputJacobian, SolveError, INPUTS, IN_F, IN_M, IN_POSE_OR_Q, IN_RPY, OUTPUTS, OUT_Q,
+};
 
 /// Marker at the start of every [`Instance`], checked on each call.
 pub const INSTANCE_MAGIC: u64 = 0x5043_525f_494e_5354; // "PCR_INST"
@@ -32,6 +34,8 @@ pub struct ModelData {
     pub rod_steps: i32,
     /// `continue_on_failure` (tunable).
     pub continue_on_failure: bool,
+    /// `discard_unstable` (tunable).
+    pub discard_unstable: bool,
     /// Inputs in the solver's `IN_*` layout.
     pub inputs: [f64; INPUTS],
     /// The solver, built from `core_params` once the parameters are known.
@@ -40,6 +44,9 @@ pub struct ModelData {
     pub core_params: Option<RobotParams>,
     /// Last converged outputs (`OUT_*` layout).
     pub outputs: [f64; OUTPUTS],
+    /// Quality of the last converged solution (`Q_*` layout of
+    /// [`super::core`]).
+    pub quality: [f64; QUALITY],
     /// Iterations of the last solve.
     pub iterations: i32,
     /// Residual max-norm of the last solve.
@@ -79,10 +86,12 @@ impl ModelData {
             max_iterations: params.max_iterations as i32,
             rod_steps: params.rod_steps as i32,
             continue_on_failure: false,
+            discard_unstable: false,
             inputs,
             core: None,
             core_params: None,
             outputs: [0.0; OUTPUTS],
+            quality: [0.0; QUALITY],
             iterations: 0,
             residual_norm: 0.0,
             converged: false,
@@ -231,18 +240,98 @@ impl Instance {
         self.data.dirty = false;
         self.data.jacobian = None;
         let u = self.data.inputs;
+        let discard_unstable = self.data.discard_unstable;
         let Some(core) = self.data.core.as_mut() else {
             unreachable!("ensure_core built the solver")
         };
+        let before = discard_unstable.then(|| core.clone());
         match core.solve(&u) {
+            Ok(s) if s.quality[Q_STABLE] == 0.0 && discard_unstable => {
+                if let Some(b) = before {
+                    *core = b;
+                }
+                self.log_unstable(&s, fmi2Status::fmi2Discard);
+                let margin = s.quality[Q_MARGIN];
+                self.reject(ctx, SolveError::Unstable { margin })
+            }
             Ok(s) => Ok(self.accept(s, u)),
             Err(e) => self.reject(ctx, e),
         }
     }
 
+    /// The inputs, named, for log messages.
+    fn describe_inputs(&self) -> String {
+        let u = &self.data.inputs;
+        let wrench = format!(
+            "F = {:?} N, M = {:?} N.m",
+            &u[IN_F..IN_F + 3],
+            &u[IN_M..IN_M + 3]
+        );
+        match self.model {
+            Model::Forward => format!("q = {:?} rad, {wrench}", &u[IN_POSE_OR_Q..IN_POSE_OR_Q + 6]),
+            Model::Inverse => format!(
+                "p = {:?} m, rpy = {:?} rad, {wrench}",
+                &u[IN_POSE_OR_Q..IN_POSE_OR_Q + 3],
+                &u[IN_RPY..IN_RPY + 3]
+            ),
+        }
+    }
+
+    /// Log an unstable solution (kept with a warning, or refused).
+    fn log_unstable(&self, s: &Solved, st: fmi2Status) {
+        let rods: Vec<String> = s
+            .conjugate_points
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| c.map(|c| format!("rod {} at s = {c:.4} m", i + 1)))
+            .collect();
+        let rods = if rods.is_empty() {
+            String::new()
+        } else {
+            format!("; conjugate points: {}", rods.join(", "))
+        };
+        let what = if st == fmi2Status::fmi2Discard {
+            "refused (discard_unstable = true); outputs keep the last stable solution"
+        } else {
+            "returned with stable = false"
+        };
+        let msg = format!(
+            "t = {}: the equilibrium at {} is unstable with the motors held: stability margin \
+             {:.4} N/m{rods}; {what}",
+            self.data.time,
+            self.describe_inputs(),
+            s.quality[Q_MARGIN],
+        );
+        let cat = if st == fmi2Status::fmi2Discard {
+            Category::StatusDiscard
+        } else {
+            Category::StatusWarning
+        };
+        self.log.log(st, cat, &msg);
+    }
+
     fn accept(&mut self, s: Solved, u: [f64; INPUTS]) -> Outcome {
+        let unstable = s.quality[Q_STABLE] == 0.0;
+        let branch_changed = s.quality[Q_BRANCH] != 0.0;
+        if unstable {
+            self.log_unstable(&s, fmi2Status::fmi2Warning);
+        }
+        if branch_changed {
+            self.warn(&format!(
+                "t = {}: the solve at {} did not continue the previous solution's branch (a \
+                 cold restart or a jump); branch_changed = true",
+                self.data.time,
+                self.describe_inputs()
+            ));
+        }
+        let quality = status::quality_warning(unstable, branch_changed);
+        self.accept_solution(s, u).max(quality)
+    }
+
+    fn accept_solution(&mut self, s: Solved, u: [f64; INPUTS]) -> Outcome {
         let d = &mut self.data;
         d.outputs = s.outputs;
+        d.quality = s.quality;
         d.iterations = i32::try_from(s.iterations).unwrap_or(i32::MAX);
         d.residual_norm = s.residual_norm;
         d.converged = true;

@@ -231,6 +231,10 @@ fn units() -> Vec<Unit> {
         u("kg/m3", 1, -3, 0, 0),
         u("1/m", 0, -1, 0, 0),
         u("m/s2", 0, 1, -2, 0),
+        u("N/m", 1, 0, -2, 0),
+        u("N/rad", 1, 1, -2, -1),
+        u("N.m/m", 1, 1, -2, 0),
+        u("N.m/rad", 1, 2, -2, -1),
     ]
 }
 
@@ -278,10 +282,14 @@ fn structure(t: &Table) -> ModelStructure {
     // Every output depends on every input: the 42 equations are coupled.
     let output_deps = join(&inputs);
     // At initialization the knowns are the inputs and the exact parameters;
-    // every output depends on all of them but `continue_on_failure`.
+    // every output depends on all of them but the tunable failure policies.
     let initial_deps = join(&t.indices(|v| {
         v.causality == Causality::Input
-            || (v.causality == Causality::Parameter && v.binding != Binding::ContinueOnFailure)
+            || (v.causality == Causality::Parameter
+                && !matches!(
+                    v.binding,
+                    Binding::ContinueOnFailure | Binding::DiscardUnstable
+                ))
     }));
     let unknowns = |deps: &String| Unknowns {
         unknowns: outputs

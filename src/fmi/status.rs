@@ -6,7 +6,11 @@
 //! - a solve that does not converge (or has no initial guess):
 //!   `fmi2Discard` from `fmi2DoStep`, `fmi2Warning` from a read that
 //!   triggered the solve or with `continue_on_failure`; outputs keep the last
-//!   converged values. Without any converged solution yet it is `fmi2Error`.
+//!   converged values. Without any converged solution yet it is `fmi2Error`;
+//! - an unstable solution refused because of `discard_unstable`: as a solve
+//!   that does not converge;
+//! - an unstable solution (without `discard_unstable`) or a change of
+//!   branch: `fmi2Warning` with the solution ([`quality_warning`]).
 
 use thiserror::Error;
 
@@ -117,7 +121,18 @@ pub fn is_convergence_failure(e: &SolveError) -> bool {
         SolveError::NotConverged { .. }
             | SolveError::Singular { .. }
             | SolveError::NoInitialGuess(_)
+            | SolveError::Unstable { .. }
     )
+}
+
+/// Outcome of a converged solve that is unstable or changed branch (and
+/// was not refused): a warning; OK otherwise.
+pub fn quality_warning(unstable: bool, branch_changed: bool) -> Outcome {
+    if unstable || branch_changed {
+        Outcome::Warning
+    } else {
+        Outcome::Ok
+    }
 }
 
 /// Outcome of a failed solve in `ctx`, when last converged outputs exist.

@@ -5,8 +5,11 @@
 //! Value references are the same in both models for the same name:
 //! `0..52` are the entries of the solver's output vector (`OUT_*` layout of
 //! [`crate::solver`]: `p`, `rpy`, `quat`, `q`, `tau`, `f_leg`, `q_u`), `52..58`
-//! the external wrench `F`, `M`, `58..61` the solver status, `100..` the
-//! parameters. Each model lists its variables in value-reference order, so
+//! the external wrench `F`, `M`, `58..61` the solver status, `61..65` the
+//! solution's quality (`stable`, `stability_margin`, `error_estimate`,
+//! `branch_changed`), `100..` the parameters, `200..` the stiffness `K`
+//! and the rod base loads `n0`, `mz` (the `Q_*` layout of
+//! [`super::core::quality_of`]). Each model lists its variables in value-reference order, so
 //! the 1-based position of a variable in `<ModelVariables>` is its index in
 //! [`Table::vars`] plus one.
 
@@ -201,6 +204,11 @@ pub enum Binding {
     LegacyBcs,
     /// `continue_on_failure` (Boolean, FMU layer only).
     ContinueOnFailure,
+    /// `discard_unstable` (Boolean, FMU layer only).
+    DiscardUnstable,
+    /// Entry of the quality vector (`Q_*` layout of [`super::core`]):
+    /// Real, or Boolean for `stable` and `branch_changed`.
+    Quality(usize),
 }
 
 /// One scalar variable of an FMU.
@@ -300,7 +308,12 @@ impl Builder {
                 (Variability::Continuous, Some(Initial::Calculated))
             }
             (Causality::Output, _) => (Variability::Discrete, Some(Initial::Calculated)),
-            (Causality::Parameter, _) if binding == Binding::ContinueOnFailure => {
+            (Causality::Parameter, _)
+                if matches!(
+                    binding,
+                    Binding::ContinueOnFailure | Binding::DiscardUnstable
+                ) =>
+            {
                 (Variability::Tunable, Some(Initial::Exact))
             }
             (Causality::Parameter, _) => (Variability::Fixed, Some(Initial::Exact)),
@@ -360,8 +373,11 @@ fn build(model: Model) -> Table {
     pose_and_motors(&mut b, model);
     loads_and_reactions(&mut b);
     status(&mut b);
+    quality(&mut b);
     parameters(&mut b);
-    let mut by_vr = vec![None; 128];
+    stiffness_and_base_loads(&mut b);
+    let size = b.vars.iter().map(|v| v.vr as usize + 1).max().unwrap_or(0);
+    let mut by_vr = vec![None; size];
     for (i, v) in b.vars.iter().enumerate() {
         by_vr[v.vr as usize] = Some(i);
     }
@@ -512,6 +528,124 @@ fn status(b: &mut Builder) {
     );
 }
 
+fn quality(b: &mut Builder) {
+    use super::core::{Q_BRANCH, Q_ERROR, Q_MARGIN, Q_STABLE};
+    let out = Causality::Output;
+    b.push(
+        "stable".into(),
+        61,
+        "true if the last converged solution is a stable equilibrium with the motors held: \
+         platform stiffness K positive definite and no rod unstable under its end constraints"
+            .into(),
+        out,
+        VarType::Boolean,
+        None,
+        None,
+        Binding::Quality(Q_STABLE),
+    );
+    b.push(
+        "stability_margin".into(),
+        62,
+        "smallest eigenvalue of the symmetric part of K with rotations scaled by the platform \
+         radius t/sqrt(3) (negative: unstable)"
+            .into(),
+        out,
+        VarType::Real,
+        Some("N/m"),
+        None,
+        Binding::Quality(Q_MARGIN),
+    );
+    b.push(
+        "error_estimate".into(),
+        63,
+        "estimated discretisation error of the primary outputs, max-norm: q (rad) for \
+         PcrInverse, p (m) and rpy (rad) for PcrForward"
+            .into(),
+        out,
+        VarType::Real,
+        None,
+        None,
+        Binding::Quality(Q_ERROR),
+    );
+    b.push(
+        "branch_changed".into(),
+        64,
+        "true if the last solve did not continue the branch of the previous solution \
+         (a cold restart or a jump of a joint angle by more than 0.5 rad)"
+            .into(),
+        out,
+        VarType::Boolean,
+        None,
+        None,
+        Binding::Quality(Q_BRANCH),
+    );
+}
+
+fn stiffness_and_base_loads(b: &mut Builder) {
+    use super::core::{Q_K, Q_MZ, Q_N0};
+    const WRENCH: [&str; 6] = ["F_x", "F_y", "F_z", "M_x", "M_y", "M_z"];
+    const MOTION: [&str; 6] = ["x", "y", "z", "theta_x", "theta_y", "theta_z"];
+    const UNITS: [[&str; 2]; 2] = [["N/m", "N/rad"], ["N.m/m", "N.m/rad"]];
+    let out = Causality::Output;
+    for r in 0..6 {
+        for c in 0..6 {
+            let d = format!(
+                "platform stiffness with the motors held, d{}/d{}: change of the external \
+                 wrench (at the platform origin, world frame) per platform displacement along \
+                 equilibria, theta a world-frame rotation vector",
+                WRENCH[r], MOTION[c]
+            );
+            let k = Q_K + 6 * r + c;
+            b.push(
+                format!("K[{},{}]", r + 1, c + 1),
+                200 + (6 * r + c) as u32,
+                d,
+                out,
+                VarType::Real,
+                Some(UNITS[r / 3][c / 3]),
+                None,
+                Binding::Quality(k),
+            );
+        }
+    }
+    for i in 0..LEGS {
+        for (k, axis) in XYZ.iter().enumerate() {
+            let d = format!(
+                "base force n_i(0) of rod {} (force of the rod on its crank tip), {} component, \
+                 world frame",
+                i + 1,
+                axis
+            );
+            b.push(
+                format!("n0[{},{}]", i + 1, k + 1),
+                236 + (3 * i + k) as u32,
+                d,
+                out,
+                VarType::Real,
+                Some("N"),
+                None,
+                Binding::Quality(Q_N0 + 3 * i + k),
+            );
+        }
+    }
+    for i in 0..LEGS {
+        let d = format!(
+            "base moment magnitude mz of rod {}: m_i(0) = mz Rm_i Ry(q2) e_z (world frame)",
+            i + 1
+        );
+        b.push(
+            format!("mz[{}]", i + 1),
+            254 + i as u32,
+            d,
+            out,
+            VarType::Real,
+            Some("N.m"),
+            None,
+            Binding::Quality(Q_MZ + i),
+        );
+    }
+}
+
 fn parameters(b: &mut Builder) {
     use RealParam as P;
     let m = Some("m");
@@ -582,7 +716,9 @@ fn parameters(b: &mut Builder) {
     b.push(
         "rod_steps".into(),
         117,
-        "fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod".into(),
+        "Runge-Kutta (Dormand-Prince 8) steps along each rod; 0: chosen automatically so that \
+         error_estimate <= 1e-9"
+            .into(),
         par,
         int,
         None,
@@ -611,5 +747,17 @@ fn parameters(b: &mut Builder) {
         None,
         Some(Start::Boolean(false)),
         Binding::ContinueOnFailure,
+    );
+    b.push(
+        "discard_unstable".into(),
+        120,
+        "an unstable solution makes fmi2DoStep return fmi2Discard (keeping the last stable \
+         state) instead of fmi2Warning"
+            .into(),
+        par,
+        boo,
+        None,
+        Some(Start::Boolean(false)),
+        Binding::DiscardUnstable,
     );
 }

@@ -9,5 +9,5 @@ mod robot;
 pub mod rotation;
 
 pub use error::ParamError;
-pub use params::{RobotParams, DEFAULT_ROD_STEPS};
+pub use params::{RobotParams, AUTO_START_STEPS, DEFAULT_ROD_STEPS};
 pub use robot::{Pose, Robot, Wrench, LEGS, MOTOR_LIMITS};

@@ -62,15 +62,21 @@ pub struct RobotParams {
     pub tolerance: f64,
     /// Iteration limit of one Newton solve.
     pub max_iterations: u32,
-    /// Fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod.
+    /// Runge-Kutta (Dormand-Prince 8) steps along each rod: 0 (the
+    /// default) chooses them automatically so that the error estimate of
+    /// every solve stays at or below 1e-9 (rad or m); any other value is a
+    /// fixed grid.
     pub rod_steps: u32,
 }
 
-/// Default number of integration steps per rod (order-8 Runge-Kutta, 12
-/// stages each). The convergence test (`tests/robot_convergence.rs`) shows
-/// the robot solution then differs from a 16× finer run by less than 1e-8 m
-/// and 1e-8 rad (measured: about 1e-9).
-pub const DEFAULT_ROD_STEPS: u32 = 4;
+/// Default `rod_steps`: 0, an automatic grid. It starts at 4 steps per rod
+/// (order-8 Runge-Kutta, 12 stages each), which at the PACOMA defaults is
+/// within about 1e-9 of a 16× finer run (`tests/robot_convergence.rs`), and
+/// refines where the error estimate of a solve exceeds 1e-9.
+pub const DEFAULT_ROD_STEPS: u32 = 0;
+
+/// Rod steps an automatic grid (`rod_steps = 0`) starts from.
+pub const AUTO_START_STEPS: u32 = 4;
 
 impl Default for RobotParams {
     /// The PACOMA robot of `model.md`, tolerance 1e-10.
@@ -98,6 +104,15 @@ impl Default for RobotParams {
 }
 
 impl RobotParams {
+    /// Steps of the first solve: `rod_steps`, or [`AUTO_START_STEPS`] for
+    /// an automatic grid.
+    pub fn initial_rod_steps(&self) -> u32 {
+        match self.rod_steps {
+            0 => AUTO_START_STEPS,
+            n => n,
+        }
+    }
+
     /// Check every field; the first offending one is reported by its
     /// serialised name and value.
     pub fn validate(&self) -> Result<(), ParamError> {
@@ -252,11 +267,11 @@ impl RobotParams {
                 max: 10_000.0,
             });
         }
-        if self.rod_steps < 1 || self.rod_steps > 100_000 {
+        if self.rod_steps > 100_000 {
             return Err(ParamError::OutOfRange {
                 name: "rod_steps",
                 value: f64::from(self.rod_steps),
-                min: 1.0,
+                min: 0.0,
                 max: 100_000.0,
             });
         }

@@ -46,7 +46,9 @@ pub struct Rod {
 }
 
 impl Rod {
-    /// The rod of `robot` (all six legs share it).
+    /// The rod of `robot` (all six legs share it), on the robot's fixed
+    /// grid, or on [`crate::model::AUTO_START_STEPS`] steps for an automatic
+    /// grid (`rod_steps = 0`).
     pub fn of_robot(robot: &Robot) -> Self {
         let p = robot.params();
         Self {
@@ -57,7 +59,7 @@ impl Rod {
                 weight: robot.rod_weight,
             },
             length: p.rod_length,
-            steps: p.rod_steps,
+            steps: p.initial_rod_steps(),
         }
     }
 
@@ -96,9 +98,30 @@ impl Rod {
         self.length
     }
 
+    /// Number of Runge-Kutta steps along the rod.
+    pub fn steps(&self) -> u32 {
+        self.steps
+    }
+
+    /// The material and load constants: inverse stiffness diagonals
+    /// `Kse⁻¹` (1/N) and `Kbt⁻¹` (1/(N·m²)), precurvature (1/m) and
+    /// distributed load (world frame, N/m).
+    pub fn constants(&self) -> (Vector3<f64>, Vector3<f64>, f64, Vector3<f64>) {
+        let c = &self.consts;
+        (c.kse_inv, c.kbt_inv, c.kappa, c.weight)
+    }
+
+    /// The same rod cut to `length` (m), with `steps` steps: the first
+    /// `length` of the arc.
+    pub fn truncated(mut self, length: f64, steps: u32) -> Self {
+        self.length = length;
+        self.steps = steps.max(1);
+        self
+    }
+
     /// Integrate from `base` (s = 0) to the tip (s = L).
     pub fn integrate(&self, base: &RodState) -> RodState {
-        self.run::<0>(base, &mut [], |_| {})
+        self.run::<0>(base, &mut [], |_, _, _| {})
     }
 
     /// Integrate from `base` and carry the tangents `dirs` (given at s = 0,
@@ -108,14 +131,38 @@ impl Rod {
         base: &RodState,
         dirs: &mut [RodTangent; K],
     ) -> RodState {
-        self.run(base, dirs, |_| {})
+        self.run(base, dirs, |_, _, _| {})
+    }
+
+    /// As [`Rod::integrate_with_tangents`], calling `observe(s, p, dirs)`
+    /// at every grid point `s = k L / steps` for `k = 1..=steps` with the
+    /// centre-line position `p` (m) and the tangents there (`dn` is the
+    /// constant force perturbation).
+    pub fn integrate_with_tangents_observed<const K: usize>(
+        &self,
+        base: &RodState,
+        dirs: &mut [RodTangent; K],
+        mut observe: impl FnMut(f64, Vector3<f64>, &[RodTangent; K]),
+    ) -> RodState {
+        let dn: [Vector3<f64>; K] = std::array::from_fn(|k| dirs[k].dn);
+        self.run(base, dirs, |s, p, t| {
+            if s > 0.0 {
+                let d = std::array::from_fn(|k| RodTangent {
+                    dp: t[k].p,
+                    theta: t[k].th,
+                    dn: dn[k],
+                    dm: t[k].m,
+                });
+                observe(s, p, &d);
+            }
+        })
     }
 
     /// Integrate from `base` and return the centre line at the `steps + 1`
     /// grid points (world frame, m) together with the tip state.
     pub fn centerline(&self, base: &RodState) -> (Vec<Vector3<f64>>, RodState) {
         let mut pts = Vec::with_capacity(self.steps as usize + 1);
-        let tip = self.run::<0>(base, &mut [], |p| pts.push(p));
+        let tip = self.run::<0>(base, &mut [], |_, p, _| pts.push(p));
         (pts, tip)
     }
 
@@ -123,7 +170,7 @@ impl Rod {
         &self,
         base: &RodState,
         dirs: &mut [RodTangent; K],
-        mut sample: impl FnMut(Vector3<f64>),
+        mut sample: impl FnMut(f64, Vector3<f64>, &[Tan; K]),
     ) -> RodState {
         let c = &self.consts;
         let tab = &TABLEAU;
@@ -150,7 +197,7 @@ impl Rod {
             },
             m: Vector3::zeros(),
         };
-        sample(y.p);
+        sample(0.0, y.p, &t);
         for i in 0..self.steps {
             let s = f64::from(i) * h;
             let mut ks = [zero_rate; STAGES];
@@ -183,7 +230,7 @@ impl Rod {
                 }
             }
             y.q = y.q.normalized();
-            sample(y.p);
+            sample(f64::from(i + 1) * h, y.p, &t);
         }
         for k in 0..K {
             dirs[k].dp = t[k].p;

@@ -1,5 +1,6 @@
 //! One Cosserat rod: the ODE of `model.md` and its fixed-step Runge-Kutta integration
-//! with forward sensitivities (tangents).
+//! with forward sensitivities (tangents), and the rod's elastic stability
+//! under its end constraints (conjugate points, [`Rod::integrate_with_stability`]).
 //!
 //! State along arc length `s ∈ [0, L]` (m): position `p` (world, m),
 //! orientation `R` (rod frame → world, stored as a quaternion so it stays on
@@ -10,5 +11,7 @@
 mod integrate;
 mod ode;
 mod quat;
+mod stability;
 
 pub use integrate::{Rod, RodState, RodTangent};
+pub use stability::{jacobi_matrix, RodStability};

@@ -40,6 +40,14 @@ pub enum SolveError {
     /// A solver snapshot of the other problem (forward vs inverse).
     #[error("the snapshot belongs to the other problem (forward vs inverse)")]
     WrongSnapshot,
+    /// The solve converged to an equilibrium that is unstable with the
+    /// motors held, and the caller asked to refuse such solutions (the FMU
+    /// parameter `discard_unstable`).
+    #[error("the equilibrium is unstable with the motors held: stability margin {margin:.4} N/m")]
+    Unstable {
+        /// Stability margin of the refused solution, N/m.
+        margin: f64,
+    },
     /// A derivative was asked for before any solve converged.
     #[error("no converged solution yet")]
     NoSolution,

@@ -34,7 +34,7 @@ pub(crate) const LEG_VARS: usize = 7;
 /// Derivatives of the tip position `p(L)` (m) and moment `m(L)` (N·m) with
 /// respect to the leg variables `[n0x, n0y, n0z, mz, q1, q2, q3]`; the tip
 /// force derivative is `∂n(L)/∂n0 = I` and zero otherwise.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) struct LegJacobian {
     pub dp: [Vector3<f64>; LEG_VARS],
     pub dm: [Vector3<f64>; LEG_VARS],
@@ -70,14 +70,9 @@ pub(crate) fn tip(robot: &Robot, rod: &Rod, leg: usize, v: &LegVars) -> RodState
     rod.integrate(&v.base_state(robot, leg))
 }
 
-/// Tip state of leg `leg` and its derivatives (forward sensitivities).
-pub(crate) fn tip_with_jacobian(
-    robot: &Robot,
-    rod: &Rod,
-    leg: usize,
-    v: &LegVars,
-) -> (RodState, LegJacobian) {
-    let base = v.base_state(robot, leg);
+/// The six base tangents of leg `leg` in the order n0x, n0y, n0z, mz, q2,
+/// q3 (q1 only translates the base and needs no integration).
+pub(crate) fn base_directions(robot: &Robot, leg: usize, v: &LegVars) -> [RodTangent; 6] {
     let (s3, c3) = v.q3.sin_cos();
     let z = Vector3::zeros();
     let e = |k: usize| Vector3::ith(k, 1.0);
@@ -87,8 +82,7 @@ pub(crate) fn tip_with_jacobian(
         dn,
         dm,
     };
-    // Directions: n0x, n0y, n0z, mz, q2, q3 (q1 only translates the base).
-    let mut dirs = [
+    [
         tan(z, e(0), z),
         tan(z, e(1), z),
         tan(z, e(2), z),
@@ -99,8 +93,12 @@ pub(crate) fn tip_with_jacobian(
             robot.base_moment_dir_dq2(leg, v.q2) * v.mz,
         ),
         tan(Vector3::x(), z, z),
-    ];
-    let tip = rod.integrate_with_tangents(&base, &mut dirs);
+    ]
+}
+
+/// The [`LegJacobian`] of the tip tangents `dirs` of [`base_directions`].
+fn leg_jacobian(robot: &Robot, leg: usize, v: &LegVars, dirs: &[RodTangent; 6]) -> LegJacobian {
+    let z = Vector3::zeros();
     let dq1 = robot.crank_tip_dq1(leg, v.q1);
     let pick = |f: &dyn Fn(&RodTangent) -> Vector3<f64>, q1: Vector3<f64>| {
         [
@@ -113,9 +111,42 @@ pub(crate) fn tip_with_jacobian(
             f(&dirs[5]),
         ]
     };
-    let jac = LegJacobian {
+    LegJacobian {
         dp: pick(&|d| d.dp, dq1),
         dm: pick(&|d| d.dm, z),
-    };
-    (tip, jac)
+    }
+}
+
+/// Tip state of leg `leg` and its derivatives (forward sensitivities).
+pub(crate) fn tip_with_jacobian(
+    robot: &Robot,
+    rod: &Rod,
+    leg: usize,
+    v: &LegVars,
+) -> (RodState, LegJacobian) {
+    let base = v.base_state(robot, leg);
+    let mut dirs = base_directions(robot, leg, v);
+    let tip = rod.integrate_with_tangents(&base, &mut dirs);
+    (tip, leg_jacobian(robot, leg, v, &dirs))
+}
+
+/// As [`tip_with_jacobian`], with the conjugate-point test of the rod held
+/// at the crank tip (motor fixed) and at its ball joint (platform fixed)
+/// against the stable sign `reference`: the arc length of the first
+/// conjugate point, if any (m).
+pub(crate) fn tip_with_stability(
+    robot: &Robot,
+    rod: &Rod,
+    leg: usize,
+    v: &LegVars,
+    reference: f64,
+) -> (RodState, LegJacobian, Option<f64>) {
+    let base = v.base_state(robot, leg);
+    let mut dirs = base_directions(robot, leg, v);
+    let scan = rod.integrate_with_stability(&base, &mut dirs, reference);
+    (
+        scan.tip,
+        leg_jacobian(robot, leg, v, &dirs),
+        scan.conjugate_point,
+    )
 }

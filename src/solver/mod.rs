@@ -7,6 +7,8 @@
 //! and start the next solve from it (warm start); a failed solve leaves it
 //! untouched.
 
+mod accuracy;
+mod bordered;
 mod error;
 mod guess;
 mod leg;
@@ -14,16 +16,19 @@ mod newton;
 mod sensitivity;
 mod shooting;
 mod solution;
+mod stability;
 mod system;
 mod target;
 
+pub use accuracy::{Checks, ERROR_TARGET};
 pub use error::SolveError;
 pub use leg::LegVars;
 pub use sensitivity::{
     OutputJacobian, INPUTS, IN_F, IN_M, IN_POSE_OR_Q, IN_RPY, OUTPUTS, OUT_F_LEG, OUT_P, OUT_Q,
     OUT_QUAT, OUT_Q_U, OUT_RPY, OUT_TAU,
 };
-pub use solution::{Solution, CENTERLINE_POINTS};
+pub use solution::{Quality, Solution, CENTERLINE_POINTS};
+pub use stability::Stability;
 pub use system::{Mode, Unknowns, DIM};
 
 use crate::model::{Pose, Robot, Wrench, LEGS};
@@ -53,6 +58,24 @@ macro_rules! common_api {
         /// The last converged solution, if any.
         pub fn last(&self) -> Option<&Solution> {
             self.core.last()
+        }
+
+        /// Which qualities every solve computes (error estimate, stability).
+        pub fn checks(&self) -> Checks {
+            self.core.checks()
+        }
+
+        /// Choose the qualities every solve computes; both are on by
+        /// default. With the error estimate off, an automatic grid
+        /// (`rod_steps = 0`) stays at its current steps.
+        pub fn set_checks(&mut self, checks: Checks) {
+            self.core.set_checks(checks)
+        }
+
+        /// Runge-Kutta steps per rod of the current grid (an automatic
+        /// grid, `rod_steps = 0`, starts at 4 and refines as needed).
+        pub fn rod_steps(&self) -> u32 {
+            self.core.rod_steps()
         }
 
         /// Forget the last solution (the next solve is cold).

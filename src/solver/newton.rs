@@ -2,7 +2,8 @@
 //!
 //! The Newton matrix comes from the structured Jacobian (per-leg forward
 //! sensitivities on a coarser rod grid, see [`System::jacobian`]) and is kept
-//! LU-factored across iterations and solves (a chord method). It is rebuilt
+//! factored by its bordered block structure ([`Bordered`]) across iterations
+//! and solves (a chord method). It is rebuilt
 //! when a step with a reused factorisation fails to reduce the residual or
 //! contracts it by less than [`REFRESH_CONTRACTION`]; rebuilding is cheap
 //! next to a residual evaluation, so the iteration is in effect Newton's. With
@@ -13,18 +14,40 @@ use super::error::SolveError;
 use nalgebra::{Const, LU};
 use serde::{Deserialize, Serialize};
 
+use super::bordered::Bordered;
 use super::system::{System, Tips, Unknowns, Vec42, DIM};
 use crate::model::Wrench;
 
-/// LU-factored Newton matrix and where it was built: the configuration and
+/// The factorisation of a Newton matrix: by its bordered block structure
+/// ([`Bordered`]), or a dense LU where a leg block is singular.
+#[derive(Clone)]
+#[allow(clippy::large_enum_variant)] // the common variant is kept inline: no allocation per factorisation
+enum Factorisation {
+    Bordered(Bordered),
+    Dense(Box<LU<f64, Const<DIM>, Const<DIM>>>),
+}
+
+/// Factored Newton matrix and where it was built: the configuration and
 /// load, from which the same factorisation can be rebuilt bit for bit.
 #[derive(Clone)]
 pub(crate) struct Factored {
-    lu: LU<f64, Const<DIM>, Const<DIM>>,
+    f: Factorisation,
     /// Configuration at which the Jacobian was evaluated.
     pub at: Unknowns,
     /// Load of the system it was evaluated for.
     pub wrench: Wrench,
+    /// Rod steps of the grid it was evaluated on.
+    pub steps: u32,
+}
+
+impl Factored {
+    /// Solve `H dx = rhs` with this factorisation.
+    pub fn solve(&self, rhs: &Vec42) -> Option<Vec42> {
+        match &self.f {
+            Factorisation::Bordered(b) => b.solve(rhs),
+            Factorisation::Dense(lu) => lu.solve(rhs),
+        }
+    }
 }
 
 /// A reused factorisation is rebuilt after a step with `|r_new| > REFRESH_CONTRACTION |r_old|`.
@@ -59,17 +82,37 @@ pub(crate) struct Converged {
     pub residual: f64,
 }
 
-/// Fresh factored Newton matrix at `x`.
+/// Fresh factored Newton matrix at `x` (on the coarser Jacobian grid).
 pub(crate) fn factor(sys: &System, x: &Unknowns) -> Option<Factored> {
-    let jac = sys.jacobian(x);
+    factor_matrix(sys, x, &sys.jacobian(x), sys.jacobian_rod.steps())
+}
+
+/// Factor the Newton matrix `jac` of `sys` at `x`, evaluated on a rod grid
+/// of `steps`.
+pub(crate) fn factor_matrix(
+    sys: &System,
+    x: &Unknowns,
+    jac: &super::system::Mat42,
+    steps: u32,
+) -> Option<Factored> {
     if !jac.iter().all(|v| v.is_finite()) {
         return None;
     }
-    let lu = jac.lu();
-    lu.is_invertible().then_some(Factored {
-        lu,
+    let f = match Bordered::factor(sys, jac) {
+        Some(b) => Factorisation::Bordered(b),
+        None => {
+            let lu = jac.lu();
+            if !lu.is_invertible() {
+                return None;
+            }
+            Factorisation::Dense(Box::new(lu))
+        }
+    };
+    Some(Factored {
+        f,
         at: *x,
         wrench: sys.wrench,
+        steps,
     })
 }
 
@@ -107,7 +150,7 @@ pub(crate) fn solve(
                 iteration: iterations,
             })?),
         };
-        let Some(dx) = hm.lu.solve(&(-it.r)) else {
+        let Some(dx) = hm.solve(&(-it.r)) else {
             *h = None;
             return Err(SolveError::Singular {
                 iteration: iterations,

@@ -1,14 +1,17 @@
 //! The stateful shooting solver shared by [`super::InverseSolver`] and
 //! [`super::ForwardSolver`]: warm starts, continuation, cold starts.
 
+use super::accuracy::{self, Checks, ERROR_TARGET};
 use super::error::SolveError;
 use super::guess;
+use super::leg::LegJacobian;
 use super::newton::{self, Factored, Iterate};
-use super::solution::Solution;
+use super::solution::{Quality, Solution};
+use super::stability;
 use super::system::{Mode, System, Unknowns};
 use super::target::Target;
 use crate::model::{Pose, Robot, Wrench};
-use crate::rod::Rod;
+use crate::rod::{Rod, RodState};
 use serde::{Deserialize, Serialize};
 
 /// Continuation doublings after a failed walk: up to 2^6 = 64 times the
@@ -17,6 +20,11 @@ const MAX_CONTINUATION_DEPTH: u32 = 6;
 /// No retry walks in more increments than this (bounds the cost of an
 /// unreachable target).
 const MAX_INCREMENTS: u32 = 256;
+/// Most rod steps an automatic grid refines to.
+const AUTO_MAX_STEPS: u32 = 1024;
+/// A joint angle that moves by more than this (rad) within one Newton
+/// solve of a walk increment has jumped to another branch.
+const JUMP_ANGLE: f64 = 0.5;
 
 /// Last converged state, the warm start of the next solve.
 #[derive(Clone)]
@@ -38,7 +46,9 @@ pub struct Snapshot {
     target: Target,
     point: Iterate,
     solution: Solution,
-    jacobian_at: Option<(Unknowns, Wrench)>,
+    jacobian_at: Option<(Unknowns, Wrench, u32)>,
+    /// Rod steps of the grid the next solve starts on.
+    rod_steps: u32,
 }
 
 /// Solver core: robot, rod and the last converged solution.
@@ -47,20 +57,50 @@ pub(crate) struct Shooting {
     robot: Robot,
     rod: Rod,
     jacobian_rod: Rod,
+    /// Coarser rod of the stability test and `K`.
+    stability_rod: Rod,
+    /// Jacobi determinant sign of a stable rod.
+    stable_sign: f64,
     mode: Mode,
+    checks: Checks,
     warm: Option<Warm>,
 }
 
 impl Shooting {
     pub fn new(robot: Robot, mode: Mode) -> Self {
-        let rod = Rod::of_robot(&robot);
+        let steps = robot.params().initial_rod_steps();
+        let rod = Rod::of_robot(&robot).with_steps(steps);
         Self {
-            jacobian_rod: rod.with_steps(jacobian_steps(robot.params().rod_steps)),
+            jacobian_rod: rod.with_steps(jacobian_steps(steps)),
+            stability_rod: rod.with_steps(stability::stability_steps(steps)),
+            stable_sign: stability::reference_sign(&robot, &rod),
             rod,
             robot,
             mode,
+            checks: Checks::default(),
             warm: None,
         }
+    }
+
+    /// Which qualities every solve computes.
+    pub fn checks(&self) -> Checks {
+        self.checks
+    }
+
+    /// Choose the qualities every solve computes.
+    pub fn set_checks(&mut self, checks: Checks) {
+        self.checks = checks;
+    }
+
+    /// Runge-Kutta steps per rod of the current grid.
+    pub fn rod_steps(&self) -> u32 {
+        self.rod.steps()
+    }
+
+    fn set_rod_steps(&mut self, steps: u32) {
+        self.rod = self.rod.with_steps(steps);
+        self.jacobian_rod = self.rod.with_steps(jacobian_steps(steps));
+        self.stability_rod = self.rod.with_steps(stability::stability_steps(steps));
     }
 
     pub fn robot(&self) -> &Robot {
@@ -82,7 +122,8 @@ impl Shooting {
             target: w.target,
             point: w.point,
             solution: w.solution,
-            jacobian_at: w.h.as_ref().map(|h| (h.at, h.wrench)),
+            jacobian_at: w.h.as_ref().map(|h| (h.at, h.wrench, h.steps)),
+            rod_steps: self.rod_steps(),
         })
     }
 
@@ -92,10 +133,25 @@ impl Shooting {
         if snap.mode != self.mode {
             return Err(SolveError::WrongSnapshot);
         }
+        let steps = snap.rod_steps;
+        let fixed = self.robot.params().rod_steps;
+        if steps == 0 || steps > 100_000 || (fixed != 0 && steps != fixed) {
+            return Err(SolveError::WrongSnapshot);
+        }
+        self.set_rod_steps(steps);
         let h = match &snap.jacobian_at {
-            Some((at, wrench)) => Some(
-                newton::factor(&self.system(wrench), at)
-                    .ok_or(SolveError::Singular { iteration: 0 })?,
+            Some((_, _, steps)) if *steps == 0 || *steps > 100_000 => {
+                return Err(SolveError::WrongSnapshot);
+            }
+            Some((at, wrench, steps)) => Some(
+                newton::factor(
+                    &System {
+                        jacobian_rod: &self.rod.with_steps(*steps),
+                        ..self.system(wrench)
+                    },
+                    at,
+                )
+                .ok_or(SolveError::Singular { iteration: 0 })?,
             ),
             None => None,
         };
@@ -138,9 +194,84 @@ impl Shooting {
         newton::solve(&sys, start, p.tolerance, p.max_iterations, h)
     }
 
-    fn commit(&mut self, c: newton::Converged, target: Target, h: Option<Factored>) -> &Solution {
-        let solution = Solution::new(&self.robot, &c.point.x, c.iterations, c.residual);
-        &self
+    /// Accept a converged point: refine an automatic grid until the error
+    /// estimate meets [`ERROR_TARGET`], qualify the solution (error
+    /// estimate, stability, branch) and keep it as the warm start.
+    fn commit(
+        &mut self,
+        mut c: newton::Converged,
+        target: Target,
+        mut h: Option<Factored>,
+        branch_changed: bool,
+    ) -> Result<&Solution, SolveError> {
+        let wrench = *target.wrench();
+        let (stability, error_estimate, legs) = loop {
+            let (stability, legs) = match self.checks.stability {
+                true => {
+                    let (st, legs) = self.stability(&wrench, &c.point.x);
+                    (Some(st), Some(legs))
+                }
+                false => (None, None),
+            };
+            if !self.checks.error_estimate {
+                break (stability, None, legs);
+            }
+            let shared = stability::stability_steps(self.rod_steps()) == self.rod_steps() / 2;
+            let tips = legs.filter(|_| shared).map(|l| l.map(|(tip, _)| tip));
+            let est = self.error_estimate(&c.point, &wrench, &mut h, tips.as_ref());
+            let auto = self.robot.params().rod_steps == 0;
+            // Only the discretisation part is the grid's to fix; the part
+            // left by the solver's residual is reported, not refined away.
+            if !auto || est.discretisation <= ERROR_TARGET || self.rod_steps() >= AUTO_MAX_STEPS {
+                break (stability, Some(est), legs);
+            }
+            let steps =
+                accuracy::refined_steps(self.rod_steps(), est.discretisation, AUTO_MAX_STEPS);
+            let saved = self.rod_steps();
+            h = None;
+            self.set_rod_steps(steps);
+            let start = Iterate::at(&self.system(&wrench), c.point.x);
+            match self.newton(&start, &target, &mut h) {
+                Ok(fine) => {
+                    c = newton::Converged {
+                        iterations: c.iterations + fine.iterations,
+                        ..fine
+                    };
+                }
+                Err(e) => {
+                    self.set_rod_steps(saved);
+                    return Err(e);
+                }
+            }
+        };
+        // The stability check's rod derivatives, at the converged point, make
+        // the next solve's Newton matrix: no rebuild at its start.
+        if let Some(legs) = legs {
+            let sys = self.system(&wrench);
+            let jac = sys.jacobian_from_legs(&c.point.x, &legs);
+            let steps = self.stability_rod.steps();
+            if let Some(fresh) = newton::factor_matrix(&sys, &c.point.x, &jac, steps) {
+                h = Some(fresh);
+            }
+        }
+        let quality = Quality {
+            error_estimate: error_estimate.map_or(f64::NAN, |e| e.total()),
+            rod_steps: self.rod_steps(),
+            branch_changed,
+            stability,
+        };
+        let solution = Solution::new(&self.robot, &c.point.x, c.iterations, c.residual, quality);
+        // A grid refined for a hard configuration is halved again for the
+        // next solve once it is four times finer than needed.
+        let coarser = error_estimate.is_some_and(|e| {
+            let min = self.robot.params().initial_rod_steps();
+            self.robot.params().rod_steps == 0
+                && accuracy::can_coarsen(self.rod_steps(), e.discretisation, min)
+        });
+        if coarser {
+            self.set_rod_steps(self.rod_steps() / 2);
+        }
+        Ok(&self
             .warm
             .insert(Warm {
                 target,
@@ -148,7 +279,45 @@ impl Shooting {
                 point: c.point,
                 solution,
             })
-            .solution
+            .solution)
+    }
+
+    /// Stability of the configuration `x` under `wrench` with the motors
+    /// held, and the rod tips on the stability grid.
+    pub(crate) fn stability(
+        &self,
+        wrench: &Wrench,
+        x: &Unknowns,
+    ) -> (
+        stability::Stability,
+        [(RodState, LegJacobian); crate::model::LEGS],
+    ) {
+        let rod = &self.stability_rod;
+        stability::analyse(&self.robot, rod, self.stable_sign, wrench, x)
+    }
+
+    /// Error estimate of the primary outputs at the converged `point`
+    /// ([`accuracy::estimate`]) with the Newton matrix `h` (built at the
+    /// point when there is none); `half_tips` are the rod tips on half the
+    /// grid if already integrated (by the stability check).
+    fn error_estimate(
+        &self,
+        point: &Iterate,
+        wrench: &Wrench,
+        h: &mut Option<Factored>,
+        half_tips: Option<&super::system::Tips>,
+    ) -> accuracy::Estimate {
+        let sys = self.system(wrench);
+        if h.is_none() {
+            *h = newton::factor(&sys, &point.x);
+        }
+        match h {
+            Some(hm) => accuracy::estimate(&sys, point, hm, half_tips),
+            None => accuracy::Estimate {
+                discretisation: f64::INFINITY,
+                solver: f64::INFINITY,
+            },
+        }
     }
 
     /// Warm solve from the last solution. An input jump larger than a safe
@@ -162,14 +331,14 @@ impl Shooting {
         if self.warm.is_none() {
             return self.solve_cold(target);
         }
-        let first = match self.solve_warm(&target) {
+        let first = match self.solve_warm(&target, false) {
             Ok(()) => return self.last().ok_or(SolveError::NoSolution),
             Err(e) => e,
         };
         // The last solution may lie on a branch that does not reach the
         // target (say, after a jump to a crank pointing down): try afresh.
         let saved = self.warm.take();
-        if self.solve_cold(target).is_err() {
+        if self.solve_cold_marked(target, true).is_err() {
             self.warm = saved;
             return Err(first);
         }
@@ -178,8 +347,10 @@ impl Shooting {
 
     /// The walks of [`Shooting::solve`] from the last solution (which must
     /// exist), without the cold fallback.
-    fn solve_warm(&mut self, target: &Target) -> Result<(), SolveError> {
-        let Some(warm) = self.warm.clone() else {
+    fn solve_warm(&mut self, target: &Target, mark_branch: bool) -> Result<(), SolveError> {
+        // Taken out, not cloned (it holds a 14 KB factorisation); put back
+        // unless a walk arrives and replaces it.
+        let Some(warm) = self.warm.take() else {
             return Err(SolveError::NoSolution);
         };
         let n0 = warm.target.substeps_to(target);
@@ -190,29 +361,34 @@ impl Shooting {
                 break;
             }
             let mut h = if depth == 0 { warm.h.clone() } else { None };
-            match self.walk(&warm, target, n, &mut h) {
-                Ok(c) => {
-                    self.commit(c, *target, h);
-                    return Ok(());
-                }
+            let walked = self.walk(&warm, target, n, &mut h).and_then(|(c, jumped)| {
+                self.commit(c, *target, h, jumped || mark_branch)
+                    .map(|_| ())
+            });
+            match walked {
+                Ok(()) => return Ok(()),
                 Err(e) => {
                     first.get_or_insert(e);
                 }
             }
         }
+        self.warm = Some(warm);
         Err(first.unwrap_or(SolveError::NoSolution))
     }
 
-    /// Walk from `warm` to `target` in `n` equal increments of the inputs.
+    /// Walk from `warm` to `target` in `n` equal increments of the inputs;
+    /// also says whether a joint angle jumped by more than [`JUMP_ANGLE`]
+    /// within one increment (a change of branch).
     fn walk(
         &self,
         warm: &Warm,
         target: &Target,
         n: u32,
         h: &mut Option<Factored>,
-    ) -> Result<newton::Converged, SolveError> {
+    ) -> Result<(newton::Converged, bool), SolveError> {
         let mut point = warm.point;
         let mut iterations = 0;
+        let mut jumped = false;
         for k in 1..=n {
             let tk = if k == n {
                 *target
@@ -221,8 +397,9 @@ impl Shooting {
             };
             let c = self.newton(&point, &tk, h)?;
             iterations += c.iterations;
+            jumped |= joint_jump(&point.x, &c.point.x) > JUMP_ANGLE;
             if k == n {
-                return Ok(newton::Converged { iterations, ..c });
+                return Ok((newton::Converged { iterations, ..c }, jumped));
             }
             point = c.point;
         }
@@ -233,6 +410,16 @@ impl Shooting {
     /// that guess does not exist or does not converge, by continuation from
     /// the unloaded home configuration.
     pub fn solve_cold(&mut self, target: Target) -> Result<&Solution, SolveError> {
+        self.solve_cold_marked(target, false)
+    }
+
+    /// [`Shooting::solve_cold`]; `branch_changed` marks the result as a
+    /// restart that did not continue the previous solution.
+    fn solve_cold_marked(
+        &mut self,
+        target: Target,
+        branch_changed: bool,
+    ) -> Result<&Solution, SolveError> {
         target.validate()?;
         let guess = match &target {
             Target {
@@ -248,23 +435,25 @@ impl Shooting {
                 let start = Iterate::at(&self.system(target.wrench()), x0);
                 let mut h = None;
                 match self.newton(&start, &target, &mut h) {
-                    Ok(c) => return Ok(self.commit(c, target, h)),
+                    Ok(c) => return self.commit(c, target, h, branch_changed),
                     Err(e) => e,
                 }
             }
             Err(e) => SolveError::NoInitialGuess(e),
         };
-        self.cold_by_continuation(target).ok_or(first)
+        self.cold_by_continuation(target, branch_changed)
+            .ok_or(first)
     }
 
     /// Fallback of a cold solve: reach the target from the unloaded home
     /// configuration by continuation.
-    fn cold_by_continuation(&mut self, target: Target) -> Option<&Solution> {
+    fn cold_by_continuation(&mut self, target: Target, branch_changed: bool) -> Option<&Solution> {
         let home_pose = Pose::home();
         let wrench = Wrench::default();
         let home_ik = Target::inverse(home_pose, wrench);
         let x_home = guess::at_pose(&self.robot, &home_pose, &wrench).ok()?;
-        let ik = Shooting::new(self.robot.clone(), Mode::Inverse);
+        let mut ik = Shooting::new(self.robot.clone(), Mode::Inverse);
+        ik.set_rod_steps(self.rod_steps());
         let c = ik
             .newton(
                 &Iterate::at(&ik.system(&wrench), x_home),
@@ -277,13 +466,19 @@ impl Shooting {
             Mode::Forward => Target::forward(c.point.x.motor_angles(), wrench),
         };
         let saved = self.warm.take();
+        let quality = Quality {
+            error_estimate: f64::NAN,
+            rod_steps: self.rod_steps(),
+            branch_changed,
+            stability: None,
+        };
         self.warm = Some(Warm {
             target: start,
             h: None,
-            solution: Solution::new(&self.robot, &c.point.x, c.iterations, c.residual),
+            solution: Solution::new(&self.robot, &c.point.x, c.iterations, c.residual, quality),
             point: c.point,
         });
-        if self.solve_warm(&target).is_err() {
+        if self.solve_warm(&target, branch_changed).is_err() {
             self.warm = saved;
             return None;
         }
@@ -306,4 +501,18 @@ impl Shooting {
 /// saves three quarters of the sensitivity work.
 fn jacobian_steps(rod_steps: u32) -> u32 {
     (rod_steps / 4).max(1)
+}
+
+/// Largest change of a joint angle (`q1`, `q2`, `q3`, rad) between `a` and `b`.
+fn joint_jump(a: &Unknowns, b: &Unknowns) -> f64 {
+    a.legs
+        .iter()
+        .zip(&b.legs)
+        .map(|(u, v)| {
+            (u.q1 - v.q1)
+                .abs()
+                .max((u.q2 - v.q2).abs())
+                .max((u.q3 - v.q3).abs())
+        })
+        .fold(0.0, f64::max)
 }

@@ -4,12 +4,33 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::leg::LegVars;
+use super::stability::Stability;
 use super::system::Unknowns;
 use crate::model::{Pose, Robot, LEGS};
 use crate::rod::Rod;
 
 /// Fewest points per rod returned by [`Solution::centerlines`].
 pub const CENTERLINE_POINTS: u32 = 33;
+
+/// How good a converged solution is: its accuracy, whether it is a stable
+/// equilibrium, and whether it continued the previous solution's branch.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Quality {
+    /// Estimated discretisation error of the primary outputs (max-norm):
+    /// motor angles `q` (rad) for the inverse problem, platform position
+    /// (m) and roll, pitch, yaw (rad) for the forward problem
+    /// ([`crate::solver::Checks::error_estimate`]; NaN when not computed).
+    pub error_estimate: f64,
+    /// Runge-Kutta steps per rod of the grid the solution was computed on.
+    pub rod_steps: u32,
+    /// The solve did not continue the branch of the previous solution: it
+    /// restarted cold after the warm walk failed, or a joint angle jumped
+    /// by more than 0.5 rad within one continuation increment.
+    pub branch_changed: bool,
+    /// Elastic stability with the motors held and the platform stiffness
+    /// (None when [`crate::solver::Checks::stability`] is off).
+    pub stability: Option<Stability>,
+}
 
 /// A converged solution with its derived outputs. Frames: world unless said.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -34,11 +55,19 @@ pub struct Solution {
     pub residual_norm: f64,
     /// The raw unknowns (inputs included).
     pub unknowns: Unknowns,
+    /// Accuracy, stability and branch of this solution.
+    pub quality: Quality,
 }
 
 impl Solution {
     /// Derive the outputs of the configuration `x` of `robot`.
-    pub(crate) fn new(robot: &Robot, x: &Unknowns, iterations: u32, residual_norm: f64) -> Self {
+    pub(crate) fn new(
+        robot: &Robot,
+        x: &Unknowns,
+        iterations: u32,
+        residual_norm: f64,
+        quality: Quality,
+    ) -> Self {
         let weight = robot.rod_weight * robot.params().rod_length;
         let legs = &x.legs;
         Self {
@@ -52,6 +81,7 @@ impl Solution {
             iterations,
             residual_norm,
             unknowns: *x,
+            quality,
         }
     }
 
@@ -63,6 +93,12 @@ impl Solution {
     /// Platform orientation as a unit quaternion `(w, x, y, z)`, w ≥ 0.
     pub fn quat(&self) -> [f64; 4] {
         self.pose.quat()
+    }
+
+    /// Whether the solution is a stable equilibrium with the motors held
+    /// (None when the stability check is off).
+    pub fn stable(&self) -> Option<bool> {
+        self.quality.stability.map(|s| s.stable)
     }
 
     /// Whether every motor angle lies within [`crate::model::MOTOR_LIMITS`].
@@ -77,11 +113,12 @@ impl Solution {
     }
 
     /// Centre lines of the six rods (world frame, m), for plotting: at
-    /// [`CENTERLINE_POINTS`] points, or `rod_steps + 1` if that is more.
+    /// [`CENTERLINE_POINTS`] points, or `rod_steps + 1` (of the solution's
+    /// grid) if that is more.
     /// The finer grid moves the points by less than the discretisation
     /// error of the solve (about 1e-9 m).
     pub fn centerlines(&self, robot: &Robot) -> [Vec<Vector3<f64>>; LEGS] {
-        let steps = robot.params().rod_steps.max(CENTERLINE_POINTS - 1);
+        let steps = self.quality.rod_steps.max(CENTERLINE_POINTS - 1);
         let rod = Rod::of_robot(robot).with_steps(steps);
         std::array::from_fn(|i| {
             rod.centerline(&self.unknowns.legs[i].base_state(robot, i))

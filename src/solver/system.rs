@@ -14,7 +14,7 @@
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::leg::{self, LegVars, LEG_VARS, MZ, N0X, Q1, Q2, Q3};
+use super::leg::{self, LegJacobian, LegVars, LEG_VARS, MZ, N0X, Q1, Q2, Q3};
 use crate::model::rotation::{exp_so3, skew};
 use crate::model::{Pose, Robot, Wrench, LEGS};
 use crate::rod::{Rod, RodState};
@@ -130,16 +130,23 @@ impl System<'_> {
 
     /// Residual and exact Jacobian of `x` (forward sensitivities per leg).
     pub fn residual_jacobian(&self, x: &Unknowns) -> (Vec42, Mat42) {
+        let legs: [(RodState, LegJacobian); LEGS] =
+            std::array::from_fn(|i| leg::tip_with_jacobian(self.robot, self.rod, i, &x.legs[i]));
+        let tips = legs.map(|l| l.0);
+        (
+            self.residual_from_tips(x, &tips),
+            self.jacobian_from_legs(x, &legs),
+        )
+    }
+
+    /// The Jacobian of `x` from each leg's tip and tip derivatives.
+    pub fn jacobian_from_legs(
+        &self,
+        x: &Unknowns,
+        legs: &[(RodState, LegJacobian); LEGS],
+    ) -> Mat42 {
         let mut jac = Mat42::zeros();
-        let mut tips = [RodState {
-            p: Vector3::zeros(),
-            r: Matrix3::identity(),
-            n: Vector3::zeros(),
-            m: Vector3::zeros(),
-        }; LEGS];
-        for (i, tip_out) in tips.iter_mut().enumerate() {
-            let (tip, lj) = leg::tip_with_jacobian(self.robot, self.rod, i, &x.legs[i]);
-            *tip_out = tip;
+        for (i, (tip, lj)) in legs.iter().enumerate() {
             for var in 0..LEG_VARS {
                 let Some(col) = self.column(i, var) else {
                     continue;
@@ -170,7 +177,7 @@ impl System<'_> {
                 jac.fixed_view_mut::<3, 3>(39, 36).copy_from(&skew(&w));
             }
         }
-        (self.residual_from_tips(x, &tips), jac)
+        jac
     }
 
     /// `x + alpha · dx` on the unknowns of this problem.

@@ -75,6 +75,15 @@ def spec_variables(model):
           ("residual_norm", "output", "Real", None), ("legacy_bcs", "parameter", "Boolean", None),
           ("tolerance", "parameter", "Real", None), ("max_iterations", "parameter", "Integer", None),
           ("rod_steps", "parameter", "Integer", None)]
+    v += [("stable", "output", "Boolean", None), ("stability_margin", "output", "Real", "N/m"),
+          ("error_estimate", "output", "Real", None), ("branch_changed", "output", "Boolean", None),
+          ("continue_on_failure", "parameter", "Boolean", None),
+          ("discard_unstable", "parameter", "Boolean", None)]
+    units = [["N/m", "N/rad"], ["N.m/m", "N.m/rad"]]
+    v += [(f"K[{i},{j}]", "output", "Real", units[(i - 1) // 3][(j - 1) // 3])
+          for i in range(1, 7) for j in range(1, 7)]
+    v += [(f"n0[{i},{k}]", "output", "Real", "N") for i in range(1, 7) for k in (1, 2, 3)]
+    v += [(f"mz[{i}]", "output", "Real", "N.m") for i in range(1, 7)]
     v += [(n, "parameter", "Real", u) for n, (_, u) in PACOMA.items()]
     v += [(f"gravity[{k}]", "parameter", "Real", "m/s2") for k in (1, 2, 3)]
     pose = "output" if model == "PcrForward" else "input"
@@ -256,6 +265,8 @@ def test_model_description_has_every_spec_variable_with_causality_type_and_unit(
         assert float(by_name[name].start) == pytest.approx(value, rel=1e-15), name
     assert [float(by_name[f"gravity[{k}]"].start) for k in (1, 2, 3)] == [0.0, 0.0, -9.81]
     assert by_name["legacy_bcs"].start == "false"
+    assert by_name["discard_unstable"].start == "false"
+    assert int(by_name["rod_steps"].start) == 0  # automatic grid
     # Every output is in ModelStructure and depends on every input
     # (direct feedthrough of a quasi-static model).
     inputs = {v.name for v in md.modelVariables if v.causality == "input"}
@@ -524,6 +535,36 @@ def test_forward_compliance_is_the_6x6_of_finite_differences_symmetric_and_posit
     assert c[0, 0] == pytest.approx(c[1, 1], rel=1e-6)
     assert c[3, 3] == pytest.approx(c[4, 4], rel=1e-6)
     assert c[2, 2] < c[0, 0]  # stiffer along the axis than sideways
+
+
+K_NAMES = [f"K[{i},{j}]" for i in range(1, 7) for j in range(1, 7)]
+
+
+def test_stiffness_output_is_the_inverse_of_the_compliance_and_home_is_stable(slaves):
+    s = slaves("PcrForward", params={"tolerance": 1e-12})
+    c = directional_jacobian(s, POSE, WRENCH)  # at rpy = 0: d(p, theta)/d(F, M)
+    k = s.real(K_NAMES).reshape(6, 6)
+    assert np.abs(k @ c - np.eye(6)).max() < 1e-5
+    assert s.boolean("stable") and not s.boolean("branch_changed")
+    rho = 0.29711 / np.sqrt(3.0)
+    d = np.diag([1, 1, 1, 1 / rho, 1 / rho, 1 / rho])
+    margin = np.linalg.eigvalsh(d @ ((k + k.T) / 2) @ d).min()
+    assert s.real(["stability_margin"])[0] == pytest.approx(margin, rel=1e-9)
+    assert 0 < s.real(["error_estimate"])[0] <= 1e-9
+
+
+def test_a_load_beyond_buckling_warns_and_discard_unstable_discards(slaves):
+    for discard in (False, True):
+        s = slaves("PcrForward", params={"discard_unstable": discard}, logging_on=True)
+        for fz in np.linspace(-5.0, -45.0, 9):
+            s.set({"F[3]": fz})
+            assert s.raw_step() == fmi2OK
+        s.set({"F[3]": -55.0})
+        status = s.raw_step()
+        assert status == (fmi2Discard if discard else fmi2Warning)
+        text = "refused (discard_unstable = true)" if discard else "returned with stable = false"
+        assert s.logged(status, "unstable with the motors held") and s.logged(status, text), s.log
+        assert s.boolean("stable") == discard  # a discarded step keeps the last stable outputs
 
 
 # --------------------------------------------------------------------------

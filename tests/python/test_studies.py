@@ -102,9 +102,14 @@ def test_trajectories_round_trip_and_loaded_deviation(run_fast):
         assert r["converged"]
         assert r["round_trip_error_max_m"] < 1e-8
         assert r["round_trip_rotation_error_max_rad"] < 1e-8
-        # 4.9 N on a robot of roughly 1e3 N/m axial stiffness: millimetres, never zero, never metres
-        assert 1e-4 < r["deviation_min_m"] <= r["deviation_max_m"] < 5e-2
+        # 4.9 N on PACOMA: 12-30 mm (README: helix mean 20.4 mm, max 27.9 mm)
+        assert 0.012 < r["deviation_min_m"] <= r["deviation_mean_m"] <= r["deviation_max_m"] < 0.030
         assert r["ik_residual_max"] <= 1e-10
+        # stable all along under the 5 N load, with a margin well clear of zero
+        assert r["stable_loaded_everywhere"]
+        assert 10.0 < r["stability_margin_loaded_min_N_per_m"] < r["stability_margin_loaded_max_N_per_m"]
+        assert 0.0 < r["error_estimate_loaded_max"] <= 1e-9
+    assert abs(s["helix"]["deviation_mean_m"] - 0.0204) < 0.003
 
 
 def test_trajectories_load_pushes_the_platform_down(run_fast):
@@ -129,6 +134,9 @@ def test_stiffness_kz_and_the_6x6_matrix(run_fast):
     assert len(tangent) >= 3 and np.all(np.diff(tangent) < 0.0)
     assert np.all(secant < tangent[0]) and np.all(secant > tangent[1:])
     assert 0.0 < c["buckling_load_N"] < c["branch_end_load_N"]
+    # the FMU's own stability output loses stability where K's eigenvalue crosses zero
+    assert abs(c["buckling_load_from_stable_output_N"] - c["buckling_load_N"]) < 0.5
+    assert abs(c["buckling_load_from_stable_output_N"] - 49.2) < 0.5
     k = np.array(s["K_home_directional"])
     assert np.all(np.linalg.eigvalsh(0.5 * (k + k.T)) > 0.0)
     assert s["C_rel_diff_dd_vs_fd"] < 1e-4
@@ -138,7 +146,10 @@ def test_stiffness_kz_and_the_6x6_matrix(run_fast):
 
 def test_rotation_range_in_both_directions(run_fast):
     s, folder = run_fast("rotation")
-    assert s["yaw_min_deg"] < -5.0 and s["yaw_max_deg"] > 5.0
+    # README: +-113.6 deg to the motor limit; stability is lost near 78 deg
+    assert 108.0 < s["yaw_max_deg"] < 118.0 and -118.0 < s["yaw_min_deg"] < -108.0
+    assert 74.0 < s["stable_yaw_max_deg"] < 80.0 and -80.0 < s["stable_yaw_min_deg"] < -74.0
+    assert s["stability_lost_before_motor_limit"]
     # the home pose is symmetric under the 120-degree turn and the mirror: so is the range
     assert abs(s["yaw_max_deg"] + s["yaw_min_deg"]) < 2.0
     with (folder / "yaw_sweep.csv").open() as fh:
@@ -147,12 +158,20 @@ def test_rotation_range_in_both_directions(run_fast):
 
 
 def test_workspace_contains_home_and_excludes_a_far_point(run_fast):
-    s, _ = run_fast("workspace")
+    s, folder = run_fast("workspace")
     assert s["home_reachable"] is True
     assert s["far_point_reachable"] is False
-    assert 0.0 < s["reachable_fraction"] < 1.0
+    # README: 73 % of the paper's points (fast mode samples 12 per level)
+    assert 0.55 < s["reachable_fraction"] < 0.9
     assert s["points"] == 16 * s["points_per_level"]
-    assert s["time_per_point_mean_s"] > 0.0
+    c = s["classes"]
+    assert sum(c.values()) == s["points"] and c["reachable"] == s["reachable"]
+    with (folder / "points.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    # every reachable point is stable; the per-point times add up to the reported mean
+    assert all(float(r["stable"]) == 1.0 for r in rows if float(r["reachable"]) == 1.0)
+    seconds = np.array([float(r["seconds"]) for r in rows])
+    assert np.isclose(seconds.mean(), s["time_per_point_mean_s"], rtol=1e-9)
 
 
 def test_rigid_and_continuum_agree_in_the_rigid_limit(run_fast):
@@ -183,3 +202,35 @@ def test_figures_are_png_and_summary_lists_the_files(run_fast, name):
     for f in on_disk["files"]:
         assert (folder / f).stat().st_size > 0
     assert any(f.endswith(".csv") for f in on_disk["files"])
+
+
+# --- the README quotes docs/figures/numbers.json -------------------------------
+
+def _readme_row(start: str) -> str:
+    text = (ROOT / "README.md").read_text()
+    rows = [line for line in text.splitlines() if line.startswith(f"| {start}")]
+    assert rows, f"README has no row starting with {start!r}"
+    return rows[0]
+
+
+def _numbers_in(row: str) -> list[float]:
+    import re
+
+    return [float(x.replace(",", "")) for x in re.findall(r"-?\d[\d,]*\.?\d*", row.split("|")[-2])]
+
+
+def test_readme_numbers_are_those_of_numbers_json():
+    numbers = json.loads((ROOT / "docs" / "figures" / "numbers.json").read_text())
+    helix = numbers["trajectories"]["helix"]
+    dev = _numbers_in(_readme_row("deviation under a 0.5 kg platform, helix"))
+    assert dev[:2] == [round(helix["deviation_mean_m"] * 1e3, 1), round(helix["deviation_max_m"] * 1e3, 1)]
+    rot = numbers["rotation"]
+    yaw = _numbers_in(_readme_row("yaw range at (0, 0, 0.5) m"))
+    assert yaw[0] == round(rot["yaw_max_deg"], 1)
+    assert yaw[2] == round(rot["stable_yaw_max_deg"], 1)
+    ws = numbers["workspace"]
+    w = _numbers_in(_readme_row("workspace, 4000 points"))
+    assert ws["reachable"] in w and ws["classes"]["unstable"] in w
+    st = numbers["stiffness"]["corrected_bcs"]
+    lim = _numbers_in(_readme_row("load limit along"))
+    assert round(st["buckling_load_from_stable_output_N"], 1) in lim

@@ -1681,7 +1681,7 @@ impl World {
         let md = model.md();
         let good = inp.bool();
         let (unk, kn): (Vec<u32>, Vec<u32>) = if good {
-            let o = md.real_outputs();
+            let o = md.differentiable_real_outputs();
             let i = md.real_inputs();
             let nu = 1 + inp.below(o.len());
             let nk = 1 + inp.below(i.len());

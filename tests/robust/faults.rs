@@ -275,9 +275,15 @@ fn continue_and_recover(fault: &Fault) {
     set_good(&mut f);
     let _ = f.log();
     let st = f.step(H);
-    assert_eq!(
-        st.0,
-        abi::OK,
+    // After a fault that converged far away (say, a crank turned down) the
+    // way back may need a cold restart: that warns with branch_changed.
+    let branch_warning = fault_converged
+        && st.0 == abi::WARNING
+        && f.messages()
+            .iter()
+            .any(|m| m.contains("branch_changed = true"));
+    assert!(
+        st.0 == abi::OK || branch_warning,
         "{what}: good step returned {st:?}; log {:?}",
         f.messages()
     );
@@ -312,7 +318,8 @@ fn walked_back(fault: &Fault) -> Vec<f64> {
     apply(&mut f, fault);
     assert!(f.step(H).ok_or_warning(), "fault step of the reference");
     set_good(&mut f);
-    f.step(H).expect_ok("good step of the reference");
+    // the way back from a far configuration may warn with branch_changed
+    assert!(f.step(H).ok_or_warning(), "good step of the reference");
     f.outputs().1
 }
 
@@ -340,8 +347,19 @@ fn read_and_recover(fault: &Fault) {
         );
     }
     set_good(&mut f);
+    let _ = f.log();
     let (st, y) = f.outputs();
-    st.expect_ok("read at the good input");
+    // as in `continue_and_recover`: a cold way back warns with branch_changed
+    let branch_warning = fault_converged
+        && st.0 == abi::WARNING
+        && f.messages()
+            .iter()
+            .any(|m| m.contains("branch_changed = true"));
+    assert!(
+        st.0 == abi::OK || branch_warning,
+        "{what}: read at the good input returned {st:?}; log {:?}",
+        f.messages()
+    );
     check_converged(&mut f, &what);
     expect_recovered(&what, fault, fault_converged, &y);
 }

@@ -197,6 +197,18 @@ impl Md {
             .collect()
     }
 
+    /// Value references of the Real outputs that have directional
+    /// derivatives: all but the quality outputs (stability, stiffness,
+    /// error estimate, rod base loads; docs/fmu.md).
+    pub fn differentiable_real_outputs(&self) -> Vec<u32> {
+        const QUALITY: [&str; 5] = ["K[", "stability_margin", "error_estimate", "n0[", "mz["];
+        self.select("output", Ty::Real)
+            .iter()
+            .filter(|v| !QUALITY.iter().any(|q| v.name.starts_with(q)))
+            .map(|v| v.vr)
+            .collect()
+    }
+
     /// Value references of the Real inputs, in document order.
     pub fn real_inputs(&self) -> Vec<u32> {
         self.select("input", Ty::Real)

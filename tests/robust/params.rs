@@ -42,7 +42,7 @@ fn cases() -> Vec<(&'static str, Value, &'static str)> {
         ("tolerance", Real(1.0), "tolerance above 1e-2"),
         ("max_iterations", Int(0), "no iterations"),
         ("max_iterations", Int(-5), "negative iterations"),
-        ("rod_steps", Int(0), "too few rod steps"),
+        ("rod_steps", Int(100_001), "too many rod steps"),
         ("rod_steps", Int(-1), "negative rod steps"),
     ]
 }

@@ -77,7 +77,7 @@ fn blobs_of_the_other_model_and_another_version_are_refused() {
         );
         assert!(msgs.iter().any(|m| m.contains("GUID")), "{msgs:?}");
         let (_, mut blob) = moved(model, 5);
-        for v in [0u32, 2, 7, u32::MAX] {
+        for v in [0u32, 1, 3, 7, u32::MAX] {
             blob[8..12].copy_from_slice(&v.to_le_bytes());
             fix_crc(&mut blob);
             let msgs = refused(&mut f, &blob, &format!("{model:?} version {v}"));

@@ -117,21 +117,24 @@ pub fn run(
     writer.write_record(Outputs::csv_header()).map_err(io)?;
     let mut last_good: Option<Solution> = None;
     let mut failed = 0;
+    let name = solver.name();
     for (k, row) in rows.iter().enumerate() {
         let outputs = match solver.solve(&row.input, &row.wrench, cold) {
             Ok(sol) => {
+                for w in crate::output::warnings(sol) {
+                    eprintln!(
+                        "pcr {name}: warning: row {} (line {}): {w}",
+                        k + 1,
+                        row.line
+                    );
+                }
                 let o = Outputs::of(sol);
                 last_good = Some(*sol);
                 o
             }
             Err(e) => {
                 failed += 1;
-                eprintln!(
-                    "pcr {}: row {} (line {}) failed: {e}",
-                    solver.name(),
-                    k + 1,
-                    row.line
-                );
+                eprintln!("pcr {name}: row {} (line {}) failed: {e}", k + 1, row.line);
                 let (iterations, residual) = failure_diagnostics(&e);
                 Outputs::failed(last_good.as_ref(), iterations, residual)
             }

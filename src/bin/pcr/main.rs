@@ -105,11 +105,8 @@ fn single_solve(
     let sol = *solver
         .solve(input, wrench, true)
         .map_err(|e| Failure::solve(name, e))?;
-    if !sol.within_motor_limits() {
-        eprintln!(
-            "warning: motor angles outside the limits -20°..90° (model.md): {:?} rad",
-            sol.q
-        );
+    for w in output::warnings(&sol) {
+        eprintln!("warning: {w}");
     }
     let mut out = Outputs::of(&sol);
     if common.centerlines {

@@ -29,6 +29,25 @@ pub struct Outputs {
     pub iterations: u32,
     /// Max-norm of the final residual (mixed units m, N, N·m).
     pub residual_norm: f64,
+    /// The solution is a stable equilibrium with the motors held.
+    pub stable: bool,
+    /// Smallest eigenvalue of the symmetric part of the platform stiffness,
+    /// rotations scaled by the platform radius t/√3, N/m (negative: unstable).
+    pub stability_margin: f64,
+    /// Estimated discretisation error of the primary outputs (q for IK; p
+    /// and rpy for FK), max-norm, rad or m.
+    pub error_estimate: f64,
+    /// The solve did not continue the previous solution's branch.
+    pub branch_changed: bool,
+    /// Platform stiffness with the motors held, `K[i][j] = d(F, M)_i /
+    /// d(p, θ)_j` (N/m, N/rad, N·m/m, N·m/rad; world frame, moment about
+    /// the platform origin, θ a world-frame rotation vector).
+    #[serde(rename = "K")]
+    pub stiffness: [[f64; 6]; 6],
+    /// Base force of rod i, `n_i(0)` (force of the rod on its crank tip), N.
+    pub n0: [[f64; 3]; LEGS],
+    /// Base moment magnitude of rod i, `m_i(0) = mz_i Rm_i Ry(q2) e_z`, N·m.
+    pub mz: [f64; LEGS],
     /// Rod centre lines, `[leg][point][xyz]`, m (only on request).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub centerlines: Option<Vec<Vec<[f64; 3]>>>,
@@ -37,6 +56,7 @@ pub struct Outputs {
 impl Outputs {
     /// Outputs of a converged solution.
     pub fn of(sol: &Solution) -> Self {
+        let st = sol.quality.stability;
         let p = sol.pose.position;
         let rpy = sol.rpy();
         Self {
@@ -50,12 +70,23 @@ impl Outputs {
             converged: true,
             iterations: sol.iterations,
             residual_norm: sol.residual_norm,
+            stable: sol.stable().unwrap_or(false),
+            stability_margin: st.map_or(f64::NAN, |s| s.margin),
+            error_estimate: sol.quality.error_estimate,
+            branch_changed: sol.quality.branch_changed,
+            stiffness: st.map_or([[f64::NAN; 6]; 6], |s| {
+                std::array::from_fn(|i| unsigned_zero(std::array::from_fn(|j| s.stiffness[(i, j)])))
+            }),
+            n0: sol.base_force.map(|f| unsigned_zero([f.x, f.y, f.z])),
+            mz: unsigned_zero(sol.legs().map(|l| l.mz)),
             centerlines: None,
         }
     }
 
     /// Outputs of a failed solve: the values of `last_good` (NaN without
     /// one), `converged = false`, and the failed attempt's diagnostics.
+    /// The quality fields (stability, error estimate) stay those of
+    /// `last_good`.
     pub fn failed(last_good: Option<&Solution>, iterations: u32, residual_norm: f64) -> Self {
         let mut out = match last_good {
             Some(sol) => Self::of(sol),
@@ -80,6 +111,13 @@ impl Outputs {
             converged: false,
             iterations: 0,
             residual_norm: n,
+            stable: false,
+            stability_margin: n,
+            error_estimate: n,
+            branch_changed: false,
+            stiffness: [[n; 6]; 6],
+            n0: [[n; 3]; LEGS],
+            mz: [n; LEGS],
             centerlines: None,
         }
     }
@@ -98,7 +136,9 @@ impl Outputs {
 
     /// CSV column names: `q[1]`..`q[6]`, `p[1]`.., `rpy[1]`.., `quat[1]`..,
     /// `tau[1]`.., `f_leg[1,1]`..`f_leg[6,3]`, `q_u[1,1]`..`q_u[6,2]`,
-    /// `converged`, `iterations`, `residual_norm`.
+    /// `converged`, `iterations`, `residual_norm`, `stable`,
+    /// `stability_margin`, `error_estimate`, `branch_changed`,
+    /// `K[1,1]`..`K[6,6]`, `n0[1,1]`..`n0[6,3]`, `mz[1]`..`mz[6]`.
     pub fn csv_header() -> Vec<String> {
         let mut h = Vec::with_capacity(COLUMNS);
         let vector = |h: &mut Vec<String>, name: &str, n: usize| {
@@ -117,6 +157,20 @@ impl Outputs {
         matrix(&mut h, "f_leg", 3);
         matrix(&mut h, "q_u", 2);
         h.extend(["converged", "iterations", "residual_norm"].map(String::from));
+        h.extend(
+            [
+                "stable",
+                "stability_margin",
+                "error_estimate",
+                "branch_changed",
+            ]
+            .map(String::from),
+        );
+        for i in 1..=6 {
+            h.extend((1..=6).map(|j| format!("K[{i},{j}]")));
+        }
+        matrix(&mut h, "n0", 3);
+        vector(&mut h, "mz", LEGS);
         h
     }
 
@@ -134,11 +188,59 @@ impl Outputs {
             .chain(self.f_leg.iter().flatten())
             .chain(self.q_u.iter().flatten());
         r.extend(nums.map(|x| number(*x)));
-        r.push(if self.converged { "1" } else { "0" }.to_owned());
+        let flag = |b: bool| if b { "1" } else { "0" }.to_owned();
+        r.push(flag(self.converged));
         r.push(self.iterations.to_string());
         r.push(number(self.residual_norm));
+        r.push(flag(self.stable));
+        r.push(number(self.stability_margin));
+        r.push(number(self.error_estimate));
+        r.push(flag(self.branch_changed));
+        let rest = self
+            .stiffness
+            .iter()
+            .flatten()
+            .chain(self.n0.iter().flatten())
+            .chain(&self.mz);
+        r.extend(rest.map(|x| number(*x)));
         r
     }
+}
+
+/// The warnings of a converged solution for stderr: unstable, branch
+/// changed, motor limits (none if all is well).
+pub fn warnings(sol: &Solution) -> Vec<String> {
+    let mut w = Vec::new();
+    if let Some(st) = sol.quality.stability.filter(|s| !s.stable) {
+        let rods: Vec<String> = st
+            .conjugate_points
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| c.map(|s| format!("rod {} at s = {s:.4} m", i + 1)))
+            .collect();
+        let rods = if rods.is_empty() {
+            String::new()
+        } else {
+            format!(" (conjugate points: {})", rods.join(", "))
+        };
+        w.push(format!(
+            "unstable equilibrium with the motors held: stability margin {:.4} N/m{rods}",
+            st.margin
+        ));
+    }
+    if sol.quality.branch_changed {
+        w.push(
+            "the solve did not continue the previous solution's branch (cold restart or jump)"
+                .into(),
+        );
+    }
+    if !sol.within_motor_limits() {
+        w.push(format!(
+            "motor angles outside the limits -20°..90° (model.md): {:?} rad",
+            sol.q
+        ));
+    }
+    w
 }
 
 /// The values with `-0` turned into `0` (cosmetic; `x + 0.0` changes nothing else).
@@ -147,7 +249,7 @@ fn unsigned_zero<const N: usize>(a: [f64; N]) -> [f64; N] {
 }
 
 /// Number of CSV columns.
-const COLUMNS: usize = 6 + 3 + 3 + 4 + 6 + 18 + 12 + 3;
+const COLUMNS: usize = 6 + 3 + 3 + 4 + 6 + 18 + 12 + 3 + 4 + 36 + 18 + 6;
 
 /// Shortest round-trip decimal of `x`; exponent form for very small or large
 /// magnitudes, `NaN` for NaN.

@@ -1,0 +1,263 @@
+//! Elastic stability of one rod under its own end constraints: the
+//! conjugate-point (Jacobi) test of Till & Rucker, "Elastic stability of
+//! Cosserat rods and parallel continuum robots" (IEEE T-RO 2017).
+//!
+//! The rod's base is held in position, with six free base unknowns (in the
+//! robot: `n(0)` (3), the constrained moment `mz` and the two universal-joint
+//! angles). Its tip is held in position with the moment prescribed (a ball
+//! joint: `m(L) = 0`). The six tangents of those unknowns, integrated along
+//! the rod, give the Jacobi matrix
+//!
+//! `J(s) = ∂(p(s), m(s)) / ∂(unknowns)`  (6×6, world frame, m and N·m),
+//!
+//! the shooting Jacobian of the same rod cut at `s`. A short rod is stable,
+//! and the equilibrium of `[0, s]` loses stability exactly where `det J(s)`
+//! first vanishes (a conjugate point). So the rod is stable when `det J(s)`
+//! keeps, on `(0, L]`, the sign it has on a very short piece of the rod.
+
+use nalgebra::Matrix6;
+
+use super::{Rod, RodState, RodTangent};
+
+/// Most grid steps of a conjugate-point scan. It resolves the Jacobi fields
+/// up to forces of about `EI (1024 / L)²` (5·10⁶ N for PACOMA's rods),
+/// far beyond any load a solve converges at.
+const MAX_SCAN_STEPS: u32 = 1024;
+
+/// Fraction of the rod length of the short piece whose Jacobi determinant
+/// gives the reference (stable) sign.
+const REFERENCE_FRACTION: f64 = 1e-4;
+
+/// The Jacobi matrix `[δp; δm]` (rows) of six tangents (columns).
+pub fn jacobi_matrix(dirs: &[RodTangent; 6]) -> Matrix6<f64> {
+    Matrix6::from_fn(|r, c| {
+        if r < 3 {
+            dirs[c].dp[r]
+        } else {
+            dirs[c].dm[r - 3]
+        }
+    })
+}
+
+/// Result of [`Rod::integrate_with_stability`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RodStability {
+    /// Tip state, s = L.
+    pub tip: RodState,
+    /// Arc length (m) of the first conjugate point in `(0, L]`, linearly
+    /// interpolated between grid points; `None` if there is none (stable).
+    pub conjugate_point: Option<f64>,
+}
+
+impl Rod {
+    /// Grid step (m) fine enough that no two conjugate points fall between
+    /// two grid points: half the shortest half-wavelength of a Jacobi field,
+    /// `π / max(√(|n|/EI), |u|)`, bounded with the largest force
+    /// `|n(0)| + |f| L` and curvature `|kappa| + |m(0)|/EI + |n| L / EI`.
+    fn conjugate_resolution(&self, base: &RodState) -> f64 {
+        let (_, kbt_inv, kappa, weight) = self.constants();
+        let flex = kbt_inv.x.max(kbt_inv.y);
+        let n = base.n.norm() + weight.norm() * self.length();
+        let u = kappa.abs() + (base.m.norm() + n * self.length()) * flex;
+        let wave = (n * flex).sqrt().max(u).max(1e-12);
+        0.5 * std::f64::consts::PI / wave
+    }
+
+    /// Sign of the Jacobi determinant of a very short piece of this rod
+    /// (a ten-thousandth of its length) from `base` with the base tangents
+    /// `dirs`: the sign of a stable rod. A short piece is stable whatever
+    /// its state, and its determinant never vanishes, so for a given choice
+    /// of base unknowns this sign is the same for every state.
+    pub fn jacobi_reference_sign(&self, base: &RodState, dirs: &[RodTangent; 6]) -> f64 {
+        let mut short_dirs = *dirs;
+        let short = self.truncated(REFERENCE_FRACTION * self.length(), 1);
+        short.integrate_with_tangents(base, &mut short_dirs);
+        jacobi_matrix(&short_dirs).determinant().signum()
+    }
+
+    /// Integrate from `base` with the six base tangents `dirs` (replaced by
+    /// their values at s = L) and look for a conjugate point, where the
+    /// Jacobi determinant ([`jacobi_matrix`]) vanishes:
+    ///
+    /// - a grid point where it has lost the sign `reference` of a stable
+    ///   rod ([`Rod::jacobi_reference_sign`]): a conjugate point of odd
+    ///   multiplicity in the interval before it;
+    /// - a dip of its determinant between grid
+    ///   points that a golden-section search drives to zero: a conjugate
+    ///   point of even multiplicity, where the determinant touches zero
+    ///   without changing sign (two buckling modes at once, as in a straight
+    ///   rod of circular section).
+    ///
+    /// The scan runs on this rod's grid, refined where that grid is too
+    /// coarse to resolve the Jacobi fields (steps of at most half the shortest
+    /// half-wavelength of a Jacobi field, `π / max(√(|n|/EI), |u|)`);
+    /// the tip and tangents come from the rod's own grid either way.
+    pub fn integrate_with_stability(
+        &self,
+        base: &RodState,
+        dirs: &mut [RodTangent; 6],
+        reference: f64,
+    ) -> RodStability {
+        let length = self.length();
+        let needed = (length / self.conjugate_resolution(base)).ceil();
+        let fine = needed > f64::from(self.steps());
+        let scan_steps = if fine {
+            needed.min(f64::from(MAX_SCAN_STEPS)) as u32
+        } else {
+            self.steps()
+        };
+        let h = length / f64::from(scan_steps);
+        let start = *dirs;
+        let mut scan = Scan::new(reference);
+        let tip = if fine {
+            let mut fine_dirs = *dirs;
+            self.with_steps(scan_steps)
+                .integrate_with_tangents_observed(base, &mut fine_dirs, |s, _, d| {
+                    scan.sample(self, base, &start, h, s, d)
+                });
+            self.integrate_with_tangents(base, dirs)
+        } else {
+            self.integrate_with_tangents_observed(base, dirs, |s, _, d| {
+                scan.sample(self, base, &start, h, s, d)
+            })
+        };
+        scan.finish(self, base, &start, h);
+        RodStability {
+            tip,
+            conjugate_point: scan.found,
+        }
+    }
+
+    /// The Jacobi matrix at arc length `s` (m), integrated afresh from
+    /// `base` with steps of at most `h`.
+    fn jacobi_at(&self, base: &RodState, dirs: &[RodTangent; 6], s: f64, h: f64) -> Matrix6<f64> {
+        let steps = (s / h).ceil().max(1.0) as u32;
+        let mut d = *dirs;
+        self.truncated(s, steps)
+            .integrate_with_tangents(base, &mut d);
+        jacobi_matrix(&d)
+    }
+}
+
+/// A local minimum of the signed determinant below this fraction of its larger
+/// neighbour is searched for a double root. A determinant that touches zero
+/// quadratically between grid points always dips below 1/9 of it.
+const DIP: f64 = 0.25;
+/// A searched minimum below this fraction of its bracket's values is a
+/// zero (a conjugate point of even multiplicity).
+const DOUBLE_ROOT: f64 = 1e-6;
+/// Golden-section iterations of that search (bracket shrinks by 0.618 each).
+const GOLDEN_ITERATIONS: usize = 48;
+
+/// `det J` times the stable sign (positive while the rod is stable).
+fn signed_det(j: &Matrix6<f64>, reference: f64) -> f64 {
+    j.determinant() * reference
+}
+
+/// Streaming scan of the Jacobi determinant along the grid.
+struct Scan {
+    reference: f64,
+    /// The last two samples `(s, signed determinant)`.
+    prev: [Option<(f64, f64)>; 2],
+    found: Option<f64>,
+}
+
+impl Scan {
+    fn new(reference: f64) -> Self {
+        Self {
+            reference,
+            prev: [None, None],
+            found: None,
+        }
+    }
+
+    fn sample(
+        &mut self,
+        rod: &Rod,
+        base: &RodState,
+        start: &[RodTangent; 6],
+        h: f64,
+        s: f64,
+        d: &[RodTangent; 6],
+    ) {
+        if self.found.is_some() {
+            return;
+        }
+        let g = signed_det(&jacobi_matrix(d), self.reference);
+        if !g.is_finite() || g <= 0.0 {
+            let s0 = self.prev[1].map_or(0.0, |p| p.0);
+            self.found = Some(match self.prev[1] {
+                Some((_, g0)) if g.is_finite() && g0 > 0.0 => {
+                    (s0 + (s - s0) * g0 / (g0 - g)).clamp(s0, s)
+                }
+                _ => s,
+            });
+            return;
+        }
+        if let [Some((s0, g0)), Some((_, g1))] = self.prev {
+            if g1 <= g0 && g1 <= g && g1 < DIP * g0.max(g) {
+                self.found = rod.double_root(base, start, h, s0, s, self.reference);
+            }
+        }
+        self.prev = [self.prev[1], Some((s, g))];
+    }
+
+    /// A dip towards the tip: the ratio fell steeply over the last interval.
+    fn finish(&mut self, rod: &Rod, base: &RodState, start: &[RodTangent; 6], h: f64) {
+        if self.found.is_some() {
+            return;
+        }
+        if let [Some((s0, g0)), Some((s1, g1))] = self.prev {
+            if g1 < DIP * g0 {
+                self.found = rod
+                    .double_root(base, start, h, s0, s1, self.reference)
+                    .filter(|s| *s < s1 - 1e-9 * s1);
+            }
+        }
+    }
+}
+
+impl Rod {
+    /// Golden-section search of the signed determinant on `[a, b]` (m) for a
+    /// zero: the arc length of a conjugate point, or None if the minimum
+    /// stays clear of zero.
+    fn double_root(
+        &self,
+        base: &RodState,
+        dirs: &[RodTangent; 6],
+        h: f64,
+        a: f64,
+        b: f64,
+        reference: f64,
+    ) -> Option<f64> {
+        let g = |s: f64| signed_det(&self.jacobi_at(base, dirs, s, h), reference);
+        let scale = g(a).max(g(b));
+        let phi = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut lo, mut hi) = (a, b);
+        let mut x1 = hi - phi * (hi - lo);
+        let mut x2 = lo + phi * (hi - lo);
+        let mut g1 = g(x1);
+        let mut g2 = g(x2);
+        for _ in 0..GOLDEN_ITERATIONS {
+            if g1.is_nan() || g1 <= 0.0 {
+                return Some(x1);
+            }
+            if g2.is_nan() || g2 <= 0.0 {
+                return Some(x2);
+            }
+            if g1 < g2 {
+                hi = x2;
+                (x2, g2) = (x1, g1);
+                x1 = hi - phi * (hi - lo);
+                g1 = g(x1);
+            } else {
+                lo = x1;
+                (x1, g1) = (x2, g2);
+                x2 = lo + phi * (hi - lo);
+                g2 = g(x2);
+            }
+        }
+        let (x, gm) = if g1 < g2 { (x1, g1) } else { (x2, g2) };
+        (gm < DOUBLE_ROOT * scale).then_some(x)
+    }
+}

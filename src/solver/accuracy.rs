@@ -1,0 +1,151 @@
+//! A-posteriori estimate of the discretisation error of a converged solve,
+//! and the choice of the rod grid (`docs/model.md`, "Error estimate").
+//!
+//! The rods are integrated with a fixed-step eighth-order Runge-Kutta
+//! method on `N` steps. The solution `x_N` differs from the exact one by
+//! `e_N ∝ N⁻⁸`, so a solution on fewer steps `M` has an error
+//! `(N/M)⁸` times larger, and `e_N ≈ (x_M − x_N) / ((N/M)⁸ − 1)`
+//! (Richardson). `x_M` is not solved for: one Newton step on the `M` grid
+//! from `x_N`, `δx = −H⁻¹ (r_M(x_N) − r_N(x_N))`, is exact to second order
+//! in the difference, even with an approximate Newton matrix `H`. With
+//! `M = N/2` the ratio is 256 in the asymptotic regime; measured over
+//! random robots it lies between 75 and 370 (`tests/error_estimate.rs`), so
+//! the estimate divides by half the ideal ratio, 128: it overestimates by
+//! up to 3× and underestimates by at most 1.7× there. The solver's own
+//! residual adds `|H⁻¹ r_N(x_N)|`. The estimate is the max-norm of the sum on
+//! the primary outputs: the motor angles (rad) for the inverse problem, the
+//! platform position (m) and roll, pitch, yaw (rad) for the forward problem.
+//! The `M = N/2` tips come free with the stability check, which integrates
+//! the rods on that grid. A 1-step grid has no half: it is compared with
+//! 2 steps instead, `e_1 ≈ x_2 − x_1`.
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use super::leg::Q1;
+use super::newton::{Factored, Iterate};
+use super::system::{Mode, System, Tips, Unknowns, Vec42};
+use crate::model::rotation::rpy_rate_matrix;
+use crate::model::LEGS;
+
+/// Error bound (rad or m) that an automatic grid (`rod_steps = 0`) meets.
+pub const ERROR_TARGET: f64 = 1e-9;
+/// An automatic grid is refined to an estimate this far below
+/// [`ERROR_TARGET`], so that nearby solves need no refinement.
+const REFINE_MARGIN: f64 = 0.25;
+/// Convergence order of the Runge-Kutta method.
+const ORDER: f64 = 8.0;
+
+/// Which qualities every solve computes (both by default).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Checks {
+    /// Compute [`crate::solver::Quality::error_estimate`] (and refine an
+    /// automatic grid).
+    pub error_estimate: bool,
+    /// Compute [`crate::solver::Quality::stability`].
+    pub stability: bool,
+}
+
+impl Default for Checks {
+    fn default() -> Self {
+        Self {
+            error_estimate: true,
+            stability: true,
+        }
+    }
+}
+
+/// The two parts of an error estimate (rad or m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Estimate {
+    /// Discretisation error: what a finer grid removes.
+    pub discretisation: f64,
+    /// Error left by the solver's residual: what a finer grid cannot remove.
+    pub solver: f64,
+}
+
+impl Estimate {
+    /// The reported estimate, the sum of both parts.
+    pub fn total(&self) -> f64 {
+        self.discretisation + self.solver
+    }
+}
+
+/// Error estimate (rad or m) of the primary outputs of the converged
+/// `point` of `sys`, with the Newton matrix `h`; `half_tips` are the rod
+/// tips of `point.x` on half the grid, if already integrated.
+pub(crate) fn estimate(
+    sys: &System,
+    point: &Iterate,
+    h: &Factored,
+    half_tips: Option<&Tips>,
+) -> Estimate {
+    let x = &point.x;
+    let n = sys.rod.steps();
+    let (other, divisor) = if n >= 2 {
+        let half = sys.rod.with_steps(n / 2);
+        let tips = match half_tips {
+            Some(t) => *t,
+            None => System { rod: &half, ..*sys }.tips(x),
+        };
+        let ratio = (f64::from(n) / f64::from(n / 2)).powf(ORDER);
+        (sys.residual_from_tips(x, &tips), 0.5 * (ratio - 1.0))
+    } else {
+        let double = sys.rod.with_steps(2 * n);
+        (
+            System {
+                rod: &double,
+                ..*sys
+            }
+            .residual(x),
+            1.0,
+        )
+    };
+    Estimate {
+        discretisation: primary(sys, x, h.solve(&(other - point.r))) / divisor,
+        solver: primary(sys, x, h.solve(&point.r)),
+    }
+}
+
+/// Max-norm of the primary outputs of the unknown step `dx` (infinite if
+/// there is none or it is not finite).
+fn primary(sys: &System, x: &Unknowns, dx: Option<Vec42>) -> f64 {
+    let Some(dx) = dx.filter(|d| d.iter().all(|v| v.is_finite())) else {
+        return f64::INFINITY;
+    };
+    match sys.mode {
+        Mode::Inverse => (0..LEGS)
+            .filter_map(|i| sys.column(i, Q1))
+            .map(|c| dx[c].abs())
+            .fold(0.0, f64::max),
+        Mode::Forward => {
+            let dp = dx.fixed_rows::<3>(36).amax();
+            let dth: Vector3<f64> = dx.fixed_rows::<3>(39).into_owned();
+            let drpy = rpy_rate_matrix(&x.pose.rpy())
+                .try_inverse()
+                .map_or(f64::INFINITY, |e| (e * dth).amax());
+            dp.max(drpy)
+        }
+    }
+}
+
+/// Whether an automatic grid of `steps` could be halved and still meet
+/// [`ERROR_TARGET`] by the refinement margin (its discretisation error
+/// `est` would grow 256 times).
+pub(crate) fn can_coarsen(steps: u32, est: f64, min: u32) -> bool {
+    steps >= 2 * min && est * 2f64.powf(ORDER) < REFINE_MARGIN * ERROR_TARGET
+}
+
+/// Steps that bring the estimate `est` of a grid of `steps` to
+/// [`REFINE_MARGIN`] × [`ERROR_TARGET`] at the method's order, at least
+/// twice the steps and at most `max`.
+pub(crate) fn refined_steps(steps: u32, est: f64, max: u32) -> u32 {
+    let ratio = (est / (REFINE_MARGIN * ERROR_TARGET)).max(1.0);
+    let factor = if ratio.is_finite() {
+        ratio.powf(1.0 / ORDER).max(2.0)
+    } else {
+        4.0
+    };
+    let n = (f64::from(steps) * factor).ceil();
+    (n.min(f64::from(max)) as u32).max(steps + 1)
+}

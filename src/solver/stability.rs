@@ -1,0 +1,179 @@
+//! Elastic stability of a converged equilibrium with the motors held, and
+//! the platform stiffness `K` (`docs/model.md`, "Stability").
+//!
+//! With dead loads the equilibrium is stable when the second variation of
+//! the total potential energy is positive definite. Split the unknowns of
+//! the forward problem into the rod unknowns `y` (per leg `n0`, `mz`, `q2`,
+//! `q3`) and the platform pose `z = (p_e, θ)` (θ a world-frame rotation
+//! vector about the platform origin). The second variation is positive
+//! definite exactly when
+//!
+//! 1. every rod is stable with the platform held (its base on the fixed
+//!    crank tip with the universal joint free, its tip on the fixed ball
+//!    joint): no conjugate point on `(0, L]`
+//!    ([`crate::rod::Rod::integrate_with_stability`]), and
+//! 2. the condensed platform stiffness, the Schur complement of the rod
+//!    blocks in the shooting Jacobian, is positive definite.
+//!
+//! The Schur complement is `S = D - Σ_i C_i A_i⁻¹ B_i`, with `A_i` the
+//! 6×6 Jacobi matrix of leg i at `s = L`, `B_i` its derivative with respect
+//! to the pose, `C_i` that of the platform balance with respect to the leg
+//! unknowns and `D` that of the balance with respect to the pose. Moving the
+//! moment rows to the platform origin gives
+//! `K = d(F, M)/d(p_e, θ)` (N/m, N/rad, N·m/m, N·m/rad), the change of the
+//! external wrench that holds the platform displaced by `(δp, δθ)`.
+
+use nalgebra::{Matrix3, Matrix6, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::leg::{self, LegJacobian, LegVars, MZ, N0X, Q2, Q3};
+use super::system::Unknowns;
+use crate::model::rotation::skew;
+use crate::model::{Robot, Wrench, LEGS};
+use crate::rod::{Rod, RodState};
+
+/// Stability of one equilibrium with the motors held.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Stability {
+    /// Stable: no rod has a conjugate point and the platform stiffness
+    /// (its symmetric part, scaled as in [`Stability::margin`]) is positive
+    /// definite.
+    pub stable: bool,
+    /// Smallest eigenvalue of the symmetric part of `K` with rotations
+    /// scaled by the platform radius `ρ = t/√3`
+    /// (`diag(1, 1, 1, 1/ρ, 1/ρ, 1/ρ) K diag(…)`), N/m. Negative: the
+    /// platform is unstable. NaN where a rod's Jacobi matrix is singular at
+    /// its tip (K does not exist there).
+    pub margin: f64,
+    /// Platform stiffness `K = d(F, M)/d(p_e, θ)` with the motors held:
+    /// rows `(F_x, F_y, F_z, M_x, M_y, M_z)` (N, N·m; moment about the
+    /// platform origin), columns `(x, y, z, θx, θy, θz)` (m, rad; θ a
+    /// world-frame rotation vector about the platform origin). Symmetric
+    /// with the default boundary conditions and no external moment. With
+    /// `legacy_bcs` it is the corrected moment balance's stiffness at the
+    /// legacy solution (the legacy base moment direction makes it slightly
+    /// non-symmetric).
+    pub stiffness: Matrix6<f64>,
+    /// Per leg, the arc length (m) of the first conjugate point of the rod
+    /// with both ends held, if any.
+    pub conjugate_points: [Option<f64>; LEGS],
+}
+
+/// FK columns of the rod unknowns in a leg's 7 variables.
+const ROD_VARS: [usize; 6] = [N0X, N0X + 1, N0X + 2, MZ, Q2, Q3];
+
+/// The Jacobi determinant sign of a stable rod for the base unknowns of
+/// the legs (`n0`, `mz`, `q2`, `q3`), from an unloaded leg at zero joint
+/// angles ([`crate::rod::Rod::jacobi_reference_sign`]; the same for every
+/// state, which `tests/stability.rs` checks).
+pub(crate) fn reference_sign(robot: &Robot, rod: &Rod) -> f64 {
+    let v = LegVars::default();
+    let base = v.base_state(robot, 0);
+    rod.jacobi_reference_sign(&base, &leg::base_directions(robot, 0, &v))
+}
+
+/// Rod grid of the stability test and of `K` for a residual grid of
+/// `steps`: a quarter of it, at least 2 steps (so 2 for the usual 4 to 8).
+/// Its tangents are within about 1e-6 (relative) of those of the residual
+/// grid (`tests/stability.rs` compares K with finite differences).
+pub(crate) fn stability_steps(steps: u32) -> u32 {
+    (steps / 4).max(2)
+}
+
+/// Stability of the configuration `x` of `robot` (integrated with `rod`,
+/// whose Jacobi determinant of a stable rod has the sign `reference`)
+/// under `wrench`, with the motor angles `x.legs[i].q1` held; and the rod
+/// tips with their derivatives on `rod`'s grid.
+pub(crate) fn analyse(
+    robot: &Robot,
+    rod: &Rod,
+    reference: f64,
+    wrench: &Wrench,
+    x: &Unknowns,
+) -> (Stability, [(RodState, LegJacobian); LEGS]) {
+    // The corrected moment balance (with p_e × W) also for `legacy_bcs`:
+    // there, K is the corrected model's stiffness at the legacy solution.
+    let w = robot.total_force(wrench);
+    let mut s = Matrix6::<f64>::zeros();
+    s.fixed_view_mut::<3, 3>(3, 0).copy_from(&skew(&w));
+    let mut conjugate_points = [None; LEGS];
+    let mut legs = [(
+        RodState {
+            p: Vector3::zeros(),
+            r: Matrix3::identity(),
+            n: Vector3::zeros(),
+            m: Vector3::zeros(),
+        },
+        LegJacobian::default(),
+    ); LEGS];
+    let mut singular = false;
+    for (i, cp) in conjugate_points.iter_mut().enumerate() {
+        let (tip, lj, conj) = leg::tip_with_stability(robot, rod, i, &x.legs[i], reference);
+        *cp = conj;
+        legs[i] = (tip, lj);
+        let mut a = Matrix6::<f64>::zeros();
+        let mut c = Matrix6::<f64>::zeros();
+        for (col, &var) in ROD_VARS.iter().enumerate() {
+            let dn = if var < MZ {
+                Vector3::ith(var - N0X, 1.0)
+            } else {
+                Vector3::zeros()
+            };
+            a.fixed_view_mut::<3, 1>(0, col).copy_from(&lj.dp[var]);
+            a.fixed_view_mut::<3, 1>(3, col).copy_from(&lj.dm[var]);
+            let dmom = lj.dp[var].cross(&tip.n) + tip.p.cross(&dn) + lj.dm[var];
+            c.fixed_view_mut::<3, 1>(0, col).copy_from(&dn);
+            c.fixed_view_mut::<3, 1>(3, col).copy_from(&dmom);
+        }
+        let arm = x.pose.rotation * robot.joint_pos[i];
+        let mut b = Matrix6::<f64>::zeros();
+        b.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(-Matrix3::identity()));
+        b.fixed_view_mut::<3, 3>(0, 3).copy_from(&skew(&arm));
+        match a.lu().solve(&b) {
+            Some(ab) if ab.iter().all(|v| v.is_finite()) => s -= c * ab,
+            _ => singular = true,
+        }
+    }
+    if singular {
+        let st = Stability {
+            stable: false,
+            margin: f64::NAN,
+            stiffness: Matrix6::from_element(f64::NAN),
+            conjugate_points,
+        };
+        return (st, legs);
+    }
+    let mut k = s;
+    let top = s.fixed_rows::<3>(0).into_owned();
+    let shift = skew(&x.pose.position) * top;
+    let bottom = s.fixed_rows::<3>(3) - shift;
+    k.fixed_rows_mut::<3>(3).copy_from(&bottom);
+    let margin = scaled_margin(&k, robot.params().platform_edge / 3f64.sqrt());
+    let st = Stability {
+        stable: margin > 0.0 && conjugate_points.iter().all(Option::is_none),
+        margin,
+        stiffness: k,
+        conjugate_points,
+    };
+    (st, legs)
+}
+
+/// Smallest eigenvalue of the symmetric part of `K` with rotations scaled
+/// by `radius` (m): N/m.
+pub(crate) fn scaled_margin(k: &Matrix6<f64>, radius: f64) -> f64 {
+    let d = Matrix6::from_diagonal(&nalgebra::Vector6::new(
+        1.0,
+        1.0,
+        1.0,
+        1.0 / radius,
+        1.0 / radius,
+        1.0 / radius,
+    ));
+    let ks = d * k * d;
+    let sym = (ks + ks.transpose()) * 0.5;
+    if !sym.iter().all(|v| v.is_finite()) {
+        return f64::NAN;
+    }
+    sym.symmetric_eigenvalues().min()
+}

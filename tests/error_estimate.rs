@@ -1,0 +1,187 @@
+//! The error estimate is honest (`docs/model.md`, "Error estimate"): over
+//! random valid robots (thin and thick, long and short rods, strong and weak
+//! precurvature, heavy loads) the true error against a 64× finer grid is at
+//! most 3× the estimate, and the estimate at most 100× the true error (both
+//! floored at 1e-12); and an automatic grid keeps the estimate ≤ 1e-9.
+
+use nalgebra::Vector3;
+use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Wrench, LEGS};
+
+const FLOOR: f64 = 1e-12;
+
+/// A small deterministic generator (64-bit LCG), uniform in [0, 1).
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+struct Case {
+    params: RobotParams,
+    wrench: Wrench,
+    yaw: f64,
+}
+
+fn cases(n: usize) -> Vec<Case> {
+    let mut g = Lcg(0x5eed_cafe);
+    (0..n)
+        .map(|i| {
+            // alternate the extremes so that every kind is covered
+            let rod_radius = if i % 2 == 0 {
+                g.range(0.0008, 0.0014)
+            } else {
+                g.range(0.002, 0.003)
+            };
+            let rod_length = if i % 3 == 0 {
+                g.range(0.42, 0.48)
+            } else {
+                g.range(0.53, 0.62)
+            };
+            let precurvature = if i % 4 < 2 {
+                g.range(0.5, 1.5)
+            } else {
+                g.range(3.0, 4.5)
+            };
+            let p = RobotParams {
+                rod_radius,
+                rod_length,
+                precurvature,
+                ..RobotParams::default()
+            };
+            let ei_scale = (p.rod_radius / 0.002).powi(4);
+            let heavy = i % 5 == 0;
+            let fz = if heavy { -25.0 } else { -g.range(0.0, 8.0) } * ei_scale;
+            let wrench = Wrench::new(
+                Vector3::new(
+                    g.range(-1.0, 1.0) * ei_scale,
+                    g.range(-1.0, 1.0) * ei_scale,
+                    fz,
+                ),
+                Vector3::new(0.0, 0.0, g.range(-0.05, 0.05) * ei_scale),
+            );
+            Case {
+                params: p,
+                wrench,
+                yaw: g.range(-0.3, 0.3),
+            }
+        })
+        .collect()
+}
+
+fn honest(estimate: f64, truth: f64) -> bool {
+    truth <= 3.0 * estimate.max(FLOOR) && estimate <= 100.0 * truth.max(FLOOR)
+}
+
+/// IK on `steps` (0: automatic) walked from the unloaded home pose.
+fn inverse(p: &RobotParams, steps: u32, c: &Case) -> Option<pcr_fmu::Solution> {
+    let robot = Robot::new(RobotParams {
+        rod_steps: steps,
+        ..*p
+    })
+    .ok()?;
+    let mut ik = InverseSolver::new(robot);
+    let pose = Pose::from_rpy(Vector3::new(0.0, 0.0, 0.5), Vector3::new(0.0, 0.0, c.yaw));
+    ik.solve(&Pose::home(), &Wrench::default()).ok()?;
+    ik.solve(&pose, &c.wrench).ok().copied()
+}
+
+#[test]
+fn inverse_estimate_is_within_3x_below_and_100x_above_the_true_error() {
+    let mut checked = 0;
+    let mut report = Vec::new();
+    for (i, c) in cases(24).iter().enumerate() {
+        let Some(coarse) = inverse(&c.params, 4, c) else {
+            continue;
+        };
+        let Some(fine) = inverse(&c.params, 256, c) else {
+            continue;
+        };
+        let truth = (0..LEGS)
+            .map(|k| (coarse.q[k] - fine.q[k]).abs())
+            .fold(0.0, f64::max);
+        let est = coarse.quality.error_estimate;
+        report.push(format!(
+            "case {i}: r = {:.4}, L = {:.3}, kappa = {:.2}: estimate {est:.2e}, true {truth:.2e}",
+            c.params.rod_radius, c.params.rod_length, c.params.precurvature
+        ));
+        eprintln!("{}", report.last().unwrap());
+        assert!(honest(est, truth), "{}", report.last().unwrap());
+        checked += 1;
+    }
+    assert!(
+        checked >= 20,
+        "only {checked} cases solved:\n{}",
+        report.join("\n")
+    );
+}
+
+#[test]
+fn forward_estimate_is_within_3x_below_and_100x_above_the_true_error() {
+    let mut checked = 0;
+    for c in cases(24).iter().step_by(2) {
+        let Some(ik) = inverse(&c.params, 0, c) else {
+            continue;
+        };
+        let fk_on = |steps: u32| {
+            let robot = Robot::new(RobotParams {
+                rod_steps: steps,
+                ..c.params
+            })
+            .ok()?;
+            let mut fk = ForwardSolver::new(robot);
+            fk.solve(&ik.q, &Wrench::default()).ok()?;
+            fk.solve(&ik.q, &c.wrench).ok().copied()
+        };
+        let (Some(coarse), Some(fine)) = (fk_on(4), fk_on(256)) else {
+            continue;
+        };
+        let dp = (coarse.pose.position - fine.pose.position).amax();
+        let drpy = (coarse.rpy() - fine.rpy()).amax();
+        let truth = dp.max(drpy);
+        let est = coarse.quality.error_estimate;
+        assert!(
+            honest(est, truth),
+            "estimate {est:e}, true {truth:e}, {:?}",
+            c.params
+        );
+        checked += 1;
+    }
+    assert!(checked >= 10, "only {checked} cases solved");
+}
+
+#[test]
+fn automatic_grid_meets_1e_9_and_refines_thin_rods() {
+    let mut refined = 0;
+    for c in cases(12) {
+        let Some(sol) = inverse(&c.params, 0, &c) else {
+            continue;
+        };
+        let est = sol.quality.error_estimate;
+        assert!(
+            est <= 1e-9,
+            "automatic grid: estimate {est:e} on {} steps",
+            sol.quality.rod_steps
+        );
+        let Some(fine) = inverse(&c.params, 64 * sol.quality.rod_steps, &c) else {
+            continue;
+        };
+        let truth = (0..LEGS)
+            .map(|k| (sol.q[k] - fine.q[k]).abs())
+            .fold(0.0, f64::max);
+        assert!(truth <= 3e-9, "automatic grid: true error {truth:e}");
+        refined += usize::from(sol.quality.rod_steps > 4);
+    }
+    assert!(
+        refined > 0,
+        "no case needed a finer grid: the test exercises nothing"
+    );
+}
