@@ -2,8 +2,9 @@
 
 Modules: geometry (model.md layout, rigid closed form), fmu (fmpy drivers),
 cli (rod centre lines from `pcr`), draw, output, and one module per study:
-trajectories, stiffness, rotation, workspace, rigid. Entry point:
+trajectories, stiffness, rotation, workspace, rigid, pybullet (the poster's
+rigid PKM in PyBullet, from `pcr urdf`). Entry point:
 scripts/run_studies.py.
 """
 
-STUDIES = ("trajectories", "stiffness", "rotation", "workspace", "rigid")
+STUDIES = ("trajectories", "stiffness", "rotation", "workspace", "rigid", "pybullet")

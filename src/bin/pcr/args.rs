@@ -84,7 +84,7 @@ pub struct Cli {
     pub command: Command,
 }
 
-/// The two problems.
+/// The two problems, and the rigid 6-RUS baseline.
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Inverse statics: platform pose (+ wrench) -> motor angles.
@@ -93,6 +93,70 @@ pub enum Command {
     /// Forward statics: motor angles (+ wrench) -> platform pose.
     #[command(after_long_help = BATCH_HELP)]
     Fk(FkArgs),
+    /// Forward kinematics of the rigid 6-RUS (straight chord legs): motor angles -> pose.
+    #[command(after_long_help = RIGID_FK_HELP)]
+    RigidFk(RigidFkArgs),
+    /// URDF of the rigid 6-RUS on stdout (PyBullet, ROS/RViz).
+    #[command(after_long_help = URDF_HELP)]
+    Urdf(UrdfArgs),
+}
+
+const RIGID_FK_HELP: &str = "\
+The rigid 6-RUS of model.md (\"Rigid 6-RUS\"): straight rigid legs, the chords
+2 sin(kappa L / 2) / kappa of the stress-free rods, from the crank tips to the
+spherical joints; pure kinematics (no load, no elasticity), solved by Newton
+on the six leg lengths to 1e-13 m starting from the home pose.
+
+Output: JSON with q[6] (rad), p[3] (m), rpy[3] (rad, ZYX), quat[4] (w,x,y,z)
+and q_u[6][2] (universal-joint angles q2, q3 of model.md, rad). With
+--qs FILE.csv (header q1,...,q6) a CSV with the columns q[1]..q[6], p[1]..p[3],
+rpy[1]..rpy[3], quat[1]..quat[4], q_u[1,1]..q_u[6,2], converged; each row
+starts from the last converged pose. A row that does not converge is written
+with converged = 0 and NaN values, the reason on stderr, exit code 1.";
+
+const URDF_HELP: &str = "\
+Writes the URDF of the rigid 6-RUS to stdout (pcr urdf > pcr_rigid.urdf):
+base, six cranks on the revolute joints motor1..motor6 (limits -20..90 deg),
+universal joints ujoint<i>_y / ujoint<i>_x, straight legs of the chord length,
+and the platform carried by leg 1 through the ball joint leg1_ball_x/y/z.
+URDF has no closed chains: the links leg<i>_end and platform_joint<i>,
+i = 2..6, are ball joints that a simulator closes with a point-to-point
+constraint (their origins coincide). Frames are those of model.md; the
+platform link frame is the platform frame. Masses: the rod mass rho pi r^2 L
+per leg, m_platform on the platform (at least 0.05 kg), aluminium cranks.";
+
+/// Arguments of `pcr rigid-fk`.
+#[derive(Debug, Args)]
+#[command(group(ArgGroup::new("input").required(true).args(["q", "batch"])))]
+pub struct RigidFkArgs {
+    /// Motor angles q1 of legs 1-6, rad (q1 = 0: crank horizontal, outwards).
+    #[arg(
+        long,
+        value_name = "Q1,...,Q6",
+        value_parser = parse_vec::<6>,
+        allow_hyphen_values = true
+    )]
+    pub q: Option<[f64; 6]>,
+    /// Batch: CSV with header q1,q2,q3,q4,q5,q6.
+    #[arg(long = "qs", id = "batch", value_name = "FILE.csv")]
+    pub qs: Option<PathBuf>,
+    /// Robot parameters as JSON (field names of model.md; missing fields: PACOMA defaults).
+    #[arg(long, value_name = "FILE.json")]
+    pub robot: Option<PathBuf>,
+    /// Single solve only: pretty-print the JSON.
+    #[arg(long, conflicts_with = "batch")]
+    pub pretty: bool,
+}
+
+/// Arguments of `pcr urdf`.
+#[derive(Debug, Args)]
+pub struct UrdfArgs {
+    /// Robot parameters as JSON (field names of model.md; missing fields: PACOMA defaults).
+    #[arg(long, value_name = "FILE.json")]
+    pub robot: Option<PathBuf>,
+    /// Platform mass m_platform, kg (overrides --robot).
+    #[arg(long, value_name = "KG", value_parser = parse_number, allow_hyphen_values = true)]
+    pub platform_mass: Option<f64>,
 }
 
 /// Arguments of `pcr ik`.

@@ -3,13 +3,16 @@
 //! `pcr ik --pose x,y,z,roll,pitch,yaw` and `pcr fk --q q1,...,q6` print the
 //! solution as JSON with the FMU variable names; `--poses FILE.csv` and
 //! `--qs FILE.csv` solve a CSV of rows (warm-started) and write CSV. Units
-//! SI (m, rad, N, N·m, kg), world frame; see `pcr --help`. Exit codes: 0
+//! SI (m, rad, N, N·m, kg), world frame; see `pcr --help`. `pcr rigid-fk`
+//! is the rigid 6-RUS's forward kinematics and `pcr urdf` prints its URDF
+//! (`rigid.rs`). Exit codes: 0
 //! success, 1 a solve failed, 2 bad arguments or input.
 
 mod args;
 mod batch;
 mod output;
 mod problem;
+mod rigid;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -61,6 +64,8 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
     let (single, batch_file, common, columns) = match &cli.command {
         Command::Ik(a) => (a.pose, a.poses.as_deref(), &a.common, &batch::POSE_COLUMNS),
         Command::Fk(a) => (a.q, a.qs.as_deref(), &a.common, &batch::Q_COLUMNS),
+        Command::RigidFk(a) => return rigid::fk(a),
+        Command::Urdf(a) => return rigid::urdf(a),
     };
     if common.cold && batch_file.is_none() {
         return Err(Failure::Usage(
@@ -72,7 +77,7 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
     let wrench = problem::wrench(common);
     let mut solver = match &cli.command {
         Command::Ik(_) => Solver::Inverse(InverseSolver::new(robot)),
-        Command::Fk(_) => Solver::Forward(ForwardSolver::new(robot)),
+        _ => Solver::Forward(ForwardSolver::new(robot)),
     };
     if let Some(path) = batch_file {
         let given = common.force.is_some() || common.moment.is_some();

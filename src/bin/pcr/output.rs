@@ -151,7 +151,7 @@ const COLUMNS: usize = 6 + 3 + 3 + 4 + 6 + 18 + 12 + 3;
 
 /// Shortest round-trip decimal of `x`; exponent form for very small or large
 /// magnitudes, `NaN` for NaN.
-fn number(x: f64) -> String {
+pub fn number(x: f64) -> String {
     let x = x + 0.0; // -0 -> 0
     let a = x.abs();
     if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&a) {

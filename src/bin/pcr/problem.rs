@@ -80,14 +80,28 @@ pub fn failure_diagnostics(e: &SolveError) -> (u32, f64) {
 /// Robot parameters from `--robot` (or the PACOMA defaults), with
 /// `--platform-mass` and `--legacy-bcs` applied, validated.
 pub fn robot(common: &Common) -> Result<Robot, Failure> {
-    let mut params = match &common.robot {
+    robot_from(
+        common.robot.as_deref(),
+        common.platform_mass,
+        common.legacy_bcs,
+    )
+}
+
+/// Robot parameters from the file `path` (or the PACOMA defaults), with the
+/// platform mass and `legacy_bcs` overrides applied, validated.
+pub fn robot_from(
+    path: Option<&Path>,
+    platform_mass: Option<f64>,
+    legacy_bcs: bool,
+) -> Result<Robot, Failure> {
+    let mut params = match path {
         Some(path) => read_params(path)?,
         None => RobotParams::default(),
     };
-    if let Some(m) = common.platform_mass {
+    if let Some(m) = platform_mass {
         params.platform_mass = m;
     }
-    if common.legacy_bcs {
+    if legacy_bcs {
         params.legacy_bcs = true;
     }
     Robot::new(params).map_err(|e| Failure::Usage(format!("invalid robot parameters: {e}")))
