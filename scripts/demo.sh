@@ -2,8 +2,8 @@
 # The README's first command: build the FMUs, run the helix trajectory study
 # of the ARK 2024 paper through fmpy, print where the plots went.
 #   scripts/demo.sh          helix: IK unloaded, FK with a 0.5 kg platform, round trip
-#   scripts/demo.sh --all    all five studies (trajectories, stiffness, rotation,
-#                            workspace, rigid vs continuum)
+#   scripts/demo.sh --all    all six studies (trajectories, stiffness, rotation,
+#                            workspace, rigid vs continuum, rigid 6-RUS in PyBullet)
 #   scripts/demo.sh --fast   the same with few samples (add to either)
 # Output: out/studies/<study>/ (PNG figures, CSV numbers, summary.json).
 set -euo pipefail
@@ -21,9 +21,9 @@ done
 
 echo "==> building the FMUs (scripts/build_fmus.sh)"
 scripts/build_fmus.sh
-echo "==> building the pcr CLI (rod centre lines for the robot drawings)"
+echo "==> building the pcr CLI (rod centre lines; URDF and rigid FK for PyBullet)"
 cargo build --release --quiet --bin pcr
-echo "==> Python venv (fmpy, numpy, matplotlib, tqdm)"
+echo "==> Python venv (fmpy, numpy, matplotlib, tqdm, pybullet)"
 PY="$(scripts/venv.sh)"
 export PCR_CLI="$PWD/target/release/pcr"
 if [ "$all" = 1 ]; then

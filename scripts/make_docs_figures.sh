@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerate the README's study figures under docs/figures/ (one small PNG
-# per study) from full runs of the five studies, and docs/figures/numbers.json
+# per study) from full runs of the six studies, and docs/figures/numbers.json
 # with the summaries they came from.
 #   scripts/make_docs_figures.sh [--fast]
 # Needs the FMUs (built here) and uses the pcr CLI for the rod centre lines.
@@ -26,6 +26,7 @@ picks = {
     "rotation": "motor_angles.png",
     "workspace": "workspace_3d.png",
     "rigid": "circle_200mm.png",
+    "pybullet": "circles.png",
 }
 numbers = {}
 for study, fig in picks.items():

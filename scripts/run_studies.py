@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
-"""Run the paper's studies through the PCR FMUs (fmpy) and write figures, CSV and JSON.
+"""Run the paper's studies through the PCR FMUs (fmpy), and the poster's PyBullet study.
 
 Usage:
   run_studies.py [STUDY ...] [--fast] [--out DIR] [--paths circle,helix]
 
-STUDY is one of trajectories, stiffness, rotation, workspace, rigid, or all
-(default: all). Each study writes into DIR/<study>/ (default
+STUDY is one of trajectories, stiffness, rotation, workspace, rigid, pybullet,
+or all (default: all). Each study writes into DIR/<study>/ (default
 out/studies/<study>/) and prints where its files went. --fast runs few
 samples (the test mode). The FMUs must be built first (scripts/build_fmus.sh);
 rods are drawn from `pcr --centerlines` when the CLI is built, else straight.
+The pybullet study (the poster's rigid 6-RUS in PyBullet) needs no FMU but
+the CLI (`pcr urdf`, `pcr rigid-fk`: cargo build --release --bin pcr).
 """
 
 from __future__ import annotations

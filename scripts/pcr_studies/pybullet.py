@@ -56,6 +56,9 @@ REST_SPEED = 1e-8
 MAX_STEPS = 3000
 #: Settling settings compared by the study: (rest speed rad/s, solver iterations).
 SWEEP = ((1e-6, 50), (1e-7, 50), (1e-8, 50), (1e-8, 10), (1e-8, 200))
+#: Time steps (s) of the home test under gravity (the constraints then carry load).
+GRAVITY_TIME_STEPS = (2e-3, 1e-3, 5e-4, 2.5e-4)
+GRAVITY = (0.0, 0.0, -9.81)
 
 
 def circle(radius: float, n: int) -> np.ndarray:
@@ -142,14 +145,15 @@ class BulletRobot:
     """
 
     def __init__(self, urdf: Path, layout: Layout, rest_speed: float = REST_SPEED,
-                 solver_iterations: int = SOLVER_ITERATIONS):
+                 solver_iterations: int = SOLVER_ITERATIONS, time_step: float = TIME_STEP,
+                 gravity=(0.0, 0.0, 0.0)):
         self.layout = layout
         self.rest_speed = rest_speed
         self.tree = yourdfpy.URDF.load(str(urdf), load_meshes=False, build_collision_scene_graph=False)
         self.client = pb.connect(pb.DIRECT)
         c = self.client
-        pb.setGravity(0.0, 0.0, 0.0, physicsClientId=c)
-        pb.setTimeStep(TIME_STEP, physicsClientId=c)
+        pb.setGravity(*gravity, physicsClientId=c)
+        pb.setTimeStep(time_step, physicsClientId=c)
         pb.setPhysicsEngineParameter(numSolverIterations=solver_iterations, physicsClientId=c)
         self.body = pb.loadURDF(str(urdf), useFixedBase=True, flags=pb.URDF_USE_INERTIA_FROM_FILE,
                                 physicsClientId=c)
@@ -344,6 +348,23 @@ def settle_sweep(urdf: Path, layout: Layout, n: int, lead: int) -> list[dict]:
     return rows
 
 
+def gravity_sweep(urdf: Path, layout: Layout) -> list[dict]:
+    """Home from a displaced start with gravity on, for each of GRAVITY_TIME_STEPS.
+
+    The rigid model's pose does not depend on the load (rigid legs, motors
+    held): whatever PyBullet's pose then misses is the compliance of its
+    motors and loop constraints under the weight of the links.
+    """
+    rows = []
+    for dt in GRAVITY_TIME_STEPS:
+        sim = BulletRobot(urdf, layout, time_step=dt, gravity=GRAVITY)
+        try:
+            rows.append({"time_step_s": dt, **home_settles(sim, layout)})
+        finally:
+            sim.close()
+    return rows
+
+
 def run(out_dir, fast: bool = False) -> dict:
     """Run the PyBullet study; return the summary (also in summary.json)."""
     out = StudyOutput(out_dir, "pybullet")
@@ -364,6 +385,7 @@ def run(out_dir, fast: bool = False) -> dict:
         res.pop("_path")
     sweep = settle_sweep(urdf, layout, *((8, 4) if fast else (40, 10)))
     out.csv("settle_sweep", list(sweep[0]), [list(r.values()) for r in sweep])
+    loaded = gravity_sweep(urdf, layout)
     keys = ("max_position_error_m", "max_orientation_error_rad", "pybullet_vs_pcr_rigid_fk_max_position_m",
             "pybullet_vs_pcr_rigid_fk_max_orientation_rad", "pcr_rigid_fk_vs_aik_max_position_m")
     summary = {"fast": fast, "height_m": HEIGHT, "rigid_leg_length_m": layout.chord_length(),
@@ -372,9 +394,10 @@ def run(out_dir, fast: bool = False) -> dict:
                "settings": {"time_step_s": TIME_STEP, "solver_iterations": SOLVER_ITERATIONS,
                             "position_gain": POSITION_GAIN, "velocity_gain": VELOCITY_GAIN,
                             "motor_force_Nm": MOTOR_FORCE, "rest_speed_rad_s": REST_SPEED,
-                            "max_steps": MAX_STEPS, "gravity": [0.0, 0.0, 0.0],
+                            "max_steps": MAX_STEPS, "gravity_m_s2": [0.0, 0.0, 0.0],
                             "pybullet_api_version": pb.getAPIVersion()},
-               "home": home, "circles": results, "settle_sweep": sweep, "urdf": urdf.name}
+               "home": home, "circles": results, "settle_sweep": sweep,
+               "gravity": {"gravity_m_s2": list(GRAVITY), "home": loaded}, "urdf": urdf.name}
     out.files.append(urdf)
     out.summary(summary)
     print(out.report())

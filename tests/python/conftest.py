@@ -31,3 +31,27 @@ def pcr_fmus():
         subprocess.run(["bash", os.path.join(ROOT, "scripts", "build_fmus.sh")], check=True,
                        stdout=subprocess.DEVNULL)
     return fmus
+
+
+@pytest.fixture(scope="session", autouse=True)
+def fresh_pcr_cli():
+    """Point PCR_CLI at a `pcr` built from the current sources, unless PCR_CLI is set.
+
+    The studies call the CLI (centre lines; `pcr urdf` and `pcr rigid-fk` for
+    the PyBullet study), and a target/release/pcr left from an older build
+    may lack a subcommand. Takes target/release/pcr or target/debug/pcr if
+    newer than the sources, else builds the debug one (`cargo test` has
+    already compiled it in scripts/test.sh, so this takes seconds).
+    """
+    if os.environ.get("PCR_CLI"):
+        yield os.environ["PCR_CLI"]
+        return
+    newest = newest_source_mtime()
+    fresh = [p for p in (os.path.join(ROOT, "target", k, "pcr") for k in ("release", "debug"))
+             if os.path.exists(p) and os.path.getmtime(p) >= newest]
+    if not fresh:
+        subprocess.run(["cargo", "build", "--quiet", "--bin", "pcr"], cwd=ROOT, check=True)
+        fresh = [os.path.join(ROOT, "target", "debug", "pcr")]
+    os.environ["PCR_CLI"] = fresh[0]
+    yield fresh[0]
+    del os.environ["PCR_CLI"]
