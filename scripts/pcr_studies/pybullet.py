@@ -19,7 +19,10 @@ The mechanism starts once, at home, with every joint set consistently
 Cross-check of pcr's rigid FK (`pcr rigid-fk`, Newton on the leg lengths):
 the same AIK angles give pcr's pose, and PyBullet's reached motor angles
 give the pose the rigid model predicts for what PyBullet's motors did; the
-rest of the PyBullet error is the compliance of its loop constraints.
+rest of the PyBullet error is its loop constraints. Two sweeps say what
+that is: without load, settling left unfinished (the rest criterion against
+the solver iterations, `settle_sweep`); under gravity, the compliance of
+the constraints (home pose at several time steps, `gravity_sweep`).
 """
 
 from __future__ import annotations
@@ -62,6 +65,7 @@ GRAVITY = (0.0, 0.0, -9.81)
 
 
 def circle(radius: float, n: int) -> np.ndarray:
+    """n positions (n, 3) m on the circle of `radius` about the z axis at HEIGHT."""
     th = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
     return np.stack([radius * np.cos(th), radius * np.sin(th), np.full(n, HEIGHT)], axis=1)
 
@@ -72,14 +76,15 @@ def rotation_angle(r: np.ndarray) -> float:
     return float(np.arctan2(s, 0.5 * (np.trace(r) - 1.0)))
 
 
-def pcr(args: list[str], stdin: str | None = None) -> str:
+def pcr(args: list[str]) -> str:
     """Run the pcr CLI, return its stdout (RuntimeError with stderr on failure)."""
     exe = cli_path()
     if exe is None:
         raise FileNotFoundError("the pcr CLI is not built (cargo build --release --bin pcr)")
-    proc = subprocess.run([str(exe), *args], capture_output=True, text=True, input=stdin, timeout=120)
+    proc = subprocess.run([str(exe), *args], capture_output=True, text=True, timeout=120)
     if proc.returncode != 0:
-        raise RuntimeError(f"pcr {' '.join(args)} failed ({proc.returncode}): {proc.stderr.strip()}")
+        raise RuntimeError(f"{exe} {' '.join(args)} failed ({proc.returncode}): {proc.stderr.strip()} "
+                           "(an old build? cargo build --release --bin pcr)")
     return proc.stdout
 
 
@@ -144,10 +149,8 @@ class BulletRobot:
     `link_origin` gives PyBullet's own, rounded, link frames.
     """
 
-    def __init__(self, urdf: Path, layout: Layout, rest_speed: float = REST_SPEED,
-                 solver_iterations: int = SOLVER_ITERATIONS, time_step: float = TIME_STEP,
-                 gravity=(0.0, 0.0, 0.0)):
-        self.layout = layout
+    def __init__(self, urdf: Path, rest_speed: float = REST_SPEED, solver_iterations: int = SOLVER_ITERATIONS,
+                 time_step: float = TIME_STEP, gravity=(0.0, 0.0, 0.0)):
         self.rest_speed = rest_speed
         self.tree = yourdfpy.URDF.load(str(urdf), load_meshes=False, build_collision_scene_graph=False)
         self.client = pb.connect(pb.DIRECT)
@@ -185,8 +188,7 @@ class BulletRobot:
         """Set joints (rad, by name) at rest; the motor targets follow."""
         for name, value in positions.items():
             pb.resetJointState(self.body, self.joint[name], float(value), 0.0, physicsClientId=self.client)
-        self.target = np.array([positions[f"motor{i + 1}"] for i in range(LEGS)])
-        self._command(self.target)
+        self._command([positions[f"motor{i + 1}"] for i in range(LEGS)])
 
     def _command(self, q):
         pb.setJointMotorControlArray(self.body, self.motors, pb.POSITION_CONTROL, targetPositions=list(q),
@@ -257,7 +259,7 @@ def home_settles(sim: BulletRobot, layout: Layout, offset=(0.01, -0.005, -0.01))
 def compare_circle(sim: BulletRobot, layout: Layout, radius: float, n: int, lead: int, out: StudyOutput) -> dict:
     """Drive PyBullet along the circle with the AIK angles; errors against AIK and against pcr rigid-fk."""
     ref = circle(radius, n)
-    q_lead, _ = drive_path(sim, layout, lead_in(ref[0], lead))
+    drive_path(sim, layout, lead_in(ref[0], lead))
     q_aik, runs = drive_path(sim, layout, ref)
     p_pb = np.array([r.position for r in runs])
     r_pb = np.array([r.rotation for r in runs])
@@ -286,7 +288,7 @@ def compare_circle(sim: BulletRobot, layout: Layout, radius: float, n: int, lead
     out.csv(tag, header, np.column_stack([np.arange(n), ref, p_pb, p_fk, q_aik, q_pb, pos_err, rot_err,
                                           gaps, steps, seconds]))
     return {
-        "radius_m": radius, "samples": n, "lead_in_samples": len(q_lead),
+        "radius_m": radius, "samples": n, "lead_in_samples": lead,
         "max_position_error_m": pos_err.max(), "mean_position_error_m": pos_err.mean(),
         "max_orientation_error_rad": rot_err.max(),
         "max_motor_tracking_error_rad": motor_err.max(), "max_closure_gap_m": gaps.max(),
@@ -331,7 +333,7 @@ def settle_sweep(urdf: Path, layout: Layout, n: int, lead: int) -> list[dict]:
     """The R = 0.2 m circle again for each (rest speed, solver iterations) of SWEEP."""
     rows = []
     for rest, iterations in SWEEP:
-        sim = BulletRobot(urdf, layout, rest_speed=rest, solver_iterations=iterations)
+        sim = BulletRobot(urdf, rest_speed=rest, solver_iterations=iterations)
         try:
             sim.reset(joint_positions(layout, HOME_POSITION))
             ref = circle(RADII[-1], n)
@@ -357,12 +359,35 @@ def gravity_sweep(urdf: Path, layout: Layout) -> list[dict]:
     """
     rows = []
     for dt in GRAVITY_TIME_STEPS:
-        sim = BulletRobot(urdf, layout, time_step=dt, gravity=GRAVITY)
+        sim = BulletRobot(urdf, time_step=dt, gravity=GRAVITY)
         try:
             rows.append({"time_step_s": dt, **home_settles(sim, layout)})
         finally:
             sim.close()
     return rows
+
+
+def error_figure(sweep: list[dict], loaded: list[dict], out: StudyOutput):
+    """Where PyBullet's error comes from: settling (no load) and constraint compliance (gravity)."""
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    for iterations, marker in ((50, "o-"), (10, "s"), (200, "^")):
+        rows = [r for r in sweep if r["solver_iterations"] == iterations]
+        ax[0].loglog([r["rest_speed_rad_s"] for r in rows], [r["max_position_error_m"] for r in rows], marker,
+                     label=f"{iterations} solver iterations")
+    ax[0].set_xlabel("rest speed at which stepping stops [rad/s]")
+    ax[0].set_ylabel("max position error vs AIK [m]")
+    ax[0].set_title(f"no load, circle R = {RADII[-1]} m")
+    ax[0].legend(fontsize=8)
+    dts = [r["time_step_s"] for r in loaded]
+    ax[1].loglog(dts, [r["closure_gap_m"] for r in loaded], "o-", label="loop-closure gap [m]")
+    ax[1].loglog(dts, [r["position_error_m"] for r in loaded], "s--", label="position error vs AIK [m]")
+    ax[1].set_xticks(dts, [f"{dt * 1e3:g} ms" for dt in dts])
+    ax[1].xaxis.set_minor_formatter(plt.NullFormatter())
+    ax[1].set_xlabel("time step")
+    ax[1].set_title("gravity on, home pose")
+    ax[1].legend(fontsize=8)
+    fig.tight_layout()
+    out.figure("error_sources", fig)
 
 
 def run(out_dir, fast: bool = False) -> dict:
@@ -371,7 +396,7 @@ def run(out_dir, fast: bool = False) -> dict:
     n, lead = (16, 6) if fast else (200, 20)
     layout = Layout()
     urdf = write_urdf(out.folder / "pcr_rigid.urdf")
-    sim = BulletRobot(urdf, layout)
+    sim = BulletRobot(urdf)
     try:
         home = home_settles(sim, layout)
         results = []
@@ -386,6 +411,7 @@ def run(out_dir, fast: bool = False) -> dict:
     sweep = settle_sweep(urdf, layout, *((8, 4) if fast else (40, 10)))
     out.csv("settle_sweep", list(sweep[0]), [list(r.values()) for r in sweep])
     loaded = gravity_sweep(urdf, layout)
+    error_figure(sweep, loaded, out)
     keys = ("max_position_error_m", "max_orientation_error_rad", "pybullet_vs_pcr_rigid_fk_max_position_m",
             "pybullet_vs_pcr_rigid_fk_max_orientation_rad", "pcr_rigid_fk_vs_aik_max_position_m")
     summary = {"fast": fast, "height_m": HEIGHT, "rigid_leg_length_m": layout.chord_length(),

@@ -81,7 +81,7 @@ def test_urdf_kinematics_at_the_aik_joint_positions_closes_every_loop(urdf_file,
 
 def test_pybullet_settles_at_home_from_a_displaced_start(urdf_file):
     layout = geometry.Layout()
-    sim = study.BulletRobot(urdf_file, layout)
+    sim = study.BulletRobot(urdf_file)
     try:
         home = study.home_settles(sim, layout, offset=(0.01, -0.005, -0.01))
         # PyBullet's own (single-precision) platform frame agrees with the double-precision FK
