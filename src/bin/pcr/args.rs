@@ -41,6 +41,10 @@ names:
 
 Batch mode (ik --poses, fk --qs) writes CSV; see `pcr ik --help`.
 
+The rigid 6-RUS of model.md (straight chord legs): `pcr rigid-fk --q ...`
+is its forward kinematics, `pcr urdf > pcr_rigid.urdf` its URDF (PyBullet,
+ROS/RViz); see their --help.
+
 Examples:
   pcr ik --pose 0,0,0.5,0.1745,0,0 --legacy-bcs
   pcr fk --q 0.39,0.39,0.39,0.39,0.39,0.39 --force=0,0,-5 --pretty
