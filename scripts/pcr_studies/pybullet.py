@@ -238,6 +238,19 @@ class BulletRobot:
         return Settled(p, r, q_now, steps, seconds, self.closure_gap())
 
 
+def render(sim: BulletRobot, out: StudyOutput, title: str):
+    """PyBullet's own picture of the robot as it stands (TinyRenderer, works in DIRECT mode)."""
+    view = pb.computeViewMatrix([0.9, -0.9, 0.7], [0.0, 0.0, 0.25], [0.0, 0.0, 1.0])
+    proj = pb.computeProjectionMatrixFOV(40.0, 1.0, 0.1, 5.0)
+    w, h, rgb, _, _ = pb.getCameraImage(480, 480, view, proj, renderer=pb.ER_TINY_RENDERER,
+                                        physicsClientId=sim.client)
+    fig, ax = plt.subplots(figsize=(5, 5))
+    ax.imshow(np.reshape(np.asarray(rgb, dtype=np.uint8), (h, w, 4))[:, :, :3])
+    ax.set_axis_off()
+    ax.set_title(title, fontsize=9)
+    out.figure("robot", fig)
+
+
 def drive_path(sim: BulletRobot, layout: Layout, positions: np.ndarray) -> tuple[np.ndarray, list[Settled]]:
     """AIK angles of each position (zero orientation) and what PyBullet reached with them."""
     q_aik = np.array([rigid_ik(layout, p)[0] for p in positions])
@@ -403,6 +416,7 @@ def run(out_dir, fast: bool = False) -> dict:
         for radius in RADII:
             sim.reset(joint_positions(layout, HOME_POSITION))
             results.append(compare_circle(sim, layout, radius, n, lead, out))
+        render(sim, out, f"PyBullet, URDF of pcr urdf, at the last pose of the R = {RADII[-1]} m circle")
     finally:
         sim.close()
     figure(results, out)
