@@ -3,9 +3,9 @@
 //!
 //! Closed-form IK per leg ([`RigidRobot::leg_ik`]), FK by Newton on the loop
 //! closure equations ([`RigidRobot::fk`]) and statics with leg forces along
-//! the legs ([`RigidRobot::statics`]), and its URDF for simulators ([`urdf`]).
-//! It is both a model users can compare
-//! against and the continuum solver's cold-start guess.
+//! the legs ([`RigidRobot::statics`]), and its URDF for simulators
+//! ([`urdf`]). It is both a model users can compare against and the
+//! continuum solver's cold-start guess.
 
 mod fk;
 mod ik;
