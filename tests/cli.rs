@@ -521,3 +521,62 @@ fn batch_row_that_fails_is_marked_and_keeps_the_last_good_values() {
     let sol = ik.solve(&pose, &Wrench::default()).unwrap();
     assert!((q1[2] - sol.q[0]).abs() < 1e-9);
 }
+
+/// Home motor angles (rad) from the CLI's own IK.
+fn home_q() -> Vec<f64> {
+    vec_of(&json(&["ik", "--pose", "0,0,0.5,0,0,0"]), "q")
+}
+
+#[test]
+fn an_unstable_answer_is_flagged_and_warned_about() {
+    let q = csv_list(&home_q());
+    let ok = pcr(&["fk", "--q", &q, "--force", "0,0,-20"]);
+    assert_eq!(ok.status.code(), Some(0));
+    assert!(!stderr(&ok).contains("unstable"), "{}", stderr(&ok));
+    let v: Value = serde_json::from_str(&stdout(&ok)).unwrap();
+    assert_eq!(v["stable"], Value::Bool(true));
+    assert!(v["stability_margin"].as_f64().unwrap() > 0.0);
+    assert!(v["K"][2][2].as_f64().unwrap() > 500.0);
+    let e = v["error_estimate"].as_f64().unwrap();
+    assert!(e > 0.0 && e <= 1e-9, "error estimate {e}");
+    // 60 N: the symmetric branch, beyond the 49 N buckling load
+    let bad = pcr(&["fk", "--q", &q, "--force", "0,0,-60"]);
+    assert_eq!(bad.status.code(), Some(0), "{}", stderr(&bad));
+    assert!(
+        stderr(&bad).contains("warning: unstable equilibrium"),
+        "{}",
+        stderr(&bad)
+    );
+    let v: Value = serde_json::from_str(&stdout(&bad)).unwrap();
+    assert_eq!(v["stable"], Value::Bool(false));
+    assert!(v["stability_margin"].as_f64().unwrap() < 0.0);
+}
+
+#[test]
+fn a_batch_warns_about_an_unstable_row_and_goes_on() {
+    let q = home_q();
+    let rows: Vec<Vec<f64>> = [-20.0, -40.0, -60.0, -40.0, -20.0]
+        .iter()
+        .map(|fz| {
+            q.iter()
+                .copied()
+                .chain([0.0, 0.0, *fz, 0.0, 0.0, 0.0])
+                .collect()
+        })
+        .collect();
+    let path = temp_file(
+        "cli_unstable.csv",
+        &rows_csv("q1,q2,q3,q4,q5,q6,fx,fy,fz,mx,my,mz", &rows),
+    );
+    let out = pcr(&["fk", "--qs", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains("row 3 (line 4): unstable equilibrium"),
+        "{err}"
+    );
+    assert!(!err.contains("row 2 ") && !err.contains("row 4 "), "{err}");
+    let (h, table) = parse_csv(&stdout(&out));
+    assert_eq!(table.len(), 5);
+    assert_eq!(column(&h, &table, "stable"), vec![1.0, 1.0, 0.0, 1.0, 1.0]);
+}
