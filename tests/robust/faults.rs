@@ -8,7 +8,7 @@
 //! and a read that triggered the failed solve.
 
 use crate::abi;
-use crate::fmu::{bits, max_rel, motion_starts, Fmu};
+use crate::fmu::{bits, max_rel, motion_starts, Fmu, Status};
 use crate::md::Model;
 
 const H: f64 = 0.01;
@@ -275,8 +275,16 @@ fn continue_and_recover(fault: &Fault) {
     set_good(&mut f);
     let _ = f.log();
     let st = f.step(H);
-    // After a fault that converged far away (say, a crank turned down) the
-    // way back may need a cold restart: that warns with branch_changed.
+    expect_ok_or_branch_warning(&f, st, fault_converged, &format!("{what}: good step"));
+    check_converged(&mut f, &what);
+    let (_, y) = f.outputs();
+    expect_recovered(&what, fault, fault_converged, &y);
+}
+
+/// The status of the first good input after a fault: OK, or, after a fault
+/// that converged far away (say, a crank turned down), a warning with
+/// branch_changed when the way back needed a cold restart.
+fn expect_ok_or_branch_warning(f: &Fmu, st: Status, fault_converged: bool, what: &str) {
     let branch_warning = fault_converged
         && st.0 == abi::WARNING
         && f.messages()
@@ -284,12 +292,9 @@ fn continue_and_recover(fault: &Fault) {
             .any(|m| m.contains("branch_changed = true"));
     assert!(
         st.0 == abi::OK || branch_warning,
-        "{what}: good step returned {st:?}; log {:?}",
+        "{what} returned {st:?}; log {:?}",
         f.messages()
     );
-    check_converged(&mut f, &what);
-    let (_, y) = f.outputs();
-    expect_recovered(&what, fault, fault_converged, &y);
 }
 
 /// After a fault that failed, the state is the one before it, so the good
@@ -349,16 +354,11 @@ fn read_and_recover(fault: &Fault) {
     set_good(&mut f);
     let _ = f.log();
     let (st, y) = f.outputs();
-    // as in `continue_and_recover`: a cold way back warns with branch_changed
-    let branch_warning = fault_converged
-        && st.0 == abi::WARNING
-        && f.messages()
-            .iter()
-            .any(|m| m.contains("branch_changed = true"));
-    assert!(
-        st.0 == abi::OK || branch_warning,
-        "{what}: read at the good input returned {st:?}; log {:?}",
-        f.messages()
+    expect_ok_or_branch_warning(
+        &f,
+        st,
+        fault_converged,
+        &format!("{what}: read at the good input"),
     );
     check_converged(&mut f, &what);
     expect_recovered(&what, fault, fault_converged, &y);
