@@ -1,10 +1,51 @@
-//! Link flags of the FMU binary.
+//! The GUIDs (FMI 2.0) and instantiation tokens (FMI 3.0) of both FMUs, as
+//! constants for the runtime library: read from the committed model
+//! descriptions `modelDescription/fmi{2,3}/<Model>.xml`, which the packager
+//! (`pcr-package`) writes from the variable table and checks on every
+//! build of the FMUs (`tests/fmi_table.rs` checks them too). The runtime
+//! library thus carries no XML generator and no process-wide cache.
 //!
-//! `-z nodelete`: the library stays mapped after `dlclose`. Its process-wide
-//! caches (the variable tables and generated model descriptions, built once
-//! on first use) then stay reachable instead of leaking each time an importer
-//! such as fmpy unloads and reloads the FMU.
+//! A missing description gives an empty token (no instance can then be
+//! created) and a cargo warning to run
+//! `cargo run --bin pcr-package -- --write-model-descriptions`.
+
+use std::path::Path;
+
+fn token(version: &str, model: &str, attribute: &str) -> String {
+    let path = Path::new("modelDescription")
+        .join(version)
+        .join(format!("{model}.xml"));
+    println!("cargo:rerun-if-changed={}", path.display());
+    let Ok(xml) = std::fs::read_to_string(&path) else {
+        println!(
+            "cargo:warning={} is missing: run `cargo run --bin pcr-package -- --write-model-descriptions`",
+            path.display()
+        );
+        return String::new();
+    };
+    let key = format!("{attribute}=\"");
+    xml.find(&key)
+        .and_then(|i| {
+            let rest = &xml[i + key.len()..];
+            rest.find('"').map(|j| rest[..j].to_string())
+        })
+        .unwrap_or_default()
+}
+
 fn main() {
-    println!("cargo:rustc-cdylib-link-arg=-Wl,-z,nodelete");
+    let mut out = String::new();
+    for (konst, version, attribute) in [
+        ("FMI2_GUID", "fmi2", "guid"),
+        ("FMI3_TOKEN", "fmi3", "instantiationToken"),
+    ] {
+        let f = token(version, "PcrForward", attribute);
+        let i = token(version, "PcrInverse", attribute);
+        out.push_str(&format!(
+            "/// `{attribute}` of `modelDescription/{version}/{{PcrForward,PcrInverse}}.xml`.\n\
+             pub(crate) const {konst}: [&str; 2] = [{f:?}, {i:?}];\n"
+        ));
+    }
+    let dir = std::env::var("OUT_DIR").expect("cargo sets OUT_DIR");
+    std::fs::write(Path::new(&dir).join("tokens.rs"), out).expect("OUT_DIR is writable");
     println!("cargo:rerun-if-changed=build.rs");
 }

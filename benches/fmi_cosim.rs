@@ -28,18 +28,16 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, SamplingMode, Throughput};
 use nalgebra::Vector3;
-use pcr_fmu::fmi::api_cosim::fmi2DoStep;
-use pcr_fmu::fmi::api_lifecycle::{
-    fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2FreeInstance, fmi2Instantiate,
+use pcr_fmu::fmi::fmi2::common::{
+    fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2FreeFMUstate, fmi2FreeInstance,
+    fmi2GetFMUstate, fmi2GetReal, fmi2Instantiate, fmi2SetFMUstate, fmi2SetReal,
     fmi2SetupExperiment,
 };
-use pcr_fmu::fmi::api_state::{fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SetFMUstate};
-use pcr_fmu::fmi::api_values::{fmi2GetReal, fmi2SetReal};
-use pcr_fmu::fmi::ffi_types::{
+use pcr_fmu::fmi::fmi2::cs::fmi2DoStep;
+use pcr_fmu::fmi::fmi2::types::{
     fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Status, fmi2Type, FMI2_FALSE, FMI2_TRUE,
 };
-use pcr_fmu::fmi::model_description::guid;
-use pcr_fmu::fmi::variables::{table, Model};
+use pcr_fmu::fmi::{guid, Model};
 use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Wrench, LEGS};
 
 /// Communication steps along the helix.
@@ -105,7 +103,10 @@ impl Slave {
         let vrs = |names: &[&str]| -> Vec<u32> {
             names
                 .iter()
-                .map(|n| table(model).by_name(n).expect("variable").vr)
+                .map(|n| {
+                    let (v, k) = model.fmi2_scalar(n).expect("variable");
+                    v.vr + k as u32
+                })
                 .collect()
         };
         let (inputs, outputs) = (vrs(inputs), vrs(outputs));

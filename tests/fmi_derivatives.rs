@@ -4,22 +4,22 @@
 mod fmi_common;
 
 use fmi_common::*;
-use pcr_fmu::fmi::api_derivatives::fmi2GetDirectionalDerivative;
-use pcr_fmu::fmi::variables::{table, Causality, Model, VarType};
+use pcr_fmu::fmi::fmi2::common::fmi2GetDirectionalDerivative;
+use pcr_fmu::fmi::table::{Causality, VarType};
+use pcr_fmu::fmi::Model;
 
 /// Inputs of `model` with their finite-difference steps.
 fn inputs(model: Model) -> Vec<(String, f64)> {
-    table(model)
-        .vars
-        .iter()
-        .filter(|v| v.causality == Causality::Input && v.ty == VarType::Real)
-        .map(|v| {
+    model
+        .fmi2_scalars()
+        .filter(|(v, _)| v.causality == Causality::Input && v.ty == VarType::Real)
+        .map(|(v, k)| {
             let h = match v.unit {
                 Some("N") => 1e-3,
                 Some("N.m") => 1e-4,
                 _ => 1e-6,
             };
-            (v.name.clone(), h)
+            (v.element_name(k), h)
         })
         .collect()
 }

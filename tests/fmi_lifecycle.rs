@@ -6,14 +6,10 @@ mod fmi_common;
 use std::ptr::{null, null_mut};
 
 use fmi_common::*;
-use pcr_fmu::fmi::api_cosim::*;
-use pcr_fmu::fmi::api_derivatives::*;
-use pcr_fmu::fmi::api_lifecycle::*;
-use pcr_fmu::fmi::api_state::*;
-use pcr_fmu::fmi::api_values::*;
-use pcr_fmu::fmi::ffi_types::*;
-use pcr_fmu::fmi::model_description::guid;
-use pcr_fmu::fmi::variables::{Model, HOME_P, HOME_Q};
+use pcr_fmu::fmi::fmi2::common::*;
+use pcr_fmu::fmi::fmi2::cs::*;
+use pcr_fmu::fmi::fmi2::types::*;
+use pcr_fmu::fmi::{guid, Model, HOME_P, HOME_Q};
 
 #[test]
 fn version_and_platform() {
@@ -227,7 +223,7 @@ fn unknown_value_references_change_nothing() {
 }
 
 #[test]
-fn wrong_guid_and_model_exchange_are_refused() {
+fn wrong_guid_and_bad_fmu_type_are_refused_model_exchange_is_accepted() {
     assert!(Fmu::try_new(
         Model::Forward,
         "{00000000-0000-0000-0000-000000000000}",
@@ -244,7 +240,13 @@ fn wrong_guid_and_model_exchange_are_refused() {
     unsafe {
         let g = leak(guid(Model::Forward));
         let me = fmi2Instantiate(leak("me"), 0, g, null(), null(), 0, 1);
-        assert!(me.is_null());
+        assert!(!me.is_null());
+        // A Model Exchange instance cannot step.
+        assert_eq!(fmi2SetupExperiment(me, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(me), OK);
+        assert_eq!(fmi2ExitInitializationMode(me), OK);
+        assert_eq!(fmi2DoStep(me, 0.0, 0.1, 1), ERROR);
+        fmi2FreeInstance(me);
         let bad_type = fmi2Instantiate(leak("x"), 7, g, null(), null(), 0, 1);
         assert!(bad_type.is_null());
         assert!(fmi2Instantiate(leak("x"), 1, null(), null(), null(), 0, 1).is_null());
@@ -335,13 +337,8 @@ fn bad_parameters_are_refused_at_exit_initialization_naming_them() {
         }
         assert!(f.logged(ERROR, text), "{name}: {:?}", f.lines());
         // Still in initialization mode: fix it and go on.
-        let default = pcr_fmu::fmi::variables::table(Model::Forward)
-            .by_name(name)
-            .unwrap()
-            .start;
-        let Some(pcr_fmu::fmi::variables::Start::Real(d)) = default else {
-            panic!()
-        };
+        let (var, k) = Model::Forward.fmi2_scalar(name).unwrap();
+        let d = pcr_fmu::fmi::start_values(Model::Forward, var).unwrap()[k];
         assert_eq!(f.set_real(&[name], &[d]), OK);
         // SAFETY: live instance.
         unsafe { assert_eq!(fmi2ExitInitializationMode(f.c), OK) };

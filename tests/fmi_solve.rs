@@ -5,7 +5,7 @@ mod fmi_common;
 
 use fmi_common::*;
 use nalgebra::Vector3;
-use pcr_fmu::fmi::variables::Model;
+use pcr_fmu::fmi::Model;
 use pcr_fmu::{InverseSolver, Pose, Robot, RobotParams, Wrench};
 
 const Q: [&str; 6] = ["q[1]", "q[2]", "q[3]", "q[4]", "q[5]", "q[6]"];
@@ -121,7 +121,7 @@ fn unreachable_case(continue_on_failure: bool) {
     let mut last = 0.0;
     // SAFETY: live instance, writable outs.
     unsafe {
-        use pcr_fmu::fmi::api_cosim::*;
+        use pcr_fmu::fmi::fmi2::cs::*;
         assert_eq!(fmi2GetBooleanStatus(f.c, 3, &mut terminated), OK);
         assert_eq!(fmi2GetRealStatus(f.c, 2, &mut last), OK);
     }
@@ -194,7 +194,7 @@ fn trajectory(model: Model, steps: usize) -> Vec<u64> {
             Model::Inverse => assert_eq!(f.set_real(&POSE, &helix(k)), OK),
             Model::Forward => {
                 let dq = 0.01 * (k as f64 * 0.1).sin();
-                let q: Vec<f64> = pcr_fmu::fmi::variables::HOME_Q
+                let q: Vec<f64> = pcr_fmu::fmi::HOME_Q
                     .iter()
                     .enumerate()
                     .map(|(i, q)| q + dq * (i as f64 - 2.5))

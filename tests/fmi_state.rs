@@ -5,9 +5,9 @@ mod fmi_common;
 use std::ptr::null_mut;
 
 use fmi_common::*;
-use pcr_fmu::fmi::api_state::*;
-use pcr_fmu::fmi::ffi_types::fmi2FMUstate;
-use pcr_fmu::fmi::variables::Model;
+use pcr_fmu::fmi::fmi2::common::*;
+use pcr_fmu::fmi::fmi2::types::fmi2FMUstate;
+use pcr_fmu::fmi::Model;
 
 const POSE: [&str; 6] = ["p[1]", "p[2]", "p[3]", "rpy[1]", "rpy[2]", "rpy[3]"];
 
@@ -66,7 +66,7 @@ fn deserialize(f: &Fmu, b: &[u8]) -> (fmi2Status, fmi2FMUstate) {
     (st, s)
 }
 
-use pcr_fmu::fmi::ffi_types::fmi2Status;
+use pcr_fmu::fmi::fmi2::types::fmi2Status;
 
 fn free(f: &Fmu, mut s: fmi2FMUstate) {
     // SAFETY: a live state of this FMU.
@@ -181,4 +181,40 @@ fn blobs_of_another_model_version_or_corrupt_are_refused() {
     assert_eq!(ok, OK);
     free(&inv, back);
     free(&inv, s);
+}
+
+/// Regression (issue 11): with `continue_on_failure`, a failed solve leaves
+/// the error of the last solve set. The serialised state used to drop it,
+/// so after deserialize + set the next step returned fmi2Error ("no
+/// converged solution yet") where the in-memory restore returned
+/// fmi2Warning.
+#[test]
+fn a_failed_solve_survives_serialisation_with_continue_on_failure() {
+    let f = Fmu::new(Model::Inverse);
+    assert_eq!(f.set_bool("continue_on_failure", true), OK);
+    assert_eq!(f.init(), OK);
+    assert_eq!(f.step(0.0, 0.1), OK);
+    assert_eq!(f.set_real(&["p[3]"], &[1.6]), OK);
+    assert_eq!(f.step(0.1, 0.1), WARNING);
+    assert_eq!(f.get_bool("converged"), (OK, false));
+    let s = get_state(&f);
+    let b = blob(&f, s);
+    let (st, restored) = deserialize(&f, &b);
+    assert_eq!(st, OK);
+    let mut statuses = Vec::new();
+    for state in [s, restored] {
+        // SAFETY: live instance and state.
+        assert_eq!(unsafe { fmi2SetFMUstate(f.c, state) }, OK);
+        let step = f.step(0.2, 0.1);
+        let (read, y) = f.get_real_vr(&f.real_outputs());
+        statuses.push((
+            step,
+            read,
+            y.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+        ));
+    }
+    assert_eq!(statuses[0].0, WARNING, "in memory: {:?}", f.lines());
+    assert_eq!(statuses[1], statuses[0], "serialised vs in memory");
+    free(&f, s);
+    free(&f, restored);
 }

@@ -1,28 +1,42 @@
-//! The variable table and the generated model descriptions: the committed
-//! copies are up to date, the interface spec's names exist, the
-//! ModelStructure indices are right, the packaged FMU has its files.
+//! The variable table and the model descriptions the packager writes from
+//! it: the committed copies (FMI 2.0 and FMI 3.0) are up to date and carry
+//! the library's tokens, the interface spec's names exist, value references
+//! do not overlap, the ModelStructure is right, the packaged FMUs have their
+//! files.
 
 use std::collections::BTreeSet;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
-use pcr_fmu::fmi::model_description::{guid, xml};
-use pcr_fmu::fmi::packaging::{committed_description, documentation, write_fmu};
-use pcr_fmu::fmi::variables::{table, Causality, Model, HOME_Q};
+use pcr_fmu::fmi::table::Causality;
+use pcr_fmu::fmi::{guid, instantiation_token, Model, HOME_Q};
 use pcr_fmu::{InverseSolver, Pose, Robot, RobotParams, Wrench};
 use quick_xml::events::Event;
 
+fn committed(version: &str, model: Model) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("modelDescription")
+        .join(version)
+        .join(format!("{}.xml", model.identifier()));
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn xml(model: Model) -> String {
+    committed("fmi2", model)
+}
+
 #[test]
 fn committed_model_descriptions_equal_the_generated_ones() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for model in Model::ALL {
-        let path = committed_description(root, model);
-        let committed = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(
-            committed == xml(model),
-            "{} is stale: run `cargo run --bin pcr-package -- --write-model-descriptions`",
-            path.display()
-        );
-    }
+    let out = Command::new(env!("CARGO_BIN_EXE_pcr-package"))
+        .arg("--check")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "stale model descriptions: run `cargo run --bin pcr-package -- \
+         --write-model-descriptions`: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 #[test]
@@ -35,7 +49,10 @@ fn home_motor_angles_are_the_inverse_solution_of_the_home_pose() {
 }
 
 fn names(model: Model) -> Vec<String> {
-    table(model).vars.iter().map(|v| v.name.clone()).collect()
+    model
+        .fmi2_scalars()
+        .map(|(v, k)| v.element_name(k))
+        .collect()
 }
 
 #[test]
@@ -96,18 +113,26 @@ fn every_name_of_the_interface_spec_exists_with_its_causality() {
                 want.push((format!("quat[{k}]"), Causality::Output));
             }
         }
-        let t = table(model);
         for (name, c) in want {
-            let v = t
-                .by_name(&name)
+            let (v, _) = model
+                .fmi2_scalar(&name)
                 .unwrap_or_else(|| panic!("{model:?}: no {name}"));
             assert_eq!(v.causality, c, "{model:?} {name}");
             assert!(!v.description.is_empty());
         }
+        let n = model.fmi2_scalars().count();
         let set: BTreeSet<_> = names(model).into_iter().collect();
-        assert_eq!(set.len(), t.vars.len(), "duplicate names");
-        let vrs: BTreeSet<_> = t.vars.iter().map(|v| v.vr).collect();
-        assert_eq!(vrs.len(), t.vars.len(), "duplicate value references");
+        assert_eq!(set.len(), n, "duplicate names");
+        // FMI 2.0: element k of a variable has vr + k; no two overlap.
+        let vrs: BTreeSet<_> = model.fmi2_scalars().map(|(v, k)| v.vr + k as u32).collect();
+        assert_eq!(vrs.len(), n, "overlapping FMI 2.0 value references");
+        // FMI 3.0: one value reference per variable, each found again.
+        for v in model.vars() {
+            assert_eq!(model.fmi3_var(v.vr), Some(v));
+            for k in 0..v.len() {
+                assert_eq!(model.fmi2_element(v.vr + k as u32), Some((v, k)));
+            }
+        }
     }
 }
 
@@ -164,8 +189,8 @@ fn parse(xml: &str) -> Parsed {
 #[test]
 fn model_structure_indices_are_positions_sorted_and_complete() {
     for model in Model::ALL {
-        let (vars, outs, inits) = parse(xml(model));
-        assert_eq!(vars.len(), table(model).vars.len());
+        let (vars, outs, inits) = parse(&xml(model));
+        assert_eq!(vars.len(), model.fmi2_scalars().count());
         let outputs: Vec<usize> = (1..=vars.len())
             .filter(|&i| vars[i - 1].1 == "output")
             .collect();
@@ -191,52 +216,123 @@ fn model_structure_indices_are_positions_sorted_and_complete() {
     }
 }
 
+fn uuid_of_content(xml: &str, token: &str) -> uuid::Uuid {
+    let ns = uuid::Uuid::new_v5(
+        &uuid::Uuid::NAMESPACE_URL,
+        b"https://crates.io/crates/pcr-fmu",
+    );
+    uuid::Uuid::new_v5(&ns, xml.replace(token, "").as_bytes())
+}
+
 #[test]
-fn guids_are_uuids_derived_from_the_content() {
+fn tokens_are_uuids_derived_from_the_content_and_built_into_the_library() {
     for model in Model::ALL {
-        let g = guid(model);
-        let u = uuid::Uuid::parse_str(g.trim_matches(['{', '}'])).unwrap();
-        assert_eq!(u.get_version_num(), 5);
-        assert!(xml(model).contains(&format!("guid=\"{g}\"")));
-        // Without the GUID the description hashes to it again.
-        let unsigned = xml(model).replace(g, "");
-        let ns = uuid::Uuid::new_v5(
-            &uuid::Uuid::NAMESPACE_URL,
-            b"https://crates.io/crates/pcr-fmu",
-        );
-        assert_eq!(uuid::Uuid::new_v5(&ns, unsigned.as_bytes()), u);
+        for (version, attr, token) in [
+            ("fmi2", "guid", guid(model)),
+            ("fmi3", "instantiationToken", instantiation_token(model)),
+        ] {
+            let xml = committed(version, model);
+            let u = uuid::Uuid::parse_str(token.trim_matches(['{', '}'])).unwrap();
+            assert_eq!(u.get_version_num(), 5);
+            assert!(
+                xml.contains(&format!("{attr}=\"{token}\"")),
+                "{version} {model:?}"
+            );
+            // Without the token the description hashes to it again.
+            assert_eq!(uuid_of_content(&xml, token), u);
+        }
+    }
+    assert_ne!(guid(Model::Forward), guid(Model::Inverse));
+    assert_ne!(guid(Model::Forward), instantiation_token(Model::Forward));
+}
+
+#[test]
+fn fmi3_descriptions_declare_the_arrays_with_their_dimensions() {
+    for model in Model::ALL {
+        let xml = committed("fmi3", model);
+        let mut reader = quick_xml::Reader::from_str(&xml);
+        let mut found: Vec<(String, u32, Vec<usize>)> = Vec::new();
+        loop {
+            match reader.read_event().unwrap() {
+                Event::Eof => break,
+                Event::Start(e) | Event::Empty(e) => {
+                    let attr = |k: &str| {
+                        e.attributes()
+                            .flatten()
+                            .find(|a| a.key.as_ref() == k)
+                            .map(|a| a.value.to_string())
+                    };
+                    match e.name().as_ref() {
+                        "Float64" | "Int32" | "Boolean" => found.push((
+                            attr("name").unwrap(),
+                            attr("valueReference").unwrap().parse().unwrap(),
+                            Vec::new(),
+                        )),
+                        "Dimension" => found
+                            .last_mut()
+                            .unwrap()
+                            .2
+                            .push(attr("start").unwrap().parse().unwrap()),
+                        _ => {}
+                    }
+                }
+                _ => {}
+            }
+        }
+        let want: Vec<_> = model
+            .vars()
+            .iter()
+            .map(|v| (v.name.to_string(), v.vr, v.dims.to_vec()))
+            .collect();
+        assert_eq!(found, want, "{model:?}");
+        let f_leg = model.var("f_leg").unwrap();
+        assert_eq!(f_leg.dims, &[6, 3]);
     }
 }
 
 #[test]
-fn the_fmu_archive_holds_its_files() {
+fn the_fmu_archives_hold_their_files() {
     let dir = std::env::temp_dir().join(format!("pcr-fmu-test-{}", std::process::id()));
-    for model in Model::ALL {
-        let path = write_fmu(model, b"\x7fELF-not-really", &dir).unwrap();
-        let mut zip = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
-        let id = model.identifier();
-        let mut files: Vec<String> = zip.file_names().map(|n| n.unwrap().to_string()).collect();
-        files.sort();
-        assert_eq!(
-            files,
-            vec![
-                format!("binaries/linux64/{id}.so"),
-                "documentation/index.html".into(),
-                "licenses/LICENSE.txt".into(),
-                "modelDescription.xml".into(),
-            ]
-        );
-        let mut md = String::new();
-        std::io::Read::read_to_string(&mut zip.by_name("modelDescription.xml").unwrap(), &mut md)
-            .unwrap();
-        assert_eq!(md, xml(model));
-        let doc = documentation(model);
-        for v in &table(model).vars {
-            assert!(
-                doc.contains(&format!("<code>{}</code>", v.name)),
-                "{}",
-                v.name
+    std::fs::create_dir_all(&dir).unwrap();
+    let so = dir.join("lib.so");
+    std::fs::write(&so, b"\x7fELF-not-really").unwrap();
+    let status = Command::new(env!("CARGO_BIN_EXE_pcr-package"))
+        .arg("--lib")
+        .arg(&so)
+        .arg("--out")
+        .arg(&dir)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    for (version, sub, platform) in [("fmi2", "", "linux64"), ("fmi3", "fmi3", "x86_64-linux")] {
+        for model in Model::ALL {
+            let id = model.identifier();
+            let path: PathBuf = dir.join(sub).join(format!("{id}.fmu"));
+            let mut zip = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
+            let mut files: Vec<String> = zip.file_names().map(|n| n.unwrap().to_string()).collect();
+            files.sort();
+            assert_eq!(
+                files,
+                vec![
+                    format!("binaries/{platform}/{id}.so"),
+                    "documentation/index.html".into(),
+                    "licenses/LICENSE.txt".into(),
+                    "modelDescription.xml".into(),
+                ]
             );
+            let read = |zip: &mut zip::ZipArchive<std::fs::File>, name: &str| {
+                let mut s = String::new();
+                std::io::Read::read_to_string(&mut zip.by_name(name).unwrap(), &mut s).unwrap();
+                s
+            };
+            assert_eq!(
+                read(&mut zip, "modelDescription.xml"),
+                committed(version, model)
+            );
+            let doc = read(&mut zip, "documentation/index.html");
+            for v in model.vars() {
+                assert!(doc.contains(&format!("<code>{}", v.name)), "{}", v.name);
+            }
         }
     }
     std::fs::remove_dir_all(&dir).unwrap();

@@ -6,7 +6,7 @@
 
 use nalgebra::Vector3;
 
-use super::variables::Model;
+use super::table::Model;
 use crate::model::{Pose, Robot, Wrench, LEGS};
 use crate::solver::{
     ForwardSolver, InverseSolver, OutputJacobian, Snapshot, Solution, SolveError, INPUTS, IN_F,
@@ -14,11 +14,11 @@ use crate::solver::{
     OUT_TAU,
 };
 
-pub use crate::model::MOTOR_LIMITS;
+use crate::model::MOTOR_LIMITS;
 
 /// The solver of one model, with its warm start.
 #[derive(Clone)]
-pub enum Core {
+pub(crate) enum Core {
     /// PcrForward.
     Forward(ForwardSolver),
     /// PcrInverse.
@@ -27,13 +27,13 @@ pub enum Core {
 
 /// The result of a converged solve, flattened.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Solved {
+pub(crate) struct Solved {
     /// Outputs in the `OUT_*` layout.
-    pub outputs: [f64; OUTPUTS],
+    pub(crate) outputs: [f64; OUTPUTS],
     /// Newton iterations.
-    pub iterations: u32,
+    pub(crate) iterations: u32,
     /// Residual max-norm (mixed units).
-    pub residual_norm: f64,
+    pub(crate) residual_norm: f64,
 }
 
 fn vec3(u: &[f64; INPUTS], at: usize) -> Vector3<f64> {
@@ -42,7 +42,7 @@ fn vec3(u: &[f64; INPUTS], at: usize) -> Vector3<f64> {
 
 impl Core {
     /// A solver for `model` on `robot`, without a solution yet.
-    pub fn new(model: Model, robot: Robot) -> Self {
+    pub(crate) fn new(model: Model, robot: Robot) -> Self {
         match model {
             Model::Forward => Core::Forward(ForwardSolver::new(robot)),
             Model::Inverse => Core::Inverse(InverseSolver::new(robot)),
@@ -50,7 +50,7 @@ impl Core {
     }
 
     /// Solve for the inputs `u` (warm start, continuation on failure).
-    pub fn solve(&mut self, u: &[f64; INPUTS]) -> Result<Solved, SolveError> {
+    pub(crate) fn solve(&mut self, u: &[f64; INPUTS]) -> Result<Solved, SolveError> {
         let wrench = Wrench::new(vec3(u, IN_F), vec3(u, IN_M));
         let sol = match self {
             Core::Forward(s) => {
@@ -70,7 +70,7 @@ impl Core {
     }
 
     /// The solver's warm state as plain data (None before the first solve).
-    pub fn snapshot(&self) -> Option<Snapshot> {
+    pub(crate) fn snapshot(&self) -> Option<Snapshot> {
         match self {
             Core::Forward(s) => s.snapshot(),
             Core::Inverse(s) => s.snapshot(),
@@ -79,7 +79,7 @@ impl Core {
 
     /// Restore a warm state of [`Core::snapshot`]: the next solve is then
     /// bit-identical to the original solver's.
-    pub fn restore(&mut self, snap: &Snapshot) -> Result<(), SolveError> {
+    pub(crate) fn restore(&mut self, snap: &Snapshot) -> Result<(), SolveError> {
         match self {
             Core::Forward(s) => s.restore(snap),
             Core::Inverse(s) => s.restore(snap),
@@ -87,7 +87,7 @@ impl Core {
     }
 
     /// `∂outputs/∂inputs` (52×12) at the last converged solution.
-    pub fn jacobian(&self) -> Result<OutputJacobian, SolveError> {
+    pub(crate) fn jacobian(&self) -> Result<OutputJacobian, SolveError> {
         match self {
             Core::Forward(s) => s.output_jacobian(),
             Core::Inverse(s) => s.output_jacobian(),
@@ -96,7 +96,7 @@ impl Core {
 }
 
 /// The 52 outputs of `sol` in the `OUT_*` layout.
-pub fn outputs_of(sol: &Solution) -> [f64; OUTPUTS] {
+pub(crate) fn outputs_of(sol: &Solution) -> [f64; OUTPUTS] {
     let mut y = [0.0; OUTPUTS];
     y[OUT_P..OUT_P + 3].copy_from_slice(sol.pose.position.as_slice());
     y[OUT_RPY..OUT_RPY + 3].copy_from_slice(sol.rpy().as_slice());
@@ -111,7 +111,7 @@ pub fn outputs_of(sol: &Solution) -> [f64; OUTPUTS] {
 }
 
 /// The legs whose motor angle (rad) lies outside [`MOTOR_LIMITS`], 1-based.
-pub fn legs_outside_limits(q: &[f64]) -> Vec<usize> {
+pub(crate) fn legs_outside_limits(q: &[f64]) -> Vec<usize> {
     let (lo, hi) = MOTOR_LIMITS;
     (0..q.len())
         .filter(|&i| !(lo..=hi).contains(&q[i]))

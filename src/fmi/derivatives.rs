@@ -1,68 +1,85 @@
-//! `fmi2GetDirectionalDerivative` from the core's output Jacobian (implicit
-//! function theorem on the converged 42×42 system: one factorisation, no
-//! finite differences), and the input/output derivative functions of
-//! Co-Simulation (`canInterpolateInputs = false`,
-//! `maxOutputDerivativeOrder = 0`: inputs are held constant over a step).
+//! Directional and adjoint derivatives from the core's output Jacobian
+//! (implicit function theorem on the converged 42×42 system: one
+//! factorisation, no finite differences), for all three interfaces, and
+//! the refused input/output derivative functions of Co-Simulation
+//! (`canInterpolateInputs = false`, `maxOutputDerivativeOrder = 0`: inputs
+//! are held constant over a step).
 //!
-//! Units of `dvUnknown` are output unit per unit of the seed `dvKnown`, e.g.
-//! for PcrForward `∂p/∂F` in m/N (the platform compliance).
+//! Units of a sensitivity are output unit per unit of the seed, e.g. for
+//! PcrForward `∂p/∂F` in m/N (the platform compliance).
 
 use super::instance::Instance;
 use super::status::{FmiError, FmiResult, Outcome, SolveContext};
-use super::variables::{table, Binding, VarType};
+use super::table::Bind;
+use super::values::{count, Sel};
+use crate::solver::OutputJacobian;
+
+/// Which product of the Jacobian `J = ∂unknowns/∂knowns`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Product {
+    /// `sensitivity = J · seed` (seed over the knowns).
+    Directional,
+    /// `sensitivity = Jᵀ · seed` (seed over the unknowns).
+    Adjoint,
+}
 
 impl Instance {
-    /// `dvUnknown = (∂unknowns/∂knowns) · dvKnown`; unknowns must be Real
-    /// outputs, knowns Real inputs. `residual_norm` has derivative 0. At a
-    /// failed solve the derivative is that of the last converged solution
-    /// (`fmi2Warning`).
-    pub fn directional_derivative(
+    /// A product of `J = ∂unknowns/∂knowns`: unknowns must be Real outputs,
+    /// knowns Real inputs. `residual_norm` has derivative 0. At a failed
+    /// solve the derivative is that of the last converged solution (warning).
+    pub(crate) fn derivative(
         &mut self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        dv_known: &[f64],
-        dv_unknown: &mut [f64],
+        product: Product,
+        unknowns: &[Sel],
+        knowns: &[Sel],
+        seed: &[f64],
+        sensitivity: &mut [f64],
     ) -> FmiResult {
-        let t = table(self.model);
-        let rows = unknowns
-            .iter()
-            .map(|&vr| match t.find(vr, VarType::Real).map(|v| v.binding) {
-                Some(Binding::Output(k)) => Ok(Some(k)),
-                Some(Binding::ResidualNorm) => Ok(None),
-                _ => Err(FmiError::Invalid(format!(
-                    "value reference {vr} is no Real output (an unknown of a directional derivative)"
-                ))),
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let cols = knowns
-            .iter()
-            .map(|&vr| match t.find(vr, VarType::Real).map(|v| v.binding) {
-                Some(Binding::Input(i)) => Ok(i),
-                _ => Err(FmiError::Invalid(format!(
-                    "value reference {vr} is no Real input (a known of a directional derivative)"
-                ))),
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let rows = elements(unknowns, |b, k| match b {
+            Bind::Output(at) => Some(Some(at + k)),
+            Bind::ResidualNorm => Some(None),
+            _ => None,
+        })
+        .map_err(|v| FmiError::Invalid(format!("`{v}` is no Real output (an unknown)")))?;
+        let cols = elements(knowns, |b, k| match b {
+            Bind::Input(at) => Some(at + k),
+            _ => None,
+        })
+        .map_err(|v| FmiError::Invalid(format!("`{v}` is no Real input (a known)")))?;
+        let (n_seed, n_sens) = match product {
+            Product::Directional => (count(knowns), count(unknowns)),
+            Product::Adjoint => (count(unknowns), count(knowns)),
+        };
+        if seed.len() != n_seed || sensitivity.len() != n_sens {
+            return Err(FmiError::Invalid(format!(
+                "nSeed = {}, nSensitivity = {}: the variables hold {n_seed} and {n_sens} values",
+                seed.len(),
+                sensitivity.len()
+            )));
+        }
         let mut outcome = self.ensure_solved(SolveContext::Read)?;
         if !self.data.converged {
             outcome = outcome.max(Outcome::Warning);
-            self.warn("directional derivative taken at the last converged solution");
+            self.warn("derivative taken at the last converged solution");
         }
         let jac = self.jacobian()?;
-        for (out, row) in dv_unknown.iter_mut().zip(&rows) {
-            *out = match row {
-                Some(r) => cols
-                    .iter()
-                    .zip(dv_known)
-                    .map(|(&c, &dv)| jac[(*r, c)] * dv)
-                    .sum(),
-                None => 0.0,
-            };
+        let entry = |r: &Option<usize>, c: usize| r.map_or(0.0, |r| jac[(r, c)]);
+        match product {
+            Product::Directional => {
+                for (out, r) in sensitivity.iter_mut().zip(&rows) {
+                    *out = cols.iter().zip(seed).map(|(&c, &s)| entry(r, c) * s).sum();
+                }
+            }
+            Product::Adjoint => {
+                for (out, &c) in sensitivity.iter_mut().zip(&cols) {
+                    *out = rows.iter().zip(seed).map(|(r, &s)| entry(r, c) * s).sum();
+                }
+            }
         }
         Ok(outcome)
     }
 
-    fn jacobian(&mut self) -> Result<&crate::solver::OutputJacobian, FmiError> {
+    fn jacobian(&mut self) -> Result<&OutputJacobian, FmiError> {
         if self.data.jacobian.is_none() {
             let core = self.data.core.as_ref().ok_or_else(|| {
                 FmiError::Invalid("no solution yet: the robot is not built".into())
@@ -78,7 +95,7 @@ impl Instance {
 
     /// `fmi2SetRealInputDerivatives`: refused (`canInterpolateInputs =
     /// false`), except the empty call.
-    pub fn set_input_derivatives(&self, vrs: &[u32]) -> FmiResult {
+    pub(crate) fn set_input_derivatives(&self, vrs: &[u32]) -> FmiResult {
         if vrs.is_empty() {
             return Ok(Outcome::Ok);
         }
@@ -88,9 +105,10 @@ impl Instance {
         ))
     }
 
-    /// `fmi2GetRealOutputDerivatives`: refused for any order above
-    /// `maxOutputDerivativeOrder = 0`, except the empty call.
-    pub fn get_output_derivatives(&self, vrs: &[u32], orders: &[i32]) -> FmiResult {
+    /// `fmi2GetRealOutputDerivatives` / `fmi3GetOutputDerivatives`: refused
+    /// for any order above `maxOutputDerivativeOrder = 0`, except the empty
+    /// call.
+    pub(crate) fn get_output_derivatives(&self, vrs: &[u32], orders: &[i32]) -> FmiResult {
         match orders.iter().zip(vrs).next() {
             None => Ok(Outcome::Ok),
             Some((order, vr)) => Err(FmiError::Unsupported(format!(
@@ -99,4 +117,13 @@ impl Instance {
             ))),
         }
     }
+}
+
+/// The elements of `sels` mapped by `f` (None: the element's variable
+/// name as the error).
+fn elements<T>(sels: &[Sel], f: impl Fn(Bind, usize) -> Option<T>) -> Result<Vec<T>, String> {
+    sels.iter()
+        .flat_map(|(v, r)| r.clone().map(move |k| (v, k)))
+        .map(|(v, k)| f(v.bind, k).ok_or_else(|| v.element_name(k)))
+        .collect()
 }

@@ -1,63 +1,71 @@
-//! FMU states: get/set/free in memory, and their serialization to a
-//! self-describing byte blob without pointers.
+//! FMU states of all three interfaces: get/set/free in memory, and their
+//! serialization to a self-describing byte blob without pointers.
 //!
 //! Blob layout (little endian): magic `PCRFMUST`, format version (u32), the
-//! model GUID (u16 length + UTF-8), the payload length (u32), the payload
-//! (records `name length (u8), name, type tag, value`), CRC-32 of all bytes
-//! before it. A blob of another model or format version, or a corrupt one,
-//! is refused.
+//! interface (u8), the model's GUID or instantiation token (u16 length +
+//! UTF-8), the payload length (u32), the payload (records `name length
+//! (u8), name, type tag, value`), CRC-32 of all bytes before it. A blob of
+//! another model, interface or format version, or a corrupt one, is refused.
 //!
-//! In memory a saved state is a clone of the instance data, solver warm
-//! start included. Serialized, the warm start is the solver's
-//! [`crate::solver::Snapshot`] (JSON, exact floats) in the record `solver`.
-//! Either way a restored state reproduces the outputs and the next step bit
-//! for bit.
+//! The payload has one record per variable of the table (all its elements,
+//! by its name: inputs, parameters and outputs; a variable the blob lacks
+//! is an error, so a state can never silently fall back to a default), and
+//! one per field of the instance that is no variable (FMI state, time,
+//! the error of the last solve, the solver's warm start as its
+//! [`crate::solver::Snapshot`] in JSON with exact floats, ...). In memory a
+//! saved state is a clone of the instance data. Either way a restored state
+//! reproduces the outputs, the statuses and the next step bit for bit.
 
 use std::collections::HashMap;
 
 use super::core::Core;
-use super::instance::{Instance, ModelData};
-use super::model_description::guid;
+use super::instance::{Instance, Interface, ModelData};
 use super::state::FmiState;
 use super::status::{FmiError, FmiResult, Outcome};
-use super::variables::{Model, RealParam};
-use crate::model::{Robot, RobotParams};
-use crate::solver::{Snapshot, INPUTS, OUTPUTS};
+use super::table::Model;
+use super::tokens::token;
+use crate::model::Robot;
+use crate::rigid::RigidError;
+use crate::solver::{Snapshot, SolveError, INPUTS};
 
 /// Marker of a saved state in memory.
-pub const STATE_MAGIC: u64 = 0x5043_525f_5354_4154; // "PCR_STAT"
+pub(crate) const STATE_MAGIC: u64 = 0x5043_525f_5354_4154; // "PCR_STAT"
 const BLOB_MAGIC: &[u8; 8] = b"PCRFMUST";
 /// Version of the blob format.
-pub const FORMAT_VERSION: u32 = 1;
+pub(crate) const FORMAT_VERSION: u32 = 2;
 
-/// A saved FMU state (`fmi2FMUstate` points to one).
+/// A saved FMU state (`fmi2FMUstate` / `fmi3FMUState` points to one).
 #[derive(Clone)]
-pub struct SavedState {
+pub(crate) struct SavedState {
     /// Always [`STATE_MAGIC`].
-    pub magic: u64,
+    pub(crate) magic: u64,
     /// Model the state belongs to.
-    pub model: Model,
+    pub(crate) model: Model,
+    /// Interface the state belongs to.
+    pub(crate) interface: Interface,
     /// The instance data.
-    pub data: ModelData,
+    pub(crate) data: ModelData,
 }
 
 impl Instance {
-    /// `fmi2GetFMUstate`.
-    pub fn save(&self) -> SavedState {
+    /// Get an FMU state.
+    pub(crate) fn save(&self) -> SavedState {
         let mut data = self.data.clone();
         data.jacobian = None;
         SavedState {
             magic: STATE_MAGIC,
             model: self.model,
+            interface: self.interface,
             data,
         }
     }
 
-    /// `fmi2SetFMUstate`.
-    pub fn restore(&mut self, s: &SavedState) -> FmiResult {
-        if s.magic != STATE_MAGIC || s.model != self.model {
+    /// Set an FMU state.
+    pub(crate) fn restore(&mut self, s: &SavedState) -> FmiResult {
+        if s.magic != STATE_MAGIC || s.model != self.model || s.interface != self.interface {
             return Err(FmiError::BadFmuState(format!(
-                "the state is no state of {}",
+                "the state is no {:?} state of {}",
+                self.interface,
                 self.model.identifier()
             )));
         }
@@ -66,33 +74,55 @@ impl Instance {
     }
 }
 
-const PARAMS: [(&str, RealParam); 16] = [
-    ("b", RealParam::BaseEdge),
-    ("D", RealParam::MotorHalfSpacing),
-    ("t", RealParam::PlatformEdge),
-    ("d", RealParam::JointHalfSpacing),
-    ("l1", RealParam::CrankLength),
-    ("L", RealParam::RodLength),
-    ("r", RealParam::RodRadius),
-    ("E", RealParam::YoungsModulus),
-    ("nu", RealParam::PoissonRatio),
-    ("rho", RealParam::Density),
-    ("kappa", RealParam::Precurvature),
-    ("m_platform", RealParam::PlatformMass),
-    ("gravity[1]", RealParam::Gravity(0)),
-    ("gravity[2]", RealParam::Gravity(1)),
-    ("gravity[3]", RealParam::Gravity(2)),
-    ("tolerance", RealParam::Tolerance),
-];
+const INTERFACES: [Interface; 3] = [Interface::Fmi2Cs, Interface::Fmi2Me, Interface::Fmi3Cs];
 
-const STATES: [FmiState; 6] = [
-    FmiState::Instantiated,
-    FmiState::InitializationMode,
-    FmiState::StepComplete,
-    FmiState::StepFailed,
-    FmiState::Terminated,
-    FmiState::Error,
-];
+/// The error of the last solve as numbers: `[tag, fields...]`. Errors that
+/// cannot follow a converged solve in this FMU (non-finite input, bad
+/// parameters: both refused before a solve) are kept as `NoSolution`, which
+/// gives the same statuses (none of them is a convergence failure).
+fn encode_error(e: &SolveError) -> Vec<f64> {
+    match *e {
+        SolveError::NotConverged {
+            iterations,
+            residual,
+        } => vec![0.0, f64::from(iterations), residual],
+        SolveError::Singular { iteration } => vec![1.0, f64::from(iteration)],
+        SolveError::NoInitialGuess(RigidError::Unreachable { leg, ratio }) => {
+            vec![2.0, leg as f64, ratio]
+        }
+        SolveError::NoInitialGuess(RigidError::NotConverged {
+            iterations,
+            residual,
+        }) => vec![3.0, f64::from(iterations), residual],
+        SolveError::NoInitialGuess(RigidError::Singular) => vec![4.0],
+        SolveError::WrongSnapshot => vec![5.0],
+        _ => vec![6.0],
+    }
+}
+
+fn decode_error(x: &[f64]) -> Result<SolveError, FmiError> {
+    let field = |i: usize| x.get(i).copied().ok_or_else(|| bad("last_error"));
+    let int = |i: usize| field(i).map(|v| v as u32);
+    Ok(match field(0)? as u32 {
+        0 => SolveError::NotConverged {
+            iterations: int(1)?,
+            residual: field(2)?,
+        },
+        1 => SolveError::Singular { iteration: int(1)? },
+        2 => SolveError::NoInitialGuess(RigidError::Unreachable {
+            leg: int(1)? as usize,
+            ratio: field(2)?,
+        }),
+        3 => SolveError::NoInitialGuess(RigidError::NotConverged {
+            iterations: int(1)?,
+            residual: field(2)?,
+        }),
+        4 => SolveError::NoInitialGuess(RigidError::Singular),
+        5 => SolveError::WrongSnapshot,
+        6 => SolveError::NoSolution,
+        _ => return Err(bad("last_error")),
+    })
+}
 
 /// One record value.
 #[derive(Debug, Clone, PartialEq)]
@@ -138,26 +168,37 @@ impl Writer {
     }
 }
 
-/// Serialize `s` for `fmi2SerializeFMUstate`.
-pub fn serialize(s: &SavedState) -> Vec<u8> {
+fn header(model: Model, interface: Interface) -> Vec<u8> {
+    let g = token(model, interface).as_bytes();
+    let mut out = Vec::with_capacity(64);
+    out.extend_from_slice(BLOB_MAGIC);
+    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.push(INTERFACES.iter().position(|i| *i == interface).unwrap_or(0) as u8);
+    out.extend_from_slice(&(g.len() as u16).to_le_bytes());
+    out.extend_from_slice(g);
+    out
+}
+
+/// Serialize `s`.
+pub(crate) fn serialize(s: &SavedState) -> Vec<u8> {
     let d = &s.data;
     let mut w = Writer::default();
-    let state = STATES.iter().position(|x| *x == d.state).unwrap_or(0);
-    w.put("state", Value::I(state as i64));
-    for (name, p) in PARAMS {
-        w.put(name, Value::F(p.get(&d.params)));
+    for v in s.model.vars() {
+        w.put(
+            v.name,
+            Value::A((0..v.len()).map(|k| d.read(v, k)).collect()),
+        );
     }
-    w.put("legacy_bcs", Value::B(d.params.legacy_bcs));
-    w.put("max_iterations", Value::I(d.max_iterations.into()));
-    w.put("rod_steps", Value::I(d.rod_steps.into()));
-    w.put("continue_on_failure", Value::B(d.continue_on_failure));
-    w.put("inputs", Value::A(d.inputs.to_vec()));
+    let state = FmiState::ALL
+        .iter()
+        .position(|x| *x == d.state)
+        .unwrap_or(0);
+    w.put("state", Value::I(state as i64));
     let fresh_core = d.core.is_some() && d.core_params == d.robot_params().ok();
     w.put("core", Value::B(fresh_core));
-    w.put("outputs", Value::A(d.outputs.to_vec()));
-    w.put("iterations", Value::I(d.iterations.into()));
-    w.put("residual_norm", Value::F(d.residual_norm));
-    w.put("converged", Value::B(d.converged));
+    if let Some(e) = &d.last_error {
+        w.put("last_error", Value::A(encode_error(e)));
+    }
     if let Some(u) = d.solved_inputs.filter(|_| fresh_core) {
         w.put("solved_inputs", Value::A(u.to_vec()));
     }
@@ -170,19 +211,13 @@ pub fn serialize(s: &SavedState) -> Vec<u8> {
         w.put("solver", Value::S(json));
     }
     w.put("dirty", Value::B(d.dirty || !fresh_core));
-    w.put("time", Value::F(d.time));
     if let Some(t) = d.stop_time {
         w.put("stop_time", Value::F(t));
     }
     w.put("last_successful_time", Value::F(d.last_successful_time));
     w.put("terminated", Value::B(d.terminated));
 
-    let g = guid(s.model).as_bytes();
-    let mut out = Vec::with_capacity(w.0.len() + 64);
-    out.extend_from_slice(BLOB_MAGIC);
-    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    out.extend_from_slice(&(g.len() as u16).to_le_bytes());
-    out.extend_from_slice(g);
+    let mut out = header(s.model, s.interface);
     out.extend_from_slice(&(w.0.len() as u32).to_le_bytes());
     out.extend_from_slice(&w.0);
     let crc = crc32fast::hash(&out);
@@ -277,9 +312,6 @@ impl Fields {
             _ => Err(bad(name)),
         }
     }
-    fn i32(&self, name: &str) -> Result<i32, FmiError> {
-        i32::try_from(self.i(name)?).map_err(|_| bad(name))
-    }
     fn b(&self, name: &str) -> Result<bool, FmiError> {
         match self.get(name)? {
             Value::B(x) => Ok(*x),
@@ -292,6 +324,12 @@ impl Fields {
             _ => Err(bad(name)),
         }
     }
+    fn v(&self, name: &str) -> Result<&[f64], FmiError> {
+        match self.get(name)? {
+            Value::A(x) => Ok(x),
+            _ => Err(bad(name)),
+        }
+    }
     fn a<const N: usize>(&self, name: &str) -> Result<[f64; N], FmiError> {
         match self.get(name)? {
             Value::A(x) => x.as_slice().try_into().map_err(|_| bad(name)),
@@ -300,8 +338,12 @@ impl Fields {
     }
 }
 
-/// Check and decode a blob of `model` (`fmi2DeSerializeFMUstate`).
-pub fn deserialize(model: Model, bytes: &[u8]) -> Result<SavedState, FmiError> {
+/// Check and decode a blob of `model` for `interface`.
+pub(crate) fn deserialize(
+    model: Model,
+    interface: Interface,
+    bytes: &[u8],
+) -> Result<SavedState, FmiError> {
     if bytes.len() < 4 {
         return Err(bad("truncated"));
     }
@@ -316,14 +358,15 @@ pub fn deserialize(model: Model, bytes: &[u8]) -> Result<SavedState, FmiError> {
             "format version {version}, this FMU reads version {FORMAT_VERSION}"
         )));
     }
+    let from = INTERFACES.get(r.u8()? as usize).copied();
     let n = r.u16()? as usize;
     let g = r.take(n)?;
-    if g != guid(model).as_bytes() {
+    let want = token(model, interface);
+    if from != Some(interface) || g != want.as_bytes() {
         return Err(bad(&format!(
-            "state of the model with GUID {}, not of {} {}",
+            "state of {from:?} with GUID/token {}, not of {} ({interface:?}) {want}",
             String::from_utf8_lossy(g),
             model.identifier(),
-            guid(model)
         )));
     }
     if crc32fast::hash(body).to_le_bytes() != crc {
@@ -338,30 +381,29 @@ pub fn deserialize(model: Model, bytes: &[u8]) -> Result<SavedState, FmiError> {
     Ok(SavedState {
         magic: STATE_MAGIC,
         model,
+        interface,
         data,
     })
 }
 
 fn decode(model: Model, f: &Fields) -> Result<ModelData, FmiError> {
     let mut d = ModelData::start(model);
-    let state = usize::try_from(f.i("state")?).map_err(|_| bad("state"))?;
-    d.state = *STATES.get(state).ok_or_else(|| bad("state"))?;
-    let mut params = RobotParams::default();
-    for (name, p) in PARAMS {
-        *p.field_mut(&mut params) = f.f(name)?;
+    for v in model.vars() {
+        let x = f.v(v.name)?;
+        if x.len() != v.len() {
+            return Err(bad(v.name));
+        }
+        for (k, &x) in x.iter().enumerate() {
+            d.write(v, k, x);
+        }
     }
-    params.legacy_bcs = f.b("legacy_bcs")?;
-    d.params = params;
-    d.max_iterations = f.i32("max_iterations")?;
-    d.rod_steps = f.i32("rod_steps")?;
-    d.continue_on_failure = f.b("continue_on_failure")?;
-    d.inputs = f.a::<INPUTS>("inputs")?;
-    d.outputs = f.a::<OUTPUTS>("outputs")?;
-    d.iterations = f.i32("iterations")?;
-    d.residual_norm = f.f("residual_norm")?;
-    d.converged = f.b("converged")?;
+    let state = usize::try_from(f.i("state")?).map_err(|_| bad("state"))?;
+    d.state = *FmiState::ALL.get(state).ok_or_else(|| bad("state"))?;
+    d.last_error = match f.v("last_error") {
+        Ok(x) => Some(decode_error(x)?),
+        Err(_) => None,
+    };
     d.dirty = f.b("dirty")?;
-    d.time = f.f("time")?;
     d.stop_time = f.f("stop_time").ok();
     d.last_successful_time = f.f("last_successful_time")?;
     d.terminated = f.b("terminated")?;

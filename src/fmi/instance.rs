@@ -1,72 +1,94 @@
-//! The model instance behind an `fmi2Component`: its data (everything an FMU
-//! state captures), its logger, the life cycle and the lazy solve.
+//! The one model instance behind an `fmi2Component` or `fmi3Instance`,
+//! shared by FMI 2.0 Co-Simulation, FMI 2.0 Model Exchange and FMI 3.0
+//! Co-Simulation: its data (everything an FMU state captures), its logger,
+//! the life cycle and the lazy solve.
 //!
 //! Quasi-static semantics: outputs are an algebraic function of the inputs.
-//! Setting an input marks the outputs dirty; the first read (or
-//! `fmi2DoStep`, or `fmi2ExitInitializationMode`) solves once, warm from the
-//! last converged solution. Time only advances in `fmi2DoStep`.
+//! Setting an input marks the outputs dirty; the first read (or a step, or
+//! the exit from initialization mode) solves once, warm from the last
+//! converged solution. Time advances in a Co-Simulation step, or by the
+//! importer's `fmi2SetTime` in Model Exchange.
 
 use super::core::{legs_outside_limits, Core, Solved};
-use super::ffi_types::fmi2Status;
-use super::logging::{Category, Logger};
+use super::logging::{Category, Level, Logger};
 use super::state::FmiState;
 use super::status::{self, FmiError, FmiResult, Outcome, SolveContext};
-use super::variables::{table, Model, VarType, HOME_P, HOME_Q};
-use crate::model::{ParamError, Robot, RobotParams};
+use super::table::Model;
+use crate::model::{ParamError, Robot, RobotParams, LEGS};
 use crate::solver::{OutputJacobian, SolveError, INPUTS, IN_POSE_OR_Q, OUTPUTS, OUT_Q};
 
 /// Marker at the start of every [`Instance`], checked on each call.
-pub const INSTANCE_MAGIC: u64 = 0x5043_525f_494e_5354; // "PCR_INST"
+pub(crate) const INSTANCE_MAGIC: u64 = 0x5043_525f_494e_5354; // "PCR_INST"
+
+/// Motor angles `q1` (rad) of the unloaded home pose `p = (0, 0, 0.5)` m,
+/// `rpy = 0`, default (PACOMA) parameters: the start values of PcrForward's
+/// input `q`. `tests/fmi_table.rs` checks that they equal the inverse
+/// solution of the home pose.
+pub const HOME_Q: [f64; LEGS] = [0.394_959_328_711_836_5; LEGS];
+
+/// Home platform position (m, world frame), PcrInverse's start of `p`.
+pub const HOME_P: [f64; 3] = [0.0, 0.0, 0.5];
+
+/// The interface an instance was created for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Interface {
+    /// FMI 2.0 Co-Simulation.
+    Fmi2Cs,
+    /// FMI 2.0 Model Exchange.
+    Fmi2Me,
+    /// FMI 3.0 Co-Simulation.
+    Fmi3Cs,
+}
 
 /// Everything an FMU state holds: the FMI state, parameters, inputs, time,
 /// the last converged outputs and the solver with its warm start.
 #[derive(Clone)]
-pub struct ModelData {
+pub(crate) struct ModelData {
     /// FMI state.
-    pub state: FmiState,
+    pub(crate) state: FmiState,
     /// Real parameters and `legacy_bcs` (the integer fields are below).
-    pub params: RobotParams,
+    pub(crate) params: RobotParams,
     /// `max_iterations` as set (may be invalid until checked).
-    pub max_iterations: i32,
+    pub(crate) max_iterations: i32,
     /// `rod_steps` as set (may be invalid until checked).
-    pub rod_steps: i32,
+    pub(crate) rod_steps: i32,
     /// `continue_on_failure` (tunable).
-    pub continue_on_failure: bool,
+    pub(crate) continue_on_failure: bool,
     /// Inputs in the solver's `IN_*` layout.
-    pub inputs: [f64; INPUTS],
+    pub(crate) inputs: [f64; INPUTS],
     /// The solver, built from `core_params` once the parameters are known.
-    pub core: Option<Core>,
+    pub(crate) core: Option<Core>,
     /// Parameters the solver was built from.
-    pub core_params: Option<RobotParams>,
+    pub(crate) core_params: Option<RobotParams>,
     /// Last converged outputs (`OUT_*` layout).
-    pub outputs: [f64; OUTPUTS],
+    pub(crate) outputs: [f64; OUTPUTS],
     /// Iterations of the last solve.
-    pub iterations: i32,
+    pub(crate) iterations: i32,
     /// Residual max-norm of the last solve.
-    pub residual_norm: f64,
+    pub(crate) residual_norm: f64,
     /// Whether the last solve converged.
-    pub converged: bool,
+    pub(crate) converged: bool,
     /// Error of the last solve, if it failed.
-    pub last_error: Option<SolveError>,
+    pub(crate) last_error: Option<SolveError>,
     /// Inputs of the last converged solve (None before the first).
-    pub solved_inputs: Option<[f64; INPUTS]>,
+    pub(crate) solved_inputs: Option<[f64; INPUTS]>,
     /// Inputs (or parameters) changed since the last solve attempt.
-    pub dirty: bool,
+    pub(crate) dirty: bool,
     /// Current communication point, s.
-    pub time: f64,
+    pub(crate) time: f64,
     /// Stop time of `fmi2SetupExperiment`, s.
-    pub stop_time: Option<f64>,
+    pub(crate) stop_time: Option<f64>,
     /// End of the last successful step, s.
-    pub last_successful_time: f64,
+    pub(crate) last_successful_time: f64,
     /// The slave asks the master to end the simulation.
-    pub terminated: bool,
+    pub(crate) terminated: bool,
     /// Cache of `∂outputs/∂inputs` at the last converged solution.
-    pub jacobian: Option<Box<OutputJacobian>>,
+    pub(crate) jacobian: Option<Box<OutputJacobian>>,
 }
 
 impl ModelData {
     /// The data right after `fmi2Instantiate` / `fmi2Reset`: start values.
-    pub fn start(model: Model) -> Self {
+    pub(crate) fn start(model: Model) -> Self {
         let params = RobotParams::default();
         let mut inputs = [0.0; INPUTS];
         match model {
@@ -98,7 +120,7 @@ impl ModelData {
     }
 
     /// The complete, checked robot parameters.
-    pub fn robot_params(&self) -> Result<RobotParams, ParamError> {
+    pub(crate) fn robot_params(&self) -> Result<RobotParams, ParamError> {
         let int = |name: &'static str, v: i32| {
             u32::try_from(v).map_err(|_| ParamError::OutOfRange {
                 name,
@@ -118,39 +140,40 @@ impl ModelData {
 }
 
 /// One FMU instance.
-pub struct Instance {
+pub(crate) struct Instance {
     /// Always [`INSTANCE_MAGIC`].
-    pub magic: u64,
+    pub(crate) magic: u64,
     /// Which FMU.
-    pub model: Model,
-    /// Instance name given to `fmi2Instantiate`.
-    pub name: String,
+    pub(crate) model: Model,
+    /// Which interface.
+    pub(crate) interface: Interface,
     /// The importer's logger.
-    pub log: Logger,
+    pub(crate) log: Logger,
     /// The state-carrying data.
-    pub data: ModelData,
+    pub(crate) data: ModelData,
 }
 
 impl Instance {
-    /// A fresh instance of `model`.
-    pub fn new(model: Model, name: &str, log: Logger) -> Self {
+    /// A fresh instance of `model` for `interface`.
+    pub(crate) fn new(model: Model, interface: Interface, log: Logger) -> Self {
         Self {
             magic: INSTANCE_MAGIC,
             model,
-            name: name.to_string(),
+            interface,
             log,
             data: ModelData::start(model),
         }
     }
 
     /// Log a warning (also used by the accessors).
-    pub fn warn(&self, message: &str) {
+    pub(crate) fn warn(&self, message: &str) {
         self.log
-            .log(fmi2Status::fmi2Warning, Category::StatusWarning, message);
+            .log(Level::Warning, Category::StatusWarning, message);
     }
 
-    /// `fmi2SetupExperiment`: start and stop time, s.
-    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> FmiResult {
+    /// `fmi2SetupExperiment` (and the times of `fmi3EnterInitializationMode`):
+    /// start and stop time, s.
+    pub(crate) fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> FmiResult {
         if !start.is_finite() || stop.is_some_and(|s| !s.is_finite() || s < start) {
             return Err(FmiError::Invalid(format!(
                 "startTime = {start}, stopTime = {stop:?}: times must be finite, stop >= start"
@@ -162,16 +185,26 @@ impl Instance {
         Ok(Outcome::Ok)
     }
 
-    /// `fmi2EnterInitializationMode`.
-    pub fn enter_initialization(&mut self) -> FmiResult {
+    /// `SetDebugLogging`: switch `categories` (all if empty) on or off.
+    pub(crate) fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> FmiResult {
+        let refs: Vec<&str> = categories.iter().map(String::as_str).collect();
+        self.log
+            .set(on, &refs)
+            .map_err(|n| FmiError::Invalid(format!("unknown log category `{n}`")))?;
+        Ok(Outcome::Ok)
+    }
+
+    /// Enter initialization mode.
+    pub(crate) fn enter_initialization(&mut self) -> FmiResult {
         self.data.state = FmiState::InitializationMode;
         Ok(Outcome::Ok)
     }
 
-    /// `fmi2ExitInitializationMode`: build the robot (a bad parameter is an
+    /// Exit initialization mode: build the robot (a bad parameter is an
     /// error naming it; the instance stays in initialization mode) and solve
-    /// at the start inputs.
-    pub fn exit_initialization(&mut self) -> FmiResult {
+    /// at the start inputs. Co-Simulation goes to step mode, Model Exchange
+    /// to event mode.
+    pub(crate) fn exit_initialization(&mut self) -> FmiResult {
         self.ensure_core()?;
         let outcome = self.ensure_solved(SolveContext::Read)?;
         if !self.data.converged {
@@ -182,19 +215,22 @@ impl Instance {
             let e = self.data.last_error.unwrap_or(SolveError::NoSolution);
             return Err(FmiError::InitialSolve(e));
         }
-        self.data.state = FmiState::StepComplete;
+        self.data.state = match self.interface {
+            Interface::Fmi2Cs | Interface::Fmi3Cs => FmiState::StepMode,
+            Interface::Fmi2Me => FmiState::EventMode,
+        };
         self.data.last_successful_time = self.data.time;
         Ok(outcome)
     }
 
-    /// `fmi2Terminate`.
-    pub fn terminate(&mut self) -> FmiResult {
+    /// Terminate.
+    pub(crate) fn terminate(&mut self) -> FmiResult {
         self.data.state = FmiState::Terminated;
         Ok(Outcome::Ok)
     }
 
-    /// `fmi2Reset`: back to the start values in state instantiated.
-    pub fn reset(&mut self) -> FmiResult {
+    /// Reset: back to the start values in state instantiated.
+    pub(crate) fn reset(&mut self) -> FmiResult {
         self.data = ModelData::start(self.model);
         Ok(Outcome::Ok)
     }
@@ -217,11 +253,8 @@ impl Instance {
     /// failure keeps the last converged outputs (`converged = false`) and is
     /// mapped by [`status::solve_failure`]; without any converged solution it
     /// is an error.
-    pub fn ensure_solved(&mut self, ctx: SolveContext) -> FmiResult {
-        let can_solve = matches!(
-            self.data.state,
-            FmiState::InitializationMode | FmiState::StepComplete
-        );
+    pub(crate) fn ensure_solved(&mut self, ctx: SolveContext) -> FmiResult {
+        let can_solve = self.data.state.can_solve();
         if can_solve {
             self.ensure_core()?;
         }
@@ -253,7 +286,7 @@ impl Instance {
                 "t = {}: converged in {} iterations, residual max-norm {:e}",
                 d.time, s.iterations, s.residual_norm
             );
-            self.log.log(fmi2Status::fmi2OK, Category::Solver, &msg);
+            self.log.log(Level::Ok, Category::Solver, &msg);
         }
         if self.model == Model::Inverse {
             let legs = legs_outside_limits(&s.outputs[OUT_Q..OUT_Q + 6]);
@@ -287,24 +320,15 @@ impl Instance {
     }
 
     /// Log a failed solve that left the last converged outputs in place.
-    pub fn log_failure(&self, outcome: Outcome, e: &SolveError) {
+    pub(crate) fn log_failure(&self, outcome: Outcome, e: &SolveError) {
         let (st, cat) = match outcome {
-            Outcome::Discard => (fmi2Status::fmi2Discard, Category::StatusDiscard),
-            _ => (fmi2Status::fmi2Warning, Category::StatusWarning),
+            Outcome::Discard => (Level::Discard, Category::StatusDiscard),
+            _ => (Level::Warning, Category::StatusWarning),
         };
         let msg = format!(
             "t = {}: solve failed ({e}); outputs keep the last converged values, converged = false",
             self.data.time
         );
         self.log.log(st, cat, &msg);
-    }
-
-    /// Whether any of the value references of type `ty` is an output.
-    pub fn reads_outputs(&self, vrs: &[u32], ty: VarType) -> bool {
-        let t = table(self.model);
-        vrs.iter().any(|&vr| {
-            t.find(vr, ty)
-                .is_some_and(|v| v.causality == super::variables::Causality::Output)
-        })
     }
 }

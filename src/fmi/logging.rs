@@ -1,24 +1,49 @@
-//! Logging through the importer's logger callback, under the categories
-//! declared in the model description, switched by `fmi2SetDebugLogging`.
+//! Logging through the importer's logger callback (FMI 2.0's
+//! `printf`-style `fmi2CallbackLogger` or FMI 3.0's
+//! `fmi3LogMessageCallback`), under the categories declared in the model
+//! descriptions, switched by `fmi2SetDebugLogging` / `fmi3SetDebugLogging`.
 //!
-//! Messages never go to stdout. A NULL logger (or a NULL callbacks struct)
-//! silently drops them. Messages are handed over as the format string with
-//! every `%` doubled, so that a `printf`-style logger prints them verbatim.
+//! Messages never go to stdout. A NULL logger silently drops them. FMI 2.0
+//! messages are handed over as the format string with every `%` doubled,
+//! so that a `printf`-style logger prints them verbatim.
 
 use std::ffi::{c_void, CString};
 
-use super::ffi_types::{fmi2CallbackLogger, fmi2Status};
+use super::fmi2::types::fmi2CallbackLogger;
+use super::fmi3::types::fmi3LogMessageCallback;
+
+/// The status a message is logged with (the same codes in FMI 2.0 and 3.0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Level {
+    /// OK.
+    Ok = 0,
+    /// Warning.
+    Warning = 1,
+    /// Discard.
+    Discard = 2,
+    /// Error.
+    Error = 3,
+}
+
+/// The importer's logger.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Callback {
+    /// FMI 2.0 (may be NULL).
+    Fmi2(fmi2CallbackLogger),
+    /// FMI 3.0 (may be NULL).
+    Fmi3(fmi3LogMessageCallback),
+}
 
 /// A log category of `<LogCategories>`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Category {
-    /// Messages of calls that return `fmi2Warning`.
+pub(crate) enum Category {
+    /// Messages of calls that return a warning.
     StatusWarning,
-    /// Messages of calls that return `fmi2Discard`.
+    /// Messages of calls that return discard.
     StatusDiscard,
-    /// Messages of calls that return `fmi2Error`.
+    /// Messages of calls that return an error.
     StatusError,
-    /// Messages of calls that return `fmi2Fatal` (never used).
+    /// Messages of calls that return fatal (never used).
     StatusFatal,
     /// Solver progress: iterations and residual of every solve.
     Solver,
@@ -30,7 +55,7 @@ pub enum Category {
 
 impl Category {
     /// All categories, in `<LogCategories>` order.
-    pub const ALL: [Category; 7] = [
+    pub(crate) const ALL: [Category; 7] = [
         Category::StatusWarning,
         Category::StatusDiscard,
         Category::StatusError,
@@ -41,7 +66,7 @@ impl Category {
     ];
 
     /// The declared name.
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Category::StatusWarning => "logStatusWarning",
             Category::StatusDiscard => "logStatusDiscard",
@@ -54,12 +79,12 @@ impl Category {
     }
 
     /// The declared description.
-    pub fn description(self) -> &'static str {
+    pub(crate) fn description(self) -> &'static str {
         match self {
-            Category::StatusWarning => "calls that return fmi2Warning",
-            Category::StatusDiscard => "calls that return fmi2Discard",
-            Category::StatusError => "calls that return fmi2Error",
-            Category::StatusFatal => "calls that return fmi2Fatal",
+            Category::StatusWarning => "calls that return a warning",
+            Category::StatusDiscard => "calls that return discard",
+            Category::StatusError => "calls that return an error",
+            Category::StatusFatal => "calls that return fatal (never used)",
             Category::Solver => "solver iterations and residuals of every solve",
             Category::Calls => "every FMI call",
             Category::All => "all categories",
@@ -67,27 +92,16 @@ impl Category {
     }
 
     /// The category named `name`.
-    pub fn from_name(name: &str) -> Option<Self> {
+    pub(crate) fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|c| c.name() == name)
-    }
-
-    /// The category of a message of a call returning `status`.
-    pub fn of_status(status: fmi2Status) -> Self {
-        match status {
-            fmi2Status::fmi2OK | fmi2Status::fmi2Pending => Category::Calls,
-            fmi2Status::fmi2Warning => Category::StatusWarning,
-            fmi2Status::fmi2Discard => Category::StatusDiscard,
-            fmi2Status::fmi2Error => Category::StatusError,
-            fmi2Status::fmi2Fatal => Category::StatusFatal,
-        }
     }
 }
 
 /// The logger of one instance: the importer's callback, its environment,
 /// the instance name and the switched-on categories.
 #[derive(Debug)]
-pub struct Logger {
-    callback: fmi2CallbackLogger,
+pub(crate) struct Logger {
+    callback: Callback,
     env: *mut c_void,
     instance_name: CString,
     enabled: [bool; Category::ALL.len()],
@@ -96,12 +110,7 @@ pub struct Logger {
 impl Logger {
     /// A logger calling `callback` (may be None) with `env`. With
     /// `logging_on` every category is on, otherwise only errors are logged.
-    pub fn new(
-        callback: fmi2CallbackLogger,
-        env: *mut c_void,
-        name: &str,
-        logging_on: bool,
-    ) -> Self {
+    pub(crate) fn new(callback: Callback, env: *mut c_void, name: &str, logging_on: bool) -> Self {
         let mut l = Self {
             callback,
             env,
@@ -120,7 +129,7 @@ impl Logger {
 
     /// `fmi2SetDebugLogging`: switch `categories` (all if empty) on or off.
     /// An unknown name switches nothing and is returned as the error.
-    pub fn set(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+    pub(crate) fn set(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
         let parsed: Result<Vec<Category>, String> = categories
             .iter()
             .map(|n| Category::from_name(n).ok_or_else(|| (*n).to_string()))
@@ -137,34 +146,50 @@ impl Logger {
     }
 
     /// Whether `category` is switched on (and a logger exists).
-    pub fn enabled(&self, category: Category) -> bool {
-        self.callback.is_some() && self.enabled[category as usize]
+    pub(crate) fn enabled(&self, category: Category) -> bool {
+        let present = match self.callback {
+            Callback::Fmi2(c) => c.is_some(),
+            Callback::Fmi3(c) => c.is_some(),
+        };
+        present && self.enabled[category as usize]
     }
 
     /// Log `message` under `category` with `status`, if switched on.
-    pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
+    pub(crate) fn log(&self, level: Level, category: Category, message: &str) {
         if !self.enabled(category) || category == Category::All {
             return;
         }
-        let Some(cb) = self.callback else { return };
         let cat = to_cstring(category.name());
-        let msg = to_cstring(&message.replace('%', "%%"));
-        // SAFETY: `cb` is the importer's logger from fmi2Instantiate, called
-        // with its own environment pointer and NUL-terminated strings that
-        // live until it returns; the format string has no conversions left.
-        unsafe {
-            cb(
-                self.env,
-                self.instance_name.as_ptr(),
-                status,
-                cat.as_ptr(),
-                msg.as_ptr(),
-            )
+        match self.callback {
+            Callback::Fmi2(Some(cb)) => {
+                let msg = to_cstring(&message.replace('%', "%%"));
+                // SAFETY: `cb` is the importer's logger from fmi2Instantiate,
+                // called with its own environment pointer and NUL-terminated
+                // strings that live until it returns; the format string has
+                // no conversions left.
+                unsafe {
+                    cb(
+                        self.env,
+                        self.instance_name.as_ptr(),
+                        level.into(),
+                        cat.as_ptr(),
+                        msg.as_ptr(),
+                    )
+                }
+            }
+            Callback::Fmi3(Some(cb)) => {
+                let msg = to_cstring(message);
+                // SAFETY: `cb` is the importer's logger from
+                // fmi3Instantiate*, called with its own environment pointer
+                // and NUL-terminated strings that live until it returns.
+                unsafe { cb(self.env, level.into(), cat.as_ptr(), msg.as_ptr()) }
+            }
+            _ => {}
         }
     }
 }
 
 /// `s` as a C string, interior NULs replaced by spaces.
-pub fn to_cstring(s: &str) -> CString {
+pub(crate) fn to_cstring(s: &str) -> CString {
     CString::new(s.replace('\0', " ")).unwrap_or_default()
 }

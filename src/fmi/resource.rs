@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use percent_encoding::percent_decode_str;
 
 /// The local path of a resource location, None if empty or not a file URI.
-pub fn resource_path(location: &str) -> Option<PathBuf> {
+pub(crate) fn resource_path(location: &str) -> Option<PathBuf> {
     let loc = location.trim();
     if loc.is_empty() {
         return None;

@@ -1,25 +1,30 @@
-//! The FMI 2.0 Co-Simulation state machine: the states of an instance, and
-//! in which state each function and each kind of variable setter is allowed
-//! (the standard's table in section 4.2.4).
+//! The states of an instance, shared by the three interfaces (FMI 2.0
+//! Co-Simulation and Model Exchange, FMI 3.0 Co-Simulation), as bits of a
+//! mask: each exported function lists the states it is allowed in (the
+//! tables at the top of `fmi2/cs.rs`, `fmi2/me.rs`, `fmi3/cs.rs`), and
+//! [`settable`] says which variables may be set in which state.
 //!
-//! This FMU never returns `fmi2Pending`, so `stepInProgress` and
-//! `stepCanceled` are never entered; `fmi2CancelStep` is therefore never
-//! allowed.
+//! Steps are never asynchronous and never return early, so `stepInProgress`,
+//! `stepCanceled` and FMI 3.0's intermediate update mode are never entered.
 
-use super::variables::{Causality, Variability, Variable};
+use super::table::{Causality, Var, VarType, Variability};
 
 /// State of an instance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FmiState {
-    /// After `fmi2Instantiate` or `fmi2Reset`.
+pub(crate) enum FmiState {
+    /// After instantiation or reset.
     Instantiated,
-    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
+    /// Between entering and exiting initialization mode.
     InitializationMode,
-    /// Ready for `fmi2DoStep` (slave initialized, last step complete).
-    StepComplete,
-    /// `fmi2DoStep` returned `fmi2Discard`.
+    /// Co-Simulation: ready for a step (FMI 2.0 stepComplete, FMI 3.0 Step Mode).
+    StepMode,
+    /// Co-Simulation: the last step returned discard.
     StepFailed,
-    /// After `fmi2Terminate`.
+    /// Model Exchange: Event Mode.
+    EventMode,
+    /// Model Exchange: Continuous-Time Mode.
+    ContinuousTimeMode,
+    /// After terminate.
     Terminated,
     /// A call failed so badly (a caught panic) that the instance data may be
     /// inconsistent; only reset, free, state restore and reads remain.
@@ -27,114 +32,92 @@ pub enum FmiState {
 }
 
 impl FmiState {
-    /// Bit of this state in a [`Function`] mask.
-    const fn bit(self) -> u8 {
-        1 << self as u8
+    /// Every state, in the order of the serialised FMU state's `state` record.
+    pub(crate) const ALL: [FmiState; 8] = [
+        FmiState::Instantiated,
+        FmiState::InitializationMode,
+        FmiState::StepMode,
+        FmiState::StepFailed,
+        FmiState::Terminated,
+        FmiState::Error,
+        FmiState::EventMode,
+        FmiState::ContinuousTimeMode,
+    ];
+
+    /// Bit of this state in a mask.
+    pub(crate) const fn bit(self) -> u16 {
+        1 << self as u16
     }
 
     /// Name used in log messages.
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             FmiState::Instantiated => "instantiated",
             FmiState::InitializationMode => "initializationMode",
-            FmiState::StepComplete => "stepComplete",
+            FmiState::StepMode => "stepMode",
             FmiState::StepFailed => "stepFailed",
+            FmiState::EventMode => "eventMode",
+            FmiState::ContinuousTimeMode => "continuousTimeMode",
             FmiState::Terminated => "terminated",
             FmiState::Error => "error",
         }
     }
-}
 
-const INST: u8 = FmiState::Instantiated.bit();
-const INIT: u8 = FmiState::InitializationMode.bit();
-const DONE: u8 = FmiState::StepComplete.bit();
-const FAIL: u8 = FmiState::StepFailed.bit();
-const TERM: u8 = FmiState::Terminated.bit();
-const ERR: u8 = FmiState::Error.bit();
-const ANY: u8 = INST | INIT | DONE | FAIL | TERM | ERR;
-
-/// The exported functions that take an instance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum Function {
-    SetDebugLogging,
-    FreeInstance,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFMUstate,
-    SetFMUstate,
-    FreeFMUstate,
-    SerializedFMUstateSize,
-    SerializeFMUstate,
-    DeSerializeFMUstate,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-}
-
-impl Function {
-    /// Mask of the states in which the function may be called.
-    fn mask(self) -> u8 {
-        use Function::*;
-        match self {
-            SetDebugLogging | FreeInstance | Reset => ANY,
-            SetupExperiment | EnterInitializationMode => INST,
-            ExitInitializationMode => INIT,
-            Terminate => DONE | FAIL,
-            GetReal | GetInteger | GetBoolean | GetString => INIT | DONE | FAIL | TERM | ERR,
-            SetReal | SetInteger | SetBoolean | SetString => INST | INIT | DONE,
-            GetFMUstate | SetFMUstate | FreeFMUstate => ANY,
-            SerializedFMUstateSize | SerializeFMUstate | DeSerializeFMUstate => ANY,
-            GetDirectionalDerivative => INIT | DONE | FAIL | TERM | ERR,
-            SetRealInputDerivatives => INST | INIT | DONE,
-            GetRealOutputDerivatives => DONE | FAIL | TERM | ERR,
-            DoStep => DONE,
-            CancelStep => 0,
-            GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => {
-                DONE | FAIL | TERM
-            }
-        }
-    }
-
-    /// The C name, e.g. `fmi2DoStep`.
-    pub fn name(self) -> String {
-        format!("fmi2{self:?}")
-    }
-
-    /// Whether the function may be called in `state`.
-    pub fn allowed_in(self, state: FmiState) -> bool {
-        self.mask() & state.bit() != 0
+    /// Whether a solve may run in this state (the outputs are defined).
+    pub(crate) fn can_solve(self) -> bool {
+        matches!(
+            self,
+            FmiState::InitializationMode
+                | FmiState::StepMode
+                | FmiState::EventMode
+                | FmiState::ContinuousTimeMode
+        )
     }
 }
 
-/// Whether `var` may be set in `state` (footnotes of the standard's table):
-/// instantiated: parameters and inputs (everything with a start value);
-/// initialization mode: the same; step mode: inputs and tunable parameters.
-/// Outputs never.
-pub fn settable(var: &Variable, state: FmiState) -> bool {
+/// Mask bits, for the tables of the exported functions.
+pub(crate) mod mask {
+    use super::FmiState as S;
+    /// Instantiated.
+    pub(crate) const INST: u16 = S::Instantiated.bit();
+    /// Initialization mode.
+    pub(crate) const INIT: u16 = S::InitializationMode.bit();
+    /// Step mode (Co-Simulation).
+    pub(crate) const STEP: u16 = S::StepMode.bit();
+    /// Step failed (Co-Simulation).
+    pub(crate) const FAIL: u16 = S::StepFailed.bit();
+    /// Event mode (Model Exchange).
+    pub(crate) const EVENT: u16 = S::EventMode.bit();
+    /// Continuous-time mode (Model Exchange).
+    pub(crate) const CONT: u16 = S::ContinuousTimeMode.bit();
+    /// Terminated.
+    pub(crate) const TERM: u16 = S::Terminated.bit();
+    /// Error.
+    pub(crate) const ERR: u16 = S::Error.bit();
+    /// Every state.
+    pub(crate) const ANY: u16 = INST | INIT | STEP | FAIL | EVENT | CONT | TERM | ERR;
+    /// Where outputs may be read.
+    pub(crate) const READ: u16 = INIT | STEP | FAIL | EVENT | CONT | TERM | ERR;
+    /// Where something may be set (then [`super::settable`] decides per variable).
+    pub(crate) const WRITE: u16 = INST | INIT | STEP | EVENT | CONT;
+    /// Never allowed.
+    pub(crate) const NONE: u16 = 0;
+}
+
+/// Whether `var` may be set in `state` (the standards' tables): before and
+/// during initialization every parameter and input; in step and event mode
+/// inputs and tunable parameters; in continuous-time mode continuous
+/// inputs. Outputs never.
+pub(crate) fn settable(var: &Var, state: FmiState) -> bool {
+    use FmiState as S;
     match (var.causality, state) {
-        (Causality::Output, _) => false,
-        (_, FmiState::Instantiated | FmiState::InitializationMode) => true,
-        (Causality::Input, FmiState::StepComplete) => true,
-        (Causality::Parameter, FmiState::StepComplete) => var.variability == Variability::Tunable,
+        (Causality::Output | Causality::Independent, _) => false,
+        (_, S::Instantiated | S::InitializationMode) => true,
+        (Causality::Input, S::StepMode | S::EventMode) => true,
+        (Causality::Parameter, S::StepMode | S::EventMode) => {
+            var.variability == Variability::Tunable
+        }
+        (Causality::Input, S::ContinuousTimeMode) => var.ty == VarType::Real,
         _ => false,
     }
 }

@@ -1,33 +1,34 @@
 //! The ONE place where errors of the core ([`SolveError`], [`ParamError`])
-//! and of the FMI layer ([`FmiError`]) become an `fmi2Status`.
+//! and of the FMI layer ([`FmiError`]) become a status ([`Level`], the
+//! same codes for `fmi2Status` and `fmi3Status`).
 //!
 //! - bad arguments, bad call order, bad parameters, non-finite inputs:
-//!   `fmi2Error`;
-//! - a solve that does not converge (or has no initial guess):
-//!   `fmi2Discard` from `fmi2DoStep`, `fmi2Warning` from a read that
-//!   triggered the solve or with `continue_on_failure`; outputs keep the last
-//!   converged values. Without any converged solution yet it is `fmi2Error`.
+//!   error;
+//! - a solve that does not converge (or has no initial guess): discard
+//!   from a step, warning from a read that triggered the solve or with
+//!   `continue_on_failure`; outputs keep the last converged values. Without
+//!   any converged solution yet it is an error.
 
 use thiserror::Error;
 
-use super::ffi_types::fmi2Status;
+use super::logging::Level;
 use crate::model::ParamError;
 use crate::solver::SolveError;
 
 /// How a call that did not fail ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Outcome {
-    /// `fmi2OK`.
+pub(crate) enum Outcome {
+    /// OK.
     Ok,
-    /// `fmi2Warning` (logged where it arose).
+    /// Warning (logged where it arose).
     Warning,
-    /// `fmi2Discard` (logged where it arose).
+    /// Discard (logged where it arose).
     Discard,
 }
 
-/// Why a call failed (`fmi2Error`).
+/// Why a call failed (error status).
 #[derive(Debug, Clone, PartialEq, Error)]
-pub enum FmiError {
+pub(crate) enum FmiError {
     /// The function may not be called in the current state.
     #[error("illegal call in state {state}")]
     IllegalCall {
@@ -85,33 +86,33 @@ pub enum FmiError {
 }
 
 /// Result of every instance operation behind an exported function.
-pub type FmiResult = Result<Outcome, FmiError>;
+pub(crate) type FmiResult = Result<Outcome, FmiError>;
 
-/// The `fmi2Status` of a result.
-pub fn to_status(r: &FmiResult) -> fmi2Status {
+/// The status of a result.
+pub(crate) fn level(r: &FmiResult) -> Level {
     match r {
-        Ok(Outcome::Ok) => fmi2Status::fmi2OK,
-        Ok(Outcome::Warning) => fmi2Status::fmi2Warning,
-        Ok(Outcome::Discard) => fmi2Status::fmi2Discard,
-        Err(_) => fmi2Status::fmi2Error,
+        Ok(Outcome::Ok) => Level::Ok,
+        Ok(Outcome::Warning) => Level::Warning,
+        Ok(Outcome::Discard) => Level::Discard,
+        Err(_) => Level::Error,
     }
 }
 
 /// Which call triggered a solve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SolveContext {
-    /// `fmi2DoStep`; with `continue_on_failure` a failure only warns.
+pub(crate) enum SolveContext {
+    /// A step; with `continue_on_failure` a failure only warns.
     DoStep {
         /// The `continue_on_failure` parameter.
         continue_on_failure: bool,
     },
-    /// A `fmi2Get*` (or directional derivative) after inputs changed.
+    /// A getter (or a derivative) after inputs changed.
     Read,
 }
 
 /// Whether a solve error is a failure to converge (a physical limit: the
 /// pose is unreachable, the load beyond buckling) rather than bad data.
-pub fn is_convergence_failure(e: &SolveError) -> bool {
+pub(crate) fn is_convergence_failure(e: &SolveError) -> bool {
     matches!(
         e,
         SolveError::NotConverged { .. }
@@ -121,7 +122,7 @@ pub fn is_convergence_failure(e: &SolveError) -> bool {
 }
 
 /// Outcome of a failed solve in `ctx`, when last converged outputs exist.
-pub fn solve_failure(ctx: SolveContext, e: &SolveError) -> FmiResult {
+pub(crate) fn solve_failure(ctx: SolveContext, e: &SolveError) -> FmiResult {
     if !is_convergence_failure(e) {
         return Err(FmiError::Solve(*e));
     }

@@ -1,22 +1,34 @@
-//! `fmi2DoStep` and the `fmi2Get*Status` queries of an instance.
+//! Time and modes of an instance: the Co-Simulation step (FMI 2.0 and 3.0),
+//! the FMI 2.0 `fmi2Get*Status` queries, and the Model Exchange mode
+//! changes, time and (empty) continuous states and event indicators.
 
-use super::ffi_types::{fmi2Status, fmi2StatusKind};
-use super::instance::Instance;
-use super::logging::Category;
+use super::fmi2::types::fmi2StatusKind;
+use super::instance::{Instance, Interface};
+use super::logging::{Category, Level};
 use super::state::FmiState;
 use super::status::{self, FmiError, FmiResult, Outcome, SolveContext};
 use crate::solver::SolveError;
 
 /// Relative tolerance on `currentCommunicationPoint` and the stop time.
-pub const TIME_RTOL: f64 = 1e-9;
+pub(crate) const TIME_RTOL: f64 = 1e-9;
+
+/// What the event handling of Model Exchange reports: nothing ever happens
+/// (no states, no event indicators, no time events).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) struct EventReport {
+    /// Another event iteration is needed (never).
+    pub(crate) discrete_states_need_update: bool,
+    /// The FMU asks to end the simulation.
+    pub(crate) terminate_simulation: bool,
+}
 
 impl Instance {
-    /// `fmi2DoStep(t, h)`: `t` must equal the FMU time (relative tolerance
+    /// A Co-Simulation step `(t, h)` (`fmi2DoStep`, `fmi3DoStep`): `t` must equal the FMU time (relative tolerance
     /// [`TIME_RTOL`]), `h > 0`, `t + h` not past the stop time. Solves if
     /// inputs changed; on failure `fmi2Discard` (state stepFailed,
     /// `fmi2Terminated` true, time stays `t`) or, with `continue_on_failure`,
     /// `fmi2Warning` holding the last converged outputs.
-    pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
+    pub(crate) fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
         let now = self.data.time;
         if !t.is_finite() || !h.is_finite() || h <= 0.0 {
             return Err(FmiError::Invalid(format!(
@@ -62,13 +74,16 @@ impl Instance {
             self.log_failure(outcome, &e);
         }
         if outcome == Outcome::Discard {
-            self.data.state = FmiState::StepFailed;
+            // FMI 2.0 has a state stepFailed; FMI 3.0 stays in step mode.
+            if self.interface == Interface::Fmi2Cs {
+                self.data.state = FmiState::StepFailed;
+            }
             self.data.terminated = true;
             self.data.last_successful_time = t;
             self.log.log(
-                fmi2Status::fmi2Discard,
+                Level::Discard,
                 Category::StatusDiscard,
-                &format!("fmi2DoStep discarded at t = {t}; fmi2Terminated = true"),
+                &format!("step discarded at t = {t}; the simulation should terminate"),
             );
         } else {
             self.data.time = end;
@@ -78,13 +93,13 @@ impl Instance {
     }
 
     /// `fmi2GetStatus`: no asynchronous steps, so every kind is unsupported.
-    pub fn status_kind(&self, kind: Option<fmi2StatusKind>) -> FmiResult {
+    pub(crate) fn status_kind(&self, kind: Option<fmi2StatusKind>) -> FmiResult {
         self.unsupported_kind("fmi2GetStatus", kind)
     }
 
     fn unsupported_kind(&self, f: &str, kind: Option<fmi2StatusKind>) -> FmiResult {
         self.log.log(
-            fmi2Status::fmi2Discard,
+            Level::Discard,
             Category::StatusDiscard,
             &format!("{f}: status kind {kind:?} is not provided"),
         );
@@ -92,7 +107,7 @@ impl Instance {
     }
 
     /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` (s).
-    pub fn real_status(&self, kind: Option<fmi2StatusKind>, value: &mut f64) -> FmiResult {
+    pub(crate) fn real_status(&self, kind: Option<fmi2StatusKind>, value: &mut f64) -> FmiResult {
         match kind {
             Some(fmi2StatusKind::fmi2LastSuccessfulTime) => {
                 *value = self.data.last_successful_time;
@@ -103,12 +118,16 @@ impl Instance {
     }
 
     /// `fmi2GetIntegerStatus`: no kind is provided.
-    pub fn integer_status(&self, kind: Option<fmi2StatusKind>) -> FmiResult {
+    pub(crate) fn integer_status(&self, kind: Option<fmi2StatusKind>) -> FmiResult {
         self.unsupported_kind("fmi2GetIntegerStatus", kind)
     }
 
     /// `fmi2GetBooleanStatus`: `fmi2Terminated`.
-    pub fn boolean_status(&self, kind: Option<fmi2StatusKind>, value: &mut i32) -> FmiResult {
+    pub(crate) fn boolean_status(
+        &self,
+        kind: Option<fmi2StatusKind>,
+        value: &mut i32,
+    ) -> FmiResult {
         match kind {
             Some(fmi2StatusKind::fmi2Terminated) => {
                 *value = i32::from(self.data.terminated);
@@ -119,7 +138,56 @@ impl Instance {
     }
 
     /// `fmi2GetStringStatus`: no kind is provided.
-    pub fn string_status(&self, kind: Option<fmi2StatusKind>) -> FmiResult {
+    pub(crate) fn string_status(&self, kind: Option<fmi2StatusKind>) -> FmiResult {
         self.unsupported_kind("fmi2GetStringStatus", kind)
+    }
+
+    /// Model Exchange: enter event mode.
+    pub(crate) fn enter_event_mode(&mut self) -> FmiResult {
+        self.data.state = FmiState::EventMode;
+        Ok(Outcome::Ok)
+    }
+
+    /// Model Exchange: one event iteration; there are no discrete states,
+    /// so nothing changes and no further iteration is needed.
+    pub(crate) fn new_discrete_states(&mut self, report: &mut EventReport) -> FmiResult {
+        *report = EventReport {
+            discrete_states_need_update: false,
+            terminate_simulation: self.data.terminated,
+        };
+        Ok(Outcome::Ok)
+    }
+
+    /// Model Exchange: enter continuous-time mode.
+    pub(crate) fn enter_continuous_time_mode(&mut self) -> FmiResult {
+        self.data.state = FmiState::ContinuousTimeMode;
+        Ok(Outcome::Ok)
+    }
+
+    /// Model Exchange: an integrator step ended; no event is ever needed.
+    /// Returns (enterEventMode, terminateSimulation).
+    pub(crate) fn completed_integrator_step(&mut self) -> Result<(bool, bool), FmiError> {
+        self.data.last_successful_time = self.data.time;
+        Ok((false, self.data.terminated))
+    }
+
+    /// Model Exchange: the independent variable time, s (finite).
+    pub(crate) fn set_time(&mut self, t: f64) -> FmiResult {
+        if !t.is_finite() {
+            return Err(FmiError::Invalid(format!("time = {t} is not finite")));
+        }
+        self.data.time = t;
+        Ok(Outcome::Ok)
+    }
+
+    /// Model Exchange: the model has no continuous states and no event
+    /// indicators, so every such array must be empty.
+    pub(crate) fn no_states(&self, n: usize, what: &str) -> FmiResult {
+        if n == 0 {
+            return Ok(Outcome::Ok);
+        }
+        Err(FmiError::Invalid(format!(
+            "{what}: n = {n}, the model has 0 continuous states and 0 event indicators"
+        )))
     }
 }

@@ -198,11 +198,13 @@ int main(int argc, char **argv) {
     const fmi2CallbackFunctions cb_fwd = {logger, NULL, NULL, NULL, &log_fwd};
     const char *res = argv[5];
 
-    /* An unknown GUID and ModelExchange are refused (NULL). */
+    /* An unknown GUID is refused (NULL); Model Exchange is provided too. */
     CHECK(inv.Instantiate("bad", fmi2CoSimulation, "{not-a-guid}", res, &cb_inv, fmi2False,
                           fmi2False) == NULL, "unknown GUID accepted");
-    CHECK(inv.Instantiate("me", fmi2ModelExchange, argv[2], res, &cb_inv, fmi2False,
-                          fmi2False) == NULL, "ModelExchange accepted");
+    fmi2Component me = inv.Instantiate("me", fmi2ModelExchange, argv[2], res, &cb_inv, fmi2False,
+                                       fmi2False);
+    CHECK(me != NULL, "ModelExchange refused");
+    if (me != NULL) inv.FreeInstance(me);
 
     fmi2Component ci = inv.Instantiate("inverse", fmi2CoSimulation, argv[2], res, &cb_inv,
                                        fmi2False, fmi2False);

@@ -224,8 +224,9 @@ static void life(const char *guid, const char *other_guid, char model) {
     CHECK(F.deserialize(c, "garbage", 7, &(fmi2FMUstate){NULL}) == fmi2Error, "garbage blob");
     CHECK(logged_errors >= before + 12, "every refusal logged (%d)", logged_errors - before);
     CHECK(make(other_guid[0] ? "{bad-guid}" : "", "x") == NULL, "wrong GUID refused");
-    CHECK(F.instantiate("me", fmi2ModelExchange, guid, NULL, &callbacks, 0, 0) == NULL,
-          "ModelExchange refused");
+    fmi2Component me = F.instantiate("me", fmi2ModelExchange, guid, NULL, &callbacks, 0, 0);
+    CHECK(me != NULL, "ModelExchange accepted");
+    if (me != NULL) F.free_instance(me);
 
     /* FMU state round trip: save, move on, restore, the same step again */
     fmi2FMUstate st = NULL;

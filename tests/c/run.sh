@@ -3,7 +3,10 @@
 # -Wall -Wextra -Werror against the FMI 2.0 headers that ship with fmpy:
 #   cosim_dlopen  dlopen of the unpacked FMUs' binaries/linux64/<id>.so,
 #                 full co-simulation life cycle of PcrInverse + PcrForward;
-#   link_direct   linked with -lpcr_fmu (target/release/libpcr_fmu.so).
+#   link_direct   linked with -lpcr_fmu (target/release/libpcr_fmu.so);
+#   cosim3_dlopen dlopen of the FMI 3.0 FMUs' binaries (target/fmu/fmi3/),
+#                 against the FMI 3.0 headers of fmpy: arrays, helix round
+#                 trip, adjoint vs directional derivative, serialized state.
 # Both also run under valgrind memcheck when valgrind is installed.
 # Builds the FMUs (scripts/build_fmus.sh) if they are missing or stale.
 # Usage: tests/c/run.sh        Last line: "C: N passed, M failed".
@@ -11,7 +14,8 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 root="$(pwd)"
 
-fmus=(target/fmu/PcrInverse.fmu target/fmu/PcrForward.fmu target/release/libpcr_fmu.so)
+fmus=(target/fmu/PcrInverse.fmu target/fmu/PcrForward.fmu target/fmu/fmi3/PcrInverse.fmu
+  target/fmu/fmi3/PcrForward.fmu target/release/libpcr_fmu.so)
 stale=0
 for f in "${fmus[@]}"; do
   if [ ! -f "$f" ] || [ -n "$(find src modelDescription Cargo.toml Cargo.lock -newer "$f" -print -quit)" ]; then
@@ -30,14 +34,18 @@ trap 'rm -rf "$tmp"' EXIT
 for m in PcrInverse PcrForward; do
   "$PY" -c 'import sys, zipfile; zipfile.ZipFile(sys.argv[1]).extractall(sys.argv[2])' \
     "target/fmu/$m.fmu" "$tmp/$m"
+  "$PY" -c 'import sys, zipfile; zipfile.ZipFile(sys.argv[1]).extractall(sys.argv[2])' \
+    "target/fmu/fmi3/$m.fmu" "$tmp/fmi3/$m"
 done
 guid() { sed -n 's/.*guid="\({[^"]*}\)".*/\1/p' "$tmp/$1/modelDescription.xml" | head -n 1; }
+token() { sed -n 's/.*instantiationToken="\({[^"]*}\)".*/\1/p' "$tmp/fmi3/$1/modelDescription.xml" | head -n 1; }
 inv_guid="$(guid PcrInverse)"
 fwd_guid="$(guid PcrForward)"
 resources="file://$tmp/PcrInverse/resources"
 
 cflags=(-std=c11 -O1 -g -Wall -Wextra -Werror -I"$inc")
 gcc "${cflags[@]}" tests/c/cosim_dlopen.c -o "$tmp/cosim_dlopen" -ldl -lm
+gcc "${cflags[@]}" tests/c/cosim3_dlopen.c -o "$tmp/cosim3_dlopen" -ldl -lm
 gcc "${cflags[@]}" tests/c/link_direct.c -o "$tmp/link_direct" \
   -L"$root/target/release" -lpcr_fmu -Wl,-rpath,"$root/target/release" -lm
 
@@ -59,12 +67,16 @@ dlopen_args=("$tmp/PcrInverse/binaries/linux64/PcrInverse.so" "$inv_guid"
 run cosim_dlopen "$tmp/cosim_dlopen" "${dlopen_args[@]}"
 run "cosim_dlopen --dlclose" "$tmp/cosim_dlopen" "${dlopen_args[@]}" --dlclose
 run link_direct "$tmp/link_direct" "$inv_guid" "$fwd_guid"
+cosim3_args=("$tmp/fmi3/PcrInverse/binaries/x86_64-linux/PcrInverse.so" "$(token PcrInverse)"
+  "$tmp/fmi3/PcrForward/binaries/x86_64-linux/PcrForward.so" "$(token PcrForward)")
+run cosim3_dlopen "$tmp/cosim3_dlopen" "${cosim3_args[@]}"
 
 if command -v valgrind >/dev/null; then
   vg=(valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite)
   run "cosim_dlopen (valgrind)" "${vg[@]}" "$tmp/cosim_dlopen" "${dlopen_args[@]}"
   run "link_direct (valgrind)" "${vg[@]}" "$tmp/link_direct" "$inv_guid" "$fwd_guid"
-  # Unloading must not leak either (the library is linked -z nodelete).
+  run "cosim3_dlopen (valgrind)" "${vg[@]}" "$tmp/cosim3_dlopen" "${cosim3_args[@]}"
+  # Unloading must not leak either (the library keeps no process-wide cache).
   run "cosim_dlopen --dlclose (valgrind)" "${vg[@]}" "$tmp/cosim_dlopen" "${dlopen_args[@]}" --dlclose
 else
   echo "valgrind not found: memcheck runs skipped"

@@ -7,15 +7,14 @@
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
 
-use pcr_fmu::fmi::api_cosim::*;
-use pcr_fmu::fmi::api_lifecycle::*;
-use pcr_fmu::fmi::api_values::*;
-use pcr_fmu::fmi::ffi_types::*;
-use pcr_fmu::fmi::model_description::guid;
-use pcr_fmu::fmi::variables::{table, Model, VarType};
+use pcr_fmu::fmi::fmi2::common::*;
+use pcr_fmu::fmi::fmi2::cs::*;
+use pcr_fmu::fmi::fmi2::types::*;
+use pcr_fmu::fmi::table::{Causality, VarType};
+use pcr_fmu::fmi::{guid, Model};
 
 #[allow(unused_imports)]
-pub use pcr_fmu::fmi::ffi_types::fmi2Status::{
+pub use pcr_fmu::fmi::fmi2::types::fmi2Status::{
     fmi2Discard as DISCARD, fmi2Error as ERROR, fmi2OK as OK, fmi2Warning as WARNING,
 };
 
@@ -78,6 +77,15 @@ pub fn logger() -> fmi2CallbackLogger {
     Some(unsafe { std::mem::transmute::<Fixed, Variadic>(f) })
 }
 
+/// FMI 2.0 value reference of the scalar `name` (e.g. `f_leg[2,3]`) of
+/// `model` (panics if absent).
+pub fn vr_of(model: Model, name: &str) -> u32 {
+    let (v, k) = model
+        .fmi2_scalar(name)
+        .unwrap_or_else(|| panic!("no variable {name}"));
+    v.vr + k as u32
+}
+
 /// An instance owned by a test; freed on drop.
 pub struct Fmu {
     pub c: fmi2Component,
@@ -127,10 +135,7 @@ impl Fmu {
 
     /// Value reference of `name` (panics if absent).
     pub fn vr(&self, name: &str) -> u32 {
-        table(self.model)
-            .by_name(name)
-            .unwrap_or_else(|| panic!("no variable {name}"))
-            .vr
+        vr_of(self.model, name)
     }
 
     /// Value references of `names`.
@@ -140,13 +145,10 @@ impl Fmu {
 
     /// Value references of all Real outputs, in table order.
     pub fn real_outputs(&self) -> Vec<u32> {
-        table(self.model)
-            .vars
-            .iter()
-            .filter(|v| {
-                v.ty == VarType::Real && v.causality == pcr_fmu::fmi::variables::Causality::Output
-            })
-            .map(|v| v.vr)
+        self.model
+            .fmi2_scalars()
+            .filter(|(v, _)| v.ty == VarType::Real && v.causality == Causality::Output)
+            .map(|(v, k)| v.vr + k as u32)
             .collect()
     }
 

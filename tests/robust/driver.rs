@@ -485,6 +485,7 @@ fn categories(model: Model) -> &'static [String] {
     CATS.get_or_init(|| {
         let path = super::md::root()
             .join("modelDescription")
+            .join("fmi2")
             .join(format!("{}.xml", model.id()));
         let text = std::fs::read_to_string(path).expect("model description");
         text.split("<Category")
@@ -834,6 +835,16 @@ impl World {
             self.fail("a panic happened inside fmi2Instantiate".into());
         }
         let log = sink.take();
+        if guid_kind <= 2 && ty == abi::MODEL_EXCHANGE {
+            // Model Exchange is provided too; this driver models the
+            // Co-Simulation state machine, so it frees the instance again.
+            if c.is_null() {
+                self.fail("fmi2Instantiate refused Model Exchange with a valid GUID".into());
+            }
+            // SAFETY: `c` came from fmi2Instantiate and is freed once.
+            unsafe { abi::fmi2FreeInstance(c) };
+            return;
+        }
         let valid = guid_kind <= 2 && ty == abi::CO_SIMULATION;
         if !valid {
             if !c.is_null() {

@@ -1,4 +1,4 @@
-//! The committed model descriptions (`modelDescription/<Model>.xml`), read
+//! The committed FMI 2.0 model descriptions (`modelDescription/fmi2/<Model>.xml`), read
 //! as an importer reads them: the GUID and the scalar variables.
 
 use std::path::PathBuf;
@@ -101,6 +101,7 @@ impl Md {
     fn load(model: Model) -> Md {
         let path = root()
             .join("modelDescription")
+            .join("fmi2")
             .join(format!("{}.xml", model.id()));
         let text = std::fs::read_to_string(&path)
             .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));

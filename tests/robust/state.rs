@@ -6,7 +6,7 @@
 //! C harness, `tests/c/robust_harness.c`).
 //!
 //! The blob layout is the one documented in `src/fmi/fmu_state.rs`: magic
-//! `PCRFMUST`, version u32, GUID (u16 length + bytes), payload length u32,
+//! `PCRFMUST`, version u32, interface u8, GUID (u16 length + bytes), payload length u32,
 //! records `name length u8, name, tag, value`, CRC-32 of all before it.
 
 use crate::abi;
@@ -34,8 +34,8 @@ fn fix_crc(b: &mut [u8]) {
 
 /// Offset of the value of record `name` in the blob, and its tag.
 fn record(b: &[u8], name: &str) -> (usize, u8) {
-    let glen = u16::from_le_bytes([b[12], b[13]]) as usize;
-    let mut at = 14 + glen + 4;
+    let glen = u16::from_le_bytes([b[13], b[14]]) as usize;
+    let mut at = 15 + glen + 4;
     let end = b.len() - 4;
     while at < end {
         let n = b[at] as usize;
@@ -49,6 +49,7 @@ fn record(b: &[u8], name: &str) -> (usize, u8) {
             b'f' | b'i' => 8,
             b'b' => 1,
             b'a' => 2 + 8 * u16::from_le_bytes([b[v], b[v + 1]]) as usize,
+            b's' => 4 + u32::from_le_bytes([b[v], b[v + 1], b[v + 2], b[v + 3]]) as usize,
             t => panic!("unknown tag {t}"),
         };
     }
@@ -77,7 +78,7 @@ fn blobs_of_the_other_model_and_another_version_are_refused() {
         );
         assert!(msgs.iter().any(|m| m.contains("GUID")), "{msgs:?}");
         let (_, mut blob) = moved(model, 5);
-        for v in [0u32, 2, 7, u32::MAX] {
+        for v in [0u32, 1, 7, u32::MAX] {
             blob[8..12].copy_from_slice(&v.to_le_bytes());
             fix_crc(&mut blob);
             let msgs = refused(&mut f, &blob, &format!("{model:?} version {v}"));
@@ -139,21 +140,22 @@ fn forged_blobs_with_a_valid_checksum_are_refused_or_well_defined() {
         fix_crc(&mut b);
         refused(&mut f, &b, "state index 99");
         // an array record of the wrong length: change the u16 length
-        let (at, tag) = record(&blob, "inputs");
+        let (at, tag) = record(&blob, "F");
         assert_eq!(tag, b'a');
         let mut b = blob.clone();
         b[at] = b[at].wrapping_sub(1);
         fix_crc(&mut b);
-        refused(&mut f, &b, "inputs array one short");
+        refused(&mut f, &b, "F array one short");
         // a record type tag that does not exist
         let mut b = blob.clone();
         b[at - 1] = b'z';
         fix_crc(&mut b);
         refused(&mut f, &b, "unknown record tag");
         // an invalid parameter inside a blob whose solver is to be rebuilt
-        let (at, _) = record(&blob, "nu");
+        let (at, tag) = record(&blob, "nu");
+        assert_eq!(tag, b'a');
         let mut b = blob.clone();
-        b[at..at + 8].copy_from_slice(&0.7f64.to_le_bytes());
+        b[at + 2..at + 10].copy_from_slice(&0.7f64.to_le_bytes());
         fix_crc(&mut b);
         let msgs = refused(&mut f, &b, "nu = 0.7 inside the blob");
         assert!(msgs.iter().any(|m| m.contains("nu")), "{msgs:?}");

@@ -1,14 +1,11 @@
-//! Writing the `.fmu` archives (zip): `modelDescription.xml`,
-//! `binaries/linux64/<modelIdentifier>.so`, `documentation/index.html`,
-//! `licenses/LICENSE.txt`. Used by the `pcr-package` binary.
+//! What the archives carry beside the binary: `documentation/index.html`
+//! (the model, conventions and every variable) and the licence.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use pcr_fmu::fmi::table::{Var, VarType};
+use pcr_fmu::fmi::Model;
 
-use zip::write::SimpleFileOptions;
-
-use super::model_description::{guid, xml};
-use super::variables::{table, Causality, Model, Start, VarType};
+use crate::xml::{causality, description_of, escape, starts};
+use crate::Version;
 
 /// The MIT license shipped in every FMU.
 pub const LICENSE: &str = "MIT License
@@ -34,45 +31,47 @@ OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN THE
 SOFTWARE.
 ";
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-fn start_text(s: &Option<Start>) -> String {
-    match s {
-        None => String::new(),
-        Some(Start::Real(v)) => super::model_description::format_real(*v),
-        Some(Start::Integer(v)) => v.to_string(),
-        Some(Start::Boolean(v)) => v.to_string(),
-    }
-}
-
 /// `documentation/index.html` of `model`: what it is, the two problems,
 /// conventions, and every variable with unit, start value and meaning.
-pub fn documentation(model: Model) -> String {
+pub fn documentation(model: Model, version: Version, token: &str) -> String {
+    // FMI 2.0: one row per scalar (`f_leg[2,3]`); FMI 3.0: one per variable.
+    let entries: Vec<(&Var, Option<usize>)> = match version {
+        Version::Fmi2 => model.fmi2_scalars().map(|(v, k)| (v, Some(k))).collect(),
+        Version::Fmi3 => model.vars().iter().map(|v| (v, None)).collect(),
+    };
     let mut rows = String::new();
-    for v in &table(model).vars {
-        let causality = match v.causality {
-            Causality::Parameter => "parameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
+    for (v, k) in entries {
+        let ty = match (version, v.ty) {
+            (Version::Fmi2, VarType::Real) => "Real",
+            (Version::Fmi2, VarType::Integer) => "Integer",
+            (_, VarType::Boolean) => "Boolean",
+            (Version::Fmi3, VarType::Real) => "Float64",
+            (Version::Fmi3, VarType::Integer) => "Int32",
         };
-        let ty = match v.ty {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
+        let starts = starts(model, v);
+        let (name, vr, start) = match k {
+            Some(k) => (
+                v.element_name(k),
+                v.vr + k as u32,
+                starts.map(|xs| xs[k].clone()),
+            ),
+            None => {
+                let dims: Vec<String> = v.dims.iter().map(|d| d.to_string()).collect();
+                let name = match v.dims {
+                    [] => v.name.to_string(),
+                    _ => format!("{} [{}]", v.name, dims.join(" x ")),
+                };
+                (name, v.vr, starts.map(|xs| xs.join(" ")))
+            }
         };
         rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{causality}</td><td>{ty}</td>\
+            "<tr><td><code>{}</code></td><td>{vr}</td><td>{}</td><td>{ty}</td>\
              <td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            escape(&v.name),
-            v.vr,
+            escape(&name),
+            causality(v.causality),
             escape(v.unit.unwrap_or("")),
-            start_text(&v.start),
-            escape(&v.description)
+            start.unwrap_or_default(),
+            escape(&description_of(v, k))
         ));
     }
     let id = model.identifier();
@@ -83,7 +82,7 @@ pub fn documentation(model: Model) -> String {
 </head><body>
 <h1>{id}</h1>
 <p>{desc}.</p>
-<p>FMI 2.0 Co-Simulation, GUID <code>{guid}</code>, built by pcr-fmu {version}.</p>
+<p>{interfaces}, {token_name} <code>{token}</code>, built by pcr-fmu {version}.</p>
 <h2>The model</h2>
 <p>A 6-RUS parallel continuum robot (PACOMA): six motors on a base triangle turn rigid
 cranks; each crank carries a pre-curved Cosserat rod through a universal joint; the rods
@@ -100,7 +99,7 @@ converged solution, with continuation when a step is too large.</p>
 </ul>
 <h2>Conventions</h2>
 <ul>
-<li>SI units (m, N, N.m, kg, Pa, rad). World frame with z up; gravity <code>gravity[1..3]</code>,
+<li>SI units (m, N, N.m, kg, Pa, rad). World frame with z up; gravity <code>gravity</code>,
 default (0, 0, -9.81) m/s<sup>2</sup>. All vectors in the world frame.</li>
 <li>Orientation <code>R_e = Rz(yaw) Ry(pitch) Rx(roll)</code>, <code>rpy = (roll, pitch, yaw)</code>
 (ZYX, about fixed axes); <code>quat = (w, x, y, z)</code> with w &ge; 0.</li>
@@ -108,59 +107,31 @@ default (0, 0, -9.81) m/s<sup>2</sup>. All vectors in the world frame.</li>
 leg i on the platform; <code>tau[i]</code> the torque motor i applies about its axis.</li>
 <li>Motor limits -20&deg; &le; q &le; 90&deg; (outside: a warning, the solve still runs).</li>
 <li>Quasi-static: outputs are an algebraic function of the inputs (direct feedthrough);
-outputs read after setting inputs reflect them; <code>fmi2DoStep</code> advances time.</li>
+outputs read after setting inputs reflect them; a Co-Simulation step advances time; in Model Exchange the importer sets the time.</li>
 <li>A solve that fails (unreachable pose, load beyond buckling) keeps the last converged
-outputs, sets <code>converged = false</code> and makes <code>fmi2DoStep</code> return
-fmi2Discard with <code>fmi2Terminated</code> = true (or fmi2Warning and go on if
-<code>continue_on_failure</code> is true).</li>
-<li>Directional derivatives are exact (implicit function theorem); for PcrForward,
+outputs, sets <code>converged = false</code> and makes a step return discard (and ask to
+terminate), or a warning if <code>continue_on_failure</code> is true; a read that solves
+returns a warning.</li>
+<li>Directional (and in FMI 3.0 adjoint) derivatives are exact (implicit function theorem); for PcrForward,
 &part;p/&part;F and &part;rpy/&part;M give the platform compliance.</li>
 <li><code>legacy_bcs = true</code> switches to the boundary conditions of the authors' scripts.</li>
 </ul>
 <h2>Variables</h2>
+<p>FMI 2.0 names array elements <code>name[i,j]</code> (1-based) with value references <code>vr, vr+1, ...</code> in row-major order; FMI 3.0 has each array as one variable with value reference <code>vr</code>.</p>
 <table><tr><th>name</th><th>value ref.</th><th>causality</th><th>type</th><th>unit</th><th>start</th><th>meaning</th></tr>
 {rows}</table>
 </body></html>
 "#,
         desc = escape(model.description()),
-        guid = guid(model),
+        interfaces = match version {
+            Version::Fmi2 => "FMI 2.0 Co-Simulation and Model Exchange (zero continuous states, zero event indicators)",
+            Version::Fmi3 => "FMI 3.0 Co-Simulation (arrays with Dimension, row-major; adjoint derivatives)",
+        },
+        token_name = match version {
+            Version::Fmi2 => "GUID",
+            Version::Fmi3 => "instantiation token",
+        },
+        token = escape(token),
         version = env!("CARGO_PKG_VERSION"),
     )
-}
-
-/// Write `<out_dir>/<modelIdentifier>.fmu` with the shared library `so`
-/// (the bytes of `libpcr_fmu.so`). Returns the path written.
-pub fn write_fmu(model: Model, so: &[u8], out_dir: &Path) -> std::io::Result<PathBuf> {
-    std::fs::create_dir_all(out_dir)?;
-    let id = model.identifier();
-    let path = out_dir.join(format!("{id}.fmu"));
-    let file = std::fs::File::create(&path)?;
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .unix_permissions(0o644);
-    let doc = documentation(model);
-    let entries: [(String, &[u8]); 4] = [
-        ("modelDescription.xml".into(), xml(model).as_bytes()),
-        (format!("binaries/linux64/{id}.so"), so),
-        ("documentation/index.html".into(), doc.as_bytes()),
-        ("licenses/LICENSE.txt".into(), LICENSE.as_bytes()),
-    ];
-    for (name, bytes) in entries {
-        let o = if name.ends_with(".so") {
-            opts.unix_permissions(0o755)
-        } else {
-            opts
-        };
-        zip.start_file(name, o).map_err(std::io::Error::other)?;
-        zip.write_all(bytes)?;
-    }
-    zip.finish().map_err(std::io::Error::other)?;
-    Ok(path)
-}
-
-/// Path of the committed model description of `model` under `root`.
-pub fn committed_description(root: &Path, model: Model) -> PathBuf {
-    root.join("modelDescription")
-        .join(format!("{}.xml", model.identifier()))
 }

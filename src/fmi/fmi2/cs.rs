@@ -1,10 +1,20 @@
-//! Exported Co-Simulation stepping and status functions.
+//! Exported FMI 2.0 Co-Simulation functions: the step, its status queries,
+//! and the (refused) input and output derivatives.
 
 use std::ffi::c_int;
 
-use super::api_common::{out, shell};
-use super::ffi_types::*;
-use super::state::Function;
+use super::shell;
+use super::types::*;
+use crate::fmi::shell::{out, slice, slice_mut};
+use crate::fmi::state::mask::*;
+use crate::fmi::status::FmiError;
+
+// The states each function is allowed in (FMI 2.0, table 4.2.4).
+const MASK_DO_STEP: u16 = STEP;
+const MASK_CANCEL_STEP: u16 = NONE;
+const MASK_GET_STATUS: u16 = STEP | FAIL | TERM;
+const MASK_SET_REAL_INPUT_DERIVATIVES: u16 = INST | INIT | STEP;
+const MASK_GET_REAL_OUTPUT_DERIVATIVES: u16 = STEP | FAIL | TERM | ERR;
 
 /// `fmi2DoStep`: advance from `currentCommunicationPoint` (must equal the
 /// FMU time) by `communicationStepSize > 0` (s); `fmi2Discard` if the
@@ -19,7 +29,7 @@ pub unsafe extern "C" fn fmi2DoStep(
     communicationStepSize: fmi2Real,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
-    shell(c, Function::DoStep, |inst| {
+    shell(c, "fmi2DoStep", MASK_DO_STEP, |inst| {
         inst.do_step(currentCommunicationPoint, communicationStepSize)
     })
 }
@@ -30,8 +40,8 @@ pub unsafe extern "C" fn fmi2DoStep(
 /// `c` is NULL or a live instance.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    shell(c, Function::CancelStep, |_| {
-        unreachable!("fmi2CancelStep is allowed in no state of this FMU")
+    shell(c, "fmi2CancelStep", MASK_CANCEL_STEP, |_| {
+        Err(FmiError::Unsupported("asynchronous steps".into()))
     })
 }
 
@@ -45,7 +55,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
     s: c_int,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    shell(c, Function::GetStatus, |inst| {
+    shell(c, "fmi2GetStatus", MASK_GET_STATUS, |inst| {
         // SAFETY: `value` is writable (importer's duty).
         unsafe { out(value, "value") }?;
         inst.status_kind(fmi2StatusKind::from_raw(s))
@@ -63,7 +73,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     s: c_int,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    shell(c, Function::GetRealStatus, |inst| {
+    shell(c, "fmi2GetRealStatus", MASK_GET_STATUS, |inst| {
         // SAFETY: `value` is writable (importer's duty).
         let v = unsafe { out(value, "value") }?;
         inst.real_status(fmi2StatusKind::from_raw(s), v)
@@ -80,7 +90,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     s: c_int,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    shell(c, Function::GetIntegerStatus, |inst| {
+    shell(c, "fmi2GetIntegerStatus", MASK_GET_STATUS, |inst| {
         // SAFETY: `value` is writable (importer's duty).
         unsafe { out(value, "value") }?;
         inst.integer_status(fmi2StatusKind::from_raw(s))
@@ -97,7 +107,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     s: c_int,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    shell(c, Function::GetBooleanStatus, |inst| {
+    shell(c, "fmi2GetBooleanStatus", MASK_GET_STATUS, |inst| {
         // SAFETY: `value` is writable (importer's duty).
         let v = unsafe { out(value, "value") }?;
         inst.boolean_status(fmi2StatusKind::from_raw(s), v)
@@ -114,9 +124,71 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     s: c_int,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    shell(c, Function::GetStringStatus, |inst| {
+    shell(c, "fmi2GetStringStatus", MASK_GET_STATUS, |inst| {
         // SAFETY: `value` is writable (importer's duty).
         unsafe { out(value, "value") }?;
         inst.string_status(fmi2StatusKind::from_raw(s))
     })
+}
+
+/// `fmi2SetRealInputDerivatives`: not provided (`canInterpolateInputs =
+/// false`); only `nvr = 0` succeeds.
+///
+/// # Safety
+/// The arrays hold `nvr` elements (NULL if zero).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    shell(
+        c,
+        "fmi2SetRealInputDerivatives",
+        MASK_SET_REAL_INPUT_DERIVATIVES,
+        |inst| {
+            // SAFETY: each array holds `nvr` elements (importer's duty).
+            let (vr, _, _) = unsafe {
+                (
+                    slice(vr, nvr, "vr")?,
+                    slice(order, nvr, "order")?,
+                    slice(value, nvr, "value")?,
+                )
+            };
+            inst.set_input_derivatives(vr)
+        },
+    )
+}
+
+/// `fmi2GetRealOutputDerivatives`: not provided
+/// (`maxOutputDerivativeOrder = 0`); only `nvr = 0` succeeds.
+///
+/// # Safety
+/// The arrays hold `nvr` elements (NULL if zero).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    shell(
+        c,
+        "fmi2GetRealOutputDerivatives",
+        MASK_GET_REAL_OUTPUT_DERIVATIVES,
+        |inst| {
+            // SAFETY: each array holds `nvr` elements (importer's duty).
+            let (vr, order, _) = unsafe {
+                (
+                    slice(vr, nvr, "vr")?,
+                    slice(order, nvr, "order")?,
+                    slice_mut(value, nvr, "value")?,
+                )
+            };
+            inst.get_output_derivatives(vr, order)
+        },
+    )
 }

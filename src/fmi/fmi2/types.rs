@@ -58,7 +58,7 @@ pub enum fmi2Status {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum fmi2Type {
-    /// Model Exchange (not provided by this FMU).
+    /// Model Exchange.
     fmi2ModelExchange = 0,
     /// Co-Simulation.
     fmi2CoSimulation = 1,
@@ -136,6 +136,36 @@ impl fmi2StatusKind {
             2 => Some(Self::fmi2LastSuccessfulTime),
             3 => Some(Self::fmi2Terminated),
             _ => None,
+        }
+    }
+}
+
+/// `fmi2EventInfo`: what `fmi2NewDiscreteStates` reports (Model Exchange).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct fmi2EventInfo {
+    /// Another event iteration is needed.
+    pub newDiscreteStatesNeeded: fmi2Boolean,
+    /// The FMU asks to end the simulation.
+    pub terminateSimulation: fmi2Boolean,
+    /// The nominals of the continuous states changed.
+    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
+    /// The values of the continuous states changed.
+    pub valuesOfContinuousStatesChanged: fmi2Boolean,
+    /// `nextEventTime` is defined.
+    pub nextEventTimeDefined: fmi2Boolean,
+    /// Time of the next time event, s.
+    pub nextEventTime: fmi2Real,
+}
+
+impl From<crate::fmi::logging::Level> for fmi2Status {
+    fn from(l: crate::fmi::logging::Level) -> Self {
+        use crate::fmi::logging::Level;
+        match l {
+            Level::Ok => fmi2Status::fmi2OK,
+            Level::Warning => fmi2Status::fmi2Warning,
+            Level::Discard => fmi2Status::fmi2Discard,
+            Level::Error => fmi2Status::fmi2Error,
         }
     }
 }

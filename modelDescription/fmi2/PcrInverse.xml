@@ -1,7 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{18c34695-5293-5bc0-9f09-6b48c25f1aa0}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="PcrInverse" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{9f338185-0377-5d55-807e-c67d7f4a3600}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="PcrInverse" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
+  <CoSimulation modelIdentifier="PcrInverse" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false"/>
   <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
     <Unit name="m">
       <BaseUnit m="1"/>
     </Unit>
@@ -31,176 +35,176 @@
     </Unit>
   </UnitDefinitions>
   <LogCategories>
-    <Category name="logStatusWarning" description="calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="calls that return fmi2Discard"/>
-    <Category name="logStatusError" description="calls that return fmi2Error"/>
-    <Category name="logStatusFatal" description="calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="calls that return a warning"/>
+    <Category name="logStatusDiscard" description="calls that return discard"/>
+    <Category name="logStatusError" description="calls that return an error"/>
+    <Category name="logStatusFatal" description="calls that return fatal (never used)"/>
     <Category name="logSolver" description="solver iterations and residuals of every solve"/>
     <Category name="logCalls" description="every FMI call"/>
     <Category name="logAll" description="all categories"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.01"/>
   <ModelVariables>
-    <ScalarVariable name="p[1]" valueReference="0" description="platform position p_e, x component, world frame" causality="input" variability="continuous">
+    <ScalarVariable name="p[1]" valueReference="0" description="platform position p_e (x, y, z), world frame; element p[1]" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="p[2]" valueReference="1" description="platform position p_e, y component, world frame" causality="input" variability="continuous">
+    <ScalarVariable name="p[2]" valueReference="1" description="platform position p_e (x, y, z), world frame; element p[2]" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="p[3]" valueReference="2" description="platform position p_e, z component, world frame" causality="input" variability="continuous">
+    <ScalarVariable name="p[3]" valueReference="2" description="platform position p_e (x, y, z), world frame; element p[3]" causality="input" variability="continuous">
       <Real unit="m" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="rpy[1]" valueReference="3" description="platform orientation, roll (about world x), ZYX convention R_e = Rz(yaw) Ry(pitch) Rx(roll)" causality="input" variability="continuous">
+    <ScalarVariable name="rpy[1]" valueReference="3" description="platform orientation (roll about world x, pitch about world y, yaw about world z), ZYX convention R_e = Rz(yaw) Ry(pitch) Rx(roll); element rpy[1]" causality="input" variability="continuous">
       <Real unit="rad" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="rpy[2]" valueReference="4" description="platform orientation, pitch (about world y), ZYX convention R_e = Rz(yaw) Ry(pitch) Rx(roll)" causality="input" variability="continuous">
+    <ScalarVariable name="rpy[2]" valueReference="4" description="platform orientation (roll about world x, pitch about world y, yaw about world z), ZYX convention R_e = Rz(yaw) Ry(pitch) Rx(roll); element rpy[2]" causality="input" variability="continuous">
       <Real unit="rad" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="rpy[3]" valueReference="5" description="platform orientation, yaw (about world z), ZYX convention R_e = Rz(yaw) Ry(pitch) Rx(roll)" causality="input" variability="continuous">
+    <ScalarVariable name="rpy[3]" valueReference="5" description="platform orientation (roll about world x, pitch about world y, yaw about world z), ZYX convention R_e = Rz(yaw) Ry(pitch) Rx(roll); element rpy[3]" causality="input" variability="continuous">
       <Real unit="rad" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="q[1]" valueReference="10" description="motor angle q1 of leg 1 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[1]" valueReference="10" description="motor angles q1 of legs 1-6 about the motor axes (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg); element q[1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q[2]" valueReference="11" description="motor angle q1 of leg 2 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[2]" valueReference="11" description="motor angles q1 of legs 1-6 about the motor axes (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg); element q[2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q[3]" valueReference="12" description="motor angle q1 of leg 3 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[3]" valueReference="12" description="motor angles q1 of legs 1-6 about the motor axes (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg); element q[3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q[4]" valueReference="13" description="motor angle q1 of leg 4 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[4]" valueReference="13" description="motor angles q1 of legs 1-6 about the motor axes (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg); element q[4]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q[5]" valueReference="14" description="motor angle q1 of leg 5 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[5]" valueReference="14" description="motor angles q1 of legs 1-6 about the motor axes (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg); element q[5]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q[6]" valueReference="15" description="motor angle q1 of leg 6 about the motor axis (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[6]" valueReference="15" description="motor angles q1 of legs 1-6 about the motor axes (0: crank horizontal, pointing outwards; limits -20 deg .. 90 deg); element q[6]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="tau[1]" valueReference="16" description="torque of motor 1 about its axis a_i = Rm_i e_x holding the crank in equilibrium" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tau[1]" valueReference="16" description="torques of motors 1-6 about their axes a_i = Rm_i e_x holding the cranks in equilibrium; element tau[1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau[2]" valueReference="17" description="torque of motor 2 about its axis a_i = Rm_i e_x holding the crank in equilibrium" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tau[2]" valueReference="17" description="torques of motors 1-6 about their axes a_i = Rm_i e_x holding the cranks in equilibrium; element tau[2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau[3]" valueReference="18" description="torque of motor 3 about its axis a_i = Rm_i e_x holding the crank in equilibrium" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tau[3]" valueReference="18" description="torques of motors 1-6 about their axes a_i = Rm_i e_x holding the cranks in equilibrium; element tau[3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau[4]" valueReference="19" description="torque of motor 4 about its axis a_i = Rm_i e_x holding the crank in equilibrium" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tau[4]" valueReference="19" description="torques of motors 1-6 about their axes a_i = Rm_i e_x holding the cranks in equilibrium; element tau[4]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau[5]" valueReference="20" description="torque of motor 5 about its axis a_i = Rm_i e_x holding the crank in equilibrium" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tau[5]" valueReference="20" description="torques of motors 1-6 about their axes a_i = Rm_i e_x holding the cranks in equilibrium; element tau[5]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau[6]" valueReference="21" description="torque of motor 6 about its axis a_i = Rm_i e_x holding the crank in equilibrium" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tau[6]" valueReference="21" description="torques of motors 1-6 about their axes a_i = Rm_i e_x holding the cranks in equilibrium; element tau[6]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[1,1]" valueReference="22" description="force of leg 1 on the platform f_i = -n_i(L), x component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[1,1]" valueReference="22" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[1,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[1,2]" valueReference="23" description="force of leg 1 on the platform f_i = -n_i(L), y component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[1,2]" valueReference="23" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[1,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[1,3]" valueReference="24" description="force of leg 1 on the platform f_i = -n_i(L), z component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[1,3]" valueReference="24" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[1,3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[2,1]" valueReference="25" description="force of leg 2 on the platform f_i = -n_i(L), x component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[2,1]" valueReference="25" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[2,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[2,2]" valueReference="26" description="force of leg 2 on the platform f_i = -n_i(L), y component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[2,2]" valueReference="26" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[2,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[2,3]" valueReference="27" description="force of leg 2 on the platform f_i = -n_i(L), z component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[2,3]" valueReference="27" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[2,3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[3,1]" valueReference="28" description="force of leg 3 on the platform f_i = -n_i(L), x component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[3,1]" valueReference="28" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[3,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[3,2]" valueReference="29" description="force of leg 3 on the platform f_i = -n_i(L), y component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[3,2]" valueReference="29" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[3,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[3,3]" valueReference="30" description="force of leg 3 on the platform f_i = -n_i(L), z component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[3,3]" valueReference="30" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[3,3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[4,1]" valueReference="31" description="force of leg 4 on the platform f_i = -n_i(L), x component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[4,1]" valueReference="31" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[4,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[4,2]" valueReference="32" description="force of leg 4 on the platform f_i = -n_i(L), y component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[4,2]" valueReference="32" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[4,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[4,3]" valueReference="33" description="force of leg 4 on the platform f_i = -n_i(L), z component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[4,3]" valueReference="33" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[4,3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[5,1]" valueReference="34" description="force of leg 5 on the platform f_i = -n_i(L), x component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[5,1]" valueReference="34" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[5,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[5,2]" valueReference="35" description="force of leg 5 on the platform f_i = -n_i(L), y component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[5,2]" valueReference="35" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[5,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[5,3]" valueReference="36" description="force of leg 5 on the platform f_i = -n_i(L), z component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[5,3]" valueReference="36" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[5,3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[6,1]" valueReference="37" description="force of leg 6 on the platform f_i = -n_i(L), x component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[6,1]" valueReference="37" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[6,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[6,2]" valueReference="38" description="force of leg 6 on the platform f_i = -n_i(L), y component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[6,2]" valueReference="38" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[6,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_leg[6,3]" valueReference="39" description="force of leg 6 on the platform f_i = -n_i(L), z component, world frame" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_leg[6,3]" valueReference="39" description="force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame; element f_leg[6,3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="q_u[1,1]" valueReference="40" description="universal-joint angle q2 of leg 1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q_u[1,1]" valueReference="40" description="universal-joint angles (q2, q3) of leg i (row i); element q_u[1,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_u[1,2]" valueReference="41" description="universal-joint angle q3 of leg 1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q_u[1,2]" valueReference="41" description="universal-joint angles (q2, q3) of leg i (row i); element q_u[1,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_u[2,1]" valueReference="42" description="universal-joint angle q2 of leg 2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q_u[2,1]" valueReference="42" description="universal-joint angles (q2, q3) of leg i (row i); element q_u[2,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_u[2,2]" valueReference="43" description="universal-joint angle q3 of leg 2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q_u[2,2]" valueReference="43" description="universal-joint angles (q2, q3) of leg i (row i); element q_u[2,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_u[3,1]" valueReference="44" description="universal-joint angle q2 of leg 3" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q_u[3,1]" valueReference="44" description="universal-joint angles (q2, q3) of leg i (row i); element q_u[3,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_u[3,2]" valueReference="45" description="universal-joint angle q3 of leg 3" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q_u[3,2]" valueReference="45" description="universal-joint angles (q2, q3) of leg i (row i); element q_u[3,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_u[4,1]" valueReference="46" description="universal-joint angle q2 of leg 4" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q_u[4,1]" valueReference="46" description="universal-joint angles (q2, q3) of leg i (row i); element q_u[4,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_u[4,2]" valueReference="47" description="universal-joint angle q3 of leg 4" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q_u[4,2]" valueReference="47" description="universal-joint angles (q2, q3) of leg i (row i); element q_u[4,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_u[5,1]" valueReference="48" description="universal-joint angle q2 of leg 5" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q_u[5,1]" valueReference="48" description="universal-joint angles (q2, q3) of leg i (row i); element q_u[5,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_u[5,2]" valueReference="49" description="universal-joint angle q3 of leg 5" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q_u[5,2]" valueReference="49" description="universal-joint angles (q2, q3) of leg i (row i); element q_u[5,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_u[6,1]" valueReference="50" description="universal-joint angle q2 of leg 6" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q_u[6,1]" valueReference="50" description="universal-joint angles (q2, q3) of leg i (row i); element q_u[6,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_u[6,2]" valueReference="51" description="universal-joint angle q3 of leg 6" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q_u[6,2]" valueReference="51" description="universal-joint angles (q2, q3) of leg i (row i); element q_u[6,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="F[1]" valueReference="52" description="external force on the platform at its origin, x component, world frame" causality="input" variability="continuous">
+    <ScalarVariable name="F[1]" valueReference="52" description="external force on the platform at its origin (x, y, z), world frame; element F[1]" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="F[2]" valueReference="53" description="external force on the platform at its origin, y component, world frame" causality="input" variability="continuous">
+    <ScalarVariable name="F[2]" valueReference="53" description="external force on the platform at its origin (x, y, z), world frame; element F[2]" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="F[3]" valueReference="54" description="external force on the platform at its origin, z component, world frame" causality="input" variability="continuous">
+    <ScalarVariable name="F[3]" valueReference="54" description="external force on the platform at its origin (x, y, z), world frame; element F[3]" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="M[1]" valueReference="55" description="external moment on the platform about its origin, x component, world frame" causality="input" variability="continuous">
+    <ScalarVariable name="M[1]" valueReference="55" description="external moment on the platform about its origin (x, y, z), world frame; element M[1]" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="M[2]" valueReference="56" description="external moment on the platform about its origin, y component, world frame" causality="input" variability="continuous">
+    <ScalarVariable name="M[2]" valueReference="56" description="external moment on the platform about its origin (x, y, z), world frame; element M[2]" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="M[3]" valueReference="57" description="external moment on the platform about its origin, z component, world frame" causality="input" variability="continuous">
+    <ScalarVariable name="M[3]" valueReference="57" description="external moment on the platform about its origin (x, y, z), world frame; element M[3]" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="residual_norm" valueReference="58" description="max-norm of the residual of the last solve (mixed units m, N, N.m)" causality="output" variability="continuous" initial="calculated">
@@ -233,28 +237,28 @@
     <ScalarVariable name="r" valueReference="106" description="rod radius (solid circular section)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.002"/>
     </ScalarVariable>
-    <ScalarVariable name="E" valueReference="107" description="Young's modulus of the rods" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="E" valueReference="107" description="Young&apos;s modulus of the rods" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" start="1.103e11"/>
     </ScalarVariable>
-    <ScalarVariable name="nu" valueReference="108" description="Poisson's ratio of the rods, G = E / (2 (1 + nu))" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="nu" valueReference="108" description="Poisson&apos;s ratio of the rods, G = E / (2 (1 + nu))" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.31"/>
     </ScalarVariable>
     <ScalarVariable name="rho" valueReference="109" description="density of the rods" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" start="4428.8"/>
     </ScalarVariable>
-    <ScalarVariable name="kappa" valueReference="110" description="rod precurvature about the rod's local x axis, u* = (kappa, 0, 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="kappa" valueReference="110" description="rod precurvature about the rod&apos;s local x axis, u* = (kappa, 0, 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/m" start="3.3333333333333335"/>
     </ScalarVariable>
     <ScalarVariable name="m_platform" valueReference="111" description="platform mass m_e, acting at the platform origin" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="gravity[1]" valueReference="112" description="gravitational acceleration, x component, world frame" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gravity[1]" valueReference="112" description="gravitational acceleration (x, y, z), world frame; element gravity[1]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="gravity[2]" valueReference="113" description="gravitational acceleration, y component, world frame" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gravity[2]" valueReference="113" description="gravitational acceleration (x, y, z), world frame; element gravity[2]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="gravity[3]" valueReference="114" description="gravitational acceleration, z component, world frame" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gravity[3]" valueReference="114" description="gravitational acceleration (x, y, z), world frame; element gravity[3]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" start="-9.81"/>
     </ScalarVariable>
     <ScalarVariable name="tolerance" valueReference="115" description="solver acceptance bound on the residual max-norm (mixed units m, N, N.m)" causality="parameter" variability="fixed" initial="exact">
@@ -266,11 +270,14 @@
     <ScalarVariable name="rod_steps" valueReference="117" description="fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod" causality="parameter" variability="fixed" initial="exact">
       <Integer start="4"/>
     </ScalarVariable>
-    <ScalarVariable name="legacy_bcs" valueReference="118" description="use the authors' script boundary conditions (base moment (0, 0, mz), no p_e x W term)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="legacy_bcs" valueReference="118" description="use the authors&apos; script boundary conditions (base moment (0, 0, mz), no p_e x W term)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="continue_on_failure" valueReference="119" description="on a failed solve, fmi2DoStep holds the last converged outputs and returns fmi2Warning instead of fmi2Discard" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="continue_on_failure" valueReference="119" description="on a failed solve, a step holds the last converged outputs and returns a warning instead of discard" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="time" valueReference="1000" description="simulation time (advanced by the steps in Co-Simulation, set by the importer in Model Exchange)" causality="independent" variability="continuous">
+      <Real unit="s"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,0 +1,109 @@
+//! `modelDescription.xml` for FMI 3.0 Co-Simulation: the arrays of the
+//! table as arrays with `<Dimension>`, row-major.
+
+use pcr_fmu::fmi::table::{Causality, VarType};
+use pcr_fmu::fmi::Model;
+
+use crate::xml::*;
+
+/// The FMI 3.0 description of `model` and its instantiation token.
+pub fn description(model: Model) -> (String, String) {
+    let id = model.identifier();
+    let version = env!("CARGO_PKG_VERSION");
+    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    s.push_str(&format!(
+        "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{id}\" instantiationToken=\"{TOKEN}\" \
+         description=\"{}\" version=\"{version}\" license=\"MIT\" \
+         generationTool=\"pcr-fmu {version}\" variableNamingConvention=\"structured\">\n",
+        escape(model.description())
+    ));
+    s.push_str(&format!(
+        "  <CoSimulation modelIdentifier=\"{id}\" needsExecutionTool=\"false\" \
+         canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" \
+         canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"true\" \
+         providesAdjointDerivatives=\"true\" providesPerElementDependencies=\"false\" \
+         canHandleVariableCommunicationStepSize=\"true\" maxOutputDerivativeOrder=\"0\" \
+         providesIntermediateUpdate=\"false\" mightReturnEarlyFromDoStep=\"false\" \
+         canReturnEarlyAfterIntermediateUpdate=\"false\" hasEventMode=\"false\" \
+         providesEvaluateDiscreteStates=\"false\"/>\n"
+    ));
+    s.push_str(&unit_definitions());
+    s.push_str(&log_categories());
+    s.push_str(&default_experiment());
+    s.push_str("  <ModelVariables>\n");
+    for v in model.vars() {
+        let tag = match v.ty {
+            VarType::Real => "Float64",
+            VarType::Integer => "Int32",
+            VarType::Boolean => "Boolean",
+        };
+        let mut attrs = format!(
+            "name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
+            escape(v.name),
+            v.vr,
+            escape(v.description),
+            causality(v.causality),
+            variability(v.variability),
+        );
+        if let Some(i) = initial(v.causality) {
+            attrs.push_str(&format!(" initial=\"{i}\""));
+        }
+        if let Some(u) = v.unit {
+            attrs.push_str(&format!(" unit=\"{}\"", escape(u)));
+        }
+        if let Some(xs) = starts(model, v) {
+            attrs.push_str(&format!(" start=\"{}\"", xs.join(" ")));
+        }
+        if v.dims.is_empty() {
+            s.push_str(&format!("    <{tag} {attrs}/>\n"));
+        } else {
+            s.push_str(&format!("    <{tag} {attrs}>\n"));
+            for d in v.dims {
+                s.push_str(&format!("      <Dimension start=\"{d}\"/>\n"));
+            }
+            s.push_str(&format!("    </{tag}>\n"));
+        }
+    }
+    s.push_str("  </ModelVariables>\n");
+    s.push_str(&structure(model));
+    s.push_str("</fmiModelDescription>\n");
+    sign(&s)
+}
+
+fn structure(model: Model) -> String {
+    let vrs = |pred: &dyn Fn(&pcr_fmu::fmi::table::Var) -> bool| -> String {
+        let v: Vec<String> = model
+            .vars()
+            .iter()
+            .filter(|v| pred(v))
+            .map(|v| v.vr.to_string())
+            .collect();
+        v.join(" ")
+    };
+    // Every output depends on every input: the 42 equations are coupled.
+    let inputs = vrs(&|v| v.causality == Causality::Input);
+    // At initialization also on the exact (non-tunable) parameters.
+    let knowns = vrs(&|v| {
+        v.causality == Causality::Input || (v.causality == Causality::Parameter && !v.is_tunable())
+    });
+    let mut s = String::from("  <ModelStructure>\n");
+    let outputs: Vec<_> = model
+        .vars()
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .collect();
+    for v in &outputs {
+        s.push_str(&format!(
+            "    <Output valueReference=\"{}\" dependencies=\"{inputs}\"/>\n",
+            v.vr
+        ));
+    }
+    for v in &outputs {
+        s.push_str(&format!(
+            "    <InitialUnknown valueReference=\"{}\" dependencies=\"{knowns}\"/>\n",
+            v.vr
+        ));
+    }
+    s.push_str("  </ModelStructure>\n");
+    s
+}
