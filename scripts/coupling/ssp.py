@@ -45,6 +45,11 @@ How the system is made to work with that:
   feedthrough at one-step delay.
 * Payload: F[1..3] of both PCR FMUs are bound as parameters (unconnected
   inputs keep bound values).
+* Portability: every component's ParameterSet has the one name
+  ``PARAMETER_SET`` and the bindings are inline, so an engine that applies
+  sets by name applies them all. ssp_master.py is a master that reads the
+  file by the standard (all bindings, Booleans "true"/"false", dependencies
+  from the FMUs' ModelStructure) and evaluates it Gauss-Seidel.
 """
 from __future__ import annotations
 
@@ -63,6 +68,10 @@ NS = {
 }
 for _p, _u in NS.items():
     ET.register_namespace(_p, _u)
+
+# One name for every component's ParameterSet: engines that apply parameter
+# sets by name (as some SSP 1.0 engines do) then apply all of them.
+PARAMETER_SET = "parameters"
 
 UNITS = {  # name -> SI base-unit exponents
     "m": dict(m="1"),
@@ -133,7 +142,7 @@ def write_ssp(path, cfg: LoopConfig, name="PcrClosedLoop"):
         bindings = ET.SubElement(comp, q("ssd:ParameterBindings"))
         binding = ET.SubElement(bindings, q("ssd:ParameterBinding"))
         values = ET.SubElement(binding, q("ssd:ParameterValues"))
-        pset = ET.SubElement(values, q("ssv:ParameterSet"), {"version": "1.0", "name": c})
+        pset = ET.SubElement(values, q("ssv:ParameterSet"), {"version": "1.0", "name": PARAMETER_SET})
         plist = ET.SubElement(pset, q("ssv:Parameters"))
         for pname, value in params[c].items():
             par = ET.SubElement(plist, q("ssv:Parameter"), {"name": pname})

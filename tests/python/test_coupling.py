@@ -20,7 +20,8 @@ sys.path.insert(0, os.path.join(ROOT, "scripts", "coupling"))
 from cosim import run_loop  # noqa: E402
 from drive_math import predicted_error  # noqa: E402
 from run import PAYLOAD, c_columns, fast_config, path_error, run_c, ssp_positions  # noqa: E402
-from ssp import run_ssp, write_ssp  # noqa: E402
+from ssp import NS, PARAMETER_SET, run_ssp, write_ssp  # noqa: E402
+from ssp_master import simulate_ssp_gauss_seidel  # noqa: E402
 
 FMU_DIR = os.path.join(ROOT, "target", "fmu")
 COUPLING_FMUS = ("ServoMotors", "PidControllers", "HelixReference")
@@ -117,6 +118,39 @@ def test_ssp_run_is_the_jacobi_master_and_agrees_with_gauss_seidel(fmu_dir, ssp_
     d = np.linalg.norm(ssp_positions(res)[1:n] - gs["p"][1:n], axis=1)
     assert d.max() < 2 * v_max * h
     assert d[-1] < 1e-6  # both at rest at the end point
+
+
+def test_every_component_binds_one_parameter_set_name_inline(ssp_run):
+    import xml.etree.ElementTree as ET
+    import zipfile
+
+    path, _ = ssp_run
+    with zipfile.ZipFile(path) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    comps = root.findall("ssd:System/ssd:Elements/ssd:Component", NS)
+    sets = [c.findall("ssd:ParameterBindings/ssd:ParameterBinding", NS) for c in comps]
+    assert all(len(b) == 1 and b[0].get("source") is None for b in sets)  # inline
+    names = {p.get("name") for c in comps for p in c.iter(f"{{{NS['ssv']}}}ParameterSet")}
+    assert names == {PARAMETER_SET}
+
+
+@pytest.mark.parametrize("load", ["no load", "payload"])
+def test_a_standard_reading_gauss_seidel_engine_gives_the_python_masters_path(fmu_dir, runs, load, tmp_path):
+    """The SSP file in another engine (ssp_master.py: every binding applied,
+    dependencies from the FMUs, no delays) gives the Gauss-Seidel master's
+    platform path: with the payload, the bound F of both PCR FMUs, the helix
+    timing and the gains all reach their components."""
+    cfg = fast_config(fmu_dir, payload=PAYLOAD if load == "payload" else (0.0, 0.0, 0.0))
+    path = write_ssp(str(tmp_path / "loop.ssp"), cfg)
+    res = simulate_ssp_gauss_seidel(path, cfg.h)
+    gs = runs[load]
+    n = min(len(res), len(gs["t"]))
+    assert n == len(gs["t"])
+    p = ssp_positions(res)[:n]
+    d = np.linalg.norm(p - gs["p"][:n], axis=1)
+    assert d[5:].max() < 1e-4, d.max()  # 0.1 mm after the first steps
+    q = np.stack([res[f"motors.q[{k}]"] for k in range(1, 7)], axis=1)
+    assert np.abs(q - gs["q"][:n]).max() < 1e-8
 
 
 def test_c_program_runs_green_and_matches_the_python_master(fmu_dir, runs, tmp_path):

@@ -1,0 +1,177 @@
+"""A fixed-step SSP 1.0 master that reads the file as the standard says,
+with Gauss-Seidel evaluation of the feedthrough at each communication point.
+
+    from ssp_master import simulate_ssp_gauss_seidel
+    res = simulate_ssp_gauss_seidel("target/coupling/PcrClosedLoop.ssp", step_size=4e-3)
+
+What it reads from SystemStructure.ssd (and nothing else):
+
+* every ``ssd:Component`` (FMI 2.0 Co-Simulation FMU under ``source``), its
+  ``ssd:Connectors``;
+* every ``ssd:ParameterBinding`` of a component, applied before
+  initialization: inline ``ssd:ParameterValues`` or an ``.ssv`` file named by
+  ``source``, with its ``prefix``; ``ssv:Real``, ``ssv:Integer`` and
+  ``ssv:Boolean`` (``"true"``/``"false"``) values. All parameter sets of a
+  binding are applied, whatever their names;
+* every ``ssd:Connection``, with its ``ssc:LinearTransformation``
+  (factor, offset) if given;
+* ``ssd:DefaultExperiment`` for start and stop time.
+
+The algorithm, at every communication point t_k: inputs are set from their
+connections in dependency order: an output is read as soon as every input it
+depends on (the FMU's ``ModelStructure/Outputs``; no ``dependencies``
+attribute means all inputs) and that is connected has been set at t_k
+(unconnected inputs keep their bound or start values). Outputs without feedthrough
+(states) are thus read first, algebraic outputs after their inputs, and no
+connection is delayed; an algebraic loop is an error. Then every FMU steps
+from t_k to t_k + h. Row k holds the connector values at t_k.
+
+fmpy.ssp.simulate_ssp (0.3.32) is the odd one out: a Jacobi master whose
+connections all delay by one step (see ssp.py).
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+import xml.etree.ElementTree as ET
+import zipfile
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+NS = {
+    "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+    "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+    "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+}
+
+
+def _parameters(pset):
+    """(name, value) of every parameter of an ssv:ParameterSet element."""
+    out = []
+    for par in pset.findall("ssv:Parameters/ssv:Parameter", NS):
+        name = par.get("name")
+        for tag, conv in (("Real", float), ("Integer", int), ("Boolean", lambda s: s.strip() in ("true", "1"))):
+            el = par.find(f"ssv:{tag}", NS)
+            if el is not None:
+                out.append((name, conv(el.get("value"))))
+    return out
+
+
+def read_system(root_dir):
+    """Components, bindings, connections and the experiment of the SSD."""
+    root = ET.parse(os.path.join(root_dir, "SystemStructure.ssd")).getroot()
+    system = root.find("ssd:System", NS)
+    comps = {}
+    for c in system.findall("ssd:Elements/ssd:Component", NS):
+        params = []
+        for b in c.findall("ssd:ParameterBindings/ssd:ParameterBinding", NS):
+            prefix = b.get("prefix", "")
+            if b.get("source"):
+                psets = [ET.parse(os.path.join(root_dir, b.get("source"))).getroot()]
+            else:
+                psets = b.findall("ssd:ParameterValues/ssv:ParameterSet", NS)
+            for pset in psets:
+                params += [(prefix + n, v) for n, v in _parameters(pset)]
+        comps[c.get("name")] = {
+            "source": os.path.join(root_dir, c.get("source")),
+            "connectors": {k.get("name"): k.get("kind") for k in c.findall("ssd:Connectors/ssd:Connector", NS)},
+            "parameters": params,
+        }
+    conns = []
+    for k in system.findall("ssd:Connections/ssd:Connection", NS):
+        lt = k.find("ssc:LinearTransformation", NS)
+        factor, offset = (1.0, 0.0) if lt is None else (float(lt.get("factor", 1)), float(lt.get("offset", 0)))
+        conns.append(((k.get("startElement"), k.get("startConnector")),
+                      (k.get("endElement"), k.get("endConnector")), factor, offset))
+    exp = root.find("ssd:DefaultExperiment", NS)
+    start = float(exp.get("startTime", 0)) if exp is not None else 0.0
+    stop = float(exp.get("stopTime")) if exp is not None and exp.get("stopTime") else None
+    return comps, conns, start, stop
+
+
+class _Component:
+    def __init__(self, name, spec, start):
+        self.md = read_model_description(spec["source"], validate=False)
+        self.dir = extract(spec["source"])
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self.var = {v.name: v for v in self.md.modelVariables}
+        inputs = [v.name for v in self.md.modelVariables if v.causality == "input"]
+        # output -> the inputs it depends on (None in the file: all inputs)
+        self.deps = {u.variable.name: (inputs if u.dependencies is None else
+                                       [d.name for d in u.dependencies if d.causality == "input"])
+                     for u in self.md.outputs}
+        self.fmu.instantiate()
+        self.fmu.setupExperiment(startTime=start)
+        for pname, value in spec["parameters"]:
+            v = self.var[pname]
+            if v.type == "Boolean":
+                self.fmu.setBoolean([v.valueReference], [bool(value)])
+            elif v.type == "Integer":
+                self.fmu.setInteger([v.valueReference], [int(value)])
+            else:
+                self.fmu.setReal([v.valueReference], [float(value)])
+        self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+
+    def get(self, name):
+        return self.fmu.getReal([self.var[name].valueReference])[0]
+
+    def set(self, name, x):
+        self.fmu.setReal([self.var[name].valueReference], [x])
+
+    def free(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def simulate_ssp_gauss_seidel(ssp_path, step_size, stop_time=None):
+    """Run the SSP file; returns a structured array with 'time' and
+    'component.connector' for every connector of every component."""
+    tmp = tempfile.mkdtemp()
+    try:
+        with zipfile.ZipFile(ssp_path) as z:
+            z.extractall(tmp)
+        specs, conns, start, stop = read_system(tmp)
+        stop = stop_time if stop_time is not None else stop
+        comps = {name: _Component(name, spec, start) for name, spec in specs.items()}
+        n = int(round((stop - start) / step_size))
+        fields = [(c, k) for c, s in specs.items() for k in s["connectors"]]
+        out = np.zeros(n + 1, dtype=[("time", np.float64)] + [(f"{c}.{k}", np.float64) for c, k in fields])
+        try:
+            for step in range(n + 1):
+                t = start + step * step_size
+                _evaluate(comps, conns)
+                out["time"][step] = t
+                for c, k in fields:
+                    out[f"{c}.{k}"][step] = comps[c].get(k)
+                if step < n:
+                    for comp in comps.values():
+                        comp.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step_size)
+        finally:
+            for comp in comps.values():
+                comp.free()
+        return out
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _evaluate(comps, conns):
+    """Set every connected input at the current point, in dependency order."""
+    pending = list(conns)
+    connected = {b for _, b, _, _ in conns}  # unconnected inputs keep their bound values
+    done = set()  # (component, input) set at this point
+    while pending:
+        ready = [k for k in pending
+                 if all((k[0][0], i) in done or (k[0][0], i) not in connected
+                        for i in comps[k[0][0]].deps.get(k[0][1], []))]
+        if not ready:
+            raise RuntimeError(f"algebraic loop among {[(a, b) for a, b, _, _ in pending]}")
+        for (a, b, factor, offset) in ready:
+            comps[b[0]].set(b[1], factor * comps[a[0]].get(a[1]) + offset)
+            done.add(b)
+            pending.remove((a, b, factor, offset))
