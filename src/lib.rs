@@ -1,14 +1,15 @@
 //! # pcr-fmu
 //!
 //! Kinetostatics of the 6-RUS parallel continuum robot (PACOMA) with coupled
-//! Cosserat rods, and its FMI 2.0 Co-Simulation interface.
+//! Cosserat rods, and its FMI interfaces (FMI 2.0 Co-Simulation and Model
+//! Exchange, FMI 3.0 Co-Simulation).
 //!
 //! Layers, each depending only on those above it:
 //! - [`model`]: parameters, layout, rotations (no solver, no FMI);
 //! - [`rod`]: one Cosserat rod and its Runge-Kutta integration with sensitivities;
 //! - [`rigid`]: the rigid 6-RUS baseline;
 //! - [`solver`]: the 42-unknown shooting solver, forward and inverse;
-//! - `fmi`: the FMI 2.0 C ABI, model description and variable table.
+//! - [`fmi`]: the variable table and the FMI 2.0 / FMI 3.0 C ABI.
 //!
 //! Units are SI (m, N, N·m, kg, Pa, rad); vectors are in the world frame
 //! (z up) unless a doc says otherwise.

@@ -43,6 +43,23 @@ def test_every_fmu_validates_without_problems(pcr_fmus, fmi3_fmus):
         assert validate_fmu(path) == [], (kind, model)
 
 
+@pytest.mark.parametrize("kind", ["fmi2-cs", "fmi2-me", "fmi3-cs"])
+@pytest.mark.parametrize("model", MODELS)
+def test_fmpy_simulates_every_fmu_at_its_start_values(pcr_fmus, fmi3_fmus, model, kind):
+    path = fmi3_fmus[model] if kind == "fmi3-cs" else pcr_fmus[model]
+    fmi_type = "ModelExchange" if kind == "fmi2-me" else "CoSimulation"
+    out = "p[3]" if model == "PcrForward" else "q[1]"
+    if kind == "fmi3-cs":
+        out = "p" if model == "PcrForward" else "q"
+    res = simulate_fmu(path, fmi_type=fmi_type, stop_time=0.1, output_interval=0.01,
+                       output=[out, "converged"])
+    assert len(res) >= 10 and res["converged"].all()
+    y = np.asarray(res[out])
+    want = 0.5 if model == "PcrForward" else 0.3949593287118365  # the home pose and its angles
+    first = y[:, 2] if y.ndim == 2 else y  # FMI 3.0 records the array p[3] as one column of rows
+    assert np.allclose(first, want, atol=1e-9), first[:3]
+
+
 @pytest.mark.parametrize("model", MODELS)
 def test_fmi2_archive_declares_co_simulation_and_model_exchange_without_states(pcr_fmus, model):
     md = read_model_description(pcr_fmus[model])
