@@ -18,8 +18,8 @@
 
 use std::collections::HashMap;
 
-use super::core::Core;
 use super::instance::{Instance, Interface, ModelData};
+use super::solvers::Core;
 use super::state::FmiState;
 use super::status::{FmiError, FmiResult, Outcome};
 use super::table::Model;

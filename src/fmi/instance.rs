@@ -9,8 +9,8 @@
 //! converged solution. Time advances in a Co-Simulation step, or by the
 //! importer's `fmi2SetTime` in Model Exchange.
 
-use super::core::{legs_outside_limits, Core, Solved};
 use super::logging::{Category, Level, Logger};
+use super::solvers::{legs_outside_limits, Core, Solved};
 use super::state::FmiState;
 use super::status::{self, FmiError, FmiResult, Outcome, SolveContext};
 use super::table::Model;

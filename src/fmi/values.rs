@@ -6,8 +6,8 @@
 
 use std::ops::Range;
 
-use super::core::legs_outside_limits;
 use super::instance::{Instance, ModelData};
+use super::solvers::legs_outside_limits;
 use super::state::settable;
 use super::status::{FmiError, FmiResult, Outcome, SolveContext};
 use super::table::{Bind, Causality, Model, Var, VarType};
