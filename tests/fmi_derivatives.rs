@@ -24,6 +24,44 @@ fn inputs(model: Model) -> Vec<(String, f64)> {
         .collect()
 }
 
+/// Quality outputs (stability, stiffness, error estimate, rod base loads)
+/// have no directional derivative.
+fn is_quality(model: Model, vr: u32) -> bool {
+    let (v, _) = model.fmi2_element(vr).unwrap();
+    [
+        "stable",
+        "stability_margin",
+        "error_estimate",
+        "branch_changed",
+        "K",
+        "n0",
+        "mz",
+    ]
+    .contains(&v.name)
+}
+
+#[test]
+fn quality_outputs_refuse_directional_derivatives() {
+    let f = Fmu::new(Model::Inverse);
+    assert_eq!(f.init(), OK);
+    let unknown = [f.vr("K[1,1]")];
+    let known = [f.vr("p[1]")];
+    let mut d = [0.0];
+    // SAFETY: a live instance, arrays of the lengths passed.
+    let s = unsafe {
+        fmi2GetDirectionalDerivative(
+            f.c,
+            unknown.as_ptr(),
+            1,
+            known.as_ptr(),
+            1,
+            [1.0].as_ptr(),
+            d.as_mut_ptr(),
+        )
+    };
+    assert_eq!(s, ERROR);
+}
+
 fn check(model: Model) {
     let f = Fmu::new(model);
     assert_eq!(f.set_real(&["tolerance"], &[1e-13]), OK);
@@ -44,7 +82,7 @@ fn check(model: Model) {
     let unknown: Vec<u32> = f
         .real_outputs()
         .into_iter()
-        .filter(|&vr| vr != f.vr("residual_norm"))
+        .filter(|&vr| vr != f.vr("residual_norm") && !is_quality(model, vr))
         .collect();
     let (_, y0) = f.get_real_vr(&unknown);
     for (name, h) in inputs(model) {

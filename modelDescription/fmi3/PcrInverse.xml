@@ -1,7 +1,19 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="PcrInverse" instantiationToken="{b07cf227-314d-58e3-914e-c2d53d5c84b4}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="PcrInverse" instantiationToken="{5649fae8-9da9-52d9-8f3d-ccc3a121f4aa}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="PcrInverse" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N/rad">
+      <BaseUnit kg="1" m="1" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="N.m/m">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
@@ -90,9 +102,25 @@
     </Float64>
     <Float64 name="tolerance" valueReference="115" description="solver acceptance bound on the residual max-norm (mixed units m, N, N.m)" causality="parameter" variability="fixed" initial="exact" start="1e-10"/>
     <Int32 name="max_iterations" valueReference="116" description="iteration limit of one Newton solve" causality="parameter" variability="fixed" initial="exact" start="50"/>
-    <Int32 name="rod_steps" valueReference="117" description="fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod" causality="parameter" variability="fixed" initial="exact" start="4"/>
+    <Int32 name="rod_steps" valueReference="117" description="fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod" causality="parameter" variability="fixed" initial="exact" start="0"/>
     <Boolean name="legacy_bcs" valueReference="118" description="use the authors&apos; script boundary conditions (base moment (0, 0, mz), no p_e x W term)" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Boolean name="continue_on_failure" valueReference="119" description="on a failed solve, a step holds the last converged outputs and returns a warning instead of discard" causality="parameter" variability="tunable" initial="exact" start="false"/>
+    <Boolean name="discard_unstable" valueReference="120" description="an unstable solution makes a step return discard (keeping the last stable state) instead of a warning" causality="parameter" variability="tunable" initial="exact" start="false"/>
+    <Boolean name="stable" valueReference="61" description="true if the last converged solution is a stable equilibrium with the motors held: platform stiffness K positive definite and no rod unstable under its end constraints" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="stability_margin" valueReference="62" description="smallest eigenvalue of the symmetric part of K with rotations scaled by the platform radius t/sqrt(3) (negative: unstable)" causality="output" variability="continuous" initial="calculated" unit="N/m"/>
+    <Float64 name="error_estimate" valueReference="63" description="estimated discretisation error of the primary outputs, max-norm: q (rad) for PcrInverse, p (m) and rpy (rad) for PcrForward" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="branch_changed" valueReference="64" description="true if the last solve did not continue the branch of the previous solution (a cold restart or a jump of a joint angle by more than 0.5 rad)" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="K" valueReference="200" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6)" causality="output" variability="continuous" initial="calculated">
+      <Dimension start="6"/>
+      <Dimension start="6"/>
+    </Float64>
+    <Float64 name="n0" valueReference="236" description="base force n_i(0) of rod i (force of the rod on its crank tip; row i: x, y, z), world frame" causality="output" variability="continuous" initial="calculated" unit="N">
+      <Dimension start="6"/>
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="mz" valueReference="254" description="base moment magnitude mz of rods 1-6: m_i(0) = mz Rm_i Ry(q2) e_z (world frame)" causality="output" variability="continuous" initial="calculated" unit="N.m">
+      <Dimension start="6"/>
+    </Float64>
     <Float64 name="time" valueReference="1000" description="simulation time (advanced by the steps in Co-Simulation, set by the importer in Model Exchange)" causality="independent" variability="continuous" unit="s"/>
   </ModelVariables>
   <ModelStructure>
@@ -103,6 +131,13 @@
     <Output valueReference="58" dependencies="0 3 52 55"/>
     <Output valueReference="59" dependencies="0 3 52 55"/>
     <Output valueReference="60" dependencies="0 3 52 55"/>
+    <Output valueReference="61" dependencies="0 3 52 55"/>
+    <Output valueReference="62" dependencies="0 3 52 55"/>
+    <Output valueReference="63" dependencies="0 3 52 55"/>
+    <Output valueReference="64" dependencies="0 3 52 55"/>
+    <Output valueReference="200" dependencies="0 3 52 55"/>
+    <Output valueReference="236" dependencies="0 3 52 55"/>
+    <Output valueReference="254" dependencies="0 3 52 55"/>
     <InitialUnknown valueReference="10" dependencies="0 3 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="16" dependencies="0 3 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="22" dependencies="0 3 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
@@ -110,5 +145,12 @@
     <InitialUnknown valueReference="58" dependencies="0 3 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="59" dependencies="0 3 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="60" dependencies="0 3 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
+    <InitialUnknown valueReference="61" dependencies="0 3 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
+    <InitialUnknown valueReference="62" dependencies="0 3 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
+    <InitialUnknown valueReference="63" dependencies="0 3 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
+    <InitialUnknown valueReference="64" dependencies="0 3 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
+    <InitialUnknown valueReference="200" dependencies="0 3 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
+    <InitialUnknown valueReference="236" dependencies="0 3 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
+    <InitialUnknown valueReference="254" dependencies="0 3 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -35,6 +35,16 @@ impl Instance {
         seed: &[f64],
         sensitivity: &mut [f64],
     ) -> FmiResult {
+        if let Some((v, _)) = unknowns
+            .iter()
+            .find(|(v, _)| matches!(v.bind, Bind::Quality(_)))
+        {
+            return Err(FmiError::Unsupported(format!(
+                "`{}` is a quality output (stability, stiffness, error estimate, rod base \
+                 loads): it has no directional derivative",
+                v.name
+            )));
+        }
         let rows = elements(unknowns, |b, k| match b {
             Bind::Output(at) => Some(Some(at + k)),
             Bind::ResidualNorm => Some(None),

@@ -96,6 +96,7 @@ fn encode_error(e: &SolveError) -> Vec<f64> {
         }) => vec![3.0, f64::from(iterations), residual],
         SolveError::NoInitialGuess(RigidError::Singular) => vec![4.0],
         SolveError::WrongSnapshot => vec![5.0],
+        SolveError::Unstable { margin } => vec![7.0, margin],
         _ => vec![6.0],
     }
 }
@@ -120,6 +121,7 @@ fn decode_error(x: &[f64]) -> Result<SolveError, FmiError> {
         4 => SolveError::NoInitialGuess(RigidError::Singular),
         5 => SolveError::WrongSnapshot,
         6 => SolveError::NoSolution,
+        7 => SolveError::Unstable { margin: field(1)? },
         _ => return Err(bad("last_error")),
     })
 }

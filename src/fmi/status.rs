@@ -7,7 +7,11 @@
 //! - a solve that does not converge (or has no initial guess): discard
 //!   from a step, warning from a read that triggered the solve or with
 //!   `continue_on_failure`; outputs keep the last converged values. Without
-//!   any converged solution yet it is an error.
+//!   any converged solution yet it is an error;
+//! - an unstable solution refused because of `discard_unstable`: as a solve
+//!   that does not converge;
+//! - an unstable solution (without `discard_unstable`) or a change of
+//!   branch: a warning with the solution ([`quality_warning`]).
 
 use thiserror::Error;
 
@@ -118,7 +122,18 @@ pub(crate) fn is_convergence_failure(e: &SolveError) -> bool {
         SolveError::NotConverged { .. }
             | SolveError::Singular { .. }
             | SolveError::NoInitialGuess(_)
+            | SolveError::Unstable { .. }
     )
+}
+
+/// Outcome of a converged solve that is unstable or changed branch (and
+/// was not refused): a warning; OK otherwise.
+pub(crate) fn quality_warning(unstable: bool, branch_changed: bool) -> Outcome {
+    if unstable || branch_changed {
+        Outcome::Warning
+    } else {
+        Outcome::Ok
+    }
 }
 
 /// Outcome of a failed solve in `ctx`, when last converged outputs exist.

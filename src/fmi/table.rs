@@ -13,6 +13,7 @@
 //! `vr, vr + 1, ...` in row-major order. The value references are assigned
 //! here, literally; `tests/fmi_table.rs` checks that they do not overlap.
 
+use super::solvers::{Q_BRANCH, Q_ERROR, Q_K, Q_MARGIN, Q_MZ, Q_N0, Q_STABLE};
 use crate::model::RobotParams;
 use crate::solver::{
     IN_F, IN_M, IN_POSE_OR_Q, IN_RPY, OUT_F_LEG, OUT_P, OUT_Q, OUT_QUAT, OUT_Q_U, OUT_RPY, OUT_TAU,
@@ -206,6 +207,12 @@ pub(crate) enum Bind {
     ContinueOnFailure,
     /// The current time, s.
     Time,
+    /// `discard_unstable` (Boolean, FMU layer only).
+    DiscardUnstable,
+    /// Entries `at..` of the quality vector (`Q_*` layout of
+    /// `solvers::quality_of`): Real, or Boolean for `stable` and
+    /// `branch_changed`.
+    Quality(usize),
 }
 
 /// One variable of an FMU: a scalar or a row-major array.
@@ -256,6 +263,16 @@ impl Var {
     /// Whether the variable has a start value (parameters and inputs).
     pub fn has_start(&self) -> bool {
         matches!(self.causality, Causality::Parameter | Causality::Input)
+    }
+
+    /// Unit of element `k` (FMI 2.0 scalars): the variable's unit, but for
+    /// the stiffness `K` the unit of its block (N/m, N/rad; N.m/m, N.m/rad).
+    pub fn element_unit(&self, k: usize) -> Option<&'static str> {
+        const BLOCKS: [[&str; 2]; 2] = [["N/m", "N/rad"], ["N.m/m", "N.m/rad"]];
+        match self.bind {
+            Bind::Quality(Q_K) => Some(BLOCKS[k / 6 / 3][k % 6 / 3]),
+            _ => self.unit,
+        }
     }
 
     /// Whether a tunable parameter (`continue_on_failure`): the outputs do
@@ -449,8 +466,80 @@ const TIME: Var = Var {
     bind: Bind::Time,
 };
 
+const STABLE: Var = Var {
+    name: "stable",
+    vr: 61,
+    ty: VarType::Boolean,
+    causality: Output,
+    variability: Variability::Discrete,
+    dims: &[],
+    unit: None,
+    description: "true if the last converged solution is a stable equilibrium with the motors \
+                  held: platform stiffness K positive definite and no rod unstable under its \
+                  end constraints",
+    bind: Bind::Quality(Q_STABLE),
+};
+const STABILITY_MARGIN: Var = real(
+    "stability_margin",
+    62,
+    Output,
+    &[],
+    Some("N/m"),
+    "smallest eigenvalue of the symmetric part of K with rotations scaled by the platform \
+     radius t/sqrt(3) (negative: unstable)",
+    Bind::Quality(Q_MARGIN),
+);
+const ERROR_ESTIMATE: Var = real(
+    "error_estimate",
+    63,
+    Output,
+    &[],
+    None,
+    "estimated discretisation error of the primary outputs, max-norm: q (rad) for \
+     PcrInverse, p (m) and rpy (rad) for PcrForward",
+    Bind::Quality(Q_ERROR),
+);
+const BRANCH_CHANGED: Var = Var {
+    name: "branch_changed",
+    vr: 64,
+    description: "true if the last solve did not continue the branch of the previous solution \
+                  (a cold restart or a jump of a joint angle by more than 0.5 rad)",
+    bind: Bind::Quality(Q_BRANCH),
+    ..STABLE
+};
+const K: Var = real(
+    "K",
+    200,
+    Output,
+    &[6, 6],
+    None,
+    "platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external \
+     wrench (at the platform origin, world frame) per platform displacement along equilibria, \
+     theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, \
+     theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6)",
+    Bind::Quality(Q_K),
+);
+const N0: Var = real(
+    "n0",
+    236,
+    Output,
+    &[6, 3],
+    Some("N"),
+    "base force n_i(0) of rod i (force of the rod on its crank tip; row i: x, y, z), world frame",
+    Bind::Quality(Q_N0),
+);
+const MZ: Var = real(
+    "mz",
+    254,
+    Output,
+    &[6],
+    Some("N.m"),
+    "base moment magnitude mz of rods 1-6: m_i(0) = mz Rm_i Ry(q2) e_z (world frame)",
+    Bind::Quality(Q_MZ),
+);
+
 const M_: Option<&str> = Some("m");
-const PARAMETERS: [Var; 18] = [
+const PARAMETERS: [Var; 19] = [
     param(
         "b",
         100,
@@ -597,6 +686,18 @@ const PARAMETERS: [Var; 18] = [
                       warning instead of discard",
         bind: Bind::ContinueOnFailure,
     },
+    Var {
+        name: "discard_unstable",
+        vr: 120,
+        ty: VarType::Boolean,
+        causality: Parameter,
+        variability: Variability::Tunable,
+        dims: &[],
+        unit: None,
+        description: "an unstable solution makes a step return discard (keeping the last stable \
+                      state) instead of a warning",
+        bind: Bind::DiscardUnstable,
+    },
 ];
 
 /// `&[leading..., every parameter, time]`.
@@ -606,7 +707,8 @@ macro_rules! table {
           PARAMETERS[0], PARAMETERS[1], PARAMETERS[2], PARAMETERS[3], PARAMETERS[4],
           PARAMETERS[5], PARAMETERS[6], PARAMETERS[7], PARAMETERS[8], PARAMETERS[9],
           PARAMETERS[10], PARAMETERS[11], PARAMETERS[12], PARAMETERS[13], PARAMETERS[14],
-          PARAMETERS[15], PARAMETERS[16], PARAMETERS[17], TIME]
+          PARAMETERS[15], PARAMETERS[16], PARAMETERS[17], PARAMETERS[18],
+          STABLE, STABILITY_MARGIN, ERROR_ESTIMATE, BRANCH_CHANGED, K, N0, MZ, TIME]
     };
 }
 

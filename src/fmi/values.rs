@@ -80,6 +80,8 @@ impl ModelData {
             Bind::LegacyBcs => f64::from(u8::from(self.params.legacy_bcs)),
             Bind::ContinueOnFailure => f64::from(u8::from(self.continue_on_failure)),
             Bind::Time => self.time,
+            Bind::DiscardUnstable => f64::from(u8::from(self.discard_unstable)),
+            Bind::Quality(at) => self.quality[at + k],
         }
     }
 
@@ -104,6 +106,8 @@ impl ModelData {
             Bind::LegacyBcs => self.params.legacy_bcs = x != 0.0,
             Bind::ContinueOnFailure => self.continue_on_failure = x != 0.0,
             Bind::Time => self.time = x,
+            Bind::DiscardUnstable => self.discard_unstable = x != 0.0,
+            Bind::Quality(at) => self.quality[at + k] = x,
         }
     }
 }

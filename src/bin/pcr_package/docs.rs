@@ -69,7 +69,7 @@ pub fn documentation(model: Model, version: Version, token: &str) -> String {
              <td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(&name),
             causality(v.causality),
-            escape(v.unit.unwrap_or("")),
+            escape(k.map_or(v.unit, |k| v.element_unit(k)).unwrap_or("")),
             start.unwrap_or_default(),
             escape(&description_of(v, k))
         ));

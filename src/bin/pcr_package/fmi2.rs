@@ -48,7 +48,7 @@ pub fn description(model: Model) -> (String, String) {
             attrs.push_str(&format!(" initial=\"{i}\""));
         }
         let mut ty = String::new();
-        if let Some(u) = v.unit {
+        if let Some(u) = v.element_unit(k) {
             ty.push_str(&format!(" unit=\"{}\"", escape(u)));
         }
         if let Some(x) = start {

@@ -70,7 +70,11 @@ pub fn initial(c: Causality) -> Option<&'static str> {
 }
 
 /// `UnitDefinitions`: (name, kg, m, s, rad exponents).
-pub const UNITS: [(&str, i32, i32, i32, i32); 10] = [
+pub const UNITS: [(&str, i32, i32, i32, i32); 14] = [
+    ("N/m", 1, 0, -2, 0),
+    ("N/rad", 1, 1, -2, -1),
+    ("N.m/m", 1, 1, -2, 0),
+    ("N.m/rad", 1, 2, -2, -1),
     ("s", 0, 0, 1, 0),
     ("m", 0, 1, 0, 0),
     ("rad", 0, 0, 0, 1),
