@@ -7,9 +7,9 @@
 mod fmi_common;
 
 use fmi_common::*;
-use pcr_fmu::fmi::api_state::{fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SetFMUstate};
-use pcr_fmu::fmi::ffi_types::{fmi2FMUstate, fmi2Status};
-use pcr_fmu::fmi::variables::Model;
+use pcr_fmu::fmi::fmi2::common::{fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SetFMUstate};
+use pcr_fmu::fmi::fmi2::types::{fmi2FMUstate, fmi2Status};
+use pcr_fmu::fmi::Model;
 
 const H: f64 = 0.01;
 
