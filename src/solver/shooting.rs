@@ -244,16 +244,6 @@ impl Shooting {
                 }
             }
         };
-        // The stability check's rod derivatives, at the converged point, make
-        // the next solve's Newton matrix: no rebuild at its start.
-        if let Some(legs) = legs {
-            let sys = self.system(&wrench);
-            let jac = sys.jacobian_from_legs(&c.point.x, &legs);
-            let steps = self.stability_rod.steps();
-            if let Some(fresh) = newton::factor_matrix(&sys, &c.point.x, &jac, steps) {
-                h = Some(fresh);
-            }
-        }
         let quality = Quality {
             error_estimate: error_estimate.map_or(f64::NAN, |e| e.total()),
             rod_steps: self.rod_steps(),
