@@ -75,6 +75,10 @@ KIND_ARRAYS = {
     "forward": {"inputs": {"q": (6,)}, "outputs": {"p": (3,), "rpy": (3,), "quat": (4,)}},
     "inverse": {"inputs": {"p": (3,), "rpy": (3,)}, "outputs": {"q": (6,)}},
 }
+#: Outputs of fmu-interface.md that FMUs built before them lack: read when the
+#: model description has them (stable, stability_margin in N/m, K 6 x 6).
+OPTIONAL_OUTPUTS = {"stability_margin": (), "K": (6, 6), "error_estimate": ()}
+OPTIONAL_FLAGS = ("stable", "branch_changed")
 
 
 _LIBC = ctypes.CDLL(ctypes.util.find_library("c"))
@@ -107,6 +111,11 @@ def _quiet_callbacks(log: collections.deque):
 
 class SolveFailed(RuntimeError):
     """The FMU did not converge (fmi2Discard / converged = false)."""
+
+
+class InitFailed(RuntimeError):
+    """fmi2ExitInitializationMode failed: the FMU refused a parameter, or found no
+    equilibrium at its start inputs. The message carries the FMU's own log lines."""
 
 
 class PcrFmu:
@@ -154,8 +163,14 @@ class PcrFmu:
                 values.setdefault("continue_on_failure", True)
             else:
                 self._keep_snapshots = True
-        self.set_values(values)
-        self.slave.exitInitializationMode()
+        try:
+            self.set_values(values)
+            self.slave.exitInitializationMode()
+        except FMICallException as exc:
+            said = " ".join(list(self.log)[-3:]) or str(exc)
+            self.slave.freeInstance()
+            self.slave = None
+            raise InitFailed(f"{self.path.name} did not initialise: {said}") from None
         self.time = 0.0
         self.params = dict(params or {})
 
@@ -226,7 +241,17 @@ class PcrFmu:
         out["converged"] = bool(self.slave.getBoolean([self.vr["converged"]])[0])
         out["iterations"] = int(self.slave.getInteger([self.vr["iterations"]])[0])
         out["residual_norm"] = float(self.get_real(["residual_norm"])[0])
+        for base, shape in OPTIONAL_OUTPUTS.items():
+            if (names(base, *shape)[0] if shape else base) in self.vr:
+                out[base] = self.get_array(base, *shape) if shape else float(self.get_real([base])[0])
+        for flag in OPTIONAL_FLAGS:
+            if flag in self.vr:
+                out[flag] = bool(self.slave.getBoolean([self.vr[flag]])[0])
         return out
+
+    def has(self, name: str) -> bool:
+        """Does this FMU have the variable `name` (e.g. 'stable', 'K[1,1]')?"""
+        return name in self.vr
 
     def solve(self, inputs: dict, strict: bool = False) -> dict:
         """Set inputs {'q'|'p'|'rpy'|'F'|'M': values}, step, and return outputs()."""
@@ -317,6 +342,9 @@ def simulate_table(kind: str, table: np.ndarray, params: dict | None = None,
     if record is None:
         record = [v for base, shape in arrays.items() for v in names(base, *shape)]
         record += ["converged", "iterations", "residual_norm"]
+        known = {v.name for v in read_model_description(str(path)).modelVariables}
+        record += [n for n in ("stable", "stability_margin", "error_estimate", "branch_changed")
+                   if n in known]
     res = simulate_fmu(
         str(path),
         fmi_type="CoSimulation",

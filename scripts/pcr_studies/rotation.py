@@ -31,6 +31,8 @@ def _check(out: dict) -> str | None:
         q = np.rad2deg(out["q"])
         leg = int(np.argmax(np.maximum(q - 90.0, -20.0 - q)))
         return f"motor limit (leg {leg + 1}: q1 = {q[leg]:.1f} deg)"
+    if out.get("stable") is False:  # FMUs with the stability outputs of fmu-interface.md
+        return "unstable (platform stiffness not positive definite)"
     return None
 
 
@@ -74,19 +76,35 @@ def sweep(ik: PcrFmu, direction: int, step: float, bisections: int, times: list)
     return samples, direction * yaw, why
 
 
-def run(out_dir, fast: bool = False) -> dict:
-    """Run the rotation study; return the summary (also in summary.json)."""
-    out = StudyOutput(out_dir, "rotation")
-    step, bisections = (np.deg2rad(10.0), 4) if fast else (np.deg2rad(1.0), 10)
+def yaw_range(step: float, bisections: int, params: dict | None = None, home=HOME_POSITION):
+    """Yaw sweeps in both directions from the unloaded pose (home, zero rotation) of a robot.
+
+    Returns (home outputs, positive samples, negative samples, (yaw_min rad,
+    why), (yaw_max rad, why), solve times); raises SolveFailed if the home
+    pose itself has no equilibrium.
+    """
     times: list = []
-    t0 = time.perf_counter()
-    with PcrFmu("inverse") as ik:
-        home = ik.solve({"p": HOME_POSITION, "rpy": [0, 0, 0], "F": [0, 0, 0], "M": [0, 0, 0]}, strict=True)
+    with PcrFmu("inverse", params) as ik:
+        out = ik.solve({"p": home, "rpy": [0, 0, 0], "F": [0, 0, 0], "M": [0, 0, 0]}, strict=True)
         home_state = ik.get_state()
         pos, yaw_max, why_max = sweep(ik, +1, step, bisections, times)
         ik.set_state(home_state)
         neg, yaw_min, why_min = sweep(ik, -1, step, bisections, times)
         ik.free_state(home_state)
+    return out, pos, neg, (yaw_min, why_min), (yaw_max, why_max), times
+
+
+def settings(fast: bool) -> tuple[float, int]:
+    """Yaw step (rad) and bisections of the limit, of the full study or its fast mode."""
+    return (np.deg2rad(10.0), 4) if fast else (np.deg2rad(1.0), 10)
+
+
+def run(out_dir, fast: bool = False) -> dict:
+    """Run the rotation study; return the summary (also in summary.json)."""
+    out = StudyOutput(out_dir, "rotation")
+    step, bisections = settings(fast)
+    t0 = time.perf_counter()
+    home, pos, neg, (yaw_min, why_min), (yaw_max, why_max), times = yaw_range(step, bisections)
     wall = time.perf_counter() - t0
     samples = sorted(neg + [(0.0, home)] + pos, key=lambda s: s[0])
     yaw = np.array([s[0] for s in samples])

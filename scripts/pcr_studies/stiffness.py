@@ -76,19 +76,30 @@ def stable(c: np.ndarray) -> tuple[bool, float]:
     return bool(ev.min() > 0.0), float(ev.min())
 
 
+def settings(fast: bool) -> tuple[float, float, float]:
+    """Load step, resolution of the branch's end and load cap (N) of the full study or its fast mode."""
+    return (20.0, 20.0, 100.0) if fast else (2.0, 0.05, 1000.0)
+
+
+def margin(out: dict, c: np.ndarray) -> float:
+    """The FMU's stability_margin (N/m) when it has that output, else min eig of sym(C^-1)."""
+    return float(out["stability_margin"]) if "stability_margin" in out else stable(c)[1]
+
+
 def load_sweep(q_home, params: dict, step: float, resolution: float, cap: float, progress: bool):
     """Continuation in F_z from 0 to -cap along the equilibrium branch of the home pose.
 
-    Every accepted load is kept with its outputs, its compliance C and the
-    smallest eigenvalue of the symmetric part of K = C^-1 (its sign is
-    independent of the mixed units, Sylvester's law of inertia). A load with
+    Every accepted load is kept with its outputs, its compliance C and its
+    stability margin: the FMU's stability_margin output when it has one,
+    else the smallest eigenvalue of the symmetric part of K = C^-1 (its sign
+    is independent of the mixed units, Sylvester's law of inertia). A load with
     no equilibrium halves the step until it is below `resolution`: the
     branch's end (a fold). Returns (rows, why it stopped, solve times).
     """
     fk = PcrFmu("forward", params)
     out = fk.solve({"q": q_home, "F": [0.0, 0.0, 0.0], "M": [0.0, 0.0, 0.0]}, strict=True)
     c = compliance(fk)
-    rows = [(0.0, out, c, stable(c)[1])]
+    rows = [(0.0, out, c, margin(out, c))]
     load, stop, times = 0.0, f"load cap {cap:.0f} N reached", []
     state = fk.get_state()
     bar = tqdm(total=cap, desc="load sweep [N]", disable=not progress, leave=False,
@@ -100,7 +111,7 @@ def load_sweep(q_home, params: dict, step: float, resolution: float, cap: float,
         times.append(time.perf_counter() - t0)
         if out["converged"]:
             c = compliance(fk)
-            rows.append((trial, out, c, stable(c)[1]))
+            rows.append((trial, out, c, margin(out, c)))
             bar.update(trial - load)
             load = trial
             fk.free_state(state)
@@ -168,7 +179,7 @@ def analyse(rows, stop: str) -> dict:
 def run(out_dir, fast: bool = False) -> dict:
     """Run the stiffness study; return the summary (also in summary.json)."""
     out = StudyOutput(out_dir, "stiffness")
-    step, resolution, cap = (20.0, 20.0, 100.0) if fast else (2.0, 0.05, 1000.0)
+    step, resolution, cap = settings(fast)
     with PcrFmu("inverse") as ik:
         q_home = ik.solve({"p": HOME_POSITION, "rpy": [0, 0, 0]}, strict=True)["q"]
 

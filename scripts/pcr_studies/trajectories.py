@@ -32,8 +32,11 @@ PLATFORM_MASS = 0.5  # kg: 4.905 N, the paper's "5 N load"
 PAPER_ROUND_TRIP = 1e-7  # m, the order of the paper's FK(IK) error
 
 
-def path_points(kind: str, n: int) -> np.ndarray:
-    """Reference positions (n, 3) in m: 'circle' (z = 0.4) or 'helix' (z 0.4 -> 0.55), one turn."""
+def path_points(kind: str, n: int, scale: float = 1.0) -> np.ndarray:
+    """Reference positions (n, 3) in m: 'circle' (z = 0.4) or 'helix' (z 0.4 -> 0.55), one turn.
+
+    `scale` stretches the path about the world origin (a design study's robot of another size).
+    """
     theta = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
     if kind == "circle":
         z = np.full(n, 0.4)
@@ -41,13 +44,25 @@ def path_points(kind: str, n: int) -> np.ndarray:
         z = 0.4 + 0.15 * np.linspace(0.0, 1.0, n)
     else:
         raise ValueError(f"unknown path {kind!r}")
-    return np.stack([RADIUS * np.cos(theta), RADIUS * np.sin(theta), z], axis=1)
+    return scale * np.stack([RADIUS * np.cos(theta), RADIUS * np.sin(theta), z], axis=1)
 
 
-def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: int) -> dict:
-    """Run one path through both FMUs; write its CSV and figures; return its summary."""
-    ref = path_points(kind, samples)
-    lead = HOME_POSITION + np.linspace(0.0, 1.0, lead_in, endpoint=False)[:, None] * (ref[0] - HOME_POSITION)
+def follow(kind: str, samples: int, lead_in: int, params: dict | None = None, scale: float = 1.0,
+           home=HOME_POSITION, round_trip: bool = True) -> dict:
+    """One path through the FMUs: IK without load, FK with the 0.5 kg platform (and without).
+
+    params: robot parameters (model.md symbols) for all runs; `scale` and
+    `home` place the path for a robot of another size (path_points). Returns
+    the analysed samples (the lead-in cut off): ref, q, tau0, qu0, fl0 (IK);
+    p_load, rpy_load, tau_load, qu_load, fl_load, margin_load (FK loaded;
+    margin_load is the stability_margin output in N/m, None if the FMU has
+    none); p_rt, rpy_rt (FK unloaded, if round_trip); the raw results ik,
+    fk_load, fk_free; times t_ik, t_fk (s) and n_all (samples with lead-in).
+    """
+    params = dict(params or {})
+    ref = path_points(kind, samples, scale)
+    home = np.asarray(home, dtype=float)
+    lead = home + np.linspace(0.0, 1.0, lead_in, endpoint=False)[:, None] * (ref[0] - home)
     p_all = np.vstack([lead, ref])
     n_all = len(p_all)
     t = np.arange(n_all, dtype=float)
@@ -55,25 +70,44 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
 
     # 1. IK, no load
     t0 = time.perf_counter()
-    ik = simulate_table("inverse", input_table(t, {"p": p_all, "rpy": zeros3, "F": zeros3, "M": zeros3}))
+    ik = simulate_table("inverse", input_table(t, {"p": p_all, "rpy": zeros3, "F": zeros3, "M": zeros3}),
+                        params=params or None)
     t_ik = time.perf_counter() - t0
     q_all = stack(ik, "q", 6)
     sl = slice(lead_in, None)
-    q, tau0 = q_all[sl], stack(ik, "tau", 6)[sl]
-    qu0, fl0 = stack(ik, "q_u", 6, 2)[sl], stack(ik, "f_leg", 6, 3)[sl]
+    res = {"ref": ref, "q": q_all[sl], "tau0": stack(ik, "tau", 6)[sl],
+           "qu0": stack(ik, "q_u", 6, 2)[sl], "fl0": stack(ik, "f_leg", 6, 3)[sl], "ik": ik,
+           "t_ik": t_ik, "n_all": n_all, "slice": sl}
 
     # 2. FK with the 0.5 kg platform; 3. FK without load (round trip)
     fk_table = input_table(t, {"q": q_all, "F": zeros3, "M": zeros3})
     t0 = time.perf_counter()
-    fk_load = simulate_table("forward", fk_table, params={"m_platform": PLATFORM_MASS})
-    t_fk = time.perf_counter() - t0
-    fk_free = simulate_table("forward", fk_table)
-    p_load = stack(fk_load, "p", 3)[sl]
-    rpy_load = stack(fk_load, "rpy", 3)[sl]
-    tau_load = stack(fk_load, "tau", 6)[sl]
-    qu_load, fl_load = stack(fk_load, "q_u", 6, 2)[sl], stack(fk_load, "f_leg", 6, 3)[sl]
-    p_rt = stack(fk_free, "p", 3)[sl]
-    rpy_rt = stack(fk_free, "rpy", 3)[sl]
+    fk_load = simulate_table("forward", fk_table, params={**params, "m_platform": PLATFORM_MASS})
+    res["t_fk"] = time.perf_counter() - t0
+    res["fk_load"] = fk_load
+    res["p_load"] = stack(fk_load, "p", 3)[sl]
+    res["rpy_load"] = stack(fk_load, "rpy", 3)[sl]
+    res["tau_load"] = stack(fk_load, "tau", 6)[sl]
+    res["qu_load"], res["fl_load"] = stack(fk_load, "q_u", 6, 2)[sl], stack(fk_load, "f_leg", 6, 3)[sl]
+    res["margin_load"] = np.asarray(fk_load["stability_margin"][sl]) if "stability_margin" in fk_load else None
+    res["fk_free"] = None
+    if round_trip:
+        fk_free = simulate_table("forward", fk_table, params=params or None)
+        res["fk_free"] = fk_free
+        res["p_rt"] = stack(fk_free, "p", 3)[sl]
+        res["rpy_rt"] = stack(fk_free, "rpy", 3)[sl]
+    return res
+
+
+def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: int) -> dict:
+    """Run one path through both FMUs; write its CSV and figures; return its summary."""
+    res = follow(kind, samples, lead_in)
+    ref, q, tau0, qu0, fl0 = res["ref"], res["q"], res["tau0"], res["qu0"], res["fl0"]
+    ik, fk_load, fk_free, sl = res["ik"], res["fk_load"], res["fk_free"], res["slice"]
+    p_load, rpy_load, tau_load = res["p_load"], res["rpy_load"], res["tau_load"]
+    qu_load, fl_load = res["qu_load"], res["fl_load"]
+    p_rt, rpy_rt = res["p_rt"], res["rpy_rt"]
+    t_ik, t_fk, n_all = res["t_ik"], res["t_fk"], res["n_all"]
 
     dev = np.linalg.norm(p_load - ref, axis=1)
     rt = np.linalg.norm(p_rt - ref, axis=1)
@@ -148,6 +182,8 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
         "ik_residual_max": float(np.max(ik["residual_norm"][sl])),
         "q_range_deg": [np.rad2deg(q.min()), np.rad2deg(q.max())],
         "tau_loaded_max_abs_Nm": np.abs(tau_load).max(),
+        "stability_margin_min_loaded_N_per_m": (None if res["margin_load"] is None
+                                                 else float(res["margin_load"].min())),
         "time_per_sample_ik_s": t_ik / n_all,
         "time_per_sample_fk_s": t_fk / n_all,
         "rods_drawn_from": sorted(sources),

@@ -6,8 +6,10 @@ The paper's sampling: heights 0.40 .. 0.70 m in 0.02 m steps (16 levels),
 load: 4000 points. A point is reachable when the IK converges with every
 residual <= 5e-10 and every motor angle within -20 deg .. 90 deg.
 
-Each of two worker processes (multiprocessing, one PcrInverse instance per
-process) takes every other level; within a level the points are visited in
+Each level is one Dask task (cluster.client: a LocalCluster of two worker
+processes by default, or an existing cluster's scheduler); a worker keeps
+its PcrInverse instance between levels, and each level starts from the
+FMU state of the home pose. Within a level the points are visited in
 nearest-neighbour order so that each solve warm-starts from a close
 neighbour (the FMU walks from the last converged pose by continuation when
 the step is large, and keeps its last good state when a point is not
@@ -17,13 +19,13 @@ get-outputs in the worker.
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import time
 
 import matplotlib.pyplot as plt
 import numpy as np
 from tqdm import tqdm
 
+from . import cluster
 from .fmu import PcrFmu
 from .geometry import HOME_POSITION, Q_MAX, Q_MIN
 from .output import SHOW_PROGRESS, StudyOutput
@@ -43,11 +45,14 @@ FAR_POINT = np.array([0.9, 0.0, 0.5])
 _FMU: PcrFmu | None = None
 
 
-def sample_points(per_level: int, seed: int = 2024) -> np.ndarray:
-    """(16 * per_level, 4) rows (level, x, y, z), uniform in each level's disc."""
+def sample_points(per_level: int, seed: int = 2024, scale: float = 1.0) -> np.ndarray:
+    """(16 * per_level, 4) rows (level, x, y, z), uniform in each level's disc.
+
+    `scale` stretches heights and radii (a design study's robot of another size).
+    """
     rng = np.random.default_rng(seed)
     rows = []
-    for lev, (z, r) in enumerate(zip(HEIGHTS, RADII)):
+    for lev, (z, r) in enumerate(zip(HEIGHTS * scale, RADII * scale)):
         rad = r * np.sqrt(rng.random(per_level))
         th = 2.0 * np.pi * rng.random(per_level)
         pts = np.column_stack([np.full(per_level, lev), rad * np.cos(th), rad * np.sin(th), np.full(per_level, z)])
@@ -72,12 +77,38 @@ _GOOD = None  # FMU state after the last reachable point of this worker
 _HOME = None  # FMU state at the home pose
 
 
-def _init_worker(params):
+def _init_worker(params, home=HOME_POSITION):
+    """This process's PcrInverse for `params`, solved at `home` (SolveFailed if it cannot be)."""
     global _FMU, _GOOD, _HOME
-    _FMU = PcrFmu("inverse", params, instance_name=f"workspace_{mp.current_process().pid}")
-    _FMU.solve({"p": HOME_POSITION, "rpy": [0.0, 0.0, 0.0]}, strict=True)
+    if _FMU is not None:
+        _FMU.close()
+        _FMU = None
+    fmu = PcrFmu("inverse", params, instance_name="workspace")
+    fmu.solve({"p": home, "rpy": [0.0, 0.0, 0.0]}, strict=True)
+    _FMU = fmu
     _HOME = _FMU.get_state()
     _GOOD = _FMU.get_state()
+
+
+def _on_worker(params, home=HOME_POSITION):
+    """Set up this worker's FMU once per parameter set (kept between the tasks of a run)."""
+    key = ("workspace", repr(sorted(params.items())), tuple(np.asarray(home, float)))
+    cache = cluster.worker_cache()
+    if cache.get("workspace") != key or _FMU is None:
+        _init_worker(params, home)
+        cache["workspace"] = key
+
+
+def _level_task(params, chunk):
+    """Dask task: one level of points in this worker's FMU."""
+    _on_worker(params)
+    return _solve_level(chunk)
+
+
+def _probe_task(params):
+    """Dask task: the home and far-point probes."""
+    _on_worker(params)
+    return _probe()
 
 
 def solve_point(xyz) -> tuple:
@@ -114,25 +145,29 @@ def _solve_level(chunk: np.ndarray):
     return [solve_point(row[1:]) for row in chunk]
 
 
-def run(out_dir, fast: bool = False, processes: int = 2) -> dict:
-    """Run the workspace study; return the summary (also in summary.json)."""
+def run(out_dir, fast: bool = False, processes: int = 2, scheduler: str | None = None) -> dict:
+    """Run the workspace study on Dask (a LocalCluster of `processes` workers, or the
+    cluster at `scheduler`); return the summary (also in summary.json)."""
+    from dask.distributed import as_completed
+
     out = StudyOutput(out_dir, "workspace")
     per_level = 12 if fast else 250
     pts = sample_points(per_level)
-    # every other level per worker, in chunks of one level so the bar moves
+    # one task per level, so the bar moves
     chunks = [pts[pts[:, 0] == lev] for lev in range(len(HEIGHTS))]
-    order = list(range(0, 16, 2)) + list(range(1, 16, 2))
-    t0 = time.perf_counter()
     results = [None] * len(chunks)
-    ctx = mp.get_context("fork")
-    with ctx.Pool(processes, initializer=_init_worker, initargs=(SOLVER,)) as pool:
-        jobs = {lev: pool.apply_async(_solve_level, (chunks[lev],)) for lev in order}
+    with cluster.client(scheduler, processes) as client:
+        t0 = time.perf_counter()
+        jobs = {client.submit(_level_task, SOLVER, chunks[lev], pure=False, retries=2): lev
+                for lev in range(len(chunks))}
         with tqdm(total=len(pts), desc="workspace", unit="pt", disable=not SHOW_PROGRESS) as bar:
-            for lev in order:
-                results[lev] = jobs[lev].get()
+            for job in as_completed(jobs):
+                lev = jobs[job]
+                results[lev] = job.result()
                 bar.update(len(chunks[lev]))
-        probes = pool.apply(_probe)
-    wall = time.perf_counter() - t0
+        probes = client.submit(_probe_task, SOLVER, pure=False).result()
+        wall = time.perf_counter() - t0
+        processes = len(client.scheduler_info()["workers"])
     flat = [r for lev in range(len(chunks)) for r in results[lev]]
     reach = np.array([r[0] for r in flat])
     conv = np.array([r[1] for r in flat])
@@ -223,3 +258,21 @@ def _figures(out: StudyOutput, pts, reach, q):
     ax.legend(ncol=6, fontsize=7, markerscale=6)
     ax.set_title("motor-angle pattern over the workspace")
     out.figure("motor_angles", fig)
+
+
+def volume(params: dict, per_level: int, scale: float = 1.0, home=HOME_POSITION) -> dict:
+    """Reachable volume of one robot, solved in this process (a design study's task).
+
+    The paper's sampling stretched by `scale`; each level is a slab of
+    thickness 0.02 scale m: volume = sum over levels of the reachable
+    fraction times the disc area times the thickness, m^3. Raises
+    SolveFailed if the FMU finds no equilibrium at `home`.
+    """
+    pts = sample_points(per_level, scale=scale)
+    cluster.worker_cache().pop("workspace", None)  # a fresh FMU: the result is the task's alone
+    _init_worker({**SOLVER, **params}, home)
+    reach = np.array([r[0] for lev in range(len(HEIGHTS)) for r in _solve_level(pts[pts[:, 0] == lev])])
+    fraction = np.array([reach[pts[:, 0] == lev].mean() for lev in range(len(HEIGHTS))])
+    slab = 0.02 * scale * np.pi * (RADII * scale) ** 2
+    return {"volume_m3": float(np.sum(fraction * slab)), "reachable_fraction": float(reach.mean()),
+            "points": len(pts), "level_fractions": fraction}
