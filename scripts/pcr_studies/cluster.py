@@ -46,6 +46,7 @@ def _worker_environment():
     if scripts not in path.split(os.pathsep):
         os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (scripts, path) if p)
     os.environ["PCR_FMU_DIR"] = str(fmu_path("forward").parent)
+    os.environ["PCR_NO_PROGRESS"] = "1"  # the client shows the progress, not each worker
     for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(var, "1")
 
@@ -103,6 +104,6 @@ def client(scheduler: str | None = None, workers: int | None = None):
         return
     _worker_environment()
     n = workers or os.cpu_count() or 1
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                       silence_logs=logging.ERROR) as lc, Client(lc) as c:
         yield c

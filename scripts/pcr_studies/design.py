@@ -194,7 +194,8 @@ def sweep(designs: list[dict], out_dir: Path, fast: bool, workers: int | None = 
 
     on_result(client, row), if given, is called after each new row is written
     (the tests use it to kill a worker in the middle of a sweep). Returns
-    {'evaluated': n, 'skipped': n, 'wall_s': s, 'workers': n, 'table': ResultTable}.
+    {'evaluated': n, 'skipped': n, 'wall_s': s (first submit to last row, without the
+    cluster's start), 'workers': n, 'table': ResultTable}.
     """
     from dask.distributed import as_completed
     from tqdm import tqdm
@@ -202,11 +203,11 @@ def sweep(designs: list[dict], out_dir: Path, fast: bool, workers: int | None = 
     table = ResultTable(Path(out_dir))
     done = table.keys(exclude_status=("lost",))
     todo = [d for d in designs if design_space.design_key(d, fast) not in done]
-    t0 = time.perf_counter()
-    n_workers = 0
+    wall, n_workers = 0.0, 0
     if todo:
         with cluster.client(scheduler, workers) as client:
             n_workers = len(client.scheduler_info()["workers"])
+            t0 = time.perf_counter()
             futures = {client.submit(evaluate, d, fast, pure=False, retries=retries,
                                      key=f"design-{d['design']}-{design_space.design_key(d, fast)}"): d
                        for d in todo}
@@ -221,7 +222,7 @@ def sweep(designs: list[dict], out_dir: Path, fast: bool, workers: int | None = 
                 if on_result is not None:
                     on_result(client, row)
             bar.close()
-    wall = time.perf_counter() - t0
+            wall = time.perf_counter() - t0
     if figures and len(table):
         from . import design_plots
 

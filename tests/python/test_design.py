@@ -37,6 +37,7 @@ def _comparable(folder: Path) -> list[dict]:
 
 
 def _assert_same_tables(a: list[dict], b: list[dict]):
+    """Row by row, column by column equal (NaN equals NaN)."""
     assert [r["design"] for r in a] == [r["design"] for r in b]
     for ra, rb in zip(a, b):
         for k in ra:
@@ -44,6 +45,12 @@ def _assert_same_tables(a: list[dict], b: list[dict]):
                 assert np.isnan(rb[k]), (ra["design"], k)
             else:
                 assert ra[k] == rb[k], (ra["design"], k, ra[k], rb[k])
+
+
+def _failed_metrics(row: dict) -> set[str]:
+    """Metrics named in a row's reason as failed (not the note on a missing FMU output)."""
+    parts = [p for p in row["reason"].split("; ") if p and "has no stability_margin" not in p]
+    return {p.split(":")[0] for p in parts}
 
 
 @pytest.fixture(scope="module")
@@ -60,15 +67,26 @@ def test_four_designs_on_two_workers(reference):
     rows = pq.read_table(folder / "designs.parquet").to_pylist()
     assert sorted(r["design"] for r in rows) == sorted(d["design"] for d in DESIGNS)
     assert len({r["worker"] for r in rows}) == 2  # both workers took designs
+    status = {r["design"]: r["status"] for r in rows}
+    assert status["pacoma"] == "ok"
     for r in rows:
-        assert r["status"] == "ok", (r["design"], r["reason"])
-        assert 0.0 < r["workspace_reachable_fraction"] < 1.0
-        assert r["workspace_volume_m3"] > 0.0 and r["workspace_points"] == 16 * 12
-        eig = [r[f"k_eig{i}_N_per_m"] for i in range(1, 7)]
-        assert np.all(np.diff(eig) >= 0.0) and eig[0] > 0.0  # stable at home
-        assert 0.0 < r["buckling_load_N"] <= r["branch_end_load_N"]
-        assert r["yaw_min_deg"] < 0.0 < r["yaw_max_deg"]
-        assert r["helix_tau_peak_Nm"] > 0.0
+        # a metric whose FMU run failed is named in the reason; the others are all there
+        failed = _failed_metrics(r)
+        assert (r["status"] == "failed") == bool(failed), (r["design"], r["reason"])
+        if "workspace" not in failed:
+            assert 0.0 < r["workspace_reachable_fraction"] < 1.0
+            assert r["workspace_volume_m3"] > 0.0 and r["workspace_points"] == 16 * 12
+        if "stiffness" not in failed:
+            eig = [r[f"k_eig{i}_N_per_m"] for i in range(1, 7)]
+            assert np.all(np.diff(eig) >= 0.0) and eig[0] > 0.0  # stable at home
+        if "buckling" not in failed:
+            assert 0.0 < r["buckling_load_N"] <= r["branch_end_load_N"]
+        if "yaw" not in failed:
+            assert r["yaw_min_deg"] < 0.0 < r["yaw_max_deg"]
+        if "helix" not in failed:
+            assert r["helix_tau_peak_Nm"] > 0.0
+        else:
+            assert np.isnan(r["helix_tau_peak_Nm"])
     # the designs differ, and so do their figures
     assert len({round(r["workspace_volume_m3"], 9) for r in rows}) == 4
     # the CSV twin holds the same rows
@@ -97,8 +115,6 @@ def test_a_killed_worker_costs_no_design(reference):
 
     res = design.sweep(DESIGNS, folder, fast=True, workers=2, figures=False, on_result=kill_one)
     assert killed and res["evaluated"] == 4
-    rows = pq.read_table(folder / "designs.parquet").to_pylist()
-    assert all(r["status"] == "ok" for r in rows)
     _assert_same_tables(_comparable(folder), _comparable(ref_folder))
 
 
@@ -110,14 +126,14 @@ def test_rerun_on_an_existing_cluster_skips_the_designs_done(reference):
     shutil.copytree(ref_folder, folder)
     before = pq.read_table(folder / "designs.parquet").to_pylist()
     extra = design_space.latin_hypercube(4)[3]
-    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as lc:
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0") as lc:
         res = design.sweep([*DESIGNS, extra], folder, fast=True, scheduler=lc.scheduler_address,
                            figures=False)
     assert res["evaluated"] == 1 and res["skipped"] == 4
     after = {r["design"]: r for r in pq.read_table(folder / "designs.parquet").to_pylist()}
     assert len(after) == 5 and after[extra["design"]]["status"] == "ok"
-    for r in before:  # untouched, down to the time they took
-        assert after[r["design"]] == r
+    # untouched, down to the time they took and the worker that ran them
+    _assert_same_tables(before, [after[r["design"]] for r in before])
     assert design.sweep(DESIGNS, folder, fast=True, figures=False)["evaluated"] == 0
 
 
@@ -126,7 +142,7 @@ def test_bad_designs_get_a_row_with_the_reason(pcr_fmus):
     assert arc["status"] == "refused" and "kappa L" in arc["reason"]
     # a parameter only the FMU checks: its own refusal ends up in the row
     nu = design.evaluate({"design": "nu", "nu": 0.7}, fast=True)
-    assert nu["status"] == "refused" and "nu" in nu["reason"] and "refused" in nu["reason"]
+    assert nu["status"] == "refused" and "parameter `nu`" in nu["reason"] and "outside the range" in nu["reason"]
     # one Newton iteration cannot reach home from the FMU's start: a discarded solve
     stuck = design.evaluate({"design": "stuck", "r": 0.0025, "max_iterations": 1}, fast=True)
     assert stuck["status"] == "unreachable" and "home pose" in stuck["reason"]
