@@ -3,11 +3,14 @@
 
 Usage:
   run_studies.py [STUDY ...] [--fast] [--out DIR] [--paths circle,helix]
+                 [--workers N] [--scheduler ADDRESS]
 
 STUDY is one of trajectories, stiffness, rotation, workspace, rigid, or all
 (default: all). Each study writes into DIR/<study>/ (default
 out/studies/<study>/) and prints where its files went. --fast runs few
-samples (the test mode). The FMUs must be built first (scripts/build_fmus.sh);
+samples (the test mode). The workspace study runs on Dask: a LocalCluster
+of --workers processes (default 2), or the existing cluster at --scheduler
+(as scripts/run_design.sh does). The FMUs must be built first (scripts/build_fmus.sh);
 rods are drawn from `pcr --centerlines` when the CLI is built, else straight.
 """
 
@@ -31,6 +34,8 @@ def main(argv=None) -> int:
     ap.add_argument("--fast", action="store_true", help="few samples (test mode)")
     ap.add_argument("--out", type=Path, help="base output folder (default out/studies)")
     ap.add_argument("--paths", default="circle,helix", help="trajectories: circle, helix or both")
+    ap.add_argument("--workers", type=int, default=2, help="workspace: LocalCluster workers (default 2)")
+    ap.add_argument("--scheduler", help="workspace: address of an existing Dask scheduler")
     args = ap.parse_args(argv)
     todo = STUDIES if "all" in args.studies else args.studies
     for name in todo:
@@ -38,6 +43,8 @@ def main(argv=None) -> int:
         folder = (args.out / name) if args.out else default_out(name)
         t0 = time.perf_counter()
         kwargs = {"paths": tuple(args.paths.split(","))} if name == "trajectories" else {}
+        if name == "workspace":
+            kwargs = {"processes": args.workers, "scheduler": args.scheduler}
         mod.run(folder, fast=args.fast, **kwargs)
         print(f"[{name}] done in {time.perf_counter() - t0:.1f} s: figures, CSV and summary.json in {folder}")
     return 0

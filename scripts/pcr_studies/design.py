@@ -22,7 +22,9 @@ the studies' own code, at the design's scale (design_space.scale_of):
 
 A design whose parameters the FMU refuses, or whose home pose has no
 equilibrium, gets a row with the reason; a metric whose FMU run fails is
-NaN and its error is in the row's reason. Rows go to DIR/designs.parquet
+NaN and its error is in the row's reason (status 'failed'); a helix the
+robot cannot follow under the load is a result (helix_followed < 1, noted
+in the reason), as an unreachable workspace point is. Rows go to DIR/designs.parquet
 and DIR/designs.csv as they arrive; a re-run with the same DIR skips the
 designs already there (same parameters, same mode). Figures: DIR/pareto.png
 and DIR/sensitivity.png (design_plots).
@@ -129,12 +131,12 @@ def _evaluate(design: dict, fast: bool, row: dict) -> None:
                                                 f"(q1 = {np.rad2deg(out['q']).round(1).tolist()} deg)")
         return
     q_home = out["q"]
-    errors = []
+    errors, notes = [], []  # failed FMU runs; results worth a word
 
     def metric(name, fn):
         try:
             fn()
-        except (SolveFailed, RuntimeError, ValueError, np.linalg.LinAlgError) as exc:
+        except Exception as exc:  # noqa: BLE001 - any failure of an FMU run goes into the row
             errors.append(f"{name}: {type(exc).__name__}: {exc}")
 
     def ws():
@@ -162,22 +164,33 @@ def _evaluate(design: dict, fast: bool, row: dict) -> None:
 
     def helix():
         samples, lead_in = cfg["helix"]
-        res = trajectories.follow("helix", samples, lead_in, params, scale, home, round_trip=False)
+        try:
+            res = trajectories.follow("helix", samples, lead_in, params, scale, home, round_trip=False)
+        except SolveFailed as exc:
+            if exc.samples_solved is None:
+                raise
+            # a result, as an unreachable workspace point is: the robot cannot follow the path
+            # (no equilibrium on the way); it is not an FMU failure
+            done = max(0, exc.samples_solved - lead_in)
+            row["helix_followed"] = done / samples
+            notes.append(f"helix: no equilibrium after {done} of {samples} samples "
+                         f"({exc.samples_solved} of {samples + lead_in} with the lead-in from home)")
+            return
         sl = res["slice"]
         if not (np.all(res["ik"]["converged"][sl]) and np.all(res["fk_load"]["converged"][sl])):
             raise SolveFailed("the helix did not converge at every sample")
+        row["helix_followed"] = 1.0
         row["helix_tau_peak_Nm"] = float(np.abs(res["tau_load"]).max())
         if res["margin_load"] is not None:
             row["helix_margin_min_N_per_m"] = float(res["margin_load"].min())
         else:
-            errors.append("helix: the FMU has no stability_margin output")
+            notes.append("helix: the FMU has no stability_margin output")
 
     for name, fn in (("workspace", ws), ("stiffness", stiff), ("buckling", buckling), ("yaw", yaw),
                      ("helix", helix)):
         metric(name, fn)
-    failed = [e for e in errors if "no stability_margin output" not in e]
-    row["status"] = "failed" if failed else "ok"
-    row["reason"] = "; ".join(errors)
+    row["status"] = "failed" if errors else "ok"
+    row["reason"] = "; ".join(errors + notes)
 
 
 def lost_row(design: dict, fast: bool, exc: BaseException) -> dict:

@@ -27,7 +27,7 @@ COLUMNS = {
     **{f"k_eig{i}_N_per_m": "float" for i in range(1, 7)}, "k_z_N_per_m": "float",
     "buckling_load_N": "float", "branch_end_load_N": "float",
     "yaw_min_deg": "float", "yaw_max_deg": "float", "yaw_range_deg": "float",
-    "helix_tau_peak_Nm": "float", "helix_margin_min_N_per_m": "float",
+    "helix_followed": "float", "helix_tau_peak_Nm": "float", "helix_margin_min_N_per_m": "float",
     "stability_from": "str", "seconds": "float", "worker": "str",
 }
 #: Columns that describe the run rather than the design (left out when comparing tables).

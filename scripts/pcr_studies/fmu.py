@@ -110,7 +110,10 @@ def _quiet_callbacks(log: collections.deque):
 
 
 class SolveFailed(RuntimeError):
-    """The FMU did not converge (fmi2Discard / converged = false)."""
+    """The FMU did not converge (fmi2Discard / converged = false). From simulate_table,
+    `samples_solved` is the number of table rows solved before the first failure."""
+
+    samples_solved: int | None = None
 
 
 class InitFailed(RuntimeError):
@@ -357,8 +360,10 @@ def simulate_table(kind: str, table: np.ndarray, params: dict | None = None,
     )
     rows = res[1: n + 1]
     if len(rows) < n:
-        raise SolveFailed(f"{path.name} stopped after {len(rows)} of {n} samples "
+        exc = SolveFailed(f"{path.name} stopped after {len(rows)} of {n} samples "
                           "(no equilibrium on the way)")
+        exc.samples_solved = len(rows)
+        raise exc
     inputs = [nm for nm in table.dtype.names if nm != "time" and nm in record]
     for nm in inputs:
         gap = np.max(np.abs(rows[nm] - table[nm]))

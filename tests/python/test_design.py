@@ -48,8 +48,8 @@ def _assert_same_tables(a: list[dict], b: list[dict]):
 
 
 def _failed_metrics(row: dict) -> set[str]:
-    """Metrics named in a row's reason as failed (not the note on a missing FMU output)."""
-    parts = [p for p in row["reason"].split("; ") if p and "has no stability_margin" not in p]
+    """Metrics named in a row's reason as failed (an FMU error, not a note on a result)."""
+    parts = [p for p in row["reason"].split("; ") if ": " in p and p.split(": ")[1].endswith(("Failed", "Error"))]
     return {p.split(":")[0] for p in parts}
 
 
@@ -84,9 +84,10 @@ def test_four_designs_on_two_workers(reference):
         if "yaw" not in failed:
             assert r["yaw_min_deg"] < 0.0 < r["yaw_max_deg"]
         if "helix" not in failed:
-            assert r["helix_tau_peak_Nm"] > 0.0
-        else:
-            assert np.isnan(r["helix_tau_peak_Nm"])
+            assert 0.0 <= r["helix_followed"] <= 1.0
+            # the peak torque is that of the whole helix, or none
+            assert (r["helix_followed"] == 1.0) == (r["helix_tau_peak_Nm"] > 0.0)
+            assert (r["helix_followed"] < 1.0) == ("helix: no equilibrium after" in r["reason"])
     # the designs differ, and so do their figures
     assert len({round(r["workspace_volume_m3"], 9) for r in rows}) == 4
     # the CSV twin holds the same rows
