@@ -56,9 +56,9 @@ FAST_LOAD_CAP = 300.0
 def settings(fast: bool) -> dict:
     """Sampling of each study: the single-robot studies' own settings (fast or full), but
     the fast buckling sweep goes on to FAST_LOAD_CAP."""
-    samples, lead_in = (40, 8) if fast else (500, 30)
+    samples, lead_in, _ = trajectories.settings(fast)
     step, resolution, cap = stiffness.settings(fast)
-    return {"per_level": 12 if fast else 250,
+    return {"per_level": 12 if fast else 250,  # workspace.run's
             "stiffness": (step, resolution, max(cap, FAST_LOAD_CAP) if fast else cap),
             "rotation": rotation.settings(fast), "helix": (samples, lead_in)}
 

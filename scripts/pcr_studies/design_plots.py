@@ -3,7 +3,8 @@
 pareto.png: workspace volume against buckling load (left) and against the
 smallest home stiffness eigenvalue (right); the designs no other design
 beats in all three (volume, buckling load, stiffness) are the Pareto set,
-ringed; PACOMA is the star.
+ringed; PACOMA is the star; the colour is the peak motor torque along the
+helix under 4.9 N (grey: the robot cannot follow the helix under that load).
 
 sensitivity.png: each metric against each varied parameter (relative to
 PACOMA), with Spearman's rank correlation in each panel.
@@ -64,17 +65,22 @@ def _pareto(frame: dict, path: Path) -> Path:
     is_ref = names == "pacoma"
     fig, axes = plt.subplots(1, 2, figsize=(12, 5))
     vol = vals[:, 0] * 1e3 if len(vals) else np.zeros(0)
+    tau = frame["helix_tau_peak_Nm"][ok]
+    coloured = ~is_ref & np.isfinite(tau)
     for ax, j in zip(axes, (1, 2)):
         y = vals[:, j] if len(vals) else np.zeros(0)
-        sc = ax.scatter(vol[~is_ref], y[~is_ref], c=frame["helix_tau_peak_Nm"][ok][~is_ref], cmap="viridis",
-                        s=30, edgecolor="none")
+        grey = ~is_ref & ~coloured
+        ax.scatter(vol[grey], y[grey], color="0.65", s=30, edgecolor="none",
+                   label="helix not followed under 4.9 N")
+        sc = ax.scatter(vol[coloured], y[coloured], c=tau[coloured], cmap="viridis", s=30, edgecolor="none")
         ax.scatter(vol[front], y[front], s=110, facecolor="none", edgecolor="C3", lw=1.4,
                    label="Pareto set (volume, buckling, stiffness)")
         ax.scatter(vol[is_ref], y[is_ref], marker="*", s=260, color="C1", edgecolor="k", label="PACOMA")
         ax.set_xlabel(OBJECTIVES[0][1])
         ax.set_ylabel(OBJECTIVES[j][1])
         ax.grid(alpha=0.3)
-        fig.colorbar(sc, ax=ax, label="peak motor torque on the helix, 4.9 N [N m]")
+        if coloured.any():
+            fig.colorbar(sc, ax=ax, label="peak motor torque on the helix, 4.9 N [N m]")
     axes[0].legend(fontsize=8, loc="best")
     lost = len(frame["design"]) - int(ok.sum())
     fig.suptitle(f"{int(ok.sum())} designs with every objective"

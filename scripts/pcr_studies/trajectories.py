@@ -190,10 +190,15 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
     }
 
 
+def settings(fast: bool) -> tuple[int, int, int]:
+    """Samples per path, lead-in samples from home and robots drawn, of the full study or its fast mode."""
+    return (40, 8, 2) if fast else (500, 30, 4)
+
+
 def run(out_dir, fast: bool = False, paths=("circle", "helix")) -> dict:
     """Run the trajectory study for the given paths; return the summary (also in summary.json)."""
     out = StudyOutput(out_dir, "trajectories")
-    samples, lead_in, robots = (40, 8, 2) if fast else (500, 30, 4)
+    samples, lead_in, robots = settings(fast)
     summary = {"fast": fast, "platform_mass_kg": PLATFORM_MASS, "load_N": PLATFORM_MASS * 9.81,
                "paper_round_trip_m": PAPER_ROUND_TRIP}
     for kind in paths:

@@ -47,6 +47,14 @@ def _assert_same_tables(a: list[dict], b: list[dict]):
                 assert ra[k] == rb[k], (ra["design"], k, ra[k], rb[k])
 
 
+def _fmu_has(name: str) -> bool:
+    from fmpy import read_model_description
+
+    from pcr_studies.paths import fmu_path
+
+    return any(v.name == name for v in read_model_description(str(fmu_path("forward"))).modelVariables)
+
+
 def _failed_metrics(row: dict) -> set[str]:
     """Metrics named in a row's reason as failed (an FMU error, not a note on a result)."""
     parts = [p for p in row["reason"].split("; ") if ": " in p and p.split(": ")[1].endswith(("Failed", "Error"))]
@@ -165,7 +173,16 @@ def test_pacoma_design_matches_the_single_robot_studies(reference, tmp_path):
     assert row["yaw_min_deg"] == pytest.approx(ro["yaw_min_deg"], abs=1e-9)
     assert row["yaw_max_deg"] == pytest.approx(ro["yaw_max_deg"], abs=1e-9)
     tr = trajectories.run(tmp_path / "trajectories", fast=True, paths=("helix",))
+    assert row["helix_followed"] == 1.0
     assert row["helix_tau_peak_Nm"] == pytest.approx(tr["helix"]["tau_loaded_max_abs_Nm"], rel=1e-9)
+    margin = tr["helix"]["stability_margin_min_loaded_N_per_m"]
+    if _fmu_has("stability_margin"):
+        # the FMU's own stability outputs: K at home, the margin along the helix
+        assert row["stability_from"] == "fmu"
+        assert margin > 0.0 and row["helix_margin_min_N_per_m"] == pytest.approx(margin, rel=1e-9)
+    else:
+        assert row["stability_from"] == "eig(C^-1)" and margin is None
+        assert np.isnan(row["helix_margin_min_N_per_m"])
     ws = workspace.run(tmp_path / "workspace", fast=True)
     assert row["workspace_reachable_fraction"] == ws["reachable_fraction"]
     assert row["workspace_points"] == ws["points"]
