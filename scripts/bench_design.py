@@ -10,7 +10,8 @@ design is skipped), and prints the wall time (first submit to last row,
 without the cluster's start), the time per design, the speed-up against
 one worker and what 1,000 designs would take at that rate. A bench, not a
 test: it prints figures and asserts nothing. Run it on an otherwise idle
-machine.
+machine: the CPU share of each task's wall time shows how much of it the
+task got (below 100 %: other processes took the cores).
 """
 
 from __future__ import annotations
@@ -49,11 +50,16 @@ def main(argv=None) -> int:
             base = wall if base is None else base
             speedup = base / wall
             per = wall / len(designs)
-            status = {s: int((frame["status"] == s).sum()) for s in set(frame["status"])}
+            cpu = frame["cpu_seconds"]
+            status = {str(s): int((frame["status"] == s).sum()) for s in set(frame["status"])}
             print(f"  {w} worker(s): {wall:7.1f} s wall, {per:6.2f} s per design "
-                  f"(task {np.mean(task):.2f} s mean, {np.max(task):.2f} s max), "
+                  f"(task {np.mean(task):.2f} s mean, {np.max(task):.2f} s max, "
+                  f"CPU {np.mean(cpu):.2f} s mean = {np.sum(cpu) / np.sum(task):.0%} of its wall time), "
                   f"speed-up vs {counts[0]} worker(s) {speedup:4.2f}x; "
                   f"1,000 designs at this rate: {1000 * per / 60:6.1f} min; rows {status}")
+            for d, s, why in zip(frame["design"], frame["status"], frame["reason"]):
+                if s != "ok":
+                    print(f"    {d}: {s}: {why}")
     return 0
 
 

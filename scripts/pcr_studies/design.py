@@ -92,13 +92,14 @@ def _empty_row(design: dict, fast: bool) -> dict:
 
 def evaluate(design: dict, fast: bool) -> dict:
     """All metrics of one design (a Dask task): the row of the result table."""
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     row = _empty_row(design, fast)
     row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
     try:
         _evaluate(design, fast, row)
     finally:
         row["seconds"] = time.perf_counter() - t0
+        row["cpu_seconds"] = time.process_time() - c0
     return row
 
 

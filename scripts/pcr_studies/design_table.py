@@ -28,10 +28,10 @@ COLUMNS = {
     "buckling_load_N": "float", "branch_end_load_N": "float",
     "yaw_min_deg": "float", "yaw_max_deg": "float", "yaw_range_deg": "float",
     "helix_followed": "float", "helix_tau_peak_Nm": "float", "helix_margin_min_N_per_m": "float",
-    "stability_from": "str", "seconds": "float", "worker": "str",
+    "stability_from": "str", "seconds": "float", "cpu_seconds": "float", "worker": "str",
 }
 #: Columns that describe the run rather than the design (left out when comparing tables).
-RUN_COLUMNS = ("seconds", "worker")
+RUN_COLUMNS = ("seconds", "cpu_seconds", "worker")
 #: Status of a row: every metric computed, some failed, parameters refused, home unreachable,
 #: or the task itself lost (its worker died more often than Dask allows; re-run to retry).
 STATUSES = ("ok", "failed", "refused", "unreachable", "lost")
