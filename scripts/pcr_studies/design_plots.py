@@ -63,7 +63,7 @@ def _pareto(frame: dict, path: Path) -> Path:
     front = pareto_mask(vals) if len(vals) else np.zeros(0, bool)
     names = frame["design"][ok]
     is_ref = names == "pacoma"
-    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    fig, axes = plt.subplots(1, 2, figsize=(13.5, 5), layout="constrained")
     vol = vals[:, 0] * 1e3 if len(vals) else np.zeros(0)
     tau = frame["helix_tau_peak_Nm"][ok]
     coloured = ~is_ref & np.isfinite(tau)
