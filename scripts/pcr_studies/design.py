@@ -155,12 +155,23 @@ def _evaluate(design: dict, fast: bool, row: dict) -> None:
         step, resolution, cap = cfg["stiffness"]
         rows, stop, _ = stiffness.load_sweep(q_home, params, step, resolution, cap, False)
         res = stiffness.analyse(rows, stop)
-        b = res["buckling_load_N"]
-        row.update(buckling_load_N=float("nan") if b is None else b, branch_end_load_N=res["branch_end_load_N"])
+        # as stiffness.run: the FMU's `stable` output, bisected between the sweep's loads around it
+        k, b = res["first_unstable_load_on_sweep_N"], float("nan")
+        if k is not None and k > 0:
+            prev = float(res["force"][np.flatnonzero(res["force"] < k)[-1]])
+            b = stiffness.stability_crossing(q_home, params, prev, k)
+        row.update(buckling_load_N=b, branch_end_load_N=res["branch_end_load_N"])
 
     def yaw():
         step, bisections = cfg["rotation"]
-        _, _, _, (lo, _), (hi, _), _ = rotation.yaw_range(step, bisections, params, home)
+        home_out, pos, neg, (lo, _), (hi, _), _ = rotation.yaw_range(step, bisections, params, home)
+        # as rotation.run: the stable range ends where the FMU's stability_margin crosses zero
+        samples = neg + [(0.0, home_out)] + pos
+        yaws = np.array([s[0] for s in samples])
+        margin = np.array([s[1]["stability_margin"] for s in samples])
+        st_lo, st_hi = rotation.stability_limit(yaws, margin, -1), rotation.stability_limit(yaws, margin, +1)
+        lo = lo if st_lo is None else st_lo
+        hi = hi if st_hi is None else st_hi
         row.update(yaw_min_deg=np.rad2deg(lo), yaw_max_deg=np.rad2deg(hi), yaw_range_deg=np.rad2deg(hi - lo))
 
     def helix():
@@ -182,10 +193,7 @@ def _evaluate(design: dict, fast: bool, row: dict) -> None:
             raise SolveFailed("the helix did not converge at every sample")
         row["helix_followed"] = 1.0
         row["helix_tau_peak_Nm"] = float(np.abs(res["tau_load"]).max())
-        if res["margin_load"] is not None:
-            row["helix_margin_min_N_per_m"] = float(res["margin_load"].min())
-        else:
-            notes.append("helix: the FMU has no stability_margin output")
+        row["helix_margin_min_N_per_m"] = float(res["margin_load"].min())
 
     for name, fn in (("workspace", ws), ("stiffness", stiff), ("buckling", buckling), ("yaw", yaw),
                      ("helix", helix)):

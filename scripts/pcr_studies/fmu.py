@@ -70,15 +70,18 @@ def start_values(params: dict | None) -> dict:
 
 #: Output arrays of both FMUs with their shapes.
 COMMON_OUTPUTS = {"tau": (6,), "f_leg": (6, 3), "q_u": (6, 2)}
+#: Quality outputs (docs/model.md): platform stiffness K (6x6, rows F, M;
+#: columns p, theta), rod base forces n0 (N) and moments mz (N.m), and the
+#: scalars stable, stability_margin (N/m), error_estimate (rad or m),
+#: branch_changed.
+QUALITY_ARRAYS = {"K": (6, 6), "n0": (6, 3), "mz": (6,)}
+QUALITY_REALS = ("stability_margin", "error_estimate")
+QUALITY_BOOLEANS = ("stable", "branch_changed")
 #: Kind-specific arrays: inputs and pose/angle outputs.
 KIND_ARRAYS = {
     "forward": {"inputs": {"q": (6,)}, "outputs": {"p": (3,), "rpy": (3,), "quat": (4,)}},
     "inverse": {"inputs": {"p": (3,), "rpy": (3,)}, "outputs": {"q": (6,)}},
 }
-#: Outputs of fmu-interface.md that FMUs built before them lack: read when the
-#: model description has them (stable, stability_margin in N/m, K 6 x 6).
-OPTIONAL_OUTPUTS = {"stability_margin": (), "K": (6, 6), "error_estimate": ()}
-OPTIONAL_FLAGS = ("stable", "branch_changed")
 
 
 _LIBC = ctypes.CDLL(ctypes.util.find_library("c"))
@@ -244,17 +247,14 @@ class PcrFmu:
         out["converged"] = bool(self.slave.getBoolean([self.vr["converged"]])[0])
         out["iterations"] = int(self.slave.getInteger([self.vr["iterations"]])[0])
         out["residual_norm"] = float(self.get_real(["residual_norm"])[0])
-        for base, shape in OPTIONAL_OUTPUTS.items():
-            if (names(base, *shape)[0] if shape else base) in self.vr:
-                out[base] = self.get_array(base, *shape) if shape else float(self.get_real([base])[0])
-        for flag in OPTIONAL_FLAGS:
-            if flag in self.vr:
-                out[flag] = bool(self.slave.getBoolean([self.vr[flag]])[0])
+        if "stable" in self.vr:
+            for base, shape in QUALITY_ARRAYS.items():
+                out[base] = self.get_array(base, *shape)
+            for name, value in zip(QUALITY_REALS, self.get_real(list(QUALITY_REALS))):
+                out[name] = float(value)
+            flags = self.slave.getBoolean([self.vr[n] for n in QUALITY_BOOLEANS])
+            out.update({n: bool(v) for n, v in zip(QUALITY_BOOLEANS, flags)})
         return out
-
-    def has(self, name: str) -> bool:
-        """Does this FMU have the variable `name` (e.g. 'stable', 'K[1,1]')?"""
-        return name in self.vr
 
     def solve(self, inputs: dict, strict: bool = False) -> dict:
         """Set inputs {'q'|'p'|'rpy'|'F'|'M': values}, step, and return outputs()."""
@@ -345,9 +345,7 @@ def simulate_table(kind: str, table: np.ndarray, params: dict | None = None,
     if record is None:
         record = [v for base, shape in arrays.items() for v in names(base, *shape)]
         record += ["converged", "iterations", "residual_norm"]
-        known = {v.name for v in read_model_description(str(path)).modelVariables}
-        record += [n for n in ("stable", "stability_margin", "error_estimate", "branch_changed")
-                   if n in known]
+        record += list(QUALITY_REALS) + list(QUALITY_BOOLEANS)
     res = simulate_fmu(
         str(path),
         fmi_type="CoSimulation",

@@ -54,9 +54,9 @@ def follow(kind: str, samples: int, lead_in: int, params: dict | None = None, sc
     params: robot parameters (model.md symbols) for all runs; `scale` and
     `home` place the path for a robot of another size (path_points). Returns
     the analysed samples (the lead-in cut off): ref, q, tau0, qu0, fl0 (IK);
-    p_load, rpy_load, tau_load, qu_load, fl_load, margin_load (FK loaded;
-    margin_load is the stability_margin output in N/m, None if the FMU has
-    none); p_rt, rpy_rt (FK unloaded, if round_trip); the raw results ik,
+    p_load, rpy_load, tau_load, qu_load, fl_load, margin_load (N/m),
+    stable_load, error_load (FK loaded, the FMU's stability_margin, stable and
+    error_estimate outputs); p_rt, rpy_rt (FK unloaded, if round_trip); the raw results ik,
     fk_load, fk_free; times t_ik, t_fk (s) and n_all (samples with lead-in).
     """
     params = dict(params or {})
@@ -89,7 +89,9 @@ def follow(kind: str, samples: int, lead_in: int, params: dict | None = None, sc
     res["rpy_load"] = stack(fk_load, "rpy", 3)[sl]
     res["tau_load"] = stack(fk_load, "tau", 6)[sl]
     res["qu_load"], res["fl_load"] = stack(fk_load, "q_u", 6, 2)[sl], stack(fk_load, "f_leg", 6, 3)[sl]
-    res["margin_load"] = np.asarray(fk_load["stability_margin"][sl]) if "stability_margin" in fk_load else None
+    res["margin_load"] = np.asarray(fk_load["stability_margin"])[sl]
+    res["stable_load"] = np.asarray(fk_load["stable"])[sl].astype(bool)
+    res["error_load"] = np.asarray(fk_load["error_estimate"])[sl]
     res["fk_free"] = None
     if round_trip:
         fk_free = simulate_table("forward", fk_table, params=params or None)
@@ -108,6 +110,7 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
     qu_load, fl_load = res["qu_load"], res["fl_load"]
     p_rt, rpy_rt = res["p_rt"], res["rpy_rt"]
     t_ik, t_fk, n_all = res["t_ik"], res["t_fk"], res["n_all"]
+    margin_load, stable_load, error_load = res["margin_load"], res["stable_load"], res["error_load"]
 
     dev = np.linalg.norm(p_load - ref, axis=1)
     rt = np.linalg.norm(p_rt - ref, axis=1)
@@ -118,8 +121,10 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
     header = (["sample", "x_ref", "y_ref", "z_ref"] + [f"q{i}" for i in range(1, 7)]
               + [f"tau{i}_unloaded" for i in range(1, 7)]
               + ["x_loaded", "y_loaded", "z_loaded", "roll_loaded", "pitch_loaded", "yaw_loaded"]
-              + [f"tau{i}_loaded" for i in range(1, 7)] + ["deviation", "round_trip_error"])
-    rows = np.column_stack([np.arange(samples), ref, q, tau0, p_load, rpy_load, tau_load, dev, rt])
+              + [f"tau{i}_loaded" for i in range(1, 7)] + ["deviation", "round_trip_error"]
+              + ["stability_margin_loaded", "stable_loaded", "error_estimate_loaded"])
+    rows = np.column_stack([np.arange(samples), ref, q, tau0, p_load, rpy_load, tau_load, dev, rt,
+                            margin_load, stable_load, error_load])
     out.csv(f"{kind}", header, rows)
 
     # figures
@@ -146,6 +151,16 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
     ax.set_title(f"{kind}: R = {RADIUS} m, {samples} samples")
     ax.legend(loc="upper left", fontsize=8)
     out.figure(f"{kind}_path3d", fig)
+
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    ax.plot(margin_load, color="C0")
+    ax.axhline(0.0, color="0.3", lw=0.8)
+    ax.set_xlabel("sample")
+    ax.set_ylabel("stability margin [N/m]")
+    ax.set_ylim(bottom=min(0.0, float(margin_load.min())))
+    ax.set_title(f"{kind} with the {PLATFORM_MASS} kg platform: margin, motors held "
+                 f"(min {margin_load.min():.1f} N/m)", fontsize=9)
+    out.figure(f"{kind}_stability", fig)
 
     fig, ax = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
     ax[0].plot(dev * 1e3, color="C3")
@@ -182,8 +197,10 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
         "ik_residual_max": float(np.max(ik["residual_norm"][sl])),
         "q_range_deg": [np.rad2deg(q.min()), np.rad2deg(q.max())],
         "tau_loaded_max_abs_Nm": np.abs(tau_load).max(),
-        "stability_margin_min_loaded_N_per_m": (None if res["margin_load"] is None
-                                                 else float(res["margin_load"].min())),
+        "stability_margin_loaded_min_N_per_m": float(margin_load.min()),
+        "stability_margin_loaded_max_N_per_m": float(margin_load.max()),
+        "stable_loaded_everywhere": bool(stable_load.all()),
+        "error_estimate_loaded_max": float(error_load.max()),
         "time_per_sample_ik_s": t_ik / n_all,
         "time_per_sample_fk_s": t_fk / n_all,
         "rods_drawn_from": sorted(sources),

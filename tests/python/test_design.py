@@ -47,14 +47,6 @@ def _assert_same_tables(a: list[dict], b: list[dict]):
                 assert ra[k] == rb[k], (ra["design"], k, ra[k], rb[k])
 
 
-def _fmu_has(name: str) -> bool:
-    from fmpy import read_model_description
-
-    from pcr_studies.paths import fmu_path
-
-    return any(v.name == name for v in read_model_description(str(fmu_path("forward"))).modelVariables)
-
-
 def _failed_metrics(row: dict) -> set[str]:
     """Metrics named in a row's reason as failed (an FMU error, not a note on a result)."""
     parts = [p for p in row["reason"].split("; ") if ": " in p and p.split(": ")[1].endswith(("Failed", "Error"))]
@@ -166,23 +158,22 @@ def test_pacoma_design_matches_the_single_robot_studies(reference, tmp_path):
     row = next(r for r in pq.read_table(folder / "designs.parquet").to_pylist() if r["design"] == "pacoma")
     assert row["scale"] == 1.0 and row["home_z_m"] == 0.5
     st = stiffness.run(tmp_path / "stiffness", fast=True)
-    assert row["buckling_load_N"] == pytest.approx(st["corrected_bcs"]["buckling_load_N"], rel=1e-9)
+    assert row["buckling_load_N"] == pytest.approx(st["corrected_bcs"]["buckling_load_from_stable_output_N"],
+                                                   rel=1e-9)
     eig = design.scaled_eigenvalues(np.array(st["K_home_directional"]), PACOMA["t"])
     np.testing.assert_allclose([row[f"k_eig{i}_N_per_m"] for i in range(1, 7)], eig, rtol=1e-6)
     ro = rotation.run(tmp_path / "rotation", fast=True)
-    assert row["yaw_min_deg"] == pytest.approx(ro["yaw_min_deg"], abs=1e-9)
-    assert row["yaw_max_deg"] == pytest.approx(ro["yaw_max_deg"], abs=1e-9)
+    lo = ro["yaw_min_deg"] if ro["stable_yaw_min_deg"] is None else ro["stable_yaw_min_deg"]
+    hi = ro["yaw_max_deg"] if ro["stable_yaw_max_deg"] is None else ro["stable_yaw_max_deg"]
+    assert row["yaw_min_deg"] == pytest.approx(lo, abs=1e-9)
+    assert row["yaw_max_deg"] == pytest.approx(hi, abs=1e-9)
     tr = trajectories.run(tmp_path / "trajectories", fast=True, paths=("helix",))
     assert row["helix_followed"] == 1.0
     assert row["helix_tau_peak_Nm"] == pytest.approx(tr["helix"]["tau_loaded_max_abs_Nm"], rel=1e-9)
-    margin = tr["helix"]["stability_margin_min_loaded_N_per_m"]
-    if _fmu_has("stability_margin"):
-        # the FMU's own stability outputs: K at home, the margin along the helix
-        assert row["stability_from"] == "fmu"
-        assert margin > 0.0 and row["helix_margin_min_N_per_m"] == pytest.approx(margin, rel=1e-9)
-    else:
-        assert row["stability_from"] == "eig(C^-1)" and margin is None
-        assert np.isnan(row["helix_margin_min_N_per_m"])
+    # the FMU's own stability outputs: K at home, the margin along the helix
+    margin = tr["helix"]["stability_margin_loaded_min_N_per_m"]
+    assert row["stability_from"] == "fmu"
+    assert margin > 0.0 and row["helix_margin_min_N_per_m"] == pytest.approx(margin, rel=1e-9)
     ws = workspace.run(tmp_path / "workspace", fast=True)
     assert row["workspace_reachable_fraction"] == ws["reachable_fraction"]
     assert row["workspace_points"] == ws["points"]
