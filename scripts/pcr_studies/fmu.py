@@ -113,7 +113,15 @@ def _quiet_callbacks(log: collections.deque):
 
 
 class SolveFailed(RuntimeError):
-    """The FMU did not converge (fmi2Discard / converged = false)."""
+    """The FMU did not converge (fmi2Discard / converged = false). From simulate_table,
+    `samples_solved` is the number of table rows solved before the first failure."""
+
+    samples_solved: int | None = None
+
+
+class InitFailed(RuntimeError):
+    """fmi2ExitInitializationMode failed: the FMU refused a parameter, or found no
+    equilibrium at its start inputs. The message carries the FMU's own log lines."""
 
 
 class PcrFmu:
@@ -161,8 +169,14 @@ class PcrFmu:
                 values.setdefault("continue_on_failure", True)
             else:
                 self._keep_snapshots = True
-        self.set_values(values)
-        self.slave.exitInitializationMode()
+        try:
+            self.set_values(values)
+            self.slave.exitInitializationMode()
+        except FMICallException as exc:
+            said = " ".join(list(self.log)[-3:]) or str(exc)
+            self.slave.freeInstance()
+            self.slave = None
+            raise InitFailed(f"{self.path.name} did not initialise: {said}") from None
         self.time = 0.0
         self.params = dict(params or {})
 
@@ -344,8 +358,10 @@ def simulate_table(kind: str, table: np.ndarray, params: dict | None = None,
     )
     rows = res[1: n + 1]
     if len(rows) < n:
-        raise SolveFailed(f"{path.name} stopped after {len(rows)} of {n} samples "
+        exc = SolveFailed(f"{path.name} stopped after {len(rows)} of {n} samples "
                           "(no equilibrium on the way)")
+        exc.samples_solved = len(rows)
+        raise exc
     inputs = [nm for nm in table.dtype.names if nm != "time" and nm in record]
     for nm in inputs:
         gap = np.max(np.abs(rows[nm] - table[nm]))

@@ -76,6 +76,11 @@ def stable(c: np.ndarray) -> tuple[bool, float]:
     return bool(ev.min() > 0.0), float(ev.min())
 
 
+def settings(fast: bool) -> tuple[float, float, float]:
+    """Load step, resolution of the branch's end and load cap (N) of the full study or its fast mode."""
+    return (20.0, 20.0, 100.0) if fast else (2.0, 0.05, 1000.0)
+
+
 def load_sweep(q_home, params: dict, step: float, resolution: float, cap: float, progress: bool):
     """Continuation in F_z from 0 to -cap along the equilibrium branch of the home pose.
 
@@ -199,7 +204,7 @@ def analyse(rows, stop: str) -> dict:
 def run(out_dir, fast: bool = False) -> dict:
     """Run the stiffness study; return the summary (also in summary.json)."""
     out = StudyOutput(out_dir, "stiffness")
-    step, resolution, cap = (20.0, 20.0, 100.0) if fast else (2.0, 0.05, 1000.0)
+    step, resolution, cap = settings(fast)
     with PcrFmu("inverse") as ik:
         q_home = ik.solve({"p": HOME_POSITION, "rpy": [0, 0, 0]}, strict=True)["q"]
 
