@@ -205,7 +205,7 @@ impl Shooting {
         branch_changed: bool,
     ) -> Result<&Solution, SolveError> {
         let wrench = *target.wrench();
-        let (stability, error_estimate, legs) = loop {
+        let (stability, error_estimate) = loop {
             let (stability, legs) = match self.checks.stability {
                 true => {
                     let (st, legs) = self.stability(&wrench, &c.point.x);
@@ -214,7 +214,7 @@ impl Shooting {
                 false => (None, None),
             };
             if !self.checks.error_estimate {
-                break (stability, None, legs);
+                break (stability, None);
             }
             let shared = stability::stability_steps(self.rod_steps()) == self.rod_steps() / 2;
             let tips = legs.filter(|_| shared).map(|l| l.map(|(tip, _)| tip));
@@ -223,7 +223,7 @@ impl Shooting {
             // Only the discretisation part is the grid's to fix; the part
             // left by the solver's residual is reported, not refined away.
             if !auto || est.discretisation <= ERROR_TARGET || self.rod_steps() >= AUTO_MAX_STEPS {
-                break (stability, Some(est), legs);
+                break (stability, Some(est));
             }
             let steps =
                 accuracy::refined_steps(self.rod_steps(), est.discretisation, AUTO_MAX_STEPS);
