@@ -56,22 +56,24 @@ impl Layout {
     }
 }
 
-/// The factored Newton matrix.
-#[derive(Clone)]
-pub(crate) struct Bordered {
-    layout: Layout,
-    blocks: [LU<f64, U6, U6>; LEGS],
-    /// `A_i⁻¹ B_i`.
-    aib: [Matrix6<f64>; LEGS],
-    /// `C_i`.
-    c: [Matrix6<f64>; LEGS],
-    schur: LU<f64, U6, U6>,
+/// The Schur complement `S = D − Σ C_i A_i⁻¹ B_i` of `jac` of `sys` (for
+/// the forward problem: the platform balance's stiffness); None if a leg
+/// block is singular.
+pub(crate) fn schur_complement(sys: &System, jac: &Mat42) -> Option<Matrix6<f64>> {
+    Elimination::of(sys, jac).map(|e| e.schur)
 }
 
-impl Bordered {
-    /// Factor `jac` of `sys`; None if a leg block or the Schur complement
-    /// is singular (the caller then falls back to a dense factorisation).
-    pub fn factor(sys: &System, jac: &Mat42) -> Option<Self> {
+/// The leg blocks eliminated from a Newton matrix.
+struct Elimination {
+    layout: Layout,
+    blocks: [LU<f64, U6, U6>; LEGS],
+    aib: [Matrix6<f64>; LEGS],
+    c: [Matrix6<f64>; LEGS],
+    schur: Matrix6<f64>,
+}
+
+impl Elimination {
+    fn of(sys: &System, jac: &Mat42) -> Option<Self> {
         let layout = Layout::of(sys)?;
         let mut d = Matrix6::from_fn(|r, k| jac[(36 + r, layout.border[k])]);
         let mut aib = [Matrix6::zeros(); LEGS];
@@ -90,16 +92,42 @@ impl Bordered {
             d -= c[i] * aib[i];
             blocks.push(lu);
         }
-        let schur = d.lu();
+        Some(Self {
+            layout,
+            blocks: blocks.try_into().ok()?,
+            aib,
+            c,
+            schur: d,
+        })
+    }
+}
+
+/// The factored Newton matrix.
+#[derive(Clone)]
+pub(crate) struct Bordered {
+    layout: Layout,
+    blocks: [LU<f64, U6, U6>; LEGS],
+    /// `A_i⁻¹ B_i`.
+    aib: [Matrix6<f64>; LEGS],
+    /// `C_i`.
+    c: [Matrix6<f64>; LEGS],
+    schur: LU<f64, U6, U6>,
+}
+
+impl Bordered {
+    /// Factor `jac` of `sys`; None if a leg block or the Schur complement
+    /// is singular (the caller then falls back to a dense factorisation).
+    pub fn factor(sys: &System, jac: &Mat42) -> Option<Self> {
+        let e = Elimination::of(sys, jac)?;
+        let schur = e.schur.lu();
         if !schur.is_invertible() {
             return None;
         }
-        let blocks: [LU<f64, U6, U6>; LEGS] = blocks.try_into().ok()?;
         Some(Self {
-            layout,
-            blocks,
-            aib,
-            c,
+            layout: e.layout,
+            blocks: e.blocks,
+            aib: e.aib,
+            c: e.c,
             schur,
         })
     }

@@ -84,21 +84,11 @@ pub(crate) struct Converged {
 
 /// Fresh factored Newton matrix at `x` (on the coarser Jacobian grid).
 pub(crate) fn factor(sys: &System, x: &Unknowns) -> Option<Factored> {
-    factor_matrix(sys, x, &sys.jacobian(x), sys.jacobian_rod.steps())
-}
-
-/// Factor the Newton matrix `jac` of `sys` at `x`, evaluated on a rod grid
-/// of `steps`.
-pub(crate) fn factor_matrix(
-    sys: &System,
-    x: &Unknowns,
-    jac: &super::system::Mat42,
-    steps: u32,
-) -> Option<Factored> {
+    let jac = sys.jacobian(x);
     if !jac.iter().all(|v| v.is_finite()) {
         return None;
     }
-    let f = match Bordered::factor(sys, jac) {
+    let f = match Bordered::factor(sys, &jac) {
         Some(b) => Factorisation::Bordered(b),
         None => {
             let lu = jac.lu();
@@ -112,7 +102,7 @@ pub(crate) fn factor_matrix(
         f,
         at: *x,
         wrench: sys.wrench,
-        steps,
+        steps: sys.jacobian_rod.steps(),
     })
 }
 

@@ -23,11 +23,12 @@
 //! `K = d(F, M)/d(p_e, θ)` (N/m, N/rad, N·m/m, N·m/rad), the change of the
 //! external wrench that holds the platform displaced by `(δp, δθ)`.
 
-use nalgebra::{Matrix3, Matrix6, Vector3};
+use nalgebra::Matrix6;
 use serde::{Deserialize, Serialize};
 
-use super::leg::{self, LegJacobian, LegVars, MZ, N0X, Q2, Q3};
-use super::system::Unknowns;
+use super::bordered;
+use super::leg::{self, LegJacobian, LegVars};
+use super::system::{Mode, System, Unknowns};
 use crate::model::rotation::skew;
 use crate::model::{Robot, Wrench, LEGS};
 use crate::rod::{Rod, RodState};
@@ -59,9 +60,6 @@ pub struct Stability {
     pub conjugate_points: [Option<f64>; LEGS],
 }
 
-/// FK columns of the rod unknowns in a leg's 7 variables.
-const ROD_VARS: [usize; 6] = [N0X, N0X + 1, N0X + 2, MZ, Q2, Q3];
-
 /// The Jacobi determinant sign of a stable rod for the base unknowns of
 /// the legs (`n0`, `mz`, `q2`, `q3`), from an unloaded leg at zero joint
 /// angles ([`crate::rod::Rod::jacobi_reference_sign`]; the same for every
@@ -91,51 +89,20 @@ pub(crate) fn analyse(
     wrench: &Wrench,
     x: &Unknowns,
 ) -> (Stability, [(RodState, LegJacobian); LEGS]) {
-    // The corrected moment balance (with p_e × W) also for `legacy_bcs`:
-    // there, K is the corrected model's stiffness at the legacy solution.
-    let w = robot.total_force(wrench);
-    let mut s = Matrix6::<f64>::zeros();
-    s.fixed_view_mut::<3, 3>(3, 0).copy_from(&skew(&w));
     let mut conjugate_points = [None; LEGS];
-    let mut legs = [(
-        RodState {
-            p: Vector3::zeros(),
-            r: Matrix3::identity(),
-            n: Vector3::zeros(),
-            m: Vector3::zeros(),
-        },
-        LegJacobian::default(),
-    ); LEGS];
-    let mut singular = false;
-    for (i, cp) in conjugate_points.iter_mut().enumerate() {
+    let legs: [(RodState, LegJacobian); LEGS] = std::array::from_fn(|i| {
         let (tip, lj, conj) = leg::tip_with_stability(robot, rod, i, &x.legs[i], reference);
-        *cp = conj;
-        legs[i] = (tip, lj);
-        let mut a = Matrix6::<f64>::zeros();
-        let mut c = Matrix6::<f64>::zeros();
-        for (col, &var) in ROD_VARS.iter().enumerate() {
-            let dn = if var < MZ {
-                Vector3::ith(var - N0X, 1.0)
-            } else {
-                Vector3::zeros()
-            };
-            a.fixed_view_mut::<3, 1>(0, col).copy_from(&lj.dp[var]);
-            a.fixed_view_mut::<3, 1>(3, col).copy_from(&lj.dm[var]);
-            let dmom = lj.dp[var].cross(&tip.n) + tip.p.cross(&dn) + lj.dm[var];
-            c.fixed_view_mut::<3, 1>(0, col).copy_from(&dn);
-            c.fixed_view_mut::<3, 1>(3, col).copy_from(&dmom);
-        }
-        let arm = x.pose.rotation * robot.joint_pos[i];
-        let mut b = Matrix6::<f64>::zeros();
-        b.fixed_view_mut::<3, 3>(0, 0)
-            .copy_from(&(-Matrix3::identity()));
-        b.fixed_view_mut::<3, 3>(0, 3).copy_from(&skew(&arm));
-        match a.lu().solve(&b) {
-            Some(ab) if ab.iter().all(|v| v.is_finite()) => s -= c * ab,
-            _ => singular = true,
-        }
-    }
-    if singular {
+        conjugate_points[i] = conj;
+        (tip, lj)
+    });
+    let fk = System {
+        robot,
+        rod,
+        jacobian_rod: rod,
+        mode: Mode::Forward,
+        wrench: *wrench,
+    };
+    let Some(mut s) = bordered::schur_complement(&fk, &fk.jacobian_from_legs(x, &legs)) else {
         let st = Stability {
             stable: false,
             margin: f64::NAN,
@@ -143,6 +110,13 @@ pub(crate) fn analyse(
             conjugate_points,
         };
         return (st, legs);
+    };
+    if robot.params().legacy_bcs {
+        // The corrected moment balance (with p_e × W) also for `legacy_bcs`:
+        // there, K is the corrected model's stiffness at the legacy solution.
+        let w = robot.total_force(wrench);
+        let corrected = s.fixed_view::<3, 3>(3, 0) + skew(&w);
+        s.fixed_view_mut::<3, 3>(3, 0).copy_from(&corrected);
     }
     let mut k = s;
     let top = s.fixed_rows::<3>(0).into_owned();
