@@ -67,6 +67,14 @@ world-frame, at the platform origin. Without wrench columns in the input, every
 row uses --force/--moment (default zero); with them, --force/--moment are not
 allowed.
 
+--jobs N splits the rows into N contiguous chunks solved on N threads
+(default: all cores; --jobs 1 is the serial run). The result is the serial
+run's: each chunk is checked at its start against the serial warm path and
+re-solved along it where they differ, so every row is on the same branch and
+within 1e-9 of --jobs 1; rows are written in input order once all are solved.
+On a terminal, a progress bar appears on stderr when a batch runs for longer
+than a second.
+
 A row that does not converge is written with converged = 0 and, like the FMU
 that keeps its last good state, the values of the last converged row (NaN if
 no row has converged yet); iterations and residual_norm are those of the
@@ -234,6 +242,9 @@ pub struct Common {
     /// Batch only: solve every row cold (from the rigid-model guess), no warm start.
     #[arg(long)]
     pub cold: bool,
+    /// Batch only: solve on N threads (default: all cores); the results are the serial run's.
+    #[arg(long, value_name = "N", value_parser = parse_jobs)]
+    pub jobs: Option<usize>,
     /// Single solve only: add the rods' centre lines (6 x N x 3, m, world) as `centerlines`.
     #[arg(long, conflicts_with = "batch")]
     pub centerlines: bool,
@@ -256,6 +267,15 @@ pub fn parse_vec<const N: usize>(s: &str) -> Result<[f64; N], String> {
         *slot = parse_number(part)?;
     }
     Ok(out)
+}
+
+/// Parse `--jobs`: a whole number of threads, at least 1.
+pub fn parse_jobs(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(0) => Err("--jobs must be at least 1 (1 = serial; default: all cores)".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("`{}` is not a whole number of threads", s.trim())),
+    }
 }
 
 /// Parse one finite number (surrounding blanks allowed).
@@ -303,5 +323,14 @@ mod tests {
         assert!(parse_vec::<3>("1,2,x").is_err());
         assert!(parse_vec::<3>("1,2,NaN").is_err());
         assert!(parse_vec::<3>("1,2,inf").is_err());
+    }
+
+    #[test]
+    fn jobs_are_a_positive_whole_number() {
+        assert_eq!(parse_jobs("3"), Ok(3));
+        assert_eq!(parse_jobs(" 1 "), Ok(1));
+        assert!(parse_jobs("0").unwrap_err().contains("at least 1"));
+        assert!(parse_jobs("-1").is_err());
+        assert!(parse_jobs("2.5").is_err());
     }
 }

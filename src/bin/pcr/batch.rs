@@ -1,6 +1,7 @@
 //! Batch mode: read the input CSV (all of it, so that a bad file is a usage
 //! error before anything is solved), solve the rows in order, write one CSV
-//! row of outputs per input row.
+//! row of outputs per input row. This is the serial run (`--jobs 1`);
+//! `jobs.rs` splits the rows over threads with the same results.
 
 use std::io::Write;
 use std::path::Path;
@@ -11,6 +12,7 @@ use pcr_fmu::{Solution, Wrench};
 use crate::args::parse_number;
 use crate::output::Outputs;
 use crate::problem::{failure_diagnostics, Failure, Solver};
+use crate::progress::Progress;
 
 /// Header of the pose columns of `ik --poses`.
 pub const POSE_COLUMNS: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
@@ -100,46 +102,128 @@ fn check_header(names: &[&str], columns: &[&str; 6]) -> Option<bool> {
     }
 }
 
-/// Solve `rows` in order (warm, or every row cold if `cold`) and write the
-/// CSV to `out`. Returns the number of rows that did not converge; their
-/// reasons go to stderr.
-pub fn run(
-    solver: &mut Solver,
-    rows: &[Row],
-    cold: bool,
-    out: impl Write,
-) -> Result<usize, Failure> {
-    let io = |e: csv::Error| match e.into_kind() {
-        csv::ErrorKind::Io(e) => Failure::from(e),
-        other => Failure::Run(format!("writing stdout: {other:?}")),
-    };
-    let mut writer = csv::Writer::from_writer(out);
-    writer.write_record(Outputs::csv_header()).map_err(io)?;
-    let mut last_good: Option<Solution> = None;
-    let mut failed = 0;
-    let name = solver.name();
-    for (k, row) in rows.iter().enumerate() {
-        let outputs = match solver.solve(&row.input, &row.wrench, cold) {
+/// One solved row: its outputs, its lines for stderr (warnings or the
+/// reason of the failure), and the automatic grid state it leaves.
+pub struct Solved {
+    /// The CSV outputs of the row (the last good values if it failed).
+    pub outputs: Outputs,
+    /// Lines for stderr, without the trailing newline.
+    pub messages: Vec<String>,
+    /// The row did not converge.
+    pub failed: bool,
+    /// Rod steps of the row's solution (0 if it failed) and of the grid
+    /// the next solve starts on.
+    pub grid: (u32, u32),
+}
+
+/// A solver walking through rows in order: its warm state and the last
+/// converged solution (whose values a failed row repeats).
+#[derive(Clone)]
+pub struct Track {
+    solver: Solver,
+    last_good: Option<Solution>,
+}
+
+impl Track {
+    /// A track that starts cold (no warm state, no last good solution).
+    pub fn new(solver: Solver) -> Self {
+        Self {
+            solver,
+            last_good: None,
+        }
+    }
+
+    /// Solve `row`, the `k`-th (0-based) of the file: warm from the last
+    /// converged row of this track, or cold if `cold`.
+    pub fn step(&mut self, k: usize, row: &Row, cold: bool) -> Solved {
+        let name = self.solver.name();
+        let mut messages = Vec::new();
+        let (outputs, failed, steps) = match self.solver.solve(&row.input, &row.wrench, cold) {
             Ok(sol) => {
                 for w in crate::output::warnings(sol) {
-                    eprintln!(
+                    messages.push(format!(
                         "pcr {name}: warning: row {} (line {}): {w}",
                         k + 1,
                         row.line
-                    );
+                    ));
                 }
                 let o = Outputs::of(sol);
-                last_good = Some(*sol);
-                o
+                let steps = sol.quality.rod_steps;
+                self.last_good = Some(*sol);
+                (o, false, steps)
             }
             Err(e) => {
-                failed += 1;
-                eprintln!("pcr {name}: row {} (line {}) failed: {e}", k + 1, row.line);
+                messages.push(format!(
+                    "pcr {name}: row {} (line {}) failed: {e}",
+                    k + 1,
+                    row.line
+                ));
                 let (iterations, residual) = failure_diagnostics(&e);
-                Outputs::failed(last_good.as_ref(), iterations, residual)
+                let o = Outputs::failed(self.last_good.as_ref(), iterations, residual);
+                (o, true, 0)
             }
         };
-        writer.write_record(outputs.csv_record()).map_err(io)?;
+        Solved {
+            outputs,
+            messages,
+            failed,
+            grid: (steps, self.solver.rod_steps()),
+        }
+    }
+}
+
+/// Map a CSV writer error to a [`Failure`] (a broken pipe stays
+/// [`Failure::Closed`]).
+pub fn csv_failure(e: csv::Error) -> Failure {
+    match e.into_kind() {
+        csv::ErrorKind::Io(e) => Failure::from(e),
+        other => Failure::Run(format!("writing stdout: {other:?}")),
+    }
+}
+
+/// The CSV header line (with its newline) of the batch output.
+pub fn csv_header_line() -> Result<Vec<u8>, Failure> {
+    csv_line(&Outputs::csv_header())
+}
+
+/// One CSV line (with its newline) of `fields`, quoted as the CSV writer
+/// of [`run`] quotes it.
+pub fn csv_line(fields: &[String]) -> Result<Vec<u8>, Failure> {
+    let mut w = csv::WriterBuilder::new()
+        .buffer_capacity(4096)
+        .from_writer(Vec::with_capacity(4096));
+    w.write_record(fields).map_err(csv_failure)?;
+    w.into_inner()
+        .map_err(|e| Failure::Run(format!("formatting a CSV row: {e}")))
+}
+
+/// Solve `rows` in order on one thread (warm, or every row cold if `cold`)
+/// and write the CSV to `out` as the rows are solved. Returns the number of
+/// rows that did not converge; their reasons go to stderr (through
+/// `progress`, so that a visible bar is not torn).
+pub fn run(
+    solver: Solver,
+    rows: &[Row],
+    cold: bool,
+    out: impl Write,
+    progress: &Progress,
+) -> Result<usize, Failure> {
+    let mut writer = csv::Writer::from_writer(out);
+    writer
+        .write_record(Outputs::csv_header())
+        .map_err(csv_failure)?;
+    let mut track = Track::new(solver);
+    let mut failed = 0;
+    for (k, row) in rows.iter().enumerate() {
+        let solved = track.step(k, row, cold);
+        for m in &solved.messages {
+            progress.eprintln(m);
+        }
+        failed += usize::from(solved.failed);
+        writer
+            .write_record(solved.outputs.csv_record())
+            .map_err(csv_failure)?;
+        progress.inc();
     }
     writer.flush()?;
     Ok(failed)

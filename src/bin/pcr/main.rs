@@ -2,16 +2,19 @@
 //!
 //! `pcr ik --pose x,y,z,roll,pitch,yaw` and `pcr fk --q q1,...,q6` print the
 //! solution as JSON with the FMU variable names; `--poses FILE.csv` and
-//! `--qs FILE.csv` solve a CSV of rows (warm-started) and write CSV. Units
-//! SI (m, rad, N, N·m, kg), world frame; see `pcr --help`. `pcr rigid-fk`
-//! is the rigid 6-RUS's forward kinematics and `pcr urdf` prints its URDF
-//! (`rigid.rs`). Exit codes: 0
-//! success, 1 a solve failed, 2 bad arguments or input.
+//! `--qs FILE.csv` solve a CSV of rows (warm-started) and write CSV, on
+//! `--jobs N` threads (default: all cores) with the serial run's results
+//! (`jobs.rs`). Units SI (m, rad, N, N·m, kg), world frame; see
+//! `pcr --help`. `pcr rigid-fk` is the rigid 6-RUS's forward kinematics and
+//! `pcr urdf` prints its URDF (`rigid.rs`). Exit codes: 0 success, 1 a solve
+//! failed, 2 bad arguments or input.
 
 mod args;
 mod batch;
+mod jobs;
 mod output;
 mod problem;
+mod progress;
 mod rigid;
 
 use std::io::Write;
@@ -24,6 +27,7 @@ use pcr_fmu::{ForwardSolver, InverseSolver};
 use args::{Cli, Command, Common};
 use output::Outputs;
 use problem::{Failure, Solver};
+use progress::Progress;
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -73,21 +77,34 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
                 .into(),
         ));
     }
+    if common.jobs.is_some() && batch_file.is_none() {
+        return Err(Failure::Usage(
+            "--jobs applies to batch mode only (--poses/--qs)".into(),
+        ));
+    }
     let robot = problem::robot(common)?;
     let wrench = problem::wrench(common);
-    let mut solver = match &cli.command {
+    let solver = match &cli.command {
         Command::Ik(_) => Solver::Inverse(InverseSolver::new(robot)),
         _ => Solver::Forward(ForwardSolver::new(robot)),
     };
     if let Some(path) = batch_file {
         let given = common.force.is_some() || common.moment.is_some();
         let rows = batch::read(path, columns, wrench, given)?;
+        let name = solver.name();
+        let jobs = common.jobs.unwrap_or_else(all_cores);
+        let progress = Progress::new(name, rows.len());
         let stdout = std::io::stdout().lock();
-        let failed = batch::run(&mut solver, &rows, common.cold, stdout)?;
+        let failed = if jobs::chunks(rows.len(), jobs) > 1 {
+            jobs::run(&solver, &rows, common.cold, jobs, stdout, &progress)
+        } else {
+            batch::run(solver, &rows, common.cold, stdout, &progress)
+        };
+        progress.finish();
+        let failed = failed?;
         if failed > 0 {
             eprintln!(
-                "pcr {}: {failed} of {} rows did not converge",
-                solver.name(),
+                "pcr {name}: {failed} of {} rows did not converge",
                 rows.len()
             );
             return Ok(ExitCode::from(1));
@@ -96,7 +113,13 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
     }
     // clap's required group guarantees one of the two inputs.
     let input = single.ok_or_else(|| Failure::Usage("no input given".into()))?;
+    let mut solver = solver;
     single_solve(&mut solver, &input, &wrench, common)
+}
+
+/// Default `--jobs`: the cores this process may use (1 if unknown).
+fn all_cores() -> usize {
+    std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
 }
 
 fn single_solve(

@@ -207,6 +207,42 @@ impl Outputs {
     }
 }
 
+impl Outputs {
+    /// The CSV row as numbers, in the order of [`Outputs::csv_header`]:
+    /// flags as 1 or 0, `iterations` as a number (for comparing rows).
+    pub fn values(&self) -> Vec<f64> {
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        let mut v: Vec<f64> = Vec::with_capacity(COLUMNS);
+        v.extend(
+            self.q
+                .iter()
+                .chain(&self.p)
+                .chain(&self.rpy)
+                .chain(&self.quat)
+                .chain(&self.tau)
+                .chain(self.f_leg.iter().flatten())
+                .chain(self.q_u.iter().flatten()),
+        );
+        v.extend([
+            flag(self.converged),
+            f64::from(self.iterations),
+            self.residual_norm,
+            flag(self.stable),
+            self.stability_margin,
+            self.error_estimate,
+            flag(self.branch_changed),
+        ]);
+        v.extend(
+            self.stiffness
+                .iter()
+                .flatten()
+                .chain(self.n0.iter().flatten())
+                .chain(&self.mz),
+        );
+        v
+    }
+}
+
 /// The warnings of a converged solution for stderr: unstable, branch
 /// changed, motor limits (none if all is well).
 pub fn warnings(sol: &Solution) -> Vec<String> {
@@ -273,6 +309,28 @@ mod tests {
         assert_eq!(Outputs::csv_header().len(), COLUMNS);
         assert_eq!(out.csv_record().len(), COLUMNS);
         assert_eq!(Outputs::csv_header()[24], "f_leg[1,3]");
+    }
+
+    #[test]
+    fn values_are_the_csv_record_as_numbers() {
+        let mut out = Outputs::nan();
+        out.q[2] = 0.25;
+        out.iterations = 7;
+        out.stable = true;
+        out.mz[5] = -1.5e-7;
+        let parsed: Vec<f64> = out
+            .csv_record()
+            .iter()
+            .map(|f| f.parse().unwrap())
+            .collect();
+        let values = out.values();
+        assert_eq!(values.len(), parsed.len());
+        for (k, (a, b)) in values.iter().zip(&parsed).enumerate() {
+            assert!(
+                a == b || (a.is_nan() && b.is_nan()),
+                "column {k}: {a} vs {b}"
+            );
+        }
     }
 
     #[test]

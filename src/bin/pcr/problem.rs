@@ -121,6 +121,7 @@ pub fn wrench(common: &Common) -> Wrench {
 }
 
 /// Which problem, with its stateful solver.
+#[derive(Clone)]
 pub enum Solver {
     /// Inputs: `x, y, z` (m), `roll, pitch, yaw` (rad, ZYX).
     Inverse(InverseSolver),
@@ -142,6 +143,15 @@ impl Solver {
         match self {
             Solver::Inverse(s) => s.robot(),
             Solver::Forward(s) => s.robot(),
+        }
+    }
+
+    /// Runge-Kutta steps per rod the next solve starts on (an automatic
+    /// grid refines and coarsens from solve to solve).
+    pub fn rod_steps(&self) -> u32 {
+        match self {
+            Solver::Inverse(s) => s.rod_steps(),
+            Solver::Forward(s) => s.rod_steps(),
         }
     }
 

@@ -1,0 +1,252 @@
+//! `pcr ik --poses` / `fk --qs` with `--jobs N`: the same CSV as the serial
+//! run (`--jobs 1`) within 1e-9 on batches that cross chunk boundaries,
+//! with an unreachable row at a chunk start and a branch that a cold start
+//! at a chunk start would miss; `--jobs 0` is a usage error.
+
+use std::f64::consts::PI;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn pcr(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pcr"))
+        .args(args)
+        .output()
+        .expect("run pcr")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8(out.stderr.clone()).unwrap()
+}
+
+fn temp_file(name: &str, contents: &str) -> PathBuf {
+    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::write(&path, contents).unwrap();
+    path
+}
+
+/// Header and rows (as numbers) of a CSV output.
+fn parse_csv(out: &Output) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut r = csv::Reader::from_reader(out.stdout.as_slice());
+    let header = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|rec| rec.unwrap().iter().map(|f| f.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// The rows of stderr that name a row (`row K (line L)`), in order, up to
+/// the colon: which rows failed or warned, not the numbers in the reason.
+fn row_messages(out: &Output) -> Vec<String> {
+    stderr(out)
+        .lines()
+        .filter(|l| l.contains(" row "))
+        .map(|l| l.split(':').take(2).collect::<Vec<_>>().join(":"))
+        .collect()
+}
+
+/// Every output of `b` within 1e-9 of `a` (relative above 1; the stiffness
+/// `K` relative to the row's largest entry); `iterations` and
+/// `residual_norm` describe the Newton path, not the answer, and are left
+/// out. Flags (converged, stable, branch_changed) must be equal.
+fn assert_same_answers(what: &str, h: &[String], a: &[Vec<f64>], b: &[Vec<f64>]) {
+    assert_eq!(a.len(), b.len(), "{what}: row count");
+    for (k, (ra, rb)) in a.iter().zip(b).enumerate() {
+        let k_scale = h
+            .iter()
+            .zip(ra)
+            .filter(|(n, _)| n.starts_with("K["))
+            .fold(1.0_f64, |m, (_, x)| m.max(x.abs()));
+        for (i, name) in h.iter().enumerate() {
+            if name == "iterations" || name == "residual_norm" {
+                continue;
+            }
+            let (x, y) = (ra[i], rb[i]);
+            if x.is_nan() && y.is_nan() {
+                continue;
+            }
+            let scale = if name.starts_with("K[") {
+                k_scale
+            } else {
+                1.0_f64.max(x.abs()).max(y.abs())
+            };
+            assert!(
+                (x - y).abs() <= 1e-9 * scale,
+                "{what}: row {}, column {name}: {x} vs {y}",
+                k + 1
+            );
+        }
+    }
+}
+
+/// Run a batch with `--jobs` 1, 2 and 3 (plus `extra` arguments); all must
+/// exit with `code`, name the same rows on stderr and give the same
+/// answers. Returns the header and the serial rows.
+fn serial_and_parallel_agree(args: &[&str], code: i32, what: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let run = |jobs: &str| {
+        let mut a = args.to_vec();
+        a.extend(["--jobs", jobs]);
+        let out = pcr(&a);
+        assert_eq!(out.status.code(), Some(code), "{a:?}: {}", stderr(&out));
+        out
+    };
+    let serial = run("1");
+    let (h, rows) = parse_csv(&serial);
+    for jobs in ["2", "3"] {
+        let out = run(jobs);
+        let (hp, rp) = parse_csv(&out);
+        assert_eq!(hp, h);
+        assert_same_answers(&format!("{what}, --jobs {jobs}"), &h, &rows, &rp);
+        assert_eq!(
+            row_messages(&out),
+            row_messages(&serial),
+            "{what}, --jobs {jobs}"
+        );
+        // stderr carries the row messages and the summary only: no bar
+        for line in stderr(&out).lines() {
+            assert!(line.starts_with("pcr "), "{what}: stray stderr `{line}`");
+        }
+    }
+    (h, rows)
+}
+
+fn column(h: &[String], rows: &[Vec<f64>], name: &str) -> Vec<f64> {
+    let i = h.iter().position(|n| n == name).unwrap();
+    rows.iter().map(|r| r[i]).collect()
+}
+
+/// Rows of the helix batch that are the unreachable pose z = 2 m (0-based):
+/// 113 to 121 end at the first row of chunk 2 of `--jobs 2` (chunks start
+/// at rows 1 and 121), so a worker warming up before it finds nothing
+/// converged; 161 is the first row of chunk 3 of `--jobs 3` (rows 1, 81,
+/// 161).
+const HOLES: [usize; 10] = [112, 113, 114, 115, 116, 117, 118, 119, 120, 160];
+
+/// 240 poses along one turn of the paper's helix (radius 0.25 m, z 0.4 to
+/// 0.55 m), with the unreachable rows [`HOLES`].
+fn helix_with_holes() -> String {
+    let mut s = String::from("x,y,z,roll,pitch,yaw\n");
+    for k in 0..240 {
+        if HOLES.contains(&k) {
+            s.push_str("0,0,2,0,0,0\n");
+            continue;
+        }
+        let t = k as f64 / 239.0;
+        let a = 2.0 * PI * t;
+        s.push_str(&format!(
+            "{:e},{:e},{:e},0,0,0\n",
+            0.25 * a.cos(),
+            0.25 * a.sin(),
+            0.4 + 0.15 * t
+        ));
+    }
+    s
+}
+
+#[test]
+fn parallel_ik_batch_with_unreachable_rows_at_chunk_starts_is_the_serial_one() {
+    let path = temp_file("jobs_helix.csv", &helix_with_holes());
+    let path = path.to_str().unwrap();
+    let (h, rows) = serial_and_parallel_agree(&["ik", "--poses", path], 1, "ik helix");
+    let converged = column(&h, &rows, "converged");
+    let failed: Vec<usize> = (0..rows.len()).filter(|&k| converged[k] == 0.0).collect();
+    assert_eq!(failed, HOLES);
+    // a failed row repeats the last good row's values
+    let q1 = column(&h, &rows, "q[1]");
+    assert_eq!(q1[120], q1[111]);
+    assert_eq!(q1[160], q1[159]);
+    assert_ne!(q1[121], q1[111]);
+
+    // every row cold: the same agreement
+    serial_and_parallel_agree(&["ik", "--poses", path, "--cold"], 1, "ik helix cold");
+
+    // the default (all cores) gives the serial answers too
+    let out = pcr(&["ik", "--poses", path]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let (hd, rd) = parse_csv(&out);
+    assert_eq!(hd, h);
+    assert_same_answers("ik helix, default --jobs", &h, &rows, &rd);
+}
+
+/// FK at the home motor angles: the load goes 0 → 80 N down and back (2 N
+/// steps, 0.1 N sideways), past the buckling load, then holds 100 rows at
+/// zero load while the side force fades. The warm path comes back on
+/// another branch than a cold start finds, so the chunks of `--jobs 2`
+/// (second chunk from row 92) and the last chunk of `--jobs 3` (from row
+/// 122) must be continued from the previous chunk; the rows near the
+/// buckling load do not converge.
+fn load_cycle(q: &[f64]) -> String {
+    let q = q
+        .iter()
+        .map(|v| format!("{v:e}"))
+        .collect::<Vec<_>>()
+        .join(",");
+    let mut s = String::from("q1,q2,q3,q4,q5,q6,fx,fy,fz,mx,my,mz\n");
+    let loads = (0..=40)
+        .chain((0..=40).rev())
+        .map(|k| (0.1, -2.0 * f64::from(k)));
+    let hold = (0..100).map(|k| (0.1 * (1.0 - f64::from(k) / 100.0), 0.0));
+    for (fx, fz) in loads.chain(hold) {
+        s.push_str(&format!("{q},{fx:e},0,{fz:e},0,0,0\n"));
+    }
+    s
+}
+
+#[test]
+fn parallel_fk_batch_follows_the_serial_branch_through_a_load_cycle() {
+    let home = pcr(&["ik", "--pose", "0,0,0.5,0,0,0"]);
+    let v: serde_json::Value = serde_json::from_slice(&home.stdout).unwrap();
+    let q: Vec<f64> = v["q"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let path = temp_file("jobs_load_cycle.csv", &load_cycle(&q));
+    let path = path.to_str().unwrap();
+
+    let serial = pcr(&["fk", "--qs", path, "--jobs", "1"]);
+    let code = serial.status.code().unwrap();
+    let (h, warm) = parse_csv(&serial);
+    // the batch really needs continuation: cold starts in the hold give
+    // another configuration than the warm path
+    let (_, cold) = parse_csv(&pcr(&["fk", "--qs", path, "--cold", "--jobs", "1"]));
+    let z_warm = column(&h, &warm, "p[3]");
+    let z_cold = column(&h, &cold, "p[3]");
+    for k in [100, 130, 181] {
+        assert!(
+            (z_warm[k] - z_cold[k]).abs() > 1e-3,
+            "row {}: warm {} and cold {} on the same branch",
+            k + 1,
+            z_warm[k],
+            z_cold[k]
+        );
+    }
+    serial_and_parallel_agree(&["fk", "--qs", path], code, "fk load cycle");
+}
+
+#[test]
+fn jobs_must_be_a_positive_number_and_batch_only() {
+    let path = temp_file("jobs_small.csv", "x,y,z,roll,pitch,yaw\n0,0,0.5,0,0,0\n");
+    let path = path.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["ik", "--poses", path, "--jobs", "0"], "at least 1"),
+        (vec!["ik", "--poses", path, "--jobs", "two"], "whole number"),
+        (vec!["ik", "--poses", path, "--jobs=-1"], "whole number"),
+        (
+            vec!["ik", "--pose", "0,0,0.5,0,0,0", "--jobs", "2"],
+            "batch mode only",
+        ),
+    ] {
+        let out = pcr(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(out.stdout.is_empty(), "{args:?}");
+        let err = stderr(&out);
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    // a batch smaller than a chunk with many jobs still runs
+    let out = pcr(&["ik", "--poses", path, "--jobs", "16"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(parse_csv(&out).1.len(), 1);
+}
