@@ -115,12 +115,12 @@ fn column(h: &[String], rows: &[Vec<f64>], name: &str) -> Vec<f64> {
     rows.iter().map(|r| r[i]).collect()
 }
 
-/// Rows of the helix batch that are the unreachable pose z = 2 m (0-based):
-/// 113 to 121 end at the first row of chunk 2 of `--jobs 2` (chunks start
-/// at rows 1 and 121), so a worker warming up before it finds nothing
-/// converged; 161 is the first row of chunk 3 of `--jobs 3` (rows 1, 81,
-/// 161).
-const HOLES: [usize; 10] = [112, 113, 114, 115, 116, 117, 118, 119, 120, 160];
+/// Rows of the helix batch that are the unreachable pose z = 2 m (0-based).
+/// Row 121 (1-based) starts a chunk for `--jobs 2` (8 chunks of 30 rows)
+/// and for `--jobs 3` (10 chunks of 24 rows, `MIN_CHUNK`), and the eight
+/// rows before it fail too, so a worker warming up there finds nothing
+/// converged; rows 151 and 169 start chunks of `--jobs 2` and `--jobs 3`.
+const HOLES: [usize; 11] = [112, 113, 114, 115, 116, 117, 118, 119, 120, 150, 168];
 
 /// 240 poses along one turn of the paper's helix (radius 0.25 m, z 0.4 to
 /// 0.55 m), with the unreachable rows [`HOLES`].
@@ -154,7 +154,8 @@ fn parallel_ik_batch_with_unreachable_rows_at_chunk_starts_is_the_serial_one() {
     // a failed row repeats the last good row's values
     let q1 = column(&h, &rows, "q[1]");
     assert_eq!(q1[120], q1[111]);
-    assert_eq!(q1[160], q1[159]);
+    assert_eq!(q1[150], q1[149]);
+    assert_eq!(q1[168], q1[167]);
     assert_ne!(q1[121], q1[111]);
 
     // every row cold: the same agreement
@@ -169,11 +170,11 @@ fn parallel_ik_batch_with_unreachable_rows_at_chunk_starts_is_the_serial_one() {
 }
 
 /// FK at the home motor angles: the load goes 0 → 80 N down and back (2 N
-/// steps, 0.1 N sideways), past the buckling load, then holds 100 rows at
-/// zero load while the side force fades. The warm path comes back on
-/// another branch than a cold start finds, so the chunks of `--jobs 2`
-/// (second chunk from row 92) and the last chunk of `--jobs 3` (from row
-/// 122) must be continued from the previous chunk; the rows near the
+/// steps, 0.1 N sideways), past the buckling load, then holds 200 rows at
+/// zero load while the side force fades (282 rows). The warm path comes
+/// back on another branch than a cold start finds, so every chunk that
+/// starts after row 58 (chunks of 35 rows for `--jobs 2`, of 25 for
+/// `--jobs 3`) must be continued from the one before; the rows near the
 /// buckling load do not converge.
 fn load_cycle(q: &[f64]) -> String {
     let q = q
@@ -185,7 +186,7 @@ fn load_cycle(q: &[f64]) -> String {
     let loads = (0..=40)
         .chain((0..=40).rev())
         .map(|k| (0.1, -2.0 * f64::from(k)));
-    let hold = (0..100).map(|k| (0.1 * (1.0 - f64::from(k) / 100.0), 0.0));
+    let hold = (0..200).map(|k| (0.1 * (1.0 - f64::from(k) / 200.0), 0.0));
     for (fx, fz) in loads.chain(hold) {
         s.push_str(&format!("{q},{fx:e},0,{fz:e},0,0,0\n"));
     }
@@ -213,7 +214,7 @@ fn parallel_fk_batch_follows_the_serial_branch_through_a_load_cycle() {
     let (_, cold) = parse_csv(&pcr(&["fk", "--qs", path, "--cold", "--jobs", "1"]));
     let z_warm = column(&h, &warm, "p[3]");
     let z_cold = column(&h, &cold, "p[3]");
-    for k in [100, 130, 181] {
+    for k in [70, 100, 150, 200, 281] {
         assert!(
             (z_warm[k] - z_cold[k]).abs() > 1e-3,
             "row {}: warm {} and cold {} on the same branch",

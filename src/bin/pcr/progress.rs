@@ -33,7 +33,7 @@ impl Progress {
             ProgressDrawTarget::hidden(),
         );
         let style = ProgressStyle::with_template(
-            "pcr {prefix}: {wide_bar} {pos}/{len} rows, {per_sec}, {eta} left {msg}",
+            "pcr {prefix}: {wide_bar} {pos}/{len} rows, {eta} left {msg}",
         );
         if let Ok(style) = style {
             bar.set_style(style);
