@@ -67,13 +67,14 @@ world-frame, at the platform origin. Without wrench columns in the input, every
 row uses --force/--moment (default zero); with them, --force/--moment are not
 allowed.
 
---jobs N splits the rows into N contiguous chunks solved on N threads
-(default: all cores; --jobs 1 is the serial run). The result is the serial
-run's: each chunk is checked at its start against the serial warm path and
-re-solved along it where they differ, so every row is on the same branch and
-within 1e-9 of --jobs 1; rows are written in input order once all are solved.
-On a terminal, a progress bar appears on stderr when a batch runs for longer
-than a second.
+--jobs N solves contiguous chunks of rows on N threads (default: all cores;
+--jobs 1 is the serial run). The result is the serial run's: where a chunk
+starts, the serial warm path is continued into it until the two agree, and
+the chunk is re-solved along that path where they do not, so every row is on
+the same branch and grid and within 1e-9 of --jobs 1 (iterations may differ
+by one where a thread reuses its Newton matrix a row longer). Rows are
+written in input order. On a terminal, a progress bar appears on stderr once
+a batch has run for a second.
 
 A row that does not converge is written with converged = 0 and, like the FMU
 that keeps its last good state, the values of the last converged row (NaN if
