@@ -8,7 +8,10 @@
 //!   check) and, as `*_checks_off`, without them;
 //! - cold IK and cold FK at the home pose (rigid-model guess);
 //! - one rod integration at the default step count, without and with six
-//!   tangent directions.
+//!   tangent directions, and the six rods at once (a rod per SIMD lane);
+//! - unreachable inputs until the solver reports them: a fold of the
+//!   branch 5 mm beyond the workspace boundary, and a pose out of the rods'
+//!   reach.
 //!
 //! Run with `cargo bench --bench solver`; measurement times are short so the
 //! whole run takes about a minute.
@@ -20,7 +23,7 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, SamplingMode, Throughput};
 use nalgebra::Vector3;
 use pcr_fmu::rod::{Rod, RodTangent};
-use pcr_fmu::solver::Checks;
+use pcr_fmu::solver::{Checks, SolveError};
 use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Wrench, LEGS};
 
 /// Solves per helix run.
@@ -164,8 +167,71 @@ fn rod_benches(c: &mut Criterion) {
             black_box((tip, d))
         })
     });
+    let bases: [_; LEGS] = std::array::from_fn(|i| sol.legs()[i].base_state(&robot, i));
+    g.bench_function("integrate_six_rods", |b| {
+        b.iter(|| black_box(rod.integrate_six(black_box(&bases))))
+    });
+    g.bench_function("integrate_six_rods_with_6_tangents", |b| {
+        b.iter(|| {
+            let mut d = [dirs; LEGS];
+            let tips = rod.integrate_six_with_tangents(black_box(&bases), &mut d);
+            black_box((tips, d))
+        })
+    });
     g.finish();
 }
 
-criterion_group!(benches, helix_benches, cold_benches, rod_benches);
+/// Unreachable inputs until the solver says so (what an FMU step costs
+/// before `fmi2Discard`): from the converged IK at (0.1, 0, 0.665) m, 5 mm
+/// up to (0.1, 0, 0.670) m, beyond the workspace boundary (a fold of the
+/// branch); from home to 2 m above the base (out of the rods' reach).
+fn unreachable_benches(c: &mut Criterion) {
+    let none = Wrench::default();
+    let at = |x: f64, z: f64| Pose::from_rpy(Vector3::new(x, 0.0, z), Vector3::zeros());
+    let mut ik = InverseSolver::new(robot());
+    for k in 0..=33 {
+        ik.solve(&at(0.1, 0.5 + 0.005 * f64::from(k)), &none)
+            .expect("walk to the boundary");
+    }
+    let mut home = InverseSolver::new(robot());
+    home.solve(&Pose::home(), &none).expect("home IK");
+
+    let mut g = c.benchmark_group("unreachable");
+    g.sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
+    g.bench_function("fold_5mm_beyond_the_boundary", |b| {
+        b.iter_batched(
+            || ik.clone(),
+            |mut s| {
+                let e = s
+                    .solve(&at(0.1, 0.670), &none)
+                    .expect_err("beyond the boundary");
+                assert!(matches!(e, SolveError::Fold { .. }), "{e:?}");
+                s
+            },
+            BatchSize::SmallInput,
+        )
+    });
+    g.bench_function("out_of_reach", |b| {
+        b.iter_batched(
+            || home.clone(),
+            |mut s| {
+                let e = s.solve(&at(0.0, 2.0), &none).expect_err("out of reach");
+                assert!(matches!(e, SolveError::OutOfReach { .. }), "{e:?}");
+                s
+            },
+            BatchSize::SmallInput,
+        )
+    });
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    helix_benches,
+    cold_benches,
+    rod_benches,
+    unreachable_benches
+);
 criterion_main!(benches);

@@ -332,29 +332,64 @@ fn non_finite_forward_inputs_are_named_and_keep_last_solution() {
 }
 
 /// An unreachable pose (platform 2 m above a robot with 0.53 m rods) is an
-/// error, warm or cold, and the last good solution stays as it was; the
-/// next reachable solve still works from it.
+/// error that names the leg and the distance, warm or cold, before any
+/// solve; the last good solution stays as it was; the next reachable solve
+/// still works from it.
 #[test]
 fn unreachable_pose_is_an_error_and_keeps_last_solution() {
     let mut ik = InverseSolver::new(default_robot());
     let good = *ik.solve(&test_poses()[3], &Wrench::default()).unwrap();
     let far = Pose::from_rpy(Vector3::new(0.0, 0.0, 2.0), Vector3::zeros());
-    let err = ik.solve(&far, &Wrench::default()).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            SolveError::NotConverged { .. }
-                | SolveError::Singular { .. }
-                | SolveError::NoInitialGuess(_)
-        ),
-        "{err:?}"
-    );
-    assert_eq!(ik.last(), Some(&good));
-    let err = ik.solve_cold(&far, &Wrench::default()).unwrap_err();
-    assert!(matches!(err, SolveError::NoInitialGuess(_)), "{err:?}");
-    assert_eq!(ik.last(), Some(&good));
+    let reach = default_robot().params().rod_length * 1.01;
+    for err in [
+        ik.solve(&far, &Wrench::default()).unwrap_err(),
+        ik.solve_cold(&far, &Wrench::default()).unwrap_err(),
+    ] {
+        match err {
+            SolveError::OutOfReach {
+                leg,
+                distance,
+                reach: r,
+            } => {
+                assert!((1..=6).contains(&leg), "{err:?}");
+                assert!(distance > 1.0 && (r - reach).abs() < 1e-12, "{err:?}");
+                assert!(err.to_string().contains("unreachable"), "{err}");
+            }
+            other => panic!("expected OutOfReach, got {other:?}"),
+        }
+        assert_eq!(ik.last(), Some(&good));
+    }
     let next = ik.solve(&test_poses()[4], &Wrench::default()).unwrap();
     assert!(next.residual_norm <= 1e-10);
+}
+
+/// A pose within the rods' reach but beyond the workspace boundary fails
+/// with a fold of the solution branch, and the fold is real: the branch
+/// reaches 98 % of the fraction reported, and a point beyond the fold is
+/// not reachable either. The last solution is kept.
+#[test]
+fn a_pose_beyond_the_boundary_fails_on_a_fold_of_the_branch() {
+    let robot = default_robot();
+    let mut ik = InverseSolver::new(robot);
+    let home = *ik.solve(&Pose::home(), &Wrench::default()).unwrap();
+    let start = home.pose.position;
+    let target = Vector3::new(0.1, 0.0, 0.72);
+    let at = |t: f64| Pose::from_rpy(start + (target - start) * t, Vector3::zeros());
+    let fraction = match ik.solve(&at(1.0), &Wrench::default()) {
+        Err(SolveError::Fold { fraction }) => fraction,
+        other => panic!("expected a fold, got {other:?}"),
+    };
+    assert!(fraction > 0.1 && fraction < 1.0, "{fraction}");
+    assert_eq!(ik.last(), Some(&home));
+    let mut before = ik.clone();
+    let near = before
+        .solve(&at(0.98 * fraction), &Wrench::default())
+        .expect("the branch reaches 98 % of the fold fraction");
+    assert!(near.residual_norm <= 1e-10);
+    let mut beyond = ik.clone();
+    let past = 0.5 * (fraction + 1.0);
+    assert!(beyond.solve(&at(past), &Wrench::default()).is_err());
+    assert_eq!(beyond.last(), Some(&home));
 }
 
 /// FK: a load far beyond the rods' buckling load (≈ 50 N per rod) and an

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PcrForward" guid="{ad41db4b-dac7-5523-bae9-d8d0bc2a8b36}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PcrForward" guid="{cb663dee-a29d-52b3-961e-84cd93067e04}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="PcrForward" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="PcrForward" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false"/>
   <UnitDefinitions>
@@ -495,6 +495,9 @@
     <ScalarVariable name="mz[6]" valueReference="259" description="base moment magnitude mz of rods 1-6: m_i(0) = mz Rm_i Ry(q2) e_z (world frame); element mz[6]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
+    <ScalarVariable name="failure" valueReference="65" description="why the last solve failed (0 if it converged): 1 not converged, no proof of unreachability (the solver gave up); 2 fold: the solution branch followed from the last solution turns back before the inputs (out of reach along it); 3 out of reach: a platform joint lies farther from its crank circle than a rod can span; 4 unstable, refused by discard_unstable; 5 singular Jacobian or no initial guess" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
     <ScalarVariable name="time" valueReference="1000" description="simulation time (advanced by the steps in Co-Simulation, set by the importer in Model Exchange)" causality="independent" variability="continuous">
       <Real unit="s"/>
     </ScalarVariable>
@@ -614,6 +617,7 @@
       <Unknown index="144" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
       <Unknown index="145" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
       <Unknown index="146" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
+      <Unknown index="147" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="1" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
@@ -729,6 +733,7 @@
       <Unknown index="144" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
       <Unknown index="145" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
       <Unknown index="146" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="147" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{62addc34-2c7c-55e8-8996-38c1d1c0d0d5}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{218995f1-eea2-5224-a155-49cd6ab212c3}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="PcrInverse" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="PcrInverse" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false"/>
   <UnitDefinitions>
@@ -483,6 +483,9 @@
     <ScalarVariable name="mz[6]" valueReference="259" description="base moment magnitude mz of rods 1-6: m_i(0) = mz Rm_i Ry(q2) e_z (world frame); element mz[6]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
+    <ScalarVariable name="failure" valueReference="65" description="why the last solve failed (0 if it converged): 1 not converged, no proof of unreachability (the solver gave up); 2 fold: the solution branch followed from the last solution turns back before the inputs (out of reach along it); 3 out of reach: a platform joint lies farther from its crank circle than a rod can span; 4 unstable, refused by discard_unstable; 5 singular Jacobian or no initial guess" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
     <ScalarVariable name="time" valueReference="1000" description="simulation time (advanced by the steps in Co-Simulation, set by the importer in Model Exchange)" causality="independent" variability="continuous">
       <Real unit="s"/>
     </ScalarVariable>
@@ -598,6 +601,7 @@
       <Unknown index="140" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
       <Unknown index="141" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
       <Unknown index="142" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="143" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="7" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
@@ -709,6 +713,7 @@
       <Unknown index="140" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
       <Unknown index="141" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
       <Unknown index="142" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="143" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

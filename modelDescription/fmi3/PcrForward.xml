@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="PcrForward" instantiationToken="{d1b3e5f8-922c-5cab-aeb9-313759ba3832}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="PcrForward" instantiationToken="{5dfc633e-18ce-5e3b-b464-31f7cce95b9b}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="PcrForward" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="N/m">
@@ -124,6 +124,7 @@
     <Float64 name="mz" valueReference="254" description="base moment magnitude mz of rods 1-6: m_i(0) = mz Rm_i Ry(q2) e_z (world frame)" causality="output" variability="continuous" initial="calculated" unit="N.m">
       <Dimension start="6"/>
     </Float64>
+    <Int32 name="failure" valueReference="65" description="why the last solve failed (0 if it converged): 1 not converged, no proof of unreachability (the solver gave up); 2 fold: the solution branch followed from the last solution turns back before the inputs (out of reach along it); 3 out of reach: a platform joint lies farther from its crank circle than a rod can span; 4 unstable, refused by discard_unstable; 5 singular Jacobian or no initial guess" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="time" valueReference="1000" description="simulation time (advanced by the steps in Co-Simulation, set by the importer in Model Exchange)" causality="independent" variability="continuous" unit="s"/>
   </ModelVariables>
   <ModelStructure>
@@ -143,6 +144,7 @@
     <Output valueReference="200" dependencies="10 52 55"/>
     <Output valueReference="236" dependencies="10 52 55"/>
     <Output valueReference="254" dependencies="10 52 55"/>
+    <Output valueReference="65" dependencies="10 52 55"/>
     <InitialUnknown valueReference="0" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="3" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="6" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
@@ -159,5 +161,6 @@
     <InitialUnknown valueReference="200" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="236" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="254" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
+    <InitialUnknown valueReference="65" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -6,18 +6,23 @@ The paper's sampling: heights 0.40 .. 0.70 m in 0.02 m steps (16 levels),
 load: 4000 points. A point is reachable when the IK converges with every
 residual <= 5e-10, every motor angle lies within -20 deg .. 90 deg, and the
 equilibrium is stable with the motors held (the FMU's `stable` output,
-docs/model.md). Every other point is counted by its class: not converged,
-outside the motor limits, or unstable.
+docs/model.md). Every other point is counted with its reason
+(`CLASSES`): converged but unstable, converged but outside the motor
+limits, a fold of the solution branch followed from a reachable neighbour
+(the FMU's `failure` output 2: out of reach along that branch), or out of
+the rods' reach (`failure` 3: a platform joint farther from its crank circle
+than a rod spans). "gave_up" counts points the solver could neither reach
+nor prove out of reach.
 
 Each level is one Dask task (cluster.client: a LocalCluster of two worker
 processes by default, or an existing cluster's scheduler); a worker keeps
 its PcrInverse instance between levels, and each level starts from the
 FMU state of the home pose. Within a level the points are visited in
-nearest-neighbour order so that each solve warm-starts from a close
-neighbour (the FMU walks from the last converged pose by continuation when
-the step is large, and keeps its last good state when a point is not
-reachable). The time per point is the wall time of its set-inputs/doStep/
-get-outputs in the worker.
+nearest-neighbour order, and each solve starts from the FMU state of the
+nearest point solved within the motor limits so far, so the continuation
+path is short. Every point that fails is solved again from a second,
+different neighbour. The time per point is the wall time of its
+set-state/set-inputs/doStep/get-outputs in the worker, retry included.
 """
 
 from __future__ import annotations
@@ -76,21 +81,21 @@ def nearest_neighbour_order(xy: np.ndarray) -> np.ndarray:
     return np.array(order)
 
 
-_GOOD = None  # FMU state after the last reachable point of this worker
 _HOME = None  # FMU state at the home pose
 
 
 def _init_worker(params, home=HOME_POSITION):
     """This process's PcrInverse for `params`, solved at `home` (SolveFailed if it cannot be)."""
-    global _FMU, _GOOD, _HOME
+    global _FMU, _HOME
     if _FMU is not None:
         _FMU.close()
         _FMU = None
     fmu = PcrFmu("inverse", params, instance_name="workspace")
     fmu.solve({"p": home, "rpy": [0.0, 0.0, 0.0]}, strict=True)
+    global _LEAN
     _FMU = fmu
+    _LEAN = _Lean(fmu)
     _HOME = _FMU.get_state()
-    _GOOD = _FMU.get_state()
 
 
 def _on_worker(params, home=HOME_POSITION):
@@ -114,42 +119,110 @@ def _probe_task(params):
     return _probe()
 
 
+#: Classes of a point. Every point that is not reachable has a reason:
+#: a fold of the solution branch followed from a reachable neighbour (FMU
+#: output failure = 2), out of the rods' reach (failure = 3), converged but
+#: outside the motor limits, or converged but unstable; "gave_up" counts the
+#: points the solver could neither reach nor prove out of reach (failure = 1
+#: or 5), which should stay at zero.
+CLASSES = ("reachable", "unstable", "outside_motor_limits", "fold", "out_of_reach", "gave_up")
+_FAILURE_CLASS = {2: "fold", 3: "out_of_reach"}
+
+
+class _Lean:
+    """The few variables a workspace point needs, read in three fmpy calls."""
+
+    def __init__(self, fmu: PcrFmu):
+        vr = fmu.vr
+        self.p = [vr[f"p[{i}]"] for i in (1, 2, 3)]
+        self.reals = [vr[f"q[{i}]"] for i in range(1, 7)] + [vr["residual_norm"], vr["stability_margin"]]
+        self.bools = [vr["converged"], vr["stable"]]
+        self.ints = [vr["failure"]]
+
+
+_LEAN: _Lean | None = None
+
+
 def solve_point(xyz) -> tuple:
-    """IK of one point in this worker's FMU:
-    (reachable, converged, residual, q[6], seconds, stable, stability margin)."""
+    """IK of one point in this worker's FMU, from the FMU's current state:
+    (class, residual, q[6], seconds, stable, stability margin)."""
     t0 = time.perf_counter()
+    slave = _FMU.slave
     try:
-        out = _FMU.solve({"p": xyz, "rpy": [0.0, 0.0, 0.0]})
+        slave.setReal(_LEAN.p, [float(v) for v in xyz])
+        _FMU.step()
+        reals = slave.getReal(_LEAN.reals)
+        converged, stable = slave.getBoolean(_LEAN.bools)
+        failure = slave.getInteger(_LEAN.ints)[0]
     except Exception as exc:  # FMI errors do not pickle: report, never hang the pool
         raise RuntimeError(f"workspace point {list(xyz)}: {exc}") from None
-    q = out["q"]
-    ok = bool(out["converged"] and out["residual_norm"] <= ACCEPT)
-    within = ok and bool(np.all(q >= Q_MIN) and np.all(q <= Q_MAX))
-    stable = bool(out.get("stable", True))
-    reach = within and stable
-    # Warm starts come from the last point within the motor limits only: a
-    # converged solution outside them may lie on another branch (a crank
-    # turned over), and continuing from it would lose the home branch. An
-    # unstable point within the limits is on the same branch.
-    global _GOOD
-    if within:
-        _FMU.free_state(_GOOD)
-        _GOOD = _FMU.get_state()
+    q = np.array(reals[:6])
+    residual, margin = reals[6], reals[7]
+    if converged and residual <= ACCEPT:
+        if not (np.all(q >= Q_MIN) and np.all(q <= Q_MAX)):
+            cls = "outside_motor_limits"
+        else:
+            cls = "reachable" if stable else "unstable"
     else:
-        _FMU.set_state(_GOOD)
-    dt = time.perf_counter() - t0
-    return reach, ok, out["residual_norm"], q, dt, stable, out.get("stability_margin", np.nan)
+        cls = _FAILURE_CLASS.get(int(failure), "gave_up")
+    return cls, residual, q, time.perf_counter() - t0, bool(stable), margin
+
+
+def _warm_from_limits(cls: str) -> bool:
+    """Warm starts come from points within the motor limits only: a converged
+    solution outside them may lie on another branch (a crank turned over), and
+    continuing from it would lose the home branch. An unstable point within the
+    limits is on the same branch."""
+    return cls in ("reachable", "unstable")
 
 
 def _solve_level(chunk: np.ndarray):
-    """One level: from home straight up/down to the level's centre (a stepping stone, not a
-    sample), then the points in their nearest-neighbour order."""
-    global _GOOD
+    """One level: from home straight up/down to the level's centre (a stepping
+    stone, not a sample), then the points in their nearest-neighbour order, each
+    from the FMU state of its nearest point solved within the motor limits so
+    far. Then every point that failed is solved again from a second, different
+    such neighbour (the nearest one other than the first, among all the level's
+    solved points); its class is the retry's if that reaches it.
+
+    Returns one (class, residual, q, seconds, stable, margin, retried) per point;
+    seconds include the retry."""
     _FMU.set_state(_HOME)
-    _FMU.free_state(_GOOD)
-    _GOOD = _FMU.get_state()
-    solve_point(np.array([0.0, 0.0, chunk[0, 3]]))
-    return [solve_point(row[1:]) for row in chunk]
+    centre = np.array([0.0, 0.0, chunk[0, 3]])
+    solve_point(centre)  # if the centre is out of reach, the FMU keeps the home state
+    xy = [centre[:2]]
+    states = [_FMU.get_state()]
+    neighbour = np.zeros(len(chunk), dtype=int)
+    out = []
+    try:
+        for k, row in enumerate(chunk):
+            t0 = time.perf_counter()
+            d = np.linalg.norm(np.asarray(xy) - row[1:3], axis=1)
+            neighbour[k] = int(np.argmin(d))
+            _FMU.set_state(states[neighbour[k]])
+            r = solve_point(row[1:])
+            if _warm_from_limits(r[0]):
+                xy.append(row[1:3])
+                states.append(_FMU.get_state())
+            out.append([*r[:3], time.perf_counter() - t0, *r[4:], False])
+        pts = np.asarray(xy)
+        for k, row in enumerate(chunk):
+            if out[k][0] not in ("fold", "gave_up"):
+                continue
+            t0 = time.perf_counter()
+            d = np.linalg.norm(pts - row[1:3], axis=1)
+            d[neighbour[k]] = np.inf
+            if not np.isfinite(d).any():
+                continue
+            _FMU.set_state(states[int(np.argmin(d))])
+            r = solve_point(row[1:])
+            retry = time.perf_counter() - t0
+            if r[0] in ("fold", "gave_up") and out[k][0] == "fold":
+                r = out[k][:6]  # keep the first attempt's proof
+            out[k] = [*r[:3], out[k][3] + retry, *r[4:6], True]
+    finally:
+        for st in states:
+            _FMU.free_state(st)
+    return out
 
 
 def run(out_dir, fast: bool = False, processes: int = 2, scheduler: str | None = None) -> dict:
@@ -163,7 +236,13 @@ def run(out_dir, fast: bool = False, processes: int = 2, scheduler: str | None =
     # one task per level, so the bar moves
     chunks = [pts[pts[:, 0] == lev] for lev in range(len(HEIGHTS))]
     results = [None] * len(chunks)
+    t_start = time.perf_counter()
     with cluster.client(scheduler, processes) as client:
+        # Every worker (one thread each) instantiates its FMU and solves the
+        # home pose first, so that the wall time below is the solving alone.
+        client.gather([client.submit(_on_worker, SOLVER, workers=[w], pure=False)
+                       for w in client.scheduler_info()["workers"]])
+        started = time.perf_counter() - t_start
         t0 = time.perf_counter()
         jobs = {client.submit(_level_task, SOLVER, chunks[lev], pure=False, retries=2): lev
                 for lev in range(len(chunks))}
@@ -176,49 +255,53 @@ def run(out_dir, fast: bool = False, processes: int = 2, scheduler: str | None =
         wall = time.perf_counter() - t0
         processes = len(client.scheduler_info()["workers"])
     flat = [r for lev in range(len(chunks)) for r in results[lev]]
-    reach = np.array([r[0] for r in flat])
-    conv = np.array([r[1] for r in flat])
-    resid = np.array([r[2] for r in flat])
-    q = np.array([r[3] for r in flat])
-    dt = np.array([r[4] for r in flat])
-    stable = np.array([r[5] for r in flat])
-    margin = np.array([r[6] for r in flat])
-    within = conv & np.all(q >= Q_MIN, axis=1) & np.all(q <= Q_MAX, axis=1)
-    unstable = within & ~stable
+    cls = np.array([r[0] for r in flat])
+    reach = cls == "reachable"
+    resid = np.array([r[1] for r in flat])
+    q = np.array([r[2] for r in flat])
+    dt = np.array([r[3] for r in flat])
+    stable = np.array([r[4] for r in flat])
+    margin = np.array([r[5] for r in flat])
+    retried = np.array([r[6] for r in flat])
+    classes = {c: int((cls == c).sum()) for c in CLASSES}
+    code = np.array([CLASSES.index(c) for c in cls])
 
-    header = ["level", "x", "y", "z", "reachable", "converged", "residual_norm"] + \
-             [f"q{i}" for i in range(1, 7)] + ["seconds", "stable", "stability_margin"]
-    out.csv("points", header, np.column_stack([pts, reach, conv, resid, q, dt, stable, margin]))
+    header = ["level", "x", "y", "z", "reachable", "class", "residual_norm"] + \
+             [f"q{i}" for i in range(1, 7)] + ["seconds", "stable", "stability_margin", "retried"]
+    out.csv("points", header, np.column_stack([pts, reach, code, resid, q, dt, stable, margin, retried]))
     per_level_rows = []
     for lev, (z, r) in enumerate(zip(HEIGHTS, RADII)):
         sel = pts[:, 0] == lev
         per_level_rows.append([lev, z, r, int(sel.sum()), int(reach[sel].sum()), reach[sel].mean()])
     out.csv("levels", ["level", "z", "disc_radius", "points", "reachable", "fraction"], per_level_rows)
 
-    _figures(out, pts, reach, q, unstable)
+    _figures(out, pts, cls, q)
     summary = {
         "fast": fast,
         "points": len(pts),
         "points_per_level": per_level,
-        "reachable": int(reach.sum()),
+        "reachable": classes["reachable"],
         "reachable_fraction": reach.mean(),
-        "converged_but_outside_motor_limits": int((conv & ~within).sum()),
-        "unstable_within_motor_limits": int(unstable.sum()),
-        "not_converged": int((~conv).sum()),
-        "classes": {"reachable": int(reach.sum()), "unstable": int(unstable.sum()),
-                    "outside_motor_limits": int((conv & ~within).sum()), "not_converged": int((~conv).sum())},
+        "classes": classes,
+        "class_codes": {c: i for i, c in enumerate(CLASSES)},
+        "unreachable_reasons": {c: classes[c] for c in CLASSES if c != "reachable"},
+        "retried_from_a_second_neighbour": int(retried.sum()),
+        "reached_on_retry": int((retried & reach).sum()),
         "time_per_point_mean_s": dt.mean(),
         "time_per_point_std_s": dt.std(),
         "time_per_point_median_s": float(np.median(dt)),
         "time_per_point_max_s": dt.max(),
         "time_per_reachable_point_mean_s": dt[reach].mean() if reach.any() else None,
+        "time_per_unreachable_point_mean_s": dt[~reach].mean() if (~reach).any() else None,
         "wall_time_s": wall,
+        "cluster_start_s": started,
         "processes": processes,
         "paper": PAPER_TIME,
         "speedup_vs_paper_scripts": PAPER_TIME["scripts_s_per_point"][0] / dt.mean(),
         "home_reachable": probes["home"],
         "far_point": FAR_POINT,
         "far_point_reachable": probes["far"],
+        "far_point_class": probes["far_class"],
         "levels": per_level_rows,
     }
     out.summary(summary)
@@ -233,36 +316,42 @@ def _probe() -> dict:
     _FMU.set_state(_HOME)
     _FMU.solve({"p": [0.1, 0.1, 0.45], "rpy": [0.0, 0.0, 0.0]})  # away from home, then back
     home = solve_point(HOME_POSITION)[0]
-    return {"home": home, "far": far}
+    return {"home": home == "reachable", "far": far == "reachable", "far_class": far}
 
 
-def _figures(out: StudyOutput, pts, reach, q, unstable):
+#: Colours of the classes in the figures.
+_COLOURS = {"reachable": "C2", "unstable": "C3", "outside_motor_limits": "C1", "fold": "0.72",
+            "out_of_reach": "0.88", "gave_up": "k"}
+
+
+def _figures(out: StudyOutput, pts, cls, q):
+    reach = cls == "reachable"
     fig = plt.figure(figsize=(7, 6))
     ax = fig.add_subplot(projection="3d")
     sc = ax.scatter(pts[reach, 1], pts[reach, 2], pts[reach, 3], c=pts[reach, 3], s=4, cmap="viridis")
-    other = ~reach & ~unstable
-    ax.scatter(pts[other, 1], pts[other, 2], pts[other, 3], color="0.7", s=1, alpha=0.3)
-    ax.scatter(pts[unstable, 1], pts[unstable, 2], pts[unstable, 3], color="C3", s=3, label="unstable")
+    for c in CLASSES[1:]:
+        sel = cls == c
+        ax.scatter(pts[sel, 1], pts[sel, 2], pts[sel, 3], color=_COLOURS[c], s=1 if c in ("fold", "out_of_reach") else 3,
+                   alpha=0.3 if c in ("fold", "out_of_reach") else 1.0, label=f"{c} ({sel.sum()})")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
-    ax.set_title(f"reachable workspace: {reach.sum()} of {len(pts)} points ({unstable.sum()} unstable)")
+    ax.set_title(f"reachable workspace: {reach.sum()} of {len(pts)} points")
+    ax.legend(fontsize=7, markerscale=3, loc="upper left")
     fig.colorbar(sc, ax=ax, shrink=0.6, label="z [m]")
     out.figure("workspace_3d", fig)
 
     fig, axes = plt.subplots(4, 4, figsize=(11, 11), sharex=True, sharey=True)
     for lev, ax in enumerate(axes.flat):
         sel = pts[:, 0] == lev
-        ok = sel & reach
-        bad = sel & ~reach & ~unstable
-        shaky = sel & unstable
-        ax.scatter(pts[bad, 1], pts[bad, 2], s=3, color="0.75")
-        ax.scatter(pts[shaky, 1], pts[shaky, 2], s=3, color="C3")
-        ax.scatter(pts[ok, 1], pts[ok, 2], s=3, color="C2")
+        for c in reversed(CLASSES):
+            pick = sel & (cls == c)
+            ax.scatter(pts[pick, 1], pts[pick, 2], s=3, color=_COLOURS[c])
         ax.add_patch(plt.Circle((0, 0), RADII[lev], fill=False, color="0.4", lw=0.6))
-        ax.set_title(f"z = {HEIGHTS[lev]:.2f} m: {ok.sum()}/{sel.sum()}", fontsize=8)
+        ax.set_title(f"z = {HEIGHTS[lev]:.2f} m: {(sel & reach).sum()}/{sel.sum()}", fontsize=8)
         ax.set_aspect("equal")
-    fig.suptitle("slices: reachable (green), unstable (red), not converged or outside the motor limits (grey)")
+    fig.suptitle("slices: reachable (green), unstable (red), outside the motor limits (orange), fold of the "
+                 "branch (grey), out of the rods' reach (light grey), solver gave up (black)", fontsize=9)
     out.figure("workspace_slices", fig)
 
     fig, ax = plt.subplots(figsize=(9, 4))
@@ -289,7 +378,7 @@ def volume(params: dict, per_level: int, scale: float = 1.0, home=HOME_POSITION)
     pts = sample_points(per_level, scale=scale)
     cluster.worker_cache().pop("workspace", None)  # a fresh FMU: the result is the task's alone
     _init_worker({**SOLVER, **params}, home)
-    reach = np.array([r[0] for lev in range(len(HEIGHTS)) for r in _solve_level(pts[pts[:, 0] == lev])])
+    reach = np.array([r[0] == "reachable" for lev in range(len(HEIGHTS)) for r in _solve_level(pts[pts[:, 0] == lev])])
     fraction = np.array([reach[pts[:, 0] == lev].mean() for lev in range(len(HEIGHTS))])
     slab = 0.02 * scale * np.pi * (RADII * scale) ** 2
     return {"volume_m3": float(np.sum(fraction * slab)), "reachable_fraction": float(reach.mean()),

@@ -97,6 +97,12 @@ fn encode_error(e: &SolveError) -> Vec<f64> {
         SolveError::NoInitialGuess(RigidError::Singular) => vec![4.0],
         SolveError::WrongSnapshot => vec![5.0],
         SolveError::Unstable { margin } => vec![7.0, margin],
+        SolveError::Fold { fraction } => vec![8.0, fraction],
+        SolveError::OutOfReach {
+            leg,
+            distance,
+            reach,
+        } => vec![9.0, leg as f64, distance, reach],
         _ => vec![6.0],
     }
 }
@@ -122,6 +128,14 @@ fn decode_error(x: &[f64]) -> Result<SolveError, FmiError> {
         5 => SolveError::WrongSnapshot,
         6 => SolveError::NoSolution,
         7 => SolveError::Unstable { margin: field(1)? },
+        8 => SolveError::Fold {
+            fraction: field(1)?,
+        },
+        9 => SolveError::OutOfReach {
+            leg: int(1)? as usize,
+            distance: field(2)?,
+            reach: field(3)?,
+        },
         _ => return Err(bad("last_error")),
     })
 }

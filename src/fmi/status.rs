@@ -120,10 +120,25 @@ pub(crate) fn is_convergence_failure(e: &SolveError) -> bool {
     matches!(
         e,
         SolveError::NotConverged { .. }
+            | SolveError::Fold { .. }
+            | SolveError::OutOfReach { .. }
             | SolveError::Singular { .. }
             | SolveError::NoInitialGuess(_)
             | SolveError::Unstable { .. }
     )
+}
+
+/// The `failure` output's code of a failed solve: 1 not converged (no
+/// proof of unreachability), 2 fold of the solution branch, 3 out of the
+/// rods' reach, 4 unstable and refused, 5 singular or no initial guess.
+pub(crate) fn failure_code(e: &SolveError) -> i32 {
+    match e {
+        SolveError::Fold { .. } => 2,
+        SolveError::OutOfReach { .. } => 3,
+        SolveError::Unstable { .. } => 4,
+        SolveError::Singular { .. } | SolveError::NoInitialGuess(_) => 5,
+        _ => 1,
+    }
 }
 
 /// Outcome of a converged solve that is unstable or changed branch (and

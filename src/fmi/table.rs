@@ -195,6 +195,8 @@ pub(crate) enum Bind {
     Iterations,
     /// Whether the last solve converged.
     Converged,
+    /// Why the last solve failed (`status::failure_code`), Integer.
+    Failure,
     /// A Real field of [`RobotParams`].
     Real(RealParam),
     /// `max_iterations` (Integer).
@@ -454,6 +456,19 @@ const CONVERGED: Var = Var {
     ..ITERATIONS
 };
 
+const FAILURE: Var = Var {
+    name: "failure",
+    vr: 65,
+    description: "why the last solve failed (0 if it converged): 1 not converged, no proof of \
+                  unreachability (the solver gave up); 2 fold: the solution branch followed \
+                  from the last solution turns back before the inputs (out of reach along it); \
+                  3 out of reach: a platform joint lies farther from its crank circle than a \
+                  rod can span; 4 unstable, refused by discard_unstable; 5 singular Jacobian \
+                  or no initial guess",
+    bind: Bind::Failure,
+    ..ITERATIONS
+};
+
 const TIME: Var = Var {
     name: "time",
     vr: 1000,
@@ -708,7 +723,7 @@ macro_rules! table {
           PARAMETERS[5], PARAMETERS[6], PARAMETERS[7], PARAMETERS[8], PARAMETERS[9],
           PARAMETERS[10], PARAMETERS[11], PARAMETERS[12], PARAMETERS[13], PARAMETERS[14],
           PARAMETERS[15], PARAMETERS[16], PARAMETERS[17], PARAMETERS[18],
-          STABLE, STABILITY_MARGIN, ERROR_ESTIMATE, BRANCH_CHANGED, K, N0, MZ, TIME]
+          STABLE, STABILITY_MARGIN, ERROR_ESTIMATE, BRANCH_CHANGED, K, N0, MZ, FAILURE, TIME]
     };
 }
 

@@ -9,7 +9,7 @@ use std::ops::Range;
 use super::instance::{Instance, ModelData};
 use super::solvers::legs_outside_limits;
 use super::state::settable;
-use super::status::{FmiError, FmiResult, Outcome, SolveContext};
+use super::status::{self, FmiError, FmiResult, Outcome, SolveContext};
 use super::table::{Bind, Causality, Model, Var, VarType};
 use crate::solver::IN_POSE_OR_Q;
 
@@ -74,6 +74,10 @@ impl ModelData {
             Bind::ResidualNorm => self.residual_norm,
             Bind::Iterations => f64::from(self.iterations),
             Bind::Converged => f64::from(u8::from(self.converged)),
+            Bind::Failure => f64::from(match (&self.last_error, self.converged) {
+                (Some(e), false) => status::failure_code(e),
+                _ => 0,
+            }),
             Bind::Real(p) => p.get(&self.params, k),
             Bind::MaxIterations => f64::from(self.max_iterations),
             Bind::RodSteps => f64::from(self.rod_steps),
@@ -100,6 +104,8 @@ impl ModelData {
             Bind::ResidualNorm => self.residual_norm = x,
             Bind::Iterations => self.iterations = int(x),
             Bind::Converged => self.converged = x != 0.0,
+            // Derived from the last error, which the FMU state restores.
+            Bind::Failure => {}
             Bind::Real(p) => *p.field_mut(&mut self.params, k) = x,
             Bind::MaxIterations => self.max_iterations = int(x),
             Bind::RodSteps => self.rod_steps = int(x),

@@ -5,7 +5,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::ode::{Point, PointRate, RodConstants, Tan};
+use super::ode::{splat, zero3, Point, PointRate, Real, RodConstants, Tan};
 use super::quat::Quat;
 use crate::model::Robot;
 
@@ -93,6 +93,11 @@ impl Rod {
         self
     }
 
+    /// The material and load constants.
+    pub(crate) fn consts(&self) -> &RodConstants {
+        &self.consts
+    }
+
     /// Rod length, m.
     pub fn length(&self) -> f64 {
         self.length
@@ -172,49 +177,71 @@ impl Rod {
         dirs: &mut [RodTangent; K],
         mut sample: impl FnMut(f64, Vector3<f64>, &[Tan; K]),
     ) -> RodState {
-        let c = &self.consts;
-        let tab = &TABLEAU;
-        let h = self.length / f64::from(self.steps);
-        let n0 = base.n;
-        let mut y = Point {
+        let y = Point {
             p: base.p,
             q: Quat::from_matrix(&base.r),
             m: base.m,
         };
         let dn: [Vector3<f64>; K] = std::array::from_fn(|k| dirs[k].dn);
-        let mut t: [Tan; K] = std::array::from_fn(|k| Tan {
+        let t: [Tan; K] = std::array::from_fn(|k| Tan {
             p: dirs[k].dp,
             th: dirs[k].theta,
             m: dirs[k].dm,
         });
+        let (y, t) = self.run_lanes(&self.consts, &base.n, y, t, &dn, |s, p, t| sample(s, p, t));
+        for k in 0..K {
+            dirs[k].dp = t[k].p;
+            dirs[k].theta = t[k].th;
+            dirs[k].dm = t[k].m;
+        }
+        RodState {
+            p: y.p,
+            r: y.q.to_matrix(),
+            n: base.n - self.consts.weight * self.length,
+            m: y.m,
+        }
+    }
+
+    /// The Runge-Kutta loop on scalar `T` (one rod, or one rod per lane):
+    /// from the base point `y` with base force `n0` and tangents `t`
+    /// (constant force perturbations `dn`) to the tip, calling `sample` at
+    /// `s = 0` and after every step.
+    #[inline(always)]
+    pub(crate) fn run_lanes<T: Real, const K: usize>(
+        &self,
+        c: &RodConstants<T>,
+        n0: &Vector3<T>,
+        mut y: Point<T>,
+        mut t: [Tan<T>; K],
+        dn: &[Vector3<T>; K],
+        mut sample: impl FnMut(f64, Vector3<T>, &[Tan<T>; K]),
+    ) -> (Point<T>, [Tan<T>; K]) {
+        let tab = &TABLEAU;
+        let h = self.length / f64::from(self.steps);
         let zero_rate = PointRate {
-            p: Vector3::zeros(),
-            q: Quat {
-                w: 0.0,
-                x: 0.0,
-                y: 0.0,
-                z: 0.0,
-            },
-            m: Vector3::zeros(),
+            p: zero3(),
+            q: Quat::zero(),
+            m: zero3(),
         };
         sample(0.0, y.p, &t);
         for i in 0..self.steps {
             let s = f64::from(i) * h;
             let mut ks = [zero_rate; STAGES];
-            let mut kt = [[Tan::default(); K]; STAGES];
+            let mut kt = [[Tan::zero(); K]; STAGES];
             for j in 0..STAGES {
                 let mut yj = y;
                 let mut tj = t;
                 for l in 0..j {
                     let w = h * tab.a[j][l];
                     if w != 0.0 {
+                        let w = splat(w);
                         yj = advance(&yj, w, &ks[l]);
                         for k in 0..K {
                             tj[k] = tan_axpy(&tj[k], w, &kt[l][k]);
                         }
                     }
                 }
-                let (kj, st) = c.rate(s + tab.c[j] * h, &n0, &yj);
+                let (kj, st) = c.rate(splat(s + tab.c[j] * h), n0, &yj);
                 ks[j] = kj;
                 for k in 0..K {
                     kt[j][k] = c.tangent_rate(&st, &tj[k], &dn[k]);
@@ -223,6 +250,7 @@ impl Rod {
             for j in 0..STAGES {
                 let w = h * tab.b[j];
                 if w != 0.0 {
+                    let w = splat(w);
                     y = advance(&y, w, &ks[j]);
                     for k in 0..K {
                         t[k] = tan_axpy(&t[k], w, &kt[j][k]);
@@ -232,17 +260,7 @@ impl Rod {
             y.q = y.q.normalized();
             sample(f64::from(i + 1) * h, y.p, &t);
         }
-        for k in 0..K {
-            dirs[k].dp = t[k].p;
-            dirs[k].theta = t[k].th;
-            dirs[k].dm = t[k].m;
-        }
-        RodState {
-            p: y.p,
-            r: y.q.to_matrix(),
-            n: n0 - c.weight * self.length,
-            m: y.m,
-        }
+        (y, t)
     }
 }
 
@@ -446,8 +464,8 @@ const TABLEAU: Tableau = Tableau {
     ],
 };
 
-#[inline]
-fn advance(y: &Point, h: f64, k: &PointRate) -> Point {
+#[inline(always)]
+fn advance<T: Real>(y: &Point<T>, h: T, k: &PointRate<T>) -> Point<T> {
     Point {
         p: y.p + k.p * h,
         q: y.q.axpy(h, k.q),
@@ -455,8 +473,8 @@ fn advance(y: &Point, h: f64, k: &PointRate) -> Point {
     }
 }
 
-#[inline]
-fn tan_axpy(t: &Tan, h: f64, d: &Tan) -> Tan {
+#[inline(always)]
+fn tan_axpy<T: Real>(t: &Tan<T>, h: T, d: &Tan<T>) -> Tan<T> {
     Tan {
         p: t.p + d.p * h,
         th: t.th + d.th * h,

@@ -9,9 +9,11 @@
 //! `f = rho A g` is constant.
 
 mod integrate;
+mod lanes;
 mod ode;
 mod quat;
 mod stability;
 
 pub use integrate::{Rod, RodState, RodTangent};
+pub use lanes::RODS;
 pub use stability::{jacobi_matrix, RodStability};

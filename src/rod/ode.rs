@@ -9,70 +9,122 @@
 //! `m + δm`, `n + δn` (δn constant along s). Linearising gives
 //! `δv = Kse⁻¹ (Rᵀ δn - θ × Rᵀ n)`, `δu = Kbt⁻¹ (Rᵀ δm - θ × Rᵀ m)`,
 //! `δp' = R (θ × v + δv)`, `θ' = θ × u + δu`, `δm' = -(δp' × n + p' × δn)`.
+//!
+//! Everything is generic over the scalar [`Real`]: `f64` for one rod, or a
+//! SIMD lane type holding one rod per lane (see `lanes.rs`). The same
+//! formulas, in the same order, run in both, so a lane's result is
+//! bit-identical to the one-rod result.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, SimdRealField, Vector3};
 
 use super::quat::Quat;
 
-/// Material and load constants of one rod.
+/// Scalar of the rod equations: `f64`, or SIMD lanes of `f64`.
+pub(crate) trait Real: SimdRealField<Element = f64> + Copy {}
+impl<T: SimdRealField<Element = f64> + Copy> Real for T {}
+
+/// `v` in every lane.
+#[inline(always)]
+pub(crate) fn splat<T: Real>(v: f64) -> T {
+    T::splat(v)
+}
+
+/// A world-frame vector with `v` in every lane.
+#[inline(always)]
+pub(crate) fn splat3<T: Real>(v: &Vector3<f64>) -> Vector3<T> {
+    Vector3::new(splat(v.x), splat(v.y), splat(v.z))
+}
+
+/// The zero vector (built directly: cheaper than `Vector3::zeros` for lanes).
+#[inline(always)]
+pub(crate) fn zero3<T: Real>() -> Vector3<T> {
+    Vector3::new(T::zero(), T::zero(), T::zero())
+}
+
+/// Material and load constants of one rod (the same in every lane).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct RodConstants {
+pub(crate) struct RodConstants<T: Real = f64> {
     /// `Kse⁻¹` diagonal, 1/N.
-    pub kse_inv: Vector3<f64>,
+    pub kse_inv: Vector3<T>,
     /// `Kbt⁻¹` diagonal, 1/(N·m²).
-    pub kbt_inv: Vector3<f64>,
+    pub kbt_inv: Vector3<T>,
     /// Precurvature about the local x axis, 1/m.
-    pub kappa: f64,
+    pub kappa: T,
     /// Distributed load per unit length `f`, world frame, N/m.
-    pub weight: Vector3<f64>,
+    pub weight: Vector3<T>,
 }
 
 /// Integrated part of the state at one arc length.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Point {
-    pub p: Vector3<f64>,
-    pub q: Quat,
-    pub m: Vector3<f64>,
+pub(crate) struct Point<T: Real = f64> {
+    pub p: Vector3<T>,
+    pub q: Quat<T>,
+    pub m: Vector3<T>,
 }
 
 /// Derivative of a [`Point`] with respect to arc length.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct PointRate {
-    pub p: Vector3<f64>,
-    pub q: Quat,
-    pub m: Vector3<f64>,
+pub(crate) struct PointRate<T: Real = f64> {
+    pub p: Vector3<T>,
+    pub q: Quat<T>,
+    pub m: Vector3<T>,
 }
 
 /// Tangent (perturbation) of the integrated state; `δn` is kept apart
 /// because it is constant.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Tan {
-    pub p: Vector3<f64>,
-    pub th: Vector3<f64>,
-    pub m: Vector3<f64>,
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Tan<T: Real = f64> {
+    pub p: Vector3<T>,
+    pub th: Vector3<T>,
+    pub m: Vector3<T>,
+}
+
+impl<T: Real> Tan<T> {
+    /// The zero tangent.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        Self {
+            p: zero3(),
+            th: zero3(),
+            m: zero3(),
+        }
+    }
 }
 
 /// Quantities of one evaluation that the tangent equations reuse.
-pub(crate) struct Stage {
-    r: Matrix3<f64>,
-    n: Vector3<f64>,
-    rt_n: Vector3<f64>,
-    rt_m: Vector3<f64>,
-    v: Vector3<f64>,
-    u: Vector3<f64>,
-    p_s: Vector3<f64>,
+pub(crate) struct Stage<T: Real = f64> {
+    r: Matrix3<T>,
+    n: Vector3<T>,
+    rt_n: Vector3<T>,
+    rt_m: Vector3<T>,
+    v: Vector3<T>,
+    u: Vector3<T>,
+    p_s: Vector3<T>,
 }
 
-impl RodConstants {
+impl RodConstants<f64> {
+    /// The constants in every lane of `T`.
+    #[inline(always)]
+    pub fn splat<T: Real>(&self) -> RodConstants<T> {
+        RodConstants {
+            kse_inv: splat3(&self.kse_inv),
+            kbt_inv: splat3(&self.kbt_inv),
+            kappa: splat(self.kappa),
+            weight: splat3(&self.weight),
+        }
+    }
+}
+
+impl<T: Real> RodConstants<T> {
     /// Rate of the state `y` at arc length `s` (m) for base force `n0` (N).
-    #[inline]
-    pub fn rate(&self, s: f64, n0: &Vector3<f64>, y: &Point) -> (PointRate, Stage) {
+    #[inline(always)]
+    pub fn rate(&self, s: T, n0: &Vector3<T>, y: &Point<T>) -> (PointRate<T>, Stage<T>) {
         let r = y.q.to_matrix();
         let n = n0 - self.weight * s;
         let rt_n = r.tr_mul(&n);
         let rt_m = r.tr_mul(&y.m);
         let v = self.kse_inv.component_mul(&rt_n) + Vector3::z();
-        let u = self.kbt_inv.component_mul(&rt_m) + Vector3::new(self.kappa, 0.0, 0.0);
+        let u = self.kbt_inv.component_mul(&rt_m) + Vector3::new(self.kappa, T::zero(), T::zero());
         let p_s = r * v;
         let rate = PointRate {
             p: p_s,
@@ -93,8 +145,8 @@ impl RodConstants {
 
     /// Rate of a tangent `t` (with constant force perturbation `dn`) at the
     /// stage `st` returned by [`RodConstants::rate`].
-    #[inline]
-    pub fn tangent_rate(&self, st: &Stage, t: &Tan, dn: &Vector3<f64>) -> Tan {
+    #[inline(always)]
+    pub fn tangent_rate(&self, st: &Stage<T>, t: &Tan<T>, dn: &Vector3<T>) -> Tan<T> {
         let dv = self
             .kse_inv
             .component_mul(&(st.r.tr_mul(dn) - t.th.cross(&st.rt_n)));

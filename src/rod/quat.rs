@@ -1,4 +1,5 @@
-//! Minimal quaternion arithmetic for the rod integrator (w, x, y, z).
+//! Minimal quaternion arithmetic for the rod integrator (w, x, y, z),
+//! generic over the scalar [`Real`] (one rod, or one rod per SIMD lane).
 //!
 //! Kept separate from nalgebra's `UnitQuaternion` because the Runge-Kutta stages need
 //! non-unit quaternions and the matrix formula used here is exact for any
@@ -6,16 +7,18 @@
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
+use super::ode::{splat, Real};
+
 /// Quaternion `w + x i + y j + z k`, not necessarily of unit norm.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Quat {
-    pub w: f64,
-    pub x: f64,
-    pub y: f64,
-    pub z: f64,
+pub struct Quat<T = f64> {
+    pub w: T,
+    pub x: T,
+    pub y: T,
+    pub z: T,
 }
 
-impl Quat {
+impl Quat<f64> {
     /// Unit quaternion of a rotation matrix.
     pub fn from_matrix(r: &Matrix3<f64>) -> Self {
         let rot = Rotation3::from_matrix_unchecked(*r);
@@ -29,43 +32,59 @@ impl Quat {
             z: c.z,
         }
     }
+}
+
+impl<T: Real> Quat<T> {
+    /// The zero quaternion.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        Quat {
+            w: T::zero(),
+            x: T::zero(),
+            y: T::zero(),
+            z: T::zero(),
+        }
+    }
 
     /// Rotation matrix of `q / |q|` (exact for any non-zero norm).
-    #[inline]
-    pub fn to_matrix(self) -> Matrix3<f64> {
+    #[inline(always)]
+    pub fn to_matrix(self) -> Matrix3<T> {
         let Quat { w, x, y, z } = self;
-        let s = 2.0 / (w * w + x * x + y * y + z * z);
+        let one: T = splat(1.0);
+        let s = splat::<T>(2.0) / (w * w + x * x + y * y + z * z);
         let (xx, yy, zz) = (x * x * s, y * y * s, z * z * s);
         let (xy, xz, yz) = (x * y * s, x * z * s, y * z * s);
         let (wx, wy, wz) = (w * x * s, w * y * s, w * z * s);
         Matrix3::new(
-            1.0 - yy - zz,
+            one - yy - zz,
             xy - wz,
             xz + wy,
             xy + wz,
-            1.0 - xx - zz,
+            one - xx - zz,
             yz - wx,
             xz - wy,
             yz + wx,
-            1.0 - xx - yy,
+            one - xx - yy,
         )
     }
 
     /// `dq/ds = ½ q ⊗ (0, u)` for the body-frame angular rate `u`.
-    #[inline]
-    pub fn derivative(self, u: &Vector3<f64>) -> Quat {
+    #[inline(always)]
+    pub fn derivative(self, u: &Vector3<T>) -> Quat<T> {
         let Quat { w, x, y, z } = self;
+        let half: T = splat(0.5);
+        let neg_half: T = splat(-0.5);
         Quat {
-            w: -0.5 * (x * u.x + y * u.y + z * u.z),
-            x: 0.5 * (w * u.x + y * u.z - z * u.y),
-            y: 0.5 * (w * u.y + z * u.x - x * u.z),
-            z: 0.5 * (w * u.z + x * u.y - y * u.x),
+            w: neg_half * (x * u.x + y * u.y + z * u.z),
+            x: half * (w * u.x + y * u.z - z * u.y),
+            y: half * (w * u.y + z * u.x - x * u.z),
+            z: half * (w * u.z + x * u.y - y * u.x),
         }
     }
 
     /// `self + h · d`.
-    #[inline]
-    pub fn axpy(self, h: f64, d: Quat) -> Quat {
+    #[inline(always)]
+    pub fn axpy(self, h: T, d: Quat<T>) -> Quat<T> {
         Quat {
             w: self.w + h * d.w,
             x: self.x + h * d.x,
@@ -75,9 +94,9 @@ impl Quat {
     }
 
     /// `q / |q|`.
-    #[inline]
-    pub fn normalized(self) -> Quat {
-        let n = (self.w * self.w + self.x * self.x + self.y * self.y + self.z * self.z).sqrt();
+    #[inline(always)]
+    pub fn normalized(self) -> Quat<T> {
+        let n = (self.w * self.w + self.x * self.x + self.y * self.y + self.z * self.z).simd_sqrt();
         Quat {
             w: self.w / n,
             x: self.x / n,

@@ -17,7 +17,7 @@
 
 use nalgebra::Matrix6;
 
-use super::{Rod, RodState, RodTangent};
+use super::{Rod, RodState, RodTangent, RODS};
 
 /// Most grid steps of a conjugate-point scan. It resolves the Jacobi fields
 /// up to forces of about `EI (1024 / L)²` (5·10⁶ N for PACOMA's rods),
@@ -98,15 +98,9 @@ impl Rod {
         dirs: &mut [RodTangent; 6],
         reference: f64,
     ) -> RodStability {
-        let length = self.length();
-        let needed = (length / self.conjugate_resolution(base)).ceil();
-        let fine = needed > f64::from(self.steps());
-        let scan_steps = if fine {
-            needed.min(f64::from(MAX_SCAN_STEPS)) as u32
-        } else {
-            self.steps()
-        };
-        let h = length / f64::from(scan_steps);
+        let scan_steps = self.scan_steps(base);
+        let fine = scan_steps > self.steps();
+        let h = self.length() / f64::from(scan_steps);
         let start = *dirs;
         let mut scan = Scan::new(reference);
         let tip = if fine {
@@ -125,6 +119,49 @@ impl Rod {
         RodStability {
             tip,
             conjugate_point: scan.found,
+        }
+    }
+
+    /// [`Rod::integrate_with_stability`] of six rods at once (a rod per SIMD
+    /// lane, [`Rod::integrate_six_with_tangents_observed`]), with the same
+    /// results bit for bit. A rod whose grid is too coarse for its scan is
+    /// scanned again on its own finer grid.
+    pub fn integrate_six_with_stability(
+        &self,
+        bases: &[RodState; RODS],
+        dirs: &mut [[RodTangent; 6]; RODS],
+        reference: f64,
+    ) -> [RodStability; RODS] {
+        let start = *dirs;
+        let h = self.length() / f64::from(self.steps());
+        let mut scans: [Scan; RODS] = std::array::from_fn(|_| Scan::new(reference));
+        let mut observe = |s: f64, d: &[[RodTangent; 6]; RODS]| {
+            for (i, scan) in scans.iter_mut().enumerate() {
+                scan.sample(self, &bases[i], &start[i], h, s, &d[i]);
+            }
+        };
+        let tips = self.integrate_six_with_tangents_observed(bases, dirs, Some(&mut observe));
+        std::array::from_fn(|i| {
+            if self.scan_steps(&bases[i]) > self.steps() {
+                let mut d = start[i];
+                return self.integrate_with_stability(&bases[i], &mut d, reference);
+            }
+            scans[i].finish(self, &bases[i], &start[i], h);
+            RodStability {
+                tip: tips[i],
+                conjugate_point: scans[i].found,
+            }
+        })
+    }
+
+    /// Steps of the conjugate-point scan from `base`: the rod's grid, or a
+    /// finer one where that is too coarse (at most [`MAX_SCAN_STEPS`]).
+    fn scan_steps(&self, base: &RodState) -> u32 {
+        let needed = (self.length() / self.conjugate_resolution(base)).ceil();
+        if needed > f64::from(self.steps()) {
+            needed.min(f64::from(MAX_SCAN_STEPS)) as u32
+        } else {
+            self.steps()
         }
     }
 

@@ -17,6 +17,31 @@ pub enum SolveError {
         /// Max-norm of the best residual reached (mixed units m, N, N·m).
         residual: f64,
     },
+    /// The branch of solutions followed from the last solution turns back
+    /// (a fold, or turning point) before it reaches the inputs: along it
+    /// the inputs are out of reach ([`crate::solver`]'s continuation).
+    #[error(
+        "unreachable: the solution branch folds back at {fraction:.4} of the way from the last \
+         solution to the inputs (a workspace boundary or a limit point)"
+    )]
+    Fold {
+        /// Largest fraction `t ∈ [0, 1)` of the input path reached.
+        fraction: f64,
+    },
+    /// A platform joint is farther from every position of its crank tip
+    /// than the rod can span: no configuration reaches the pose.
+    #[error(
+        "unreachable: leg {leg}'s platform joint is {distance:.4} m from the nearest point of its \
+         crank circle, beyond the rod's reach of {reach:.4} m"
+    )]
+    OutOfReach {
+        /// Leg (1-based).
+        leg: usize,
+        /// Distance from the joint to the crank-tip circle, m.
+        distance: f64,
+        /// Longest chord the rod spans (its length at 1 % strain), m.
+        reach: f64,
+    },
     /// The Newton matrix could not be factored.
     #[error("singular Jacobian at iteration {iteration}")]
     Singular {

@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::model::Robot;
+use crate::model::{Robot, LEGS};
 use crate::rod::{Rod, RodState, RodTangent};
 
 /// Unknowns and joint values of one leg.
@@ -65,9 +65,9 @@ impl LegVars {
     }
 }
 
-/// Tip state of leg `leg`.
-pub(crate) fn tip(robot: &Robot, rod: &Rod, leg: usize, v: &LegVars) -> RodState {
-    rod.integrate(&v.base_state(robot, leg))
+/// Tip states of the six legs (one pass, a rod per SIMD lane).
+pub(crate) fn tips(robot: &Robot, rod: &Rod, v: &[LegVars; LEGS]) -> [RodState; LEGS] {
+    rod.integrate_six(&std::array::from_fn(|i| v[i].base_state(robot, i)))
 }
 
 /// The six base tangents of leg `leg` in the order n0x, n0y, n0z, mz, q2,
@@ -117,36 +117,37 @@ fn leg_jacobian(robot: &Robot, leg: usize, v: &LegVars, dirs: &[RodTangent; 6]) 
     }
 }
 
-/// Tip state of leg `leg` and its derivatives (forward sensitivities).
-pub(crate) fn tip_with_jacobian(
+/// Tip states of the six legs and their derivatives (forward
+/// sensitivities), in one pass (a rod per SIMD lane).
+pub(crate) fn tips_with_jacobians(
     robot: &Robot,
     rod: &Rod,
-    leg: usize,
-    v: &LegVars,
-) -> (RodState, LegJacobian) {
-    let base = v.base_state(robot, leg);
-    let mut dirs = base_directions(robot, leg, v);
-    let tip = rod.integrate_with_tangents(&base, &mut dirs);
-    (tip, leg_jacobian(robot, leg, v, &dirs))
+    v: &[LegVars; LEGS],
+) -> [(RodState, LegJacobian); LEGS] {
+    let bases = std::array::from_fn(|i| v[i].base_state(robot, i));
+    let mut dirs = std::array::from_fn(|i| base_directions(robot, i, &v[i]));
+    let tips = rod.integrate_six_with_tangents(&bases, &mut dirs);
+    std::array::from_fn(|i| (tips[i], leg_jacobian(robot, i, &v[i], &dirs[i])))
 }
 
-/// As [`tip_with_jacobian`], with the conjugate-point test of the rod held
-/// at the crank tip (motor fixed) and at its ball joint (platform fixed)
-/// against the stable sign `reference`: the arc length of the first
-/// conjugate point, if any (m).
-pub(crate) fn tip_with_stability(
+/// As [`tips_with_jacobians`], with the conjugate-point test of each rod
+/// held at the crank tip (motor fixed) and at its ball joint (platform
+/// fixed) against the stable sign `reference`: the arc length of each rod's
+/// first conjugate point, if any (m).
+pub(crate) fn tips_with_stability(
     robot: &Robot,
     rod: &Rod,
-    leg: usize,
-    v: &LegVars,
+    v: &[LegVars; LEGS],
     reference: f64,
-) -> (RodState, LegJacobian, Option<f64>) {
-    let base = v.base_state(robot, leg);
-    let mut dirs = base_directions(robot, leg, v);
-    let scan = rod.integrate_with_stability(&base, &mut dirs, reference);
-    (
-        scan.tip,
-        leg_jacobian(robot, leg, v, &dirs),
-        scan.conjugate_point,
-    )
+) -> [(RodState, LegJacobian, Option<f64>); LEGS] {
+    let bases = std::array::from_fn(|i| v[i].base_state(robot, i));
+    let mut dirs = std::array::from_fn(|i| base_directions(robot, i, &v[i]));
+    let scans = rod.integrate_six_with_stability(&bases, &mut dirs, reference);
+    std::array::from_fn(|i| {
+        (
+            scans[i].tip,
+            leg_jacobian(robot, i, &v[i], &dirs[i]),
+            scans[i].conjugate_point,
+        )
+    })
 }

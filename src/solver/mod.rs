@@ -9,10 +9,12 @@
 
 mod accuracy;
 mod bordered;
+mod continuation;
 mod error;
 mod guess;
 mod leg;
 mod newton;
+mod reach;
 mod sensitivity;
 mod shooting;
 mod solution;

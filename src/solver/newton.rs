@@ -51,7 +51,7 @@ impl Factored {
 }
 
 /// A reused factorisation is rebuilt after a step with `|r_new| > REFRESH_CONTRACTION |r_old|`.
-const REFRESH_CONTRACTION: f64 = 3e-3;
+const REFRESH_CONTRACTION: f64 = 3e-2;
 /// Smallest line-search step before giving up.
 const MIN_STEP: f64 = 1.0 / 1024.0;
 

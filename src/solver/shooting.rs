@@ -2,10 +2,12 @@
 //! [`super::ForwardSolver`]: warm starts, continuation, cold starts.
 
 use super::accuracy::{self, Checks, ERROR_TARGET};
+use super::continuation;
 use super::error::SolveError;
 use super::guess;
 use super::leg::LegJacobian;
 use super::newton::{self, Factored, Iterate};
+use super::reach;
 use super::solution::{Quality, Solution};
 use super::stability;
 use super::system::{Mode, System, Unknowns};
@@ -14,12 +16,10 @@ use crate::model::{Pose, Robot, Wrench};
 use crate::rod::{Rod, RodState};
 use serde::{Deserialize, Serialize};
 
-/// Continuation doublings after a failed walk: up to 2^6 = 64 times the
-/// first number of increments.
-const MAX_CONTINUATION_DEPTH: u32 = 6;
-/// No retry walks in more increments than this (bounds the cost of an
-/// unreachable target).
-const MAX_INCREMENTS: u32 = 256;
+/// Newton iterations of a walk increment and of a quick cold retry: a
+/// good start converges in 3 to 5; one that needs more than 8 hands over to
+/// continuation (or, for the retry, fails) rather than wander.
+const QUICK_ITERATIONS: u32 = 8;
 /// Most rod steps an automatic grid refines to.
 const AUTO_MAX_STEPS: u32 = 1024;
 /// A joint angle that moves by more than this (rad) within one Newton
@@ -181,6 +181,7 @@ impl Shooting {
         from: &Iterate,
         target: &Target,
         h: &mut Option<Factored>,
+        max_iterations: u32,
     ) -> Result<newton::Converged, SolveError> {
         let p = self.robot.params();
         let sys = self.system(target.wrench());
@@ -191,7 +192,13 @@ impl Shooting {
             x,
             tips,
         };
-        newton::solve(&sys, start, p.tolerance, p.max_iterations, h)
+        newton::solve(
+            &sys,
+            start,
+            p.tolerance,
+            max_iterations.min(p.max_iterations),
+            h,
+        )
     }
 
     /// Accept a converged point: refine an automatic grid until the error
@@ -231,7 +238,7 @@ impl Shooting {
             h = None;
             self.set_rod_steps(steps);
             let start = Iterate::at(&self.system(&wrench), c.point.x);
-            match self.newton(&start, &target, &mut h) {
+            match self.newton(&start, &target, &mut h, u32::MAX) {
                 Ok(fine) => {
                     c = newton::Converged {
                         iterations: c.iterations + fine.iterations,
@@ -312,12 +319,17 @@ impl Shooting {
 
     /// Warm solve from the last solution. An input jump larger than a safe
     /// step ([`Target::substeps_to`]) is walked in that many increments, so
-    /// the solution stays on its branch; on failure the walk is retried with
-    /// 2, 4, … times as many increments ([`MAX_CONTINUATION_DEPTH`]
-    /// doublings, at most [`MAX_INCREMENTS`]); if no walk arrives, a cold
-    /// solve. Without a last solution, a cold solve.
+    /// the solution stays on its branch; if that walk fails, the solution
+    /// curve is followed by pseudo-arclength continuation
+    /// ([`continuation::follow`]), which either arrives, or proves the
+    /// inputs unreachable along the branch (a fold, [`SolveError::Fold`]).
+    /// After a fold, only the rigid-model guess is tried afresh; after any
+    /// other failure, a full cold solve. Without a last solution, a cold
+    /// solve. A pose no rod can span fails at once
+    /// ([`SolveError::OutOfReach`]).
     pub fn solve(&mut self, target: Target) -> Result<&Solution, SolveError> {
         target.validate()?;
+        self.check_reach(&target)?;
         if self.warm.is_none() {
             return self.solve_cold(target);
         }
@@ -327,12 +339,25 @@ impl Shooting {
         };
         // The last solution may lie on a branch that does not reach the
         // target (say, after a jump to a crank pointing down): try afresh.
+        let by_continuation = !matches!(first, SolveError::Fold { .. });
         let saved = self.warm.take();
-        if self.solve_cold_marked(target, true).is_err() {
+        if self
+            .solve_cold_marked(target, true, by_continuation)
+            .is_err()
+        {
             self.warm = saved;
             return Err(first);
         }
         self.last().ok_or(SolveError::NoSolution)
+    }
+
+    /// A pose beyond every rod's reach ([`reach::check_pose`]) is refused
+    /// before any solve.
+    fn check_reach(&self, target: &Target) -> Result<(), SolveError> {
+        match target.mode {
+            Mode::Inverse => reach::check_pose(&self.robot, &target.pose),
+            Mode::Forward => Ok(()),
+        }
     }
 
     /// The walks of [`Shooting::solve`] from the last solution (which must
@@ -340,30 +365,42 @@ impl Shooting {
     fn solve_warm(&mut self, target: &Target, mark_branch: bool) -> Result<(), SolveError> {
         // Taken out, not cloned (it holds a 14 KB factorisation); put back
         // unless a walk arrives and replaces it.
-        let Some(warm) = self.warm.take() else {
+        let Some(mut warm) = self.warm.take() else {
             return Err(SolveError::NoSolution);
         };
         let n0 = warm.target.substeps_to(target);
-        let mut first = None;
-        for depth in 0..=MAX_CONTINUATION_DEPTH {
-            let n = n0.saturating_mul(1 << depth);
-            if depth > 0 && n > MAX_INCREMENTS {
-                break;
-            }
-            let mut h = if depth == 0 { warm.h.clone() } else { None };
-            let walked = self.walk(&warm, target, n, &mut h).and_then(|(c, jumped)| {
+        let mut h = warm.h.take();
+        let walked = self
+            .walk(&warm, target, n0, &mut h)
+            .and_then(|(c, jumped)| {
                 self.commit(c, *target, h, jumped || mark_branch)
                     .map(|_| ())
             });
-            match walked {
-                Ok(()) => return Ok(()),
-                Err(e) => {
-                    first.get_or_insert(e);
-                }
-            }
+        if walked.is_ok() {
+            return Ok(());
         }
-        self.warm = Some(warm);
-        Err(first.unwrap_or(SolveError::NoSolution))
+        let p = self.robot.params();
+        let settings = continuation::Settings {
+            tol: p.tolerance,
+            first_dt: 1.0 / f64::from(n0),
+        };
+        let followed = continuation::follow(
+            |tg| self.system(tg.wrench()),
+            &warm.target,
+            target,
+            &warm.point,
+            &settings,
+            joint_jump,
+            JUMP_ANGLE,
+        );
+        let committed = followed.and_then(|(c, jumped)| {
+            self.commit(c, *target, None, jumped || mark_branch)
+                .map(|_| ())
+        });
+        if committed.is_err() {
+            self.warm = Some(warm);
+        }
+        committed
     }
 
     /// Walk from `warm` to `target` in `n` equal increments of the inputs;
@@ -385,7 +422,7 @@ impl Shooting {
             } else {
                 warm.target.lerp(target, f64::from(k) / f64::from(n))
             };
-            let c = self.newton(&point, &tk, h)?;
+            let c = self.newton(&point, &tk, h, QUICK_ITERATIONS)?;
             iterations += c.iterations;
             jumped |= joint_jump(&point.x, &c.point.x) > JUMP_ANGLE;
             if k == n {
@@ -400,17 +437,20 @@ impl Shooting {
     /// that guess does not exist or does not converge, by continuation from
     /// the unloaded home configuration.
     pub fn solve_cold(&mut self, target: Target) -> Result<&Solution, SolveError> {
-        self.solve_cold_marked(target, false)
+        target.validate()?;
+        self.check_reach(&target)?;
+        self.solve_cold_marked(target, false, true)
     }
 
     /// [`Shooting::solve_cold`]; `branch_changed` marks the result as a
-    /// restart that did not continue the previous solution.
+    /// restart that did not continue the previous solution;
+    /// `by_continuation` allows the fallback from the home configuration.
     fn solve_cold_marked(
         &mut self,
         target: Target,
         branch_changed: bool,
+        by_continuation: bool,
     ) -> Result<&Solution, SolveError> {
-        target.validate()?;
         let guess = match &target {
             Target {
                 mode: Mode::Inverse,
@@ -424,13 +464,21 @@ impl Shooting {
             Ok(x0) => {
                 let start = Iterate::at(&self.system(target.wrench()), x0);
                 let mut h = None;
-                match self.newton(&start, &target, &mut h) {
+                let max = if by_continuation {
+                    u32::MAX
+                } else {
+                    QUICK_ITERATIONS
+                };
+                match self.newton(&start, &target, &mut h, max) {
                     Ok(c) => return self.commit(c, target, h, branch_changed),
                     Err(e) => e,
                 }
             }
             Err(e) => SolveError::NoInitialGuess(e),
         };
+        if !by_continuation {
+            return Err(first);
+        }
         self.cold_by_continuation(target, branch_changed)
             .ok_or(first)
     }
@@ -449,6 +497,7 @@ impl Shooting {
                 &Iterate::at(&ik.system(&wrench), x_home),
                 &home_ik,
                 &mut None,
+                u32::MAX,
             )
             .ok()?;
         let start = match self.mode {

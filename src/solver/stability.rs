@@ -89,12 +89,9 @@ pub(crate) fn analyse(
     wrench: &Wrench,
     x: &Unknowns,
 ) -> (Stability, [(RodState, LegJacobian); LEGS]) {
-    let mut conjugate_points = [None; LEGS];
-    let legs: [(RodState, LegJacobian); LEGS] = std::array::from_fn(|i| {
-        let (tip, lj, conj) = leg::tip_with_stability(robot, rod, i, &x.legs[i], reference);
-        conjugate_points[i] = conj;
-        (tip, lj)
-    });
+    let scans = leg::tips_with_stability(robot, rod, &x.legs, reference);
+    let conjugate_points = scans.map(|s| s.2);
+    let legs: [(RodState, LegJacobian); LEGS] = scans.map(|s| (s.0, s.1));
     let fk = System {
         robot,
         rod,

@@ -75,7 +75,7 @@ impl System<'_> {
 
     /// Integrate all rods.
     pub fn tips(&self, x: &Unknowns) -> Tips {
-        std::array::from_fn(|i| leg::tip(self.robot, self.rod, i, &x.legs[i]))
+        leg::tips(self.robot, self.rod, &x.legs)
     }
 
     /// Residual of `x` from its rod tips.
@@ -130,8 +130,7 @@ impl System<'_> {
 
     /// Residual and exact Jacobian of `x` (forward sensitivities per leg).
     pub fn residual_jacobian(&self, x: &Unknowns) -> (Vec42, Mat42) {
-        let legs: [(RodState, LegJacobian); LEGS] =
-            std::array::from_fn(|i| leg::tip_with_jacobian(self.robot, self.rod, i, &x.legs[i]));
+        let legs = leg::tips_with_jacobians(self.robot, self.rod, &x.legs);
         let tips = legs.map(|l| l.0);
         (
             self.residual_from_tips(x, &tips),

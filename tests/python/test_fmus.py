@@ -573,6 +573,22 @@ def test_a_load_beyond_buckling_warns_and_discard_unstable_discards(slaves):
 UNREACHABLE = {"p[3]": 1.6}  # rods 0.53 m and cranks 0.23 m reach ~0.75 m
 
 
+def test_a_pose_within_reach_but_beyond_the_boundary_discards_on_a_fold(slaves):
+    s = slaves("PcrInverse", logging_on=True)
+    names = OUTPUTS["PcrInverse"]
+    s.set({"p[3]": 0.5})
+    s.step()
+    good = s.real(names)
+    assert s.fmu.getInteger([s.vr["failure"]])[0] == 0
+    s.set({"p[1]": 0.1, "p[3]": 0.72})  # the rods reach it, the robot does not
+    with pytest.raises(FMICallException) as e:
+        s.step()
+    assert e.value.status == fmi2Discard
+    assert s.fmu.getInteger([s.vr["failure"]])[0] == 2
+    assert s.real(names).tobytes() == good.tobytes()
+    assert any(st == fmi2Discard and "folds back" in m for st, _, m in s.log), s.log
+
+
 def test_unreachable_pose_discards_keeps_the_outputs_and_a_rollback_recovers(slaves):
     s = slaves("PcrInverse", logging_on=True)
     names = OUTPUTS["PcrInverse"]
@@ -588,7 +604,9 @@ def test_unreachable_pose_discards_keeps_the_outputs_and_a_rollback_recovers(sla
     assert s.real(names).tobytes() == good.tobytes()
     assert s.fmu.getBooleanStatus(fmi2Terminated)
     assert s.fmu.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(0.01)
-    assert any(st == fmi2Discard and "residual" in m for st, _, m in s.log), s.log
+    # the log and the `failure` output give the reason: out of the rods' reach
+    assert any(st == fmi2Discard and "unreachable" in m and "reach" in m for st, _, m in s.log), s.log
+    assert s.fmu.getInteger([s.vr["failure"]])[0] == 3
     # stepFailed: no inputs, no steps (the standard's state table) ...
     with pytest.raises(FMICallException) as e:
         s.set({"p[3]": 0.49})

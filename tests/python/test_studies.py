@@ -166,10 +166,21 @@ def test_workspace_contains_home_and_excludes_a_far_point(run_fast):
     assert s["points"] == 16 * s["points_per_level"]
     c = s["classes"]
     assert sum(c.values()) == s["points"] and c["reachable"] == s["reachable"]
+    # every point that is not reachable has a reason, none is a solver give-up
+    reasons = s["unreachable_reasons"]
+    assert sum(reasons.values()) == s["points"] - s["reachable"]
+    assert reasons["gave_up"] == 0, reasons
+    assert reasons["fold"] > 0
+    assert s["far_point_class"] == "out_of_reach"
+    assert 0 < s["retried_from_a_second_neighbour"] <= reasons["fold"] + s["reached_on_retry"]
     with (folder / "points.csv").open() as fh:
         rows = list(csv.DictReader(fh))
-    # every reachable point is stable; the per-point times add up to the reported mean
+    # every reachable point is stable; the class codes agree with the counts; the
+    # per-point times add up to the reported mean
     assert all(float(r["stable"]) == 1.0 for r in rows if float(r["reachable"]) == 1.0)
+    codes = s["class_codes"]
+    for name, n in c.items():
+        assert sum(int(float(r["class"])) == codes[name] for r in rows) == n, name
     seconds = np.array([float(r["seconds"]) for r in rows])
     assert np.isclose(seconds.mean(), s["time_per_point_mean_s"], rtol=1e-9)
 

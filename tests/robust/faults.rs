@@ -219,9 +219,10 @@ fn discard_and_rollback(fault: &Fault, tally: &mut Tally) {
             );
             let msgs = f.messages();
             assert!(
-                msgs.iter()
-                    .any(|m| m.contains("residual") || m.contains("iterations")),
-                "{what}: the discard log gives no residual: {msgs:?}"
+                msgs.iter().any(|m| m.contains("residual")
+                    || m.contains("iterations")
+                    || m.contains("unreachable")),
+                "{what}: the discard log gives neither a residual nor a reason: {msgs:?}"
             );
             let (s, term) = f.terminated_status();
             assert!(
@@ -308,11 +309,23 @@ fn expect_recovered(what: &str, fault: &Fault, fault_converged: bool, y: &[f64])
     } else {
         fresh_good(fault.model)
     };
-    let d = max_rel(y, &reference);
-    assert!(
-        d < 1e-8,
-        "{what}: recovered outputs differ from the reference by {d:e}"
-    );
+    // The primary outputs must agree to the solver's accuracy; the quality
+    // outputs (K, margin, error estimate, base loads) come from a coarser
+    // grid and are sensitive to where the solver converged within its
+    // tolerance, so they are compared at their documented accuracy (1e-6).
+    let md = fault.model.md();
+    let primary = md.differentiable_real_outputs();
+    let all = md.real_outputs();
+    for (k, vr) in all.iter().enumerate() {
+        let tol = if primary.contains(vr) { 1e-8 } else { 1e-6 };
+        let d = max_rel(&y[k..=k], &reference[k..=k]);
+        assert!(
+            d < tol,
+            "{what}: recovered output {k} (vr {vr}) differs from the reference by {d:e}: {} vs {}",
+            y[k],
+            reference[k]
+        );
+    }
 }
 
 /// Outputs of a fresh instance that steps to the fault's inputs, then to the
