@@ -6,9 +6,9 @@
 # The poses go four times round the paper's helix (radius 0.25 m, z from
 # 0.4 to 0.55 m, zero orientation; about 0.3 mm apart at 20,000 rows).
 # Prints the wall time of each run and the speed-up, checks that the two
-# CSVs agree to 1e-9 (the stiffness K relative to its largest entry;
-# iterations and residual_norm left out; needs python3), and keeps the files in
-# target/bench_jobs/. Uses hyperfine if installed (best of 5 runs after a
+# CSVs agree to 1e-9 (K and the stability margin relative to the largest
+# entry of K; iterations and residual_norm left out; needs python3), and
+# keeps the files in target/bench_jobs/. Uses hyperfine if installed (best of 5 runs after a
 # warm-up), else the best of 5 plain timings. Run it on a quiet machine
 # (`uptime`): the speed-up needs both cores.
 set -euo pipefail
@@ -67,7 +67,8 @@ for k, (a, b) in enumerate(zip(serial[1:], parallel[1:]), 1):
     for n, x, y in zip(head, a, b):
         if n in ("iterations", "residual_norm") or (math.isnan(x) and math.isnan(y)):
             continue
-        scale = kmax if n.startswith("K[") else max(1.0, abs(x), abs(y))
+        stiff = n.startswith("K[") or n == "stability_margin"
+        scale = kmax if stiff else max(1.0, abs(x), abs(y))
         d = abs(x - y) / scale if not (math.isnan(x) or math.isnan(y)) else math.inf
         if d > worst:
             worst, where = d, f"{n}, row {k}"

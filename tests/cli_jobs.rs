@@ -46,7 +46,8 @@ fn row_messages(out: &Output) -> Vec<String> {
 }
 
 /// Every output of `b` within 1e-9 of `a` (relative above 1; the stiffness
-/// `K` relative to the row's largest entry); `iterations` and
+/// `K` and the stability margin, an eigenvalue of it, relative to the row's
+/// largest entry of `K`); `iterations` and
 /// `residual_norm` describe the Newton path, not the answer, and are left
 /// out. Flags (converged, stable, branch_changed) must be equal.
 fn assert_same_answers(what: &str, h: &[String], a: &[Vec<f64>], b: &[Vec<f64>]) {
@@ -65,7 +66,7 @@ fn assert_same_answers(what: &str, h: &[String], a: &[Vec<f64>], b: &[Vec<f64>])
             if x.is_nan() && y.is_nan() {
                 continue;
             }
-            let scale = if name.starts_with("K[") {
+            let scale = if name.starts_with("K[") || name == "stability_margin" {
                 k_scale
             } else {
                 1.0_f64.max(x.abs()).max(y.abs())
@@ -171,11 +172,9 @@ fn parallel_ik_batch_with_unreachable_rows_at_chunk_starts_is_the_serial_one() {
 
 /// FK at the home motor angles: the load goes 0 → 80 N down and back (2 N
 /// steps, 0.1 N sideways), past the buckling load, then holds 200 rows at
-/// zero load while the side force fades (282 rows). The warm path comes
-/// back on another branch than a cold start finds, so every chunk that
-/// starts after row 58 (chunks of 35 rows for `--jobs 2`, of 25 for
-/// `--jobs 3`) must be continued from the one before; the rows near the
-/// buckling load do not converge.
+/// zero load while the side force fades (282 rows, chunks of 35 rows for
+/// `--jobs 2` and of 25 for `--jobs 3`): unstable rows, rows that do not
+/// converge near the fold, and jumps back to the stable branch.
 fn load_cycle(q: &[f64]) -> String {
     let q = q
         .iter()
@@ -194,7 +193,7 @@ fn load_cycle(q: &[f64]) -> String {
 }
 
 #[test]
-fn parallel_fk_batch_follows_the_serial_branch_through_a_load_cycle() {
+fn parallel_fk_batch_through_a_load_cycle_is_the_serial_one() {
     let home = pcr(&["ik", "--pose", "0,0,0.5,0,0,0"]);
     let v: serde_json::Value = serde_json::from_slice(&home.stdout).unwrap();
     let q: Vec<f64> = v["q"]
@@ -205,25 +204,60 @@ fn parallel_fk_batch_follows_the_serial_branch_through_a_load_cycle() {
         .collect();
     let path = temp_file("jobs_load_cycle.csv", &load_cycle(&q));
     let path = path.to_str().unwrap();
+    // Newton tolerance 1e-11: at the default 1e-10 the serial run's own
+    // f_leg in the unloaded hold is only good to about 1e-9 N (it reuses its
+    // Newton matrix while the residual creeps up to the tolerance), so two
+    // equally valid runs differ there by up to 1.1e-9.
+    let robot = temp_file("jobs_tolerance.json", r#"{"tolerance": 1e-11}"#);
+    let robot = robot.to_str().unwrap();
+    let args = ["fk", "--qs", path, "--robot", robot];
+    let code = pcr(&[&args[..], &["--jobs", "1"]].concat())
+        .status
+        .code()
+        .unwrap();
+    let (h, rows) = serial_and_parallel_agree(&args, code, "fk load cycle");
+    assert!(column(&h, &rows, "stable").contains(&0.0));
+}
 
-    let serial = pcr(&["fk", "--qs", path, "--jobs", "1"]);
-    let code = serial.status.code().unwrap();
-    let (h, warm) = parse_csv(&serial);
+/// IK at z = 0.5 m twisting to yaw 1.75 rad in 150 rows, then holding the
+/// twist for 150 rows while x goes to 2 cm (300 rows; chunks of 37 rows for
+/// `--jobs 2`, of 25 for `--jobs 3`). Past about 1.55 rad the warm path
+/// stays on a branch with the cranks near 78° that a cold start does not
+/// find (it lands near 38°), so every chunk that starts in the hold must be
+/// continued from the one before.
+fn twist_and_hold() -> String {
+    let mut s = String::from("x,y,z,roll,pitch,yaw\n");
+    for k in 0..150 {
+        s.push_str(&format!("0,0,0.5,0,0,{:e}\n", 1.75 * f64::from(k) / 149.0));
+    }
+    for k in 0..150 {
+        s.push_str(&format!(
+            "{:e},0,0.5,0,0,1.75\n",
+            0.02 * f64::from(k) / 149.0
+        ));
+    }
+    s
+}
+
+#[test]
+fn parallel_ik_batch_follows_the_serial_branch_that_a_cold_start_misses() {
+    let path = temp_file("jobs_twist.csv", &twist_and_hold());
+    let path = path.to_str().unwrap();
+    let (h, warm) = serial_and_parallel_agree(&["ik", "--poses", path], 0, "ik twist");
     // the batch really needs continuation: cold starts in the hold give
     // another configuration than the warm path
-    let (_, cold) = parse_csv(&pcr(&["fk", "--qs", path, "--cold", "--jobs", "1"]));
-    let z_warm = column(&h, &warm, "p[3]");
-    let z_cold = column(&h, &cold, "p[3]");
-    for k in [70, 100, 150, 200, 281] {
+    let (_, cold) = parse_csv(&pcr(&["ik", "--poses", path, "--cold", "--jobs", "1"]));
+    let q_warm = column(&h, &warm, "q[1]");
+    let q_cold = column(&h, &cold, "q[1]");
+    for k in [150, 200, 250, 299] {
         assert!(
-            (z_warm[k] - z_cold[k]).abs() > 1e-3,
+            (q_warm[k] - q_cold[k]).abs() > 0.1,
             "row {}: warm {} and cold {} on the same branch",
             k + 1,
-            z_warm[k],
-            z_cold[k]
+            q_warm[k],
+            q_cold[k]
         );
     }
-    serial_and_parallel_agree(&["fk", "--qs", path], code, "fk load cycle");
 }
 
 #[test]

@@ -71,8 +71,9 @@ allowed.
 --jobs 1 is the serial run). The result is the serial run's: where a chunk
 starts, the serial warm path is continued into it until the two agree, and
 the chunk is re-solved along that path where they do not, so every row is on
-the same branch and grid and within 1e-9 of --jobs 1 (iterations may differ
-by one where a thread reuses its Newton matrix a row longer). Rows are
+the same branch and grid and within 1e-9 of --jobs 1 (K and the stability
+margin relative to the largest entry of K; iterations may differ where a
+thread reuses its Newton matrix a row longer). Rows are
 written in input order. On a terminal, a progress bar appears on stderr once
 a batch has run for a second.
 

@@ -19,11 +19,12 @@
 //!    [`SYNC_ROWS`] rows in a row agree with the worker's: both converged,
 //!    the same grid before and after, the same flags (`stable`,
 //!    `branch_changed`), and every output within [`SYNC_TOLERANCE`]
-//!    (relative, absolute below 1; the stiffness `K` relative to its largest
-//!    entry; `iterations` and `residual_norm` describe the Newton path and
-//!    are not compared). From there on the worker's rows are kept and its
-//!    track continues the serial path on the same branch and grid (the two
-//!    differ only by what the solver tolerance leaves open). If no such
+//!    (relative, absolute below 1; the stiffness `K` and the stability
+//!    margin relative to the largest entry of `K`; `iterations` and
+//!    `residual_norm` describe the Newton path and are not compared). From
+//!    there on the worker's rows are kept and its track continues the
+//!    serial path on the same branch and grid (the two differ only by what
+//!    the solver tolerance leaves open). If no such
 //!    rows come (a cold start lands on another branch than the serial path,
 //!    or on another grid), the continuation solves the whole chunk j
 //!    serially and carries on into chunk j+1 itself. A chunk is written to
@@ -50,11 +51,14 @@ pub const WARMUP: usize = 8;
 /// Consecutive agreeing rows after which a worker's chunk is kept.
 pub const SYNC_ROWS: usize = 4;
 /// Agreement of two rows: `|a − b| ≤ SYNC_TOLERANCE · max(1, |a|, |b|)`
-/// for every output (the stiffness relative to its largest entry). Two
-/// warm tracks on the same branch and grid differ by what the Newton
-/// tolerance leaves (about 4e-10 along the paper's helix), more when one
-/// reuses its Newton matrix a row longer than the other; that never grows
-/// from row to row, since every solve converges on its own.
+/// for every output (`K` and the stability margin relative to the largest
+/// entry of `K`). Two warm tracks on the same branch and grid differ by
+/// what the Newton tolerance leaves open: at the default 1e-10 up to about
+/// 7e-10 along the paper's helix, and 1.1e-9 in `f_leg` where one track
+/// reuses its Newton matrix while its residual creeps up to the tolerance;
+/// that does not grow from row to row, since every solve converges on its
+/// own. Rows that differ more are not taken as agreeing, and the serial
+/// path goes on.
 pub const SYNC_TOLERANCE: f64 = 1e-9;
 /// Chunks per thread.
 pub const CHUNKS_PER_JOB: usize = 4;
@@ -271,7 +275,8 @@ impl Seams {
 enum Column {
     /// `iterations`, `residual_norm`: the Newton path, not the answer.
     Path,
-    /// An entry of the stiffness `K`: relative to the row's largest entry.
+    /// An entry of the stiffness `K`, or the stability margin (an
+    /// eigenvalue of it): relative to the row's largest entry of `K`.
     Stiffness,
     /// Any other output (flags included): relative, absolute below 1.
     Answer,
@@ -283,7 +288,7 @@ fn columns() -> Vec<Column> {
         .iter()
         .map(|name| match name.as_str() {
             "iterations" | "residual_norm" => Column::Path,
-            n if n.starts_with("K[") => Column::Stiffness,
+            n if n.starts_with("K[") || n == "stability_margin" => Column::Stiffness,
             _ => Column::Answer,
         })
         .collect()
