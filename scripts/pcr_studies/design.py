@@ -42,7 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from . import cluster, design_space, rotation, stiffness, trajectories, workspace
-from .fmu import InitFailed, PcrFmu, SolveFailed, names
+from .fmu import FAILURES, InitFailed, PcrFmu, SolveFailed, names
 from .design_table import STATUSES, ResultTable, blank_row
 from .geometry import PACOMA, within_limits
 from .output import SHOW_PROGRESS
@@ -185,8 +185,10 @@ def _evaluate(design: dict, fast: bool, row: dict) -> None:
             # (no equilibrium on the way); it is not an FMU failure
             done = max(0, exc.samples_solved - lead_in)
             row["helix_followed"] = done / samples
+            why = FAILURES.get(getattr(exc, "failure", None), "no equilibrium")
+            why = f"{getattr(exc, 'fmu', 'the FMU')}: {why}"
             notes.append(f"helix: no equilibrium after {done} of {samples} samples "
-                         f"({exc.samples_solved} of {samples + lead_in} with the lead-in from home)")
+                         f"({exc.samples_solved} of {samples + lead_in} with the lead-in from home; {why})")
             return
         sl = res["slice"]
         if not (np.all(res["ik"]["converged"][sl]) and np.all(res["fk_load"]["converged"][sl])):

@@ -112,9 +112,15 @@ def _quiet_callbacks(log: collections.deque):
     return cb
 
 
+#: The FMUs' `failure` codes (docs/fmu.md).
+FAILURES = {1: "not converged, no proof of unreachability", 2: "fold of the solution branch",
+            3: "out of the rods' reach", 4: "unstable, refused", 5: "singular Jacobian or no initial guess"}
+
+
 class SolveFailed(RuntimeError):
     """The FMU did not converge (fmi2Discard / converged = false). From simulate_table,
-    `samples_solved` is the number of table rows solved before the first failure."""
+    `samples_solved` is the number of table rows solved before the first failure,
+    `failure` the FMU's `failure` code of that solve (FAILURES), where known."""
 
     samples_solved: int | None = None
 
@@ -344,7 +350,7 @@ def simulate_table(kind: str, table: np.ndarray, params: dict | None = None,
               **KIND_ARRAYS[kind]["outputs"], **COMMON_OUTPUTS}
     if record is None:
         record = [v for base, shape in arrays.items() for v in names(base, *shape)]
-        record += ["converged", "iterations", "residual_norm"]
+        record += ["converged", "iterations", "residual_norm", "failure"]
         record += list(QUALITY_REALS) + list(QUALITY_BOOLEANS)
     res = simulate_fmu(
         str(path),
@@ -358,9 +364,18 @@ def simulate_table(kind: str, table: np.ndarray, params: dict | None = None,
     )
     rows = res[1: n + 1]
     if len(rows) < n:
-        exc = SolveFailed(f"{path.name} stopped after {len(rows)} of {n} samples "
-                          "(no equilibrium on the way)")
-        exc.samples_solved = len(rows)
+        # After fmi2Discard fmpy records the failed step's outputs once more
+        # (converged = false, and the FMU's `failure` code saying why).
+        names_ = rows.dtype.names
+        failed = len(rows) > 0 and "converged" in names_ and not rows["converged"][-1]
+        solved = len(rows) - int(failed)
+        code = int(rows["failure"][-1]) if failed and "failure" in names_ else None
+        why = f": {FAILURES.get(code, 'failure ' + str(code))}" if code is not None else ""
+        exc = SolveFailed(f"{path.name} stopped after {solved} of {n} samples "
+                          f"(no equilibrium on the way{why})")
+        exc.samples_solved = solved
+        exc.failure = code
+        exc.fmu = path.stem
         raise exc
     inputs = [nm for nm in table.dtype.names if nm != "time" and nm in record]
     for nm in inputs:

@@ -41,6 +41,27 @@ pub(crate) fn zero3<T: Real>() -> Vector3<T> {
     Vector3::new(T::zero(), T::zero(), T::zero())
 }
 
+/// `r v`, written out so that it inlines into the SIMD kernels (nalgebra's
+/// generic product does not, and costs a call per stage).
+#[inline(always)]
+fn mul<T: Real>(r: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
+    Vector3::new(
+        r.m11 * v.x + r.m12 * v.y + r.m13 * v.z,
+        r.m21 * v.x + r.m22 * v.y + r.m23 * v.z,
+        r.m31 * v.x + r.m32 * v.y + r.m33 * v.z,
+    )
+}
+
+/// `rᵀ v`, written out as [`mul`].
+#[inline(always)]
+fn tr_mul<T: Real>(r: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
+    Vector3::new(
+        r.m11 * v.x + r.m21 * v.y + r.m31 * v.z,
+        r.m12 * v.x + r.m22 * v.y + r.m32 * v.z,
+        r.m13 * v.x + r.m23 * v.y + r.m33 * v.z,
+    )
+}
+
 /// Material and load constants of one rod (the same in every lane).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct RodConstants<T: Real = f64> {
@@ -121,11 +142,11 @@ impl<T: Real> RodConstants<T> {
     pub fn rate(&self, s: T, n0: &Vector3<T>, y: &Point<T>) -> (PointRate<T>, Stage<T>) {
         let r = y.q.to_matrix();
         let n = n0 - self.weight * s;
-        let rt_n = r.tr_mul(&n);
-        let rt_m = r.tr_mul(&y.m);
+        let rt_n = tr_mul(&r, &n);
+        let rt_m = tr_mul(&r, &y.m);
         let v = self.kse_inv.component_mul(&rt_n) + Vector3::z();
         let u = self.kbt_inv.component_mul(&rt_m) + Vector3::new(self.kappa, T::zero(), T::zero());
-        let p_s = r * v;
+        let p_s = mul(&r, &v);
         let rate = PointRate {
             p: p_s,
             q: y.q.derivative(&u),
@@ -149,11 +170,11 @@ impl<T: Real> RodConstants<T> {
     pub fn tangent_rate(&self, st: &Stage<T>, t: &Tan<T>, dn: &Vector3<T>) -> Tan<T> {
         let dv = self
             .kse_inv
-            .component_mul(&(st.r.tr_mul(dn) - t.th.cross(&st.rt_n)));
+            .component_mul(&(tr_mul(&st.r, dn) - t.th.cross(&st.rt_n)));
         let du = self
             .kbt_inv
-            .component_mul(&(st.r.tr_mul(&t.m) - t.th.cross(&st.rt_m)));
-        let dp = st.r * (t.th.cross(&st.v) + dv);
+            .component_mul(&(tr_mul(&st.r, &t.m) - t.th.cross(&st.rt_m)));
+        let dp = mul(&st.r, &(t.th.cross(&st.v) + dv));
         Tan {
             p: dp,
             th: t.th.cross(&st.u) + du,
