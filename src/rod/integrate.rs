@@ -5,7 +5,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::ode::{splat, zero3, Point, PointRate, Real, RodConstants, Tan};
+use super::ode::{splat, zero3, Point, PointRate, Real, RodConstants, Stage, Tan};
 use super::quat::Quat;
 use crate::model::Robot;
 
@@ -227,34 +227,47 @@ impl Rod {
         for i in 0..self.steps {
             let s = f64::from(i) * h;
             let mut ks = [zero_rate; STAGES];
-            let mut kt = [[Tan::zero(); K]; STAGES];
+            let mut stages = [Stage::zero(); STAGES];
             for j in 0..STAGES {
                 let mut yj = y;
-                let mut tj = t;
-                for l in 0..j {
-                    let w = h * tab.a[j][l];
+                for (a, kl) in tab.a[j].iter().zip(&ks).take(j) {
+                    let w = h * a;
                     if w != 0.0 {
-                        let w = splat(w);
-                        yj = advance(&yj, w, &ks[l]);
-                        for k in 0..K {
-                            tj[k] = tan_axpy(&tj[k], w, &kt[l][k]);
-                        }
+                        yj = advance(&yj, splat(w), kl);
                     }
                 }
                 let (kj, st) = c.rate(splat(s + tab.c[j] * h), n0, &yj);
                 ks[j] = kj;
-                for k in 0..K {
-                    kt[j][k] = c.tangent_rate(&st, &tj[k], &dn[k]);
+                if K > 0 {
+                    stages[j] = st;
                 }
             }
-            for j in 0..STAGES {
-                let w = h * tab.b[j];
-                if w != 0.0 {
-                    let w = splat(w);
-                    y = advance(&y, w, &ks[j]);
-                    for k in 0..K {
-                        t[k] = tan_axpy(&t[k], w, &kt[j][k]);
+            // The tangent equations are linear in the tangent and see the
+            // rod only through the stages: one tangent at a time over the
+            // stored stages keeps the working set small.
+            for k in 0..K {
+                let mut kt = [Tan::zero(); STAGES];
+                for j in 0..STAGES {
+                    let mut tj = t[k];
+                    for (a, kl) in tab.a[j].iter().zip(&kt).take(j) {
+                        let w = h * a;
+                        if w != 0.0 {
+                            tj = tan_axpy(&tj, splat(w), kl);
+                        }
                     }
+                    kt[j] = c.tangent_rate(&stages[j], &tj, &dn[k]);
+                }
+                for (b, kj) in tab.b.iter().zip(&kt) {
+                    let w = h * b;
+                    if w != 0.0 {
+                        t[k] = tan_axpy(&t[k], splat(w), kj);
+                    }
+                }
+            }
+            for (b, kj) in tab.b.iter().zip(&ks) {
+                let w = h * b;
+                if w != 0.0 {
+                    y = advance(&y, splat(w), kj);
                 }
             }
             y.q = y.q.normalized();

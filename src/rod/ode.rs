@@ -113,6 +113,7 @@ impl<T: Real> Tan<T> {
 }
 
 /// Quantities of one evaluation that the tangent equations reuse.
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct Stage<T: Real = f64> {
     r: Matrix3<T>,
     n: Vector3<T>,
@@ -121,6 +122,23 @@ pub(crate) struct Stage<T: Real = f64> {
     v: Vector3<T>,
     u: Vector3<T>,
     p_s: Vector3<T>,
+}
+
+impl<T: Real> Stage<T> {
+    /// A placeholder stage (all zero) to be overwritten.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        let z = zero3();
+        Self {
+            r: Matrix3::from_columns(&[z, z, z]),
+            n: z,
+            rt_n: z,
+            rt_m: z,
+            v: z,
+            u: z,
+            p_s: z,
+        }
+    }
 }
 
 impl RodConstants<f64> {
