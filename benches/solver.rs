@@ -6,7 +6,8 @@
 //!   (elem/s) is solves per second and time / 500 is the time per solve.
 //!   Each runs with the default qualities (error estimate and stability
 //!   check) and, as `*_checks_off`, without them;
-//! - cold IK and cold FK at the home pose (rigid-model guess);
+//! - cold IK and cold FK at the home pose (rigid-model guess), with and
+//!   without the checks;
 //! - one rod integration at the default step count, without and with six
 //!   tangent directions, and the six rods at once (a rod per SIMD lane);
 //! - unreachable inputs until the solver reports them: a fold of the
@@ -115,26 +116,37 @@ fn helix_benches(c: &mut Criterion) {
 fn cold_benches(c: &mut Criterion) {
     let home = Pose::home();
     let none = Wrench::default();
-    let mut ik = InverseSolver::new(robot());
-    let q_home = ik.solve_cold(&home, &none).expect("home IK").q;
-    let mut fk = ForwardSolver::new(robot());
+    let q_home = InverseSolver::new(robot())
+        .solve_cold(&home, &none)
+        .expect("home IK")
+        .q;
+    let off = Checks {
+        error_estimate: false,
+        stability: false,
+    };
 
     let mut g = c.benchmark_group("cold_home");
     g.sample_size(20)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
-    g.bench_function("ik", |b| {
-        b.iter(|| black_box(ik.solve_cold(black_box(&home), &none).expect("cold IK").q))
-    });
-    g.bench_function("fk", |b| {
-        b.iter(|| {
-            black_box(
-                fk.solve_cold(black_box(&q_home), &none)
-                    .expect("cold FK")
-                    .pose,
-            )
-        })
-    });
+    for (suffix, checks) in [("", Checks::default()), ("_checks_off", off)] {
+        let mut ik = InverseSolver::new(robot());
+        ik.set_checks(checks);
+        let mut fk = ForwardSolver::new(robot());
+        fk.set_checks(checks);
+        g.bench_function(format!("ik{suffix}"), |b| {
+            b.iter(|| black_box(ik.solve_cold(black_box(&home), &none).expect("cold IK").q))
+        });
+        g.bench_function(format!("fk{suffix}"), |b| {
+            b.iter(|| {
+                black_box(
+                    fk.solve_cold(black_box(&q_home), &none)
+                        .expect("cold FK")
+                        .pose,
+                )
+            })
+        });
+    }
     g.finish();
 }
 
