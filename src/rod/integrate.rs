@@ -224,10 +224,13 @@ impl Rod {
             m: zero3(),
         };
         sample(0.0, y.p, &t);
+        // Stage buffers, filled before they are read in every step (set up
+        // once: zeroing them per step costs as much as a stage).
+        let mut ks = [zero_rate; STAGES];
+        let mut stages = [Stage::zero(); STAGES];
+        let mut kt = [Tan::zero(); STAGES];
         for i in 0..self.steps {
             let s = f64::from(i) * h;
-            let mut ks = [zero_rate; STAGES];
-            let mut stages = [Stage::zero(); STAGES];
             for j in 0..STAGES {
                 let mut yj = y;
                 for (a, kl) in tab.a[j].iter().zip(&ks).take(j) {
@@ -246,7 +249,6 @@ impl Rod {
             // rod only through the stages: one tangent at a time over the
             // stored stages keeps the working set small.
             for k in 0..K {
-                let mut kt = [Tan::zero(); STAGES];
                 for j in 0..STAGES {
                     let mut tj = t[k];
                     for (a, kl) in tab.a[j].iter().zip(&kt).take(j) {
