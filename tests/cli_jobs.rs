@@ -117,10 +117,10 @@ fn column(h: &[String], rows: &[Vec<f64>], name: &str) -> Vec<f64> {
 }
 
 /// Rows of the helix batch that are the unreachable pose z = 2 m (0-based).
-/// Row 121 (1-based) starts a chunk for `--jobs 2` (8 chunks of 30 rows)
-/// and for `--jobs 3` (10 chunks of 24 rows, `MIN_CHUNK`), and the eight
-/// rows before it fail too, so a worker warming up there finds nothing
-/// converged; rows 151 and 169 start chunks of `--jobs 2` and `--jobs 3`.
+/// The 240 rows make 10 chunks of 24 rows (`MIN_CHUNK`) for `--jobs 2` and
+/// `--jobs 3`. Row 121 (1-based) starts a chunk and the eight rows before
+/// it fail too, so a worker warming up there finds nothing converged; row
+/// 169 starts another chunk, row 151 fails inside one.
 const HOLES: [usize; 11] = [112, 113, 114, 115, 116, 117, 118, 119, 120, 150, 168];
 
 /// 240 poses along one turn of the paper's helix (radius 0.25 m, z 0.4 to
@@ -172,9 +172,9 @@ fn parallel_ik_batch_with_unreachable_rows_at_chunk_starts_is_the_serial_one() {
 
 /// FK at the home motor angles: the load goes 0 → 80 N down and back (2 N
 /// steps, 0.1 N sideways), past the buckling load, then holds 200 rows at
-/// zero load while the side force fades (282 rows, chunks of 35 rows for
-/// `--jobs 2` and of 25 for `--jobs 3`): unstable rows, rows that do not
-/// converge near the fold, and jumps back to the stable branch.
+/// zero load while the side force fades (282 rows, 11 chunks of about 25
+/// rows): unstable rows, rows that do not converge near the fold, and jumps
+/// back to the stable branch.
 fn load_cycle(q: &[f64]) -> String {
     let q = q
         .iter()
@@ -220,8 +220,8 @@ fn parallel_fk_batch_through_a_load_cycle_is_the_serial_one() {
 }
 
 /// IK at z = 0.5 m twisting to yaw 1.75 rad in 150 rows, then holding the
-/// twist for 150 rows while x goes to 2 cm (300 rows; chunks of 37 rows for
-/// `--jobs 2`, of 25 for `--jobs 3`). Past about 1.55 rad the warm path
+/// twist for 150 rows while x goes to 2 cm (300 rows, 12 chunks of 25
+/// rows). Past about 1.55 rad the warm path
 /// stays on a branch with the cranks near 78° that a cold start does not
 /// find (it lands near 38°), so every chunk that starts in the hold must be
 /// continued from the one before.

@@ -61,7 +61,7 @@ pub const SYNC_ROWS: usize = 4;
 /// path goes on.
 pub const SYNC_TOLERANCE: f64 = 1e-9;
 /// Chunks per thread.
-pub const CHUNKS_PER_JOB: usize = 4;
+pub const CHUNKS_PER_JOB: usize = 8;
 /// No chunk is shorter than this: a smaller batch has fewer chunks.
 pub const MIN_CHUNK: usize = 2 * (WARMUP + SYNC_ROWS);
 
@@ -333,8 +333,8 @@ mod tests {
         assert_eq!(chunks(2 * MIN_CHUNK - 1, 4), 1);
         assert_eq!(chunks(2 * MIN_CHUNK, 4), 2);
         assert_eq!(chunks(20_000, 2), 2 * CHUNKS_PER_JOB);
-        assert_eq!(chunks(240, 2), 8);
-        assert_eq!(chunks(240, 3), 10);
+        assert_eq!(chunks(240, 2), 240 / MIN_CHUNK);
+        assert_eq!(chunks(10_000, 3), 3 * CHUNKS_PER_JOB);
     }
 
     #[test]
