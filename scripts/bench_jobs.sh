@@ -5,10 +5,11 @@
 #
 # The poses go four times round the paper's helix (radius 0.25 m, z from
 # 0.4 to 0.55 m, zero orientation; about 0.3 mm apart at 20,000 rows).
-# Prints the wall time of each run and the speed-up, checks that the two
-# CSVs agree to 1e-9 (K and the stability margin relative to the largest
-# entry of K; iterations and residual_norm left out; needs python3), and
-# keeps the files in target/bench_jobs/. Uses hyperfine if installed (best of 5 runs after a
+# Prints the wall time of each run (output to /dev/null, so that the disk
+# does not count) and the speed-up; then checks that the two CSVs agree to
+# 1e-9 (K and the stability margin relative to the largest entry of K;
+# iterations and residual_norm left out; needs python3), keeping them in
+# target/bench_jobs/. Uses hyperfine if installed (best of 5 runs after a
 # warm-up), else the best of 5 plain timings. Run it on a quiet machine
 # (`uptime`): the speed-up needs both cores.
 set -euo pipefail
@@ -33,15 +34,15 @@ echo "batch: $rows poses along the helix ($out/helix.csv)"
 best=()
 if command -v hyperfine > /dev/null; then
   hyperfine --warmup 1 --runs 5 --export-json "$out/hyperfine.json" \
-    -n "jobs 1" "$pcr ik --poses $out/helix.csv --jobs 1 > $out/jobs1.csv" \
-    -n "jobs 2" "$pcr ik --poses $out/helix.csv --jobs 2 > $out/jobs2.csv"
+    -n "jobs 1" "$pcr ik --poses $out/helix.csv --jobs 1 > /dev/null" \
+    -n "jobs 2" "$pcr ik --poses $out/helix.csv --jobs 2 > /dev/null"
   read -r -a best < <(awk '/"min"/ { gsub(/[",]/, "", $2); printf "%s ", $2 } END { print "" }' "$out/hyperfine.json")
 else
   for jobs in 1 2; do
     min=
     for _ in 1 2 3 4 5; do
       t0=$(date +%s.%N)
-      "$pcr" ik --poses "$out/helix.csv" --jobs "$jobs" > "$out/jobs$jobs.csv"
+      "$pcr" ik --poses "$out/helix.csv" --jobs "$jobs" > /dev/null
       t=$(echo "$(date +%s.%N) - $t0" | bc)
       if [ -z "$min" ] || [ "$(echo "$t < $min" | bc)" = 1 ]; then min=$t; fi
     done
@@ -55,6 +56,7 @@ awk -v a="${best[0]}" -v b="${best[1]}" -v n="$rows" 'BEGIN {
 }'
 
 # The two outputs give the same answers.
+for jobs in 1 2; do "$pcr" ik --poses "$out/helix.csv" --jobs "$jobs" > "$out/jobs$jobs.csv"; done
 python3 - "$out/jobs1.csv" "$out/jobs2.csv" <<'PY'
 import csv, math, sys
 serial, parallel = (list(csv.reader(open(f))) for f in sys.argv[1:3])
