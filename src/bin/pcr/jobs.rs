@@ -54,7 +54,7 @@ pub const SYNC_ROWS: usize = 4;
 /// for every output (`K` and the stability margin relative to the largest
 /// entry of `K`). Two warm tracks on the same branch and grid differ by
 /// what the Newton tolerance leaves open: at the default 1e-10 up to about
-/// 7e-10 along the paper's helix, and 1.1e-9 in `f_leg` where one track
+/// 8e-10 along the paper's helix, and 1.1e-9 in `f_leg` where one track
 /// reuses its Newton matrix while its residual creeps up to the tolerance;
 /// that does not grow from row to row, since every solve converges on its
 /// own. Rows that differ more are not taken as agreeing, and the serial
