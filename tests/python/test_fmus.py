@@ -357,7 +357,9 @@ def test_helix_outputs_equal_the_rust_library_to_1e_12(helix_runs, pcr_cli, tmp_
         head = ["x", "y", "z", "roll", "pitch", "yaw"] if problem == "ik" else [f"q{i}" for i in range(1, 7)]
         np.savetxt(path, x, delimiter=",", header=",".join(head + ["fx", "fy", "fz", "mx", "my", "mz"]),
                    comments="", fmt="%.17g")
-        lib = read_cli_csv(pcr_cli(problem, flag, str(path)))
+        # --jobs 1: the serial run, the same warm sequence as the FMU's, bit
+        # for bit (threads agree with it only to 1e-9)
+        lib = read_cli_csv(pcr_cli(problem, flag, str(path), "--jobs", "1"))
         assert lib["converged"].all()
         for n in names:
             assert np.abs(run[n][keep] - lib[n]).max() <= 1e-12, (problem, n)
