@@ -575,30 +575,22 @@ def test_a_load_beyond_buckling_warns_and_discard_unstable_discards(slaves):
 UNREACHABLE = {"p[3]": 1.6}  # rods 0.53 m and cranks 0.23 m reach ~0.75 m
 
 
-def test_a_pose_within_reach_but_beyond_the_boundary_discards_on_a_fold(slaves):
-    s = slaves("PcrInverse", logging_on=True)
-    names = OUTPUTS["PcrInverse"]
-    s.set({"p[3]": 0.5})
-    s.step()
-    good = s.real(names)
-    assert s.fmu.getInteger([s.vr["failure"]])[0] == 0
-    s.set({"p[1]": 0.1, "p[3]": 0.72})  # the rods reach it, the robot does not
-    with pytest.raises(FMICallException) as e:
-        s.step()
-    assert e.value.status == fmi2Discard
-    assert s.fmu.getInteger([s.vr["failure"]])[0] == 2
-    assert s.real(names).tobytes() == good.tobytes()
-    assert any(st == fmi2Discard and "folds back" in m for st, _, m in s.log), s.log
+#: Unreachable poses with the `failure` code and words of the log that say why: beyond
+#: the rods' reach, and within it but beyond the workspace boundary (a fold of the branch).
+UNREACHABLE_CASES = [(UNREACHABLE, 3, ("unreachable", "reach")),
+                     ({"p[1]": 0.1, "p[3]": 0.72}, 2, ("unreachable", "folds back"))]
 
 
-def test_unreachable_pose_discards_keeps_the_outputs_and_a_rollback_recovers(slaves):
+@pytest.mark.parametrize("bad,code,words", UNREACHABLE_CASES, ids=["out_of_reach", "fold"])
+def test_unreachable_pose_discards_keeps_the_outputs_and_a_rollback_recovers(slaves, bad, code, words):
     s = slaves("PcrInverse", logging_on=True)
     names = OUTPUTS["PcrInverse"]
     s.set({"p[3]": 0.48})
     s.step()
     good = s.real(names)
+    assert s.fmu.getInteger([s.vr["failure"]])[0] == 0
     saved = s.fmu.getFMUstate()
-    s.set(UNREACHABLE)
+    s.set(bad)
     with pytest.raises(FMICallException) as e:
         s.step()
     assert e.value.status == fmi2Discard
@@ -606,9 +598,9 @@ def test_unreachable_pose_discards_keeps_the_outputs_and_a_rollback_recovers(sla
     assert s.real(names).tobytes() == good.tobytes()
     assert s.fmu.getBooleanStatus(fmi2Terminated)
     assert s.fmu.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(0.01)
-    # the log and the `failure` output give the reason: out of the rods' reach
-    assert any(st == fmi2Discard and "unreachable" in m and "reach" in m for st, _, m in s.log), s.log
-    assert s.fmu.getInteger([s.vr["failure"]])[0] == 3
+    # the log and the `failure` output give the reason
+    assert any(st == fmi2Discard and all(w in m for w in words) for st, _, m in s.log), s.log
+    assert s.fmu.getInteger([s.vr["failure"]])[0] == code
     # stepFailed: no inputs, no steps (the standard's state table) ...
     with pytest.raises(FMICallException) as e:
         s.set({"p[3]": 0.49})
@@ -616,9 +608,10 @@ def test_unreachable_pose_discards_keeps_the_outputs_and_a_rollback_recovers(sla
     # ... but a rollback to the last good state recovers, leaving no trace of the failure.
     s.fmu.setFMUstate(saved)
     s.fmu.freeFMUstate(saved)
-    s.set({"p[3]": 0.49})
+    s.set({"p[1]": 0.0, "p[3]": 0.49})
     s.step()
     assert s.boolean("converged")
+    assert s.fmu.getInteger([s.vr["failure"]])[0] == 0
     ref = slaves("PcrInverse")
     for z in (0.48, 0.49):
         ref.set({"p[3]": z})

@@ -178,16 +178,7 @@ impl Outputs {
     /// numbers are written so that they parse back to the same f64.
     pub fn csv_record(&self) -> Vec<String> {
         let mut r: Vec<String> = Vec::with_capacity(COLUMNS);
-        let nums = self
-            .q
-            .iter()
-            .chain(&self.p)
-            .chain(&self.rpy)
-            .chain(&self.quat)
-            .chain(&self.tau)
-            .chain(self.f_leg.iter().flatten())
-            .chain(self.q_u.iter().flatten());
-        r.extend(nums.map(|x| number(*x)));
+        r.extend(self.head_numbers().map(|x| number(*x)));
         let flag = |b: bool| if b { "1" } else { "0" }.to_owned();
         r.push(flag(self.converged));
         r.push(self.iterations.to_string());
@@ -196,13 +187,7 @@ impl Outputs {
         r.push(number(self.stability_margin));
         r.push(number(self.error_estimate));
         r.push(flag(self.branch_changed));
-        let rest = self
-            .stiffness
-            .iter()
-            .flatten()
-            .chain(self.n0.iter().flatten())
-            .chain(&self.mz);
-        r.extend(rest.map(|x| number(*x)));
+        r.extend(self.tail_numbers().map(|x| number(*x)));
         r
     }
 }
@@ -213,16 +198,7 @@ impl Outputs {
     pub fn values(&self) -> Vec<f64> {
         let flag = |b: bool| if b { 1.0 } else { 0.0 };
         let mut v: Vec<f64> = Vec::with_capacity(COLUMNS);
-        v.extend(
-            self.q
-                .iter()
-                .chain(&self.p)
-                .chain(&self.rpy)
-                .chain(&self.quat)
-                .chain(&self.tau)
-                .chain(self.f_leg.iter().flatten())
-                .chain(self.q_u.iter().flatten()),
-        );
+        v.extend(self.head_numbers());
         v.extend([
             flag(self.converged),
             f64::from(self.iterations),
@@ -232,14 +208,30 @@ impl Outputs {
             self.error_estimate,
             flag(self.branch_changed),
         ]);
-        v.extend(
-            self.stiffness
-                .iter()
-                .flatten()
-                .chain(self.n0.iter().flatten())
-                .chain(&self.mz),
-        );
+        v.extend(self.tail_numbers());
         v
+    }
+
+    /// The numbers before the flags, in CSV order: q, p, rpy, quat, tau,
+    /// f_leg, q_u.
+    fn head_numbers(&self) -> impl Iterator<Item = &f64> + '_ {
+        self.q
+            .iter()
+            .chain(&self.p)
+            .chain(&self.rpy)
+            .chain(&self.quat)
+            .chain(&self.tau)
+            .chain(self.f_leg.iter().flatten())
+            .chain(self.q_u.iter().flatten())
+    }
+
+    /// The numbers after the flags, in CSV order: K, n0, mz.
+    fn tail_numbers(&self) -> impl Iterator<Item = &f64> + '_ {
+        self.stiffness
+            .iter()
+            .flatten()
+            .chain(self.n0.iter().flatten())
+            .chain(&self.mz)
     }
 }
 
