@@ -362,14 +362,15 @@ def simulate_table(kind: str, table: np.ndarray, params: dict | None = None,
         input=table,
         output=record,
     )
-    rows = res[1: n + 1]
-    if len(rows) < n:
-        # After fmi2Discard fmpy records the failed step's outputs once more
-        # (converged = false, and the FMU's `failure` code saying why).
-        names_ = rows.dtype.names
-        failed = len(rows) > 0 and "converged" in names_ and not rows["converged"][-1]
-        solved = len(rows) - int(failed)
-        code = int(rows["failure"][-1]) if failed and "failure" in names_ else None
+    # After fmi2Discard fmpy records the failed step's outputs once more, at
+    # the same time (converged = false, and the FMU's `failure` code saying why).
+    names_ = res.dtype.names
+    failed = (len(res) >= 2 and res["time"][-1] == res["time"][-2]
+              and "converged" in names_ and not res["converged"][-1])
+    rows = res[1: len(res) - 1] if failed else res[1:]
+    if failed or len(rows) < n:
+        solved = min(len(rows), n)
+        code = int(res["failure"][-1]) if failed and "failure" in names_ else None
         why = f": {FAILURES.get(code, 'failure ' + str(code))}" if code is not None else ""
         exc = SolveFailed(f"{path.name} stopped after {solved} of {n} samples "
                           f"(no equilibrium on the way{why})")
@@ -377,6 +378,7 @@ def simulate_table(kind: str, table: np.ndarray, params: dict | None = None,
         exc.failure = code
         exc.fmu = path.stem
         raise exc
+    rows = rows[:n]
     inputs = [nm for nm in table.dtype.names if nm != "time" and nm in record]
     for nm in inputs:
         gap = np.max(np.abs(rows[nm] - table[nm]))
