@@ -99,27 +99,46 @@ impl Rod {
         reference: f64,
     ) -> RodStability {
         let scan_steps = self.scan_steps(base);
-        let fine = scan_steps > self.steps();
+        if scan_steps > self.steps() {
+            let conjugate_point = self.fine_scan(base, dirs, reference, scan_steps);
+            let tip = self.integrate_with_tangents(base, dirs);
+            return RodStability {
+                tip,
+                conjugate_point,
+            };
+        }
         let h = self.length() / f64::from(scan_steps);
         let start = *dirs;
         let mut scan = Scan::new(reference);
-        let tip = if fine {
-            let mut fine_dirs = *dirs;
-            self.with_steps(scan_steps)
-                .integrate_with_tangents_observed(base, &mut fine_dirs, |s, _, d| {
-                    scan.sample(self, base, &start, h, s, d)
-                });
-            self.integrate_with_tangents(base, dirs)
-        } else {
-            self.integrate_with_tangents_observed(base, dirs, |s, _, d| {
-                scan.sample(self, base, &start, h, s, d)
-            })
-        };
+        let tip = self.integrate_with_tangents_observed(base, dirs, |s, _, d| {
+            scan.sample(self, base, &start, h, s, d)
+        });
         scan.finish(self, base, &start, h);
         RodStability {
             tip,
             conjugate_point: scan.found,
         }
+    }
+
+    /// The conjugate-point scan of [`Rod::integrate_with_stability`] on a
+    /// grid of `scan_steps`, finer than the rod's own, from `base` with
+    /// the base tangents `dirs`: the first conjugate point, if any (m).
+    fn fine_scan(
+        &self,
+        base: &RodState,
+        dirs: &[RodTangent; 6],
+        reference: f64,
+        scan_steps: u32,
+    ) -> Option<f64> {
+        let h = self.length() / f64::from(scan_steps);
+        let mut scan = Scan::new(reference);
+        let mut fine_dirs = *dirs;
+        self.with_steps(scan_steps)
+            .integrate_with_tangents_observed(base, &mut fine_dirs, |s, _, d| {
+                scan.sample(self, base, dirs, h, s, d)
+            });
+        scan.finish(self, base, dirs, h);
+        scan.found
     }
 
     /// [`Rod::integrate_with_stability`] of six rods at once (a rod per SIMD
@@ -134,22 +153,29 @@ impl Rod {
     ) -> [RodStability; RODS] {
         let start = *dirs;
         let h = self.length() / f64::from(self.steps());
+        // Rods whose grid is too coarse for the scan are scanned on their
+        // own finer grid (and skipped in the lanes' scan).
+        let scan_steps = bases.map(|b| self.scan_steps(&b));
+        let fine = scan_steps.map(|n| n > self.steps());
         let mut scans: [Scan; RODS] = std::array::from_fn(|_| Scan::new(reference));
         let mut observe = |s: f64, d: &[[RodTangent; 6]; RODS]| {
             for (i, scan) in scans.iter_mut().enumerate() {
-                scan.sample(self, &bases[i], &start[i], h, s, &d[i]);
+                if !fine[i] {
+                    scan.sample(self, &bases[i], &start[i], h, s, &d[i]);
+                }
             }
         };
         let tips = self.integrate_six_with_tangents_observed(bases, dirs, Some(&mut observe));
         std::array::from_fn(|i| {
-            if self.scan_steps(&bases[i]) > self.steps() {
-                let mut d = start[i];
-                return self.integrate_with_stability(&bases[i], &mut d, reference);
-            }
-            scans[i].finish(self, &bases[i], &start[i], h);
+            let conjugate_point = if fine[i] {
+                self.fine_scan(&bases[i], &start[i], reference, scan_steps[i])
+            } else {
+                scans[i].finish(self, &bases[i], &start[i], h);
+                scans[i].found
+            };
             RodStability {
                 tip: tips[i],
-                conjugate_point: scans[i].found,
+                conjugate_point,
             }
         })
     }

@@ -66,11 +66,9 @@ fn at<'a>(
     to: &Target,
     t: f64,
     x: &Unknowns,
-) -> (Target, System<'a>, Unknowns) {
+) -> (System<'a>, Unknowns) {
     let tg = if t >= 1.0 { *to } else { from.lerp(to, t) };
-    let sys = make(&tg);
-    let y = tg.apply_to(x);
-    (tg, sys, y)
+    (make(&tg), tg.apply_to(x))
 }
 
 /// `∂r/∂t` at the converged point `it` of `t`, by a one-sided difference
@@ -88,7 +86,7 @@ fn residual_rate<'a>(
     } else {
         (-DT_FD, -1.0)
     };
-    let (_, sys, y) = at(make, from, to, t + dt, &it.x);
+    let (sys, y) = at(make, from, to, t + dt, &it.x);
     let tips = sys.shifted_tips(&it.x, &it.tips, &y);
     (sys.residual_from_tips(&y, &tips) - it.r) * (sign / DT_FD)
 }
@@ -103,7 +101,7 @@ fn path_point<'a>(
     it: Iterate,
     prev: Option<&(Vec42, f64)>,
 ) -> Result<PathPoint, SolveError> {
-    let (_, sys, _) = at(make, from, to, t, &it.x);
+    let (sys, _) = at(make, from, to, t, &it.x);
     let h = newton::factor(&sys, &it.x).ok_or(SolveError::Singular { iteration: 0 })?;
     let rt = residual_rate(make, from, to, t, &it);
     let dxdt = h
@@ -141,7 +139,7 @@ fn step<'a>(
     tol: f64,
 ) -> Option<(Iterate, f64, u32)> {
     let (tau_x, tau_t) = &base.tau;
-    let (_, sys0, _) = at(make, from, to, base.t, &base.it.x);
+    let (sys0, _) = at(make, from, to, base.t, &base.it.x);
     let (mut x, mut t) = if land {
         let dt = 1.0 - base.t;
         (sys0.apply(&base.it.x, &(base.dxdt * dt), 1.0), 1.0)
@@ -162,7 +160,7 @@ fn step<'a>(
         if !(0.0..=1.0).contains(&t) {
             return None;
         }
-        let (_, sys, y) = at(make, from, to, t, &x);
+        let (sys, y) = at(make, from, to, t, &x);
         let it = Iterate::at(&sys, y);
         let size = it.r.amax();
         if !size.is_finite() || (last.is_finite() && size > CORRECTOR_CONTRACTION * last) {

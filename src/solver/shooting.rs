@@ -331,7 +331,7 @@ impl Shooting {
         target.validate()?;
         self.check_reach(&target)?;
         if self.warm.is_none() {
-            return self.solve_cold(target);
+            return self.solve_cold_marked(target, false, true);
         }
         let first = match self.solve_warm(&target, false) {
             Ok(()) => return self.last().ok_or(SolveError::NoSolution),

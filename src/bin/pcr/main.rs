@@ -17,7 +17,6 @@ mod problem;
 mod progress;
 mod rigid;
 
-use std::io::Write;
 use std::process::ExitCode;
 
 use clap::error::ErrorKind;
@@ -140,13 +139,6 @@ fn single_solve(
     if common.centerlines {
         out = out.with_centerlines(&sol, &robot);
     }
-    let json = if common.pretty {
-        serde_json::to_string_pretty(&out)
-    } else {
-        serde_json::to_string(&out)
-    }
-    .map_err(|e| Failure::Run(format!("serialising the output: {e}")))?;
-    let mut stdout = std::io::stdout().lock();
-    writeln!(stdout, "{json}").and_then(|()| stdout.flush())?;
+    output::print_json(&out, common.pretty)?;
     Ok(ExitCode::SUCCESS)
 }

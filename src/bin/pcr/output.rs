@@ -2,8 +2,12 @@
 //! (`fmu-interface.md`): as a JSON object (single solve) or as one CSV row
 //! with FMI structured column names, 1-based (batch mode).
 
+use std::io::Write;
+
 use pcr_fmu::{Robot, Solution, LEGS};
 use serde::Serialize;
+
+use crate::problem::Failure;
 
 /// Outputs of one solve, SI units, world frame. Field order = JSON key order
 /// = CSV column order.
@@ -233,6 +237,19 @@ impl Outputs {
             .chain(self.n0.iter().flatten())
             .chain(&self.mz)
     }
+}
+
+/// Write `value` to stdout as one line of JSON (or pretty-printed).
+pub fn print_json<T: Serialize>(value: &T, pretty: bool) -> Result<(), Failure> {
+    let json = if pretty {
+        serde_json::to_string_pretty(value)
+    } else {
+        serde_json::to_string(value)
+    }
+    .map_err(|e| Failure::Run(format!("serialising the output: {e}")))?;
+    let mut stdout = std::io::stdout().lock();
+    writeln!(stdout, "{json}").and_then(|()| stdout.flush())?;
+    Ok(())
 }
 
 /// The warnings of a converged solution for stderr: unstable, branch

@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::args::{RigidFkArgs, UrdfArgs};
 use crate::batch;
-use crate::output::number;
+use crate::output::{self, number};
 use crate::problem::{robot_from, Failure};
 
 /// `pcr urdf`: the URDF of the rigid robot on stdout.
@@ -123,14 +123,7 @@ pub fn fk(args: &RigidFkArgs) -> Result<ExitCode, Failure> {
         .ok_or_else(|| Failure::Usage("no input given".into()))?;
     let (_, out) = solve(&rigid, q, &Pose::home())
         .map_err(|e| Failure::Run(format!("rigid-fk failed: {e}")))?;
-    let json = if args.pretty {
-        serde_json::to_string_pretty(&out)
-    } else {
-        serde_json::to_string(&out)
-    }
-    .map_err(|e| Failure::Run(format!("serialising the output: {e}")))?;
-    let mut stdout = std::io::stdout().lock();
-    writeln!(stdout, "{json}").and_then(|()| stdout.flush())?;
+    output::print_json(&out, args.pretty)?;
     Ok(ExitCode::SUCCESS)
 }
 
