@@ -21,7 +21,7 @@ use common::{robot_with, rot, test_poses, test_wrenches};
 use nalgebra::Vector3;
 use pcr_fmu::model::rotation::exp_so3;
 use pcr_fmu::solver::{
-    OutputJacobian, Unknowns, DIM, INPUTS, IN_F, IN_M, IN_POSE_OR_Q, IN_RPY, OUTPUTS, OUT_F_LEG,
+    OutputJacobian, Unknowns, DIM, INPUTS, IN_F, IN_M, IN_POSE_OR_Q, IN_RPY, MOTION_LEN, OUT_F_LEG,
     OUT_P, OUT_Q, OUT_QUAT, OUT_Q_U, OUT_RPY, OUT_TAU,
 };
 use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, Solution, Wrench, LEGS};
@@ -196,8 +196,8 @@ fn jacobian_mismatch_shrinks_with_rod_steps() {
 }
 
 /// The outputs of a solution as the vector laid out by `OUT_*`.
-fn outputs(sol: &Solution) -> [f64; OUTPUTS] {
-    let mut y = [0.0; OUTPUTS];
+fn outputs(sol: &Solution) -> [f64; MOTION_LEN] {
+    let mut y = [0.0; MOTION_LEN];
     let rpy = sol.rpy();
     let quat = sol.quat();
     for k in 0..3 {
@@ -233,7 +233,7 @@ const GROUPS: [(&str, usize, usize); 7] = [
 /// The re-solves use tolerance 1e-13, so their noise divided by 2h is
 /// ≤ 1e-13 × cond / 2e-5 ≈ 1e-8 (the absolute floor 1e-7, in the group's
 /// unit per input unit); the relative part is the 1e-5 of the module docs.
-fn compare_output_jacobian(jac: &OutputJacobian, fd_col: impl Fn(usize) -> [f64; OUTPUTS]) {
+fn compare_output_jacobian(jac: &OutputJacobian, fd_col: impl Fn(usize) -> [f64; MOTION_LEN]) {
     let mut worst: f64 = 0.0;
     for c in 0..INPUTS {
         let fd = fd_col(c);

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{218995f1-eea2-5224-a155-49cd6ab212c3}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{c477e1c7-9809-5963-b21e-825f9146e45e}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="PcrInverse" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="PcrInverse" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false"/>
   <UnitDefinitions>
@@ -219,14 +219,29 @@
     <ScalarVariable name="M[3]" valueReference="57" description="external moment on the platform about its origin (x, y, z), world frame; element M[3]" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="residual_norm" valueReference="58" description="max-norm of the residual of the last solve (mixed units m, N, N.m)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="residual_norm" valueReference="58" description="max-norm of the residual of the solve (mixed units m, N, N.m)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="iterations" valueReference="59" description="Newton iterations of the last solve" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="iterations" valueReference="59" description="Newton iterations of the solve" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="converged" valueReference="60" description="true if the last solve met the tolerance; false: outputs hold the last converged values" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="converged" valueReference="60" description="true if the last solve met the tolerance; false: it failed (see failure)" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="stable" valueReference="61" description="true if the solution is a stable equilibrium with the motors held: platform stiffness K positive definite and no rod unstable under its end constraints (false when the stability check is off)" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="stability_margin" valueReference="62" description="smallest eigenvalue of the symmetric part of K with rotations scaled by the platform radius t/sqrt(3) (negative: unstable; NaN when the check is off)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="error_estimate" valueReference="63" description="estimated discretisation error of the primary outputs, max-norm: q (rad) for the inverse problem, p (m) and rpy (rad) for the forward problem" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="branch_changed" valueReference="64" description="true if the solve did not continue the branch of the previous solution (a cold restart or a jump of a joint angle by more than 0.5 rad)" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="failure" valueReference="65" description="why the last solve failed, 0 if it converged (the codes: pcr_fmu::solver::FAILURES)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
     </ScalarVariable>
     <ScalarVariable name="b" valueReference="100" description="edge of the base triangle" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.21841"/>
@@ -291,124 +306,112 @@
     <ScalarVariable name="discard_unstable" valueReference="120" description="an unstable solution makes a step return discard (keeping the last stable state) instead of a warning" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="stable" valueReference="61" description="true if the last converged solution is a stable equilibrium with the motors held: platform stiffness K positive definite and no rod unstable under its end constraints" causality="output" variability="discrete" initial="calculated">
-      <Boolean/>
-    </ScalarVariable>
-    <ScalarVariable name="stability_margin" valueReference="62" description="smallest eigenvalue of the symmetric part of K with rotations scaled by the platform radius t/sqrt(3) (negative: unstable)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[1,1]" valueReference="200" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[1,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <ScalarVariable name="error_estimate" valueReference="63" description="estimated discretisation error of the primary outputs, max-norm: q (rad) for PcrInverse, p (m) and rpy (rad) for PcrForward" causality="output" variability="continuous" initial="calculated">
-      <Real/>
-    </ScalarVariable>
-    <ScalarVariable name="branch_changed" valueReference="64" description="true if the last solve did not continue the branch of the previous solution (a cold restart or a jump of a joint angle by more than 0.5 rad)" causality="output" variability="discrete" initial="calculated">
-      <Boolean/>
-    </ScalarVariable>
-    <ScalarVariable name="K[1,1]" valueReference="200" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[1,1]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[1,2]" valueReference="201" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[1,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[1,2]" valueReference="201" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[1,2]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[1,3]" valueReference="202" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[1,3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[1,3]" valueReference="202" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[1,3]" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N/m"/>
-    </ScalarVariable>
-    <ScalarVariable name="K[1,4]" valueReference="203" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[1,4]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[1,4]" valueReference="203" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[1,4]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[1,5]" valueReference="204" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[1,5]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[1,5]" valueReference="204" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[1,5]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[1,6]" valueReference="205" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[1,6]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[1,6]" valueReference="205" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[1,6]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[2,1]" valueReference="206" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[2,1]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[2,1]" valueReference="206" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[2,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[2,2]" valueReference="207" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[2,2]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[2,2]" valueReference="207" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[2,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[2,3]" valueReference="208" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[2,3]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[2,3]" valueReference="208" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[2,3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[2,4]" valueReference="209" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[2,4]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[2,4]" valueReference="209" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[2,4]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[2,5]" valueReference="210" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[2,5]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[2,5]" valueReference="210" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[2,5]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[2,6]" valueReference="211" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[2,6]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[2,6]" valueReference="211" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[2,6]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[3,1]" valueReference="212" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[3,1]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[3,1]" valueReference="212" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[3,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[3,2]" valueReference="213" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[3,2]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[3,2]" valueReference="213" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[3,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[3,3]" valueReference="214" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[3,3]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[3,3]" valueReference="214" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[3,3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[3,4]" valueReference="215" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[3,4]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[3,4]" valueReference="215" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[3,4]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[3,5]" valueReference="216" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[3,5]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[3,5]" valueReference="216" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[3,5]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[3,6]" valueReference="217" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[3,6]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[3,6]" valueReference="217" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[3,6]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[4,1]" valueReference="218" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[4,1]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[4,1]" valueReference="218" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[4,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[4,2]" valueReference="219" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[4,2]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[4,2]" valueReference="219" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[4,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[4,3]" valueReference="220" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[4,3]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[4,3]" valueReference="220" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[4,3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[4,4]" valueReference="221" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[4,4]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[4,4]" valueReference="221" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[4,4]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[4,5]" valueReference="222" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[4,5]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[4,5]" valueReference="222" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[4,5]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[4,6]" valueReference="223" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[4,6]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[4,6]" valueReference="223" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[4,6]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[5,1]" valueReference="224" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[5,1]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[5,1]" valueReference="224" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[5,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[5,2]" valueReference="225" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[5,2]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[5,2]" valueReference="225" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[5,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[5,3]" valueReference="226" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[5,3]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[5,3]" valueReference="226" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[5,3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[5,4]" valueReference="227" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[5,4]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[5,4]" valueReference="227" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[5,4]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[5,5]" valueReference="228" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[5,5]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[5,5]" valueReference="228" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[5,5]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[5,6]" valueReference="229" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[5,6]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[5,6]" valueReference="229" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[5,6]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[6,1]" valueReference="230" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[6,1]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[6,1]" valueReference="230" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[6,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[6,2]" valueReference="231" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[6,2]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[6,2]" valueReference="231" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[6,2]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[6,3]" valueReference="232" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[6,3]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[6,3]" valueReference="232" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[6,3]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/m"/>
     </ScalarVariable>
-    <ScalarVariable name="K[6,4]" valueReference="233" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[6,4]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[6,4]" valueReference="233" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[6,4]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[6,5]" valueReference="234" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[6,5]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[6,5]" valueReference="234" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[6,5]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="K[6,6]" valueReference="235" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); element K[6,6]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="K[6,6]" valueReference="235" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[6,6]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/rad"/>
     </ScalarVariable>
     <ScalarVariable name="n0[1,1]" valueReference="236" description="base force n_i(0) of rod i (force of the rod on its crank tip; row i: x, y, z), world frame; element n0[1,1]" causality="output" variability="continuous" initial="calculated">
@@ -483,9 +486,6 @@
     <ScalarVariable name="mz[6]" valueReference="259" description="base moment magnitude mz of rods 1-6: m_i(0) = mz Rm_i Ry(q2) e_z (world frame); element mz[6]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="failure" valueReference="65" description="why the last solve failed (0 if it converged): 1 not converged, no proof of unreachability (the solver gave up); 2 fold: the solution branch followed from the last solution turns back before the inputs (out of reach along it); 3 out of reach: a platform joint lies farther from its crank circle than a rod can span; 4 unstable, refused by discard_unstable; 5 singular Jacobian or no initial guess" causality="output" variability="discrete" initial="calculated">
-      <Integer/>
-    </ScalarVariable>
     <ScalarVariable name="time" valueReference="1000" description="simulation time (advanced by the steps in Co-Simulation, set by the importer in Model Exchange)" causality="independent" variability="continuous">
       <Real unit="s"/>
     </ScalarVariable>
@@ -537,11 +537,11 @@
       <Unknown index="55" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
       <Unknown index="56" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
       <Unknown index="57" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
-      <Unknown index="79" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
-      <Unknown index="80" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
-      <Unknown index="81" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
-      <Unknown index="82" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
-      <Unknown index="83" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="58" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="59" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="60" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="61" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
+      <Unknown index="62" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
       <Unknown index="84" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
       <Unknown index="85" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
       <Unknown index="86" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
@@ -604,116 +604,116 @@
       <Unknown index="143" dependencies="1 2 3 4 5 6 49 50 51 52 53 54"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="8" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="9" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="10" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="11" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="14" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="15" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="18" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="19" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="20" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="21" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="22" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="23" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="24" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="25" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="34" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="39" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="40" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="41" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="42" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="43" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="44" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="45" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="46" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="47" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="48" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="55" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="56" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="57" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="79" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="80" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="81" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="82" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="83" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="84" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="85" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="86" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="87" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="88" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="89" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="90" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="91" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="92" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="93" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="94" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="95" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="96" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="97" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="98" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="99" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="100" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="101" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="102" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="103" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="104" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="105" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="106" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="107" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="108" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="109" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="110" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="111" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="112" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="113" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="114" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="115" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="116" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="117" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="118" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="119" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="120" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="121" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="122" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="123" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="124" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="125" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="126" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="127" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="128" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="129" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="130" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="131" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="132" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="133" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="134" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="135" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="136" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="137" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="138" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="139" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="140" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="141" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="142" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
-      <Unknown index="143" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76"/>
+      <Unknown index="7" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="8" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="55" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="56" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="58" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="59" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="60" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="61" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="62" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="86" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="87" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="88" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="90" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="91" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="92" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="93" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="94" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="95" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="96" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="97" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="98" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="99" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="100" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="101" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="102" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="103" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="104" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="105" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="106" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="107" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="108" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="109" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="110" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="111" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="112" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="113" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="114" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="115" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="116" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="117" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="118" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="119" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="120" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="121" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="122" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="123" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="124" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="125" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="126" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="127" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="128" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="129" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="130" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="131" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="132" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="133" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="134" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="135" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="136" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="137" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="138" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="139" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="140" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="141" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="142" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
+      <Unknown index="143" dependencies="1 2 3 4 5 6 49 50 51 52 53 54 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="PcrForward" instantiationToken="{5dfc633e-18ce-5e3b-b464-31f7cce95b9b}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="PcrForward" instantiationToken="{c6a23ea9-6415-539a-9059-3192ae451cea}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="PcrForward" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="N/m">
@@ -85,9 +85,14 @@
     <Float64 name="M" valueReference="55" description="external moment on the platform about its origin (x, y, z), world frame" causality="input" variability="continuous" unit="N.m" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="residual_norm" valueReference="58" description="max-norm of the residual of the last solve (mixed units m, N, N.m)" causality="output" variability="continuous" initial="calculated"/>
-    <Int32 name="iterations" valueReference="59" description="Newton iterations of the last solve" causality="output" variability="discrete" initial="calculated"/>
-    <Boolean name="converged" valueReference="60" description="true if the last solve met the tolerance; false: outputs hold the last converged values" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="residual_norm" valueReference="58" description="max-norm of the residual of the solve (mixed units m, N, N.m)" causality="output" variability="continuous" initial="calculated"/>
+    <Int32 name="iterations" valueReference="59" description="Newton iterations of the solve" causality="output" variability="discrete" initial="calculated"/>
+    <Boolean name="converged" valueReference="60" description="true if the last solve met the tolerance; false: it failed (see failure)" causality="output" variability="discrete" initial="calculated"/>
+    <Boolean name="stable" valueReference="61" description="true if the solution is a stable equilibrium with the motors held: platform stiffness K positive definite and no rod unstable under its end constraints (false when the stability check is off)" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="stability_margin" valueReference="62" description="smallest eigenvalue of the symmetric part of K with rotations scaled by the platform radius t/sqrt(3) (negative: unstable; NaN when the check is off)" causality="output" variability="continuous" initial="calculated" unit="N/m"/>
+    <Float64 name="error_estimate" valueReference="63" description="estimated discretisation error of the primary outputs, max-norm: q (rad) for the inverse problem, p (m) and rpy (rad) for the forward problem" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="branch_changed" valueReference="64" description="true if the solve did not continue the branch of the previous solution (a cold restart or a jump of a joint angle by more than 0.5 rad)" causality="output" variability="discrete" initial="calculated"/>
+    <Int32 name="failure" valueReference="65" description="why the last solve failed, 0 if it converged (the codes: pcr_fmu::solver::FAILURES)" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="b" valueReference="100" description="edge of the base triangle" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.21841"/>
     <Float64 name="D" valueReference="101" description="half spacing of a motor pair" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.0675"/>
     <Float64 name="t" valueReference="102" description="edge of the end-effector triangle" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.29711"/>
@@ -109,11 +114,7 @@
     <Boolean name="legacy_bcs" valueReference="118" description="use the authors&apos; script boundary conditions (base moment (0, 0, mz), no p_e x W term)" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Boolean name="continue_on_failure" valueReference="119" description="on a failed solve, a step holds the last converged outputs and returns a warning instead of discard" causality="parameter" variability="tunable" initial="exact" start="false"/>
     <Boolean name="discard_unstable" valueReference="120" description="an unstable solution makes a step return discard (keeping the last stable state) instead of a warning" causality="parameter" variability="tunable" initial="exact" start="false"/>
-    <Boolean name="stable" valueReference="61" description="true if the last converged solution is a stable equilibrium with the motors held: platform stiffness K positive definite and no rod unstable under its end constraints" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="stability_margin" valueReference="62" description="smallest eigenvalue of the symmetric part of K with rotations scaled by the platform radius t/sqrt(3) (negative: unstable)" causality="output" variability="continuous" initial="calculated" unit="N/m"/>
-    <Float64 name="error_estimate" valueReference="63" description="estimated discretisation error of the primary outputs, max-norm: q (rad) for PcrInverse, p (m) and rpy (rad) for PcrForward" causality="output" variability="continuous" initial="calculated"/>
-    <Boolean name="branch_changed" valueReference="64" description="true if the last solve did not continue the branch of the previous solution (a cold restart or a jump of a joint angle by more than 0.5 rad)" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="K" valueReference="200" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6)" causality="output" variability="continuous" initial="calculated">
+    <Float64 name="K" valueReference="200" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off" causality="output" variability="continuous" initial="calculated">
       <Dimension start="6"/>
       <Dimension start="6"/>
     </Float64>
@@ -124,7 +125,6 @@
     <Float64 name="mz" valueReference="254" description="base moment magnitude mz of rods 1-6: m_i(0) = mz Rm_i Ry(q2) e_z (world frame)" causality="output" variability="continuous" initial="calculated" unit="N.m">
       <Dimension start="6"/>
     </Float64>
-    <Int32 name="failure" valueReference="65" description="why the last solve failed (0 if it converged): 1 not converged, no proof of unreachability (the solver gave up); 2 fold: the solution branch followed from the last solution turns back before the inputs (out of reach along it); 3 out of reach: a platform joint lies farther from its crank circle than a rod can span; 4 unstable, refused by discard_unstable; 5 singular Jacobian or no initial guess" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="time" valueReference="1000" description="simulation time (advanced by the steps in Co-Simulation, set by the importer in Model Exchange)" causality="independent" variability="continuous" unit="s"/>
   </ModelVariables>
   <ModelStructure>
@@ -141,10 +141,10 @@
     <Output valueReference="62" dependencies="10 52 55"/>
     <Output valueReference="63" dependencies="10 52 55"/>
     <Output valueReference="64" dependencies="10 52 55"/>
+    <Output valueReference="65" dependencies="10 52 55"/>
     <Output valueReference="200" dependencies="10 52 55"/>
     <Output valueReference="236" dependencies="10 52 55"/>
     <Output valueReference="254" dependencies="10 52 55"/>
-    <Output valueReference="65" dependencies="10 52 55"/>
     <InitialUnknown valueReference="0" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="3" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="6" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
@@ -158,9 +158,9 @@
     <InitialUnknown valueReference="62" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="63" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="64" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
+    <InitialUnknown valueReference="65" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="200" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="236" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
     <InitialUnknown valueReference="254" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="65" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
   </ModelStructure>
 </fmiModelDescription>

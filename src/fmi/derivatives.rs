@@ -10,8 +10,9 @@
 
 use super::instance::Instance;
 use super::status::{FmiError, FmiResult, Outcome, SolveContext};
-use super::table::Bind;
+use super::table::{Bind, Var, VarType};
 use super::values::{count, Sel};
+use crate::solver::outputs::Derivative;
 use crate::solver::OutputJacobian;
 
 /// Which product of the Jacobian `J = ∂unknowns/∂knowns`.
@@ -37,7 +38,7 @@ impl Instance {
     ) -> FmiResult {
         if let Some((v, _)) = unknowns
             .iter()
-            .find(|(v, _)| matches!(v.bind, Bind::Quality(_)))
+            .find(|(v, _)| v.ty == VarType::Real && v.derivative() == Some(Derivative::Undefined))
         {
             return Err(FmiError::Unsupported(format!(
                 "`{}` is a quality output (stability, stiffness, error estimate, rod base \
@@ -45,13 +46,13 @@ impl Instance {
                 v.name
             )));
         }
-        let rows = elements(unknowns, |b, k| match b {
-            Bind::Output(at) => Some(Some(at + k)),
-            Bind::ResidualNorm => Some(None),
+        let rows = elements(unknowns, |v, k| match (v.derivative(), v.bind) {
+            (Some(Derivative::Jacobian), Bind::Output(at)) => Some(Some(at + k)),
+            (Some(Derivative::Zero), _) => Some(None),
             _ => None,
         })
         .map_err(|v| FmiError::Invalid(format!("`{v}` is no Real output (an unknown)")))?;
-        let cols = elements(knowns, |b, k| match b {
+        let cols = elements(knowns, |v, k| match v.bind {
             Bind::Input(at) => Some(at + k),
             _ => None,
         })
@@ -68,7 +69,7 @@ impl Instance {
             )));
         }
         let mut outcome = self.ensure_solved(SolveContext::Read)?;
-        if !self.data.converged {
+        if !self.data.converged() {
             outcome = outcome.max(Outcome::Warning);
             self.warn("derivative taken at the last converged solution");
         }
@@ -131,9 +132,9 @@ impl Instance {
 
 /// The elements of `sels` mapped by `f` (None: the element's variable
 /// name as the error).
-fn elements<T>(sels: &[Sel], f: impl Fn(Bind, usize) -> Option<T>) -> Result<Vec<T>, String> {
+fn elements<T>(sels: &[Sel], f: impl Fn(&Var, usize) -> Option<T>) -> Result<Vec<T>, String> {
     sels.iter()
         .flat_map(|(v, r)| r.clone().map(move |k| (v, k)))
-        .map(|(v, k)| f(v.bind, k).ok_or_else(|| v.element_name(k)))
+        .map(|(v, k)| f(v, k).ok_or_else(|| v.element_name(k)))
         .collect()
 }

@@ -79,7 +79,8 @@ const INTERFACES: [Interface; 3] = [Interface::Fmi2Cs, Interface::Fmi2Me, Interf
 /// The error of the last solve as numbers: `[tag, fields...]`. Errors that
 /// cannot follow a converged solve in this FMU (non-finite input, bad
 /// parameters: both refused before a solve) are kept as `NoSolution`, which
-/// gives the same statuses (none of them is a convergence failure).
+/// gives the same statuses and failure code (invalid, not a convergence
+/// failure). Every variant is listed: a new one must choose its record.
 fn encode_error(e: &SolveError) -> Vec<f64> {
     match *e {
         SolveError::NotConverged {
@@ -103,7 +104,9 @@ fn encode_error(e: &SolveError) -> Vec<f64> {
             distance,
             reach,
         } => vec![9.0, leg as f64, distance, reach],
-        _ => vec![6.0],
+        SolveError::NoSolution | SolveError::NonFiniteInput { .. } | SolveError::Params(_) => {
+            vec![6.0]
+        }
     }
 }
 

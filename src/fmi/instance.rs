@@ -10,13 +10,14 @@
 //! importer's `fmi2SetTime` in Model Exchange.
 
 use super::logging::{Category, Level, Logger};
-use super::solvers::{legs_outside_limits, Core, Solved, QUALITY, Q_BRANCH, Q_MARGIN, Q_STABLE};
+use super::solvers::{legs_outside_limits, Core};
 use super::state::FmiState;
 use super::status::{self, FmiError, FmiResult, Outcome, SolveContext};
 use super::table::Model;
 use crate::model::{ParamError, Robot, RobotParams, LEGS};
+use crate::solver::outputs;
 use crate::solver::{
-    OutputJacobian, SolveError, INPUTS, IN_F, IN_M, IN_POSE_OR_Q, IN_RPY, OUTPUTS, OUT_Q,
+    OutputJacobian, Solution, SolveError, INPUTS, IN_F, IN_M, IN_POSE_OR_Q, IN_RPY,
 };
 
 /// Marker at the start of every [`Instance`], checked on each call.
@@ -64,17 +65,10 @@ pub(crate) struct ModelData {
     pub(crate) core: Option<Core>,
     /// Parameters the solver was built from.
     pub(crate) core_params: Option<RobotParams>,
-    /// Last converged outputs (`OUT_*` layout).
-    pub(crate) outputs: [f64; OUTPUTS],
-    /// Quality of the last converged solution (`Q_*` layout of
-    /// [`super::solvers`]).
-    pub(crate) quality: [f64; QUALITY],
-    /// Iterations of the last solve.
-    pub(crate) iterations: i32,
-    /// Residual max-norm of the last solve.
-    pub(crate) residual_norm: f64,
-    /// Whether the last solve converged.
-    pub(crate) converged: bool,
+    /// The outputs in the flat layout of [`outputs`]: the values of the
+    /// last converged solution, with `converged` and `failure` of the last
+    /// solve.
+    pub(crate) outputs: [f64; outputs::LEN],
     /// Error of the last solve, if it failed.
     pub(crate) last_error: Option<SolveError>,
     /// Inputs of the last converged solve (None before the first).
@@ -112,11 +106,7 @@ impl ModelData {
             inputs,
             core: None,
             core_params: None,
-            outputs: [0.0; OUTPUTS],
-            quality: [0.0; QUALITY],
-            iterations: 0,
-            residual_norm: 0.0,
-            converged: false,
+            outputs: [0.0; outputs::LEN],
             last_error: None,
             solved_inputs: None,
             dirty: true,
@@ -126,6 +116,11 @@ impl ModelData {
             terminated: false,
             jacobian: None,
         }
+    }
+
+    /// Whether the last solve converged (the `converged` output).
+    pub(crate) fn converged(&self) -> bool {
+        self.outputs[outputs::offset("converged")] != 0.0
     }
 
     /// The complete, checked robot parameters.
@@ -216,7 +211,7 @@ impl Instance {
     pub(crate) fn exit_initialization(&mut self) -> FmiResult {
         self.ensure_core()?;
         let outcome = self.ensure_solved(SolveContext::Read)?;
-        if !self.data.converged {
+        if !self.data.converged() {
             // Initialization ends only on a solution of the current inputs,
             // whatever an earlier read in initialization mode solved; a
             // retry solves again.
@@ -279,12 +274,12 @@ impl Instance {
         };
         let before = discard_unstable.then(|| core.clone());
         match core.solve(&u) {
-            Ok(s) if s.quality[Q_STABLE] == 0.0 && discard_unstable => {
+            Ok(s) if s.stable() != Some(true) && discard_unstable => {
                 if let Some(b) = before {
                     *core = b;
                 }
                 self.log_unstable(&s, Level::Discard);
-                let margin = s.quality[Q_MARGIN];
+                let margin = s.quality.stability.map_or(f64::NAN, |st| st.margin);
                 self.reject(ctx, SolveError::Unstable { margin })
             }
             Ok(s) => Ok(self.accept(s, u)),
@@ -311,9 +306,10 @@ impl Instance {
     }
 
     /// Log an unstable solution (kept with a warning, or refused).
-    fn log_unstable(&self, s: &Solved, level: Level) {
-        let rods: Vec<String> = s
-            .conjugate_points
+    fn log_unstable(&self, s: &Solution, level: Level) {
+        let conjugate_points = s.quality.stability.map(|st| st.conjugate_points);
+        let rods: Vec<String> = conjugate_points
+            .unwrap_or_default()
             .iter()
             .enumerate()
             .filter_map(|(i, c)| c.map(|c| format!("rod {} at s = {c:.4} m", i + 1)))
@@ -336,14 +332,14 @@ impl Instance {
              {:.4} N/m{rods}; {what}",
             self.data.time,
             self.describe_inputs(),
-            s.quality[Q_MARGIN],
+            s.quality.stability.map_or(f64::NAN, |st| st.margin),
         );
         self.log.log(level, cat, &msg);
     }
 
-    fn accept(&mut self, s: Solved, u: [f64; INPUTS]) -> Outcome {
-        let unstable = s.quality[Q_STABLE] == 0.0;
-        let branch_changed = s.quality[Q_BRANCH] != 0.0;
+    fn accept(&mut self, s: Solution, u: [f64; INPUTS]) -> Outcome {
+        let unstable = s.stable() != Some(true);
+        let branch_changed = s.quality.branch_changed;
         if unstable {
             self.log_unstable(&s, Level::Warning);
         }
@@ -359,13 +355,9 @@ impl Instance {
         self.accept_solution(s, u).max(quality)
     }
 
-    fn accept_solution(&mut self, s: Solved, u: [f64; INPUTS]) -> Outcome {
+    fn accept_solution(&mut self, s: Solution, u: [f64; INPUTS]) -> Outcome {
         let d = &mut self.data;
-        d.outputs = s.outputs;
-        d.quality = s.quality;
-        d.iterations = i32::try_from(s.iterations).unwrap_or(i32::MAX);
-        d.residual_norm = s.residual_norm;
-        d.converged = true;
+        d.outputs = outputs::values(Ok(&s));
         d.last_error = None;
         d.solved_inputs = Some(u);
         if self.log.enabled(Category::Solver) {
@@ -376,11 +368,11 @@ impl Instance {
             self.log.log(Level::Ok, Category::Solver, &msg);
         }
         if self.model == Model::Inverse {
-            let legs = legs_outside_limits(&s.outputs[OUT_Q..OUT_Q + 6]);
+            let legs = legs_outside_limits(&s.q);
             if !legs.is_empty() {
                 self.warn(&format!(
                     "motor angles of legs {legs:?} lie outside -20 deg .. 90 deg: q = {:?}",
-                    &s.outputs[OUT_Q..OUT_Q + 6]
+                    s.q
                 ));
                 return Outcome::Warning;
             }
@@ -389,11 +381,8 @@ impl Instance {
     }
 
     fn reject(&mut self, ctx: SolveContext, e: SolveError) -> FmiResult {
-        self.data.converged = false;
         self.data.last_error = Some(e);
-        if let SolveError::NotConverged { iterations, .. } = e {
-            self.data.iterations = i32::try_from(iterations).unwrap_or(i32::MAX);
-        }
+        outputs::write_ending(&mut self.data.outputs, Some(&e));
         if self.data.solved_inputs.is_none() {
             // Nothing has converged yet, so there are no outputs to keep: a
             // retried call must solve again (and fail again), not read

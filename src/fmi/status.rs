@@ -114,33 +114,6 @@ pub(crate) enum SolveContext {
     Read,
 }
 
-/// Whether a solve error is a failure to converge (a physical limit: the
-/// pose is unreachable, the load beyond buckling) rather than bad data.
-pub(crate) fn is_convergence_failure(e: &SolveError) -> bool {
-    matches!(
-        e,
-        SolveError::NotConverged { .. }
-            | SolveError::Fold { .. }
-            | SolveError::OutOfReach { .. }
-            | SolveError::Singular { .. }
-            | SolveError::NoInitialGuess(_)
-            | SolveError::Unstable { .. }
-    )
-}
-
-/// The `failure` output's code of a failed solve: 1 not converged (no
-/// proof of unreachability), 2 fold of the solution branch, 3 out of the
-/// rods' reach, 4 unstable and refused, 5 singular or no initial guess.
-pub(crate) fn failure_code(e: &SolveError) -> i32 {
-    match e {
-        SolveError::Fold { .. } => 2,
-        SolveError::OutOfReach { .. } => 3,
-        SolveError::Unstable { .. } => 4,
-        SolveError::Singular { .. } | SolveError::NoInitialGuess(_) => 5,
-        _ => 1,
-    }
-}
-
 /// Outcome of a converged solve that is unstable or changed branch (and
 /// was not refused): a warning; OK otherwise.
 pub(crate) fn quality_warning(unstable: bool, branch_changed: bool) -> Outcome {
@@ -153,7 +126,7 @@ pub(crate) fn quality_warning(unstable: bool, branch_changed: bool) -> Outcome {
 
 /// Outcome of a failed solve in `ctx`, when last converged outputs exist.
 pub(crate) fn solve_failure(ctx: SolveContext, e: &SolveError) -> FmiResult {
-    if !is_convergence_failure(e) {
+    if !e.is_convergence_failure() {
         return Err(FmiError::Solve(*e));
     }
     match ctx {

@@ -63,7 +63,7 @@ impl Instance {
         };
         let attempted = self.data.dirty;
         let solved = self.ensure_solved(ctx)?;
-        if self.data.converged {
+        if self.data.converged() {
             self.data.time = end;
             self.data.last_successful_time = end;
             return Ok(solved);

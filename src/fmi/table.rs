@@ -7,17 +7,30 @@
 //!   references through it;
 //! - the FMU state serialises every variable it lists, by name.
 //!
+//! The outputs are the rows of the solver's output table
+//! ([`crate::solver::outputs`]), each becoming a variable of both models
+//! (PcrForward's `q` and PcrInverse's `p` and `rpy` become inputs;
+//! PcrInverse has no `quat`); this file adds the wrench inputs, the
+//! parameters and time.
+//!
 //! A variable is a scalar or a row-major array ([`Var::dims`]). In FMI 3.0
 //! it is one variable with value reference [`Var::vr`]; in FMI 2.0 its
 //! elements are the scalars `name[i,j]` (1-based) with the value references
-//! `vr, vr + 1, ...` in row-major order. The value references are assigned
-//! here, literally; `tests/fmi_table.rs` checks that they do not overlap.
+//! `vr, vr + 1, ...` in row-major order. The value references follow from
+//! the order of the rows, in blocks that are the same for both models:
+//!
+//! | first | what |
+//! |---|---|
+//! | 0 | the motion outputs (pose, motor angles, torques, leg forces, joint angles), then the wrench `F`, `M`, then the quality outputs |
+//! | 100 | the parameters |
+//! | 200 | the loads outputs (stiffness `K`, rod base loads `n0`, `mz`) |
+//! | 1000 | `time` |
+//!
+//! `tests/fmi_table.rs` checks that the blocks do not overlap.
 
-use super::solvers::{Q_BRANCH, Q_ERROR, Q_K, Q_MARGIN, Q_MZ, Q_N0, Q_STABLE};
 use crate::model::RobotParams;
-use crate::solver::{
-    IN_F, IN_M, IN_POSE_OR_Q, IN_RPY, OUT_F_LEG, OUT_P, OUT_Q, OUT_QUAT, OUT_Q_U, OUT_RPY, OUT_TAU,
-};
+use crate::solver::outputs::{self, Derivative, Group, Output, OUTPUTS};
+use crate::solver::{IN_F, IN_M, IN_POSE_OR_Q, IN_RPY};
 
 /// Which of the two FMUs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -57,8 +70,8 @@ impl Model {
     /// The variables of this model, in `<ModelVariables>` order.
     pub fn vars(self) -> &'static [Var] {
         match self {
-            Model::Forward => FORWARD,
-            Model::Inverse => INVERSE,
+            Model::Forward => &FORWARD.0[..FORWARD.1],
+            Model::Inverse => &INVERSE.0[..INVERSE.1],
         }
     }
 
@@ -123,16 +136,10 @@ pub enum Variability {
     Continuous,
 }
 
-/// The base type of a variable (FMI 2.0 name / FMI 3.0 name).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum VarType {
-    /// `fmi2Real` / `fmi3Float64`.
-    Real,
-    /// `fmi2Integer` / `fmi3Int32`.
-    Integer,
-    /// `fmi2Boolean` / `fmi3Boolean`.
-    Boolean,
-}
+/// The base type of a variable: `Real` is `fmi2Real` / `fmi3Float64`,
+/// `Integer` is `fmi2Integer` / `fmi3Int32`, `Boolean` is `fmi2Boolean` /
+/// `fmi3Boolean`.
+pub type VarType = outputs::Kind;
 
 /// A Real field of [`RobotParams`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -187,16 +194,8 @@ impl RealParam {
 pub(crate) enum Bind {
     /// Entries `at..` of the solver's input vector (`IN_*` layout).
     Input(usize),
-    /// Entries `at..` of the solver's output vector (`OUT_*` layout).
+    /// Entries `at..` of the flat output values ([`outputs::offset`]).
     Output(usize),
-    /// Max-norm of the last residual.
-    ResidualNorm,
-    /// Newton iterations of the last solve.
-    Iterations,
-    /// Whether the last solve converged.
-    Converged,
-    /// Why the last solve failed (`status::failure_code`), Integer.
-    Failure,
     /// A Real field of [`RobotParams`].
     Real(RealParam),
     /// `max_iterations` (Integer).
@@ -211,14 +210,10 @@ pub(crate) enum Bind {
     Time,
     /// `discard_unstable` (Boolean, FMU layer only).
     DiscardUnstable,
-    /// Entries `at..` of the quality vector (`Q_*` layout of
-    /// `solvers::quality_of`): Real, or Boolean for `stable` and
-    /// `branch_changed`.
-    Quality(usize),
 }
 
 /// One variable of an FMU: a scalar or a row-major array.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct Var {
     /// Name (FMI 3.0); FMI 2.0 elements are `name[i,j]`.
     pub name: &'static str,
@@ -236,8 +231,31 @@ pub struct Var {
     pub unit: Option<&'static str>,
     /// `description`, with unit and frame.
     pub description: &'static str,
+    /// The solver output this variable shows (outputs, and the inputs that
+    /// are outputs of the other model), if any.
+    pub output: Option<&'static Output>,
     /// Where the values live.
     pub(crate) bind: Bind,
+}
+
+impl PartialEq for Var {
+    /// Equal attributes and binding (the solver output follows from them).
+    fn eq(&self, other: &Self) -> bool {
+        (
+            self.name,
+            self.vr,
+            self.ty,
+            self.causality,
+            self.variability,
+        ) == (
+            other.name,
+            other.vr,
+            other.ty,
+            other.causality,
+            other.variability,
+        ) && (self.dims, self.unit, self.description, self.bind)
+            == (other.dims, other.unit, other.description, other.bind)
+    }
 }
 
 impl Var {
@@ -254,12 +272,7 @@ impl Var {
     /// FMI 2.0 name of element `k`: `name` for a scalar, else `name[i]`
     /// or `name[i,j]`, 1-based.
     pub fn element_name(&self, k: usize) -> String {
-        match self.dims {
-            [] => self.name.to_string(),
-            [_] => format!("{}[{}]", self.name, k + 1),
-            [_, n] => format!("{}[{},{}]", self.name, k / n + 1, k % n + 1),
-            _ => unreachable!("the table has at most two dimensions"),
-        }
+        outputs::element_name(self.name, self.dims, k)
     }
 
     /// Whether the variable has a start value (parameters and inputs).
@@ -270,9 +283,8 @@ impl Var {
     /// Unit of element `k` (FMI 2.0 scalars): the variable's unit, but for
     /// the stiffness `K` the unit of its block (N/m, N/rad; N.m/m, N.m/rad).
     pub fn element_unit(&self, k: usize) -> Option<&'static str> {
-        const BLOCKS: [[&str; 2]; 2] = [["N/m", "N/rad"], ["N.m/m", "N.m/rad"]];
-        match self.bind {
-            Bind::Quality(Q_K) => Some(BLOCKS[k / 6 / 3][k % 6 / 3]),
+        match self.output {
+            Some(o) if self.causality == Causality::Output => o.element_unit(k),
             _ => self.unit,
         }
     }
@@ -281,6 +293,13 @@ impl Var {
     /// not depend on it.
     pub fn is_tunable(&self) -> bool {
         self.variability == Variability::Tunable
+    }
+
+    /// How the derivative of this output is defined (None: no output).
+    pub fn derivative(&self) -> Option<Derivative> {
+        self.output
+            .filter(|_| self.causality == Causality::Output)
+            .map(|o| o.derivative)
     }
 }
 
@@ -306,20 +325,20 @@ const fn real(
         dims,
         unit,
         description,
+        output: None,
         bind,
     }
 }
 
 const fn param(
     name: &'static str,
-    vr: u32,
     unit: Option<&'static str>,
     description: &'static str,
     p: RealParam,
 ) -> Var {
     real(
         name,
-        vr,
+        0,
         Causality::Parameter,
         &[],
         unit,
@@ -328,89 +347,22 @@ const fn param(
     )
 }
 
-const fn flip(v: Var, causality: Causality, bind: Bind) -> Var {
-    let variability = match causality {
-        Causality::Parameter => Variability::Fixed,
-        _ => Variability::Continuous,
-    };
-    Var {
-        causality,
-        variability,
-        bind,
-        ..v
-    }
-}
+use Causality::{Input, Output as Out, Parameter};
 
-use Causality::{Input, Output, Parameter};
+/// First value reference of the motion outputs, the wrench and the quality
+/// outputs.
+const SIGNALS_VR: u32 = 0;
+/// First value reference of the parameters.
+const PARAMETERS_VR: u32 = 100;
+/// First value reference of the loads outputs.
+const LOADS_VR: u32 = 200;
+/// Value reference of `time`.
+const TIME_VR: u32 = 1000;
 
-const P: Var = real(
-    "p",
-    0,
-    Output,
-    &[3],
-    Some("m"),
-    "platform position p_e (x, y, z), world frame",
-    Bind::Output(OUT_P),
-);
-const RPY: Var = real(
-    "rpy",
-    3,
-    Output,
-    &[3],
-    Some("rad"),
-    "platform orientation (roll about world x, pitch about world y, yaw about world z), \
-     ZYX convention R_e = Rz(yaw) Ry(pitch) Rx(roll)",
-    Bind::Output(OUT_RPY),
-);
-const QUAT: Var = real(
-    "quat",
-    6,
-    Output,
-    &[4],
-    None,
-    "platform orientation R_e as a unit quaternion (w, x, y, z), w >= 0",
-    Bind::Output(OUT_QUAT),
-);
-const Q: Var = real(
-    "q",
-    10,
-    Output,
-    &[6],
-    Some("rad"),
-    "motor angles q1 of legs 1-6 about the motor axes (0: crank horizontal, pointing \
-     outwards; limits -20 deg .. 90 deg)",
-    Bind::Output(OUT_Q),
-);
-const TAU: Var = real(
-    "tau",
-    16,
-    Output,
-    &[6],
-    Some("N.m"),
-    "torques of motors 1-6 about their axes a_i = Rm_i e_x holding the cranks in equilibrium",
-    Bind::Output(OUT_TAU),
-);
-const F_LEG: Var = real(
-    "f_leg",
-    22,
-    Output,
-    &[6, 3],
-    Some("N"),
-    "force of leg i on the platform f_i = -n_i(L) (row i: x, y, z), world frame",
-    Bind::Output(OUT_F_LEG),
-);
-const Q_U: Var = real(
-    "q_u",
-    40,
-    Output,
-    &[6, 2],
-    Some("rad"),
-    "universal-joint angles (q2, q3) of leg i (row i)",
-    Bind::Output(OUT_Q_U),
-);
+const F_VR: u32 = SIGNALS_VR + outputs::MOTION_LEN as u32;
 const F: Var = real(
     "F",
-    52,
+    F_VR,
     Input,
     &[3],
     Some("N"),
@@ -419,229 +371,229 @@ const F: Var = real(
 );
 const M: Var = real(
     "M",
-    55,
+    F_VR + 3,
     Input,
     &[3],
     Some("N.m"),
     "external moment on the platform about its origin (x, y, z), world frame",
     Bind::Input(IN_M),
 );
-const RESIDUAL_NORM: Var = real(
-    "residual_norm",
-    58,
-    Output,
-    &[],
-    None,
-    "max-norm of the residual of the last solve (mixed units m, N, N.m)",
-    Bind::ResidualNorm,
-);
-const ITERATIONS: Var = Var {
-    name: "iterations",
-    vr: 59,
-    ty: VarType::Integer,
-    causality: Output,
-    variability: Variability::Discrete,
-    dims: &[],
-    unit: None,
-    description: "Newton iterations of the last solve",
-    bind: Bind::Iterations,
-};
-const CONVERGED: Var = Var {
-    name: "converged",
-    vr: 60,
-    ty: VarType::Boolean,
-    description:
-        "true if the last solve met the tolerance; false: outputs hold the last converged values",
-    bind: Bind::Converged,
-    ..ITERATIONS
-};
 
-const FAILURE: Var = Var {
-    name: "failure",
-    vr: 65,
-    description: "why the last solve failed (0 if it converged): 1 not converged, no proof of \
-                  unreachability (the solver gave up); 2 fold: the solution branch followed \
-                  from the last solution turns back before the inputs (out of reach along it); \
-                  3 out of reach: a platform joint lies farther from its crank circle than a \
-                  rod can span; 4 unstable, refused by discard_unstable; 5 singular Jacobian \
-                  or no initial guess",
-    bind: Bind::Failure,
-    ..ITERATIONS
-};
+/// Value reference of the output `OUTPUTS[i]` (the same in both models).
+const fn output_vr(i: usize) -> u32 {
+    let o = &OUTPUTS[i];
+    let mut first = 0;
+    while !matches!(
+        (OUTPUTS[first].group, o.group),
+        (Group::Motion, Group::Motion)
+            | (Group::Quality, Group::Quality)
+            | (Group::Loads, Group::Loads)
+    ) {
+        first += 1;
+    }
+    let within = (outputs::offset_of_index(i) - outputs::offset_of_index(first)) as u32;
+    match o.group {
+        Group::Motion => SIGNALS_VR + within,
+        Group::Quality => M.vr + 3 + within,
+        Group::Loads => LOADS_VR + within,
+    }
+}
+
+/// What output `OUTPUTS[i]` is in `model`: an output (None), an input at
+/// this offset of the input vector (Some(Some(at))), or absent
+/// (Some(None): PcrInverse's `quat`, a function of its inputs).
+const fn role(model: Model, i: usize) -> Option<Option<usize>> {
+    match model {
+        Model::Forward if i == outputs::index("q") => Some(Some(IN_POSE_OR_Q)),
+        Model::Inverse if i == outputs::index("p") => Some(Some(IN_POSE_OR_Q)),
+        Model::Inverse if i == outputs::index("rpy") => Some(Some(IN_RPY)),
+        Model::Inverse if i == outputs::index("quat") => Some(None),
+        _ => None,
+    }
+}
+
+/// The variable of output `OUTPUTS[i]` in `model`, if it has one.
+const fn output_var(model: Model, i: usize) -> Option<Var> {
+    let o: &'static Output = &OUTPUTS[i];
+    let (causality, variability, bind) = match role(model, i) {
+        Some(Some(at)) => (Input, Variability::Continuous, Bind::Input(at)),
+        Some(None) => return None,
+        None => {
+            let variability = match o.kind {
+                VarType::Real => Variability::Continuous,
+                _ => Variability::Discrete,
+            };
+            (Out, variability, Bind::Output(outputs::offset_of_index(i)))
+        }
+    };
+    Some(Var {
+        name: o.name,
+        vr: output_vr(i),
+        ty: o.kind,
+        causality,
+        variability,
+        dims: o.dims,
+        unit: o.unit,
+        description: o.description,
+        output: Some(o),
+        bind,
+    })
+}
 
 const TIME: Var = Var {
     name: "time",
-    vr: 1000,
+    vr: TIME_VR,
     ty: VarType::Real,
     causality: Causality::Independent,
     variability: Variability::Continuous,
     dims: &[],
     unit: Some("s"),
     description: "simulation time (advanced by the steps in Co-Simulation, set by the importer in Model Exchange)",
+    output: None,
     bind: Bind::Time,
 };
 
-const STABLE: Var = Var {
-    name: "stable",
-    vr: 61,
-    ty: VarType::Boolean,
-    causality: Output,
-    variability: Variability::Discrete,
-    dims: &[],
-    unit: None,
-    description: "true if the last converged solution is a stable equilibrium with the motors \
-                  held: platform stiffness K positive definite and no rod unstable under its \
-                  end constraints",
-    bind: Bind::Quality(Q_STABLE),
-};
-const STABILITY_MARGIN: Var = real(
-    "stability_margin",
-    62,
-    Output,
-    &[],
-    Some("N/m"),
-    "smallest eigenvalue of the symmetric part of K with rotations scaled by the platform \
-     radius t/sqrt(3) (negative: unstable)",
-    Bind::Quality(Q_MARGIN),
-);
-const ERROR_ESTIMATE: Var = real(
-    "error_estimate",
-    63,
-    Output,
-    &[],
-    None,
-    "estimated discretisation error of the primary outputs, max-norm: q (rad) for \
-     PcrInverse, p (m) and rpy (rad) for PcrForward",
-    Bind::Quality(Q_ERROR),
-);
-const BRANCH_CHANGED: Var = Var {
-    name: "branch_changed",
-    vr: 64,
-    description: "true if the last solve did not continue the branch of the previous solution \
-                  (a cold restart or a jump of a joint angle by more than 0.5 rad)",
-    bind: Bind::Quality(Q_BRANCH),
-    ..STABLE
-};
-const K: Var = real(
-    "K",
-    200,
-    Output,
-    &[6, 6],
-    None,
-    "platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external \
-     wrench (at the platform origin, world frame) per platform displacement along equilibria, \
-     theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, \
-     theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6)",
-    Bind::Quality(Q_K),
-);
-const N0: Var = real(
-    "n0",
-    236,
-    Output,
-    &[6, 3],
-    Some("N"),
-    "base force n_i(0) of rod i (force of the rod on its crank tip; row i: x, y, z), world frame",
-    Bind::Quality(Q_N0),
-);
-const MZ: Var = real(
-    "mz",
-    254,
-    Output,
-    &[6],
-    Some("N.m"),
-    "base moment magnitude mz of rods 1-6: m_i(0) = mz Rm_i Ry(q2) e_z (world frame)",
-    Bind::Quality(Q_MZ),
-);
+/// Elements of the parameters before `PARAMETERS[i]`.
+const fn parameter_offset(i: usize) -> u32 {
+    let mut at = 0;
+    let mut k = 0;
+    while k < i {
+        let mut n = 1;
+        let mut d = 0;
+        while d < PARAMETERS[k].dims.len() {
+            n *= PARAMETERS[k].dims[d];
+            d += 1;
+        }
+        at += n;
+        k += 1;
+    }
+    at as u32
+}
 
-const M_: Option<&str> = Some("m");
+/// Most variables a model can have.
+const MAX_VARS: usize = OUTPUTS.len() + 2 + PARAMETERS.len() + 1;
+
+/// The variables of `model` in value-reference order, and their number.
+const fn build(model: Model) -> ([Var; MAX_VARS], usize) {
+    let mut vars = [TIME; MAX_VARS];
+    let mut n = 0;
+    let mut block = 0;
+    while block < 5 {
+        let mut i = 0;
+        let count = match block {
+            1 => 2,
+            3 => PARAMETERS.len(),
+            _ => OUTPUTS.len(),
+        };
+        while i < count {
+            let var = match block {
+                0 | 2 | 4 => {
+                    let group = match block {
+                        0 => Group::Motion,
+                        2 => Group::Quality,
+                        _ => Group::Loads,
+                    };
+                    if OUTPUTS[i].group as u8 == group as u8 {
+                        output_var(model, i)
+                    } else {
+                        None
+                    }
+                }
+                1 => Some(if i == 0 { F } else { M }),
+                _ => Some(Var {
+                    vr: PARAMETERS_VR + parameter_offset(i),
+                    ..PARAMETERS[i]
+                }),
+            };
+            if let Some(v) = var {
+                vars[n] = v;
+                n += 1;
+            }
+            i += 1;
+        }
+        block += 1;
+    }
+    vars[n] = TIME;
+    (vars, n + 1)
+}
+
+static FORWARD: ([Var; MAX_VARS], usize) = build(Model::Forward);
+static INVERSE: ([Var; MAX_VARS], usize) = build(Model::Inverse);
+
+const METRES: Option<&str> = Some("m");
+/// The parameters, in value-reference order from [`PARAMETERS_VR`] (their
+/// `vr` here is a placeholder: [`build`] assigns it by position).
 const PARAMETERS: [Var; 19] = [
     param(
         "b",
-        100,
-        M_,
+        METRES,
         "edge of the base triangle",
         RealParam::BaseEdge,
     ),
     param(
         "D",
-        101,
-        M_,
+        METRES,
         "half spacing of a motor pair",
         RealParam::MotorHalfSpacing,
     ),
     param(
         "t",
-        102,
-        M_,
+        METRES,
         "edge of the end-effector triangle",
         RealParam::PlatformEdge,
     ),
     param(
         "d",
-        103,
-        M_,
+        METRES,
         "half spacing of a spherical-joint pair on the platform",
         RealParam::JointHalfSpacing,
     ),
-    param(
-        "l1",
-        104,
-        M_,
-        "crank length (rigid)",
-        RealParam::CrankLength,
-    ),
+    param("l1", METRES, "crank length (rigid)", RealParam::CrankLength),
     param(
         "L",
-        105,
-        M_,
+        METRES,
         "rod length (stress-free arc length)",
         RealParam::RodLength,
     ),
     param(
         "r",
-        106,
-        M_,
+        METRES,
         "rod radius (solid circular section)",
         RealParam::RodRadius,
     ),
     param(
         "E",
-        107,
         Some("Pa"),
         "Young's modulus of the rods",
         RealParam::YoungsModulus,
     ),
     param(
         "nu",
-        108,
         None,
         "Poisson's ratio of the rods, G = E / (2 (1 + nu))",
         RealParam::PoissonRatio,
     ),
     param(
         "rho",
-        109,
         Some("kg/m3"),
         "density of the rods",
         RealParam::Density,
     ),
     param(
         "kappa",
-        110,
         Some("1/m"),
         "rod precurvature about the rod's local x axis, u* = (kappa, 0, 0)",
         RealParam::Precurvature,
     ),
     param(
         "m_platform",
-        111,
         Some("kg"),
         "platform mass m_e, acting at the platform origin",
         RealParam::PlatformMass,
     ),
     real(
         "gravity",
-        112,
+        0,
         Parameter,
         &[3],
         Some("m/s2"),
@@ -650,36 +602,37 @@ const PARAMETERS: [Var; 19] = [
     ),
     param(
         "tolerance",
-        115,
         None,
         "solver acceptance bound on the residual max-norm (mixed units m, N, N.m)",
         RealParam::Tolerance,
     ),
     Var {
         name: "max_iterations",
-        vr: 116,
+        vr: 0,
         ty: VarType::Integer,
         causality: Parameter,
         variability: Variability::Fixed,
         dims: &[],
         unit: None,
         description: "iteration limit of one Newton solve",
+        output: None,
         bind: Bind::MaxIterations,
     },
     Var {
         name: "rod_steps",
-        vr: 117,
+        vr: 0,
         ty: VarType::Integer,
         causality: Parameter,
         variability: Variability::Fixed,
         dims: &[],
         unit: None,
         description: "fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod",
+        output: None,
         bind: Bind::RodSteps,
     },
     Var {
         name: "legacy_bcs",
-        vr: 118,
+        vr: 0,
         ty: VarType::Boolean,
         causality: Parameter,
         variability: Variability::Fixed,
@@ -687,11 +640,12 @@ const PARAMETERS: [Var; 19] = [
         unit: None,
         description:
             "use the authors' script boundary conditions (base moment (0, 0, mz), no p_e x W term)",
+        output: None,
         bind: Bind::LegacyBcs,
     },
     Var {
         name: "continue_on_failure",
-        vr: 119,
+        vr: 0,
         ty: VarType::Boolean,
         causality: Parameter,
         variability: Variability::Tunable,
@@ -699,11 +653,12 @@ const PARAMETERS: [Var; 19] = [
         unit: None,
         description: "on a failed solve, a step holds the last converged outputs and returns a \
                       warning instead of discard",
+        output: None,
         bind: Bind::ContinueOnFailure,
     },
     Var {
         name: "discard_unstable",
-        vr: 120,
+        vr: 0,
         ty: VarType::Boolean,
         causality: Parameter,
         variability: Variability::Tunable,
@@ -711,47 +666,7 @@ const PARAMETERS: [Var; 19] = [
         unit: None,
         description: "an unstable solution makes a step return discard (keeping the last stable \
                       state) instead of a warning",
+        output: None,
         bind: Bind::DiscardUnstable,
     },
-];
-
-/// `&[leading..., every parameter, time]`.
-macro_rules! table {
-    ($($v:expr),* $(,)?) => {
-        &[$($v),*,
-          PARAMETERS[0], PARAMETERS[1], PARAMETERS[2], PARAMETERS[3], PARAMETERS[4],
-          PARAMETERS[5], PARAMETERS[6], PARAMETERS[7], PARAMETERS[8], PARAMETERS[9],
-          PARAMETERS[10], PARAMETERS[11], PARAMETERS[12], PARAMETERS[13], PARAMETERS[14],
-          PARAMETERS[15], PARAMETERS[16], PARAMETERS[17], PARAMETERS[18],
-          STABLE, STABILITY_MARGIN, ERROR_ESTIMATE, BRANCH_CHANGED, K, N0, MZ, FAILURE, TIME]
-    };
-}
-
-static FORWARD: &[Var] = table![
-    P,
-    RPY,
-    QUAT,
-    flip(Q, Input, Bind::Input(IN_POSE_OR_Q)),
-    TAU,
-    F_LEG,
-    Q_U,
-    F,
-    M,
-    RESIDUAL_NORM,
-    ITERATIONS,
-    CONVERGED,
-];
-
-static INVERSE: &[Var] = table![
-    flip(P, Input, Bind::Input(IN_POSE_OR_Q)),
-    flip(RPY, Input, Bind::Input(IN_RPY)),
-    Q,
-    TAU,
-    F_LEG,
-    Q_U,
-    F,
-    M,
-    RESIDUAL_NORM,
-    ITERATIONS,
-    CONVERGED,
 ];

@@ -9,7 +9,7 @@ use std::ops::Range;
 use super::instance::{Instance, ModelData};
 use super::solvers::legs_outside_limits;
 use super::state::settable;
-use super::status::{self, FmiError, FmiResult, Outcome, SolveContext};
+use super::status::{FmiError, FmiResult, Outcome, SolveContext};
 use super::table::{Bind, Causality, Model, Var, VarType};
 use crate::solver::IN_POSE_OR_Q;
 
@@ -71,13 +71,6 @@ impl ModelData {
         match var.bind {
             Bind::Input(at) => self.inputs[at + k],
             Bind::Output(at) => self.outputs[at + k],
-            Bind::ResidualNorm => self.residual_norm,
-            Bind::Iterations => f64::from(self.iterations),
-            Bind::Converged => f64::from(u8::from(self.converged)),
-            Bind::Failure => f64::from(match (&self.last_error, self.converged) {
-                (Some(e), false) => status::failure_code(e),
-                _ => 0,
-            }),
             Bind::Real(p) => p.get(&self.params, k),
             Bind::MaxIterations => f64::from(self.max_iterations),
             Bind::RodSteps => f64::from(self.rod_steps),
@@ -85,7 +78,6 @@ impl ModelData {
             Bind::ContinueOnFailure => f64::from(u8::from(self.continue_on_failure)),
             Bind::Time => self.time,
             Bind::DiscardUnstable => f64::from(u8::from(self.discard_unstable)),
-            Bind::Quality(at) => self.quality[at + k],
         }
     }
 
@@ -101,11 +93,6 @@ impl ModelData {
                 }
             }
             Bind::Output(at) => self.outputs[at + k] = x,
-            Bind::ResidualNorm => self.residual_norm = x,
-            Bind::Iterations => self.iterations = int(x),
-            Bind::Converged => self.converged = x != 0.0,
-            // Derived from the last error, which the FMU state restores.
-            Bind::Failure => {}
             Bind::Real(p) => *p.field_mut(&mut self.params, k) = x,
             Bind::MaxIterations => self.max_iterations = int(x),
             Bind::RodSteps => self.rod_steps = int(x),
@@ -113,7 +100,6 @@ impl ModelData {
             Bind::ContinueOnFailure => self.continue_on_failure = x != 0.0,
             Bind::Time => self.time = x,
             Bind::DiscardUnstable => self.discard_unstable = x != 0.0,
-            Bind::Quality(at) => self.quality[at + k] = x,
         }
     }
 }

@@ -77,3 +77,103 @@ pub enum SolveError {
     #[error("no converged solution yet")]
     NoSolution,
 }
+
+/// One kind of failure: the integer `code` of the `failure` output (the
+/// FMU variable, the CLI column, the C API's `failure` field), a short
+/// `name` and what it means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FailureKind {
+    /// The code (its index in [`FAILURES`]).
+    pub code: i32,
+    /// A short identifier (the FMU's enumeration item).
+    pub name: &'static str,
+    /// What the code means.
+    pub description: &'static str,
+}
+
+/// Every failure code, indexed by code; code 0 is a converged solve.
+pub const FAILURES: [FailureKind; 7] = [
+    FailureKind {
+        code: 0,
+        name: "converged",
+        description: "the solve converged",
+    },
+    FailureKind {
+        code: 1,
+        name: "not_converged",
+        description: "not converged, no proof of unreachability (the solver gave up)",
+    },
+    FailureKind {
+        code: 2,
+        name: "fold",
+        description: "the solution branch followed from the last solution turns back before \
+                      the inputs (out of reach along it)",
+    },
+    FailureKind {
+        code: 3,
+        name: "out_of_reach",
+        description: "a platform joint lies farther from its crank circle than a rod can span",
+    },
+    FailureKind {
+        code: 4,
+        name: "unstable",
+        description: "the equilibrium is unstable with the motors held, refused as asked \
+                      (discard_unstable)",
+    },
+    FailureKind {
+        code: 5,
+        name: "singular",
+        description: "singular Jacobian or no initial guess from the rigid model",
+    },
+    FailureKind {
+        code: 6,
+        name: "invalid",
+        description: "invalid input or parameters (non-finite input, bad parameter, no \
+                      solution or snapshot to work from)",
+    },
+];
+
+impl SolveError {
+    /// The failure code of this error ([`FAILURES`]).
+    pub fn code(&self) -> i32 {
+        match self {
+            SolveError::NotConverged { .. } => 1,
+            SolveError::Fold { .. } => 2,
+            SolveError::OutOfReach { .. } => 3,
+            SolveError::Unstable { .. } => 4,
+            SolveError::Singular { .. } | SolveError::NoInitialGuess(_) => 5,
+            SolveError::NonFiniteInput { .. }
+            | SolveError::Params(_)
+            | SolveError::WrongSnapshot
+            | SolveError::NoSolution => 6,
+        }
+    }
+
+    /// The kind of this error: its code, name and description.
+    pub fn kind(&self) -> &'static FailureKind {
+        &FAILURES[self.code() as usize]
+    }
+
+    /// Whether the inputs are physically out of reach or the solver could
+    /// not follow them (codes 1 to 5), rather than invalid (code 6). A
+    /// caller keeps its last good solution after such a failure.
+    pub fn is_convergence_failure(&self) -> bool {
+        self.code() != 6
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn codes_index_the_failure_table() {
+        for (i, f) in FAILURES.iter().enumerate() {
+            assert_eq!(f.code as usize, i);
+        }
+        let e = SolveError::Fold { fraction: 0.5 };
+        assert_eq!(e.kind().name, "fold");
+        assert!(!SolveError::NoSolution.is_convergence_failure());
+        assert!(SolveError::Unstable { margin: -1.0 }.is_convergence_failure());
+    }
+}

@@ -14,6 +14,7 @@ mod error;
 mod guess;
 mod leg;
 mod newton;
+pub mod outputs;
 mod reach;
 mod sensitivity;
 mod shooting;
@@ -23,11 +24,12 @@ mod system;
 mod target;
 
 pub use accuracy::{Checks, ERROR_TARGET};
-pub use error::SolveError;
+pub use error::{FailureKind, SolveError, FAILURES};
 pub use leg::LegVars;
+pub use outputs::{Output, LEN as OUTPUT_LEN, MOTION_LEN, OUTPUTS};
 pub use sensitivity::{
-    OutputJacobian, INPUTS, IN_F, IN_M, IN_POSE_OR_Q, IN_RPY, OUTPUTS, OUT_F_LEG, OUT_P, OUT_Q,
-    OUT_QUAT, OUT_Q_U, OUT_RPY, OUT_TAU,
+    OutputJacobian, INPUTS, IN_F, IN_M, IN_POSE_OR_Q, IN_RPY, OUT_F_LEG, OUT_P, OUT_Q, OUT_QUAT,
+    OUT_Q_U, OUT_RPY, OUT_TAU,
 };
 pub use solution::{Quality, Solution, CENTERLINE_POINTS};
 pub use stability::Stability;

@@ -3,35 +3,35 @@
 //! the analytic derivatives of the output maps.
 //!
 //! Input vector `u` (12): inverse `[p (m), rpy (rad), F (N), M (N·m)]`,
-//! forward `[q (rad, 6), F (N), M (N·m)]`. Output vector `y`
-//! ([`OUTPUTS`] entries), laid out by the `OUT_*` offsets.
+//! forward `[q (rad, 6), F (N), M (N·m)]`. Output vector `y`: the
+//! [`MOTION_LEN`] values of the motion outputs, laid out as in
+//! [`outputs`] (the `OUT_*` offsets).
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::error::SolveError;
 use super::leg::{LEG_VARS, MZ, N0X, Q1, Q2, Q3};
+use super::outputs::{self, MOTION_LEN};
 use super::system::{Mode, System, Unknowns, Vec42};
 use crate::model::rotation::rpy_rate_matrix;
 use crate::model::{Robot, LEGS};
 
 /// Number of inputs.
 pub const INPUTS: usize = 12;
-/// Number of outputs.
-pub const OUTPUTS: usize = 52;
-/// Offset of `p[1..3]` (m) in the output vector.
-pub const OUT_P: usize = 0;
+/// Offset of `p[1..3]` (m) in the output vector ([`outputs::offset`]).
+pub const OUT_P: usize = outputs::offset("p");
 /// Offset of `rpy[1..3]` (rad).
-pub const OUT_RPY: usize = 3;
+pub const OUT_RPY: usize = outputs::offset("rpy");
 /// Offset of `quat[1..4]` (w, x, y, z).
-pub const OUT_QUAT: usize = 6;
+pub const OUT_QUAT: usize = outputs::offset("quat");
 /// Offset of `q[1..6]` (rad).
-pub const OUT_Q: usize = 10;
+pub const OUT_Q: usize = outputs::offset("q");
 /// Offset of `tau[1..6]` (N·m).
-pub const OUT_TAU: usize = 16;
+pub const OUT_TAU: usize = outputs::offset("tau");
 /// Offset of `f_leg[1..6, 1..3]` (N), row-major by leg.
-pub const OUT_F_LEG: usize = 22;
+pub const OUT_F_LEG: usize = outputs::offset("f_leg");
 /// Offset of `q_u[1..6, 1..2]` (rad), row-major by leg.
-pub const OUT_Q_U: usize = 40;
+pub const OUT_Q_U: usize = outputs::offset("q_u");
 /// Offset of `F[1..3]` in the input vector (both problems).
 pub const IN_F: usize = 6;
 /// Offset of `M[1..3]` in the input vector (both problems).
@@ -42,7 +42,7 @@ pub const IN_POSE_OR_Q: usize = 0;
 pub const IN_RPY: usize = 3;
 
 /// `∂y/∂u` at a solution: row = output (`OUT_*`), column = input (`IN_*`).
-pub type OutputJacobian = SMatrix<f64, OUTPUTS, INPUTS>;
+pub type OutputJacobian = SMatrix<f64, MOTION_LEN, INPUTS>;
 
 /// `∂y/∂u` of the converged configuration `x` of `sys`.
 pub(crate) fn output_jacobian(sys: &System, x: &Unknowns) -> Result<OutputJacobian, SolveError> {
@@ -117,9 +117,9 @@ fn output_differential(
     x: &Unknowns,
     dx: &Vec42,
     du: &SVector<f64, INPUTS>,
-) -> SVector<f64, OUTPUTS> {
+) -> SVector<f64, MOTION_LEN> {
     let robot: &Robot = sys.robot;
-    let mut y = SVector::<f64, OUTPUTS>::zeros();
+    let mut y = SVector::<f64, MOTION_LEN>::zeros();
     let rpy = x.pose.rpy();
     let e = rpy_rate_matrix(&rpy);
     let (dp, omega, drpy) = match sys.mode {
