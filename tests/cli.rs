@@ -83,13 +83,19 @@ fn column(header: &[String], rows: &[Vec<String>], name: &str) -> Vec<f64> {
         .iter()
         .position(|h| h == name)
         .unwrap_or_else(|| panic!("no column {name}"));
-    rows.iter().map(|r| r[k].parse().unwrap()).collect()
+    // An empty field is an output of a failed row.
+    rows.iter()
+        .map(|r| match r[k].as_str() {
+            "" => f64::NAN,
+            x => x.parse().unwrap(),
+        })
+        .collect()
 }
 
 /// The expected CSV header (FMU structured names).
 fn expected_header() -> Vec<String> {
     let mut h = Vec::new();
-    for (name, n) in [("q", 6), ("p", 3), ("rpy", 3), ("quat", 4), ("tau", 6)] {
+    for (name, n) in [("p", 3), ("rpy", 3), ("quat", 4), ("q", 6), ("tau", 6)] {
         h.extend((1..=n).map(|i| format!("{name}[{i}]")));
     }
     for (name, n) in [("f_leg", 3), ("q_u", 2)] {
@@ -97,13 +103,16 @@ fn expected_header() -> Vec<String> {
             h.extend((1..=n).map(|j| format!("{name}[{i},{j}]")));
         }
     }
-    h.extend(["converged", "iterations", "residual_norm"].map(String::from));
     h.extend(
         [
+            "residual_norm",
+            "iterations",
+            "converged",
             "stable",
             "stability_margin",
             "error_estimate",
             "branch_changed",
+            "failure",
         ]
         .map(String::from),
     );
@@ -113,6 +122,7 @@ fn expected_header() -> Vec<String> {
         }
     }
     h.extend((1..=6).map(|i| format!("mz[{i}]")));
+    h.push("message".into());
     h
 }
 
@@ -493,15 +503,28 @@ fn help_names_units_and_frames() {
 }
 
 #[test]
-fn unreachable_pose_exits_1_with_the_reason() {
+fn unreachable_pose_exits_1_with_the_reason_and_no_answer() {
     let out = pcr(&["ik", "--pose", "0,0,2,0,0,0"]);
     assert_eq!(out.status.code(), Some(1));
-    assert!(out.stdout.is_empty());
     assert!(stderr(&out).contains("ik failed"), "{}", stderr(&out));
+    let v: Value = serde_json::from_str(&stdout(&out)).unwrap();
+    assert_eq!(v["converged"], Value::Bool(false));
+    assert_eq!(v["failure"], Value::from(3), "out of reach");
+    assert!(v["message"].as_str().unwrap().contains("reach"), "{v}");
+    for key in ["q", "p", "stable", "stability_margin", "K"] {
+        let nulls = match &v[key] {
+            Value::Array(a) => a
+                .iter()
+                .flat_map(|x| x.as_array().cloned().unwrap_or(vec![x.clone()]))
+                .all(|x| x.is_null()),
+            x => x.is_null(),
+        };
+        assert!(nulls, "{key} = {}", v[key]);
+    }
 }
 
 #[test]
-fn batch_row_that_fails_is_marked_and_keeps_the_last_good_values() {
+fn batch_row_that_fails_is_empty_but_for_its_failure_code_and_message() {
     let text = "x,y,z,roll,pitch,yaw\n0,0,0.5,0,0,0\n0,0,2,0,0,0\n0.01,0,0.5,0,0,0\n";
     let poses = temp_file("cli_poses_unreachable.csv", text);
     let out = pcr(&["ik", "--poses", poses.to_str().unwrap()]);
@@ -510,11 +533,22 @@ fn batch_row_that_fails_is_marked_and_keeps_the_last_good_values() {
     let (h, rows) = parse_csv(&stdout(&out));
     assert_eq!(rows.len(), 3);
     assert_eq!(column(&h, &rows, "converged"), vec![1.0, 0.0, 1.0]);
+    assert_eq!(column(&h, &rows, "failure"), vec![0.0, 3.0, 0.0]);
+    let message = h.iter().position(|c| c == "message").unwrap();
+    assert!(rows[1][message].contains("reach"), "{:?}", rows[1][message]);
+    assert!(rows[0][message].is_empty() && rows[2][message].is_empty());
+    for (k, name) in h.iter().enumerate() {
+        if !["converged", "failure", "message"].contains(&name.as_str()) {
+            assert!(
+                rows[1][k].is_empty(),
+                "{name} = {} in a failed row",
+                rows[1][k]
+            );
+        }
+    }
     let q1 = column(&h, &rows, "q[1]");
-    assert_eq!(q1[1], q1[0]);
     assert_ne!(q1[2], q1[0]);
-    let p3 = column(&h, &rows, "p[3]");
-    assert_eq!(p3[1], 0.5);
+    assert_eq!(column(&h, &rows, "stable")[0], 1.0);
 
     let mut ik = InverseSolver::new(Robot::new(RobotParams::default()).unwrap());
     let pose = Pose::from_rpy(Vector3::new(0.01, 0.0, 0.5), Vector3::zeros());

@@ -24,13 +24,26 @@ fn temp_file(name: &str, contents: &str) -> PathBuf {
     path
 }
 
-/// Header and rows (as numbers) of a CSV output.
+/// Header and rows (as numbers, NaN for the empty fields of a failed row)
+/// of a CSV output, without its last column, `message` (the reasons are
+/// compared on stderr).
 fn parse_csv(out: &Output) -> (Vec<String>, Vec<Vec<f64>>) {
     let mut r = csv::Reader::from_reader(out.stdout.as_slice());
-    let header = r.headers().unwrap().iter().map(String::from).collect();
+    let mut header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    assert_eq!(header.pop().as_deref(), Some("message"));
+    let number = |f: &str| {
+        if f.is_empty() {
+            f64::NAN
+        } else {
+            f.parse().unwrap()
+        }
+    };
     let rows = r
         .records()
-        .map(|rec| rec.unwrap().iter().map(|f| f.parse().unwrap()).collect())
+        .map(|rec| {
+            let rec = rec.unwrap();
+            rec.iter().take(header.len()).map(number).collect()
+        })
         .collect();
     (header, rows)
 }
@@ -152,12 +165,13 @@ fn parallel_ik_batch_with_unreachable_rows_at_chunk_starts_is_the_serial_one() {
     let converged = column(&h, &rows, "converged");
     let failed: Vec<usize> = (0..rows.len()).filter(|&k| converged[k] == 0.0).collect();
     assert_eq!(failed, HOLES);
-    // a failed row repeats the last good row's values
+    // a failed row has no answer, only its failure code
     let q1 = column(&h, &rows, "q[1]");
-    assert_eq!(q1[120], q1[111]);
-    assert_eq!(q1[150], q1[149]);
-    assert_eq!(q1[168], q1[167]);
-    assert_ne!(q1[121], q1[111]);
+    let failure = column(&h, &rows, "failure");
+    for k in HOLES {
+        assert!(q1[k].is_nan() && failure[k] > 0.0, "row {k}");
+    }
+    assert!(q1[121].is_finite() && failure[121] == 0.0);
 
     // every row cold: the same agreement
     serial_and_parallel_agree(&["ik", "--poses", path, "--cold"], 1, "ik helix cold");

@@ -10,7 +10,7 @@ use clap::{ArgGroup, Args, Parser, Subcommand};
 
 const ABOUT: &str = "Statics of the 6-RUS parallel continuum robot (PACOMA) with Cosserat rods";
 
-const LONG_ABOUT: &str = "\
+const LONG_ABOUT_HEAD: &str = "\
 Statics (kinetostatics) of the 6-RUS parallel continuum robot (PACOMA) with
 coupled Cosserat rods: inverse (pose + wrench -> motor angles) and forward
 (motor angles + wrench -> pose), tolerance 1e-10 by default.
@@ -25,19 +25,15 @@ world axes x, y, z: the ZYX convention). The external force F (N) and moment
 M (N.m) act on the platform at its origin, world frame; the platform weight
 m_platform * g is added to F.
 
-Output of a single solve: one JSON object whose keys are the FMU variable
-names:
-  q[6]        motor angles q1 of legs 1-6, rad
-  p[3]        platform position, m (world)
-  rpy[3]      platform roll, pitch, yaw (ZYX), rad
-  quat[4]     platform orientation, unit quaternion (w, x, y, z), w >= 0
-  tau[6]      motor torques about the motor axes, N.m
-  f_leg[6][3] force of leg i on the platform, N (world)
-  q_u[6][2]   universal-joint angles q2, q3 of leg i, rad
-  converged   true (a single solve that fails prints no JSON, see exit codes)
-  iterations  Newton iterations of the solve
-  residual_norm  max-norm of the final residual (mixed units m, N, N.m)
-  centerlines[6][N][3]  (with --centerlines) rod centre lines, m (world)
+Output of a single solve: one JSON object whose keys are the outputs (the FMU
+variable names; arrays nested row-major, flags as true/false, NaN as null):
+";
+
+const LONG_ABOUT_TAIL: &str = "\
+  centerlines[6][N][3], m: (with --centerlines) rod centre lines, world frame
+
+A solve that fails prints the same object with converged = false, its failure
+code, a message, and every other output null (see FAILURES below).
 
 Batch mode (ik --poses, fk --qs) writes CSV; see `pcr ik --help`.
 
@@ -54,13 +50,31 @@ Exit codes: 0 success; 1 a solve did not converge (the reason on stderr; in
 batch mode after all rows are written) or stdout could not be written; 2 bad arguments, robot file or input
 file (one line on stderr).";
 
+/// The failure codes, one line each.
+fn failure_help() -> String {
+    let mut s = String::from("\n\nFAILURES (the failure output):\n");
+    for f in pcr_fmu::solver::FAILURES {
+        s.push_str(&format!("  {} {}: {}\n", f.code, f.name, f.description));
+    }
+    s
+}
+
+/// `--help` of `pcr`: the outputs from the solver's output table.
+fn long_about() -> String {
+    format!(
+        "{LONG_ABOUT_HEAD}{}{LONG_ABOUT_TAIL}{}",
+        crate::output::help_table(),
+        failure_help()
+    )
+}
+
 const BATCH_HELP: &str = "\
 Batch mode: the rows of the input CSV are solved in order, each warm-started
 from the last converged row (--cold: every row from the rigid-model guess).
-The CSV output on stdout has one row per input row and the columns
-  q[1]..q[6], p[1]..p[3], rpy[1]..rpy[3], quat[1]..quat[4], tau[1]..tau[6],
-  f_leg[1,1]..f_leg[6,3] (leg-major), q_u[1,1]..q_u[6,2],
-  converged, iterations, residual_norm
+The CSV output on stdout has one row per input row, with one column per
+element of every output of `pcr --help` in its order (p[1]..p[3], ...,
+f_leg[1,1]..f_leg[6,3] leg-major, ..., converged, ..., failure, K[1,1]..K[6,6],
+n0[1,1]..n0[6,3], mz[1]..mz[6]), then message
 (units as for the JSON output; names containing a comma are quoted, as CSV
 requires). The optional wrench columns fx,fy,fz (N) and mx,my,mz (N.m) are
 world-frame, at the platform origin. Without wrench columns in the input, every
@@ -77,12 +91,11 @@ thread reuses its Newton matrix a row longer). Rows are
 written in input order. On a terminal, a progress bar appears on stderr once
 a batch has run for a second.
 
-A row that does not converge is written with converged = 0 and, like the FMU
-that keeps its last good state, the values of the last converged row (NaN if
-no row has converged yet); iterations and residual_norm are those of the
-failed attempt (residual_norm NaN if unknown). The reason is printed on
-stderr, the later rows are still solved (warm from the last converged row),
-and the exit code is 1.
+A row that does not converge is written with converged = 0, its failure code
+and the reason in message; every other field of the row is empty (stable and
+stability_margin too), so no failed row passes for an answer. The reason is
+also printed on stderr, the later rows are still solved (warm from the last
+converged row), and the exit code is 1.
 
 Robot file (--robot FILE.json): a JSON object with any of the fields b, D, t,
 d, l1, L, r, E, nu, rho, kappa, m_platform, gravity, legacy_bcs, tolerance,
@@ -91,7 +104,7 @@ error. --platform-mass and --legacy-bcs override the file.";
 
 /// `pcr`: command line of the 6-RUS PCR statics solver.
 #[derive(Debug, Parser)]
-#[command(name = "pcr", version, about = ABOUT, long_about = LONG_ABOUT)]
+#[command(name = "pcr", version, about = ABOUT, long_about = long_about())]
 pub struct Cli {
     /// The problem to solve.
     #[command(subcommand)]

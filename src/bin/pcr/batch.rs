@@ -7,11 +7,11 @@ use std::io::Write;
 use std::path::Path;
 
 use nalgebra::Vector3;
-use pcr_fmu::{Solution, Wrench};
+use pcr_fmu::Wrench;
 
 use crate::args::parse_number;
 use crate::output::Outputs;
-use crate::problem::{failure_diagnostics, Failure, Solver};
+use crate::problem::{Failure, Solver};
 use crate::progress::Progress;
 
 /// Header of the pose columns of `ik --poses`.
@@ -105,7 +105,7 @@ fn check_header(names: &[&str], columns: &[&str; 6]) -> Option<bool> {
 /// One solved row: its outputs, its lines for stderr (warnings or the
 /// reason of the failure), and the automatic grid state it leaves.
 pub struct Solved {
-    /// The CSV outputs of the row (the last good values if it failed).
+    /// The CSV outputs of the row (empty but for the failure if it failed).
     pub outputs: Outputs,
     /// Lines for stderr, without the trailing newline.
     pub messages: Vec<String>,
@@ -116,21 +116,16 @@ pub struct Solved {
     pub grid: (u32, u32),
 }
 
-/// A solver walking through rows in order: its warm state and the last
-/// converged solution (whose values a failed row repeats).
+/// A solver walking through rows in order, with its warm state.
 #[derive(Clone)]
 pub struct Track {
     solver: Solver,
-    last_good: Option<Solution>,
 }
 
 impl Track {
-    /// A track that starts cold (no warm state, no last good solution).
+    /// A track that starts cold (no warm state).
     pub fn new(solver: Solver) -> Self {
-        Self {
-            solver,
-            last_good: None,
-        }
+        Self { solver }
     }
 
     /// Solve `row`, the `k`-th (0-based) of the file: warm from the last
@@ -148,9 +143,7 @@ impl Track {
                     ));
                 }
                 let o = Outputs::of(sol);
-                let steps = sol.quality.rod_steps;
-                self.last_good = Some(*sol);
-                (o, false, steps)
+                (o, false, sol.quality.rod_steps)
             }
             Err(e) => {
                 messages.push(format!(
@@ -158,9 +151,7 @@ impl Track {
                     k + 1,
                     row.line
                 ));
-                let (iterations, residual) = failure_diagnostics(&e);
-                let o = Outputs::failed(self.last_good.as_ref(), iterations, residual);
-                (o, true, 0)
+                (Outputs::failed(&e), true, 0)
             }
         };
         Solved {

@@ -304,12 +304,12 @@ fn agree(columns: &[Column], a: &Solved, b: &Solved) -> bool {
     let (x, y) = (a.outputs.values(), b.outputs.values());
     let stiffness = columns
         .iter()
-        .zip(&x)
+        .zip(x)
         .filter(|(c, _)| **c == Column::Stiffness)
         .fold(1f64, |m, (_, v)| m.max(v.abs()));
     columns
         .iter()
-        .zip(x.iter().zip(&y))
+        .zip(x.iter().zip(y))
         .all(|(c, (&p, &q))| match c {
             Column::Path => true,
             Column::Stiffness => close(p / stiffness, q / stiffness, SYNC_TOLERANCE),

@@ -129,9 +129,16 @@ fn single_solve(
 ) -> Result<ExitCode, Failure> {
     let name = solver.name();
     let robot = solver.robot().clone();
-    let sol = *solver
-        .solve(input, wrench, true)
-        .map_err(|e| Failure::solve(name, e))?;
+    let sol = match solver.solve(input, wrench, true) {
+        Ok(sol) => *sol,
+        Err(e) => {
+            let failure = Failure::solve(name, e);
+            if let Failure::Run(_) = failure {
+                output::print_json(&Outputs::failed(&e).json(), common.pretty)?;
+            }
+            return Err(failure);
+        }
+    };
     for w in output::warnings(&sol) {
         eprintln!("warning: {w}");
     }
@@ -139,6 +146,6 @@ fn single_solve(
     if common.centerlines {
         out = out.with_centerlines(&sol, &robot);
     }
-    output::print_json(&out, common.pretty)?;
+    output::print_json(&out.json(), common.pretty)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -64,19 +64,6 @@ impl fmt::Display for Failure {
     }
 }
 
-/// Iterations and residual max-norm of a failed solve (0 / NaN when the
-/// error does not carry them).
-pub fn failure_diagnostics(e: &SolveError) -> (u32, f64) {
-    match *e {
-        SolveError::NotConverged {
-            iterations,
-            residual,
-        } => (iterations, residual),
-        SolveError::Singular { iteration } => (iteration, f64::NAN),
-        _ => (0, f64::NAN),
-    }
-}
-
 /// Robot parameters from `--robot` (or the PACOMA defaults), with
 /// `--platform-mass` and `--legacy-bcs` applied, validated.
 pub fn robot(common: &Common) -> Result<Robot, Failure> {

@@ -1,7 +1,7 @@
 //! What the archives carry beside the binary: `documentation/index.html`
 //! (the model, conventions and every variable) and the licence.
 
-use pcr_fmu::fmi::table::{Var, VarType};
+use pcr_fmu::fmi::table::{Causality, Var, VarType};
 use pcr_fmu::fmi::Model;
 
 use crate::xml::{causality, description_of, escape, starts};
@@ -134,4 +134,110 @@ returns a warning.</li>
         token = escape(token),
         version = env!("CARGO_PKG_VERSION"),
     )
+}
+
+/// First line of the generated part of `docs/fmu.md`.
+pub const MARKDOWN_BEGIN: &str =
+    "<!-- generated from the variable table by pcr-package: do not edit -->";
+/// Last line of the generated part of `docs/fmu.md`.
+pub const MARKDOWN_END: &str = "<!-- end of the generated part -->";
+
+/// The variables of both FMUs, the parameters and the failure codes as
+/// Markdown tables, between [`MARKDOWN_BEGIN`] and [`MARKDOWN_END`].
+pub fn markdown_tables() -> String {
+    let mut names: Vec<&'static str> = Vec::new();
+    for m in [Model::Inverse, Model::Forward] {
+        for v in m.vars() {
+            if !names.contains(&v.name) {
+                names.push(v.name);
+            }
+        }
+    }
+    let vr_of = |name: &str| {
+        Model::Inverse
+            .var(name)
+            .or_else(|| Model::Forward.var(name))
+            .map(|v| v.vr)
+    };
+    names.sort_by_key(|n| vr_of(n));
+    let shape = |v: &Var| match v.dims {
+        [] => format!("`{}`", v.name),
+        [n] => format!("`{}[1..{n}]`", v.name),
+        [r, c] => format!("`{}[1..{r},1..{c}]`", v.name),
+        _ => unreachable!("at most two dimensions"),
+    };
+    let role = |m: Model, name: &str| {
+        m.var(name)
+            .map_or(String::new(), |v| causality(v.causality).to_string())
+    };
+    let unit = |v: &Var| match (v.unit, v.dims) {
+        (None, [6, 6]) => "N/m, N/rad, N.m/m, N.m/rad".to_string(),
+        (u, _) => u.unwrap_or("").to_string(),
+    };
+    let ty = |v: &Var| match v.ty {
+        VarType::Real => "Real",
+        VarType::Integer => "Integer",
+        VarType::Boolean => "Boolean",
+    };
+    let cell = |s: &str| s.replace('|', "\\|");
+    let mut s = format!("{MARKDOWN_BEGIN}\n\n");
+    s.push_str("| name | value reference | PcrInverse | PcrForward | type | unit | meaning |\n");
+    s.push_str("|---|---|---|---|---|---|---|\n");
+    let mut params = String::new();
+    for name in names {
+        let v = Model::Inverse
+            .var(name)
+            .or_else(|| Model::Forward.var(name))
+            .expect("a name of one of the models");
+        if v.causality == Causality::Parameter {
+            let start = starts(Model::Inverse, v).unwrap_or_default().join(", ");
+            params.push_str(&format!(
+                "| {} | {} | {start} | {} | {} | {} |\n",
+                shape(v),
+                v.vr,
+                ty(v),
+                unit(v),
+                cell(v.description)
+            ));
+            continue;
+        }
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} | {} |\n",
+            shape(v),
+            v.vr,
+            role(Model::Inverse, name),
+            role(Model::Forward, name),
+            ty(v),
+            unit(v),
+            cell(v.description)
+        ));
+    }
+    s.push_str("\nParameters (both FMUs; `fixed` unless the meaning says tunable):\n\n");
+    s.push_str("| name | value reference | default | type | unit | meaning |\n");
+    s.push_str("|---|---|---|---|---|---|\n");
+    s.push_str(&params);
+    s.push_str("\nThe codes of `failure`:\n\n| code | name | meaning |\n|---|---|---|\n");
+    for f in pcr_fmu::solver::FAILURES {
+        s.push_str(&format!(
+            "| {} | `{}` | {} |\n",
+            f.code,
+            f.name,
+            cell(f.description)
+        ));
+    }
+    s.push_str(&format!("\n{MARKDOWN_END}"));
+    s
+}
+
+/// `text` (the contents of `docs/fmu.md`) with its generated part replaced
+/// by [`markdown_tables`]; None if it has no generated part.
+pub fn with_markdown_tables(text: &str) -> Option<String> {
+    let begin = text.find(MARKDOWN_BEGIN)?;
+    let end = text[begin..].find(MARKDOWN_END)? + begin + MARKDOWN_END.len();
+    Some(format!(
+        "{}{}{}",
+        &text[..begin],
+        markdown_tables(),
+        &text[end..]
+    ))
 }

@@ -8,7 +8,9 @@
 //!
 //! The model descriptions are generated here, from the library's variable
 //! table, and checked against the committed `modelDescription/fmi{2,3}/`
-//! copies (`--write-model-descriptions` rewrites them). The library reads
+//! copies (`--write-model-descriptions` rewrites them, and the generated
+//! variable tables of `docs/fmu.md`); a difference writes no archive. The
+//! library reads
 //! its GUIDs and instantiation tokens from those copies at build time
 //! (`build.rs`), so it carries no XML generator.
 //!
@@ -114,12 +116,44 @@ fn main() -> ExitCode {
             }
         }
     }
+    let doc = root.join("docs/fmu.md");
+    match std::fs::read_to_string(&doc)
+        .ok()
+        .and_then(|t| docs::with_markdown_tables(&t).map(|new| (t, new)))
+    {
+        None => {
+            eprintln!(
+                "{} lacks the generated part ({} ... {})",
+                doc.display(),
+                docs::MARKDOWN_BEGIN,
+                docs::MARKDOWN_END
+            );
+            ok = false;
+        }
+        Some((old, new)) if old != new => {
+            if write {
+                if let Err(e) = std::fs::write(&doc, new) {
+                    eprintln!("cannot write {}: {e}", doc.display());
+                    return ExitCode::FAILURE;
+                }
+                println!("wrote {}", doc.display());
+            } else {
+                eprintln!(
+                    "{}: its variable tables differ from the table; run \
+                     `cargo run --bin pcr-package -- --write-model-descriptions`",
+                    doc.display()
+                );
+                ok = false;
+            }
+        }
+        Some(_) => {}
+    }
+    if !ok {
+        // No archive is written from descriptions the library does not know.
+        return ExitCode::FAILURE;
+    }
     if check_only || write {
-        return if ok {
-            ExitCode::SUCCESS
-        } else {
-            ExitCode::FAILURE
-        };
+        return ExitCode::SUCCESS;
     }
     let so = match std::fs::read(&lib) {
         Ok(b) => b,
@@ -146,9 +180,5 @@ fn main() -> ExitCode {
             }
         }
     }
-    if ok {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::FAILURE
-    }
+    ExitCode::SUCCESS
 }
