@@ -9,13 +9,15 @@
 //! - [`rod`]: one Cosserat rod and its Runge-Kutta integration with sensitivities;
 //! - [`rigid`]: the rigid 6-RUS baseline;
 //! - [`solver`]: the 42-unknown shooting solver, forward and inverse;
-//! - [`fmi`]: the variable table and the FMI 2.0 / FMI 3.0 C ABI.
+//! - [`fmi`]: the variable table and the FMI 2.0 / FMI 3.0 C ABI;
+//! - [`capi`]: the plain C API of `include/pcr.h`, beside the FMI layer.
 //!
 //! Units are SI (m, N, N·m, kg, Pa, rad); vectors are in the world frame
 //! (z up) unless a doc says otherwise.
 
 #![warn(missing_docs)]
 
+pub mod capi;
 pub mod fmi;
 pub mod model;
 pub mod rigid;

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PcrForward" guid="{0fbb8b57-a7d2-574d-9a31-f59745b20509}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PcrForward" guid="{8fef1ed6-fb01-5dd1-b089-5b5389712b27}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="PcrForward" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="PcrForward" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false"/>
   <UnitDefinitions>
@@ -252,7 +252,7 @@
     <ScalarVariable name="branch_changed" valueReference="64" description="true if the solve did not continue the branch of the previous solution (a cold restart or a jump of a joint angle by more than 0.5 rad)" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="failure" valueReference="65" description="why the last solve failed: a failure code, 0 if it converged (the items of the type Failure)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="failure" valueReference="65" description="why the last solve failed: a failure code, 0 if it converged" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
     <ScalarVariable name="b" valueReference="100" description="edge of the base triangle" causality="parameter" variability="fixed" initial="exact">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{f1fc392e-6005-5b15-a1e2-478c5fbae39c}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{8c763b82-0533-5e6e-baeb-b713b0f486f2}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="PcrInverse" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="PcrInverse" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false"/>
   <UnitDefinitions>
@@ -240,7 +240,7 @@
     <ScalarVariable name="branch_changed" valueReference="64" description="true if the solve did not continue the branch of the previous solution (a cold restart or a jump of a joint angle by more than 0.5 rad)" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="failure" valueReference="65" description="why the last solve failed: a failure code, 0 if it converged (the items of the type Failure)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="failure" valueReference="65" description="why the last solve failed: a failure code, 0 if it converged" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
     <ScalarVariable name="b" valueReference="100" description="edge of the base triangle" causality="parameter" variability="fixed" initial="exact">

@@ -324,7 +324,7 @@ pub const OUTPUTS: &[Output] = &[
     scalar(
         "failure",
         Kind::Integer,
-        "why the last solve failed: a failure code, 0 if it converged (the items of the type Failure)",
+        "why the last solve failed: a failure code, 0 if it converged",
         Source::Ending(|e| f64::from(e.map_or(FAILURES[0].code, SolveError::code))),
     ),
     real(

@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# Build and run the C examples of the PCR FMUs (issue 3), with gcc
+# Build and run the C programs of the FMUs and of the plain C API, with gcc
 # -Wall -Wextra -Werror against the FMI 2.0 headers that ship with fmpy:
 #   cosim_dlopen  dlopen of the unpacked FMUs' binaries/linux64/<id>.so,
 #                 full co-simulation life cycle of PcrInverse + PcrForward;
 #   link_direct   linked with -lpcr_fmu (target/release/libpcr_fmu.so);
 #   cosim3_dlopen dlopen of the FMI 3.0 FMUs' binaries (target/fmu/fmi3/),
 #                 against the FMI 3.0 headers of fmpy: arrays, helix round
-#                 trip, adjoint vs directional derivative, serialized state.
-# Both also run under valgrind memcheck when valgrind is installed.
+#                 trip, adjoint vs directional derivative, serialized state;
+#   capi          the plain C API (include/pcr.h): layout, round trip,
+#                 failures and bad input; shared and static library;
+#   ik_helix      the C API example (examples/c/), shared and static.
+# They also run under valgrind memcheck when valgrind is installed.
 # Builds the FMUs (scripts/build_fmus.sh) if they are missing or stale.
 # Usage: tests/c/run.sh        Last line: "C: N passed, M failed".
 set -euo pipefail
@@ -15,7 +18,7 @@ cd "$(dirname "$0")/../.."
 root="$(pwd)"
 
 fmus=(target/fmu/PcrInverse.fmu target/fmu/PcrForward.fmu target/fmu/fmi3/PcrInverse.fmu
-  target/fmu/fmi3/PcrForward.fmu target/release/libpcr_fmu.so)
+  target/fmu/fmi3/PcrForward.fmu target/release/libpcr_fmu.so target/release/libpcr_fmu.a)
 stale=0
 for f in "${fmus[@]}"; do
   if [ ! -f "$f" ] || [ -n "$(find src modelDescription Cargo.toml Cargo.lock -newer "$f" -print -quit)" ]; then
@@ -48,6 +51,16 @@ gcc "${cflags[@]}" tests/c/cosim_dlopen.c -o "$tmp/cosim_dlopen" -ldl -lm
 gcc "${cflags[@]}" tests/c/cosim3_dlopen.c -o "$tmp/cosim3_dlopen" -ldl -lm
 gcc "${cflags[@]}" tests/c/link_direct.c -o "$tmp/link_direct" \
   -L"$root/target/release" -lpcr_fmu -Wl,-rpath,"$root/target/release" -lm
+# The plain C API (include/pcr.h): its test and the example, linked with the
+# shared library and with the static one.
+capi_flags=(-std=c11 -O1 -g -Wall -Wextra -Werror -pedantic -I"$root/include")
+for prog in tests/c/capi.c examples/c/ik_helix.c; do
+  name="$(basename "$prog" .c)"
+  gcc "${capi_flags[@]}" "$prog" -o "$tmp/$name" -L"$root/target/release" -lpcr_fmu \
+    -Wl,-rpath,"$root/target/release" -lm
+  gcc "${capi_flags[@]}" "$prog" -o "$tmp/${name}_static" "$root/target/release/libpcr_fmu.a" \
+    -lm -lpthread -ldl
+done
 
 passed=0
 failed=0
@@ -70,12 +83,19 @@ run link_direct "$tmp/link_direct" "$inv_guid" "$fwd_guid"
 cosim3_args=("$tmp/fmi3/PcrInverse/binaries/x86_64-linux/PcrInverse.so" "$(token PcrInverse)"
   "$tmp/fmi3/PcrForward/binaries/x86_64-linux/PcrForward.so" "$(token PcrForward)")
 run cosim3_dlopen "$tmp/cosim3_dlopen" "${cosim3_args[@]}"
+run capi "$tmp/capi"
+run "capi (static)" "$tmp/capi_static"
+# The example's helix: 21 poses, each printed with its motor angles, stable.
+helix_rows() { "$@" 20 | grep -c ' stable$'; }
+run "ik_helix" test "$(helix_rows "$tmp/ik_helix")" = 21
+run "ik_helix (static)" test "$(helix_rows "$tmp/ik_helix_static")" = 21
 
 if command -v valgrind >/dev/null; then
   vg=(valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite)
   run "cosim_dlopen (valgrind)" "${vg[@]}" "$tmp/cosim_dlopen" "${dlopen_args[@]}"
   run "link_direct (valgrind)" "${vg[@]}" "$tmp/link_direct" "$inv_guid" "$fwd_guid"
   run "cosim3_dlopen (valgrind)" "${vg[@]}" "$tmp/cosim3_dlopen" "${cosim3_args[@]}"
+  run "capi (valgrind)" "${vg[@]}" "$tmp/capi"
   # Unloading must not leak either (the library keeps no process-wide cache).
   run "cosim_dlopen --dlclose (valgrind)" "${vg[@]}" "$tmp/cosim_dlopen" "${dlopen_args[@]}" --dlclose
 else

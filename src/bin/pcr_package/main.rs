@@ -21,6 +21,7 @@ mod archive;
 mod docs;
 mod fmi2;
 mod fmi3;
+mod header;
 mod xml;
 
 use std::path::{Path, PathBuf};
@@ -114,6 +115,26 @@ fn main() -> ExitCode {
                 );
                 ok = false;
             }
+        }
+    }
+    let h = root.join("include/pcr.h");
+    let text = header::header();
+    if std::fs::read_to_string(&h).ok().as_deref() != Some(text.as_str()) {
+        if write {
+            let written = std::fs::create_dir_all(root.join("include"))
+                .and_then(|_| std::fs::write(&h, &text));
+            if let Err(e) = written {
+                eprintln!("cannot write {}: {e}", h.display());
+                return ExitCode::FAILURE;
+            }
+            println!("wrote {}", h.display());
+        } else {
+            eprintln!(
+                "{} differs from the header generated from the table; run \
+                 `cargo run --bin pcr-package -- --write-model-descriptions`",
+                h.display()
+            );
+            ok = false;
         }
     }
     let doc = root.join("docs/fmu.md");
