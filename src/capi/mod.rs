@@ -3,7 +3,7 @@
 //! last error's message. It sits beside the FMI layer on the same core
 //! solvers and knows nothing of FMI.
 //!
-//! Every exported function is the same thin shell ([`shell`]):
+//! Every exported function is the same thin shell (`shell`):
 //! `catch_unwind`, the null checks, one call into the core, then the
 //! status. A failed call leaves a message for [`pcr_last_error`] (per
 //! thread) and never changes a solver's last good solution, which the next
