@@ -580,3 +580,25 @@ fn a_batch_warns_about_an_unstable_row_and_goes_on() {
     assert_eq!(table.len(), 5);
     assert_eq!(column(&h, &table, "stable"), vec![1.0, 1.0, 0.0, 1.0, 1.0]);
 }
+
+#[test]
+fn params_prints_the_defaults_and_a_completed_robot_file() {
+    let out = pcr(&["params", "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let got: RobotParams = serde_json::from_str(&stdout(&out)).unwrap();
+    assert_eq!(got, RobotParams::default());
+    let json: Value = serde_json::from_str(&stdout(&out)).unwrap();
+    let keys = "b D t d l1 L r E nu rho kappa m_platform";
+    for key in keys.split(' ') {
+        assert!(json[key].is_number(), "{key} missing in {json}");
+    }
+    let file = temp_file("params_longer_rods.json", r#"{"L": 0.6}"#);
+    let out = pcr(&["params", "--robot", file.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let got: RobotParams = serde_json::from_str(&stdout(&out)).unwrap();
+    assert_eq!(got.rod_length, 0.6);
+    assert_eq!(got.base_edge, RobotParams::default().base_edge);
+    let file = temp_file("params_negative_length.json", r#"{"L": -1}"#);
+    let out = pcr(&["params", "--robot", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2), "{}", stdout(&out));
+}

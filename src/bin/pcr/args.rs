@@ -113,6 +113,8 @@ pub enum Command {
     /// URDF of the rigid 6-RUS on stdout (PyBullet, ROS/RViz).
     #[command(after_long_help = URDF_HELP)]
     Urdf(UrdfArgs),
+    /// Robot parameters as JSON: the PACOMA defaults, or a --robot file completed.
+    Params(crate::params::ParamsArgs),
 }
 
 const RIGID_FK_HELP: &str = "\

@@ -6,13 +6,15 @@
 //! `--jobs N` threads (default: all cores) with the serial run's results
 //! (`jobs.rs`). Units SI (m, rad, N, N·m, kg), world frame; see
 //! `pcr --help`. `pcr rigid-fk` is the rigid 6-RUS's forward kinematics and
-//! `pcr urdf` prints its URDF (`rigid.rs`). Exit codes: 0 success, 1 a solve
-//! failed, 2 bad arguments or input.
+//! `pcr urdf` prints its URDF (`rigid.rs`); `pcr params` prints the robot
+//! parameters as JSON (`params.rs`). Exit codes: 0 success, 1 a solve failed,
+//! 2 bad arguments or input.
 
 mod args;
 mod batch;
 mod jobs;
 mod output;
+mod params;
 mod problem;
 mod progress;
 mod rigid;
@@ -69,6 +71,7 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Fk(a) => (a.q, a.qs.as_deref(), &a.common, &batch::Q_COLUMNS),
         Command::RigidFk(a) => return rigid::fk(a),
         Command::Urdf(a) => return rigid::urdf(a),
+        Command::Params(a) => return params::print(a),
     };
     if common.cold && batch_file.is_none() {
         return Err(Failure::Usage(
