@@ -23,7 +23,6 @@ import tempfile
 from pathlib import Path
 
 os.environ.setdefault("PCR_NO_PROGRESS", "1")
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy as np  # noqa: E402
 

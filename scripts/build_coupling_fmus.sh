@@ -10,10 +10,13 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 PY="${PY:-$("$root/scripts/venv.sh")}"
 src="$root/scripts/coupling"
+pkg="$root/python/pcr_studies"
 out="$root/target/fmu"
 mkdir -p "$out"
 for model in ServoMotors PidControllers HelixReference; do
-  PYTHONPATH="$src" "$PY" -m pythonfmu build -f "$src/fmus/$model.py" -d "$out" "$src/drive_math.py" >/dev/null
+  # the FMU scripts import drive_math as a top-level module, as it is in the FMU's resources
+  PYTHONPATH="$pkg/coupling" "$PY" -m pythonfmu build -f "$src/fmus/$model.py" -d "$out" \
+    "$pkg/coupling/drive_math.py" "$pkg/reference_paths.json" >/dev/null
   "$PY" "$src/postprocess_fmu.py" "$out/$model.fmu"
   "$PY" - "$out/$model.fmu" <<'PYEOF'
 import sys

@@ -16,4 +16,4 @@ mkdir -p "$root/target/coupling"
 include="$("$PY" -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')"
 gcc -std=c11 -O2 -Wall -Wextra -I "$include" "$root/scripts/coupling/c/coupled_loop.c" -ldl -lm \
     -o "$root/target/coupling/coupled_loop"
-"$PY" "$root/scripts/coupling/run.py" --c-program "$root/target/coupling/coupled_loop" "$@"
+"$PY" -m pcr_studies.coupling.run --c-program "$root/target/coupling/coupled_loop" "$@"

@@ -18,5 +18,4 @@ if [ ! -f "$root/target/fmu/PcrForward.fmu" ] || [ ! -f "$root/target/fmu/PcrInv
   bash "$root/scripts/build_fmus.sh" >&2
 fi
 PY="$("$root/scripts/venv.sh")"
-cd "$root/scripts"
 exec "$PY" -m pcr_studies.design "$@"

@@ -42,9 +42,9 @@ from pathlib import Path
 import numpy as np
 
 from . import cluster, design_space, rotation, stiffness, trajectories, workspace
-from .fmu import FAILURES, InitFailed, PcrFmu, SolveFailed, names
+from .fmu import InitFailed, PcrFmu, SolveFailed, names
 from .design_table import STATUSES, ResultTable, blank_row
-from .geometry import PACOMA, within_limits
+from .geometry import default_params, within_limits
 from .output import SHOW_PROGRESS
 from .paths import ROOT
 
@@ -85,7 +85,7 @@ def _empty_row(design: dict, fast: bool) -> dict:
     row = blank_row()
     row.update({"design": design["design"], "key": design_space.design_key(design, fast),
                 "mode": "fast" if fast else "full", "status": "ok"})
-    full = {**PACOMA, **design_space.robot_params(design)}
+    full = {**default_params(), **design_space.robot_params(design)}
     row.update({k: float(full[k]) for k in design_space.VARIED})
     return row
 
@@ -147,7 +147,7 @@ def _evaluate(design: dict, fast: bool, row: dict) -> None:
 
     def stiff():
         k, source = home_stiffness(params, q_home)
-        ev = scaled_eigenvalues(k, {**PACOMA, **params}["t"])
+        ev = scaled_eigenvalues(k, {**default_params(), **params}["t"])
         row.update({f"k_eig{i + 1}_N_per_m": float(e) for i, e in enumerate(ev)})
         row.update(k_z_N_per_m=float(k[2, 2]), stability_from=source)
 
@@ -185,7 +185,7 @@ def _evaluate(design: dict, fast: bool, row: dict) -> None:
             # (no equilibrium on the way); it is not an FMU failure
             done = max(0, exc.samples_solved - lead_in)
             row["helix_followed"] = done / samples
-            why = FAILURES.get(getattr(exc, "failure", None), "no equilibrium")
+            why = exc.why or "no equilibrium"
             why = f"{getattr(exc, 'fmu', 'the FMU')}: {why}"
             notes.append(f"helix: no equilibrium after {done} of {samples} samples "
                          f"({exc.samples_solved} of {samples + lead_in} with the lead-in from home; {why})")

@@ -22,7 +22,7 @@ import numpy as np  # noqa: E402
 from scipy.stats import spearmanr  # noqa: E402
 
 from .design_space import VARIED  # noqa: E402
-from .geometry import PACOMA  # noqa: E402
+from .geometry import default_params  # noqa: E402
 
 #: Pareto objectives, all maximised: (column, label).
 OBJECTIVES = (("workspace_volume_m3", "workspace volume [dm³]"),
@@ -94,7 +94,7 @@ def _sensitivity(frame: dict, path: Path) -> Path:
     fig, axes = plt.subplots(len(METRICS), len(VARIED), figsize=(2.2 * len(VARIED), 1.9 * len(METRICS)),
                              sharex="col", sharey="row", squeeze=False)
     for j, par in enumerate(VARIED):
-        x = frame[par] / PACOMA[par]
+        x = frame[par] / default_params()[par]
         for i, (col, label, factor) in enumerate(METRICS):
             ax = axes[i, j]
             y = frame[col] * factor

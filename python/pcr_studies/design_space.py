@@ -1,6 +1,6 @@
 """The design set of the design-space study: which robots to evaluate.
 
-A design varies six model.md parameters of PACOMA (geometry.PACOMA): rod
+A design varies six model.md parameters of PACOMA (`pcr params --json`): rod
 radius r, precurvature kappa, rod length L, platform edge t, base edge b and
 crank length l1; the rest stays PACOMA's. The set is a Latin hypercube
 (scipy.stats.qmc, fixed seed) over +-30 % of PACOMA in each of the six,
@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import qmc
 
-from .geometry import HOME_POSITION, PACOMA, Layout
+from .geometry import HOME_POSITION, Layout, default_params
 
 #: The six varied parameters (model.md symbols), in the hypercube's order.
 VARIED = ("r", "kappa", "L", "t", "b", "l1")
@@ -38,7 +38,7 @@ MIN_RADIUS = 1e-5
 
 def check_bounds(params: dict) -> str | None:
     """None if the crate's validation (params.rs) accepts the geometry, else why not."""
-    p = {**PACOMA, **params}
+    p = {**default_params(), **params}
     for name in ("b", "t", "l1", "L", "r"):
         if not (math.isfinite(p[name]) and p[name] > 0.0):
             return f"{name} = {p[name]} is not positive"
@@ -67,8 +67,8 @@ def latin_hypercube(n: int, seed: int = SEED) -> list[dict]:
     Points outside the validated bounds are dropped and the hypercube is
     drawn again with more points until n remain (with +-30 % none is dropped).
     """
-    lo = np.array([PACOMA[k] * (1.0 - SPREAD) for k in VARIED])
-    hi = np.array([PACOMA[k] * (1.0 + SPREAD) for k in VARIED])
+    lo = np.array([default_params()[k] * (1.0 - SPREAD) for k in VARIED])
+    hi = np.array([default_params()[k] * (1.0 + SPREAD) for k in VARIED])
     m = n
     while True:
         unit = qmc.LatinHypercube(d=len(VARIED), rng=np.random.default_rng(seed)).random(m)
@@ -82,7 +82,7 @@ def latin_hypercube(n: int, seed: int = SEED) -> list[dict]:
 
 def pacoma() -> dict:
     """PACOMA itself as a design (the reference point of the figures)."""
-    return {"design": "pacoma", **{k: float(PACOMA[k]) for k in VARIED}}
+    return {"design": "pacoma", **{k: float(default_params()[k]) for k in VARIED}}
 
 
 def read_csv(path: Path) -> list[dict]:
@@ -103,7 +103,7 @@ def robot_params(design: dict) -> dict:
 
 def scale_of(params: dict) -> float:
     """Length scale of a robot relative to PACOMA: (l1 + chord of the rod) / PACOMA's."""
-    mine, ref = Layout({**PACOMA, **params}), Layout(dict(PACOMA))
+    mine, ref = Layout({**default_params(), **params}), Layout(default_params())
     return float((mine.l1 + mine.chord_length()) / (ref.l1 + ref.chord_length()))
 
 

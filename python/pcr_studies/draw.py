@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import cli, rod
+from . import cli
 from .geometry import Layout, rpy_to_matrix, straight_legs
 
 
@@ -12,18 +12,14 @@ def robot_lines(layout: Layout, sol: dict, position, rpy, kind: str, inputs, for
                 moment=(0, 0, 0), params: dict | None = None):
     """Everything needed to draw one FMU solution `sol` (with q, q_u, f_leg).
 
-    Rods: the CLI's centre lines (`pcr ... --centerlines`) when the CLI is
-    built and its (cold) solve lands on the FMU's branch; else the rods
-    rebuilt from the FMU's outputs (rod.centerlines); else straight
-    crank-tip-to-joint lines. Returns a dict with motors, tips, joints
-    (world, m), rods (6, N, 3) and 'rods_from'.
+    Rods: the centre lines the crate's integrator computes (`pcr ...
+    --centerlines`) when the CLI is built and its (cold) solve lands on the
+    FMU's branch; else straight crank-tip-to-joint lines. Returns a dict with
+    motors, tips, joints (world, m), rods (6, N, 3) and 'rods_from'.
     """
     rot = rpy_to_matrix(rpy)
     q = np.asarray(sol["q"])
     rods, source = cli.centerlines(kind, inputs, force, moment, params, expect=sol), "cli"
-    if rods is None:
-        rods, source = rod.centerlines(layout, q, sol["q_u"], sol["f_leg"], position, rpy,
-                                       params=params, steps=32), "rebuilt"
     if rods is None:
         rods, source = straight_legs(layout, q, position, rot, n=2), "straight"
     return {

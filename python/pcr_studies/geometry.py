@@ -20,21 +20,25 @@ Q_MAX = np.deg2rad(90.0)
 #: Home pose of the robot: p = (0, 0, 0.5) m, no rotation.
 HOME_POSITION = np.array([0.0, 0.0, 0.5])
 
-#: PACOMA defaults of model.md, keyed by the model.md symbols (= FMU parameter names).
-PACOMA = {
-    "b": 0.21841,
-    "D": 0.0675,
-    "t": 0.29711,
-    "d": 0.05374,
-    "l1": 0.23164,
-    "L": 0.53,
-    "r": 0.002,
-    "E": 110.3e9,
-    "nu": 0.31,
-    "rho": 4428.8,
-    "kappa": 1.0 / 0.3,
-    "m_platform": 0.0,
-}
+_DEFAULTS: dict | None = None
+
+
+def default_params() -> dict:
+    """The default robot parameters (PACOMA), keyed by the FMU parameter names, as the
+    crate defines them: `pcr params --json`, read once per process (a fresh copy per call)."""
+    global _DEFAULTS
+    if _DEFAULTS is None:
+        from .cli import run_cli
+
+        _DEFAULTS = run_cli(["params", "--json"])
+    return dict(_DEFAULTS)
+
+
+def use_defaults(params: dict) -> None:
+    """Take `params` as the defaults of this process (pcr_studies.cluster gives Dask workers,
+    which have no `pcr`, the defaults the client read)."""
+    global _DEFAULTS
+    _DEFAULTS = dict(params)
 
 
 def rx(a: float) -> np.ndarray:
@@ -70,10 +74,10 @@ class Layout:
     joints[i]    spherical joint C_i in the platform frame, m
     """
 
-    params: dict = field(default_factory=lambda: dict(PACOMA))
+    params: dict = field(default_factory=default_params)
 
     def __post_init__(self):
-        p = {**PACOMA, **self.params}
+        p = {**default_params(), **self.params}
         self.params = p
         r120 = rz(2.0 * np.pi / 3.0)
         s3 = np.sqrt(3.0)

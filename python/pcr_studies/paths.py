@@ -6,10 +6,10 @@ import os
 import shutil
 from pathlib import Path
 
-#: Repository root (scripts/pcr_studies/ is two levels below it).
+#: Repository root of a checkout (python/pcr_studies/ is two levels below it).
 ROOT = Path(__file__).resolve().parents[2]
 
-#: FMU file names of fmu-interface.md, by kind.
+#: FMU file names (docs/fmu.md), by kind.
 FMU_NAMES = {"forward": "PcrForward.fmu", "inverse": "PcrInverse.fmu"}
 
 

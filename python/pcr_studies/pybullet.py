@@ -41,11 +41,14 @@ import pybullet as pb
 import yourdfpy
 
 from .geometry import HOME_POSITION, Layout, lead_in, rigid_ik, rpy_to_matrix, rx, ry
+from . import reference
 from .output import StudyOutput
 from .paths import cli_path
 
-RADII = (0.15, 0.2)
-HEIGHT = 0.5
+#: The poster's circles (reference_paths.json): radius and height, m.
+CIRCLES = ("rigid_circle_150mm", "rigid_circle_200mm")
+RADII = tuple(reference.spec(c)["radius"] for c in CIRCLES)
+HEIGHT = reference.spec(CIRCLES[0])["z_start"]
 LEGS = 6
 #: PyBullet time step (s), solver iterations per step, motor gains and effort (N m).
 TIME_STEP = 1.0 / 1000.0
@@ -65,9 +68,10 @@ GRAVITY = (0.0, 0.0, -9.81)
 
 
 def circle(radius: float, n: int) -> np.ndarray:
-    """n positions (n, 3) m on the circle of `radius` about the z axis at HEIGHT."""
-    th = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
-    return np.stack([radius * np.cos(th), radius * np.sin(th), np.full(n, HEIGHT)], axis=1)
+    """n positions (n, 3) m on the poster's circle of `radius` (reference_paths.json), one turn."""
+    name = CIRCLES[RADII.index(radius)]
+    s = np.arange(n) / n
+    return reference.at(name, s)
 
 
 def rotation_angle(r: np.ndarray) -> float:

@@ -25,10 +25,13 @@ import numpy as np
 
 from .fmu import input_table, simulate_table, stack
 from .geometry import Layout, lead_in, rigid_ik, rigid_statics, rpy_to_matrix
+from . import reference
 from .output import StudyOutput
 
-RADII = (0.15, 0.2)
-HEIGHT = 0.5
+#: The poster's circles (reference_paths.json): radius and height, m.
+CIRCLES = ("rigid_circle_150mm", "rigid_circle_200mm")
+RADII = tuple(reference.spec(c)["radius"] for c in CIRCLES)
+HEIGHT = reference.spec(CIRCLES[0])["z_start"]
 #: The rigid limit: straight, very stiff, nearly massless rods.
 RIGID_LIMIT = {"E": 1e15, "kappa": 0.0, "rho": 1e-6, "m_platform": 0.5}
 LIMIT_FORCE = np.array([1.0, 2.0, -5.0])
@@ -36,8 +39,10 @@ LIMIT_MOMENT = np.array([0.1, 0.0, 0.2])
 
 
 def circle(radius: float, n: int) -> np.ndarray:
-    th = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
-    return np.stack([radius * np.cos(th), radius * np.sin(th), np.full(n, HEIGHT)], axis=1)
+    """n positions (n, 3) m on the poster's circle of `radius` (reference_paths.json), one turn."""
+    name = CIRCLES[RADII.index(radius)]
+    s = np.arange(n) / n
+    return reference.at(name, s)
 
 
 def rotation_angle(rpy) -> float:

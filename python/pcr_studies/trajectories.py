@@ -1,7 +1,8 @@
 """Study 1: trajectory following (ARK 2024 slides, "Trajectory following" / "under constant load").
 
-Circle R = 0.25 m at z = 0.4 m and helix R = 0.25 m with z rising from 0.4
-to 0.55 m over one turn, 500 samples each, zero orientation.
+The paper's circle (R = 0.25 m at z = 0.4 m) and helix (R = 0.25 m, z rising
+from 0.4 to 0.55 m over one turn), 500 samples each, zero orientation, as
+reference_paths.json defines them.
 
 1. PcrInverse without load gives the motor angles along the path;
 2. PcrForward with those angles and a 0.5 kg platform (4.9 N, the paper's
@@ -22,29 +23,23 @@ import time
 import matplotlib.pyplot as plt
 import numpy as np
 
-from . import draw
+from . import draw, reference
 from .fmu import input_table, simulate_table, stack
 from .geometry import HOME_POSITION, Layout
 from .output import StudyOutput
 
-RADIUS = 0.25
 PLATFORM_MASS = 0.5  # kg: 4.905 N, the paper's "5 N load"
 PAPER_ROUND_TRIP = 1e-7  # m, the order of the paper's FK(IK) error
 
 
 def path_points(kind: str, n: int, scale: float = 1.0) -> np.ndarray:
-    """Reference positions (n, 3) in m: 'circle' (z = 0.4) or 'helix' (z 0.4 -> 0.55), one turn.
+    """Reference positions (n, 3) in m of the path 'circle' or 'helix' (reference_paths.json), one turn.
 
     `scale` stretches the path about the world origin (a design study's robot of another size).
     """
-    theta = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
-    if kind == "circle":
-        z = np.full(n, 0.4)
-    elif kind == "helix":
-        z = 0.4 + 0.15 * np.linspace(0.0, 1.0, n)
-    else:
+    if kind not in ("circle", "helix"):
         raise ValueError(f"unknown path {kind!r}")
-    return scale * np.stack([RADIUS * np.cos(theta), RADIUS * np.sin(theta), z], axis=1)
+    return reference.study(kind, n, scale)
 
 
 def follow(kind: str, samples: int, lead_in: int, params: dict | None = None, scale: float = 1.0,
@@ -148,7 +143,7 @@ def run_path(kind: str, out: StudyOutput, samples: int, lead_in: int, n_robots: 
     ax.plot(*ref.T, color="C0", lw=2, label="reference (IK, no load)")
     ax.plot(*p_load.T, color="C3", lw=1.5, ls="--", label=f"FK with {PLATFORM_MASS} kg platform")
     draw.equal_axes(ax, np.vstack(pts))
-    ax.set_title(f"{kind}: R = {RADIUS} m, {samples} samples")
+    ax.set_title(f"{kind}: R = {reference.spec(kind)['radius']} m, {samples} samples")
     ax.legend(loc="upper left", fontsize=8)
     out.figure(f"{kind}_path3d", fig)
 

@@ -133,11 +133,14 @@ class _Lean:
     """The few variables a workspace point needs, read in three fmpy calls."""
 
     def __init__(self, fmu: PcrFmu):
-        vr = fmu.vr
-        self.p = [vr[f"p[{i}]"] for i in (1, 2, 3)]
-        self.reals = [vr[f"q[{i}]"] for i in range(1, 7)] + [vr["residual_norm"], vr["stability_margin"]]
-        self.bools = [vr["converged"], vr["stable"]]
-        self.ints = [vr["failure"]]
+        if fmu.fmi3:
+            raise ValueError("the workspace study runs the FMI 2.0 PcrInverse")
+        refs = {n: list(fmu.info.signal(n).refs) for n in ("p", "q", "residual_norm", "stability_margin",
+                                                            "converged", "stable", "failure")}
+        self.p = refs["p"]
+        self.reals = refs["q"] + refs["residual_norm"] + refs["stability_margin"]
+        self.bools = refs["converged"] + refs["stable"]
+        self.ints = refs["failure"]
 
 
 _LEAN: _Lean | None = None
@@ -147,7 +150,7 @@ def solve_point(xyz) -> tuple:
     """IK of one point in this worker's FMU, from the FMU's current state:
     (class, residual, q[6], seconds, stable, stability margin)."""
     t0 = time.perf_counter()
-    slave = _FMU.slave
+    slave = _FMU.raw
     try:
         slave.setReal(_LEAN.p, [float(v) for v in xyz])
         _FMU.step()

@@ -1,4 +1,4 @@
-"""The PCR FMUs in a closed loop with pythonfmu motor and PID FMUs (issue 5),
+"""The PCR FMUs in a closed loop with pythonfmu motor and PID FMUs,
 in the fast mode (4 ms steps, helix in 3 s): Python master, SSP file run by
 fmpy.ssp.simulate_ssp, and the C program.
 
@@ -14,14 +14,13 @@ import sys
 import numpy as np
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(ROOT, "scripts", "coupling"))
+from pcr_studies.coupling.cosim import run_loop
+from pcr_studies.coupling.drive_math import predicted_error
+from pcr_studies.coupling.run import PAYLOAD, c_columns, fast_config, path_error, run_c, ssp_positions
+from pcr_studies.coupling.ssp import NS, PARAMETER_SET, run_ssp, write_ssp
+from pcr_studies.coupling.ssp_master import simulate_ssp_gauss_seidel
 
-from cosim import run_loop  # noqa: E402
-from drive_math import predicted_error  # noqa: E402
-from run import PAYLOAD, c_columns, fast_config, path_error, run_c, ssp_positions  # noqa: E402
-from ssp import NS, PARAMETER_SET, run_ssp, write_ssp  # noqa: E402
-from ssp_master import simulate_ssp_gauss_seidel  # noqa: E402
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 FMU_DIR = os.path.join(ROOT, "target", "fmu")
 COUPLING_FMUS = ("ServoMotors", "PidControllers", "HelixReference")

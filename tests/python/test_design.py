@@ -11,7 +11,6 @@ from __future__ import annotations
 import os
 import shutil
 import signal
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -21,11 +20,10 @@ import pytest
 
 os.environ.setdefault("PCR_NO_PROGRESS", "1")
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "scripts"))
 
-from pcr_studies import design, design_space  # noqa: E402
-from pcr_studies.design_table import COLUMNS, RUN_COLUMNS  # noqa: E402
-from pcr_studies.geometry import PACOMA  # noqa: E402
+from pcr_studies import design, design_space
+from pcr_studies.design_table import COLUMNS, RUN_COLUMNS
+from pcr_studies.geometry import default_params
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 DESIGNS = [design_space.pacoma(), *design_space.latin_hypercube(3)]
@@ -160,7 +158,7 @@ def test_pacoma_design_matches_the_single_robot_studies(reference, tmp_path):
     st = stiffness.run(tmp_path / "stiffness", fast=True)
     assert row["buckling_load_N"] == pytest.approx(st["corrected_bcs"]["buckling_load_from_stable_output_N"],
                                                    rel=1e-9)
-    eig = design.scaled_eigenvalues(np.array(st["K_home_directional"]), PACOMA["t"])
+    eig = design.scaled_eigenvalues(np.array(st["K_home_directional"]), default_params()["t"])
     np.testing.assert_allclose([row[f"k_eig{i}_N_per_m"] for i in range(1, 7)], eig, rtol=1e-6)
     ro = rotation.run(tmp_path / "rotation", fast=True)
     lo = ro["yaw_min_deg"] if ro["stable_yaw_min_deg"] is None else ro["stable_yaw_min_deg"]

@@ -1,4 +1,4 @@
-"""PcrForward.fmu and PcrInverse.fmu through fmpy 0.3.32 (issue 3).
+"""PcrForward.fmu and PcrInverse.fmu through fmpy 0.3.32.
 
 Validation and model description against the interface spec, the paper's
 helix through simulate_fmu (inverse, then forward fed with its motor angles),
@@ -6,10 +6,10 @@ agreement with the Rust library (the `pcr` CLI), FMU state round trips,
 directional derivatives against finite differences, failure and recovery.
 
 fmpy conventions used here:
-- FMU2Slave raises FMICallException (fmpy.fmi1) for a status above
+- fmpy's FMU2Slave (here in pcr_studies.fmi.Fmu, as `.raw`) raises FMICallException (fmpy.fmi1) for a status above
   fmi2Warning: e.status == fmi2Discard (2) or fmi2Error (3); warnings pass
   silently, so the tests that need a warning status call the raw C function
-  (`slave.fmu.dll.fmi2...`, whose ctypes signature fmpy has set).
+  (`slave.raw.dll.fmi2...`, whose ctypes signature fmpy has set).
 - simulate_fmu applies the inputs of time t, calls doStep(t, h) and records
   at t + h: a recorded row holds the outputs of the inputs applied one step
   earlier, and recording the inputs too gives the consistent pairs.
@@ -31,9 +31,6 @@ import pytest
 from fmpy import dump, extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
     fmi2Discard,
     fmi2Error,
     fmi2LastSuccessfulTime,
@@ -42,6 +39,9 @@ from fmpy.fmi2 import (
     fmi2Warning,
 )
 from fmpy.validation import validate_fmu
+
+from pcr_studies import reference
+from pcr_studies.fmi import Fmu, ModelDescription
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MODELS = ("PcrForward", "PcrInverse")
@@ -96,14 +96,13 @@ def spec_variables(model):
 
 
 def helix_table(n=400, duration=2.0, load=LOAD):
-    """The paper's helix (R = 0.25 m, z 0.40 -> 0.55 m, one turn, zero
-    orientation) as fmpy's structured input array, n steps over `duration` s,
-    with a constant load."""
-    t = np.linspace(0.0, duration, n + 1)
-    s = t / duration
+    """The paper's helix (reference_paths.json: R = 0.25 m, z 0.40 -> 0.55 m, one
+    turn, zero orientation) as fmpy's structured input array, n steps over
+    `duration` s (n + 1 rows, the last closing the turn), with a constant load."""
     u = np.zeros(n + 1, dtype=[("time", np.float64)] + [(name, np.float64) for name in POSE + WRENCH])
-    u["time"] = t
-    u["p[1]"], u["p[2]"], u["p[3]"] = 0.25 * np.cos(2 * np.pi * s), 0.25 * np.sin(2 * np.pi * s), 0.40 + 0.15 * s
+    u["time"] = np.linspace(0.0, duration, n + 1)
+    xyz = reference.closed("helix", n)
+    u["p[1]"], u["p[2]"], u["p[3]"] = xyz.T
     for name, value in zip(WRENCH, load):
         u[name] = value
     return u
@@ -136,69 +135,36 @@ def pcr_cli():
     return run
 
 
-class Slave:
-    """An FMU2Slave with name-based access and a captured log."""
+H = 0.01  # communication step of the tests, s
 
-    def __init__(self, unpacked, model, logging_on=False, params=None, inputs=None, init=True):
-        md, unzipdir = unpacked[model]
-        self.vr = {v.name: v.valueReference for v in md.modelVariables}
-        self.types = {v.name: v.type for v in md.modelVariables}
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=model, instanceName=model)
-        self.log = []
-        self.callbacks = fmi2CallbackFunctions()
-        self.callbacks.logger = fmi2CallbackLoggerTYPE(self._logger)
-        self.fmu.instantiate(callbacks=self.callbacks, loggingOn=logging_on)
-        self.time = 0.0
-        if init:
-            self.fmu.setupExperiment(startTime=0.0)
-            self.set(params or {})
-            self.fmu.enterInitializationMode()
-            self.set(inputs or {})
-            self.fmu.exitInitializationMode()
 
-    def _logger(self, env, name, status, category, message):
-        # The FMU doubles every '%' for printf-style loggers.
-        self.log.append((status, category.decode(), message.decode().replace("%%", "%")))
+def vr(s, name):
+    """The value reference of an FMI 2.0 scalar."""
+    return s.info.signal(name).refs[0]
 
-    def logged(self, status, text):
-        return any(s == status and text in m for s, _, m in self.log)
 
-    def set(self, values):
-        for name, x in values.items():
-            kind = self.types[name]
-            if kind == "Real":
-                self.fmu.setReal([self.vr[name]], [x])
-            elif kind == "Integer":
-                self.fmu.setInteger([self.vr[name]], [x])
-            else:
-                self.fmu.setBoolean([self.vr[name]], [x])
+def make_slave(unpacked, model, logging_on=False, params=None, inputs=None, init=True):
+    """A Co-Simulation instance (pcr_studies.fmi.Fmu) of the unzipped model: parameters
+    set when instantiated, inputs in initialization mode; its log in `.log`."""
+    md, unzipdir = unpacked[model]
+    return Fmu(unzipdir, model, start_values=params, inputs=inputs, logging=logging_on, init=init,
+               description=ModelDescription(md))
 
-    def real(self, names):
-        return np.array(self.fmu.getReal([self.vr[n] for n in names]))
 
-    def boolean(self, name):
-        return self.fmu.getBoolean([self.vr[name]])[0]
+def raw_get_real(s, names):
+    """fmi2GetReal's status and values (fmpy would hide a warning)."""
+    vrs = (c_uint * len(names))(*[vr(s, n) for n in names])
+    out = (c_double * len(names))()
+    status = s.raw.dll.fmi2GetReal(s.raw.component, vrs, len(names), out)
+    return status, np.array(out[:])
 
-    def step(self, h=0.01):
-        self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
-        self.time += h
 
-    def raw_get_real(self, names):
-        """fmi2GetReal's status and values (fmpy would hide a warning)."""
-        vrs = (c_uint * len(names))(*[self.vr[n] for n in names])
-        out = (c_double * len(names))()
-        status = self.fmu.dll.fmi2GetReal(self.fmu.component, vrs, len(names), out)
-        return status, np.array(out[:])
-
-    def raw_step(self, h=0.01):
-        status = self.fmu.dll.fmi2DoStep(self.fmu.component, self.time, h, 1)
-        if status <= fmi2Warning:
-            self.time += h
-        return status
-
-    def free(self):
-        self.fmu.terminate()
-        self.fmu.freeInstance()
+def raw_step(s, h=H):
+    """fmi2DoStep's status (fmpy would hide a warning)."""
+    status = s.raw.dll.fmi2DoStep(s.raw.component, s.time, h, 1)
+    if status <= fmi2Warning:
+        s.time += h
+    return status
 
 
 @pytest.fixture
@@ -207,16 +173,13 @@ def slaves(unpacked):
     made = []
 
     def make(model, **kw):
-        s = Slave(unpacked, model, **kw)
+        s = make_slave(unpacked, model, **kw)
         made.append(s)
         return s
 
     yield make
     for s in made:
-        try:
-            s.free()
-        except FMICallException:
-            s.fmu.freeInstance()
+        s.close()
 
 
 # --------------------------------------------------------------------------
@@ -373,16 +336,16 @@ def test_single_solve_equals_the_cli_json_to_1e_12(slaves, pcr_cli, pose, m_plat
                             f"--moment={arg(LOAD[3:])}", "--platform-mass", repr(m_platform)))
     inv = slaves("PcrInverse", params={"m_platform": m_platform},
                  inputs=dict(zip(POSE + WRENCH, pose + LOAD)))
-    assert np.abs(inv.real(Q) - ik["q"]).max() <= 1e-12
-    assert np.abs(inv.real(TAU) - ik["tau"]).max() <= 1e-12
-    assert np.abs(inv.real(F_LEG) - np.ravel(ik["f_leg"])).max() <= 1e-12
-    assert np.abs(inv.real(Q_U) - np.ravel(ik["q_u"])).max() <= 1e-12
+    assert np.abs(inv.get_many(Q) - ik["q"]).max() <= 1e-12
+    assert np.abs(inv.get_many(TAU) - ik["tau"]).max() <= 1e-12
+    assert np.abs(inv.get_many(F_LEG) - np.ravel(ik["f_leg"])).max() <= 1e-12
+    assert np.abs(inv.get_many(Q_U) - np.ravel(ik["q_u"])).max() <= 1e-12
     fk = json.loads(pcr_cli("fk", "--q", arg(ik["q"]), f"--force={arg(LOAD[:3])}",
                             f"--moment={arg(LOAD[3:])}", "--platform-mass", repr(m_platform)))
     fwd = slaves("PcrForward", params={"m_platform": m_platform}, inputs=dict(zip(Q + WRENCH, ik["q"] + list(LOAD))))
     for names, key in ((POSE[:3], "p"), (POSE[3:], "rpy"), (QUAT, "quat"), (TAU, "tau"), (F_LEG, "f_leg")):
-        assert np.abs(fwd.real(names) - np.ravel(fk[key])).max() <= 1e-12, key
-    assert np.abs(fwd.real(POSE) - pose).max() < 1e-8
+        assert np.abs(fwd.get_many(names) - np.ravel(fk[key])).max() <= 1e-12, key
+    assert np.abs(fwd.get_many(POSE) - pose).max() < 1e-8
 
 
 # --------------------------------------------------------------------------
@@ -404,62 +367,59 @@ def inputs_near_home(model, k):
 def test_fmu_state_get_set_reproduces_outputs_and_the_next_step_bit_for_bit(slaves, model):
     s = slaves(model)
     s.set(inputs_near_home(model, 1))
-    s.step()
-    y1 = s.real(OUTPUTS[model])
-    saved = s.fmu.getFMUstate()
+    s.step(H)
+    y1 = s.get_many(OUTPUTS[model])
+    saved = s.raw.getFMUstate()
     s.set(inputs_near_home(model, 2))
-    s.step()
-    y2 = s.real(OUTPUTS[model])
+    s.step(H)
+    y2 = s.get_many(OUTPUTS[model])
     s.set(inputs_near_home(model, 3))
-    s.step()
-    assert s.real(OUTPUTS[model]).tobytes() != y2.tobytes()
-    s.fmu.setFMUstate(saved)
+    s.step(H)
+    assert s.get_many(OUTPUTS[model]).tobytes() != y2.tobytes()
+    s.raw.setFMUstate(saved)
     s.time = 0.01  # the FMU's time is rolled back too: doStep checks it
-    assert s.real(OUTPUTS[model]).tobytes() == y1.tobytes()
+    assert s.get_many(OUTPUTS[model]).tobytes() == y1.tobytes()
     s.set(inputs_near_home(model, 2))
-    s.step()
-    assert s.real(OUTPUTS[model]).tobytes() == y2.tobytes()
-    s.fmu.freeFMUstate(saved)
+    s.step(H)
+    assert s.get_many(OUTPUTS[model]).tobytes() == y2.tobytes()
+    s.raw.freeFMUstate(saved)
 
 
 @pytest.mark.parametrize("model", MODELS)
 def test_serialized_state_restores_in_another_instance_and_another_process(slaves, unpacked, model, tmp_path):
     a = slaves(model)
     a.set(inputs_near_home(model, 1))
-    a.step()
-    state = a.fmu.getFMUstate()
-    blob = a.fmu.serializeFMUstate(state)
-    a.fmu.freeFMUstate(state)
-    y1 = a.real(OUTPUTS[model])
+    a.step(H)
+    state = a.raw.getFMUstate()
+    blob = a.raw.serializeFMUstate(state)
+    a.raw.freeFMUstate(state)
+    y1 = a.get_many(OUTPUTS[model])
     a.set(inputs_near_home(model, 2))
-    a.step()
-    y2 = a.real(OUTPUTS[model])
+    a.step(H)
+    y2 = a.get_many(OUTPUTS[model])
     # Another instance with another platform mass: the state carries it all.
     b = slaves(model, params={"m_platform": 0.3})
-    restored = b.fmu.deSerializeFMUstate(blob)
-    b.fmu.setFMUstate(restored)
-    b.fmu.freeFMUstate(restored)
+    restored = b.raw.deSerializeFMUstate(blob)
+    b.raw.setFMUstate(restored)
+    b.raw.freeFMUstate(restored)
     b.time = 0.01
-    assert b.real(OUTPUTS[model]).tobytes() == y1.tobytes()
-    assert b.real(["m_platform"])[0] == 0.0
+    assert b.get_many(OUTPUTS[model]).tobytes() == y1.tobytes()
+    assert b.get_many(["m_platform"])[0] == 0.0
     b.set(inputs_near_home(model, 2))
-    b.step()
-    assert b.real(OUTPUTS[model]).tobytes() == y2.tobytes()
+    b.step(H)
+    assert b.get_many(OUTPUTS[model]).tobytes() == y2.tobytes()
     # Another process: the serialized state holds no pointers.
     (tmp_path / "state.bin").write_bytes(blob)
     script = f"""
 import sys
-sys.path.insert(0, {os.path.dirname(os.path.abspath(__file__))!r})
-from fmpy import read_model_description
-from test_fmus import OUTPUTS, Slave, inputs_near_home
+from pcr_studies.fmi import Fmu
 unzipdir = {unpacked[model][1]!r}
-s = Slave({{{model!r}: (read_model_description(unzipdir), unzipdir)}}, {model!r})
-st = s.fmu.deSerializeFMUstate(open({str(tmp_path / "state.bin")!r}, "rb").read())
-s.fmu.setFMUstate(st)
-s.time = 0.01
-s.set(inputs_near_home({model!r}, 2))
-s.step()
-sys.stdout.write(s.real(OUTPUTS[{model!r}]).tobytes().hex())
+s = Fmu(unzipdir, {model!r})
+st = s.deserialize(open({str(tmp_path / "state.bin")!r}, "rb").read(), 0.01)
+s.set_state(st)
+s.set({inputs_near_home(model, 2)!r})
+s.step({H!r})
+sys.stdout.write(s.get_many({OUTPUTS[model]!r}).tobytes().hex())
 """
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout
     assert bytes.fromhex(out) == y2.tobytes()
@@ -477,26 +437,26 @@ def input_unit(name):
 
 def directional_jacobian(s, unknowns, knowns):
     """Columns J[:, j] = getDirectionalDerivative(unknowns, [known j], [1])."""
-    vu = [s.vr[n] for n in unknowns]
-    return np.column_stack([s.fmu.getDirectionalDerivative(vu, [s.vr[k]], [1.0]) for k in knowns])
+    vu = [vr(s, n) for n in unknowns]
+    return np.column_stack([s.raw.getDirectionalDerivative(vu, [vr(s, k)], [1.0]) for k in knowns])
 
 
 def central_differences(s, unknowns, knowns):
     """(y(x + h e_j) - y(x - h e_j)) / 2h, every solve from the same
     converged state (rolled back with fmi2SetFMUstate)."""
-    base = s.fmu.getFMUstate()
+    base = s.raw.getFMUstate()
     cols = []
     for k in knowns:
-        x0, h = s.real([k])[0], FD_STEP[input_unit(k)]
+        x0, h = s.get_many([k])[0], FD_STEP[input_unit(k)]
         ys = []
         for x in (x0 + h, x0 - h):
-            s.fmu.setFMUstate(base)
+            s.raw.setFMUstate(base)
             s.set({k: x})
-            ys.append(s.real(unknowns))
-            assert s.boolean("converged")
+            ys.append(s.get_many(unknowns))
+            assert s.get("converged")
         cols.append((ys[0] - ys[1]) / (2 * h))
-    s.fmu.setFMUstate(base)
-    s.fmu.freeFMUstate(base)
+    s.raw.setFMUstate(base)
+    s.raw.freeFMUstate(base)
     return np.column_stack(cols)
 
 
@@ -518,9 +478,9 @@ def test_directional_derivatives_match_central_differences(slaves, model):
     assert_columns_close(j, central_differences(s, unknowns, knowns), 1e-5)
     # A seed over all knowns at once is the same linear combination.
     seed = np.linspace(-1.0, 1.0, len(knowns))
-    combined = s.fmu.getDirectionalDerivative([s.vr[n] for n in unknowns], [s.vr[k] for k in knowns], list(seed))
+    combined = s.raw.getDirectionalDerivative([vr(s, n) for n in unknowns], [vr(s, k) for k in knowns], list(seed))
     assert np.allclose(combined, j @ seed, rtol=1e-12, atol=1e-15 * np.abs(j).max())
-    assert s.fmu.getDirectionalDerivative([s.vr["residual_norm"]], [s.vr[knowns[0]]], [1.0]) == [0.0]
+    assert s.raw.getDirectionalDerivative([vr(s, "residual_norm")], [vr(s, knowns[0])], [1.0]) == [0.0]
 
 
 def test_forward_compliance_is_the_6x6_of_finite_differences_symmetric_and_positive(slaves):
@@ -530,7 +490,7 @@ def test_forward_compliance_is_the_6x6_of_finite_differences_symmetric_and_posit
     # At the home pose (rpy = 0, so d rpy is the world-frame small rotation)
     # the compliance of a conservative elastic structure is symmetric
     # (Maxwell-Betti) and positive definite (a stable equilibrium).
-    assert np.abs(s.real(POSE[3:])).max() < 1e-9
+    assert np.abs(s.get_many(POSE[3:])).max() < 1e-9
     assert np.abs(c - c.T).max() < 1e-8 * np.abs(c).max()
     assert np.linalg.eigvalsh((c + c.T) / 2).min() > 0
     # Three-fold symmetry of the robot about z: equal lateral compliances.
@@ -545,14 +505,14 @@ K_NAMES = [f"K[{i},{j}]" for i in range(1, 7) for j in range(1, 7)]
 def test_stiffness_output_is_the_inverse_of_the_compliance_and_home_is_stable(slaves):
     s = slaves("PcrForward", params={"tolerance": 1e-12})
     c = directional_jacobian(s, POSE, WRENCH)  # at rpy = 0: d(p, theta)/d(F, M)
-    k = s.real(K_NAMES).reshape(6, 6)
+    k = s.get_many(K_NAMES).reshape(6, 6)
     assert np.abs(k @ c - np.eye(6)).max() < 1e-5
-    assert s.boolean("stable") and not s.boolean("branch_changed")
+    assert s.get("stable") and not s.get("branch_changed")
     rho = 0.29711 / np.sqrt(3.0)
     d = np.diag([1, 1, 1, 1 / rho, 1 / rho, 1 / rho])
     margin = np.linalg.eigvalsh(d @ ((k + k.T) / 2) @ d).min()
-    assert s.real(["stability_margin"])[0] == pytest.approx(margin, rel=1e-9)
-    assert 0 < s.real(["error_estimate"])[0] <= 1e-9
+    assert s.get_many(["stability_margin"])[0] == pytest.approx(margin, rel=1e-9)
+    assert 0 < s.get_many(["error_estimate"])[0] <= 1e-9
 
 
 def test_a_load_beyond_buckling_warns_and_discard_unstable_discards(slaves):
@@ -560,13 +520,13 @@ def test_a_load_beyond_buckling_warns_and_discard_unstable_discards(slaves):
         s = slaves("PcrForward", params={"discard_unstable": discard}, logging_on=True)
         for fz in np.linspace(-5.0, -45.0, 9):
             s.set({"F[3]": fz})
-            assert s.raw_step() == fmi2OK
+            assert raw_step(s) == fmi2OK
         s.set({"F[3]": -55.0})
-        status = s.raw_step()
+        status = raw_step(s)
         assert status == (fmi2Discard if discard else fmi2Warning)
         text = "refused (discard_unstable = true)" if discard else "returned with stable = false"
         assert s.logged(status, "unstable with the motors held") and s.logged(status, text), s.log
-        assert s.boolean("stable") == discard  # a discarded step keeps the last stable outputs
+        assert s.get("stable") == discard  # a discarded step keeps the last stable outputs
 
 
 # --------------------------------------------------------------------------
@@ -586,67 +546,65 @@ def test_unreachable_pose_discards_keeps_the_outputs_and_a_rollback_recovers(sla
     s = slaves("PcrInverse", logging_on=True)
     names = OUTPUTS["PcrInverse"]
     s.set({"p[3]": 0.48})
-    s.step()
-    good = s.real(names)
-    assert s.fmu.getInteger([s.vr["failure"]])[0] == 0
-    saved = s.fmu.getFMUstate()
+    s.step(H)
+    good = s.get_many(names)
+    assert s.raw.getInteger([vr(s, "failure")])[0] == 0
+    saved = s.raw.getFMUstate()
     s.set(bad)
-    with pytest.raises(FMICallException) as e:
-        s.step()
-    assert e.value.status == fmi2Discard
-    assert not s.boolean("converged")
-    assert s.real(names).tobytes() == good.tobytes()
-    assert s.fmu.getBooleanStatus(fmi2Terminated)
-    assert s.fmu.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(0.01)
+    assert raw_step(s) == fmi2Discard
+    assert not s.get("converged")
+    assert s.get_many(names).tobytes() == good.tobytes()
+    assert s.raw.getBooleanStatus(fmi2Terminated)
+    assert s.raw.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(0.01)
     # the log and the `failure` output give the reason
     assert any(st == fmi2Discard and all(w in m for w in words) for st, _, m in s.log), s.log
-    assert s.fmu.getInteger([s.vr["failure"]])[0] == code
+    assert s.raw.getInteger([vr(s, "failure")])[0] == code
     # stepFailed: no inputs, no steps (the standard's state table) ...
     with pytest.raises(FMICallException) as e:
         s.set({"p[3]": 0.49})
     assert e.value.status == fmi2Error
     # ... but a rollback to the last good state recovers, leaving no trace of the failure.
-    s.fmu.setFMUstate(saved)
-    s.fmu.freeFMUstate(saved)
+    s.raw.setFMUstate(saved)
+    s.raw.freeFMUstate(saved)
     s.set({"p[1]": 0.0, "p[3]": 0.49})
-    s.step()
-    assert s.boolean("converged")
-    assert s.fmu.getInteger([s.vr["failure"]])[0] == 0
+    s.step(H)
+    assert s.get("converged")
+    assert s.raw.getInteger([vr(s, "failure")])[0] == 0
     ref = slaves("PcrInverse")
     for z in (0.48, 0.49):
         ref.set({"p[3]": z})
-        ref.step()
-    assert s.real(names).tobytes() == ref.real(names).tobytes()
+        ref.step(H)
+    assert s.get_many(names).tobytes() == ref.get_many(names).tobytes()
 
 
 def test_with_continue_on_failure_an_unreachable_pose_warns_holds_and_recovers(slaves):
     s = slaves("PcrInverse")
     s.set({"continue_on_failure": True})  # tunable: allowed in step mode
     s.set({"p[3]": 0.48})
-    assert s.raw_step() == fmi2OK
-    good = s.real(OUTPUTS["PcrInverse"])
+    assert raw_step(s) == fmi2OK
+    good = s.get_many(OUTPUTS["PcrInverse"])
     s.set(UNREACHABLE)
-    assert s.raw_step() == fmi2Warning
-    assert not s.boolean("converged")
-    assert s.real(OUTPUTS["PcrInverse"]).tobytes() == good.tobytes()
-    assert not s.fmu.getBooleanStatus(fmi2Terminated)
-    assert s.fmu.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(0.02)
+    assert raw_step(s) == fmi2Warning
+    assert not s.get("converged")
+    assert s.get_many(OUTPUTS["PcrInverse"]).tobytes() == good.tobytes()
+    assert not s.raw.getBooleanStatus(fmi2Terminated)
+    assert s.raw.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(0.02)
     s.set({"p[3]": 0.49})
-    assert s.raw_step() == fmi2OK
-    assert s.boolean("converged")
-    assert s.real(["q[1]"])[0] != good[0]
+    assert raw_step(s) == fmi2OK
+    assert s.get("converged")
+    assert s.get_many(["q[1]"])[0] != good[0]
 
 
 def test_in_step_mode_a_failing_read_warns_and_the_next_reachable_input_recovers(slaves):
     s = slaves("PcrInverse")
-    q_good = s.real(Q)
+    q_good = s.get_many(Q)
     s.set({"p[3]": 1.5})  # far above what the rods can reach
-    status, held = s.raw_get_real(Q)
+    status, held = raw_get_real(s, Q)
     assert status == fmi2Warning and held.tobytes() == q_good.tobytes()
-    assert not s.boolean("converged")
+    assert not s.get("converged")
     s.set({"p[3]": 0.49})
-    status, q = s.raw_get_real(Q)
-    assert status == fmi2OK and s.boolean("converged")
+    status, q = raw_get_real(s, Q)
+    assert status == fmi2OK and s.get("converged")
     assert 0 < np.abs(q - q_good).max() < 0.1
 
 
@@ -665,30 +623,30 @@ def test_simulate_fmu_ends_cleanly_at_the_last_successful_time(pcr_fmus):
 @pytest.mark.parametrize("value", [float("nan"), float("inf")])
 def test_non_finite_input_is_an_error_naming_the_variable(slaves, model, name, value):
     s = slaves(model)  # logging off: errors are logged all the same
-    before = s.real([name])
+    before = s.get_many([name])
     with pytest.raises(FMICallException) as e:
         s.set({name: value})
     assert e.value.status == fmi2Error
     assert s.logged(fmi2Error, name), s.log
-    assert s.real([name]).tobytes() == before.tobytes()
-    s.step()  # the instance stays usable
-    assert s.boolean("converged")
+    assert s.get_many([name]).tobytes() == before.tobytes()
+    s.step(H)  # the instance stays usable
+    assert s.get("converged")
 
 
 @pytest.mark.parametrize("name, bad", [("L", -0.1), ("E", 0.0), ("nu", 0.7), ("max_iterations", -1)])
 def test_bad_parameter_is_an_error_at_exit_initialization_mode(slaves, name, bad):
     s = slaves("PcrInverse", init=False)
-    s.fmu.setupExperiment(startTime=0.0)
+    s.raw.setupExperiment(startTime=0.0)
     s.set({name: bad})  # accepted here: the robot is checked as a whole
-    s.fmu.enterInitializationMode()
+    s.raw.enterInitializationMode()
     with pytest.raises(FMICallException) as e:
-        s.fmu.exitInitializationMode()
+        s.raw.exitInitializationMode()
     assert e.value.status == fmi2Error
     assert any(st == fmi2Error and "fmi2ExitInitializationMode" in m and name in m for st, _, m in s.log), s.log
     # Still in initialization mode: a good value lets it finish.
     s.set({name: {"L": 0.53, "E": 110.3e9, "nu": 0.31, "max_iterations": 50}[name]})
-    s.fmu.exitInitializationMode()
-    assert s.boolean("converged")
+    s.raw.exitInitializationMode()
+    assert s.get("converged")
 
 
 def test_simulate_fmu_with_a_bad_parameter_raises(pcr_fmus):
@@ -699,8 +657,8 @@ def test_simulate_fmu_with_a_bad_parameter_raises(pcr_fmus):
 
 def test_motor_angle_outside_the_limits_warns_and_still_solves(slaves):
     s = slaves("PcrForward", logging_on=True)
-    status = s.fmu.dll.fmi2SetReal(s.fmu.component, (c_uint * 1)(s.vr["q[3]"]), 1, (c_double * 1)(-0.4))
+    status = s.raw.dll.fmi2SetReal(s.raw.component, (c_uint * 1)(vr(s, "q[3]")), 1, (c_double * 1)(-0.4))
     assert status == fmi2Warning
     assert s.logged(fmi2Warning, "outside")
-    s.step()
-    assert s.boolean("converged")
+    s.step(H)
+    assert s.get("converged")

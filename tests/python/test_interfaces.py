@@ -1,6 +1,6 @@
-"""The three interfaces of the PCR FMUs (issue 11), through fmpy and, where
-/work/shared/tools exists (`../shared/tools` beside the checkout), the FMU
-Compliance Checker and fmusim:
+"""The three interfaces of the PCR FMUs, through fmpy and, where the
+environment variable PCR_FMI_TOOLS names a folder holding them, the FMU
+Compliance Checker (fmuCheck.linux64) and fmusim:
 
 - FMI 2.0 archives (target/fmu/): Co-Simulation and Model Exchange (zero
   continuous states, zero event indicators);
@@ -16,14 +16,16 @@ import zipfile
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
-from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
+
+from pcr_studies.fmi import Fmu
 
 from test_fmus import LOAD, MODELS, POSE, Q, WRENCH, helix_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-TOOLS = os.path.join(os.path.dirname(ROOT), "shared", "tools")
+#: Folder of the validators fmuCheck.linux64 and fmusim (unset: those tests are skipped).
+TOOLS = os.environ.get("PCR_FMI_TOOLS")
 
 
 @pytest.fixture(scope="session")
@@ -96,13 +98,7 @@ def test_simulate_as_model_exchange_gives_the_pose_back_through_fmi3_forward(pcr
     res = simulate_fmu(pcr_fmus["PcrInverse"], fmi_type="ModelExchange", input=u,
                        output=POSE + Q + ["converged"], stop_time=1.0, output_interval=0.025)
     assert len(res) >= 40 and res["converged"].all()
-    fwd = FMU3Slave(guid=read_model_description(fmi3_fmus["PcrForward"]).guid,
-                    unzipDirectory=extract(fmi3_fmus["PcrForward"]), modelIdentifier="PcrForward")
-    md = read_model_description(fmi3_fmus["PcrForward"])
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    fwd.instantiate()
-    fwd.enterInitializationMode()
-    fwd.exitInitializationMode()
+    fwd, vr = slave(fmi3_fmus["PcrForward"], "PcrForward")
     fwd.setFloat64([vr["F"], vr["M"]], list(LOAD))
     err = 0.0
     for k, row in enumerate(res):
@@ -115,29 +111,16 @@ def test_simulate_as_model_exchange_gives_the_pose_back_through_fmi3_forward(pcr
     assert err < 1e-8, err
 
 
-def slave3(path, model):
-    md = read_model_description(path)
-    s = FMU3Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=model)
-    s.instantiate()
-    s.enterInitializationMode(startTime=0.0)
-    s.exitInitializationMode()
-    return s, {v.name: v.valueReference for v in md.modelVariables}
-
-
-def slave2(path, model):
-    md = read_model_description(path)
-    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=model)
-    s.instantiate()
-    s.setupExperiment(startTime=0.0)
-    s.enterInitializationMode()
-    s.exitInitializationMode()
-    return s, {v.name: v.valueReference for v in md.modelVariables}
+def slave(path, model):
+    """fmpy's FMU2Slave or FMU3Slave of an initialised pcr_studies.fmi.Fmu, and the value references."""
+    f = Fmu(path, model)
+    return f.raw, {v.name: v.valueReference for v in f.md.modelVariables}
 
 
 def test_fmi3_slaves_drive_the_helix_and_the_round_trip_like_fmi2(pcr_fmus, fmi3_fmus):
-    inv3, v3 = slave3(fmi3_fmus["PcrInverse"], "PcrInverse")
-    fwd3, w3 = slave3(fmi3_fmus["PcrForward"], "PcrForward")
-    inv2, v2 = slave2(pcr_fmus["PcrInverse"], "PcrInverse")
+    inv3, v3 = slave(fmi3_fmus["PcrInverse"], "PcrInverse")
+    fwd3, w3 = slave(fmi3_fmus["PcrForward"], "PcrForward")
+    inv2, v2 = slave(pcr_fmus["PcrInverse"], "PcrInverse")
     u = helix_table(n=100, duration=1.0)
     h = 0.01
     inv3.setFloat64([v3["F"], v3["M"]], list(LOAD))
@@ -168,7 +151,7 @@ def test_fmi3_slaves_drive_the_helix_and_the_round_trip_like_fmi2(pcr_fmus, fmi3
 
 def test_fmi3_adjoint_is_the_transpose_of_the_directional_derivative(fmi3_fmus):
     for model in MODELS:
-        s, vr = slave3(fmi3_fmus[model], model)
+        s, vr = slave(fmi3_fmus[model], model)
         outs = ["p", "rpy", "tau", "f_leg"] if model == "PcrForward" else ["q", "tau", "f_leg"]
         ins = ["q", "F", "M"] if model == "PcrForward" else ["p", "rpy", "F", "M"]
         md = read_model_description(fmi3_fmus[model])
@@ -188,7 +171,7 @@ def test_fmi3_adjoint_is_the_transpose_of_the_directional_derivative(fmi3_fmus):
 
 
 def test_fmi3_serialized_state_restores_outputs_and_the_next_step(fmi3_fmus):
-    s, vr = slave3(fmi3_fmus["PcrInverse"], "PcrInverse")
+    s, vr = slave(fmi3_fmus["PcrInverse"], "PcrInverse")
     s.setFloat64([vr["p"]], [0.02, -0.01, 0.48])
     s.doStep(0.0, 0.1)
     state = s.getFMUState()
@@ -217,9 +200,12 @@ def test_fmi3_event_mode_is_refused_at_instantiation(fmi3_fmus):
 
 
 def tool(name):
+    """The validator `name` in $PCR_FMI_TOOLS, or a skip that says why there is none."""
+    if not TOOLS:
+        pytest.skip(f"PCR_FMI_TOOLS is not set: no folder with {name}")
     path = os.path.join(TOOLS, name)
     if not os.access(path, os.X_OK):
-        pytest.skip(f"{path} not present (validators live in ../shared/tools)")
+        pytest.skip(f"{name} is not an executable in PCR_FMI_TOOLS={TOOLS}")
     return path
 
 

@@ -1,7 +1,7 @@
 """The poster's rigid 6-RUS in PyBullet: the URDF of `pcr urdf`, its loops, and the circle study.
 
 Needs the `pcr` CLI (conftest.fresh_pcr_cli builds it when stale), pybullet
-and yourdfpy (scripts/requirements.txt). Tolerances: PyBullet steps each pose
+and yourdfpy (pyproject.toml, the pybullet extra). Tolerances: PyBullet steps each pose
 until every joint moves slower than 1e-8 rad/s (pybullet.REST_SPEED); it then
 sits at the AIK pose to about 1e-9 m and 2e-9 rad, so the tests allow 1e-8.
 """
@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import os
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -18,12 +17,11 @@ import pytest
 
 os.environ.setdefault("PCR_NO_PROGRESS", "1")
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "scripts"))
 
-import yourdfpy  # noqa: E402
+import yourdfpy
 
-from pcr_studies import geometry  # noqa: E402
-from pcr_studies import pybullet as study  # noqa: E402
+from pcr_studies import geometry
+from pcr_studies import pybullet as study
 
 #: PyBullet at rest vs the AIK pose: position (m) and orientation (rad).
 POSITION_TOL = 1e-8
@@ -55,7 +53,7 @@ def test_urdf_parses_with_the_expected_joints_limits_and_masses(urdf_file):
         np.testing.assert_allclose(j.axis, [1.0, 0.0, 0.0])
         assert np.isclose(np.rad2deg(j.limit.lower), -20.0) and np.isclose(np.rad2deg(j.limit.upper), 90.0)
         np.testing.assert_allclose(j.origin[:3, 3], geometry.Layout().motors[i - 1], atol=1e-15)
-    p = geometry.PACOMA
+    p = geometry.default_params()
     rod = p["rho"] * np.pi * p["r"] ** 2 * p["L"]
     assert np.isclose(robot.link_map["leg5"].inertial.mass, rod, rtol=1e-12)
     assert robot.link_map["platform"].inertial.mass == 0.05  # the floor for m_platform = 0

@@ -10,7 +10,6 @@ from __future__ import annotations
 import csv
 import json
 import os
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -18,10 +17,9 @@ import pytest
 
 os.environ.setdefault("PCR_NO_PROGRESS", "1")
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "scripts"))
 
-from pcr_studies import STUDIES, geometry  # noqa: E402
-from pcr_studies.paths import fmu_dir  # noqa: E402
+from pcr_studies import STUDIES, geometry
+from pcr_studies.paths import fmu_dir
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 

@@ -29,14 +29,12 @@ by one step. It serves to check that the SSP file wires the same system.
 from __future__ import annotations
 
 import os
-import shutil
 from dataclasses import dataclass, field
 
 import numpy as np
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
 
-from drive_math import N_MOTORS, HelixParams, MotorParams, PidParams, helix_pose, pid_gains
+from ..fmi import Fmu
+from .drive_math import N_MOTORS, HelixParams, MotorParams, PidParams, helix_pose, pid_gains
 
 LEGS = range(1, N_MOTORS + 1)
 
@@ -45,58 +43,8 @@ def names(base, n):
     return [f"{base}[{k}]" for k in range(1, n + 1)]
 
 
-class Fmu:
-    """One FMU instance addressed by variable names."""
-
-    def __init__(self, path, instance_name, start_time=0.0, parameters=None):
-        self.md = read_model_description(path, validate=False)
-        self.dir = extract(path)
-        self.fmu = FMU2Slave(
-            guid=self.md.guid,
-            unzipDirectory=self.dir,
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName=instance_name,
-        )
-        self.var = {v.name: v for v in self.md.modelVariables}
-        self.fmu.instantiate()
-        self.fmu.setupExperiment(startTime=start_time)
-        for name, value in (parameters or {}).items():
-            self.set_any(name, value)
-        self.fmu.enterInitializationMode()
-        self.fmu.exitInitializationMode()
-        self._vr = {}
-
-    def vrs(self, keys):
-        keys = tuple(keys)
-        if keys not in self._vr:
-            self._vr[keys] = [self.var[k].valueReference for k in keys]
-        return self._vr[keys]
-
-    def set_any(self, name, value):
-        v = self.var[name]
-        if v.type == "Real":
-            self.fmu.setReal([v.valueReference], [float(value)])
-        elif v.type == "Boolean":
-            self.fmu.setBoolean([v.valueReference], [bool(value)])
-        else:
-            self.fmu.setInteger([v.valueReference], [int(value)])
-
-    def set(self, keys, values):
-        self.fmu.setReal(self.vrs(keys), [float(x) for x in values])
-
-    def get(self, keys):
-        return np.array(self.fmu.getReal(self.vrs(keys)))
-
-    def get_bool(self, key):
-        return bool(self.fmu.getBoolean([self.var[key].valueReference])[0])
-
-    def step(self, t, h):
-        self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
-
-    def free(self):
-        self.fmu.terminate()
-        self.fmu.freeInstance()
-        shutil.rmtree(self.dir, ignore_errors=True)
+def _set(fmu: Fmu, keys, values):
+    fmu.set(dict(zip(keys, (float(x) for x in values))))
 
 
 @dataclass
@@ -123,11 +71,10 @@ class LoopConfig:
 def initial_angles(fmu_dir, helix, payload):
     """Motor angles (and torques) of the reference pose at t = 0 under the
     payload, from PcrInverse: the motors start at rest there."""
-    inv = Fmu(os.path.join(fmu_dir, "PcrInverse.fmu"), "init")
-    p, rpy = helix_pose(helix, 0.0)
-    inv.set(names("p", 3) + names("rpy", 3) + names("F", 3), list(p) + list(rpy) + list(payload))
-    q, tau = inv.get(names("q", 6)), inv.get(names("tau", 6))
-    inv.free()
+    with Fmu(os.path.join(fmu_dir, "PcrInverse.fmu"), "init") as inv:
+        p, rpy = helix_pose(helix, 0.0)
+        _set(inv, names("p", 3) + names("rpy", 3) + names("F", 3), list(p) + list(rpy) + list(payload))
+        q, tau = inv.get("q"), inv.get("tau")
     return q, tau
 
 
@@ -198,7 +145,7 @@ def run_loop(cfg: LoopConfig, progress=None):
     plus 'converged' of both PCR FMUs)."""
     q0, tau0 = initial_angles(cfg.fmu_dir, cfg.helix, cfg.payload)
     params = component_parameters(cfg, q0, tau0)
-    fmus = {c: Fmu(os.path.join(cfg.fmu_dir, FILES[c]), c, 0.0, params[c]) for c in ORDER}
+    fmus = {c: Fmu(os.path.join(cfg.fmu_dir, FILES[c]), c, start_values=params[c]) for c in ORDER}
     try:
         if cfg.schedule == "gauss-seidel":
             out = _gauss_seidel(cfg, fmus, progress)
@@ -208,7 +155,7 @@ def run_loop(cfg: LoopConfig, progress=None):
             raise ValueError(cfg.schedule)
     finally:
         for f in fmus.values():
-            f.free()
+            f.close()
     out["q0"], out["tau0"] = q0, tau0
     return out
 
@@ -221,22 +168,22 @@ def _gauss_seidel(cfg, fmus, progress):
     t = np.arange(n + 1) * cfg.h
     P, RPY, Q, TAU = names("p", 3), names("rpy", 3), names("q", 6), names("tau", 6)
     for k in range(n + 1):
-        pose = ref.get(P + RPY)  # 1
-        inv.set(P + RPY, pose)  # 2
-        q_ref = inv.get(Q)
-        q_mot = mot.get(Q)  # 3
-        fwd.set(Q, q_mot)  # 4
-        tau = fwd.get(TAU)
-        w_mot = mot.get(names("w", 6))
-        ctl.set(names("q_ref", 6) + names("q", 6) + names("w", 6), list(q_ref) + list(q_mot) + list(w_mot))  # 5
-        u = ctl.get(names("u", 6))
-        mot.set(names("u", 6) + names("tau_load", 6), list(u) + list(tau))  # 6
+        pose = ref.get_many(P + RPY)  # 1
+        _set(inv, P + RPY, pose)  # 2
+        q_ref = inv.get_many(Q)
+        q_mot = mot.get_many(Q)  # 3
+        _set(fwd, Q, q_mot)  # 4
+        tau = fwd.get_many(TAU)
+        w_mot = mot.get_many(names("w", 6))
+        _set(ctl, names("q_ref", 6) + names("q", 6) + names("w", 6), list(q_ref) + list(q_mot) + list(w_mot))  # 5
+        u = ctl.get_many(names("u", 6))
+        _set(mot, names("u", 6) + names("tau_load", 6), list(u) + list(tau))  # 6
         for key, (comp, base, cnt) in RECORD.items():
-            rec[key][k] = fmus[comp].get(names(base, cnt))
-        conv[k] = inv.get_bool("converged"), fwd.get_bool("converged")
+            rec[key][k] = fmus[comp].get_many([base])
+        conv[k] = inv.get("converged"), fwd.get("converged")
         if k < n:  # 7
             for f in (ref, inv, ctl, mot, fwd):
-                f.step(t[k], cfg.h)
+                f.step(cfg.h, at=t[k])
         if progress:
             progress(k, n)
     rec["t"], rec["converged"] = t, conv
@@ -262,16 +209,16 @@ def _jacobi(cfg, fmus, progress):
         for c in ORDER:
             f = fmus[c]
             if inputs[c]:
-                f.set(inputs[c], [value[(c, v)] for v in inputs[c]])
-            f.step(t[k], cfg.h)
+                _set(f, inputs[c], [value[(c, v)] for v in inputs[c]])
+            f.step(cfg.h, at=t[k])
             if outputs[c]:
-                for v, x in zip(outputs[c], f.get(outputs[c])):
+                for v, x in zip(outputs[c], f.get_many(outputs[c])):
                     value[(c, v)] = x
         for a, b in CONNECTIONS:
             value[b] = value[a]
         for key, (comp, base, cnt) in RECORD.items():
-            rec[key][k] = fmus[comp].get(names(base, cnt))
-        conv[k] = fmus["inverse"].get_bool("converged"), fmus["forward"].get_bool("converged")
+            rec[key][k] = fmus[comp].get_many([base])
+        conv[k] = fmus["inverse"].get("converged"), fmus["forward"].get("converged")
         if progress:
             progress(k, n)
     rec["t"], rec["converged"] = t, conv

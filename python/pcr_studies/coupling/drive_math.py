@@ -18,7 +18,9 @@ the motor it is a load torque: at rest ``N k_t i = tau`` (plus friction).
 """
 from __future__ import annotations
 
+import json
 import math
+import os
 from dataclasses import dataclass, asdict
 
 import numpy as np
@@ -182,14 +184,30 @@ class DiscretePid:
 # --------------------------------------------------------------------------
 # Reference trajectory
 # --------------------------------------------------------------------------
+def _paper_helix() -> dict:
+    """The paper's helix of reference_paths.json: beside this file in an FMU's
+    resources, one folder up in the pcr_studies package."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    for folder in (here, os.path.dirname(here)):
+        path = os.path.join(folder, "reference_paths.json")
+        if os.path.exists(path):
+            with open(path, encoding="utf-8") as fh:
+                return json.load(fh)["paths"]["helix"]
+    raise FileNotFoundError(f"reference_paths.json is neither in {here} nor in its parent")
+
+
+_HELIX = _paper_helix()
+
+
 @dataclass
 class HelixParams:
-    """Home -> helix start (quintic blend), one helix turn with a quintic
-    time law (zero speed and acceleration at both ends), then a hold."""
+    """Home -> helix start (quintic blend), one turn of the paper's helix
+    (reference_paths.json) with a quintic time law (zero speed and
+    acceleration at both ends), then a hold."""
 
-    radius: float = 0.25  # m
-    z_start: float = 0.40  # m
-    z_end: float = 0.55  # m
+    radius: float = _HELIX["radius"]  # m
+    z_start: float = _HELIX["z_start"]  # m
+    z_end: float = _HELIX["z_end"]  # m
     z_home: float = 0.50  # m
     t_approach: float = 1.5  # s
     t_helix: float = 4.0  # s

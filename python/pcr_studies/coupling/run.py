@@ -1,6 +1,6 @@
 """Run the coupled system and write the figures and a summary.
 
-    python scripts/coupling/run.py [--fast] [--fmu-dir target/fmu] [--out target/coupling]
+    python -m pcr_studies.coupling.run [--fast] [--fmu-dir target/fmu] [--out target/coupling]
                                    [--c-program target/coupling/coupled_loop]
 
 Runs: the Python Gauss-Seidel master without and with the 5 N payload
@@ -15,19 +15,16 @@ import argparse
 import json
 import os
 import subprocess
-import sys
 import tempfile
 import time
 import zipfile
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-
-from cosim import LoopConfig, run_loop  # noqa: E402
-from drive_math import HelixParams, predicted_error  # noqa: E402
-from ssp import run_ssp, write_ssp  # noqa: E402
+from ..paths import ROOT
+from .cosim import LoopConfig, run_loop
+from .drive_math import HelixParams, predicted_error
+from .ssp import run_ssp, write_ssp
 
 PAYLOAD = (0.0, 0.0, -5.0)
 
@@ -134,7 +131,7 @@ def figures(out, runs, cfg):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    root = os.path.dirname(os.path.dirname(HERE))
+    root = str(ROOT)
     ap.add_argument("--fast", action="store_true", help="4 ms steps, helix in 3 s")
     ap.add_argument("--fmu-dir", default=os.path.join(root, "target", "fmu"))
     ap.add_argument("--out", default=os.path.join(root, "target", "coupling"))

@@ -59,7 +59,7 @@ import zipfile
 
 import numpy as np
 
-from cosim import CONNECTIONS, FILES, ORDER, LoopConfig, component_parameters, initial_angles
+from .cosim import CONNECTIONS, FILES, ORDER, LoopConfig, component_parameters, initial_angles
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",

@@ -1,7 +1,7 @@
 """A fixed-step SSP 1.0 master that reads the file as the standard says,
 with Gauss-Seidel evaluation of the feedthrough at each communication point.
 
-    from ssp_master import simulate_ssp_gauss_seidel
+    from pcr_studies.coupling.ssp_master import simulate_ssp_gauss_seidel
     res = simulate_ssp_gauss_seidel("target/coupling/PcrClosedLoop.ssp", step_size=4e-3)
 
 What it reads from SystemStructure.ssd (and nothing else):
@@ -38,8 +38,8 @@ import xml.etree.ElementTree as ET
 import zipfile
 
 import numpy as np
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
+
+from ..fmi import Fmu
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -92,41 +92,16 @@ def read_system(root_dir):
     return comps, conns, start, stop
 
 
-class _Component:
+class _Component(Fmu):
+    """One component: its FMU with the bound parameters, and which inputs each output depends on."""
+
     def __init__(self, name, spec, start):
-        self.md = read_model_description(spec["source"], validate=False)
-        self.dir = extract(spec["source"])
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
-        self.var = {v.name: v for v in self.md.modelVariables}
+        super().__init__(spec["source"], name, start_values=dict(spec["parameters"]), start_time=start)
         inputs = [v.name for v in self.md.modelVariables if v.causality == "input"]
         # output -> the inputs it depends on (None in the file: all inputs)
         self.deps = {u.variable.name: (inputs if u.dependencies is None else
                                        [d.name for d in u.dependencies if d.causality == "input"])
                      for u in self.md.outputs}
-        self.fmu.instantiate()
-        self.fmu.setupExperiment(startTime=start)
-        for pname, value in spec["parameters"]:
-            v = self.var[pname]
-            if v.type == "Boolean":
-                self.fmu.setBoolean([v.valueReference], [bool(value)])
-            elif v.type == "Integer":
-                self.fmu.setInteger([v.valueReference], [int(value)])
-            else:
-                self.fmu.setReal([v.valueReference], [float(value)])
-        self.fmu.enterInitializationMode()
-        self.fmu.exitInitializationMode()
-
-    def get(self, name):
-        return self.fmu.getReal([self.var[name].valueReference])[0]
-
-    def set(self, name, x):
-        self.fmu.setReal([self.var[name].valueReference], [x])
-
-    def free(self):
-        self.fmu.terminate()
-        self.fmu.freeInstance()
-        shutil.rmtree(self.dir, ignore_errors=True)
 
 
 def simulate_ssp_gauss_seidel(ssp_path, step_size, stop_time=None):
@@ -151,10 +126,10 @@ def simulate_ssp_gauss_seidel(ssp_path, step_size, stop_time=None):
                     out[f"{c}.{k}"][step] = comps[c].get(k)
                 if step < n:
                     for comp in comps.values():
-                        comp.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step_size)
+                        comp.step(step_size, at=t)
         finally:
             for comp in comps.values():
-                comp.free()
+                comp.close()
         return out
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -172,6 +147,6 @@ def _evaluate(comps, conns):
         if not ready:
             raise RuntimeError(f"algebraic loop among {[(a, b) for a, b, _, _ in pending]}")
         for (a, b, factor, offset) in ready:
-            comps[b[0]].set(b[1], factor * comps[a[0]].get(a[1]) + offset)
+            comps[b[0]].set({b[1]: factor * comps[a[0]].get(a[1]) + offset})
             done.add(b)
             pending.remove((a, b, factor, offset))
