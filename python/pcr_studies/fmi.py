@@ -108,7 +108,6 @@ class ModelDescription:
         self.md = md
         self.fmi3 = md.fmiVersion.startswith("3")
         self.variables = {v.name: v for v in md.modelVariables}
-        self.types = {t.name: t for t in md.typeDefinitions}
         self._signals: dict[str, Signal] = {}
         # FMI 2.0 arrays: base name -> {index tuple: variable}
         self._elements: dict[str, dict[tuple, object]] = collections.defaultdict(dict)

@@ -38,7 +38,7 @@ def names(base: str, *shape: int) -> list[str]:
     return [f"{base}[{i + 1},{j + 1}]" for i in range(rows) for j in range(cols)]
 
 
-def start_values(params: dict | None, info: ModelDescription | None = None) -> dict:
+def start_values(params: dict | None) -> dict:
     """A parameter dict as FMI 2.0 start values: arrays (gravity) as their element names."""
     out = {}
     for key, value in (params or {}).items():
