@@ -5,9 +5,11 @@
 //! build of the FMUs (`tests/fmi_table.rs` checks them too). The runtime
 //! library thus carries no XML generator and no process-wide cache.
 //!
-//! A missing description gives an empty token (no instance can then be
-//! created) and a cargo warning to run
-//! `cargo run --bin pcr-package -- --write-model-descriptions`.
+//! A missing description, or one without its token, stops the build with
+//! the command that writes them:
+//! `cargo run --bin pcr-package -- --write-model-descriptions`. (A
+//! description that no longer matches the table is found by `pcr-package`,
+//! which then writes no archive, and by `tests/fmi_table.rs`.)
 
 use std::path::Path;
 
@@ -16,20 +18,24 @@ fn token(version: &str, model: &str, attribute: &str) -> String {
         .join(version)
         .join(format!("{model}.xml"));
     println!("cargo:rerun-if-changed={}", path.display());
-    let Ok(xml) = std::fs::read_to_string(&path) else {
-        println!(
-            "cargo:warning={} is missing: run `cargo run --bin pcr-package -- --write-model-descriptions`",
-            path.display()
-        );
-        return String::new();
-    };
+    let fix = "run `cargo run --bin pcr-package -- --write-model-descriptions`";
+    let xml = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("{} cannot be read ({e}): {fix}", path.display()));
     let key = format!("{attribute}=\"");
-    xml.find(&key)
+    let token = xml
+        .find(&key)
         .and_then(|i| {
             let rest = &xml[i + key.len()..];
             rest.find('"').map(|j| rest[..j].to_string())
         })
-        .unwrap_or_default()
+        .unwrap_or_default();
+    let braced = token.len() == 38 && token.starts_with('{') && token.ends_with('}');
+    assert!(
+        braced,
+        "{} has no {attribute} of the form {{uuid}} (found {token:?}): {fix}",
+        path.display()
+    );
+    token
 }
 
 fn main() {

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{8c763b82-0533-5e6e-baeb-b713b0f486f2}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PcrInverse" guid="{0770992c-411d-505f-9b1c-b5016f6dab78}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="PcrInverse" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="PcrInverse" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false"/>
   <UnitDefinitions>
@@ -46,6 +46,19 @@
       <BaseUnit m="1" s="-2"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Failure" description="why a solve failed (0: it converged)">
+      <Enumeration>
+        <Item name="converged" value="0" description="the solve converged"/>
+        <Item name="not_converged" value="1" description="not converged, no proof of unreachability (the solver gave up)"/>
+        <Item name="fold" value="2" description="the solution branch followed from the last solution turns back before the inputs (out of reach along it)"/>
+        <Item name="out_of_reach" value="3" description="a platform joint lies farther from its crank circle than a rod can span"/>
+        <Item name="unstable" value="4" description="the equilibrium is unstable with the motors held, refused as asked (discard_unstable)"/>
+        <Item name="singular" value="5" description="singular Jacobian or no initial guess from the rigid model"/>
+        <Item name="invalid" value="6" description="invalid input or parameters (non-finite input, bad parameter, no solution or snapshot to work from)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="calls that return a warning"/>
     <Category name="logStatusDiscard" description="calls that return discard"/>
@@ -241,7 +254,7 @@
       <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="failure" valueReference="65" description="why the last solve failed: a failure code, 0 if it converged" causality="output" variability="discrete" initial="calculated">
-      <Integer/>
+      <Enumeration declaredType="Failure"/>
     </ScalarVariable>
     <ScalarVariable name="b" valueReference="100" description="edge of the base triangle" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.21841"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="PcrInverse" instantiationToken="{0d60f57a-b946-551c-9d5a-621e57678e44}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="PcrInverse" instantiationToken="{5dd92e8a-0d44-5a9a-93ea-75672b2b51bd}" description="Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): platform pose and external wrench -&gt; motor angles, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="PcrInverse" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="N/m">
@@ -45,6 +45,17 @@
       <BaseUnit m="1" s="-2"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="Failure" description="why a solve failed (0: it converged)">
+      <Item name="converged" value="0" description="the solve converged"/>
+      <Item name="not_converged" value="1" description="not converged, no proof of unreachability (the solver gave up)"/>
+      <Item name="fold" value="2" description="the solution branch followed from the last solution turns back before the inputs (out of reach along it)"/>
+      <Item name="out_of_reach" value="3" description="a platform joint lies farther from its crank circle than a rod can span"/>
+      <Item name="unstable" value="4" description="the equilibrium is unstable with the motors held, refused as asked (discard_unstable)"/>
+      <Item name="singular" value="5" description="singular Jacobian or no initial guess from the rigid model"/>
+      <Item name="invalid" value="6" description="invalid input or parameters (non-finite input, bad parameter, no solution or snapshot to work from)"/>
+    </EnumerationType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="calls that return a warning"/>
     <Category name="logStatusDiscard" description="calls that return discard"/>
@@ -89,7 +100,7 @@
     <Float64 name="stability_margin" valueReference="62" description="smallest eigenvalue of the symmetric part of K with rotations scaled by the platform radius t/sqrt(3) (negative: unstable; NaN when the check is off)" causality="output" variability="continuous" initial="calculated" unit="N/m"/>
     <Float64 name="error_estimate" valueReference="63" description="estimated discretisation error of the primary outputs, max-norm: q (rad) for the inverse problem, p (m) and rpy (rad) for the forward problem" causality="output" variability="continuous" initial="calculated"/>
     <Boolean name="branch_changed" valueReference="64" description="true if the solve did not continue the branch of the previous solution (a cold restart or a jump of a joint angle by more than 0.5 rad)" causality="output" variability="discrete" initial="calculated"/>
-    <Int32 name="failure" valueReference="65" description="why the last solve failed: a failure code, 0 if it converged" causality="output" variability="discrete" initial="calculated"/>
+    <Enumeration name="failure" valueReference="65" description="why the last solve failed: a failure code, 0 if it converged" causality="output" variability="discrete" initial="calculated" declaredType="Failure"/>
     <Float64 name="b" valueReference="100" description="edge of the base triangle" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.21841"/>
     <Float64 name="D" valueReference="101" description="half spacing of a motor pair" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.0675"/>
     <Float64 name="t" valueReference="102" description="edge of the end-effector triangle" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.29711"/>

@@ -29,11 +29,22 @@ impl Refs {
     fn type_name(self, ty: VarType) -> &'static str {
         match (self, ty) {
             (Refs::Fmi2, VarType::Real) => "fmi2Real",
-            (Refs::Fmi2, VarType::Integer) => "fmi2Integer",
+            (Refs::Fmi2, VarType::Integer | VarType::Enumeration) => "fmi2Integer",
             (Refs::Fmi2, VarType::Boolean) => "fmi2Boolean",
             (Refs::Fmi3, VarType::Real) => "fmi3Float64",
             (Refs::Fmi3, VarType::Integer) => "fmi3Int32",
+            (Refs::Fmi3, VarType::Enumeration) => "fmi3Int64",
             (Refs::Fmi3, VarType::Boolean) => "fmi3Boolean",
+        }
+    }
+
+    /// The accessor type of variables of type `ty`: FMI 2.0 reads and
+    /// writes an Enumeration as an Integer (FMI 3.0 as an Int64, its own
+    /// accessor).
+    fn accessor(self, ty: VarType) -> VarType {
+        match (self, ty) {
+            (Refs::Fmi2, VarType::Enumeration) => VarType::Integer,
+            _ => ty,
         }
     }
 
@@ -50,7 +61,7 @@ impl Refs {
                     Refs::Fmi2 => model.fmi2_element(vr).map(|(v, k)| (v, k..k + 1)),
                     Refs::Fmi3 => model.fmi3_var(vr).map(|v| (v, 0..v.len())),
                 };
-                sel.filter(|(v, _)| v.ty == ty)
+                sel.filter(|(v, _)| self.accessor(v.ty) == self.accessor(ty))
                     .ok_or(FmiError::UnknownReference {
                         vr,
                         ty: self.type_name(ty),

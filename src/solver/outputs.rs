@@ -26,7 +26,14 @@ pub enum Kind {
     Integer,
     /// A flag, 0 or 1.
     Boolean,
+    /// An integer code, one of the items of [`ENUMERATION`] (the only
+    /// enumeration: the failure codes).
+    Enumeration,
 }
+
+/// The name of the declared type of the [`Kind::Enumeration`] outputs; its
+/// items are [`FAILURES`].
+pub const ENUMERATION: &str = "Failure";
 
 /// What an output describes; also its block of FMI value references.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -323,7 +330,7 @@ pub const OUTPUTS: &[Output] = &[
     ),
     scalar(
         "failure",
-        Kind::Integer,
+        Kind::Enumeration,
         "why the last solve failed: a failure code, 0 if it converged",
         Source::Ending(|e| f64::from(e.map_or(FAILURES[0].code, SolveError::code))),
     ),

@@ -81,7 +81,7 @@ impl Outputs {
                 r.push(match o.kind {
                     _ if x.is_nan() && !self.message.is_empty() => String::new(),
                     Kind::Real => number(x),
-                    Kind::Integer | Kind::Boolean => format!("{}", x as i64),
+                    Kind::Integer | Kind::Boolean | Kind::Enumeration => format!("{}", x as i64),
                 });
             }
             at += o.len();
@@ -107,7 +107,7 @@ impl Outputs {
             let scalar = |x: f64| match o.kind {
                 _ if x.is_nan() => Value::Null,
                 Kind::Real => Value::from(x + 0.0),
-                Kind::Integer => Value::from(x as i64),
+                Kind::Integer | Kind::Enumeration => Value::from(x as i64),
                 Kind::Boolean => Value::Bool(x != 0.0),
             };
             let value = match o.dims {

@@ -44,6 +44,7 @@ pub fn documentation(model: Model, version: Version, token: &str) -> String {
         let ty = match (version, v.ty) {
             (Version::Fmi2, VarType::Real) => "Real",
             (Version::Fmi2, VarType::Integer) => "Integer",
+            (_, VarType::Enumeration) => "Enumeration",
             (_, VarType::Boolean) => "Boolean",
             (Version::Fmi3, VarType::Real) => "Float64",
             (Version::Fmi3, VarType::Integer) => "Int32",
@@ -178,6 +179,7 @@ pub fn markdown_tables() -> String {
         VarType::Real => "Real",
         VarType::Integer => "Integer",
         VarType::Boolean => "Boolean",
+        VarType::Enumeration => "Enumeration (`Failure`)",
     };
     let cell = |s: &str| s.replace('|', "\\|");
     let mut s = format!("{MARKDOWN_BEGIN}\n\n");

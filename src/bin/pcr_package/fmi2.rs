@@ -4,7 +4,10 @@
 use pcr_fmu::fmi::table::{Causality, VarType};
 use pcr_fmu::fmi::Model;
 
+use pcr_fmu::solver::outputs::ENUMERATION;
+
 use crate::xml::*;
+use crate::Version;
 
 /// The FMI 2.0 description of `model` and its GUID.
 pub fn description(model: Model) -> (String, String) {
@@ -31,6 +34,7 @@ pub fn description(model: Model) -> (String, String) {
          maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\"/>\n"
     ));
     s.push_str(&unit_definitions());
+    s.push_str(&type_definitions(Version::Fmi2));
     s.push_str(&log_categories());
     s.push_str(&default_experiment());
     s.push_str("  <ModelVariables>\n");
@@ -54,9 +58,13 @@ pub fn description(model: Model) -> (String, String) {
         if let Some(x) = start {
             ty.push_str(&format!(" start=\"{x}\""));
         }
+        if v.ty == VarType::Enumeration {
+            ty.push_str(&format!(" declaredType=\"{ENUMERATION}\""));
+        }
         let tag = match v.ty {
             VarType::Real => "Real",
             VarType::Integer => "Integer",
+            VarType::Enumeration => "Enumeration",
             VarType::Boolean => "Boolean",
         };
         s.push_str(&format!(

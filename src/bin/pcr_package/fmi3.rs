@@ -4,7 +4,10 @@
 use pcr_fmu::fmi::table::{Causality, VarType};
 use pcr_fmu::fmi::Model;
 
+use pcr_fmu::solver::outputs::ENUMERATION;
+
 use crate::xml::*;
+use crate::Version;
 
 /// The FMI 3.0 description of `model` and its instantiation token.
 pub fn description(model: Model) -> (String, String) {
@@ -28,6 +31,7 @@ pub fn description(model: Model) -> (String, String) {
          providesEvaluateDiscreteStates=\"false\"/>\n"
     ));
     s.push_str(&unit_definitions());
+    s.push_str(&type_definitions(Version::Fmi3));
     s.push_str(&log_categories());
     s.push_str(&default_experiment());
     s.push_str("  <ModelVariables>\n");
@@ -35,6 +39,7 @@ pub fn description(model: Model) -> (String, String) {
         let tag = match v.ty {
             VarType::Real => "Float64",
             VarType::Integer => "Int32",
+            VarType::Enumeration => "Enumeration",
             VarType::Boolean => "Boolean",
         };
         let mut attrs = format!(
@@ -50,6 +55,9 @@ pub fn description(model: Model) -> (String, String) {
         }
         if let Some(u) = v.unit {
             attrs.push_str(&format!(" unit=\"{}\"", escape(u)));
+        }
+        if v.ty == VarType::Enumeration {
+            attrs.push_str(&format!(" declaredType=\"{ENUMERATION}\""));
         }
         if let Some(xs) = starts(model, v) {
             attrs.push_str(&format!(" start=\"{}\"", xs.join(" ")));

@@ -5,6 +5,8 @@ use pcr_fmu::fmi::table::{Causality, Var, VarType, Variability};
 use pcr_fmu::fmi::{start_values, Model};
 use uuid::Uuid;
 
+use crate::Version;
+
 /// Default experiment: start (s), stop (s), communication step (s).
 pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 1.0, 1e-2);
 
@@ -30,7 +32,7 @@ pub fn format_real(v: f64) -> String {
 pub fn start_text(ty: VarType, x: f64) -> String {
     match ty {
         VarType::Real => format_real(x),
-        VarType::Integer => (x as i64).to_string(),
+        VarType::Integer | VarType::Enumeration => (x as i64).to_string(),
         VarType::Boolean => (x != 0.0).to_string(),
     }
 }
@@ -104,6 +106,35 @@ pub fn unit_definitions() -> String {
     }
     s.push_str("  </UnitDefinitions>\n");
     s
+}
+
+/// The `<TypeDefinitions>` element: the enumeration of the failure codes
+/// (FMI 2.0 `SimpleType`, FMI 3.0 `EnumerationType`).
+pub fn type_definitions(version: Version) -> String {
+    let items: String = pcr_fmu::solver::FAILURES
+        .iter()
+        .map(|f| {
+            format!(
+                "      <Item name=\"{}\" value=\"{}\" description=\"{}\"/>\n",
+                f.name,
+                f.code,
+                escape(f.description)
+            )
+        })
+        .collect();
+    let name = pcr_fmu::solver::outputs::ENUMERATION;
+    let desc = "why a solve failed (0: it converged)";
+    match version {
+        Version::Fmi2 => format!(
+            "  <TypeDefinitions>\n    <SimpleType name=\"{name}\" description=\"{desc}\">\n      \
+             <Enumeration>\n{}      </Enumeration>\n    </SimpleType>\n  </TypeDefinitions>\n",
+            items.replace("      <Item", "        <Item")
+        ),
+        Version::Fmi3 => format!(
+            "  <TypeDefinitions>\n    <EnumerationType name=\"{name}\" description=\"{desc}\">\n\
+             {items}    </EnumerationType>\n  </TypeDefinitions>\n"
+        ),
+    }
 }
 
 /// The `<LogCategories>` element.

@@ -342,6 +342,31 @@ pub unsafe extern "C" fn fmi3GetInt32(
     })
 }
 
+/// `fmi3GetInt64`: the Enumeration variables (`failure`).
+///
+/// # Safety
+/// `valueReferences` holds `nValueReferences`, `values` `nValues` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetInt64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3Int64,
+    nValues: usize,
+) -> fmi3Status {
+    shell(instance, "fmi3GetInt64", MASK_GET, |inst| {
+        // SAFETY: the arrays hold their stated lengths (importer's duty).
+        let (vr, values) = unsafe {
+            (
+                slice(valueReferences, nValueReferences, "valueReferences")?,
+                slice_mut(values, nValues, "values")?,
+            )
+        };
+        let sels = Refs::Fmi3.resolve(inst.model, vr, VarType::Enumeration)?;
+        inst.get(&sels, values, |x| x as fmi3Int64)
+    })
+}
+
 /// `fmi3GetBoolean`.
 ///
 /// # Safety
@@ -415,6 +440,32 @@ pub unsafe extern "C" fn fmi3SetInt32(
         };
         let sels = Refs::Fmi3.resolve(inst.model, vr, VarType::Integer)?;
         let values: Vec<f64> = values.iter().map(|&x| f64::from(x)).collect();
+        inst.set(&sels, &values)
+    })
+}
+
+/// `fmi3SetInt64`: the Enumeration variables, all outputs (an error).
+///
+/// # Safety
+/// `valueReferences` holds `nValueReferences`, `values` `nValues` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetInt64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3Int64,
+    nValues: usize,
+) -> fmi3Status {
+    shell(instance, "fmi3SetInt64", MASK_SET, |inst| {
+        // SAFETY: the arrays hold their stated lengths (importer's duty).
+        let (vr, values) = unsafe {
+            (
+                slice(valueReferences, nValueReferences, "valueReferences")?,
+                slice(values, nValues, "values")?,
+            )
+        };
+        let sels = Refs::Fmi3.resolve(inst.model, vr, VarType::Enumeration)?;
+        let values: Vec<f64> = values.iter().map(|&x| x as f64).collect();
         inst.set(&sels, &values)
     })
 }
@@ -498,7 +549,6 @@ no_variables_of_type!(fmi3GetUInt8, fmi3SetUInt8, u8);
 no_variables_of_type!(fmi3GetInt16, fmi3SetInt16, i16);
 no_variables_of_type!(fmi3GetUInt16, fmi3SetUInt16, u16);
 no_variables_of_type!(fmi3GetUInt32, fmi3SetUInt32, u32);
-no_variables_of_type!(fmi3GetInt64, fmi3SetInt64, i64);
 no_variables_of_type!(fmi3GetUInt64, fmi3SetUInt64, u64);
 no_variables_of_type!(fmi3GetString, fmi3SetString, fmi3String);
 

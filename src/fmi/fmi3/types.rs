@@ -21,6 +21,8 @@ pub type fmi3ValueReference = u32;
 pub type fmi3Float64 = f64;
 /// `fmi3Int32`.
 pub type fmi3Int32 = i32;
+/// `fmi3Int64`.
+pub type fmi3Int64 = i64;
 /// `fmi3Boolean` (C `bool`, taken as a byte).
 pub type fmi3Boolean = u8;
 /// `fmi3String`.
