@@ -126,7 +126,8 @@ def _probe_task(params):
 #: points the solver could neither reach nor prove out of reach (failure = 1
 #: or 5), which should stay at zero.
 CLASSES = ("reachable", "unstable", "outside_motor_limits", "fold", "out_of_reach", "gave_up")
-_FAILURE_CLASS = {2: "fold", 3: "out_of_reach"}
+#: The classes that are the names of the FMU's failure items.
+_FAILURE_CLASSES = ("fold", "out_of_reach")
 
 
 class _Lean:
@@ -167,7 +168,8 @@ def solve_point(xyz) -> tuple:
         else:
             cls = "reachable" if stable else "unstable"
     else:
-        cls = _FAILURE_CLASS.get(int(failure), "gave_up")
+        item = _FMU.info.enumeration("failure").get(int(failure), ("", ""))[0]
+        cls = item if item in _FAILURE_CLASSES else "gave_up"
     return cls, residual, q, time.perf_counter() - t0, bool(stable), margin
 
 

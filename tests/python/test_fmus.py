@@ -297,8 +297,11 @@ def test_helix_inverse_then_forward_gives_the_pose_back(helix_runs):
 
 
 def read_cli_csv(text):
+    """The numeric columns of the CLI's CSV (empty fields, the outputs of a
+    failed row, as NaN; the message column left out)."""
     rows = list(csv.DictReader(io.StringIO(text)))
-    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+    number = lambda x: float(x) if x != "" else float("nan")
+    return {k: np.array([number(r[k]) for r in rows]) for k in rows[0] if k != "message"}
 
 
 def distinct_rows(table, names):
