@@ -263,7 +263,7 @@ fn fmi3_descriptions_declare_the_arrays_with_their_dimensions() {
                             .map(|a| a.value.to_string())
                     };
                     match e.name().as_ref() {
-                        "Float64" | "Int32" | "Boolean" => found.push((
+                        "Float64" | "Int32" | "Boolean" | "Enumeration" => found.push((
                             attr("name").unwrap(),
                             attr("valueReference").unwrap().parse().unwrap(),
                             Vec::new(),
