@@ -137,11 +137,12 @@ impl Md {
                                 start: None,
                             })
                         }
-                        "Real" | "Integer" | "Boolean" | "String" => {
+                        "Real" | "Integer" | "Enumeration" | "Boolean" | "String" => {
                             if let Some(v) = cur.as_mut() {
                                 v.ty = match tag.as_str() {
                                     "Real" => Ty::Real,
-                                    "Integer" => Ty::Integer,
+                                    // fmi2GetInteger reads an Enumeration
+                                    "Integer" | "Enumeration" => Ty::Integer,
                                     "Boolean" => Ty::Boolean,
                                     _ => Ty::String,
                                 };
