@@ -22,6 +22,8 @@ grep -E '^test result: ' target/cargo-test.log | awk '{p+=$4; f+=$6} END {printf
 if [ -x scripts/build_fmus.sh ]; then
   step "build the FMUs"
   scripts/build_fmus.sh
+  step "build the pcr CLI (release: the Python studies call it)"
+  cargo build --release --quiet --bin pcr
 fi
 
 if [ -x tests/c/run.sh ]; then
