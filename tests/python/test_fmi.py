@@ -89,38 +89,27 @@ def test_directional_jacobian_is_the_same_in_both_versions(both):
     assert np.allclose(jac[0], jac[1], rtol=0, atol=1e-15 * np.abs(jac[0]).max())
 
 
-def _with_failure_enumeration(xml: str, fmi3: bool) -> str:
-    """A model description whose `failure` output has the declared Enumeration type Failure."""
-    items = ('<Item name="none" value="0" description="test: converged"/>'
-             '<Item name="fold" value="2" description="test: the branch folds back"/>'
-             '<Item name="out_of_reach" value="3"/>')
-    if fmi3:
-        types = f'<TypeDefinitions><EnumerationType name="Failure">{items}</EnumerationType></TypeDefinitions>'
-        xml = re.sub(r'<Int32 name="failure"', '<Enumeration name="failure" declaredType="Failure"', xml)
-    else:
-        types = f'<TypeDefinitions><SimpleType name="Failure"><Enumeration>{items}</Enumeration></SimpleType></TypeDefinitions>'
-        xml = re.sub(r'(<ScalarVariable name="failure"[^>]*>\s*)<Integer/>', r'\1<Enumeration declaredType="Failure"/>', xml)
-    assert 'declaredType="Failure"' in xml
-    return xml.replace("  <ModelVariables>", types + "\n  <ModelVariables>", 1)
-
-
 @pytest.mark.parametrize("version", ["fmi2", "fmi3"])
 def test_failure_texts_come_from_the_declared_enumeration_type(version, tmp_path):
     src = os.path.join(ROOT, "modelDescription", version, "PcrInverse.xml")
+    info = ModelDescription(read_model_description(src, validate=False))
+    items = info.enumeration("failure")
+    assert items[0][0] == "converged" and items[2][0] == "fold" and items[3][0] == "out_of_reach"
+    assert all(name and text for name, text in items.values())
+    assert "turns back" in info.describe("failure", 2)
+    assert info.describe("failure", 99) is None
+    assert info.signal("failure").kind == "Integer"
+    # without the declared type there is nothing to say
     with open(src, encoding="utf-8") as fh:
         xml = fh.read()
-    plain = ModelDescription(read_model_description(src, validate=False))
-    assert plain.describe("failure", 2) is None  # no declared type: nothing to say
-    assert plain.enumeration("failure") == {}
+    xml = re.sub(r"<TypeDefinitions>.*?</TypeDefinitions>\s*", "", xml, flags=re.S)
+    xml = re.sub(r'<Enumeration declaredType="Failure"/>', "<Integer/>", xml)
+    xml = re.sub(r'<Enumeration (name="failure"[^>]*) declaredType="Failure"/>', r"<Int32 \1/>", xml)
     path = tmp_path / "modelDescription.xml"
-    path.write_text(_with_failure_enumeration(xml, version == "fmi3"), encoding="utf-8")
-    info = ModelDescription(read_model_description(str(path), validate=False))
-    assert info.enumeration("failure") == {0: ("none", "test: converged"), 2: ("fold", "test: the branch folds back"),
-                                           3: ("out_of_reach", None)}
-    assert info.describe("failure", 2) == "test: the branch folds back"
-    assert info.describe("failure", 3) == "out_of_reach"  # no description: the item's name
-    assert info.describe("failure", 9) is None
-    assert info.signal("failure").kind == "Integer"
+    path.write_text(xml, encoding="utf-8")
+    plain = ModelDescription(read_model_description(str(path), validate=False))
+    assert plain.describe("failure", 2) is None
+    assert plain.enumeration("failure") == {}
 
 
 @pytest.mark.parametrize("model", MODELS)
@@ -128,8 +117,7 @@ def test_the_fmus_failure_codes_have_texts_when_the_output_is_an_enumeration(bot
     for path in both[model]:
         info = ModelDescription.read(path)
         declared = info.variable("failure").declaredType
-        if declared is None:
-            pytest.skip(f"{os.path.basename(path)}: `failure` is a plain integer, without a declared type")
+        assert declared is not None, f"{os.path.basename(path)}: `failure` has no declared type"
         items = info.enumeration("failure")
         assert items and all(name for name, _ in items.values())
         for _, code, _ in UNREACHABLE_CASES:

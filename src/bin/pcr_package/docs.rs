@@ -7,29 +7,8 @@ use pcr_fmu::fmi::Model;
 use crate::xml::{causality, description_of, escape, starts};
 use crate::Version;
 
-/// The MIT license shipped in every FMU.
-pub const LICENSE: &str = "MIT License
-
-Copyright (c) the pcr-fmu developers
-
-Permission is hereby granted, free of charge, to any person obtaining a copy
-of this software and associated documentation files (the \"Software\"), to deal
-in the Software without restriction, including without limitation the rights
-to use, copy, modify, merge, publish, distribute, sublicense, and/or sell
-copies of the Software, and to permit persons to whom the Software is
-furnished to do so, subject to the following conditions:
-
-The above copyright notice and this permission notice shall be included in all
-copies or substantial portions of the Software.
-
-THE SOFTWARE IS PROVIDED \"AS IS\", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR
-IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY,
-FITNESS FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL THE
-AUTHORS OR COPYRIGHT HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER
-LIABILITY, WHETHER IN AN ACTION OF CONTRACT, TORT OR OTHERWISE, ARISING FROM,
-OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE USE OR OTHER DEALINGS IN THE
-SOFTWARE.
-";
+/// The MIT license shipped in every FMU (the repository's `LICENSE`).
+pub const LICENSE: &str = include_str!("../../../LICENSE");
 
 /// `documentation/index.html` of `model`: what it is, the two problems,
 /// conventions, and every variable with unit, start value and meaning.
