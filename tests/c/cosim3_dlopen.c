@@ -8,15 +8,19 @@
  * the directional one (<w, J v> = <J^T w, v>), a serialized FMU state that
  * reproduces the next step bit for bit, and the refusal of eventModeUsed.
  *
- * Usage: cosim3_dlopen INV.so INV_TOKEN FWD.so FWD_TOKEN
- * (exit code 0 if all checks pass)
+ * Usage: cosim3_dlopen INV.so INV_TOKEN FWD.so FWD_TOKEN [--csv FILE]
+ * (exit code 0 if all checks pass). INV.so: <dir>/binaries/x86_64-linux/PcrInverse.so,
+ * or binaries/x86_64-windows/PcrInverse.dll, binaries/aarch64-linux/PcrInverse.so
+ * (the same source builds for each platform: dl.h).
+ * --csv FILE: write the helix's inputs and outputs, one row per step with
+ * every digit (%.17g), for comparing platforms (tests/cross/compare_csv.py).
  */
-#include <dlfcn.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "dl.h"
 #include "fmi3FunctionTypes.h"
 
 static const double PI = 3.14159265358979323846;
@@ -59,15 +63,15 @@ typedef struct {
 } Api;
 
 static void *sym(void *dll, const char *name) {
-    void *f = dlsym(dll, name);
+    void *f = dl_sym(dll, name);
     CHECK(f != NULL, "missing symbol %s", name);
     return f;
 }
 
 static int load(Api *a, const char *path) {
-    a->dll = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    a->dll = dl_open(path);
     if (a->dll == NULL) {
-        fprintf(stderr, "FAIL: dlopen %s: %s\n", path, dlerror());
+        fprintf(stderr, "FAIL: dl_open %s: %s\n", path, dl_error());
         return 0;
     }
 #define LOAD(f) a->f = (fmi3##f##TYPE *)sym(a->dll, "fmi3" #f)
@@ -118,8 +122,15 @@ static void step(const Api *a, fmi3Instance c, double t, double h) {
 }
 
 int main(int argc, char **argv) {
-    if (argc != 5) {
-        fprintf(stderr, "usage: %s INV.so INV_TOKEN FWD.so FWD_TOKEN\n", argv[0]);
+    FILE *csv = NULL;
+    if (argc == 7 && strcmp(argv[5], "--csv") == 0) {
+        csv = fopen(argv[6], "w");
+        if (csv == NULL) {
+            fprintf(stderr, "cannot write %s\n", argv[6]);
+            return 2;
+        }
+    } else if (argc != 5) {
+        fprintf(stderr, "usage: %s INV.so INV_TOKEN FWD.so FWD_TOKEN [--csv FILE]\n", argv[0]);
         return 2;
     }
     Api inv_api, fwd_api;
@@ -136,13 +147,20 @@ int main(int argc, char **argv) {
     if (inv == NULL || fwd == NULL) return 1;
 
     const fmi3ValueReference vr_pose[2] = {VR_P, VR_RPY}, vr_q[1] = {VR_Q}, vr_fleg[1] = {VR_F_LEG};
-    const fmi3ValueReference vr_conv[1] = {VR_CONVERGED};
+    const fmi3ValueReference vr_conv[1] = {VR_CONVERGED}, vr_tau[1] = {VR_TAU};
     double worst = 0.0;
     const int n = 50;
+    if (csv != NULL) {
+        fputs("step", csv);
+        const char *names[4] = {"pose", "q", "tau", "pose_fk"};
+        for (int g = 0; g < 4; g++)
+            for (int i = 1; i <= 6; i++) fprintf(csv, ",%s%d", names[g], i);
+        fputc('\n', csv);
+    }
     for (int k = 0; k < n; k++) {
         double s = (double)k / n, pose[6] = {0.25 * cos(2 * PI * s), 0.25 * sin(2 * PI * s), 0.40 + 0.15 * s,
                                              0.0, 0.0, 0.0};
-        double q[6], back[6], f_leg[18];
+        double q[6], tau[6], back[6], f_leg[18];
         fmi3Boolean conv = fmi3False;
         OK(A->SetFloat64(inv, vr_pose, 2, pose, 6));
         step(A, inv, k * 0.01, 0.01);
@@ -157,6 +175,18 @@ int main(int argc, char **argv) {
         step(B, fwd, k * 0.01, 0.01);
         OK(B->GetFloat64(fwd, vr_pose, 2, back, 6));
         for (int i = 0; i < 6; i++) worst = fmax(worst, fabs(back[i] - pose[i]));
+        if (csv != NULL) {
+            OK(A->GetFloat64(inv, vr_tau, 1, tau, 6));
+            const double *groups[4] = {pose, q, tau, back};
+            fprintf(csv, "%d", k);
+            for (int g = 0; g < 4; g++)
+                for (int i = 0; i < 6; i++) fprintf(csv, ",%.17g", groups[g][i]);
+            fputc('\n', csv);
+        }
+    }
+    if (csv != NULL && fclose(csv) != 0) {
+        fprintf(stderr, "FAIL: writing the CSV\n");
+        failures++;
     }
     CHECK(worst < 1e-9, "round trip FK(IK) off by %g", worst);
     printf("cosim3_dlopen: helix round trip max error %.3e\n", worst);
@@ -199,8 +229,8 @@ int main(int argc, char **argv) {
     OK(B->Terminate(fwd));
     A->FreeInstance(inv);
     B->FreeInstance(fwd);
-    dlclose(inv_api.dll);
-    dlclose(fwd_api.dll);
+    dl_close(inv_api.dll);
+    dl_close(fwd_api.dll);
     if (failures) fprintf(stderr, "cosim3_dlopen: %d failure(s)\n", failures);
     return failures != 0;
 }

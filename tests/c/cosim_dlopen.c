@@ -14,7 +14,9 @@
  *   fmi2Terminated) and the rollback that recovers; terminate, free.
  *
  * Usage: cosim_dlopen INV.so INV_GUID FWD.so FWD_GUID RESOURCE_URI [--dlclose]
- *   (INV.so = <dir>/binaries/linux64/PcrInverse.so, FWD.so likewise)
+ *   (INV.so = <dir>/binaries/linux64/PcrInverse.so, FWD.so likewise; the
+ *   same source builds for Windows, INV.so = <dir>/binaries/win64/PcrInverse.dll,
+ *   and ARM64 Linux, <dir>/binaries/aarch64-linux/PcrInverse.so: dl.h)
  *   --dlclose: unload the libraries at the end. Left out by default: the FMU
  *   caches its variable tables and model description in process statics
  *   (OnceLock, ~120 kB per library) that dlclose leaks (valgrind: "definitely
@@ -23,13 +25,13 @@
  * Headers: the FMI 2.0 headers shipped with fmpy (fmpy/c-code).
  */
 #define _GNU_SOURCE
-#include <dlfcn.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "dl.h"
 #include "fmi2Functions.h"
 
 /* Value references, as in modelDescription/Pcr*.xml (the same in both). */
@@ -114,15 +116,15 @@ typedef struct {
 } Api;
 
 static void *sym(void *lib, const char *name) {
-    void *f = dlsym(lib, name);
-    CHECK(f != NULL, "dlsym(%s): %s", name, dlerror());
+    void *f = dl_sym(lib, name);
+    CHECK(f != NULL, "dl_sym(%s): %s", name, dl_error());
     return f;
 }
 
 static int load(Api *a, const char *path) {
-    a->lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    a->lib = dl_open(path);
     if (a->lib == NULL) {
-        fprintf(stderr, "FAIL: dlopen(%s): %s\n", path, dlerror());
+        fprintf(stderr, "FAIL: dl_open(%s): %s\n", path, dl_error());
         return 0;
     }
 #define LOAD(f) *(void **)(&a->f) = sym(a->lib, "fmi2" #f)
@@ -332,11 +334,11 @@ int main(int argc, char **argv) {
     STATUS(fwd.FreeFMUstate(cf, &saved_fwd), fmi2OK);
     STATUS(inv.GetFMUstate(ci, &saved_inv), fmi2OK);
     STATUS(inv.GetReal(ci, vr_q, 6, q_good), fmi2OK);
-    double far[6];
-    memcpy(far, pose_saved, sizeof far);
-    far[2] = 1.6;
+    double out_of_reach[6];
+    memcpy(out_of_reach, pose_saved, sizeof out_of_reach);
+    out_of_reach[2] = 1.6;
     double now = (n / 2 + 1) * h;
-    STATUS(inv.SetReal(ci, vr_pose, 6, far), fmi2OK);
+    STATUS(inv.SetReal(ci, vr_pose, 6, out_of_reach), fmi2OK);
     STATUS(inv.DoStep(ci, now, h, fmi2True), fmi2Discard);
     STATUS(inv.GetReal(ci, vr_q, 6, q_held), fmi2OK);
     CHECK(memcmp(q_held, q_good, sizeof q_good) == 0, "outputs changed on a failed step");
@@ -358,7 +360,7 @@ int main(int argc, char **argv) {
     inv.FreeInstance(ci);
     fwd.FreeInstance(cf);
     if (unload) {
-        CHECK(dlclose(inv.lib) == 0 && dlclose(fwd.lib) == 0, "dlclose: %s", dlerror());
+        CHECK(dl_close(inv.lib) == 0 && dl_close(fwd.lib) == 0, "dl_close: %s", dl_error());
     }
 
     printf("cosim_dlopen: %d checks, %d failed; pose round trip %.2e, force balance %.2e N\n",

@@ -3,11 +3,13 @@
 # -Wall -Wextra -Werror against the FMI 2.0 headers that ship with fmpy:
 #   cosim_dlopen  dlopen of the unpacked FMUs' binaries/linux64/<id>.so,
 #                 full co-simulation life cycle of PcrInverse + PcrForward;
+#   me_dlopen     the FMI 2.0 Model Exchange life cycle of both models, dlopen;
 #   link_direct   linked with -lpcr_fmu (target/release/libpcr_fmu.so);
 #   cosim3_dlopen dlopen of the FMI 3.0 FMUs' binaries (target/fmu/fmi3/),
 #                 against the FMI 3.0 headers of fmpy: arrays, helix round
 #                 trip, adjoint vs directional derivative, serialized state.
-# Both also run under valgrind memcheck when valgrind is installed.
+# They also run under valgrind memcheck when valgrind is installed. The same
+# sources build for Windows and ARM64 Linux (dl.h): tests/cross/run.sh.
 # Builds the FMUs (scripts/build_fmus.sh) if they are missing or stale.
 # Usage: tests/c/run.sh        Last line: "C: N passed, M failed".
 set -euo pipefail
@@ -46,6 +48,7 @@ resources="file://$tmp/PcrInverse/resources"
 cflags=(-std=c11 -O1 -g -Wall -Wextra -Werror -I"$inc")
 gcc "${cflags[@]}" tests/c/cosim_dlopen.c -o "$tmp/cosim_dlopen" -ldl -lm
 gcc "${cflags[@]}" tests/c/cosim3_dlopen.c -o "$tmp/cosim3_dlopen" -ldl -lm
+gcc "${cflags[@]}" tests/c/me_dlopen.c -o "$tmp/me_dlopen" -ldl -lm
 gcc "${cflags[@]}" tests/c/link_direct.c -o "$tmp/link_direct" \
   -L"$root/target/release" -lpcr_fmu -Wl,-rpath,"$root/target/release" -lm
 
@@ -67,6 +70,9 @@ dlopen_args=("$tmp/PcrInverse/binaries/linux64/PcrInverse.so" "$inv_guid"
 run cosim_dlopen "$tmp/cosim_dlopen" "${dlopen_args[@]}"
 run "cosim_dlopen --dlclose" "$tmp/cosim_dlopen" "${dlopen_args[@]}" --dlclose
 run link_direct "$tmp/link_direct" "$inv_guid" "$fwd_guid"
+me_args=("$tmp/PcrInverse/binaries/linux64/PcrInverse.so" "$inv_guid"
+  "$tmp/PcrForward/binaries/linux64/PcrForward.so" "$fwd_guid")
+run me_dlopen "$tmp/me_dlopen" "${me_args[@]}"
 cosim3_args=("$tmp/fmi3/PcrInverse/binaries/x86_64-linux/PcrInverse.so" "$(token PcrInverse)"
   "$tmp/fmi3/PcrForward/binaries/x86_64-linux/PcrForward.so" "$(token PcrForward)")
 run cosim3_dlopen "$tmp/cosim3_dlopen" "${cosim3_args[@]}"
@@ -76,6 +82,7 @@ if command -v valgrind >/dev/null; then
   run "cosim_dlopen (valgrind)" "${vg[@]}" "$tmp/cosim_dlopen" "${dlopen_args[@]}"
   run "link_direct (valgrind)" "${vg[@]}" "$tmp/link_direct" "$inv_guid" "$fwd_guid"
   run "cosim3_dlopen (valgrind)" "${vg[@]}" "$tmp/cosim3_dlopen" "${cosim3_args[@]}"
+  run "me_dlopen (valgrind)" "${vg[@]}" "$tmp/me_dlopen" "${me_args[@]}"
   # Unloading must not leak either (the library keeps no process-wide cache).
   run "cosim_dlopen --dlclose (valgrind)" "${vg[@]}" "$tmp/cosim_dlopen" "${dlopen_args[@]}" --dlclose
 else

@@ -1,6 +1,7 @@
-//! Writing one `.fmu` archive (zip): `modelDescription.xml`, the binary
-//! (`binaries/linux64/<modelIdentifier>.so` in FMI 2.0,
-//! `binaries/x86_64-linux/<modelIdentifier>.so` in FMI 3.0),
+//! Writing one `.fmu` archive (zip): `modelDescription.xml`, one binary per
+//! platform (`binaries/<folder>/<modelIdentifier>.<so|dll>`, the folders of
+//! [`Platform::folder`]: `linux64`, `win64`, `aarch64-linux` in FMI 2.0,
+//! `x86_64-linux`, `x86_64-windows`, `aarch64-linux` in FMI 3.0),
 //! `documentation/index.html`, `licenses/LICENSE.txt`.
 
 use std::io::Write;
@@ -10,14 +11,15 @@ use pcr_fmu::fmi::Model;
 use zip::write::SimpleFileOptions;
 
 use crate::docs::{documentation, LICENSE};
-use crate::Version;
+use crate::{Platform, Version};
 
 /// Write `<out_dir>/<modelIdentifier>.fmu` of `version` with the shared
-/// library `so` (the bytes of `libpcr_fmu.so`). Returns the path written.
+/// libraries `binaries` (the bytes of `libpcr_fmu.so` / `pcr_fmu.dll` of
+/// each platform). Returns the path written.
 pub fn write_fmu(
     model: Model,
     version: Version,
-    so: &[u8],
+    binaries: &[(Platform, Vec<u8>)],
     out_dir: &Path,
 ) -> std::io::Result<PathBuf> {
     std::fs::create_dir_all(out_dir)?;
@@ -30,14 +32,15 @@ pub fn write_fmu(
         .unix_permissions(0o644);
     let (xml, token) = version.description(model);
     let doc = documentation(model, version, &token);
-    let entries: [(String, &[u8]); 4] = [
-        ("modelDescription.xml".into(), xml.as_bytes()),
-        (format!("binaries/{}/{id}.so", version.platform()), so),
-        ("documentation/index.html".into(), doc.as_bytes()),
-        ("licenses/LICENSE.txt".into(), LICENSE.as_bytes()),
-    ];
+    let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
+    for (platform, bytes) in binaries {
+        let (dir, ext) = (platform.folder(version), platform.extension());
+        entries.push((format!("binaries/{dir}/{id}.{ext}"), bytes));
+    }
+    entries.push(("documentation/index.html".into(), doc.as_bytes()));
+    entries.push(("licenses/LICENSE.txt".into(), LICENSE.as_bytes()));
     for (name, bytes) in entries {
-        let o = if name.ends_with(".so") {
+        let o = if name.starts_with("binaries/") {
             opts.unix_permissions(0o755)
         } else {
             opts

@@ -12,8 +12,20 @@
 //! its GUIDs and instantiation tokens from those copies at build time
 //! (`build.rs`), so it carries no XML generator.
 //!
-//! Usage: `pcr-package [--lib PATH] [--out DIR] [--write-model-descriptions] [--check]`
-//! (`--check`: only compare the committed descriptions, write no archive).
+//! Every archive carries the binaries of the platforms given with `--lib`
+//! (see [`Platform`] for their folders):
+//!
+//! ```text
+//! pcr-package [--lib PLATFORM=PATH]... [--out DIR] [--write-model-descriptions] [--check]
+//! ```
+//!
+//! `PLATFORM` is `linux64`, `win64` or `aarch64-linux`; `--lib PATH` is
+//! `--lib linux64=PATH`, and with no `--lib` the archives carry the host's
+//! `target/release/libpcr_fmu.so`. Each file must exist and be a library of
+//! its platform (ELF or PE, and the machine when the header says it), so a
+//! missing build is an error, never a smaller FMU. `scripts/build_fmus.sh`
+//! builds the libraries and passes them. `--check`: only compare the
+//! committed descriptions, write no archive.
 
 mod archive;
 mod docs;
@@ -38,14 +50,6 @@ pub enum Version {
 impl Version {
     const ALL: [Version; 2] = [Version::Fmi2, Version::Fmi3];
 
-    /// The platform folder of the binary (FMI 2.0 name, FMI 3.0 tuple).
-    fn platform(self) -> &'static str {
-        match self {
-            Version::Fmi2 => "linux64",
-            Version::Fmi3 => "x86_64-linux",
-        }
-    }
-
     fn dir(self) -> &'static str {
         match self {
             Version::Fmi2 => "fmi2",
@@ -62,6 +66,99 @@ impl Version {
     }
 }
 
+/// A platform an archive carries a binary for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Platform {
+    /// Linux x86-64 (glibc).
+    Linux64,
+    /// Windows x86-64.
+    Win64,
+    /// Linux ARM64 (AArch64, glibc).
+    Aarch64Linux,
+}
+
+impl Platform {
+    const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Aarch64Linux];
+
+    /// The name in `--lib NAME=PATH` (and `scripts/build_fmus.sh --platforms`).
+    fn name(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "linux64",
+            Platform::Win64 => "win64",
+            Platform::Aarch64Linux => "aarch64-linux",
+        }
+    }
+
+    fn from_name(name: &str) -> Option<Platform> {
+        Platform::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// The folder under `binaries/`. FMI 3.0: the platform tuples of the
+    /// standard. FMI 2.0 standardises `linux64` and `win64` (x86-64) and no
+    /// name for ARM64 ("further names can be introduced by vendors"), so the
+    /// ARM64 binary goes where the FMI 3.0 tuple puts it, `aarch64-linux`,
+    /// the name FMI 2.0 importers that support ARM64 Linux use; `linux64`
+    /// stays the x86-64 one, which FMI 2.0 importers on x86-64 Linux load.
+    /// (fmpy's FMI 2.0 loader looks in `linux64` on any Linux machine, so
+    /// on ARM64 fmpy takes the FMI 3.0 archive: docs/fmu.md, Platforms.)
+    pub fn folder(self, version: Version) -> &'static str {
+        match (self, version) {
+            (Platform::Linux64, Version::Fmi2) => "linux64",
+            (Platform::Linux64, Version::Fmi3) => "x86_64-linux",
+            (Platform::Win64, Version::Fmi2) => "win64",
+            (Platform::Win64, Version::Fmi3) => "x86_64-windows",
+            (Platform::Aarch64Linux, _) => "aarch64-linux",
+        }
+    }
+
+    /// The file extension of the shared library.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Platform::Win64 => "dll",
+            Platform::Linux64 | Platform::Aarch64Linux => "so",
+        }
+    }
+
+    /// Whether `bytes` look like a shared library of this platform: an ELF
+    /// or PE file, of this machine where the header is long enough to say.
+    fn check(self, bytes: &[u8]) -> Result<(), String> {
+        let u16_at = |i: usize| {
+            bytes
+                .get(i..i + 2)
+                .map(|b| u16::from_le_bytes([b[0], b[1]]))
+        };
+        match self {
+            Platform::Linux64 | Platform::Aarch64Linux => {
+                if !bytes.starts_with(b"\x7fELF") {
+                    return Err("not an ELF file".into());
+                }
+                // e_machine: EM_X86_64 = 62, EM_AARCH64 = 183.
+                let want = if self == Platform::Linux64 { 62 } else { 183 };
+                match u16_at(18) {
+                    Some(m) if bytes.len() >= 64 && m != want => {
+                        Err(format!("an ELF file for machine {m}, not {want}"))
+                    }
+                    _ => Ok(()),
+                }
+            }
+            Platform::Win64 => {
+                if !bytes.starts_with(b"MZ") {
+                    return Err("not a PE (Windows) file".into());
+                }
+                // IMAGE_FILE_MACHINE_AMD64 = 0x8664, after "PE\0\0" at e_lfanew.
+                let pe = bytes
+                    .get(0x3c..0x40)
+                    .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
+                match pe.and_then(|o| u16_at(o + 4)) {
+                    Some(0x8664) => Ok(()),
+                    Some(m) => Err(format!("a PE file for machine {m:#x}, not 0x8664")),
+                    None => Err("a truncated PE file".into()),
+                }
+            }
+        }
+    }
+}
+
 /// Path of the committed model description.
 fn committed(root: &Path, version: Version, model: Model) -> PathBuf {
     root.join("modelDescription")
@@ -69,9 +166,33 @@ fn committed(root: &Path, version: Version, model: Model) -> PathBuf {
         .join(format!("{}.xml", model.identifier()))
 }
 
+fn usage() -> ExitCode {
+    eprintln!(
+        "usage: pcr-package [--lib PLATFORM=PATH]... [--out DIR] [--write-model-descriptions] \
+         [--check]\n  PLATFORM: {} (--lib PATH: linux64)",
+        Platform::ALL.map(Platform::name).join(", ")
+    );
+    ExitCode::FAILURE
+}
+
+/// `PLATFORM=PATH`, or `PATH` for linux64.
+fn parse_lib(arg: &str) -> Result<(Platform, PathBuf), String> {
+    match arg.split_once('=') {
+        Some((name, path)) => match Platform::from_name(name) {
+            Some(p) if !path.is_empty() => Ok((p, PathBuf::from(path))),
+            Some(p) => Err(format!("--lib {}=: no path", p.name())),
+            None => Err(format!(
+                "--lib {arg}: unknown platform '{name}' ({})",
+                Platform::ALL.map(Platform::name).join(", ")
+            )),
+        },
+        None => Ok((Platform::Linux64, PathBuf::from(arg))),
+    }
+}
+
 fn main() -> ExitCode {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let mut lib = root.join("target/release/libpcr_fmu.so");
+    let mut libs: Vec<(Platform, PathBuf)> = Vec::new();
     let mut out = root.join("target/fmu");
     let (mut write, mut check_only) = (false, false);
     let mut args = std::env::args().skip(1);
@@ -79,14 +200,25 @@ fn main() -> ExitCode {
         match a.as_str() {
             "--write-model-descriptions" => write = true,
             "--check" => check_only = true,
-            "--lib" => lib = args.next().map(PathBuf::from).unwrap_or(lib),
-            "--out" => out = args.next().map(PathBuf::from).unwrap_or(out),
-            _ => {
-                eprintln!(
-                    "usage: pcr-package [--lib PATH] [--out DIR] [--write-model-descriptions] [--check]"
-                );
-                return ExitCode::FAILURE;
-            }
+            "--lib" => match args.next().as_deref().map(parse_lib) {
+                Some(Ok((platform, path))) => {
+                    if libs.iter().any(|(p, _)| *p == platform) {
+                        eprintln!("--lib {} given twice", platform.name());
+                        return ExitCode::FAILURE;
+                    }
+                    libs.push((platform, path));
+                }
+                Some(Err(e)) => {
+                    eprintln!("{e}");
+                    return ExitCode::FAILURE;
+                }
+                None => return usage(),
+            },
+            "--out" => match args.next() {
+                Some(o) => out = PathBuf::from(o),
+                None => return usage(),
+            },
+            _ => return usage(),
         }
     }
     let mut ok = true;
@@ -121,23 +253,41 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         };
     }
-    let so = match std::fs::read(&lib) {
-        Ok(b) => b,
-        Err(e) => {
+    if libs.is_empty() {
+        libs.push((Platform::Linux64, root.join("target/release/libpcr_fmu.so")));
+    }
+    // In the order of Platform::ALL, whatever the order of the arguments.
+    libs.sort_by_key(|(p, _)| Platform::ALL.iter().position(|q| q == p));
+    let mut binaries: Vec<(Platform, Vec<u8>)> = Vec::new();
+    for (platform, path) in &libs {
+        let bytes = match std::fs::read(path) {
+            Ok(b) => b,
+            Err(e) => {
+                eprintln!(
+                    "cannot read the {} library {} ({e}); build it first (scripts/build_fmus.sh)",
+                    platform.name(),
+                    path.display()
+                );
+                return ExitCode::FAILURE;
+            }
+        };
+        if let Err(e) = platform.check(&bytes) {
             eprintln!(
-                "cannot read {} ({e}); run `cargo build --release --lib` first",
-                lib.display()
+                "{} is not a shared library for {}: {e}",
+                path.display(),
+                platform.name()
             );
             return ExitCode::FAILURE;
         }
-    };
+        binaries.push((*platform, bytes));
+    }
     for version in Version::ALL {
         let dir = match version {
             Version::Fmi2 => out.clone(),
             Version::Fmi3 => out.join("fmi3"),
         };
         for model in Model::ALL {
-            match archive::write_fmu(model, version, &so, &dir) {
+            match archive::write_fmu(model, version, &binaries, &dir) {
                 Ok(p) => println!("{}", p.display()),
                 Err(e) => {
                     eprintln!("cannot write the {} FMU: {e}", model.identifier());
@@ -150,5 +300,68 @@ fn main() -> ExitCode {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 64-byte ELF header for `machine`.
+    fn elf(machine: u16) -> Vec<u8> {
+        let mut b = vec![0u8; 64];
+        b[..4].copy_from_slice(b"\x7fELF");
+        b[18..20].copy_from_slice(&machine.to_le_bytes());
+        b
+    }
+
+    /// A DOS stub pointing at a PE header for `machine`.
+    fn pe(machine: u16) -> Vec<u8> {
+        let mut b = vec![0u8; 0x90];
+        b[..2].copy_from_slice(b"MZ");
+        b[0x3c..0x40].copy_from_slice(&0x80u32.to_le_bytes());
+        b[0x80..0x84].copy_from_slice(b"PE\0\0");
+        b[0x84..0x86].copy_from_slice(&machine.to_le_bytes());
+        b
+    }
+
+    #[test]
+    fn each_platform_takes_only_its_own_libraries() {
+        assert!(Platform::Linux64.check(&elf(62)).is_ok());
+        assert!(Platform::Linux64.check(&elf(183)).is_err());
+        assert!(Platform::Aarch64Linux.check(&elf(183)).is_ok());
+        assert!(Platform::Aarch64Linux.check(&elf(62)).is_err());
+        assert!(Platform::Win64.check(&pe(0x8664)).is_ok());
+        assert!(Platform::Win64.check(&pe(0xaa64)).is_err());
+        assert!(Platform::Win64.check(&elf(62)).is_err());
+        assert!(Platform::Linux64.check(&pe(0x8664)).is_err());
+        assert!(Platform::Win64.check(b"MZ").is_err());
+    }
+
+    #[test]
+    fn lib_arguments_name_a_platform_or_default_to_linux64() {
+        assert_eq!(
+            parse_lib("win64=a/b.dll").unwrap(),
+            (Platform::Win64, PathBuf::from("a/b.dll"))
+        );
+        assert_eq!(
+            parse_lib("x.so").unwrap(),
+            (Platform::Linux64, PathBuf::from("x.so"))
+        );
+        assert!(parse_lib("darwin64=x.dylib").is_err());
+        assert!(parse_lib("win64=").is_err());
+    }
+
+    #[test]
+    fn binary_folders_follow_each_fmi_version() {
+        let folders = |v| Platform::ALL.map(|p| format!("{}.{}", p.folder(v), p.extension()));
+        assert_eq!(
+            folders(Version::Fmi2),
+            ["linux64.so", "win64.dll", "aarch64-linux.so"]
+        );
+        assert_eq!(
+            folders(Version::Fmi3),
+            ["x86_64-linux.so", "x86_64-windows.dll", "aarch64-linux.so"]
+        );
     }
 }
