@@ -4,7 +4,15 @@
 # Usage: scripts/test.sh        (installs what it needs: a Python venv)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-step() { printf '\n==> %s\n' "$*"; }
+# Each step prints its wall time (CI time).
+last=""
+t_step=$SECONDS
+step() {
+  if [ -n "$last" ]; then printf '    (%s: %d s)\n' "$last" $((SECONDS - t_step)); fi
+  last="$*"
+  t_step=$SECONDS
+  printf '\n==> %s\n' "$*"
+}
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
@@ -27,6 +35,11 @@ fi
 if [ -x tests/c/run.sh ]; then
   step "C programs"
   tests/c/run.sh
+fi
+
+if [ -x tests/cross/run.sh ]; then
+  step "Windows x64 (wine) and Linux ARM64 (qemu) binaries"
+  tests/cross/run.sh
 fi
 
 if [ -d tests/python ]; then

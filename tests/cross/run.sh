@@ -16,7 +16,7 @@
 #   cargo     the crate's core tests (lib unit tests with the SIMD lanes ==
 #             one rod, rod_closed_form, check_values, round_trips, stability,
 #             error_estimate) for each target through the cargo runner, in
-#             the release profile so they share the FMU build's std and deps.
+#             the release profile of the shipped binaries.
 #
 # Usage: tests/cross/run.sh [--no-cargo]   (PCR_CROSS_PLATFORMS: comma list,
 # default win64,aarch64-linux). Every tool missing is installed
@@ -214,11 +214,14 @@ run "helix outputs of ${platforms[*]} agree with linux64 within 1e-9" \
 timed "helix comparison"
 
 # --- the crate's core tests on each target ----------------------------------
+# The release profile, as the FMU build: the standard library built for it
+# is shared (the dev-dependencies and the test executables are built anew).
+test_profile=(--release)
 if [ "$cargo_tests" = 1 ]; then
   for p in "${platforms[@]}"; do
     log="$root/target/cross/test-$p.log"
     mkdir -p "$(dirname "$log")"
-    if scripts/cross.sh cargo "$p" test --release --lib --test rod_closed_form --test check_values \
+    if scripts/cross.sh cargo "$p" test "${test_profile[@]}" --lib --test rod_closed_form --test check_values \
       --test round_trips --test stability --test error_estimate >"$log" 2>&1; then
       ok "$p cargo test: $(grep -E '^test result: ' "$log" |
         awk '{p += $4; f += $6} END {printf "%d passed, %d failed", p, f}')"
