@@ -26,7 +26,7 @@ dist="$root/target/dist/pcr-fmu-$version"
 rm -rf "$dist"
 mkdir -p "$dist"/{fmus/fmi3,include,examples/c}
 
-scripts/build_fmus.sh --platforms "$platforms"
+scripts/build_fmus.sh --platforms "$platforms" >&2
 cp target/fmu/PcrForward.fmu target/fmu/PcrInverse.fmu "$dist/fmus/"
 cp target/fmu/fmi3/PcrForward.fmu target/fmu/fmi3/PcrInverse.fmu "$dist/fmus/fmi3/"
 cp include/pcr.h "$dist/include/"
@@ -36,10 +36,10 @@ cp README.md LICENSE "$dist/"
 for p in "${list[@]}"; do
   start=$SECONDS
   if [ "$p" = linux64 ]; then
-    cargo build --release --lib --bin pcr
+    cargo build --release --quiet --lib --bin pcr
     out=target/release
   else
-    scripts/cross.sh cargo "$p" build --release --lib --bin pcr
+    scripts/cross.sh cargo "$p" build --release --quiet --lib --bin pcr
     out="$(scripts/cross.sh outdir "$p")"
   fi
   mkdir -p "$dist/lib/$p/pkgconfig" "$dist/bin/$p"

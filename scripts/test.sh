@@ -34,6 +34,12 @@ if [ -x scripts/build_fmus.sh ]; then
   cargo build --release --quiet --bin pcr
 fi
 
+if [ -x scripts/build_release.sh ]; then
+  step "release bundle (FMUs, C libraries, CLI of every platform, cross-check layout)"
+  scripts/build_release.sh
+  tests/release/check.sh "target/dist/pcr-fmu-$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -n 1)"
+fi
+
 if [ -x tests/c/run.sh ]; then
   step "C programs"
   tests/c/run.sh

@@ -11,6 +11,8 @@
 #   C         tests/c's importers (FMI 2.0 CS + ME instantiation, FMI 3.0 CS,
 #             direct link) built with mingw-w64 / aarch64 gcc and run on the
 #             binaries unpacked from the archives;
+#   C API     tests/c/capi.c and examples/c/ik_helix.c with the shared and the
+#             static library; the pcr CLI built for the platform;
 #   helix     cosim3_dlopen's helix (the paper's, 50 steps) on linux64, win64
 #             and aarch64-linux: every input and output agrees within 1e-9;
 #   cargo     the crate's core tests (lib unit tests with the SIMD lanes ==
@@ -206,6 +208,46 @@ for p in linux64 "${platforms[@]}"; do
     "$(bin3 PcrInverse)" "$inv_token" "$(bin3 PcrForward)" "$fwd_token" --csv "$(native "$p" "$csv")"
   csvs+=("$csv")
   timed "C importers on $p"
+done
+
+# --- the plain C API and the pcr CLI ----------------------------------------
+# tests/c/capi.c and examples/c/ik_helix.c against include/pcr.h, linked with
+# the shared and with the static library of each platform; the pcr CLI built
+# for each platform answers a single solve.
+capi_flags=(-std=c11 -O1 -Wall -Wextra -Werror -pedantic -Iinclude)
+helix_rows() { "$@" 20 | tr -d '\r' | grep -c ' stable$'; }
+home_q1() { "$@" ik --pose 0,0,0.5,0,0,0 | "$PY" -c 'import json, sys; print(json.load(sys.stdin)["q"][0])'; }
+for p in "${platforms[@]}"; do
+  cc="$(scripts/cross.sh cc "$p")"
+  out="$tmp/$p"
+  dir="$(dirname "$(scripts/cross.sh lib "$p")")"
+  case "$p" in
+    win64)
+      shared=("$dir/pcr_fmu.dll" -static)
+      static=("$dir/libpcr_fmu.a" -static -lws2_32 -lntdll -luserenv -lbcrypt -ladvapi32 -lkernel32)
+      exe=.exe
+      ;;
+    *)
+      shared=(-L"$dir" -lpcr_fmu -Wl,-rpath,"$dir" -lm)
+      static=("$dir/libpcr_fmu.a" -lm -lpthread -ldl)
+      exe=
+      ;;
+  esac
+  for prog in tests/c/capi.c examples/c/ik_helix.c; do
+    name="$(basename "$prog" .c)"
+    "$cc" "${capi_flags[@]}" "$prog" -o "$out/$name$exe" "${shared[@]}"
+    "$cc" "${capi_flags[@]}" "$prog" -o "$out/${name}_static$exe" "${static[@]}"
+  done
+  run "$p capi (C API, shared library)" scripts/cross.sh run "$p" "$out/capi$exe"
+  run "$p capi (C API, static library)" scripts/cross.sh run "$p" "$out/capi_static$exe"
+  run "$p ik_helix (shared): 21 stable poses" test "$(helix_rows scripts/cross.sh run "$p" "$out/ik_helix$exe")" = 21
+  run "$p ik_helix (static): 21 stable poses" test "$(helix_rows scripts/cross.sh run "$p" "$out/ik_helix_static$exe")" = 21
+  scripts/cross.sh cargo "$p" build --release --quiet --bin pcr
+  cli="$(scripts/cross.sh outdir "$p")/pcr$exe"
+  q1="$(home_q1 scripts/cross.sh run "$p" "$cli" || echo none)"
+  run "$p pcr$exe ik --pose (home): q[1] = $q1" "$PY" -c \
+    'import sys; sys.exit(abs(float(sys.argv[1]) - 0.3949593287118365) > 1e-9)' "$q1"
+  timed "C API and CLI on $p"
 done
 
 # --- helix: the platforms agree ---------------------------------------------

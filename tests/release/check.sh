@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Checks of the release bundle that scripts/build_release.sh wrote:
+# its checksums, its files for every platform, the C example built with
+# pkg-config against the bundle (shared and static, Linux x64), the
+# Windows CLI under wine and the ARM64 CLI under qemu, and fmpy's
+# validation of the cross-check layout (pcr_studies.cross_check).
+# Usage: tests/release/check.sh DIST    Last line: "Release: N passed, M failed".
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+root="$(pwd)"
+dist="$(cd "$1" && pwd)"
+PY="$(scripts/venv.sh)"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+run() { # NAME COMMAND...
+  local name="$1"
+  shift
+  if "$@"; then
+    passed=$((passed + 1))
+    echo "  ok: $name"
+  else
+    failed=$((failed + 1))
+    echo "Release: FAILED: $name" >&2
+  fi
+}
+
+run "SHA256SUMS match every file" bash -c "cd '$dist' && sha256sum --quiet -c SHA256SUMS"
+for f in fmus/PcrForward.fmu fmus/PcrInverse.fmu fmus/fmi3/PcrForward.fmu fmus/fmi3/PcrInverse.fmu \
+  include/pcr.h README.md LICENSE examples/c/ik_helix.c \
+  lib/linux64/libpcr_fmu.so lib/linux64/libpcr_fmu.a bin/linux64/pcr \
+  lib/win64/pcr_fmu.dll lib/win64/libpcr_fmu.a bin/win64/pcr.exe \
+  lib/aarch64-linux/libpcr_fmu.so lib/aarch64-linux/libpcr_fmu.a bin/aarch64-linux/pcr; do
+  run "$f" test -s "$dist/$f"
+done
+for p in linux64 win64 aarch64-linux; do
+  run "lib/$p/pkgconfig/pcr-fmu.pc" test -s "$dist/lib/$p/pkgconfig/pcr-fmu.pc"
+done
+
+export PKG_CONFIG_PATH="$dist/lib/linux64/pkgconfig"
+if ! command -v pkg-config >/dev/null; then
+  apt-get install -y -qq pkg-config >/dev/null
+fi
+# shellcheck disable=SC2046
+gcc -std=c11 -Wall -Wextra -Werror examples/c/ik_helix.c -o "$tmp/ik_helix" \
+  $(pkg-config --cflags --libs pcr-fmu) -Wl,-rpath,"$dist/lib/linux64" -lm
+# shellcheck disable=SC2046
+gcc -std=c11 -Wall -Wextra -Werror examples/c/ik_helix.c -o "$tmp/ik_helix_static" \
+  $(pkg-config --cflags pcr-fmu) "$dist/lib/linux64/libpcr_fmu.a" $(pkg-config --libs-only-l --static pcr-fmu | sed 's/-lpcr_fmu//')
+rows() { "$@" 20 | tr -d '\r' | grep -c ' stable$'; }
+run "ik_helix built with pkg-config (shared)" test "$(rows "$tmp/ik_helix")" = 21
+run "ik_helix built with pkg-config (static)" test "$(rows "$tmp/ik_helix_static")" = 21
+
+q1() { "$@" ik --pose 0,0,0.5,0,0,0 | "$PY" -c 'import json, sys; print(json.load(sys.stdin)["q"][0])'; }
+home() { "$PY" -c 'import sys; sys.exit(abs(float(sys.argv[1]) - 0.3949593287118365) > 1e-9)' "$1"; }
+run "bin/linux64/pcr ik --pose" home "$(q1 "$dist/bin/linux64/pcr" || echo nan)"
+run "bin/win64/pcr.exe ik --pose under wine" home "$(q1 scripts/cross.sh run win64 "$dist/bin/win64/pcr.exe" || echo nan)"
+run "bin/aarch64-linux/pcr ik --pose under qemu" home "$(q1 scripts/cross.sh run aarch64-linux "$dist/bin/aarch64-linux/pcr" || echo nan)"
+
+entries="$(find "$dist/cross-check/fmus" -name '*.fmu' | wc -l)"
+run "cross-check: 18 entries (FMI 2.0 cs + me, 3.0 cs; 3 platforms; 2 models)" test "$entries" = 18
+run "cross-check: fmpy validates every entry and its simulation matches the reference" \
+  "$PY" -c '
+import sys
+from pathlib import Path
+from pcr_studies.cross_check import check
+dirs = sorted(p.parent for p in Path(sys.argv[1]).rglob("*.fmu"))
+problems = [q for d in dirs for q in check(d)]
+print("\n".join(problems), file=sys.stderr)
+sys.exit(1 if problems or not dirs else 0)' "$dist/cross-check"
+
+echo "Release: $passed passed, $failed failed"
+[ "$failed" = 0 ]
