@@ -8,7 +8,9 @@ position p, m; PcrForward: the motor angles q, rad, of those poses). The
 reference result is computed by the Rust library itself through the `pcr`
 CLI (the same solver, not through an FMI interface), so a simulation of the
 FMU with fmpy, Co-Simulation or Model Exchange, is checked against an
-independent path to the numbers.
+independent path to the numbers. Model Exchange sees the input at every
+output time; a Co-Simulation step holds the input of its start, so the
+Co-Simulation reference at t_k is the solution of the input at t_(k-1).
 
 FMI 3.0 names arrays without indices (`p`, `q`), and a cross-check CSV column
 names one scalar variable, so the FMI 3.0 entries carry no `_in.csv`: they
@@ -83,6 +85,13 @@ def _write_csv(path: Path, names: list[str], columns: list[np.ndarray]) -> None:
             w.writerow([repr(float(x)) for x in row])
 
 
+def held(column: np.ndarray) -> np.ndarray:
+    """What Co-Simulation reports of a quasi-static output: a step holds the inputs of its
+    start (canInterpolateInputs = false), so the output at t_k is the solution of the input at
+    t_(k-1) (at t_0, of the input at t_0)."""
+    return np.concatenate([column[:1], column[:-1]])
+
+
 def references(pcr: str) -> dict:
     """{model: (input names, input columns, reference names, reference columns)} of the FMI 2.0
     entries, from the CLI."""
@@ -92,11 +101,14 @@ def references(pcr: str) -> dict:
     q = np.array([[float(r[f"q[{i}]"]) for i in range(1, 7)] for r in ik])
     fk = _cli_csv(pcr, "fk", "--qs", q, [f"q{i}" for i in range(1, 7)])
     out = {}
-    for model, inputs, rows in [("PcrInverse", ("p", poses[:, :3]), ik), ("PcrForward", ("q", q), fk)]:
-        name, values = inputs
-        in_names = [f"{name}[{i + 1}]" for i in range(values.shape[1])]
+    zero = np.zeros((len(t), 3))
+    for model, inputs, rows in [("PcrInverse", [("p", poses[:, :3]), ("rpy", poses[:, 3:])], ik),
+                                ("PcrForward", [("q", q)], fk)]:
+        inputs += [("F", zero), ("M", zero)]  # no external wrench
+        in_names = [f"{name}[{i + 1}]" for name, v in inputs for i in range(v.shape[1])]
+        columns = [c for _, v in inputs for c in v.T]
         ref = REF_OUTPUTS[model]
-        out[model] = (["time"] + in_names, [t] + list(values.T),
+        out[model] = (["time"] + in_names, [t] + columns,
                       ["time"] + ref, [t] + [np.array([float(r[n]) for r in rows]) for n in ref])
     return out
 
@@ -130,6 +142,8 @@ def write(out: Path, fmu_dir: Path, pcr: str, version: str, platforms: list[str]
                     shutil.copy(licence, d / "LICENSE.txt")
                     if fmi == "2.0":
                         in_names, in_cols, ref_names, ref_cols = refs[model]
+                        if kind == "cs":
+                            ref_cols = [t] + [held(c) for c in ref_cols[1:]]
                         _write_csv(d / f"{model}_in.csv", in_names, in_cols)
                         _write_csv(d / f"{model}_ref.csv", ref_names, ref_cols)
                         inputs = ("the platform position p[1..3] (m) along the paper's helix"
