@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Regenerate the README's study figures under docs/figures/ (one small PNG
-# per study) from full runs of the six studies, and docs/figures/numbers.json
-# with the summaries they came from.
+# Regenerate the study figures under docs/figures/ (one small PNG per study,
+# shown in the README and docs/studies.md) from full runs of the six studies,
+# docs/figures/numbers.json with the summaries they came from, and the table
+# of docs/studies.md rendered from it (python -m pcr_studies.docs_table).
 #   scripts/make_docs_figures.sh [--fast]
 # Needs the FMUs (built here) and uses the pcr CLI for the rod centre lines.
 set -euo pipefail
@@ -40,3 +41,4 @@ for study, fig in picks.items():
 (dest / "numbers.json").write_text(json.dumps(numbers, indent=1) + "\n")
 print(f"{dest / 'numbers.json'}")
 PYEOF
+"$PY" -m pcr_studies.docs_table

@@ -100,7 +100,7 @@ def test_trajectories_round_trip_and_loaded_deviation(run_fast):
         assert r["converged"]
         assert r["round_trip_error_max_m"] < 1e-8
         assert r["round_trip_rotation_error_max_rad"] < 1e-8
-        # 4.9 N on PACOMA: 12-30 mm (README: helix mean 20.4 mm, max 27.9 mm)
+        # 4.9 N on PACOMA: 12-30 mm (docs/studies.md: helix mean 20.4 mm, max 27.9 mm)
         assert 0.012 < r["deviation_min_m"] <= r["deviation_mean_m"] <= r["deviation_max_m"] < 0.030
         assert r["ik_residual_max"] <= 1e-10
         # stable all along under the 5 N load, with a margin well clear of zero
@@ -144,7 +144,7 @@ def test_stiffness_kz_and_the_6x6_matrix(run_fast):
 
 def test_rotation_range_in_both_directions(run_fast):
     s, folder = run_fast("rotation")
-    # README: +-113.6 deg to the motor limit; stability is lost near 78 deg
+    # docs/studies.md: +-113.6 deg to the motor limit; stability is lost near 78 deg
     assert 108.0 < s["yaw_max_deg"] < 118.0 and -118.0 < s["yaw_min_deg"] < -108.0
     assert 74.0 < s["stable_yaw_max_deg"] < 80.0 and -80.0 < s["stable_yaw_min_deg"] < -74.0
     assert s["stability_lost_before_motor_limit"]
@@ -159,7 +159,7 @@ def test_workspace_contains_home_and_excludes_a_far_point(run_fast):
     s, folder = run_fast("workspace")
     assert s["home_reachable"] is True
     assert s["far_point_reachable"] is False
-    # README: 73 % of the paper's points (fast mode samples 12 per level)
+    # docs/studies.md: 73 % of the paper's points (fast mode samples 12 per level)
     assert 0.55 < s["reachable_fraction"] < 0.9
     assert s["points"] == 16 * s["points_per_level"]
     c = s["classes"]
@@ -213,7 +213,18 @@ def test_figures_are_png_and_summary_lists_the_files(run_fast, name):
     assert any(f.endswith(".csv") for f in on_disk["files"])
 
 
-# --- the README quotes docs/figures/numbers.json -------------------------------
+# --- the studies table and the README's headline figures come from numbers.json ---
+
+def test_studies_table_is_the_rendering_of_numbers_json():
+    from pcr_studies import docs_table
+
+    numbers = json.loads(docs_table.NUMBERS.read_text())
+    committed = docs_table.current(docs_table.STUDIES_MD.read_text())
+    assert committed == docs_table.render(numbers), (
+        "the table in docs/studies.md is not the rendering of docs/figures/numbers.json: "
+        "run python -m pcr_studies.docs_table"
+    )
+
 
 def _readme_row(start: str) -> str:
     text = (ROOT / "README.md").read_text()
@@ -222,24 +233,16 @@ def _readme_row(start: str) -> str:
     return rows[0]
 
 
-def _numbers_in(row: str) -> list[float]:
-    import re
+def test_readme_headline_figures_are_those_of_numbers_json():
+    from pcr_studies.docs_table import sci
 
-    return [float(x.replace(",", "")) for x in re.findall(r"-?\d[\d,]*\.?\d*", row.split("|")[-2])]
-
-
-def test_readme_numbers_are_those_of_numbers_json():
     numbers = json.loads((ROOT / "docs" / "figures" / "numbers.json").read_text())
     helix = numbers["trajectories"]["helix"]
-    dev = _numbers_in(_readme_row("deviation under a 0.5 kg platform, helix"))
-    assert dev[:2] == [round(helix["deviation_mean_m"] * 1e3, 1), round(helix["deviation_max_m"] * 1e3, 1)]
-    rot = numbers["rotation"]
-    yaw = _numbers_in(_readme_row("yaw range at (0, 0, 0.5) m"))
-    assert yaw[0] == round(rot["yaw_max_deg"], 1)
-    assert yaw[2] == round(rot["stable_yaw_max_deg"], 1)
+    assert f"{sci(helix['round_trip_error_max_m'])} m" in _readme_row("FK(IK) round trip along the helix")
     ws = numbers["workspace"]
-    w = _numbers_in(_readme_row("workspace, 4000 points"))
-    assert ws["reachable"] in w and ws["classes"]["unstable"] in w
-    st = numbers["stiffness"]["corrected_bcs"]
-    lim = _numbers_in(_readme_row("load limit along"))
-    assert round(st["buckling_load_from_stable_output_N"], 1) in lim
+    row = _readme_row("reachable workspace")
+    assert f"{ws['points']} points" in row
+    assert f"{ws['reachable']} reachable ({ws['reachable_fraction'] * 100:.0f} %)" in row
+    rot = numbers["rotation"]
+    row = _readme_row("stable yaw range")
+    assert f"±{rot['stable_yaw_max_deg']:.1f}°" in row and f"±{rot['yaw_max_deg']:.1f}°" in row
