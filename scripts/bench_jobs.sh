@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Speed of `pcr ik --poses` with --jobs 1 against --jobs 2 (issue 10).
+# Speed of `pcr ik --poses` with --jobs 1 against --jobs 2 (docs/performance.md).
 #
 #   scripts/bench_jobs.sh [ROWS]    default 20000 poses
 #

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Robustness of the FMI 2.0 C ABI (issue 6): fuzzing, bad parameters,
+# Robustness of the FMI 2.0 C ABI (docs/robustness.md): fuzzing, bad parameters,
 # solver faults, concurrency, soak and leaks, corrupt FMU states.
 #
 #   scripts/robustness.sh          short versions (what CI runs, ~2 min)

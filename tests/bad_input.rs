@@ -461,10 +461,9 @@ fn finishes_within<T: Send + 'static>(
 }
 
 /// The public rigid FK with non-finite motor angles must return (an
-/// error), not hang. BUG at the time of writing: it never returns, because
-/// the NaN Newton step reaches `model::rotation::orthonormalize`, which
-/// calls nalgebra's iterative `UnitQuaternion::from_matrix` (unbounded
-/// iterations; never converges on NaN).
+/// error), not hang: the NaN Newton step reaches
+/// `model::rotation::orthonormalize`, which must not iterate without bound
+/// (an iterative matrix-to-quaternion conversion never converges on NaN).
 #[test]
 fn rigid_fk_with_non_finite_motor_angles_returns() {
     let robot = default_robot();
@@ -475,8 +474,7 @@ fn rigid_fk_with_non_finite_motor_angles_returns() {
 }
 
 /// `Pose::quat()` of a non-finite rotation must return (any value), not
-/// hang. BUG at the time of writing: same root cause as above
-/// (`matrix_to_quat_wxyz` uses the iterative `UnitQuaternion::from_matrix`).
+/// hang (`matrix_to_quat_wxyz`, the same conversion as above).
 #[test]
 fn quaternion_of_non_finite_rotation_returns() {
     let mut pose = Pose::home();
@@ -485,12 +483,10 @@ fn quaternion_of_non_finite_rotation_returns() {
     assert!(out.is_some(), "Pose::quat() of a NaN rotation hangs");
 }
 
-/// A robot that validation accepts with an absurd crank length l1 =
-/// 1.5e224 m (no upper bound on l1, and the L bound grows with l1): the
-/// forward solve must return an error, not hang. BUG at the time of
-/// writing: the cold-start guess (rigid FK) overflows to NaN and then hangs
-/// in `orthonormalize` as above. Validation should arguably also refuse
-/// such a crank (a bound relative to the layout, like the one on L).
+/// An absurd crank length l1 = 1.5e224 m: validation refuses it (lengths
+/// are bounded); were it accepted, the forward solve must still return an
+/// error, not hang, where the cold-start guess (rigid FK) overflows to NaN
+/// and reaches `orthonormalize` as above.
 #[test]
 fn absurd_crank_length_forward_solve_returns() {
     let p = RobotParams {

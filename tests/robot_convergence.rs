@@ -1,8 +1,8 @@
 //! Discretisation error of the robot solution: IK and FK at the default
 //! `rod_steps` against runs with 16× more steps.
 //!
-//! Issue 2 requires the default step count to keep the discretisation error
-//! of the robot solution below 1e-8 m in position and 1e-8 rad in angle. The
+//! The default step count keeps the discretisation error of the robot
+//! solution below 1e-8 m in position and 1e-8 rad in angle. The
 //! 16× finer run has an error 16⁴ ≈ 65000 times smaller (order ≥ 4), so the
 //! difference is the error of the default run. The solver tolerance is set to
 //! 1e-12 in both runs so that the solver's own error (≈ residual × compliance,
@@ -45,9 +45,7 @@ fn cases() -> Vec<(pcr_fmu::Pose, Wrench)> {
     out
 }
 
-// Measured, worst of all cases: with 32 RK4 steps vs 512: IK |dq| 9.55e-8
-// rad, |dq_u| 7.64e-8 rad, FK |dp| 3.54e-8 m, |drpy| 8.12e-8 rad (failed; the
-// integrator was changed). With 4 Dormand-Prince 8 steps vs 64: IK |dq|
+// Measured, worst of all cases, with 4 Dormand-Prince 8 steps vs 64: IK |dq|
 // 1.02e-9 rad, |dq_u| 1.15e-9 rad, FK |dp| 5.49e-10 m, |drpy| 1.28e-9 rad.
 #[test]
 fn default_steps_within_1e_8_of_16x_finer() {

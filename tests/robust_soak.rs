@@ -1,4 +1,4 @@
-//! Soak and leaks (issue 6, item 5), in a process of its own so that the
+//! Soak and leaks (docs/robustness.md, section 5), in a process of its own so that the
 //! memory figures are its own: one instance does `PCR_SOAK_STEPS` doSteps
 //! (CI 5,000; the long run 1,000,000) along a closed trajectory, with a
 //! solve in every step, and its resident memory stays flat; 10,000

@@ -4,7 +4,7 @@
 //! values, Euler buckling of a pinned-pinned rod, and step convergence.
 //!
 //! Error budget: the rod is integrated by a fixed-step scheme of order
-//! p ≥ 4 (classical RK4 at first, Dormand–Prince 8 now), so the global error
+//! p ≥ 4 (Dormand–Prince 8: p = 8), so the global error
 //! in the tip state is about `C (κ h)^p L ≤ C (κ h)^4 L` for a rod of
 //! curvature κ and step `h = L / steps` with κ h < 1 (C of order 0.01–1).
 //! Each tolerance below is the order-4 estimate for the chosen step count,

@@ -2,7 +2,7 @@
 //! IK(FK(q)) = q, cold and warm, over poses (translations off-centre,
 //! rotations about every axis) and loads (force, moment, both).
 //!
-//! Tolerance 1e-9 m / 1e-9 rad (issue 2). Both solves stop at a residual
+//! Tolerance 1e-9 m / 1e-9 rad. Both solves stop at a residual
 //! max-norm ≤ 1e-10 (m, N, N·m); the robot's compliance maps a residual of
 //! that size to a pose or angle error of order 1e-10 (positions enter the
 //! residual directly, forces through compliances ≤ 1e-2 m/N), so 1e-9

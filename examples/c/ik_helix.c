@@ -1,7 +1,9 @@
 /* ik_helix.c: the motor angles and torques along a helix of the platform,
  * through the plain C API of pcr-fmu (include/pcr.h).
  *
- * Build: cc ik_helix.c $(pkg-config --cflags --libs pcr-fmu) -lm
+ * Build: cargo build --release --lib, then from the checkout
+ *   cc -Iinclude examples/c/ik_helix.c -Ltarget/release -lpcr_fmu \
+ *      -Wl,-rpath,"$PWD/target/release" -lm -o ik_helix
  * Run:   ./ik_helix [samples]     prints t, q[1..6] (rad), tau[1..6] (N.m)
  */
 #include <math.h>

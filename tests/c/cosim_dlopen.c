@@ -15,10 +15,9 @@
  *
  * Usage: cosim_dlopen INV.so INV_GUID FWD.so FWD_GUID RESOURCE_URI [--dlclose]
  *   (INV.so = <dir>/binaries/linux64/PcrInverse.so, FWD.so likewise)
- *   --dlclose: unload the libraries at the end. Left out by default: the FMU
- *   caches its variable tables and model description in process statics
- *   (OnceLock, ~120 kB per library) that dlclose leaks (valgrind: "definitely
- *   lost"); tests/c/run.sh runs this as a known issue until the FMU is fixed.
+ *   --dlclose: unload the libraries at the end (the FMU keeps no
+ *   process-wide state, so nothing leaks; tests/c/run.sh runs it under
+ *   valgrind as well).
  * Exit code 0 when every status and value is as expected, 1 otherwise.
  * Headers: the FMI 2.0 headers shipped with fmpy (fmpy/c-code).
  */

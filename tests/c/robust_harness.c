@@ -1,4 +1,4 @@
-/* Robustness harness of the FMU binary (issue 6): loads the shared library
+/* Robustness harness of the FMU binary (docs/robustness.md): loads the shared library
  * with dlopen, as an importer does, and runs
  *
  *   robust_harness life    <lib.so> <guidForward> <guidInverse> <cycles>

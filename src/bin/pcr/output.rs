@@ -1,5 +1,5 @@
 //! The outputs of one solve under the FMU variable names
-//! (`fmu-interface.md`): as a JSON object (single solve) or as one CSV row
+//! (`docs/fmu.md`): as a JSON object (single solve) or as one CSV row
 //! with FMI structured column names, 1-based (batch mode).
 
 use std::io::Write;
