@@ -1,7 +1,9 @@
 /* ik_helix.c: the motor angles and torques along a helix of the platform,
  * through the plain C API of pcr-fmu (include/pcr.h).
  *
- * Build: cargo build --release --lib, then from the checkout
+ * Build: against a release bundle (scripts/build_release.sh, docs/c-api.md)
+ *   cc ik_helix.c $(pkg-config --cflags --libs pcr-fmu) -lm
+ * or in the checkout, after cargo build --release --lib,
  *   cc -Iinclude examples/c/ik_helix.c -Ltarget/release -lpcr_fmu \
  *      -Wl,-rpath,"$PWD/target/release" -lm -o ik_helix
  * Run:   ./ik_helix [samples]     prints t, q[1..6] (rad), tau[1..6] (N.m)
