@@ -33,7 +33,10 @@
 # and the compiler is a stable release, pinned below.
 #
 # Build outputs go to target/cross/ (CARGO_TARGET_DIR), so the host builds in
-# target/release are not invalidated by the other compiler.
+# target/release are not invalidated by the other compiler; PCR_CROSS_TARGET_DIR
+# names another folder for them (.ci/run keeps one in /var/cache/pcr-fmu
+# between runs on the same machine, so a run rebuilds only what changed; a
+# fresh machine builds everything, a few minutes more per platform).
 #
 # Linking: the Windows DLL links libgcc statically (+crt-static, -static-libgcc)
 # so it imports only Windows system DLLs (tests/cross/run.sh checks that with
@@ -41,6 +44,7 @@
 # libwinpthread.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
+cross_dir="${PCR_CROSS_TARGET_DIR:-$root/target/cross}"
 
 # Pinned versions (major.minor of Debian bookworm's packages).
 RUSTC_PIN="1.96"
@@ -142,7 +146,7 @@ cargo_for() {
     RUSTDOC=/usr/bin/rustdoc
     # Only for -Zbuild-std (see the header).
     RUSTC_BOOTSTRAP=1
-    CARGO_TARGET_DIR="$root/target/cross"
+    CARGO_TARGET_DIR="$cross_dir"
     "CARGO_TARGET_${up}_LINKER=$(cc_of "$p")"
   )
   case "$p" in
@@ -168,7 +172,7 @@ cargo_for() {
 # it never goes into an FMU or a release (Windows 10 and later have the real
 # one). Built once into target/cross/wine-dlls/.
 prng_shim() {
-  local dir="$root/target/cross/wine-dlls"
+  local dir="$cross_dir/wine-dlls"
   local dll="$dir/bcryptprimitives.dll"
   if [ ! -f "$dll" ]; then
     mkdir -p "$dir"
@@ -201,7 +205,7 @@ run_on() {
     win64)
       local dlls
       dlls="$(prng_shim)"
-      export WINEPREFIX="${WINEPREFIX:-$root/target/cross/wineprefix}"
+      export WINEPREFIX="${WINEPREFIX:-$cross_dir/wineprefix}"
       export WINEDEBUG="${WINEDEBUG:--all}"
       # The stand-in is found through WINEPATH; native before wine's builtin.
       export WINEPATH="$(winepath_of "$dlls")${WINEPATH:+;$WINEPATH}"
@@ -225,13 +229,13 @@ case "$cmd" in
   cargo) cargo_for "$@" ;;
   triple) triple "$1" ;;
   outdir)
-    if [ "$1" = linux64 ]; then echo "$root/target/release"; else echo "$root/target/cross/$(triple "$1")/release"; fi
+    if [ "$1" = linux64 ]; then echo "$root/target/release"; else echo "$cross_dir/$(triple "$1")/release"; fi
     ;;
   lib)
     case "$1" in
       linux64) echo "$root/target/release/libpcr_fmu.so" ;;
-      win64) echo "$root/target/cross/$(triple win64)/release/pcr_fmu.dll" ;;
-      aarch64-linux) echo "$root/target/cross/$(triple aarch64-linux)/release/libpcr_fmu.so" ;;
+      win64) echo "$cross_dir/$(triple win64)/release/pcr_fmu.dll" ;;
+      aarch64-linux) echo "$cross_dir/$(triple aarch64-linux)/release/libpcr_fmu.so" ;;
       *) triple "$1" ;;
     esac
     ;;
