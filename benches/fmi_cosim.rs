@@ -21,7 +21,9 @@
 //!
 //! Run: `cargo bench --bench fmi_cosim` (about 30 s).
 
-use std::f64::consts::PI;
+#[path = "../tests/common/reference.rs"]
+mod reference;
+use reference::ReferencePath;
 use std::ffi::CString;
 use std::hint::black_box;
 use std::time::Duration;
@@ -48,18 +50,11 @@ const H: f64 = 1e-3;
 /// Pose inputs `[x, y, z, roll, pitch, yaw]` (m, rad) at `STEPS + 1`
 /// points; point 0 is the converged start.
 fn helix() -> Vec<[f64; 6]> {
+    let helix = ReferencePath::named("helix");
     (0..=STEPS)
         .map(|k| {
-            let s = k as f64 / STEPS as f64;
-            let a = 2.0 * PI * s;
-            [
-                0.25 * a.cos(),
-                0.25 * a.sin(),
-                0.4 + 0.15 * s,
-                0.0,
-                0.0,
-                0.0,
-            ]
+            let [x, y, z] = helix.at(k as f64 / STEPS as f64);
+            [x, y, z, 0.0, 0.0, 0.0]
         })
         .collect()
 }

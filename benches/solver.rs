@@ -17,7 +17,9 @@
 //! Run with `cargo bench --bench solver`; measurement times are short so the
 //! whole run takes about a minute.
 
-use std::f64::consts::PI;
+#[path = "../tests/common/reference.rs"]
+mod reference;
+use reference::ReferencePath;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -37,14 +39,11 @@ fn robot() -> Robot {
 /// The helix at `HELIX_STEPS + 1` points: point 0 is the warm start, the
 /// benchmark solves points 1..=HELIX_STEPS.
 fn helix() -> Vec<Pose> {
+    let helix = ReferencePath::named("helix");
     (0..=HELIX_STEPS)
         .map(|k| {
-            let t = k as f64 / HELIX_STEPS as f64;
-            let a = 2.0 * PI * t;
-            Pose::from_rpy(
-                Vector3::new(0.25 * a.cos(), 0.25 * a.sin(), 0.4 + 0.15 * t),
-                Vector3::zeros(),
-            )
+            let p = helix.at(k as f64 / HELIX_STEPS as f64);
+            Pose::from_rpy(Vector3::from(p), Vector3::zeros())
         })
         .collect()
 }

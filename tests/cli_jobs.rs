@@ -3,7 +3,9 @@
 //! with an unreachable row at a chunk start and a branch that a cold start
 //! at a chunk start would miss; `--jobs 0` is a usage error.
 
-use std::f64::consts::PI;
+#[path = "common/reference.rs"]
+mod reference;
+use reference::ReferencePath;
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
@@ -139,20 +141,15 @@ const HOLES: [usize; 11] = [112, 113, 114, 115, 116, 117, 118, 119, 120, 150, 16
 /// 240 poses along one turn of the paper's helix (radius 0.25 m, z 0.4 to
 /// 0.55 m), with the unreachable rows [`HOLES`].
 fn helix_with_holes() -> String {
+    let helix = ReferencePath::named("helix");
     let mut s = String::from("x,y,z,roll,pitch,yaw\n");
     for k in 0..240 {
         if HOLES.contains(&k) {
             s.push_str("0,0,2,0,0,0\n");
             continue;
         }
-        let t = k as f64 / 239.0;
-        let a = 2.0 * PI * t;
-        s.push_str(&format!(
-            "{:e},{:e},{:e},0,0,0\n",
-            0.25 * a.cos(),
-            0.25 * a.sin(),
-            0.4 + 0.15 * t
-        ));
+        let [x, y, z] = helix.at(k as f64 / 239.0);
+        s.push_str(&format!("{x:e},{y:e},{z:e},0,0,0\n"));
     }
     s
 }
