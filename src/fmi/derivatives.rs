@@ -10,8 +10,8 @@
 
 use super::instance::Instance;
 use super::status::{FmiError, FmiResult, Outcome, SolveContext};
-use super::table::{Bind, Var, VarType};
-use super::values::{count, Sel};
+use super::table::{Binding, Var, VarType};
+use super::values::{count, elements, Accessor, Selection};
 use crate::solver::outputs::Derivative;
 use crate::solver::OutputJacobian;
 
@@ -25,20 +25,25 @@ pub(crate) enum Product {
 }
 
 impl Instance {
-    /// A product of `J = ∂unknowns/∂knowns`: unknowns must be Real outputs,
-    /// knowns Real inputs. `residual_norm` has derivative 0. At a failed
-    /// solve the derivative is that of the last converged solution (warning).
+    /// A product of `J = ∂unknowns/∂knowns`, the value references resolved
+    /// through `reals` (the interface's Real accessor): unknowns must be
+    /// Real outputs, knowns Real inputs. `residual_norm` has derivative 0.
+    /// At a failed solve the derivative is that of the last converged
+    /// solution (warning).
     pub(crate) fn derivative(
         &mut self,
+        reals: &Accessor<f64>,
         product: Product,
-        unknowns: &[Sel],
-        knowns: &[Sel],
+        (unknowns, knowns): (&[u32], &[u32]),
         seed: &[f64],
         sensitivity: &mut [f64],
     ) -> FmiResult {
-        if let Some((v, _)) = unknowns
+        let unknowns = &reals.resolve(self.model, unknowns)?;
+        let knowns = &reals.resolve(self.model, knowns)?;
+        if let Some(v) = unknowns
             .iter()
-            .find(|(v, _)| v.ty == VarType::Real && v.derivative() == Some(Derivative::Undefined))
+            .map(|s| s.var)
+            .find(|v| v.ty == VarType::Real && v.derivative() == Some(Derivative::Undefined))
         {
             return Err(FmiError::Unsupported(format!(
                 "`{}` is a quality output (stability, stiffness, error estimate, rod base \
@@ -46,14 +51,14 @@ impl Instance {
                 v.name
             )));
         }
-        let rows = elements(unknowns, |v, k| match (v.derivative(), v.bind) {
-            (Some(Derivative::Jacobian), Bind::Output(at)) => Some(Some(at + k)),
+        let rows = map_elements(unknowns, |v, k| match (v.derivative(), v.binding) {
+            (Some(Derivative::Jacobian), Binding::Output(at)) => Some(Some(at + k)),
             (Some(Derivative::Zero), _) => Some(None),
             _ => None,
         })
         .map_err(|v| FmiError::Invalid(format!("`{v}` is no Real output (an unknown)")))?;
-        let cols = elements(knowns, |v, k| match v.bind {
-            Bind::Input(at) => Some(at + k),
+        let cols = map_elements(knowns, |v, k| match v.binding {
+            Binding::Input(at) => Some(at + k),
             _ => None,
         })
         .map_err(|v| FmiError::Invalid(format!("`{v}` is no Real input (a known)")))?;
@@ -92,10 +97,10 @@ impl Instance {
 
     fn jacobian(&mut self) -> Result<&OutputJacobian, FmiError> {
         if self.data.jacobian.is_none() {
-            let core = self.data.core.as_ref().ok_or_else(|| {
+            let solver = self.data.solver.as_ref().ok_or_else(|| {
                 FmiError::Invalid("no solution yet: the robot is not built".into())
             })?;
-            let j = core.jacobian().map_err(FmiError::Solve)?;
+            let j = solver.jacobian().map_err(FmiError::Solve)?;
             self.data.jacobian = Some(Box::new(j));
         }
         self.data
@@ -130,11 +135,13 @@ impl Instance {
     }
 }
 
-/// The elements of `sels` mapped by `f` (None: the element's variable
-/// name as the error).
-fn elements<T>(sels: &[Sel], f: impl Fn(&Var, usize) -> Option<T>) -> Result<Vec<T>, String> {
-    sels.iter()
-        .flat_map(|(v, r)| r.clone().map(move |k| (v, k)))
+/// The elements of `selections` mapped by `f` (None: the element's name
+/// as the error).
+fn map_elements<T>(
+    selections: &[Selection],
+    f: impl Fn(&Var, usize) -> Option<T>,
+) -> Result<Vec<T>, String> {
+    elements(selections)
         .map(|(v, k)| f(v, k).ok_or_else(|| v.element_name(k)))
         .collect()
 }

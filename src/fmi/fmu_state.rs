@@ -19,7 +19,7 @@
 use std::collections::HashMap;
 
 use super::instance::{Instance, Interface, ModelData};
-use super::solvers::Core;
+use super::solvers::ModelSolver;
 use super::state::FmiState;
 use super::status::{FmiError, FmiResult, Outcome};
 use super::table::Model;
@@ -27,6 +27,7 @@ use super::tokens::token;
 use crate::model::Robot;
 use crate::rigid::RigidError;
 use crate::solver::{Snapshot, SolveError, INPUTS};
+use std::ffi::c_void;
 
 /// Marker of a saved state in memory.
 pub(crate) const STATE_MAGIC: u64 = 0x5043_525f_5354_4154; // "PCR_STAT"
@@ -73,8 +74,6 @@ impl Instance {
         Ok(Outcome::Ok)
     }
 }
-
-const INTERFACES: [Interface; 3] = [Interface::Fmi2Cs, Interface::Fmi2Me, Interface::Fmi3Cs];
 
 /// The error of the last solve as numbers: `[tag, fields...]`. Errors that
 /// cannot follow a converged solve in this FMU (non-finite input, bad
@@ -143,14 +142,19 @@ fn decode_error(x: &[f64]) -> Result<SolveError, FmiError> {
     })
 }
 
-/// One record value.
+/// The value of one record, by its type tag.
 #[derive(Debug, Clone, PartialEq)]
 enum Value {
-    F(f64),
-    I(i64),
-    B(bool),
-    A(Vec<f64>),
-    S(Vec<u8>),
+    /// `f`: one f64.
+    Float(f64),
+    /// `i`: one i64.
+    Int(i64),
+    /// `b`: one bool.
+    Bool(bool),
+    /// `a`: f64 array (u16 length).
+    Floats(Vec<f64>),
+    /// `s`: bytes (u32 length).
+    Bytes(Vec<u8>),
 }
 
 #[derive(Default)]
@@ -161,23 +165,23 @@ impl Writer {
         self.0.push(name.len() as u8);
         self.0.extend_from_slice(name.as_bytes());
         match v {
-            Value::F(x) => {
+            Value::Float(x) => {
                 self.0.push(b'f');
                 self.0.extend_from_slice(&x.to_le_bytes());
             }
-            Value::I(x) => {
+            Value::Int(x) => {
                 self.0.push(b'i');
                 self.0.extend_from_slice(&x.to_le_bytes());
             }
-            Value::B(x) => self.0.extend_from_slice(&[b'b', u8::from(x)]),
-            Value::A(xs) => {
+            Value::Bool(x) => self.0.extend_from_slice(&[b'b', u8::from(x)]),
+            Value::Floats(xs) => {
                 self.0.push(b'a');
                 self.0.extend_from_slice(&(xs.len() as u16).to_le_bytes());
                 for x in xs {
                     self.0.extend_from_slice(&x.to_le_bytes());
                 }
             }
-            Value::S(bytes) => {
+            Value::Bytes(bytes) => {
                 self.0.push(b's');
                 self.0
                     .extend_from_slice(&(bytes.len() as u32).to_le_bytes());
@@ -192,7 +196,12 @@ fn header(model: Model, interface: Interface) -> Vec<u8> {
     let mut out = Vec::with_capacity(64);
     out.extend_from_slice(BLOB_MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    out.push(INTERFACES.iter().position(|i| *i == interface).unwrap_or(0) as u8);
+    out.push(
+        Interface::ALL
+            .iter()
+            .position(|i| *i == interface)
+            .unwrap_or(0) as u8,
+    );
     out.extend_from_slice(&(g.len() as u16).to_le_bytes());
     out.extend_from_slice(g);
     out
@@ -205,36 +214,36 @@ pub(crate) fn serialize(s: &SavedState) -> Vec<u8> {
     for v in s.model.vars() {
         w.put(
             v.name,
-            Value::A((0..v.len()).map(|k| d.read(v, k)).collect()),
+            Value::Floats((0..v.len()).map(|k| d.read(v, k)).collect()),
         );
     }
     let state = FmiState::ALL
         .iter()
         .position(|x| *x == d.state)
         .unwrap_or(0);
-    w.put("state", Value::I(state as i64));
-    let fresh_core = d.core.is_some() && d.core_params == d.robot_params().ok();
-    w.put("core", Value::B(fresh_core));
+    w.put("state", Value::Int(state as i64));
+    let fresh_solver = d.solver.is_some() && d.solver_params == d.robot_params().ok();
+    w.put("core", Value::Bool(fresh_solver));
     if let Some(e) = &d.last_error {
-        w.put("last_error", Value::A(encode_error(e)));
+        w.put("last_error", Value::Floats(encode_error(e)));
     }
-    if let Some(u) = d.solved_inputs.filter(|_| fresh_core) {
-        w.put("solved_inputs", Value::A(u.to_vec()));
+    if let Some(u) = d.solved_inputs.filter(|_| fresh_solver) {
+        w.put("solved_inputs", Value::Floats(u.to_vec()));
     }
     let snapshot = d
-        .core
+        .solver
         .as_ref()
-        .filter(|_| fresh_core)
-        .and_then(Core::snapshot);
+        .filter(|_| fresh_solver)
+        .and_then(ModelSolver::snapshot);
     if let Some(json) = snapshot.and_then(|s| serde_json::to_vec(&s).ok()) {
-        w.put("solver", Value::S(json));
+        w.put("solver", Value::Bytes(json));
     }
-    w.put("dirty", Value::B(d.dirty || !fresh_core));
+    w.put("dirty", Value::Bool(d.dirty || !fresh_solver));
     if let Some(t) = d.stop_time {
-        w.put("stop_time", Value::F(t));
+        w.put("stop_time", Value::Float(t));
     }
-    w.put("last_successful_time", Value::F(d.last_successful_time));
-    w.put("terminated", Value::B(d.terminated));
+    w.put("last_successful_time", Value::Float(d.last_successful_time));
+    w.put("terminated", Value::Bool(d.terminated));
 
     let mut out = header(s.model, s.interface);
     out.extend_from_slice(&(w.0.len() as u32).to_le_bytes());
@@ -289,16 +298,16 @@ fn records(payload: &[u8]) -> Result<HashMap<String, Value>, FmiError> {
         let n = r.u8()? as usize;
         let name = std::str::from_utf8(r.take(n)?).map_err(|_| bad("record name is no UTF-8"))?;
         let v = match r.u8()? {
-            b'f' => Value::F(f64::from_bits(r.u64()?)),
-            b'i' => Value::I(r.u64()? as i64),
-            b'b' => Value::B(r.u8()? != 0),
+            b'f' => Value::Float(f64::from_bits(r.u64()?)),
+            b'i' => Value::Int(r.u64()? as i64),
+            b'b' => Value::Bool(r.u8()? != 0),
             b's' => {
                 let len = r.u32()? as usize;
-                Value::S(r.take(len)?.to_vec())
+                Value::Bytes(r.take(len)?.to_vec())
             }
             b'a' => {
                 let len = r.u16()? as usize;
-                Value::A(
+                Value::Floats(
                     (0..len)
                         .map(|_| r.u64().map(f64::from_bits))
                         .collect::<Result<_, _>>()?,
@@ -311,47 +320,48 @@ fn records(payload: &[u8]) -> Result<HashMap<String, Value>, FmiError> {
     Ok(map)
 }
 
-struct Fields(HashMap<String, Value>);
+/// The records of a payload, by name.
+struct Records(HashMap<String, Value>);
 
-impl Fields {
+impl Records {
     fn get(&self, name: &str) -> Result<&Value, FmiError> {
         self.0
             .get(name)
             .ok_or_else(|| bad(&format!("record `{name}` missing")))
     }
-    fn f(&self, name: &str) -> Result<f64, FmiError> {
+    fn float(&self, name: &str) -> Result<f64, FmiError> {
         match self.get(name)? {
-            Value::F(x) => Ok(*x),
+            Value::Float(x) => Ok(*x),
             _ => Err(bad(name)),
         }
     }
-    fn i(&self, name: &str) -> Result<i64, FmiError> {
+    fn int(&self, name: &str) -> Result<i64, FmiError> {
         match self.get(name)? {
-            Value::I(x) => Ok(*x),
+            Value::Int(x) => Ok(*x),
             _ => Err(bad(name)),
         }
     }
-    fn b(&self, name: &str) -> Result<bool, FmiError> {
+    fn bool(&self, name: &str) -> Result<bool, FmiError> {
         match self.get(name)? {
-            Value::B(x) => Ok(*x),
+            Value::Bool(x) => Ok(*x),
             _ => Err(bad(name)),
         }
     }
-    fn s(&self, name: &str) -> Result<&[u8], FmiError> {
+    fn bytes(&self, name: &str) -> Result<&[u8], FmiError> {
         match self.get(name)? {
-            Value::S(x) => Ok(x),
+            Value::Bytes(x) => Ok(x),
             _ => Err(bad(name)),
         }
     }
-    fn v(&self, name: &str) -> Result<&[f64], FmiError> {
+    fn floats(&self, name: &str) -> Result<&[f64], FmiError> {
         match self.get(name)? {
-            Value::A(x) => Ok(x),
+            Value::Floats(x) => Ok(x),
             _ => Err(bad(name)),
         }
     }
-    fn a<const N: usize>(&self, name: &str) -> Result<[f64; N], FmiError> {
+    fn array<const N: usize>(&self, name: &str) -> Result<[f64; N], FmiError> {
         match self.get(name)? {
-            Value::A(x) => x.as_slice().try_into().map_err(|_| bad(name)),
+            Value::Floats(x) => x.as_slice().try_into().map_err(|_| bad(name)),
             _ => Err(bad(name)),
         }
     }
@@ -377,7 +387,7 @@ pub(crate) fn deserialize(
             "format version {version}, this FMU reads version {FORMAT_VERSION}"
         )));
     }
-    let from = INTERFACES.get(r.u8()? as usize).copied();
+    let from = Interface::ALL.get(r.u8()? as usize).copied();
     let n = r.u16()? as usize;
     let g = r.take(n)?;
     let want = token(model, interface);
@@ -396,7 +406,7 @@ pub(crate) fn deserialize(
     if !r.b.is_empty() {
         return Err(bad("trailing bytes"));
     }
-    let data = decode(model, &Fields(records(payload)?))?;
+    let data = decode(model, &Records(records(payload)?))?;
     Ok(SavedState {
         magic: STATE_MAGIC,
         model,
@@ -405,10 +415,10 @@ pub(crate) fn deserialize(
     })
 }
 
-fn decode(model: Model, f: &Fields) -> Result<ModelData, FmiError> {
+fn decode(model: Model, f: &Records) -> Result<ModelData, FmiError> {
     let mut d = ModelData::start(model);
     for v in model.vars() {
-        let x = f.v(v.name)?;
+        let x = f.floats(v.name)?;
         if x.len() != v.len() {
             return Err(bad(v.name));
         }
@@ -416,31 +426,91 @@ fn decode(model: Model, f: &Fields) -> Result<ModelData, FmiError> {
             d.write(v, k, x);
         }
     }
-    let state = usize::try_from(f.i("state")?).map_err(|_| bad("state"))?;
+    let state = usize::try_from(f.int("state")?).map_err(|_| bad("state"))?;
     d.state = *FmiState::ALL.get(state).ok_or_else(|| bad("state"))?;
-    d.last_error = match f.v("last_error") {
+    d.last_error = match f.floats("last_error") {
         Ok(x) => Some(decode_error(x)?),
         Err(_) => None,
     };
-    d.dirty = f.b("dirty")?;
-    d.stop_time = f.f("stop_time").ok();
-    d.last_successful_time = f.f("last_successful_time")?;
-    d.terminated = f.b("terminated")?;
-    if f.b("core")? {
+    d.dirty = f.bool("dirty")?;
+    d.stop_time = f.float("stop_time").ok();
+    d.last_successful_time = f.float("last_successful_time")?;
+    d.terminated = f.bool("terminated")?;
+    if f.bool("core")? {
         let p = d
             .robot_params()
             .map_err(|e| bad(&format!("parameters: {e}")))?;
         let robot = Robot::new(p).map_err(|e| bad(&format!("parameters: {e}")))?;
-        let mut core = Core::new(model, robot);
-        if let Ok(json) = f.s("solver") {
+        let mut solver = ModelSolver::new(model, robot);
+        if let Ok(json) = f.bytes("solver") {
             let snap: Snapshot =
                 serde_json::from_slice(json).map_err(|e| bad(&format!("solver: {e}")))?;
-            core.restore(&snap)
+            solver
+                .restore(&snap)
                 .map_err(|e| bad(&format!("the solver state cannot be restored: {e}")))?;
         }
-        d.solved_inputs = f.a::<INPUTS>("solved_inputs").ok();
-        d.core = Some(core);
-        d.core_params = Some(p);
+        d.solved_inputs = f.array::<INPUTS>("solved_inputs").ok();
+        d.solver = Some(solver);
+        d.solver_params = Some(p);
     }
     Ok(d)
+}
+
+/// The saved state behind the FMU-state pointer `s`, checked by its magic.
+///
+/// # Safety
+/// A non-null `s` must be a state from this FMU that was not freed.
+pub(crate) unsafe fn saved<'a>(s: *mut c_void) -> Result<&'a SavedState, FmiError> {
+    // SAFETY: non-null states come from Box::into_raw in `put` (caller's duty).
+    let st = unsafe { s.cast::<SavedState>().as_ref() }.ok_or(FmiError::Null("FMUstate"))?;
+    if st.magic != STATE_MAGIC {
+        return Err(FmiError::BadFmuState("not an FMU state of this FMU".into()));
+    }
+    Ok(st)
+}
+
+/// Store `s` in `*slot`, reusing an earlier state there.
+///
+/// # Safety
+/// `*slot` is NULL or a live state of this FMU.
+pub(crate) unsafe fn put(slot: &mut *mut c_void, s: SavedState) -> FmiResult {
+    if slot.is_null() {
+        *slot = Box::into_raw(Box::new(s)).cast();
+        return Ok(Outcome::Ok);
+    }
+    // SAFETY: a non-null `*slot` is a live state (caller's duty).
+    unsafe { saved(*slot) }?;
+    // SAFETY: checked above to be one of our boxed states, so writable.
+    unsafe { *slot.cast::<SavedState>() = s };
+    Ok(Outcome::Ok)
+}
+
+/// Free `*slot` and set it to NULL (NULL is ignored).
+///
+/// # Safety
+/// `*slot` is NULL or a live state of this FMU, not used afterwards.
+pub(crate) unsafe fn free(slot: &mut *mut c_void) -> FmiResult {
+    if slot.is_null() {
+        return Ok(Outcome::Ok);
+    }
+    // SAFETY: a live state (caller's duty), checked by its magic.
+    unsafe { saved(*slot) }?;
+    // SAFETY: the state came from Box::into_raw and is freed only here.
+    drop(unsafe { Box::from_raw(slot.cast::<SavedState>()) });
+    *slot = std::ptr::null_mut();
+    Ok(Outcome::Ok)
+}
+
+/// Copy the serialization of `s` into `buf` (which must fit exactly).
+pub(crate) fn write_blob(s: &SavedState, buf: &mut [u8]) -> FmiResult {
+    let blob = serialize(s);
+    if blob.len() != buf.len() {
+        return Err(FmiError::Invalid(format!(
+            "size = {}, the serialized state has {} bytes",
+            buf.len(),
+            blob.len()
+        )));
+    }
+    buf.copy_from_slice(&blob);
+    Ok(Outcome::Ok)
 }

@@ -10,7 +10,7 @@
 //! importer's `fmi2SetTime` in Model Exchange.
 
 use super::logging::{Category, Level, Logger};
-use super::solvers::{legs_outside_limits, Core};
+use super::solvers::{legs_outside_limits, ModelSolver};
 use super::state::FmiState;
 use super::status::{self, FmiError, FmiResult, Outcome, SolveContext};
 use super::table::Model;
@@ -43,6 +43,40 @@ pub(crate) enum Interface {
     Fmi3Cs,
 }
 
+impl Interface {
+    /// Every interface, in the order of the serialized FMU state's
+    /// interface byte.
+    pub(crate) const ALL: [Interface; 3] =
+        [Interface::Fmi2Cs, Interface::Fmi2Me, Interface::Fmi3Cs];
+
+    /// Whether the model is identified by its FMI 2.0 GUID (else by its
+    /// FMI 3.0 instantiation token).
+    pub(crate) fn uses_guid(self) -> bool {
+        matches!(self, Interface::Fmi2Cs | Interface::Fmi2Me)
+    }
+
+    /// The name of the token in messages.
+    pub(crate) fn token_name(self) -> &'static str {
+        if self.uses_guid() {
+            "GUID"
+        } else {
+            "instantiation token"
+        }
+    }
+
+    /// Whether initialization ends in event mode (Model Exchange) rather
+    /// than step mode (Co-Simulation).
+    pub(crate) fn is_model_exchange(self) -> bool {
+        self == Interface::Fmi2Me
+    }
+
+    /// Whether a discarded step enters the state stepFailed (FMI 2.0
+    /// Co-Simulation; FMI 3.0 stays in step mode).
+    pub(crate) fn has_step_failed(self) -> bool {
+        self == Interface::Fmi2Cs
+    }
+}
+
 /// Everything an FMU state holds: the FMI state, parameters, inputs, time,
 /// the last converged outputs and the solver with its warm start.
 #[derive(Clone)]
@@ -61,10 +95,10 @@ pub(crate) struct ModelData {
     pub(crate) discard_unstable: bool,
     /// Inputs in the solver's `IN_*` layout.
     pub(crate) inputs: [f64; INPUTS],
-    /// The solver, built from `core_params` once the parameters are known.
-    pub(crate) core: Option<Core>,
+    /// The solver, built from `solver_params` once the parameters are known.
+    pub(crate) solver: Option<ModelSolver>,
     /// Parameters the solver was built from.
-    pub(crate) core_params: Option<RobotParams>,
+    pub(crate) solver_params: Option<RobotParams>,
     /// The outputs in the flat layout of [`outputs`]: the values of the
     /// last converged solution, with `converged` and `failure` of the last
     /// solve.
@@ -104,8 +138,8 @@ impl ModelData {
             continue_on_failure: false,
             discard_unstable: false,
             inputs,
-            core: None,
-            core_params: None,
+            solver: None,
+            solver_params: None,
             outputs: [0.0; outputs::LEN],
             last_error: None,
             solved_inputs: None,
@@ -209,7 +243,7 @@ impl Instance {
     /// at the start inputs. Co-Simulation goes to step mode, Model Exchange
     /// to event mode.
     pub(crate) fn exit_initialization(&mut self) -> FmiResult {
-        self.ensure_core()?;
+        self.ensure_solver()?;
         let outcome = self.ensure_solved(SolveContext::Read)?;
         if !self.data.converged() {
             // Initialization ends only on a solution of the current inputs,
@@ -219,9 +253,10 @@ impl Instance {
             let e = self.data.last_error.unwrap_or(SolveError::NoSolution);
             return Err(FmiError::InitialSolve(e));
         }
-        self.data.state = match self.interface {
-            Interface::Fmi2Cs | Interface::Fmi3Cs => FmiState::StepMode,
-            Interface::Fmi2Me => FmiState::EventMode,
+        self.data.state = if self.interface.is_model_exchange() {
+            FmiState::EventMode
+        } else {
+            FmiState::StepMode
         };
         self.data.last_successful_time = self.data.time;
         Ok(outcome)
@@ -240,14 +275,14 @@ impl Instance {
     }
 
     /// Build (or rebuild, after a parameter change) the solver.
-    fn ensure_core(&mut self) -> Result<(), FmiError> {
+    fn ensure_solver(&mut self) -> Result<(), FmiError> {
         let p = self.data.robot_params()?;
-        if self.data.core.is_some() && self.data.core_params == Some(p) {
+        if self.data.solver.is_some() && self.data.solver_params == Some(p) {
             return Ok(());
         }
         let robot = Robot::new(p)?;
-        self.data.core = Some(Core::new(self.model, robot));
-        self.data.core_params = Some(p);
+        self.data.solver = Some(ModelSolver::new(self.model, robot));
+        self.data.solver_params = Some(p);
         self.data.solved_inputs = None;
         self.data.dirty = true;
         Ok(())
@@ -260,7 +295,7 @@ impl Instance {
     pub(crate) fn ensure_solved(&mut self, ctx: SolveContext) -> FmiResult {
         let can_solve = self.data.state.can_solve();
         if can_solve {
-            self.ensure_core()?;
+            self.ensure_solver()?;
         }
         if !self.data.dirty || !can_solve {
             return Ok(Outcome::Ok);
@@ -269,14 +304,14 @@ impl Instance {
         self.data.jacobian = None;
         let u = self.data.inputs;
         let discard_unstable = self.data.discard_unstable;
-        let Some(core) = self.data.core.as_mut() else {
-            unreachable!("ensure_core built the solver")
+        let Some(solver) = self.data.solver.as_mut() else {
+            unreachable!("ensure_solver built the solver")
         };
-        let before = discard_unstable.then(|| core.clone());
-        match core.solve(&u) {
+        let before = discard_unstable.then(|| solver.clone());
+        match solver.solve(&u) {
             Ok(s) if s.stable() != Some(true) && discard_unstable => {
                 if let Some(b) = before {
-                    *core = b;
+                    *solver = b;
                 }
                 self.log_unstable(&s, Level::Discard);
                 let margin = s.quality.stability.map_or(f64::NAN, |st| st.margin);

@@ -1,16 +1,10 @@
-//! Logging through the importer's logger callback (FMI 2.0's
-//! `printf`-style `fmi2CallbackLogger` or FMI 3.0's
-//! `fmi3LogMessageCallback`), under the categories declared in the model
-//! descriptions, switched by `fmi2SetDebugLogging` / `fmi3SetDebugLogging`.
-//!
-//! Messages never go to stdout. A NULL logger silently drops them. FMI 2.0
-//! messages are handed over as the format string with every `%` doubled,
-//! so that a `printf`-style logger prints them verbatim.
+//! Logging through the importer's logger callback, under the categories
+//! declared in the model descriptions, switched by `fmi2SetDebugLogging` /
+//! `fmi3SetDebugLogging`. Each interface hands its callback over as a
+//! [`LogCallback`]; messages never go to stdout, and a NULL logger silently
+//! drops them.
 
-use std::ffi::{c_void, CString};
-
-use super::fmi2::types::fmi2CallbackLogger;
-use super::fmi3::types::fmi3LogMessageCallback;
+use std::ffi::{CStr, CString};
 
 /// The status a message is logged with (the same codes in FMI 2.0 and 3.0).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,13 +19,14 @@ pub(crate) enum Level {
     Error = 3,
 }
 
-/// The importer's logger.
-#[derive(Debug, Clone, Copy)]
-pub(crate) enum Callback {
-    /// FMI 2.0 (may be NULL).
-    Fmi2(fmi2CallbackLogger),
-    /// FMI 3.0 (may be NULL).
-    Fmi3(fmi3LogMessageCallback),
+/// The importer's logger as one interface calls it (FMI 2.0's `printf`-style
+/// `fmi2CallbackLogger`, FMI 3.0's `fmi3LogMessageCallback`), with the
+/// environment pointer and instance name it was given.
+pub(crate) trait LogCallback {
+    /// Whether the importer gave a logger (NULL: every message is dropped).
+    fn is_set(&self) -> bool;
+    /// Hand `message` to the logger with `level` under `category`.
+    fn call(&self, level: Level, category: &CStr, message: &str);
 }
 
 /// A log category of `<LogCategories>`.
@@ -97,24 +92,19 @@ impl Category {
     }
 }
 
-/// The logger of one instance: the importer's callback, its environment,
-/// the instance name and the switched-on categories.
-#[derive(Debug)]
+/// The logger of one instance: the importer's callback and the switched-on
+/// categories.
 pub(crate) struct Logger {
-    callback: Callback,
-    env: *mut c_void,
-    instance_name: CString,
+    callback: Box<dyn LogCallback>,
     enabled: [bool; Category::ALL.len()],
 }
 
 impl Logger {
-    /// A logger calling `callback` (may be None) with `env`. With
-    /// `logging_on` every category is on, otherwise only errors are logged.
-    pub(crate) fn new(callback: Callback, env: *mut c_void, name: &str, logging_on: bool) -> Self {
+    /// A logger calling `callback`. With `logging_on` every category is on,
+    /// otherwise only errors are logged.
+    pub(crate) fn new(callback: Box<dyn LogCallback>, logging_on: bool) -> Self {
         let mut l = Self {
             callback,
-            env,
-            instance_name: to_cstring(name),
             enabled: [false; Category::ALL.len()],
         };
         l.set_all(logging_on);
@@ -147,45 +137,16 @@ impl Logger {
 
     /// Whether `category` is switched on (and a logger exists).
     pub(crate) fn enabled(&self, category: Category) -> bool {
-        let present = match self.callback {
-            Callback::Fmi2(c) => c.is_some(),
-            Callback::Fmi3(c) => c.is_some(),
-        };
-        present && self.enabled[category as usize]
+        self.callback.is_set() && self.enabled[category as usize]
     }
 
-    /// Log `message` under `category` with `status`, if switched on.
+    /// Log `message` under `category` with `level`, if switched on.
     pub(crate) fn log(&self, level: Level, category: Category, message: &str) {
         if !self.enabled(category) || category == Category::All {
             return;
         }
-        let cat = to_cstring(category.name());
-        match self.callback {
-            Callback::Fmi2(Some(cb)) => {
-                let msg = to_cstring(&message.replace('%', "%%"));
-                // SAFETY: `cb` is the importer's logger from fmi2Instantiate,
-                // called with its own environment pointer and NUL-terminated
-                // strings that live until it returns; the format string has
-                // no conversions left.
-                unsafe {
-                    cb(
-                        self.env,
-                        self.instance_name.as_ptr(),
-                        level.into(),
-                        cat.as_ptr(),
-                        msg.as_ptr(),
-                    )
-                }
-            }
-            Callback::Fmi3(Some(cb)) => {
-                let msg = to_cstring(message);
-                // SAFETY: `cb` is the importer's logger from
-                // fmi3Instantiate*, called with its own environment pointer
-                // and NUL-terminated strings that live until it returns.
-                unsafe { cb(self.env, level.into(), cat.as_ptr(), msg.as_ptr()) }
-            }
-            _ => {}
-        }
+        self.callback
+            .call(level, &to_cstring(category.name()), message);
     }
 }
 

@@ -17,7 +17,7 @@ use crate::model::MOTOR_LIMITS;
 
 /// The solver of one model, with its warm start.
 #[derive(Clone)]
-pub(crate) enum Core {
+pub(crate) enum ModelSolver {
     /// PcrForward.
     Forward(ForwardSolver),
     /// PcrInverse.
@@ -28,12 +28,12 @@ fn vec3(u: &[f64; INPUTS], at: usize) -> Vector3<f64> {
     Vector3::new(u[at], u[at + 1], u[at + 2])
 }
 
-impl Core {
+impl ModelSolver {
     /// A solver for `model` on `robot`, without a solution yet.
     pub(crate) fn new(model: Model, robot: Robot) -> Self {
         match model {
-            Model::Forward => Core::Forward(ForwardSolver::new(robot)),
-            Model::Inverse => Core::Inverse(InverseSolver::new(robot)),
+            Model::Forward => ModelSolver::Forward(ForwardSolver::new(robot)),
+            Model::Inverse => ModelSolver::Inverse(InverseSolver::new(robot)),
         }
     }
 
@@ -41,11 +41,11 @@ impl Core {
     pub(crate) fn solve(&mut self, u: &[f64; INPUTS]) -> Result<Solution, SolveError> {
         let wrench = Wrench::new(vec3(u, IN_F), vec3(u, IN_M));
         let sol = match self {
-            Core::Forward(s) => {
+            ModelSolver::Forward(s) => {
                 let q: [f64; LEGS] = std::array::from_fn(|i| u[IN_POSE_OR_Q + i]);
                 s.solve(&q, &wrench)?
             }
-            Core::Inverse(s) => {
+            ModelSolver::Inverse(s) => {
                 let pose = Pose::from_rpy(vec3(u, IN_POSE_OR_Q), vec3(u, IN_RPY));
                 s.solve(&pose, &wrench)?
             }
@@ -56,25 +56,25 @@ impl Core {
     /// The solver's warm state as plain data (None before the first solve).
     pub(crate) fn snapshot(&self) -> Option<Snapshot> {
         match self {
-            Core::Forward(s) => s.snapshot(),
-            Core::Inverse(s) => s.snapshot(),
+            ModelSolver::Forward(s) => s.snapshot(),
+            ModelSolver::Inverse(s) => s.snapshot(),
         }
     }
 
-    /// Restore a warm state of [`Core::snapshot`]: the next solve is then
+    /// Restore a warm state of [`ModelSolver::snapshot`]: the next solve is then
     /// bit-identical to the original solver's.
     pub(crate) fn restore(&mut self, snap: &Snapshot) -> Result<(), SolveError> {
         match self {
-            Core::Forward(s) => s.restore(snap),
-            Core::Inverse(s) => s.restore(snap),
+            ModelSolver::Forward(s) => s.restore(snap),
+            ModelSolver::Inverse(s) => s.restore(snap),
         }
     }
 
     /// `∂outputs/∂inputs` (motion outputs × 12) at the last converged solution.
     pub(crate) fn jacobian(&self) -> Result<OutputJacobian, SolveError> {
         match self {
-            Core::Forward(s) => s.output_jacobian(),
-            Core::Inverse(s) => s.output_jacobian(),
+            ModelSolver::Forward(s) => s.output_jacobian(),
+            ModelSolver::Inverse(s) => s.output_jacobian(),
         }
     }
 }

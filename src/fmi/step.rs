@@ -1,9 +1,8 @@
-//! Time and modes of an instance: the Co-Simulation step (FMI 2.0 and 3.0),
-//! the FMI 2.0 `fmi2Get*Status` queries, and the Model Exchange mode
-//! changes, time and (empty) continuous states and event indicators.
+//! Time and modes of an instance: the Co-Simulation step (FMI 2.0 and 3.0)
+//! and the Model Exchange mode changes, time and (empty) continuous states
+//! and event indicators.
 
-use super::fmi2::types::fmi2StatusKind;
-use super::instance::{Instance, Interface};
+use super::instance::Instance;
 use super::logging::{Category, Level};
 use super::state::FmiState;
 use super::status::{self, FmiError, FmiResult, Outcome, SolveContext};
@@ -23,11 +22,12 @@ pub(crate) struct EventReport {
 }
 
 impl Instance {
-    /// A Co-Simulation step `(t, h)` (`fmi2DoStep`, `fmi3DoStep`): `t` must equal the FMU time (relative tolerance
-    /// [`TIME_RTOL`]), `h > 0`, `t + h` not past the stop time. Solves if
-    /// inputs changed; on failure `fmi2Discard` (state stepFailed,
-    /// `fmi2Terminated` true, time stays `t`) or, with `continue_on_failure`,
-    /// `fmi2Warning` holding the last converged outputs.
+    /// A Co-Simulation step `(t, h)` (`fmi2DoStep`, `fmi3DoStep`): `t` must
+    /// equal the FMU time (relative tolerance [`TIME_RTOL`]), `h > 0`,
+    /// `t + h` not past the stop time. Solves if inputs changed; on failure
+    /// discard (FMI 2.0: state stepFailed; `terminated` true, time stays
+    /// `t`) or, with `continue_on_failure`, a warning holding the last
+    /// converged outputs.
     pub(crate) fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
         let now = self.data.time;
         if !t.is_finite() || !h.is_finite() || h <= 0.0 {
@@ -74,8 +74,7 @@ impl Instance {
             self.log_failure(outcome, &e);
         }
         if outcome == Outcome::Discard {
-            // FMI 2.0 has a state stepFailed; FMI 3.0 stays in step mode.
-            if self.interface == Interface::Fmi2Cs {
+            if self.interface.has_step_failed() {
                 self.data.state = FmiState::StepFailed;
             }
             self.data.terminated = true;
@@ -90,56 +89,6 @@ impl Instance {
             self.data.last_successful_time = end;
         }
         Ok(outcome)
-    }
-
-    /// `fmi2GetStatus`: no asynchronous steps, so every kind is unsupported.
-    pub(crate) fn status_kind(&self, kind: Option<fmi2StatusKind>) -> FmiResult {
-        self.unsupported_kind("fmi2GetStatus", kind)
-    }
-
-    fn unsupported_kind(&self, f: &str, kind: Option<fmi2StatusKind>) -> FmiResult {
-        self.log.log(
-            Level::Discard,
-            Category::StatusDiscard,
-            &format!("{f}: status kind {kind:?} is not provided"),
-        );
-        Ok(Outcome::Discard)
-    }
-
-    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` (s).
-    pub(crate) fn real_status(&self, kind: Option<fmi2StatusKind>, value: &mut f64) -> FmiResult {
-        match kind {
-            Some(fmi2StatusKind::fmi2LastSuccessfulTime) => {
-                *value = self.data.last_successful_time;
-                Ok(Outcome::Ok)
-            }
-            _ => self.unsupported_kind("fmi2GetRealStatus", kind),
-        }
-    }
-
-    /// `fmi2GetIntegerStatus`: no kind is provided.
-    pub(crate) fn integer_status(&self, kind: Option<fmi2StatusKind>) -> FmiResult {
-        self.unsupported_kind("fmi2GetIntegerStatus", kind)
-    }
-
-    /// `fmi2GetBooleanStatus`: `fmi2Terminated`.
-    pub(crate) fn boolean_status(
-        &self,
-        kind: Option<fmi2StatusKind>,
-        value: &mut i32,
-    ) -> FmiResult {
-        match kind {
-            Some(fmi2StatusKind::fmi2Terminated) => {
-                *value = i32::from(self.data.terminated);
-                Ok(Outcome::Ok)
-            }
-            _ => self.unsupported_kind("fmi2GetBooleanStatus", kind),
-        }
-    }
-
-    /// `fmi2GetStringStatus`: no kind is provided.
-    pub(crate) fn string_status(&self, kind: Option<fmi2StatusKind>) -> FmiResult {
-        self.unsupported_kind("fmi2GetStringStatus", kind)
     }
 
     /// Model Exchange: enter event mode.

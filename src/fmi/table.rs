@@ -191,7 +191,7 @@ impl RealParam {
 
 /// Where a variable lives in the instance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Bind {
+pub(crate) enum Binding {
     /// Entries `at..` of the solver's input vector (`IN_*` layout).
     Input(usize),
     /// Entries `at..` of the flat output values ([`outputs::offset`]).
@@ -235,7 +235,7 @@ pub struct Var {
     /// are outputs of the other model), if any.
     pub output: Option<&'static Output>,
     /// Where the values live.
-    pub(crate) bind: Bind,
+    pub(crate) binding: Binding,
 }
 
 impl PartialEq for Var {
@@ -253,8 +253,8 @@ impl PartialEq for Var {
             other.ty,
             other.causality,
             other.variability,
-        ) && (self.dims, self.unit, self.description, self.bind)
-            == (other.dims, other.unit, other.description, other.bind)
+        ) && (self.dims, self.unit, self.description, self.binding)
+            == (other.dims, other.unit, other.description, other.binding)
     }
 }
 
@@ -310,7 +310,7 @@ const fn real(
     dims: &'static [usize],
     unit: Option<&'static str>,
     description: &'static str,
-    bind: Bind,
+    binding: Binding,
 ) -> Var {
     let variability = match causality {
         Causality::Parameter => Variability::Fixed,
@@ -326,7 +326,7 @@ const fn real(
         unit,
         description,
         output: None,
-        bind,
+        binding,
     }
 }
 
@@ -343,7 +343,7 @@ const fn param(
         &[],
         unit,
         description,
-        Bind::Real(p),
+        Binding::Real(p),
     )
 }
 
@@ -367,7 +367,7 @@ const F: Var = real(
     &[3],
     Some("N"),
     "external force on the platform at its origin (x, y, z), world frame",
-    Bind::Input(IN_F),
+    Binding::Input(IN_F),
 );
 const M: Var = real(
     "M",
@@ -376,7 +376,7 @@ const M: Var = real(
     &[3],
     Some("N.m"),
     "external moment on the platform about its origin (x, y, z), world frame",
-    Bind::Input(IN_M),
+    Binding::Input(IN_M),
 );
 
 /// Value reference of the output `OUTPUTS[i]` (the same in both models).
@@ -415,15 +415,19 @@ const fn role(model: Model, i: usize) -> Option<Option<usize>> {
 /// The variable of output `OUTPUTS[i]` in `model`, if it has one.
 const fn output_var(model: Model, i: usize) -> Option<Var> {
     let o: &'static Output = &OUTPUTS[i];
-    let (causality, variability, bind) = match role(model, i) {
-        Some(Some(at)) => (Input, Variability::Continuous, Bind::Input(at)),
+    let (causality, variability, binding) = match role(model, i) {
+        Some(Some(at)) => (Input, Variability::Continuous, Binding::Input(at)),
         Some(None) => return None,
         None => {
             let variability = match o.kind {
                 VarType::Real => Variability::Continuous,
                 _ => Variability::Discrete,
             };
-            (Out, variability, Bind::Output(outputs::offset_of_index(i)))
+            (
+                Out,
+                variability,
+                Binding::Output(outputs::offset_of_index(i)),
+            )
         }
     };
     Some(Var {
@@ -436,7 +440,7 @@ const fn output_var(model: Model, i: usize) -> Option<Var> {
         unit: o.unit,
         description: o.description,
         output: Some(o),
-        bind,
+        binding,
     })
 }
 
@@ -450,7 +454,7 @@ const TIME: Var = Var {
     unit: Some("s"),
     description: "simulation time (advanced by the steps in Co-Simulation, set by the importer in Model Exchange)",
     output: None,
-    bind: Bind::Time,
+    binding: Binding::Time,
 };
 
 /// Elements of the parameters before `PARAMETERS[i]`.
@@ -598,7 +602,7 @@ const PARAMETERS: [Var; 19] = [
         &[3],
         Some("m/s2"),
         "gravitational acceleration (x, y, z), world frame",
-        Bind::Real(RealParam::Gravity),
+        Binding::Real(RealParam::Gravity),
     ),
     param(
         "tolerance",
@@ -616,7 +620,7 @@ const PARAMETERS: [Var; 19] = [
         unit: None,
         description: "iteration limit of one Newton solve",
         output: None,
-        bind: Bind::MaxIterations,
+        binding: Binding::MaxIterations,
     },
     Var {
         name: "rod_steps",
@@ -628,7 +632,7 @@ const PARAMETERS: [Var; 19] = [
         unit: None,
         description: "fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod",
         output: None,
-        bind: Bind::RodSteps,
+        binding: Binding::RodSteps,
     },
     Var {
         name: "legacy_bcs",
@@ -641,7 +645,7 @@ const PARAMETERS: [Var; 19] = [
         description:
             "use the authors' script boundary conditions (base moment (0, 0, mz), no p_e x W term)",
         output: None,
-        bind: Bind::LegacyBcs,
+        binding: Binding::LegacyBcs,
     },
     Var {
         name: "continue_on_failure",
@@ -654,7 +658,7 @@ const PARAMETERS: [Var; 19] = [
         description: "on a failed solve, a step holds the last converged outputs and returns a \
                       warning instead of discard",
         output: None,
-        bind: Bind::ContinueOnFailure,
+        binding: Binding::ContinueOnFailure,
     },
     Var {
         name: "discard_unstable",
@@ -667,6 +671,6 @@ const PARAMETERS: [Var; 19] = [
         description: "an unstable solution makes a step return discard (keeping the last stable \
                       state) instead of a warning",
         output: None,
-        bind: Bind::DiscardUnstable,
+        binding: Binding::DiscardUnstable,
     },
 ];

@@ -1,6 +1,6 @@
 //! Getters and setters of an instance for all three interfaces, through
 //! the variable table: a call names variables (FMI 3.0, whole arrays) or
-//! elements (FMI 2.0, scalars), resolved to [`Sel`]s; every value
+//! elements (FMI 2.0, scalars), resolved to [`Selection`]s; every value
 //! reference (and, for setters, every value) is checked before anything
 //! is read or changed.
 
@@ -10,85 +10,99 @@ use super::instance::{Instance, ModelData};
 use super::solvers::legs_outside_limits;
 use super::state::settable;
 use super::status::{FmiError, FmiResult, Outcome, SolveContext};
-use super::table::{Bind, Causality, Model, Var, VarType};
+use super::table::{Binding, Causality, Model, Var, VarType};
 use crate::solver::IN_POSE_OR_Q;
 
-/// Elements `range` of a variable: one value reference of a get/set call.
-pub(crate) type Sel = (&'static Var, Range<usize>);
+/// The elements of a variable that one value reference of a get/set call
+/// names.
+#[derive(Debug, Clone)]
+pub(crate) struct Selection {
+    /// The variable.
+    pub(crate) var: &'static Var,
+    /// Its elements (row-major indices).
+    pub(crate) elements: Range<usize>,
+}
 
 /// How value references name variables.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Refs {
-    /// FMI 2.0: every value reference is one scalar element.
-    Fmi2,
-    /// FMI 3.0: every value reference is a whole (array) variable.
-    Fmi3,
+pub(crate) enum Addressing {
+    /// Every value reference is one scalar element (FMI 2.0).
+    Elements,
+    /// Every value reference is a whole (array) variable (FMI 3.0).
+    Variables,
 }
 
-impl Refs {
-    fn type_name(self, ty: VarType) -> &'static str {
-        match (self, ty) {
-            (Refs::Fmi2, VarType::Real) => "fmi2Real",
-            (Refs::Fmi2, VarType::Integer | VarType::Enumeration) => "fmi2Integer",
-            (Refs::Fmi2, VarType::Boolean) => "fmi2Boolean",
-            (Refs::Fmi3, VarType::Real) => "fmi3Float64",
-            (Refs::Fmi3, VarType::Integer) => "fmi3Int32",
-            (Refs::Fmi3, VarType::Enumeration) => "fmi3Int64",
-            (Refs::Fmi3, VarType::Boolean) => "fmi3Boolean",
-        }
-    }
+/// One typed get/set pair of an interface (`fmi2GetReal`/`fmi2SetReal`,
+/// `fmi3GetInt64`/`fmi3SetInt64`, ...): the variables it reaches and the
+/// conversion of their values (stored as f64, Integer and Boolean exact)
+/// to and from its C type `T`.
+pub(crate) struct Accessor<T> {
+    /// How its value references name variables.
+    pub(crate) addressing: Addressing,
+    /// The C type, for messages (`fmi2Real`).
+    pub(crate) c_type: &'static str,
+    /// The variable types it reads and writes (none: String and the other
+    /// types without variables).
+    pub(crate) types: &'static [VarType],
+    /// A stored value as `T`.
+    pub(crate) to_c: fn(f64) -> T,
+    /// A `T` as stored.
+    pub(crate) from_c: fn(T) -> f64,
+}
 
-    /// The accessor type of variables of type `ty`: FMI 2.0 reads and
-    /// writes an Enumeration as an Integer (FMI 3.0 as an Int64, its own
-    /// accessor).
-    fn accessor(self, ty: VarType) -> VarType {
-        match (self, ty) {
-            (Refs::Fmi2, VarType::Enumeration) => VarType::Integer,
-            _ => ty,
-        }
-    }
-
-    /// The selections of `vrs` in `model`, all of type `ty`.
-    pub(crate) fn resolve(
-        self,
-        model: Model,
-        vrs: &[u32],
-        ty: VarType,
-    ) -> Result<Vec<Sel>, FmiError> {
+impl<T> Accessor<T> {
+    /// The selections of `vrs` in `model`.
+    pub(crate) fn resolve(&self, model: Model, vrs: &[u32]) -> Result<Vec<Selection>, FmiError> {
         vrs.iter()
             .map(|&vr| {
-                let sel = match self {
-                    Refs::Fmi2 => model.fmi2_element(vr).map(|(v, k)| (v, k..k + 1)),
-                    Refs::Fmi3 => model.fmi3_var(vr).map(|v| (v, 0..v.len())),
+                let selection = match self.addressing {
+                    Addressing::Elements => model.fmi2_element(vr).map(|(var, k)| Selection {
+                        var,
+                        elements: k..k + 1,
+                    }),
+                    Addressing::Variables => model.fmi3_var(vr).map(|var| Selection {
+                        var,
+                        elements: 0..var.len(),
+                    }),
                 };
-                sel.filter(|(v, _)| self.accessor(v.ty) == self.accessor(ty))
-                    .ok_or(FmiError::UnknownReference {
+                selection.filter(|s| self.types.contains(&s.var.ty)).ok_or(
+                    FmiError::UnknownReference {
                         vr,
-                        ty: self.type_name(ty),
-                    })
+                        ty: self.c_type,
+                    },
+                )
             })
             .collect()
     }
 }
 
 /// Number of values the selections hold.
-pub(crate) fn count(sels: &[Sel]) -> usize {
-    sels.iter().map(|(_, r)| r.len()).sum()
+pub(crate) fn count(selections: &[Selection]) -> usize {
+    selections.iter().map(|s| s.elements.len()).sum()
+}
+
+/// Every element of the selections: (variable, element index).
+pub(crate) fn elements(
+    selections: &[Selection],
+) -> impl Iterator<Item = (&'static Var, usize)> + '_ {
+    selections
+        .iter()
+        .flat_map(|s| s.elements.clone().map(move |k| (s.var, k)))
 }
 
 impl ModelData {
     /// Element `k` of `var` (Integer and Boolean as exact f64).
     pub(crate) fn read(&self, var: &Var, k: usize) -> f64 {
-        match var.bind {
-            Bind::Input(at) => self.inputs[at + k],
-            Bind::Output(at) => self.outputs[at + k],
-            Bind::Real(p) => p.get(&self.params, k),
-            Bind::MaxIterations => f64::from(self.max_iterations),
-            Bind::RodSteps => f64::from(self.rod_steps),
-            Bind::LegacyBcs => f64::from(u8::from(self.params.legacy_bcs)),
-            Bind::ContinueOnFailure => f64::from(u8::from(self.continue_on_failure)),
-            Bind::Time => self.time,
-            Bind::DiscardUnstable => f64::from(u8::from(self.discard_unstable)),
+        match var.binding {
+            Binding::Input(at) => self.inputs[at + k],
+            Binding::Output(at) => self.outputs[at + k],
+            Binding::Real(p) => p.get(&self.params, k),
+            Binding::MaxIterations => f64::from(self.max_iterations),
+            Binding::RodSteps => f64::from(self.rod_steps),
+            Binding::LegacyBcs => f64::from(u8::from(self.params.legacy_bcs)),
+            Binding::ContinueOnFailure => f64::from(u8::from(self.continue_on_failure)),
+            Binding::Time => self.time,
+            Binding::DiscardUnstable => f64::from(u8::from(self.discard_unstable)),
         }
     }
 
@@ -96,21 +110,21 @@ impl ModelData {
     /// decoder check first). A changed input marks the outputs dirty.
     pub(crate) fn write(&mut self, var: &Var, k: usize, x: f64) {
         let int = |x: f64| x as i32;
-        match var.bind {
-            Bind::Input(at) => {
+        match var.binding {
+            Binding::Input(at) => {
                 if self.inputs[at + k].to_bits() != x.to_bits() {
                     self.inputs[at + k] = x;
                     self.dirty = true;
                 }
             }
-            Bind::Output(at) => self.outputs[at + k] = x,
-            Bind::Real(p) => *p.field_mut(&mut self.params, k) = x,
-            Bind::MaxIterations => self.max_iterations = int(x),
-            Bind::RodSteps => self.rod_steps = int(x),
-            Bind::LegacyBcs => self.params.legacy_bcs = x != 0.0,
-            Bind::ContinueOnFailure => self.continue_on_failure = x != 0.0,
-            Bind::Time => self.time = x,
-            Bind::DiscardUnstable => self.discard_unstable = x != 0.0,
+            Binding::Output(at) => self.outputs[at + k] = x,
+            Binding::Real(p) => *p.field_mut(&mut self.params, k) = x,
+            Binding::MaxIterations => self.max_iterations = int(x),
+            Binding::RodSteps => self.rod_steps = int(x),
+            Binding::LegacyBcs => self.params.legacy_bcs = x != 0.0,
+            Binding::ContinueOnFailure => self.continue_on_failure = x != 0.0,
+            Binding::Time => self.time = x,
+            Binding::DiscardUnstable => self.discard_unstable = x != 0.0,
         }
     }
 }
@@ -124,31 +138,49 @@ pub fn start_values(model: Model, var: &Var) -> Option<Vec<f64>> {
 }
 
 impl Instance {
+    /// The values of the variables `vrs` through `accessor` into `out`,
+    /// solving first if an output is read after the inputs changed.
+    pub(crate) fn get_values<T>(
+        &mut self,
+        accessor: &Accessor<T>,
+        vrs: &[u32],
+        out: &mut [T],
+    ) -> FmiResult {
+        let selections = accessor.resolve(self.model, vrs)?;
+        self.get(&selections, out, accessor.to_c)
+    }
+
+    /// Set the variables `vrs` to `values` through `accessor`.
+    pub(crate) fn set_values<T: Copy>(
+        &mut self,
+        accessor: &Accessor<T>,
+        vrs: &[u32],
+        values: &[T],
+    ) -> FmiResult {
+        let selections = accessor.resolve(self.model, vrs)?;
+        let values: Vec<f64> = values.iter().map(|&x| (accessor.from_c)(x)).collect();
+        self.set(&selections, &values)
+    }
+
     /// Read the selections into `out` (converted by `conv`), solving first
     /// if an output is read after the inputs changed.
-    pub(crate) fn get<T>(
-        &mut self,
-        sels: &[Sel],
-        out: &mut [T],
-        conv: impl Fn(f64) -> T,
-    ) -> FmiResult {
-        if count(sels) != out.len() {
+    fn get<T>(&mut self, selections: &[Selection], out: &mut [T], conv: fn(f64) -> T) -> FmiResult {
+        if count(selections) != out.len() {
             return Err(FmiError::Invalid(format!(
                 "nValues = {}, the value references hold {} values",
                 out.len(),
-                count(sels)
+                count(selections)
             )));
         }
-        let reads_outputs = sels.iter().any(|(v, _)| v.causality == Causality::Output);
+        let reads_outputs = selections
+            .iter()
+            .any(|s| s.var.causality == Causality::Output);
         let outcome = if reads_outputs {
             self.ensure_solved(SolveContext::Read)?
         } else {
             Outcome::Ok
         };
-        let values = sels
-            .iter()
-            .flat_map(|(v, r)| r.clone().map(move |k| (v, k)));
-        for (slot, (v, k)) in out.iter_mut().zip(values) {
+        for (slot, (v, k)) in out.iter_mut().zip(elements(selections)) {
             *slot = conv(self.data.read(v, k));
         }
         Ok(outcome)
@@ -157,46 +189,42 @@ impl Instance {
     /// Set the selections to `values`: every variable must be settable in
     /// the current state; non-finite Reals are refused naming the
     /// variable; PcrForward motor angles outside the limits give a warning.
-    pub(crate) fn set(&mut self, sels: &[Sel], values: &[f64]) -> FmiResult {
-        if count(sels) != values.len() {
+    fn set(&mut self, selections: &[Selection], values: &[f64]) -> FmiResult {
+        if count(selections) != values.len() {
             return Err(FmiError::Invalid(format!(
                 "nValues = {}, the value references hold {} values",
                 values.len(),
-                count(sels)
+                count(selections)
             )));
         }
         let state = self.data.state;
-        if let Some((v, r)) = sels.iter().find(|(v, _)| !settable(v, state)) {
-            let name = match r.len() {
-                1 => v.element_name(r.start),
-                _ => v.name.to_string(),
+        if let Some(s) = selections.iter().find(|s| !settable(s.var, state)) {
+            let name = match s.elements.len() {
+                1 => s.var.element_name(s.elements.start),
+                _ => s.var.name.to_string(),
             };
             return Err(FmiError::NotSettable {
                 name,
                 state: state.name(),
             });
         }
-        let elements = || {
-            sels.iter()
-                .flat_map(|(v, r)| r.clone().map(move |k| (*v, k)))
-                .zip(values.iter().copied())
-        };
-        if let Some(((v, k), x)) = elements().find(|(_, x)| !x.is_finite()) {
+        let assignments = || elements(selections).zip(values.iter().copied());
+        if let Some(((v, k), x)) = assignments().find(|(_, x)| !x.is_finite()) {
             return Err(FmiError::NonFinite {
                 name: v.element_name(k),
                 value: x,
             });
         }
-        for ((v, k), x) in elements() {
+        for ((v, k), x) in assignments() {
             self.data.write(v, k, x);
         }
-        self.motor_limit_warning(sels)
+        self.motor_limit_warning(selections)
     }
 
-    fn motor_limit_warning(&self, sels: &[Sel]) -> FmiResult {
-        let sets_q = sels
+    fn motor_limit_warning(&self, selections: &[Selection]) -> FmiResult {
+        let sets_q = selections
             .iter()
-            .any(|(v, _)| v.causality == Causality::Input && v.name == "q");
+            .any(|s| s.var.causality == Causality::Input && s.var.name == "q");
         if self.model != Model::Forward || !sets_q {
             return Ok(Outcome::Ok);
         }

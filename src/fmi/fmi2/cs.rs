@@ -1,13 +1,15 @@
-//! Exported FMI 2.0 Co-Simulation functions: the step, its status queries,
-//! and the (refused) input and output derivatives.
+//! Exported FMI 2.0 Co-Simulation functions: the step, its status queries
+//! (`fmi2Get*Status`), and the (refused) input and output derivatives.
 
 use std::ffi::c_int;
 
 use super::shell;
 use super::types::*;
+use crate::fmi::instance::Instance;
+use crate::fmi::logging::{Category, Level};
 use crate::fmi::shell::{out, slice, slice_mut};
 use crate::fmi::state::mask::*;
-use crate::fmi::status::FmiError;
+use crate::fmi::status::{FmiError, FmiResult, Outcome};
 
 // The states each function is allowed in (FMI 2.0, table 4.2.4).
 const MASK_DO_STEP: u16 = STEP;
@@ -15,6 +17,43 @@ const MASK_CANCEL_STEP: u16 = NONE;
 const MASK_GET_STATUS: u16 = STEP | FAIL | TERM;
 const MASK_SET_REAL_INPUT_DERIVATIVES: u16 = INST | INIT | STEP;
 const MASK_GET_REAL_OUTPUT_DERIVATIVES: u16 = STEP | FAIL | TERM | ERR;
+
+/// The status queries: no asynchronous steps, so only
+/// `fmi2LastSuccessfulTime` and `fmi2Terminated` are provided.
+impl Instance {
+    /// `fmi2GetStatus`, `fmi2GetIntegerStatus`, `fmi2GetStringStatus` and
+    /// the other kinds: not provided (discard).
+    fn status_not_provided(&self, function: &str, kind: Option<fmi2StatusKind>) -> FmiResult {
+        self.log.log(
+            Level::Discard,
+            Category::StatusDiscard,
+            &format!("{function}: status kind {kind:?} is not provided"),
+        );
+        Ok(Outcome::Discard)
+    }
+
+    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` (s).
+    fn real_status(&self, kind: Option<fmi2StatusKind>, value: &mut fmi2Real) -> FmiResult {
+        match kind {
+            Some(fmi2StatusKind::fmi2LastSuccessfulTime) => {
+                *value = self.data.last_successful_time;
+                Ok(Outcome::Ok)
+            }
+            _ => self.status_not_provided("fmi2GetRealStatus", kind),
+        }
+    }
+
+    /// `fmi2GetBooleanStatus`: `fmi2Terminated`.
+    fn boolean_status(&self, kind: Option<fmi2StatusKind>, value: &mut fmi2Boolean) -> FmiResult {
+        match kind {
+            Some(fmi2StatusKind::fmi2Terminated) => {
+                *value = fmi2Boolean::from(self.data.terminated);
+                Ok(Outcome::Ok)
+            }
+            _ => self.status_not_provided("fmi2GetBooleanStatus", kind),
+        }
+    }
+}
 
 /// `fmi2DoStep`: advance from `currentCommunicationPoint` (must equal the
 /// FMU time) by `communicationStepSize > 0` (s); `fmi2Discard` if the
@@ -58,7 +97,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
     shell(c, "fmi2GetStatus", MASK_GET_STATUS, |inst| {
         // SAFETY: `value` is writable (importer's duty).
         unsafe { out(value, "value") }?;
-        inst.status_kind(fmi2StatusKind::from_raw(s))
+        inst.status_not_provided("fmi2GetStatus", fmi2StatusKind::from_raw(s))
     })
 }
 
@@ -93,7 +132,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     shell(c, "fmi2GetIntegerStatus", MASK_GET_STATUS, |inst| {
         // SAFETY: `value` is writable (importer's duty).
         unsafe { out(value, "value") }?;
-        inst.integer_status(fmi2StatusKind::from_raw(s))
+        inst.status_not_provided("fmi2GetIntegerStatus", fmi2StatusKind::from_raw(s))
     })
 }
 
@@ -127,7 +166,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     shell(c, "fmi2GetStringStatus", MASK_GET_STATUS, |inst| {
         // SAFETY: `value` is writable (importer's duty).
         unsafe { out(value, "value") }?;
-        inst.string_status(fmi2StatusKind::from_raw(s))
+        inst.status_not_provided("fmi2GetStringStatus", fmi2StatusKind::from_raw(s))
     })
 }
 

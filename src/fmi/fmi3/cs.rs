@@ -12,20 +12,17 @@
 
 use std::ffi::c_char;
 
-use super::shell;
 use super::types::*;
+use super::{shell, Fmi3Logger};
 use crate::fmi::derivatives::Product;
-use crate::fmi::fmi2::common::{drop_state, put, saved, write_blob};
-use crate::fmi::fmu_state::{deserialize, serialize};
-use crate::fmi::instance::{Instance, Interface};
-use crate::fmi::logging::{Callback, Category, Level, Logger};
-use crate::fmi::resource::resource_path;
+use crate::fmi::exports::{fmu_state_functions, new_instance};
+use crate::fmi::instance::Interface;
+use crate::fmi::logging::{Category, Level, Logger};
 use crate::fmi::shell::{categories, instantiate, out, slice, slice_mut, text};
 use crate::fmi::state::mask::*;
-use crate::fmi::status::{FmiError, FmiResult, Outcome};
+use crate::fmi::status::{FmiError, FmiResult};
 use crate::fmi::table::VarType;
-use crate::fmi::tokens::model_by_token;
-use crate::fmi::values::Refs;
+use crate::fmi::values::{Accessor, Addressing};
 
 // The states each function is allowed in (FMI 3.0, section 4.3, for an
 // FMU without event mode).
@@ -48,6 +45,46 @@ const MASK_NEVER: u16 = NONE;
 fn unsupported(what: &str) -> FmiResult {
     Err(FmiError::Unsupported(what.to_string()))
 }
+
+/// An FMI 3.0 accessor: every value reference is a whole variable.
+const fn accessor<T>(
+    c_type: &'static str,
+    types: &'static [VarType],
+    to_c: fn(f64) -> T,
+    from_c: fn(T) -> f64,
+) -> Accessor<T> {
+    Accessor {
+        addressing: Addressing::Variables,
+        c_type,
+        types,
+        to_c,
+        from_c,
+    }
+}
+
+/// Real variables.
+const FLOAT64: Accessor<fmi3Float64> = accessor("fmi3Float64", &[VarType::Real], |x| x, |x| x);
+/// Integer variables.
+const INT32: Accessor<fmi3Int32> = accessor(
+    "fmi3Int32",
+    &[VarType::Integer],
+    |x| x as fmi3Int32,
+    f64::from,
+);
+/// Enumeration variables.
+const INT64: Accessor<fmi3Int64> = accessor(
+    "fmi3Int64",
+    &[VarType::Enumeration],
+    |x| x as fmi3Int64,
+    |x| x as f64,
+);
+/// Boolean variables (any non-zero byte set is true).
+const BOOLEAN: Accessor<fmi3Boolean> = accessor(
+    "fmi3Boolean",
+    &[VarType::Boolean],
+    |x| fmi3Boolean::from(x != 0.0),
+    |x| f64::from(u8::from(x != 0)),
+);
 
 /// `fmi3GetVersion`: `"3.0"`.
 #[no_mangle]
@@ -123,7 +160,11 @@ fn refuse_interface(
     what: &str,
 ) -> fmi3Instance {
     instantiate(|| {
-        let log = Logger::new(Callback::Fmi3(log), env, "", false);
+        let logger = Fmi3Logger {
+            logger: log,
+            environment: env,
+        };
+        let log = Logger::new(Box::new(logger), false);
         let msg = format!("the FMI 3.0 FMU provides Co-Simulation only, not {what}");
         log.log(Level::Error, Category::StatusError, &msg);
         std::ptr::null_mut()
@@ -159,52 +200,36 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 ) -> fmi3Instance {
     instantiate(|| {
         // SAFETY: NUL-terminated strings or NULL (the importer's duty).
-        let (name, token, resources) = unsafe {
+        let (_, token, resources) = unsafe {
             (
                 text(instanceName),
                 text(instantiationToken),
                 text(resourcePath),
             )
         };
-        let log = Logger::new(
-            Callback::Fmi3(logMessage),
-            instanceEnvironment,
-            &name.unwrap_or_default(),
-            loggingOn != FMI3_FALSE,
-        );
-        let refuse = |why: String| {
-            let msg = format!("fmi3InstantiateCoSimulation: {why}");
-            log.log(Level::Error, Category::StatusError, &msg);
-            std::ptr::null_mut()
+        let logger = Fmi3Logger {
+            logger: logMessage,
+            environment: instanceEnvironment,
         };
-        if eventModeUsed != FMI3_FALSE {
-            return refuse("eventModeUsed = true, but the FMU has hasEventMode = false".into());
-        }
-        if nRequiredIntermediateVariables > 0 {
-            return refuse(
+        let log = Logger::new(Box::new(logger), loggingOn != FMI3_FALSE);
+        let interface = if eventModeUsed != FMI3_FALSE {
+            Err("eventModeUsed = true, but the FMU has hasEventMode = false".into())
+        } else if nRequiredIntermediateVariables > 0 {
+            Err(
                 "required intermediate variables given, but providesIntermediateUpdate = false"
                     .into(),
-            );
-        }
-        let Some(model) = token
-            .as_deref()
-            .and_then(|t| model_by_token(Interface::Fmi3Cs, t))
-        else {
-            return refuse(match token.as_deref() {
-                Some(t) => format!("unknown instantiation token {t:?}"),
-                None => "no instantiation token given (NULL)".to_string(),
-            });
+            )
+        } else {
+            Ok(Interface::Fmi3Cs)
         };
-        let inst = Instance::new(model, Interface::Fmi3Cs, log);
-        if inst.log.enabled(Category::Calls) {
-            let msg = format!(
-                "fmi3InstantiateCoSimulation: {}, resources {:?}",
-                model.identifier(),
-                resources.as_deref().and_then(resource_path)
-            );
-            inst.log.log(Level::Ok, Category::Calls, &msg);
-        }
-        Box::into_raw(Box::new(inst)).cast()
+        let (token, resources) = (token.as_deref(), resources.as_deref());
+        new_instance(
+            "fmi3InstantiateCoSimulation",
+            interface,
+            log,
+            token,
+            resources,
+        )
     })
 }
 
@@ -291,218 +316,103 @@ pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
     shell(instance, "fmi3Reset", MASK_RESET, |inst| inst.reset())
 }
 
-/// `fmi3GetFloat64`: the values of the variables `valueReferences`, arrays
-/// row-major, `nValues` in all; outputs are solved first if inputs changed.
-///
-/// # Safety
-/// `valueReferences` holds `nValueReferences`, `values` `nValues` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetFloat64(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Float64,
-    nValues: usize,
-) -> fmi3Status {
-    shell(instance, "fmi3GetFloat64", MASK_GET, |inst| {
-        // SAFETY: the arrays hold their stated lengths (importer's duty).
-        let (vr, values) = unsafe {
-            (
-                slice(valueReferences, nValueReferences, "valueReferences")?,
-                slice_mut(values, nValues, "values")?,
-            )
-        };
-        let sels = Refs::Fmi3.resolve(inst.model, vr, VarType::Real)?;
-        inst.get(&sels, values, |x| x)
-    })
+/// The getter and setter of one type: the variables `valueReferences`
+/// (arrays row-major, `nValues` values in all) through `$accessor`.
+macro_rules! get_set {
+    ($get:ident, $set:ident, $t:ty, $accessor:ident, $get_doc:literal, $set_doc:literal) => {
+        #[doc = concat!("`", stringify!($get), "`: ", $get_doc)]
+        ///
+        /// # Safety
+        /// `valueReferences` holds `nValueReferences`, `values` `nValues` elements.
+        #[no_mangle]
+        pub unsafe extern "C" fn $get(
+            instance: fmi3Instance,
+            valueReferences: *const fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut $t,
+            nValues: usize,
+        ) -> fmi3Status {
+            shell(instance, stringify!($get), MASK_GET, |inst| {
+                // SAFETY: the arrays hold their stated lengths (importer's duty).
+                let (vr, values) = unsafe {
+                    (
+                        slice(valueReferences, nValueReferences, "valueReferences")?,
+                        slice_mut(values, nValues, "values")?,
+                    )
+                };
+                inst.get_values(&$accessor, vr, values)
+            })
+        }
+
+        #[doc = concat!("`", stringify!($set), "`: ", $set_doc)]
+        ///
+        /// # Safety
+        /// `valueReferences` holds `nValueReferences`, `values` `nValues` elements.
+        #[no_mangle]
+        pub unsafe extern "C" fn $set(
+            instance: fmi3Instance,
+            valueReferences: *const fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const $t,
+            nValues: usize,
+        ) -> fmi3Status {
+            shell(instance, stringify!($set), MASK_SET, |inst| {
+                // SAFETY: the arrays hold their stated lengths (importer's duty).
+                let (vr, values) = unsafe {
+                    (
+                        slice(valueReferences, nValueReferences, "valueReferences")?,
+                        slice(values, nValues, "values")?,
+                    )
+                };
+                inst.set_values(&$accessor, vr, values)
+            })
+        }
+    };
 }
 
-/// `fmi3GetInt32`.
-///
-/// # Safety
-/// `valueReferences` holds `nValueReferences`, `values` `nValues` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetInt32(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Int32,
-    nValues: usize,
-) -> fmi3Status {
-    shell(instance, "fmi3GetInt32", MASK_GET, |inst| {
-        // SAFETY: the arrays hold their stated lengths (importer's duty).
-        let (vr, values) = unsafe {
-            (
-                slice(valueReferences, nValueReferences, "valueReferences")?,
-                slice_mut(values, nValues, "values")?,
-            )
-        };
-        let sels = Refs::Fmi3.resolve(inst.model, vr, VarType::Integer)?;
-        inst.get(&sels, values, |x| x as fmi3Int32)
-    })
-}
+get_set!(
+    fmi3GetFloat64,
+    fmi3SetFloat64,
+    fmi3Float64,
+    FLOAT64,
+    "outputs are solved first if inputs changed.",
+    "inputs and parameters, per the state table; a non-finite value is an error naming \
+     the variable."
+);
+get_set!(
+    fmi3GetInt32,
+    fmi3SetInt32,
+    fmi3Int32,
+    INT32,
+    "the Integer variables.",
+    "the Integer parameters."
+);
+get_set!(
+    fmi3GetInt64,
+    fmi3SetInt64,
+    fmi3Int64,
+    INT64,
+    "the Enumeration variables (`failure`).",
+    "the Enumeration variables, all outputs (an error)."
+);
+get_set!(
+    fmi3GetBoolean,
+    fmi3SetBoolean,
+    fmi3Boolean,
+    BOOLEAN,
+    "`fmi3True` = 1, `fmi3False` = 0.",
+    "any non-zero byte is true."
+);
 
-/// `fmi3GetInt64`: the Enumeration variables (`failure`).
-///
-/// # Safety
-/// `valueReferences` holds `nValueReferences`, `values` `nValues` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetInt64(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Int64,
-    nValues: usize,
-) -> fmi3Status {
-    shell(instance, "fmi3GetInt64", MASK_GET, |inst| {
-        // SAFETY: the arrays hold their stated lengths (importer's duty).
-        let (vr, values) = unsafe {
-            (
-                slice(valueReferences, nValueReferences, "valueReferences")?,
-                slice_mut(values, nValues, "values")?,
-            )
-        };
-        let sels = Refs::Fmi3.resolve(inst.model, vr, VarType::Enumeration)?;
-        inst.get(&sels, values, |x| x as fmi3Int64)
-    })
-}
-
-/// `fmi3GetBoolean`.
-///
-/// # Safety
-/// `valueReferences` holds `nValueReferences`, `values` `nValues` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetBoolean(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Boolean,
-    nValues: usize,
-) -> fmi3Status {
-    shell(instance, "fmi3GetBoolean", MASK_GET, |inst| {
-        // SAFETY: the arrays hold their stated lengths (importer's duty).
-        let (vr, values) = unsafe {
-            (
-                slice(valueReferences, nValueReferences, "valueReferences")?,
-                slice_mut(values, nValues, "values")?,
-            )
-        };
-        let sels = Refs::Fmi3.resolve(inst.model, vr, VarType::Boolean)?;
-        inst.get(&sels, values, |x| u8::from(x != 0.0))
-    })
-}
-
-/// `fmi3SetFloat64`: inputs and parameters, per the state table; a
-/// non-finite value is an error naming the variable.
-///
-/// # Safety
-/// `valueReferences` holds `nValueReferences`, `values` `nValues` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetFloat64(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Float64,
-    nValues: usize,
-) -> fmi3Status {
-    shell(instance, "fmi3SetFloat64", MASK_SET, |inst| {
-        // SAFETY: the arrays hold their stated lengths (importer's duty).
-        let (vr, values) = unsafe {
-            (
-                slice(valueReferences, nValueReferences, "valueReferences")?,
-                slice(values, nValues, "values")?,
-            )
-        };
-        let sels = Refs::Fmi3.resolve(inst.model, vr, VarType::Real)?;
-        inst.set(&sels, values)
-    })
-}
-
-/// `fmi3SetInt32`.
-///
-/// # Safety
-/// `valueReferences` holds `nValueReferences`, `values` `nValues` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetInt32(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Int32,
-    nValues: usize,
-) -> fmi3Status {
-    shell(instance, "fmi3SetInt32", MASK_SET, |inst| {
-        // SAFETY: the arrays hold their stated lengths (importer's duty).
-        let (vr, values) = unsafe {
-            (
-                slice(valueReferences, nValueReferences, "valueReferences")?,
-                slice(values, nValues, "values")?,
-            )
-        };
-        let sels = Refs::Fmi3.resolve(inst.model, vr, VarType::Integer)?;
-        let values: Vec<f64> = values.iter().map(|&x| f64::from(x)).collect();
-        inst.set(&sels, &values)
-    })
-}
-
-/// `fmi3SetInt64`: the Enumeration variables, all outputs (an error).
-///
-/// # Safety
-/// `valueReferences` holds `nValueReferences`, `values` `nValues` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetInt64(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Int64,
-    nValues: usize,
-) -> fmi3Status {
-    shell(instance, "fmi3SetInt64", MASK_SET, |inst| {
-        // SAFETY: the arrays hold their stated lengths (importer's duty).
-        let (vr, values) = unsafe {
-            (
-                slice(valueReferences, nValueReferences, "valueReferences")?,
-                slice(values, nValues, "values")?,
-            )
-        };
-        let sels = Refs::Fmi3.resolve(inst.model, vr, VarType::Enumeration)?;
-        let values: Vec<f64> = values.iter().map(|&x| x as f64).collect();
-        inst.set(&sels, &values)
-    })
-}
-
-/// `fmi3SetBoolean` (any non-zero byte is true).
-///
-/// # Safety
-/// `valueReferences` holds `nValueReferences`, `values` `nValues` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetBoolean(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Boolean,
-    nValues: usize,
-) -> fmi3Status {
-    shell(instance, "fmi3SetBoolean", MASK_SET, |inst| {
-        // SAFETY: the arrays hold their stated lengths (importer's duty).
-        let (vr, values) = unsafe {
-            (
-                slice(valueReferences, nValueReferences, "valueReferences")?,
-                slice(values, nValues, "values")?,
-            )
-        };
-        let sels = Refs::Fmi3.resolve(inst.model, vr, VarType::Boolean)?;
-        let values: Vec<f64> = values
-            .iter()
-            .map(|&x| f64::from(u8::from(x != 0)))
-            .collect();
-        inst.set(&sels, &values)
-    })
-}
-
-/// Getters and setters of the types without variables: only the empty
-/// call succeeds.
+/// The getter and setter of a type without variables: only the empty call
+/// succeeds. `$name` names the type in messages; the arguments after the
+/// value references are the type's own.
 macro_rules! no_variables_of_type {
     ($get:ident, $set:ident, $t:ty) => {
+        no_variables_of_type!($get, $set, stringify!($t),
+            (_values: *mut $t, _nValues: usize), (_values: *const $t, _nValues: usize));
+    };
+    ($get:ident, $set:ident, $name:expr, ($($ga:ident: $gt:ty),*), ($($sa:ident: $st:ty),*)) => {
         #[doc = concat!("`", stringify!($get), "`: there are no variables of this type.")]
         ///
         /// # Safety
@@ -512,13 +422,12 @@ macro_rules! no_variables_of_type {
             instance: fmi3Instance,
             valueReferences: *const fmi3ValueReference,
             nValueReferences: usize,
-            _values: *mut $t,
-            _nValues: usize,
+            $($ga: $gt),*
         ) -> fmi3Status {
             shell(instance, stringify!($get), MASK_GET, |inst| {
                 // SAFETY: the array holds its stated length (importer's duty).
                 let vr = unsafe { slice(valueReferences, nValueReferences, "valueReferences") }?;
-                inst.no_variables(vr, stringify!($t))
+                inst.no_variables(vr, $name)
             })
         }
 
@@ -531,13 +440,12 @@ macro_rules! no_variables_of_type {
             instance: fmi3Instance,
             valueReferences: *const fmi3ValueReference,
             nValueReferences: usize,
-            _values: *const $t,
-            _nValues: usize,
+            $($sa: $st),*
         ) -> fmi3Status {
             shell(instance, stringify!($set), MASK_SET, |inst| {
                 // SAFETY: the array holds its stated length (importer's duty).
                 let vr = unsafe { slice(valueReferences, nValueReferences, "valueReferences") }?;
-                inst.no_variables(vr, stringify!($t))
+                inst.no_variables(vr, $name)
             })
         }
     };
@@ -551,82 +459,11 @@ no_variables_of_type!(fmi3GetUInt16, fmi3SetUInt16, u16);
 no_variables_of_type!(fmi3GetUInt32, fmi3SetUInt32, u32);
 no_variables_of_type!(fmi3GetUInt64, fmi3SetUInt64, u64);
 no_variables_of_type!(fmi3GetString, fmi3SetString, fmi3String);
-
-/// `fmi3GetBinary`: there are no Binary variables.
-///
-/// # Safety
-/// `valueReferences` holds `nValueReferences` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetBinary(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    _valueSizes: *mut usize,
-    _values: *mut fmi3Binary,
-    _nValues: usize,
-) -> fmi3Status {
-    shell(instance, "fmi3GetBinary", MASK_GET, |inst| {
-        // SAFETY: the array holds its stated length (importer's duty).
-        let vr = unsafe { slice(valueReferences, nValueReferences, "valueReferences") }?;
-        inst.no_variables(vr, "fmi3Binary")
-    })
-}
-
-/// `fmi3SetBinary`: there are no Binary variables.
-///
-/// # Safety
-/// `valueReferences` holds `nValueReferences` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetBinary(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    _valueSizes: *const usize,
-    _values: *const fmi3Binary,
-    _nValues: usize,
-) -> fmi3Status {
-    shell(instance, "fmi3SetBinary", MASK_SET, |inst| {
-        // SAFETY: the array holds its stated length (importer's duty).
-        let vr = unsafe { slice(valueReferences, nValueReferences, "valueReferences") }?;
-        inst.no_variables(vr, "fmi3Binary")
-    })
-}
-
-/// `fmi3GetClock`: there are no clocks.
-///
-/// # Safety
-/// `valueReferences` holds `nValueReferences` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetClock(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    _values: *mut fmi3Clock,
-) -> fmi3Status {
-    shell(instance, "fmi3GetClock", MASK_GET, |inst| {
-        // SAFETY: the array holds its stated length (importer's duty).
-        let vr = unsafe { slice(valueReferences, nValueReferences, "valueReferences") }?;
-        inst.no_variables(vr, "fmi3Clock")
-    })
-}
-
-/// `fmi3SetClock`: there are no clocks.
-///
-/// # Safety
-/// `valueReferences` holds `nValueReferences` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetClock(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    _values: *const fmi3Clock,
-) -> fmi3Status {
-    shell(instance, "fmi3SetClock", MASK_SET, |inst| {
-        // SAFETY: the array holds its stated length (importer's duty).
-        let vr = unsafe { slice(valueReferences, nValueReferences, "valueReferences") }?;
-        inst.no_variables(vr, "fmi3Clock")
-    })
-}
+no_variables_of_type!(fmi3GetBinary, fmi3SetBinary, "fmi3Binary",
+    (_valueSizes: *mut usize, _values: *mut fmi3Binary, _nValues: usize),
+    (_valueSizes: *const usize, _values: *const fmi3Binary, _nValues: usize));
+no_variables_of_type!(fmi3GetClock, fmi3SetClock, "fmi3Clock",
+    (_values: *mut fmi3Clock), (_values: *const fmi3Clock));
 
 /// `fmi3GetNumberOfVariableDependencies`: not provided
 /// (`providesPerElementDependencies = false`; the dependencies are in the
@@ -671,239 +508,62 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
     )
 }
 
-/// `fmi3GetFMUState`: a copy of the whole instance state (a new one if
-/// `*FMUState` is NULL, else overwriting that one).
-///
-/// # Safety
-/// `FMUState` points to NULL or to a state from this FMU.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetFMUState(
-    instance: fmi3Instance,
-    FMUState: *mut fmi3FMUState,
-) -> fmi3Status {
-    shell(instance, "fmi3GetFMUState", MASK_FMU_STATE, |inst| {
-        // SAFETY: `FMUState` is writable and `*FMUState` NULL or a live
-        // state (importer's duty).
-        unsafe { put(out(FMUState, "FMUState")?, inst.save()) }?;
-        Ok(Outcome::Ok)
-    })
+fmu_state_functions! {
+    shell: shell, status: fmi3Status, mask: MASK_FMU_STATE, byte: fmi3Byte, arg: "FMUState",
+    get: fmi3GetFMUState, set: fmi3SetFMUState, free: fmi3FreeFMUState,
+    size: fmi3SerializedFMUStateSize, serialize: fmi3SerializeFMUState,
+    deserialize: fmi3DeserializeFMUState,
 }
 
-/// `fmi3SetFMUState`: restore a state of the same model.
-///
-/// # Safety
-/// `FMUState` is a live state from this FMU.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetFMUState(
-    instance: fmi3Instance,
-    FMUState: fmi3FMUState,
-) -> fmi3Status {
-    shell(instance, "fmi3SetFMUState", MASK_FMU_STATE, |inst| {
-        // SAFETY: a live state (importer's duty).
-        inst.restore(unsafe { saved(FMUState) }?)
-    })
+/// A derivative function: `$product` of `J = ∂unknowns/∂knowns` (Real
+/// outputs over Real inputs, arrays row-major).
+macro_rules! derivative_function {
+    ($name:ident, $product:expr, $doc:literal) => {
+        #[doc = concat!("`", stringify!($name), "`: ", $doc)]
+        ///
+        /// # Safety
+        /// Each array holds its stated number of elements (NULL if zero).
+        #[no_mangle]
+        #[allow(clippy::too_many_arguments)]
+        pub unsafe extern "C" fn $name(
+            instance: fmi3Instance,
+            unknowns: *const fmi3ValueReference,
+            nUnknowns: usize,
+            knowns: *const fmi3ValueReference,
+            nKnowns: usize,
+            seed: *const fmi3Float64,
+            nSeed: usize,
+            sensitivity: *mut fmi3Float64,
+            nSensitivity: usize,
+        ) -> fmi3Status {
+            shell(instance, stringify!($name), MASK_DERIVATIVE, |inst| {
+                // SAFETY: each array holds its stated number of elements (importer's duty).
+                let (unknowns, knowns, seed, sensitivity) = unsafe {
+                    (
+                        slice(unknowns, nUnknowns, "unknowns")?,
+                        slice(knowns, nKnowns, "knowns")?,
+                        slice(seed, nSeed, "seed")?,
+                        slice_mut(sensitivity, nSensitivity, "sensitivity")?,
+                    )
+                };
+                let refs = (unknowns, knowns);
+                inst.derivative(&FLOAT64, $product, refs, seed, sensitivity)
+            })
+        }
+    };
 }
 
-/// `fmi3FreeFMUState`: free `*FMUState` and set it to NULL (NULL is ignored).
-///
-/// # Safety
-/// `FMUState` points to NULL or to a live state from this FMU.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3FreeFMUState(
-    instance: fmi3Instance,
-    FMUState: *mut fmi3FMUState,
-) -> fmi3Status {
-    shell(instance, "fmi3FreeFMUState", MASK_FMU_STATE, |_| {
-        // SAFETY: `FMUState` is writable, `*FMUState` NULL or a live state.
-        unsafe { drop_state(out(FMUState, "FMUState")?) }?;
-        Ok(Outcome::Ok)
-    })
-}
-
-/// `fmi3SerializedFMUStateSize`: bytes of the serialized `FMUState`.
-///
-/// # Safety
-/// `FMUState` is a live state; `size` is writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
-    instance: fmi3Instance,
-    FMUState: fmi3FMUState,
-    size: *mut usize,
-) -> fmi3Status {
-    shell(
-        instance,
-        "fmi3SerializedFMUStateSize",
-        MASK_FMU_STATE,
-        |_| {
-            // SAFETY: a live state and a writable size (importer's duty).
-            let (s, size) = unsafe { (saved(FMUState)?, out(size, "size")?) };
-            *size = serialize(s).len();
-            Ok(Outcome::Ok)
-        },
-    )
-}
-
-/// `fmi3SerializeFMUState`: write the blob into `serializedState[0..size]`.
-///
-/// # Safety
-/// `FMUState` is a live state; `serializedState` holds `size` bytes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SerializeFMUState(
-    instance: fmi3Instance,
-    FMUState: fmi3FMUState,
-    serializedState: *mut fmi3Byte,
-    size: usize,
-) -> fmi3Status {
-    shell(instance, "fmi3SerializeFMUState", MASK_FMU_STATE, |_| {
-        // SAFETY: a live state and `size` writable bytes (importer's duty).
-        let (s, buf) = unsafe {
-            (
-                saved(FMUState)?,
-                slice_mut(serializedState, size, "serializedState")?,
-            )
-        };
-        write_blob(s, buf)
-    })
-}
-
-/// `fmi3DeserializeFMUState`: a state from a blob of the same model,
-/// interface and format version (`fmi3Error` otherwise).
-///
-/// # Safety
-/// `serializedState` holds `size` bytes; `FMUState` points to NULL or to a
-/// live state from this FMU.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3DeserializeFMUState(
-    instance: fmi3Instance,
-    serializedState: *const fmi3Byte,
-    size: usize,
-    FMUState: *mut fmi3FMUState,
-) -> fmi3Status {
-    shell(
-        instance,
-        "fmi3DeserializeFMUState",
-        MASK_FMU_STATE,
-        |inst| {
-            // SAFETY: `size` readable bytes and a writable slot (importer's duty).
-            let (bytes, slot) = unsafe {
-                (
-                    slice(serializedState, size, "serializedState")?,
-                    out(FMUState, "FMUState")?,
-                )
-            };
-            let s = deserialize(inst.model, inst.interface, bytes)?;
-            // SAFETY: `*slot` is NULL or a live state (importer's duty).
-            unsafe { put(slot, s) }?;
-            Ok(Outcome::Ok)
-        },
-    )
-}
-
-/// The shared body of the two derivative functions.
-///
-/// # Safety
-/// Each array holds its stated number of elements.
-#[allow(clippy::too_many_arguments)]
-unsafe fn derivative(
-    instance: fmi3Instance,
-    name: &'static str,
-    product: Product,
-    unknowns: *const fmi3ValueReference,
-    nUnknowns: usize,
-    knowns: *const fmi3ValueReference,
-    nKnowns: usize,
-    seed: *const fmi3Float64,
-    nSeed: usize,
-    sensitivity: *mut fmi3Float64,
-    nSensitivity: usize,
-) -> fmi3Status {
-    shell(instance, name, MASK_DERIVATIVE, |inst| {
-        // SAFETY: each array holds its stated number of elements (importer's duty).
-        let (unknowns, knowns, seed, sensitivity) = unsafe {
-            (
-                slice(unknowns, nUnknowns, "unknowns")?,
-                slice(knowns, nKnowns, "knowns")?,
-                slice(seed, nSeed, "seed")?,
-                slice_mut(sensitivity, nSensitivity, "sensitivity")?,
-            )
-        };
-        let u = Refs::Fmi3.resolve(inst.model, unknowns, VarType::Real)?;
-        let k = Refs::Fmi3.resolve(inst.model, knowns, VarType::Real)?;
-        inst.derivative(product, &u, &k, seed, sensitivity)
-    })
-}
-
-/// `fmi3GetDirectionalDerivative`: `sensitivity = J · seed`, `J` the exact
-/// `∂unknowns/∂knowns` (Real outputs over Real inputs, arrays row-major).
-///
-/// # Safety
-/// Each array holds its stated number of elements (NULL if zero).
-#[no_mangle]
-#[allow(clippy::too_many_arguments)]
-pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
-    instance: fmi3Instance,
-    unknowns: *const fmi3ValueReference,
-    nUnknowns: usize,
-    knowns: *const fmi3ValueReference,
-    nKnowns: usize,
-    seed: *const fmi3Float64,
-    nSeed: usize,
-    sensitivity: *mut fmi3Float64,
-    nSensitivity: usize,
-) -> fmi3Status {
-    // SAFETY: forwarded from the importer's duty above.
-    unsafe {
-        derivative(
-            instance,
-            "fmi3GetDirectionalDerivative",
-            Product::Directional,
-            unknowns,
-            nUnknowns,
-            knowns,
-            nKnowns,
-            seed,
-            nSeed,
-            sensitivity,
-            nSensitivity,
-        )
-    }
-}
-
-/// `fmi3GetAdjointDerivative`: `sensitivity = Jᵀ · seed` (seed over the
-/// unknowns, sensitivity over the knowns).
-///
-/// # Safety
-/// Each array holds its stated number of elements (NULL if zero).
-#[no_mangle]
-#[allow(clippy::too_many_arguments)]
-pub unsafe extern "C" fn fmi3GetAdjointDerivative(
-    instance: fmi3Instance,
-    unknowns: *const fmi3ValueReference,
-    nUnknowns: usize,
-    knowns: *const fmi3ValueReference,
-    nKnowns: usize,
-    seed: *const fmi3Float64,
-    nSeed: usize,
-    sensitivity: *mut fmi3Float64,
-    nSensitivity: usize,
-) -> fmi3Status {
-    // SAFETY: forwarded from the importer's duty above.
-    unsafe {
-        derivative(
-            instance,
-            "fmi3GetAdjointDerivative",
-            Product::Adjoint,
-            unknowns,
-            nUnknowns,
-            knowns,
-            nKnowns,
-            seed,
-            nSeed,
-            sensitivity,
-            nSensitivity,
-        )
-    }
-}
+derivative_function!(
+    fmi3GetDirectionalDerivative,
+    Product::Directional,
+    "`sensitivity = J · seed`, `J` the exact `∂unknowns/∂knowns` (Real outputs over Real \
+     inputs, arrays row-major)."
+);
+derivative_function!(
+    fmi3GetAdjointDerivative,
+    Product::Adjoint,
+    "`sensitivity = Jᵀ · seed` (seed over the unknowns, sensitivity over the knowns)."
+);
 
 /// Functions of features this FMU does not have (configuration mode,
 /// clocks, discrete states, Model Exchange, Scheduled Execution): exported

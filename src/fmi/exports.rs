@@ -1,0 +1,167 @@
+//! The exported functions that FMI 2.0 and FMI 3.0 share, written once:
+//! the body of every instantiate function ([`new_instance`]) and the six
+//! FMU-state functions ([`fmu_state_functions`], a macro that each
+//! interface invokes with its names and C types).
+
+use std::ffi::c_void;
+
+use super::instance::{Instance, Interface};
+use super::logging::{Category, Level, Logger};
+use super::resource::resource_path;
+use super::tokens::model_by_token;
+
+/// The end of an instantiate function: an instance of the model whose
+/// token for `interface` is `token`, or NULL with the reason logged under
+/// `logStatusError` (`interface` is an error for a request the interface
+/// refuses). Runs inside [`super::shell::instantiate`].
+pub(crate) fn new_instance(
+    function: &'static str,
+    interface: Result<Interface, String>,
+    log: Logger,
+    token: Option<&str>,
+    resources: Option<&str>,
+) -> *mut c_void {
+    let refuse = |why: String| {
+        let msg = format!("{function}: {why}");
+        log.log(Level::Error, Category::StatusError, &msg);
+        std::ptr::null_mut()
+    };
+    let interface = match interface {
+        Ok(i) => i,
+        Err(why) => return refuse(why),
+    };
+    let Some(model) = token.and_then(|t| model_by_token(interface, t)) else {
+        let what = interface.token_name();
+        return refuse(match token {
+            Some(t) => format!("unknown {what} {t:?}"),
+            None => format!("no {what} given (NULL)"),
+        });
+    };
+    let inst = Instance::new(model, interface, log);
+    if inst.log.enabled(Category::Calls) {
+        let msg = format!(
+            "{function}: {} ({interface:?}), resources {:?}",
+            model.identifier(),
+            resources.and_then(resource_path)
+        );
+        inst.log.log(Level::Ok, Category::Calls, &msg);
+    }
+    Box::into_raw(Box::new(inst)).cast()
+}
+
+/// The six FMU-state functions of one interface: get, set and free a saved
+/// state, its serialized size, serialize, deserialize. `shell` is the
+/// interface's shell (returning its status type `$status`), `$mask` the
+/// states they are allowed in, `$byte` the C byte type of a blob, `$arg`
+/// the name of the state argument in messages.
+macro_rules! fmu_state_functions {
+    (
+        shell: $shell:ident, status: $status:ty, mask: $mask:expr, byte: $byte:ty, arg: $arg:literal,
+        get: $get:ident, set: $set:ident, free: $free:ident,
+        size: $size:ident, serialize: $serialize:ident, deserialize: $deserialize:ident $(,)?
+    ) => {
+        #[doc = concat!("`", stringify!($get), "`: a copy of the whole instance state (a new one if")]
+        /// `*state` is NULL, else overwriting that one).
+        ///
+        /// # Safety
+        /// `state` points to NULL or to a state from this FMU.
+        #[no_mangle]
+        pub unsafe extern "C" fn $get(instance: *mut ::std::ffi::c_void, state: *mut *mut ::std::ffi::c_void) -> $status {
+            $shell(instance, stringify!($get), $mask, |inst| {
+                // SAFETY: `state` is writable and `*state` NULL or a live
+                // state (importer's duty).
+                unsafe { $crate::fmi::fmu_state::put($crate::fmi::shell::out(state, $arg)?, inst.save()) }
+            })
+        }
+
+        #[doc = concat!("`", stringify!($set), "`: restore a state of the same model and interface.")]
+        ///
+        /// # Safety
+        /// `state` is a live state from this FMU.
+        #[no_mangle]
+        pub unsafe extern "C" fn $set(instance: *mut ::std::ffi::c_void, state: *mut ::std::ffi::c_void) -> $status {
+            $shell(instance, stringify!($set), $mask, |inst| {
+                // SAFETY: a live state (importer's duty).
+                inst.restore(unsafe { $crate::fmi::fmu_state::saved(state) }?)
+            })
+        }
+
+        #[doc = concat!("`", stringify!($free), "`: free `*state` and set it to NULL (NULL is ignored).")]
+        ///
+        /// # Safety
+        /// `state` points to NULL or to a live state from this FMU.
+        #[no_mangle]
+        pub unsafe extern "C" fn $free(instance: *mut ::std::ffi::c_void, state: *mut *mut ::std::ffi::c_void) -> $status {
+            $shell(instance, stringify!($free), $mask, |_| {
+                // SAFETY: `state` is writable, `*state` NULL or a live state.
+                unsafe { $crate::fmi::fmu_state::free($crate::fmi::shell::out(state, $arg)?) }
+            })
+        }
+
+        #[doc = concat!("`", stringify!($size), "`: bytes of the serialized `state`.")]
+        ///
+        /// # Safety
+        /// `state` is a live state; `size` is writable.
+        #[no_mangle]
+        pub unsafe extern "C" fn $size(instance: *mut ::std::ffi::c_void, state: *mut ::std::ffi::c_void, size: *mut usize) -> $status {
+            $shell(instance, stringify!($size), $mask, |_| {
+                // SAFETY: a live state and a writable size (importer's duty).
+                let (s, size) = unsafe { ($crate::fmi::fmu_state::saved(state)?, $crate::fmi::shell::out(size, "size")?) };
+                *size = $crate::fmi::fmu_state::serialize(s).len();
+                Ok($crate::fmi::status::Outcome::Ok)
+            })
+        }
+
+        #[doc = concat!("`", stringify!($serialize), "`: write the blob into `serializedState[0..size]`")]
+        #[doc = concat!("(`size` must be the value from `", stringify!($size), "`).")]
+        ///
+        /// # Safety
+        /// `state` is a live state; `serializedState` holds `size` bytes.
+        #[no_mangle]
+        pub unsafe extern "C" fn $serialize(
+            instance: *mut ::std::ffi::c_void,
+            state: *mut ::std::ffi::c_void,
+            serializedState: *mut $byte,
+            size: usize,
+        ) -> $status {
+            $shell(instance, stringify!($serialize), $mask, |_| {
+                // SAFETY: a live state and `size` writable bytes (importer's duty).
+                let (s, buf) = unsafe {
+                    (
+                        $crate::fmi::fmu_state::saved(state)?,
+                        $crate::fmi::shell::slice_mut(serializedState.cast::<u8>(), size, "serializedState")?,
+                    )
+                };
+                $crate::fmi::fmu_state::write_blob(s, buf)
+            })
+        }
+
+        #[doc = concat!("`", stringify!($deserialize), "`: a state from a blob of the same model,")]
+        /// interface and format version (an error otherwise), stored in `*state`.
+        ///
+        /// # Safety
+        /// `serializedState` holds `size` bytes; `state` points to NULL or to a
+        /// live state from this FMU.
+        #[no_mangle]
+        pub unsafe extern "C" fn $deserialize(
+            instance: *mut ::std::ffi::c_void,
+            serializedState: *const $byte,
+            size: usize,
+            state: *mut *mut ::std::ffi::c_void,
+        ) -> $status {
+            $shell(instance, stringify!($deserialize), $mask, |inst| {
+                // SAFETY: `size` readable bytes and a writable slot (importer's duty).
+                let (bytes, slot) = unsafe {
+                    (
+                        $crate::fmi::shell::slice(serializedState.cast::<u8>(), size, "serializedState")?,
+                        $crate::fmi::shell::out(state, $arg)?,
+                    )
+                };
+                let s = $crate::fmi::fmu_state::deserialize(inst.model, inst.interface, bytes)?;
+                // SAFETY: `*slot` is NULL or a live state (importer's duty).
+                unsafe { $crate::fmi::fmu_state::put(slot, s) }
+            })
+        }
+    };
+}
+pub(crate) use fmu_state_functions;
