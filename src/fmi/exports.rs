@@ -1,7 +1,8 @@
 //! The exported functions that FMI 2.0 and FMI 3.0 share, written once:
-//! the body of every instantiate function ([`new_instance`]) and the six
-//! FMU-state functions ([`fmu_state_functions`], a macro that each
-//! interface invokes with its names and C types).
+//! the body of every instantiate function ([`new_instance`]), the
+//! functions that are one call on the instance ([`instance_calls`]) and the
+//! six FMU-state functions ([`fmu_state_functions`]); each interface invokes
+//! the macros with its names, masks and C types.
 
 use std::ffi::c_void;
 
@@ -49,6 +50,28 @@ pub(crate) fn new_instance(
     Box::into_raw(Box::new(inst)).cast()
 }
 
+/// Exported functions whose only argument is the instance, each one call of
+/// an [`Instance`] method: `name(mask) => method, "doc";`. `shell` is the
+/// interface's shell, returning its status type `$status`.
+macro_rules! instance_calls {
+    (
+        shell: $shell:ident, status: $status:ty;
+        $($name:ident($mask:expr) => $method:ident, $doc:literal;)*
+    ) => {
+        $(
+            #[doc = concat!("`", stringify!($name), "`: ", $doc)]
+            ///
+            /// # Safety
+            /// `instance` is NULL or a live instance.
+            #[no_mangle]
+            pub unsafe extern "C" fn $name(instance: *mut ::std::ffi::c_void) -> $status {
+                $shell(instance, stringify!($name), $mask, |inst| inst.$method())
+            }
+        )*
+    };
+}
+pub(crate) use instance_calls;
+
 /// The six FMU-state functions of one interface: get, set and free a saved
 /// state, its serialized size, serialize, deserialize. `shell` is the
 /// interface's shell (returning its status type `$status`), `$mask` the
@@ -60,41 +83,56 @@ macro_rules! fmu_state_functions {
         get: $get:ident, set: $set:ident, free: $free:ident,
         size: $size:ident, serialize: $serialize:ident, deserialize: $deserialize:ident $(,)?
     ) => {
-        #[doc = concat!("`", stringify!($get), "`: a copy of the whole instance state (a new one if")]
-        /// `*state` is NULL, else overwriting that one).
+        #[doc = concat!("`", stringify!($get), "`: a copy of the whole instance state")]
+        /// (a new one if `*state` is NULL, else overwriting that one).
         ///
         /// # Safety
         /// `state` points to NULL or to a state from this FMU.
         #[no_mangle]
-        pub unsafe extern "C" fn $get(instance: *mut ::std::ffi::c_void, state: *mut *mut ::std::ffi::c_void) -> $status {
+        pub unsafe extern "C" fn $get(
+            instance: *mut ::std::ffi::c_void,
+            state: *mut *mut ::std::ffi::c_void,
+        ) -> $status {
             $shell(instance, stringify!($get), $mask, |inst| {
                 // SAFETY: `state` is writable and `*state` NULL or a live
                 // state (importer's duty).
-                unsafe { $crate::fmi::fmu_state::put($crate::fmi::shell::out(state, $arg)?, inst.save()) }
+                let slot = unsafe { $crate::fmi::shell::out(state, $arg) }?;
+                // SAFETY: `*slot` is NULL or a live state (importer's duty).
+                unsafe { $crate::fmi::fmu_state::put(slot, inst.save()) }
             })
         }
 
-        #[doc = concat!("`", stringify!($set), "`: restore a state of the same model and interface.")]
+        #[doc = concat!("`", stringify!($set), "`: restore a state of the same model and")]
+        /// interface.
         ///
         /// # Safety
         /// `state` is a live state from this FMU.
         #[no_mangle]
-        pub unsafe extern "C" fn $set(instance: *mut ::std::ffi::c_void, state: *mut ::std::ffi::c_void) -> $status {
+        pub unsafe extern "C" fn $set(
+            instance: *mut ::std::ffi::c_void,
+            state: *mut ::std::ffi::c_void,
+        ) -> $status {
             $shell(instance, stringify!($set), $mask, |inst| {
                 // SAFETY: a live state (importer's duty).
                 inst.restore(unsafe { $crate::fmi::fmu_state::saved(state) }?)
             })
         }
 
-        #[doc = concat!("`", stringify!($free), "`: free `*state` and set it to NULL (NULL is ignored).")]
+        #[doc = concat!("`", stringify!($free), "`: free `*state` and set it to NULL")]
+        /// (NULL is ignored).
         ///
         /// # Safety
         /// `state` points to NULL or to a live state from this FMU.
         #[no_mangle]
-        pub unsafe extern "C" fn $free(instance: *mut ::std::ffi::c_void, state: *mut *mut ::std::ffi::c_void) -> $status {
+        pub unsafe extern "C" fn $free(
+            instance: *mut ::std::ffi::c_void,
+            state: *mut *mut ::std::ffi::c_void,
+        ) -> $status {
             $shell(instance, stringify!($free), $mask, |_| {
                 // SAFETY: `state` is writable, `*state` NULL or a live state.
-                unsafe { $crate::fmi::fmu_state::free($crate::fmi::shell::out(state, $arg)?) }
+                let slot = unsafe { $crate::fmi::shell::out(state, $arg) }?;
+                // SAFETY: `*slot` is NULL or a live state, not used afterwards.
+                unsafe { $crate::fmi::fmu_state::free(slot) }
             })
         }
 
@@ -103,16 +141,26 @@ macro_rules! fmu_state_functions {
         /// # Safety
         /// `state` is a live state; `size` is writable.
         #[no_mangle]
-        pub unsafe extern "C" fn $size(instance: *mut ::std::ffi::c_void, state: *mut ::std::ffi::c_void, size: *mut usize) -> $status {
+        pub unsafe extern "C" fn $size(
+            instance: *mut ::std::ffi::c_void,
+            state: *mut ::std::ffi::c_void,
+            size: *mut usize,
+        ) -> $status {
             $shell(instance, stringify!($size), $mask, |_| {
                 // SAFETY: a live state and a writable size (importer's duty).
-                let (s, size) = unsafe { ($crate::fmi::fmu_state::saved(state)?, $crate::fmi::shell::out(size, "size")?) };
+                let (s, size) = unsafe {
+                    (
+                        $crate::fmi::fmu_state::saved(state)?,
+                        $crate::fmi::shell::out(size, "size")?,
+                    )
+                };
                 *size = $crate::fmi::fmu_state::serialize(s).len();
                 Ok($crate::fmi::status::Outcome::Ok)
             })
         }
 
-        #[doc = concat!("`", stringify!($serialize), "`: write the blob into `serializedState[0..size]`")]
+        #[doc = concat!("`", stringify!($serialize), "`: write the blob into")]
+        /// `serializedState[0..size]`
         #[doc = concat!("(`size` must be the value from `", stringify!($size), "`).")]
         ///
         /// # Safety
@@ -129,15 +177,20 @@ macro_rules! fmu_state_functions {
                 let (s, buf) = unsafe {
                     (
                         $crate::fmi::fmu_state::saved(state)?,
-                        $crate::fmi::shell::slice_mut(serializedState.cast::<u8>(), size, "serializedState")?,
+                        $crate::fmi::shell::slice_mut(
+                            serializedState.cast::<u8>(),
+                            size,
+                            "serializedState",
+                        )?,
                     )
                 };
                 $crate::fmi::fmu_state::write_blob(s, buf)
             })
         }
 
-        #[doc = concat!("`", stringify!($deserialize), "`: a state from a blob of the same model,")]
-        /// interface and format version (an error otherwise), stored in `*state`.
+        #[doc = concat!("`", stringify!($deserialize), "`: a state from a blob of the same")]
+        /// model, interface and format version (an error otherwise), stored in
+        /// `*state`.
         ///
         /// # Safety
         /// `serializedState` holds `size` bytes; `state` points to NULL or to a
@@ -153,7 +206,11 @@ macro_rules! fmu_state_functions {
                 // SAFETY: `size` readable bytes and a writable slot (importer's duty).
                 let (bytes, slot) = unsafe {
                     (
-                        $crate::fmi::shell::slice(serializedState.cast::<u8>(), size, "serializedState")?,
+                        $crate::fmi::shell::slice(
+                            serializedState.cast::<u8>(),
+                            size,
+                            "serializedState",
+                        )?,
                         $crate::fmi::shell::out(state, $arg)?,
                     )
                 };

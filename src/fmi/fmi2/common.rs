@@ -8,7 +8,7 @@ use std::ffi::{c_char, c_int};
 use super::types::*;
 use super::{shell, Fmi2Logger};
 use crate::fmi::derivatives::Product;
-use crate::fmi::exports::{fmu_state_functions, new_instance};
+use crate::fmi::exports::{fmu_state_functions, instance_calls, new_instance};
 use crate::fmi::instance::Interface;
 use crate::fmi::logging::{to_cstring, Logger};
 use crate::fmi::shell::{categories, instantiate, slice, slice_mut, text};
@@ -170,52 +170,15 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     })
 }
 
-/// `fmi2EnterInitializationMode`.
-///
-/// # Safety
-/// `c` is NULL or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    shell(
-        c,
-        "fmi2EnterInitializationMode",
-        MASK_ENTER_INITIALIZATION_MODE,
-        |inst| inst.enter_initialization(),
-    )
-}
-
-/// `fmi2ExitInitializationMode`: builds the robot from the parameters
-/// (`fmi2Error` naming a bad one) and solves at the start inputs;
-/// Co-Simulation then is in step mode, Model Exchange in event mode.
-///
-/// # Safety
-/// `c` is NULL or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    shell(
-        c,
-        "fmi2ExitInitializationMode",
-        MASK_EXIT_INITIALIZATION_MODE,
-        |inst| inst.exit_initialization(),
-    )
-}
-
-/// `fmi2Terminate`.
-///
-/// # Safety
-/// `c` is NULL or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    shell(c, "fmi2Terminate", MASK_TERMINATE, |inst| inst.terminate())
-}
-
-/// `fmi2Reset`: back to state instantiated with the start values.
-///
-/// # Safety
-/// `c` is NULL or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    shell(c, "fmi2Reset", MASK_RESET, |inst| inst.reset())
+instance_calls! {
+    shell: shell, status: fmi2Status;
+    fmi2EnterInitializationMode(MASK_ENTER_INITIALIZATION_MODE) => enter_initialization,
+        "enter initialization mode.";
+    fmi2ExitInitializationMode(MASK_EXIT_INITIALIZATION_MODE) => exit_initialization,
+        "build the robot from the parameters (`fmi2Error` naming a bad one) and solve at the \
+         start inputs; Co-Simulation then is in step mode, Model Exchange in event mode.";
+    fmi2Terminate(MASK_TERMINATE) => terminate, "terminate.";
+    fmi2Reset(MASK_RESET) => reset, "back to state instantiated with the start values.";
 }
 
 /// The getter and setter of one type: `vr[0..nvr]` through `$accessor`.

@@ -21,9 +21,13 @@ const MASK_GET_REAL_OUTPUT_DERIVATIVES: u16 = STEP | FAIL | TERM | ERR;
 /// The status queries: no asynchronous steps, so only
 /// `fmi2LastSuccessfulTime` and `fmi2Terminated` are provided.
 impl Instance {
-    /// `fmi2GetStatus`, `fmi2GetIntegerStatus`, `fmi2GetStringStatus` and
-    /// the other kinds: not provided (discard).
-    fn status_not_provided(&self, function: &str, kind: Option<fmi2StatusKind>) -> FmiResult {
+    /// A kind `function` does not provide: discard.
+    fn status_not_provided<T>(
+        &self,
+        function: &str,
+        kind: Option<fmi2StatusKind>,
+        _value: &mut T,
+    ) -> FmiResult {
         self.log.log(
             Level::Discard,
             Category::StatusDiscard,
@@ -32,27 +36,69 @@ impl Instance {
         Ok(Outcome::Discard)
     }
 
-    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` (s).
-    fn real_status(&self, kind: Option<fmi2StatusKind>, value: &mut fmi2Real) -> FmiResult {
+    /// `fmi2LastSuccessfulTime` (s).
+    fn real_status(
+        &self,
+        f: &str,
+        kind: Option<fmi2StatusKind>,
+        value: &mut fmi2Real,
+    ) -> FmiResult {
         match kind {
             Some(fmi2StatusKind::fmi2LastSuccessfulTime) => {
                 *value = self.data.last_successful_time;
                 Ok(Outcome::Ok)
             }
-            _ => self.status_not_provided("fmi2GetRealStatus", kind),
+            _ => self.status_not_provided(f, kind, value),
         }
     }
 
-    /// `fmi2GetBooleanStatus`: `fmi2Terminated`.
-    fn boolean_status(&self, kind: Option<fmi2StatusKind>, value: &mut fmi2Boolean) -> FmiResult {
+    /// `fmi2Terminated`.
+    fn boolean_status(
+        &self,
+        f: &str,
+        kind: Option<fmi2StatusKind>,
+        value: &mut fmi2Boolean,
+    ) -> FmiResult {
         match kind {
             Some(fmi2StatusKind::fmi2Terminated) => {
                 *value = fmi2Boolean::from(self.data.terminated);
                 Ok(Outcome::Ok)
             }
-            _ => self.status_not_provided("fmi2GetBooleanStatus", kind),
+            _ => self.status_not_provided(f, kind, value),
         }
     }
+}
+
+/// The status queries `name(value type) => method, "doc";`.
+macro_rules! status_queries {
+    ($($name:ident($t:ty) => $method:ident, $doc:literal;)*) => {
+        $(
+            #[doc = concat!("`", stringify!($name), "`: ", $doc)]
+            ///
+            /// # Safety
+            /// `value` is writable.
+            #[no_mangle]
+            pub unsafe extern "C" fn $name(c: fmi2Component, s: c_int, value: *mut $t) -> fmi2Status {
+                shell(c, stringify!($name), MASK_GET_STATUS, |inst| {
+                    // SAFETY: `value` is writable (importer's duty).
+                    let value = unsafe { out(value, "value") }?;
+                    inst.$method(stringify!($name), fmi2StatusKind::from_raw(s), value)
+                })
+            }
+        )*
+    };
+}
+
+status_queries! {
+    fmi2GetStatus(fmi2Status) => status_not_provided, "`fmi2Discard` (no kind is provided).";
+    fmi2GetRealStatus(fmi2Real) => real_status,
+        "`fmi2LastSuccessfulTime` (s); `fmi2Discard` for other kinds.";
+    fmi2GetIntegerStatus(fmi2Integer) => status_not_provided,
+        "`fmi2Discard` (no kind is provided).";
+    fmi2GetBooleanStatus(fmi2Boolean) => boolean_status,
+        "`fmi2Terminated`; `fmi2Discard` for other kinds.";
+    fmi2GetStringStatus(fmi2String) => status_not_provided,
+        "`fmi2Discard` (no kind is provided).";
 }
 
 /// `fmi2DoStep`: advance from `currentCommunicationPoint` (must equal the
@@ -81,92 +127,6 @@ pub unsafe extern "C" fn fmi2DoStep(
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     shell(c, "fmi2CancelStep", MASK_CANCEL_STEP, |_| {
         Err(FmiError::Unsupported("asynchronous steps".into()))
-    })
-}
-
-/// `fmi2GetStatus`: `fmi2Discard` (no kind is provided).
-///
-/// # Safety
-/// `value` is writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(
-    c: fmi2Component,
-    s: c_int,
-    value: *mut fmi2Status,
-) -> fmi2Status {
-    shell(c, "fmi2GetStatus", MASK_GET_STATUS, |inst| {
-        // SAFETY: `value` is writable (importer's duty).
-        unsafe { out(value, "value") }?;
-        inst.status_not_provided("fmi2GetStatus", fmi2StatusKind::from_raw(s))
-    })
-}
-
-/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` (s); `fmi2Discard` for
-/// other kinds.
-///
-/// # Safety
-/// `value` is writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(
-    c: fmi2Component,
-    s: c_int,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    shell(c, "fmi2GetRealStatus", MASK_GET_STATUS, |inst| {
-        // SAFETY: `value` is writable (importer's duty).
-        let v = unsafe { out(value, "value") }?;
-        inst.real_status(fmi2StatusKind::from_raw(s), v)
-    })
-}
-
-/// `fmi2GetIntegerStatus`: `fmi2Discard` (no kind is provided).
-///
-/// # Safety
-/// `value` is writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(
-    c: fmi2Component,
-    s: c_int,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    shell(c, "fmi2GetIntegerStatus", MASK_GET_STATUS, |inst| {
-        // SAFETY: `value` is writable (importer's duty).
-        unsafe { out(value, "value") }?;
-        inst.status_not_provided("fmi2GetIntegerStatus", fmi2StatusKind::from_raw(s))
-    })
-}
-
-/// `fmi2GetBooleanStatus`: `fmi2Terminated`; `fmi2Discard` for other kinds.
-///
-/// # Safety
-/// `value` is writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(
-    c: fmi2Component,
-    s: c_int,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    shell(c, "fmi2GetBooleanStatus", MASK_GET_STATUS, |inst| {
-        // SAFETY: `value` is writable (importer's duty).
-        let v = unsafe { out(value, "value") }?;
-        inst.boolean_status(fmi2StatusKind::from_raw(s), v)
-    })
-}
-
-/// `fmi2GetStringStatus`: `fmi2Discard` (no kind is provided).
-///
-/// # Safety
-/// `value` is writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(
-    c: fmi2Component,
-    s: c_int,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    shell(c, "fmi2GetStringStatus", MASK_GET_STATUS, |inst| {
-        // SAFETY: `value` is writable (importer's duty).
-        unsafe { out(value, "value") }?;
-        inst.status_not_provided("fmi2GetStringStatus", fmi2StatusKind::from_raw(s))
     })
 }
 

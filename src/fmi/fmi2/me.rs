@@ -6,6 +6,7 @@
 
 use super::shell;
 use super::types::*;
+use crate::fmi::exports::instance_calls;
 use crate::fmi::shell::{out, slice_mut};
 use crate::fmi::state::mask::*;
 use crate::fmi::status::Outcome;
@@ -31,15 +32,11 @@ fn boolean(b: bool) -> fmi2Boolean {
     }
 }
 
-/// `fmi2EnterEventMode`.
-///
-/// # Safety
-/// `c` is NULL or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
-    shell(c, "fmi2EnterEventMode", MASK_ENTER_EVENT_MODE, |inst| {
-        inst.enter_event_mode()
-    })
+instance_calls! {
+    shell: shell, status: fmi2Status;
+    fmi2EnterEventMode(MASK_ENTER_EVENT_MODE) => enter_event_mode, "enter event mode.";
+    fmi2EnterContinuousTimeMode(MASK_ENTER_CONTINUOUS_TIME_MODE) => enter_continuous_time_mode,
+        "enter continuous-time mode.";
 }
 
 /// `fmi2NewDiscreteStates`: no discrete states, so no further event
@@ -68,20 +65,6 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
             };
             Ok(outcome)
         },
-    )
-}
-
-/// `fmi2EnterContinuousTimeMode`.
-///
-/// # Safety
-/// `c` is NULL or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
-    shell(
-        c,
-        "fmi2EnterContinuousTimeMode",
-        MASK_ENTER_CONTINUOUS_TIME_MODE,
-        |inst| inst.enter_continuous_time_mode(),
     )
 }
 
@@ -142,85 +125,32 @@ pub unsafe extern "C" fn fmi2SetContinuousStates(
     )
 }
 
-/// `fmi2GetDerivatives`: there are no states (`nx` must be 0).
-///
-/// # Safety
-/// `derivatives` holds `nx` elements (NULL if zero).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetDerivatives(
-    c: fmi2Component,
-    derivatives: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    shell(c, "fmi2GetDerivatives", MASK_GET_DERIVATIVES, |inst| {
-        // SAFETY: `nx` writable elements (importer's duty).
-        unsafe { slice_mut(derivatives, nx, "derivatives") }?;
-        inst.no_states(nx, "fmi2GetDerivatives")
-    })
+/// The getters of the (absent) continuous states and event indicators:
+/// `name(mask, array, length);`, only the empty call succeeds.
+macro_rules! no_states {
+    ($($name:ident($mask:expr, $array:ident, $n:ident);)*) => {
+        $(
+            #[doc = concat!("`", stringify!($name), "`: there are none (`", stringify!($n),
+                "` must be 0).")]
+            ///
+            /// # Safety
+            #[doc = concat!("`", stringify!($array), "` holds `", stringify!($n),
+                "` elements (NULL if zero).")]
+            #[no_mangle]
+            pub unsafe extern "C" fn $name(c: fmi2Component, $array: *mut fmi2Real, $n: usize) -> fmi2Status {
+                shell(c, stringify!($name), $mask, |inst| {
+                    // SAFETY: `$n` writable elements (importer's duty).
+                    unsafe { slice_mut($array, $n, stringify!($array)) }?;
+                    inst.no_states($n, stringify!($name))
+                })
+            }
+        )*
+    };
 }
 
-/// `fmi2GetEventIndicators`: there are none (`ni` must be 0).
-///
-/// # Safety
-/// `eventIndicators` holds `ni` elements (NULL if zero).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetEventIndicators(
-    c: fmi2Component,
-    eventIndicators: *mut fmi2Real,
-    ni: usize,
-) -> fmi2Status {
-    shell(
-        c,
-        "fmi2GetEventIndicators",
-        MASK_GET_EVENT_INDICATORS,
-        |inst| {
-            // SAFETY: `ni` writable elements (importer's duty).
-            unsafe { slice_mut(eventIndicators, ni, "eventIndicators") }?;
-            inst.no_states(ni, "fmi2GetEventIndicators")
-        },
-    )
-}
-
-/// `fmi2GetContinuousStates`: there are none (`nx` must be 0).
-///
-/// # Safety
-/// `x` holds `nx` elements (NULL if zero).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetContinuousStates(
-    c: fmi2Component,
-    x: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    shell(
-        c,
-        "fmi2GetContinuousStates",
-        MASK_GET_CONTINUOUS_STATES,
-        |inst| {
-            // SAFETY: `nx` writable elements (importer's duty).
-            unsafe { slice_mut(x, nx, "x") }?;
-            inst.no_states(nx, "fmi2GetContinuousStates")
-        },
-    )
-}
-
-/// `fmi2GetNominalsOfContinuousStates`: there are none (`nx` must be 0).
-///
-/// # Safety
-/// `x_nominal` holds `nx` elements (NULL if zero).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
-    c: fmi2Component,
-    x_nominal: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    shell(
-        c,
-        "fmi2GetNominalsOfContinuousStates",
-        MASK_GET_NOMINALS,
-        |inst| {
-            // SAFETY: `nx` writable elements (importer's duty).
-            unsafe { slice_mut(x_nominal, nx, "x_nominal") }?;
-            inst.no_states(nx, "fmi2GetNominalsOfContinuousStates")
-        },
-    )
+no_states! {
+    fmi2GetDerivatives(MASK_GET_DERIVATIVES, derivatives, nx);
+    fmi2GetEventIndicators(MASK_GET_EVENT_INDICATORS, eventIndicators, ni);
+    fmi2GetContinuousStates(MASK_GET_CONTINUOUS_STATES, x, nx);
+    fmi2GetNominalsOfContinuousStates(MASK_GET_NOMINALS, x_nominal, nx);
 }

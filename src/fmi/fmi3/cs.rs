@@ -15,7 +15,7 @@ use std::ffi::c_char;
 use super::types::*;
 use super::{shell, Fmi3Logger};
 use crate::fmi::derivatives::Product;
-use crate::fmi::exports::{fmu_state_functions, new_instance};
+use crate::fmi::exports::{fmu_state_functions, instance_calls, new_instance};
 use crate::fmi::instance::Interface;
 use crate::fmi::logging::{Category, Level, Logger};
 use crate::fmi::shell::{categories, instantiate, out, slice, slice_mut, text};
@@ -270,50 +270,13 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     )
 }
 
-/// `fmi3ExitInitializationMode`: builds the robot (`fmi3Error` naming a bad
-/// parameter), solves at the start inputs, enters step mode.
-///
-/// # Safety
-/// `instance` is NULL or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
-    shell(
-        instance,
-        "fmi3ExitInitializationMode",
-        MASK_EXIT_INITIALIZATION_MODE,
-        |inst| inst.exit_initialization(),
-    )
-}
-
-/// `fmi3EnterEventMode`: the FMU has no event mode.
-///
-/// # Safety
-/// `instance` is NULL or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
-    shell(instance, "fmi3EnterEventMode", MASK_NEVER, |_| {
-        unsupported("event mode (hasEventMode = false)")
-    })
-}
-
-/// `fmi3Terminate`.
-///
-/// # Safety
-/// `instance` is NULL or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
-    shell(instance, "fmi3Terminate", MASK_TERMINATE, |inst| {
-        inst.terminate()
-    })
-}
-
-/// `fmi3Reset`: back to state instantiated with the start values.
-///
-/// # Safety
-/// `instance` is NULL or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
-    shell(instance, "fmi3Reset", MASK_RESET, |inst| inst.reset())
+instance_calls! {
+    shell: shell, status: fmi3Status;
+    fmi3ExitInitializationMode(MASK_EXIT_INITIALIZATION_MODE) => exit_initialization,
+        "build the robot (`fmi3Error` naming a bad parameter), solve at the start inputs, \
+         enter step mode.";
+    fmi3Terminate(MASK_TERMINATE) => terminate, "terminate.";
+    fmi3Reset(MASK_RESET) => reset, "back to state instantiated with the start values.";
 }
 
 /// The getter and setter of one type: the variables `valueReferences`
@@ -465,49 +428,6 @@ no_variables_of_type!(fmi3GetBinary, fmi3SetBinary, "fmi3Binary",
 no_variables_of_type!(fmi3GetClock, fmi3SetClock, "fmi3Clock",
     (_values: *mut fmi3Clock), (_values: *const fmi3Clock));
 
-/// `fmi3GetNumberOfVariableDependencies`: not provided
-/// (`providesPerElementDependencies = false`; the dependencies are in the
-/// model description's `ModelStructure`).
-///
-/// # Safety
-/// `instance` is NULL or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
-    instance: fmi3Instance,
-    _valueReference: fmi3ValueReference,
-    _nDependencies: *mut usize,
-) -> fmi3Status {
-    shell(
-        instance,
-        "fmi3GetNumberOfVariableDependencies",
-        MASK_UNSUPPORTED,
-        |_| unsupported("per-element dependencies (providesPerElementDependencies = false)"),
-    )
-}
-
-/// `fmi3GetVariableDependencies`: not provided
-/// (`providesPerElementDependencies = false`).
-///
-/// # Safety
-/// `instance` is NULL or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetVariableDependencies(
-    instance: fmi3Instance,
-    _dependent: fmi3ValueReference,
-    _elementIndicesOfDependent: *mut usize,
-    _independents: *mut fmi3ValueReference,
-    _elementIndicesOfIndependents: *mut usize,
-    _dependencyKinds: *mut fmi3DependencyKind,
-    _nDependencies: usize,
-) -> fmi3Status {
-    shell(
-        instance,
-        "fmi3GetVariableDependencies",
-        MASK_UNSUPPORTED,
-        |_| unsupported("per-element dependencies (providesPerElementDependencies = false)"),
-    )
-}
-
 fmu_state_functions! {
     shell: shell, status: fmi3Status, mask: MASK_FMU_STATE, byte: fmi3Byte, arg: "FMUState",
     get: fmi3GetFMUState, set: fmi3SetFMUState, free: fmi3FreeFMUState,
@@ -565,83 +485,78 @@ derivative_function!(
     "`sensitivity = Jᵀ · seed` (seed over the unknowns, sensitivity over the knowns)."
 );
 
-/// Functions of features this FMU does not have (configuration mode,
-/// clocks, discrete states, Model Exchange, Scheduled Execution): exported
-/// as the header asks, always an error.
+/// Functions of features this FMU does not have (event mode, configuration
+/// mode, clocks, per-element dependencies, discrete states, Model Exchange,
+/// Scheduled Execution): exported as the header asks, always an error.
+/// Entries are `name(mask, why, further arguments);`.
 macro_rules! refused {
-    ($name:ident, $mask:expr, $why:literal $(, $arg:ident : $t:ty)*) => {
-        #[doc = concat!("`", stringify!($name), "`: not provided (", $why, ").")]
-        ///
-        /// # Safety
-        /// `instance` is NULL or a live instance.
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(instance: fmi3Instance $(, $arg: $t)*) -> fmi3Status {
-            shell(instance, stringify!($name), $mask, |_| unsupported($why))
-        }
+    ($($name:ident($mask:expr, $why:literal $(, $arg:ident: $t:ty)*);)*) => {
+        $(
+            #[doc = concat!("`", stringify!($name), "`: not provided (", $why, ").")]
+            ///
+            /// # Safety
+            /// `instance` is NULL or a live instance.
+            #[no_mangle]
+            #[allow(clippy::too_many_arguments)]
+            pub unsafe extern "C" fn $name(instance: fmi3Instance $(, $arg: $t)*) -> fmi3Status {
+                shell(instance, stringify!($name), $mask, |_| unsupported($why))
+            }
+        )*
     };
 }
 
-refused!(
-    fmi3EnterConfigurationMode,
-    MASK_UNSUPPORTED,
-    "no structural parameters"
-);
-refused!(
-    fmi3ExitConfigurationMode,
-    MASK_UNSUPPORTED,
-    "no structural parameters"
-);
-refused!(fmi3GetIntervalDecimal, MASK_UNSUPPORTED, "no clocks",
-    _vr: *const fmi3ValueReference, _n: usize, _intervals: *mut fmi3Float64, _qualifiers: *mut i32);
-refused!(fmi3GetIntervalFraction, MASK_UNSUPPORTED, "no clocks",
-    _vr: *const fmi3ValueReference, _n: usize, _counters: *mut u64, _resolutions: *mut u64,
-    _qualifiers: *mut i32);
-refused!(fmi3GetShiftDecimal, MASK_UNSUPPORTED, "no clocks",
-    _vr: *const fmi3ValueReference, _n: usize, _shifts: *mut fmi3Float64);
-refused!(fmi3GetShiftFraction, MASK_UNSUPPORTED, "no clocks",
-    _vr: *const fmi3ValueReference, _n: usize, _counters: *mut u64, _resolutions: *mut u64);
-refused!(fmi3SetIntervalDecimal, MASK_UNSUPPORTED, "no clocks",
-    _vr: *const fmi3ValueReference, _n: usize, _intervals: *const fmi3Float64);
-refused!(fmi3SetIntervalFraction, MASK_UNSUPPORTED, "no clocks",
-    _vr: *const fmi3ValueReference, _n: usize, _counters: *const u64, _resolutions: *const u64);
-refused!(fmi3SetShiftDecimal, MASK_UNSUPPORTED, "no clocks",
-    _vr: *const fmi3ValueReference, _n: usize, _shifts: *const fmi3Float64);
-refused!(fmi3SetShiftFraction, MASK_UNSUPPORTED, "no clocks",
-    _vr: *const fmi3ValueReference, _n: usize, _counters: *const u64, _resolutions: *const u64);
-refused!(fmi3EvaluateDiscreteStates, MASK_NEVER, "no event mode");
-refused!(fmi3UpdateDiscreteStates, MASK_NEVER, "no event mode",
-    _discreteStatesNeedUpdate: *mut fmi3Boolean, _terminateSimulation: *mut fmi3Boolean,
-    _nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
-    _valuesOfContinuousStatesChanged: *mut fmi3Boolean, _nextEventTimeDefined: *mut fmi3Boolean,
-    _nextEventTime: *mut fmi3Float64);
-refused!(
-    fmi3EnterContinuousTimeMode,
-    MASK_NEVER,
-    "Co-Simulation only"
-);
-refused!(fmi3CompletedIntegratorStep, MASK_NEVER, "Co-Simulation only",
-    _noSetFMUStatePriorToCurrentPoint: fmi3Boolean, _enterEventMode: *mut fmi3Boolean,
-    _terminateSimulation: *mut fmi3Boolean);
-refused!(fmi3SetTime, MASK_NEVER, "Co-Simulation only", _time: fmi3Float64);
-refused!(fmi3SetContinuousStates, MASK_NEVER, "Co-Simulation only",
-    _x: *const fmi3Float64, _n: usize);
-refused!(fmi3GetContinuousStateDerivatives, MASK_NEVER, "Co-Simulation only",
-    _d: *mut fmi3Float64, _n: usize);
-refused!(fmi3GetEventIndicators, MASK_NEVER, "Co-Simulation only",
-    _z: *mut fmi3Float64, _n: usize);
-refused!(fmi3GetContinuousStates, MASK_NEVER, "Co-Simulation only",
-    _x: *mut fmi3Float64, _n: usize);
-refused!(fmi3GetNominalsOfContinuousStates, MASK_NEVER, "Co-Simulation only",
-    _x: *mut fmi3Float64, _n: usize);
-refused!(fmi3GetNumberOfEventIndicators, MASK_NEVER, "Co-Simulation only", _n: *mut usize);
-refused!(fmi3GetNumberOfContinuousStates, MASK_NEVER, "Co-Simulation only", _n: *mut usize);
-refused!(
-    fmi3EnterStepMode,
-    MASK_NEVER,
-    "no event mode: initialization ends in step mode"
-);
-refused!(fmi3ActivateModelPartition, MASK_NEVER, "Co-Simulation only",
-    _clockReference: fmi3ValueReference, _activationTime: fmi3Float64);
+refused! {
+    fmi3EnterEventMode(MASK_NEVER, "event mode (hasEventMode = false)");
+    fmi3GetNumberOfVariableDependencies(MASK_UNSUPPORTED,
+        "per-element dependencies (providesPerElementDependencies = false)",
+        _valueReference: fmi3ValueReference, _nDependencies: *mut usize);
+    fmi3GetVariableDependencies(MASK_UNSUPPORTED,
+        "per-element dependencies (providesPerElementDependencies = false)",
+        _dependent: fmi3ValueReference, _elementIndicesOfDependent: *mut usize,
+        _independents: *mut fmi3ValueReference, _elementIndicesOfIndependents: *mut usize,
+        _dependencyKinds: *mut fmi3DependencyKind, _nDependencies: usize);
+    fmi3EnterConfigurationMode(MASK_UNSUPPORTED, "no structural parameters");
+    fmi3ExitConfigurationMode(MASK_UNSUPPORTED, "no structural parameters");
+    fmi3GetIntervalDecimal(MASK_UNSUPPORTED, "no clocks", _vr: *const fmi3ValueReference, _n: usize,
+        _intervals: *mut fmi3Float64, _qualifiers: *mut i32);
+    fmi3GetIntervalFraction(MASK_UNSUPPORTED, "no clocks", _vr: *const fmi3ValueReference,
+        _n: usize, _counters: *mut u64, _resolutions: *mut u64, _qualifiers: *mut i32);
+    fmi3GetShiftDecimal(MASK_UNSUPPORTED, "no clocks", _vr: *const fmi3ValueReference, _n: usize,
+        _shifts: *mut fmi3Float64);
+    fmi3GetShiftFraction(MASK_UNSUPPORTED, "no clocks", _vr: *const fmi3ValueReference, _n: usize,
+        _counters: *mut u64, _resolutions: *mut u64);
+    fmi3SetIntervalDecimal(MASK_UNSUPPORTED, "no clocks", _vr: *const fmi3ValueReference, _n: usize,
+        _intervals: *const fmi3Float64);
+    fmi3SetIntervalFraction(MASK_UNSUPPORTED, "no clocks", _vr: *const fmi3ValueReference,
+        _n: usize, _counters: *const u64, _resolutions: *const u64);
+    fmi3SetShiftDecimal(MASK_UNSUPPORTED, "no clocks", _vr: *const fmi3ValueReference, _n: usize,
+        _shifts: *const fmi3Float64);
+    fmi3SetShiftFraction(MASK_UNSUPPORTED, "no clocks", _vr: *const fmi3ValueReference, _n: usize,
+        _counters: *const u64, _resolutions: *const u64);
+    fmi3EvaluateDiscreteStates(MASK_NEVER, "no event mode");
+    fmi3UpdateDiscreteStates(MASK_NEVER, "no event mode",
+        _discreteStatesNeedUpdate: *mut fmi3Boolean, _terminateSimulation: *mut fmi3Boolean,
+        _nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+        _valuesOfContinuousStatesChanged: *mut fmi3Boolean, _nextEventTimeDefined: *mut fmi3Boolean,
+        _nextEventTime: *mut fmi3Float64);
+    fmi3EnterContinuousTimeMode(MASK_NEVER, "Co-Simulation only");
+    fmi3CompletedIntegratorStep(MASK_NEVER, "Co-Simulation only",
+        _noSetFMUStatePriorToCurrentPoint: fmi3Boolean, _enterEventMode: *mut fmi3Boolean,
+        _terminateSimulation: *mut fmi3Boolean);
+    fmi3SetTime(MASK_NEVER, "Co-Simulation only", _time: fmi3Float64);
+    fmi3SetContinuousStates(MASK_NEVER, "Co-Simulation only", _x: *const fmi3Float64, _n: usize);
+    fmi3GetContinuousStateDerivatives(MASK_NEVER, "Co-Simulation only", _d: *mut fmi3Float64,
+        _n: usize);
+    fmi3GetEventIndicators(MASK_NEVER, "Co-Simulation only", _z: *mut fmi3Float64, _n: usize);
+    fmi3GetContinuousStates(MASK_NEVER, "Co-Simulation only", _x: *mut fmi3Float64, _n: usize);
+    fmi3GetNominalsOfContinuousStates(MASK_NEVER, "Co-Simulation only", _x: *mut fmi3Float64,
+        _n: usize);
+    fmi3GetNumberOfEventIndicators(MASK_NEVER, "Co-Simulation only", _n: *mut usize);
+    fmi3GetNumberOfContinuousStates(MASK_NEVER, "Co-Simulation only", _n: *mut usize);
+    fmi3EnterStepMode(MASK_NEVER, "no event mode: initialization ends in step mode");
+    fmi3ActivateModelPartition(MASK_NEVER, "Co-Simulation only",
+        _clockReference: fmi3ValueReference, _activationTime: fmi3Float64);
+}
 
 /// `fmi3GetOutputDerivatives`: not provided (`maxOutputDerivativeOrder =
 /// 0`); only the empty call succeeds.
