@@ -183,11 +183,9 @@ fn blobs_of_another_model_version_or_corrupt_are_refused() {
     free(&inv, s);
 }
 
-/// Regression (issue 11): with `continue_on_failure`, a failed solve leaves
-/// the error of the last solve set. The serialised state used to drop it,
-/// so after deserialize + set the next step returned fmi2Error ("no
-/// converged solution yet") where the in-memory restore returned
-/// fmi2Warning.
+/// With `continue_on_failure`, a failed solve leaves the error of the last
+/// solve set; the serialised state keeps it, so after deserialize + set the
+/// next step returns fmi2Warning, as after the in-memory restore.
 #[test]
 fn a_failed_solve_survives_serialisation_with_continue_on_failure() {
     let f = Fmu::new(Model::Inverse);

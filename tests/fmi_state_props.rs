@@ -1,4 +1,4 @@
-//! Property (issue 11): for random call sequences with reachable,
+//! Property: for random call sequences with reachable,
 //! unreachable and NaN inputs, `continue_on_failure` on and off, an FMU
 //! state restored from its serialisation behaves call for call like the
 //! same state restored in memory: the same statuses and the same output
@@ -380,10 +380,10 @@ proptest! {
     }
 }
 
-/// The case of the issue, fixed: with `continue_on_failure`, a failed solve
-/// in the saved state, then a step.
+/// With `continue_on_failure`, a failed solve in the saved state, then a
+/// step.
 #[test]
-fn the_issue_case_holds_for_every_kind() {
+fn a_failed_solve_then_a_step_holds_for_every_kind() {
     for kind in [Kind::Fmi2Cs, Kind::Fmi2Me, Kind::Fmi3Cs] {
         check(
             kind,

@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-use super::{RigidError, RigidRobot};
+use super::robot::{RigidError, RigidRobot};
 use crate::model::rotation::{exp_so3, orthonormalize};
 use crate::model::{Pose, LEGS};
 

@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-use super::{RigidError, RigidRobot};
+use super::robot::{RigidError, RigidRobot};
 use crate::model::{Pose, LEGS};
 
 /// Joint angles of one leg, rad: motor `q1`, universal joint `q2` (about the

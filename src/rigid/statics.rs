@@ -4,7 +4,7 @@
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-use super::{RigidError, RigidRobot};
+use super::robot::{RigidError, RigidRobot};
 use crate::model::{Pose, Wrench, LEGS};
 
 /// Result of the rigid statics at one configuration.

@@ -5,8 +5,9 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::ode::{splat, zero3, Point, PointRate, Real, RodConstants, Stage, Tan};
+use super::ode::{Point, PointRate, RodConstants, Stage, Tan};
 use super::quat::Quat;
+use super::scalar::{splat, zero3, Real};
 use crate::model::Robot;
 
 /// Full rod state at one arc length, world frame.

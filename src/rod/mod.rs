@@ -12,6 +12,7 @@ mod integrate;
 mod lanes;
 mod ode;
 mod quat;
+mod scalar;
 mod stability;
 
 pub use integrate::{Rod, RodState, RodTangent};

@@ -15,31 +15,10 @@
 //! formulas, in the same order, run in both, so a lane's result is
 //! bit-identical to the one-rod result.
 
-use nalgebra::{Matrix3, SimdRealField, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 use super::quat::Quat;
-
-/// Scalar of the rod equations: `f64`, or SIMD lanes of `f64`.
-pub(crate) trait Real: SimdRealField<Element = f64> + Copy {}
-impl<T: SimdRealField<Element = f64> + Copy> Real for T {}
-
-/// `v` in every lane.
-#[inline(always)]
-pub(crate) fn splat<T: Real>(v: f64) -> T {
-    T::splat(v)
-}
-
-/// A world-frame vector with `v` in every lane.
-#[inline(always)]
-pub(crate) fn splat3<T: Real>(v: &Vector3<f64>) -> Vector3<T> {
-    Vector3::new(splat(v.x), splat(v.y), splat(v.z))
-}
-
-/// The zero vector (built directly: cheaper than `Vector3::zeros` for lanes).
-#[inline(always)]
-pub(crate) fn zero3<T: Real>() -> Vector3<T> {
-    Vector3::new(T::zero(), T::zero(), T::zero())
-}
+use super::scalar::{splat, splat3, zero3, Real};
 
 /// `r v`, written out so that it inlines into the SIMD kernels (nalgebra's
 /// generic product does not, and costs a call per stage).

@@ -7,7 +7,7 @@
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-use super::ode::{splat, Real};
+use super::scalar::{splat, Real};
 
 /// Quaternion `w + x i + y j + z k`, not necessarily of unit norm.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,4 +1,4 @@
-//! Concurrency (issue 6, item 4): 8 instances on 8 threads, each along its
+//! Concurrency: 8 instances on 8 threads, each along its
 //! own trajectory (four PcrInverse, four PcrForward, different phases),
 //! give bit for bit the results of the same runs done one after the other
 //! on one thread. CI runs 1,000 steps per instance; `PCR_ROBUST_LONG=1`

@@ -459,7 +459,7 @@ fn fresh_reference(model: Model, k1: usize, k2: usize) -> Vec<u64> {
         return v.clone();
     }
     let guid = abi::cstr(&model.md().guid);
-    // SAFETY: valid strings; NULL callbacks are allowed (issue 3).
+    // SAFETY: valid strings; NULL callbacks are allowed.
     let c = unsafe {
         abi::fmi2Instantiate(
             c"ref".as_ptr(),
@@ -1024,10 +1024,9 @@ impl World {
                 v.push(self.odd_f64(inp, model));
             }
         }
-        // Finding 3 (docs/robustness.md): a huge but finite geometry (e.g.
-        // b = 1e300) passes validation and then hangs the rigid FK in
-        // nalgebra's unbounded `from_matrix`; until that is fixed the driver
-        // keeps parameter magnitudes <= 1e3 (`PCR_FUZZ_ALLOW=hang` lifts it).
+        // The driver keeps parameter magnitudes <= 1e3
+        // (`PCR_FUZZ_ALLOW=hang` lifts the bound); a huge but finite
+        // geometry (e.g. b = 1e300) is a case of `regressions.rs`.
         let allow_hang = std::env::var("PCR_FUZZ_ALLOW").is_ok_and(|a| a.contains("hang"));
         if !allow_hang {
             for (x, val) in vr.iter().zip(v.iter_mut()) {

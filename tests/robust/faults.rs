@@ -1,4 +1,4 @@
-//! Solver faults through the C ABI, in both FMUs (issue 6, item 3):
+//! Solver faults through the C ABI, in both FMUs:
 //! unreachable poses, loads beyond buckling, motor angles far outside the
 //! limits, whole-workspace jumps in one step. Each either converges (then
 //! the equilibrium meets the tolerance) or gives `fmi2Discard` /

@@ -1,4 +1,4 @@
-//! Robustness of the FMI 2.0 C ABI (issue 6), driven as a C importer drives
+//! Robustness of the FMI 2.0 C ABI, driven as a C importer drives
 //! it (declarations of `tests/robust/abi.rs`, no Rust types of the crate):
 //! the seeded fuzz driver, bad parameters, solver faults, concurrency,
 //! corrupt FMU states. The soak test is `tests/robust_soak.rs` (its own

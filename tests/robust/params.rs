@@ -1,4 +1,4 @@
-//! Bad parameters (issue 6, item 2): every parameter out of its physical
+//! Bad parameters: every parameter out of its physical
 //! range is refused at `fmi2ExitInitializationMode` with `fmi2Error` and a
 //! logged message naming the parameter and its value; a non-finite value is
 //! refused earlier, by `fmi2SetReal`, naming the variable; a geometry in

@@ -1,9 +1,9 @@
-//! Bugs of the FMI layer found by the fuzz driver, as plain tests (see
-//! `docs/robustness.md`, "Findings"). Both come from one root cause: a solve
-//! that fails with no converged solution to fall back to returns
-//! `fmi2Error` but leaves the instance's `dirty` flag cleared, and the
-//! instance stays where it was (the error state is only entered on a
-//! caught panic), so a retry of the same call skips the solve and succeeds.
+//! Cases found by the fuzz driver, as plain tests (`docs/robustness.md`,
+//! "Findings"): a solve that fails with no converged solution to fall back
+//! to returns `fmi2Error`, and a retry of the same call solves again
+//! instead of reading outputs that were never computed; a huge finite
+//! geometry is refused without hanging; a step whose end time overflows is
+//! refused.
 
 use crate::abi;
 use crate::fmu::Fmu;
@@ -51,12 +51,9 @@ fn a_retried_read_in_initialization_mode_returns_no_uncomputed_outputs() {
     }
 }
 
-/// Finding 3: a huge but finite geometry parameter passes `validate()`;
-/// PcrForward's cold start then calls the rigid FK, whose
-/// `rotation::orthonormalize` uses nalgebra's `UnitQuaternion::from_matrix`,
-/// which iterates without bound (`max_iter = 0`) and never ends on a
-/// non-finite matrix: `fmi2ExitInitializationMode` hangs the host. It must
-/// return (fmi2Error) within seconds.
+/// A huge but finite geometry parameter passes `validate()`, and
+/// PcrForward's cold start then runs the rigid FK on non-finite matrices:
+/// `fmi2ExitInitializationMode` returns fmi2Error within seconds.
 #[test]
 fn a_huge_geometry_is_refused_and_does_not_hang_exit_initialization() {
     for model in Model::ALL {
@@ -80,9 +77,9 @@ fn a_huge_geometry_is_refused_and_does_not_hang_exit_initialization() {
     }
 }
 
-/// Finding 7: `fmi2DoStep` checks that `t` and `h` are finite but not
-/// `t + h`: from t = 1.7e308 a step of 1.7e308 is accepted, the FMU time
-/// and `fmi2LastSuccessfulTime` become +inf, and every later step is refused.
+/// `fmi2DoStep` refuses a step whose end `t + h` is not finite (from
+/// t = 1.7e308 a step of 1.7e308), keeping the FMU time and
+/// `fmi2LastSuccessfulTime` finite.
 #[test]
 fn a_step_whose_end_time_overflows_is_refused() {
     for model in Model::ALL {

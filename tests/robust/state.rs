@@ -1,4 +1,4 @@
-//! Corrupt FMU states (issue 6, item 6): a blob of the other model, of
+//! Corrupt FMU states: a blob of the other model, of
 //! another format version, random bytes, every truncation and every single
 //! bit flip are refused with `fmi2Error`; forged blobs (content changed,
 //! checksum recomputed) are refused or restore into a well-defined state;

@@ -7,6 +7,11 @@
 use std::path::PathBuf;
 
 use clap::{ArgGroup, Args, Parser, Subcommand};
+use nalgebra::Vector3;
+use pcr_fmu::{Robot, Wrench};
+
+use crate::failure::Failure;
+use crate::problem::robot_from;
 
 const ABOUT: &str = "Statics of the 6-RUS parallel continuum robot (PACOMA) with Cosserat rods";
 
@@ -268,6 +273,20 @@ pub struct Common {
     /// Single solve only: pretty-print the JSON.
     #[arg(long, conflicts_with = "batch")]
     pub pretty: bool,
+}
+
+impl Common {
+    /// Robot parameters from `--robot` (or the PACOMA defaults), with
+    /// `--platform-mass` and `--legacy-bcs` applied, validated.
+    pub fn robot(&self) -> Result<Robot, Failure> {
+        robot_from(self.robot.as_deref(), self.platform_mass, self.legacy_bcs)
+    }
+
+    /// The wrench of `--force` and `--moment` (N, N·m, world), zero if absent.
+    pub fn wrench(&self) -> Wrench {
+        let v = |a: Option<[f64; 3]>| Vector3::from(a.unwrap_or([0.0; 3]));
+        Wrench::new(v(self.force), v(self.moment))
+    }
 }
 
 /// Parse `N` comma-separated finite numbers, e.g. `0,0,0.5,0,0,0`.

@@ -12,6 +12,7 @@
 
 mod args;
 mod batch;
+mod failure;
 mod jobs;
 mod output;
 mod params;
@@ -84,8 +85,8 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
             "--jobs applies to batch mode only (--poses/--qs)".into(),
         ));
     }
-    let robot = problem::robot(common)?;
-    let wrench = problem::wrench(common);
+    let robot = common.robot()?;
+    let wrench = common.wrench();
     let solver = match &cli.command {
         Command::Ik(_) => Solver::Inverse(InverseSolver::new(robot)),
         _ => Solver::Forward(ForwardSolver::new(robot)),

@@ -9,7 +9,7 @@ use pcr_fmu::{Robot, Solution, SolveError};
 use serde::Serialize;
 use serde_json::{Map, Value};
 
-use crate::problem::Failure;
+use crate::failure::Failure;
 
 /// The outputs of one solve, laid out as the solver's output table
 /// ([`pcr_fmu::solver::outputs`]): JSON keys and CSV columns in its order,
