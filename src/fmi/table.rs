@@ -141,54 +141,6 @@ pub enum Variability {
 /// `fmi3Boolean`.
 pub type VarType = outputs::Kind;
 
-/// A Real field of [`RobotParams`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum RealParam {
-    BaseEdge,
-    MotorHalfSpacing,
-    PlatformEdge,
-    JointHalfSpacing,
-    CrankLength,
-    RodLength,
-    RodRadius,
-    YoungsModulus,
-    PoissonRatio,
-    Density,
-    Precurvature,
-    PlatformMass,
-    /// The 3 components of `gravity` (the element index picks one).
-    Gravity,
-    Tolerance,
-}
-
-impl RealParam {
-    /// Element `k` of the field in `p`.
-    pub(crate) fn field_mut(self, p: &mut RobotParams, k: usize) -> &mut f64 {
-        match self {
-            RealParam::BaseEdge => &mut p.base_edge,
-            RealParam::MotorHalfSpacing => &mut p.motor_half_spacing,
-            RealParam::PlatformEdge => &mut p.platform_edge,
-            RealParam::JointHalfSpacing => &mut p.joint_half_spacing,
-            RealParam::CrankLength => &mut p.crank_length,
-            RealParam::RodLength => &mut p.rod_length,
-            RealParam::RodRadius => &mut p.rod_radius,
-            RealParam::YoungsModulus => &mut p.youngs_modulus,
-            RealParam::PoissonRatio => &mut p.poisson_ratio,
-            RealParam::Density => &mut p.density,
-            RealParam::Precurvature => &mut p.precurvature,
-            RealParam::PlatformMass => &mut p.platform_mass,
-            RealParam::Gravity => &mut p.gravity[k],
-            RealParam::Tolerance => &mut p.tolerance,
-        }
-    }
-
-    /// Element `k` of the field in `p`.
-    pub(crate) fn get(self, p: &RobotParams, k: usize) -> f64 {
-        let mut q = *p;
-        *self.field_mut(&mut q, k)
-    }
-}
-
 /// Where a variable lives in the instance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Binding {
@@ -330,23 +282,6 @@ const fn real(
     }
 }
 
-const fn param(
-    name: &'static str,
-    unit: Option<&'static str>,
-    description: &'static str,
-    p: RealParam,
-) -> Var {
-    real(
-        name,
-        0,
-        Causality::Parameter,
-        &[],
-        unit,
-        description,
-        Binding::Real(p),
-    )
-}
-
 use Causality::{Input, Output as Out, Parameter};
 
 /// First value reference of the motion outputs, the wrench and the quality
@@ -399,16 +334,24 @@ const fn output_vr(i: usize) -> u32 {
     }
 }
 
-/// What output `OUTPUTS[i]` is in `model`: an output (None), an input at
-/// this offset of the input vector (Some(Some(at))), or absent
-/// (Some(None): PcrInverse's `quat`, a function of its inputs).
-const fn role(model: Model, i: usize) -> Option<Option<usize>> {
+/// What a row of the solver's output table is in one model.
+enum Role {
+    /// An output.
+    Output,
+    /// An input, at this offset of the input vector.
+    Input(usize),
+    /// No variable (PcrInverse's `quat`, a function of its inputs).
+    Absent,
+}
+
+/// What output `OUTPUTS[i]` is in `model`.
+const fn role(model: Model, i: usize) -> Role {
     match model {
-        Model::Forward if i == outputs::index("q") => Some(Some(IN_POSE_OR_Q)),
-        Model::Inverse if i == outputs::index("p") => Some(Some(IN_POSE_OR_Q)),
-        Model::Inverse if i == outputs::index("rpy") => Some(Some(IN_RPY)),
-        Model::Inverse if i == outputs::index("quat") => Some(None),
-        _ => None,
+        Model::Forward if i == outputs::index("q") => Role::Input(IN_POSE_OR_Q),
+        Model::Inverse if i == outputs::index("p") => Role::Input(IN_POSE_OR_Q),
+        Model::Inverse if i == outputs::index("rpy") => Role::Input(IN_RPY),
+        Model::Inverse if i == outputs::index("quat") => Role::Absent,
+        _ => Role::Output,
     }
 }
 
@@ -416,9 +359,9 @@ const fn role(model: Model, i: usize) -> Option<Option<usize>> {
 const fn output_var(model: Model, i: usize) -> Option<Var> {
     let o: &'static Output = &OUTPUTS[i];
     let (causality, variability, binding) = match role(model, i) {
-        Some(Some(at)) => (Input, Variability::Continuous, Binding::Input(at)),
-        Some(None) => return None,
-        None => {
+        Role::Input(at) => (Input, Variability::Continuous, Binding::Input(at)),
+        Role::Absent => return None,
+        Role::Output => {
             let variability = match o.kind {
                 VarType::Real => Variability::Continuous,
                 _ => Variability::Discrete,
@@ -524,153 +467,100 @@ const fn build(model: Model) -> ([Var; MAX_VARS], usize) {
 static FORWARD: ([Var; MAX_VARS], usize) = build(Model::Forward);
 static INVERSE: ([Var; MAX_VARS], usize) = build(Model::Inverse);
 
-const METRES: Option<&str> = Some("m");
 /// The parameters, in value-reference order from [`PARAMETERS_VR`] (their
-/// `vr` here is a placeholder: [`build`] assigns it by position).
-const PARAMETERS: [Var; 19] = [
-    param(
-        "b",
-        METRES,
-        "edge of the base triangle",
-        RealParam::BaseEdge,
-    ),
-    param(
-        "D",
-        METRES,
-        "half spacing of a motor pair",
-        RealParam::MotorHalfSpacing,
-    ),
-    param(
-        "t",
-        METRES,
-        "edge of the end-effector triangle",
-        RealParam::PlatformEdge,
-    ),
-    param(
-        "d",
-        METRES,
-        "half spacing of a spherical-joint pair on the platform",
-        RealParam::JointHalfSpacing,
-    ),
-    param("l1", METRES, "crank length (rigid)", RealParam::CrankLength),
-    param(
-        "L",
-        METRES,
-        "rod length (stress-free arc length)",
-        RealParam::RodLength,
-    ),
-    param(
-        "r",
-        METRES,
-        "rod radius (solid circular section)",
-        RealParam::RodRadius,
-    ),
-    param(
-        "E",
-        Some("Pa"),
-        "Young's modulus of the rods",
-        RealParam::YoungsModulus,
-    ),
-    param(
-        "nu",
-        None,
-        "Poisson's ratio of the rods, G = E / (2 (1 + nu))",
-        RealParam::PoissonRatio,
-    ),
-    param(
-        "rho",
-        Some("kg/m3"),
-        "density of the rods",
-        RealParam::Density,
-    ),
-    param(
-        "kappa",
-        Some("1/m"),
-        "rod precurvature about the rod's local x axis, u* = (kappa, 0, 0)",
-        RealParam::Precurvature,
-    ),
-    param(
-        "m_platform",
-        Some("kg"),
-        "platform mass m_e, acting at the platform origin",
-        RealParam::PlatformMass,
-    ),
-    real(
-        "gravity",
-        0,
-        Parameter,
-        &[3],
-        Some("m/s2"),
-        "gravitational acceleration (x, y, z), world frame",
-        Binding::Real(RealParam::Gravity),
-    ),
-    param(
-        "tolerance",
-        None,
-        "solver acceptance bound on the residual max-norm (mixed units m, N, N.m)",
-        RealParam::Tolerance,
-    ),
-    Var {
-        name: "max_iterations",
-        vr: 0,
-        ty: VarType::Integer,
-        causality: Parameter,
-        variability: Variability::Fixed,
-        dims: &[],
-        unit: None,
-        description: "iteration limit of one Newton solve",
-        output: None,
-        binding: Binding::MaxIterations,
-    },
-    Var {
-        name: "rod_steps",
-        vr: 0,
-        ty: VarType::Integer,
-        causality: Parameter,
-        variability: Variability::Fixed,
-        dims: &[],
-        unit: None,
-        description: "fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod",
-        output: None,
-        binding: Binding::RodSteps,
-    },
-    Var {
-        name: "legacy_bcs",
-        vr: 0,
-        ty: VarType::Boolean,
-        causality: Parameter,
-        variability: Variability::Fixed,
-        dims: &[],
-        unit: None,
-        description:
-            "use the authors' script boundary conditions (base moment (0, 0, mz), no p_e x W term)",
-        output: None,
-        binding: Binding::LegacyBcs,
-    },
-    Var {
-        name: "continue_on_failure",
-        vr: 0,
-        ty: VarType::Boolean,
-        causality: Parameter,
-        variability: Variability::Tunable,
-        dims: &[],
-        unit: None,
-        description: "on a failed solve, a step holds the last converged outputs and returns a \
-                      warning instead of discard",
-        output: None,
-        binding: Binding::ContinueOnFailure,
-    },
-    Var {
-        name: "discard_unstable",
-        vr: 0,
-        ty: VarType::Boolean,
-        causality: Parameter,
-        variability: Variability::Tunable,
-        dims: &[],
-        unit: None,
-        description: "an unstable solution makes a step return discard (keeping the last stable \
-                      state) instead of a warning",
-        output: None,
-        binding: Binding::DiscardUnstable,
-    },
-];
+/// `vr` here is a placeholder: [`build`] assigns it by position), and
+/// [`RealParam`], the Real fields of [`RobotParams`] they bind. An entry is
+/// `name, type, variability, unit, dims, description => binding;`, the
+/// binding of a Real field `Real(Variant)`, after the list of the Real
+/// fields `Variant: field` (`field[k]` for an array).
+macro_rules! parameters {
+    (
+        reals($p:ident, $k:ident): $($real:ident: $field:ident$([$index:ident])?),*;
+        $($name:literal, $ty:ident, $variability:ident, $unit:expr, [$($dim:literal)?],
+          $description:literal => $binding:ident$(($variant:ident))?;)*
+    ) => {
+        /// A Real field of [`RobotParams`].
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub(crate) enum RealParam {
+            $(
+                #[doc = concat!("`", stringify!($field), "`.")]
+                $real,
+            )*
+        }
+
+        impl RealParam {
+            /// Element `k` of the field in `p` (`k` picks a component of an
+            /// array field).
+            pub(crate) fn field_mut(self, $p: &mut RobotParams, $k: usize) -> &mut f64 {
+                let _ = $k;
+                match self {
+                    $(RealParam::$real => &mut $p.$field$([$index])?,)*
+                }
+            }
+
+            /// Element `k` of the field in `p`.
+            pub(crate) fn get(self, p: &RobotParams, k: usize) -> f64 {
+                let mut q = *p;
+                *self.field_mut(&mut q, k)
+            }
+        }
+
+        const PARAMETERS: [Var; [$($name),*].len()] = [$(
+            Var {
+                name: $name,
+                vr: 0,
+                ty: VarType::$ty,
+                causality: Parameter,
+                variability: Variability::$variability,
+                dims: &[$($dim)?],
+                unit: $unit,
+                description: $description,
+                output: None,
+                binding: Binding::$binding$((RealParam::$variant))?,
+            },
+        )*];
+    };
+}
+
+const METRES: Option<&str> = Some("m");
+parameters! {
+    reals(p, k): BaseEdge: base_edge, MotorHalfSpacing: motor_half_spacing,
+        PlatformEdge: platform_edge, JointHalfSpacing: joint_half_spacing, CrankLength: crank_length, RodLength: rod_length,
+        RodRadius: rod_radius, YoungsModulus: youngs_modulus, PoissonRatio: poisson_ratio,
+        Density: density, Precurvature: precurvature, PlatformMass: platform_mass,
+        Gravity: gravity[k], Tolerance: tolerance;
+    "b", Real, Fixed, METRES, [], "edge of the base triangle" => Real(BaseEdge);
+    "D", Real, Fixed, METRES, [], "half spacing of a motor pair" => Real(MotorHalfSpacing);
+    "t", Real, Fixed, METRES, [], "edge of the end-effector triangle" => Real(PlatformEdge);
+    "d", Real, Fixed, METRES, [], "half spacing of a spherical-joint pair on the platform"
+        => Real(JointHalfSpacing);
+    "l1", Real, Fixed, METRES, [], "crank length (rigid)" => Real(CrankLength);
+    "L", Real, Fixed, METRES, [], "rod length (stress-free arc length)" => Real(RodLength);
+    "r", Real, Fixed, METRES, [], "rod radius (solid circular section)" => Real(RodRadius);
+    "E", Real, Fixed, Some("Pa"), [], "Young's modulus of the rods" => Real(YoungsModulus);
+    "nu", Real, Fixed, None, [], "Poisson's ratio of the rods, G = E / (2 (1 + nu))"
+        => Real(PoissonRatio);
+    "rho", Real, Fixed, Some("kg/m3"), [], "density of the rods" => Real(Density);
+    "kappa", Real, Fixed, Some("1/m"), [],
+        "rod precurvature about the rod's local x axis, u* = (kappa, 0, 0)" => Real(Precurvature);
+    "m_platform", Real, Fixed, Some("kg"), [], "platform mass m_e, acting at the platform origin"
+        => Real(PlatformMass);
+    "gravity", Real, Fixed, Some("m/s2"), [3], "gravitational acceleration (x, y, z), world frame"
+        => Real(Gravity);
+    "tolerance", Real, Fixed, None, [],
+        "solver acceptance bound on the residual max-norm (mixed units m, N, N.m)"
+        => Real(Tolerance);
+    "max_iterations", Integer, Fixed, None, [], "iteration limit of one Newton solve"
+        => MaxIterations;
+    "rod_steps", Integer, Fixed, None, [],
+        "fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod" => RodSteps;
+    "legacy_bcs", Boolean, Fixed, None, [],
+        "use the authors' script boundary conditions (base moment (0, 0, mz), no p_e x W term)"
+        => LegacyBcs;
+    "continue_on_failure", Boolean, Tunable, None, [],
+        "on a failed solve, a step holds the last converged outputs and returns a warning \
+         instead of discard" => ContinueOnFailure;
+    "discard_unstable", Boolean, Tunable, None, [],
+        "an unstable solution makes a step return discard (keeping the last stable state) \
+         instead of a warning" => DiscardUnstable;
+}
