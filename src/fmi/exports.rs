@@ -79,7 +79,8 @@ pub(crate) use instance_calls;
 /// the name of the state argument in messages.
 macro_rules! fmu_state_functions {
     (
-        shell: $shell:ident, status: $status:ty, mask: $mask:expr, byte: $byte:ty, arg: $arg:literal,
+        shell: $shell:ident, status: $status:ty, mask: $mask:expr, byte: $byte:ty,
+        arg: $arg:literal,
         get: $get:ident, set: $set:ident, free: $free:ident,
         size: $size:ident, serialize: $serialize:ident, deserialize: $deserialize:ident $(,)?
     ) => {

@@ -525,7 +525,8 @@ macro_rules! parameters {
 const METRES: Option<&str> = Some("m");
 parameters! {
     reals(p, k): BaseEdge: base_edge, MotorHalfSpacing: motor_half_spacing,
-        PlatformEdge: platform_edge, JointHalfSpacing: joint_half_spacing, CrankLength: crank_length, RodLength: rod_length,
+        PlatformEdge: platform_edge, JointHalfSpacing: joint_half_spacing,
+        CrankLength: crank_length, RodLength: rod_length,
         RodRadius: rod_radius, YoungsModulus: youngs_modulus, PoissonRatio: poisson_ratio,
         Density: density, Precurvature: precurvature, PlatformMass: platform_mass,
         Gravity: gravity[k], Tolerance: tolerance;

@@ -51,6 +51,23 @@ pub(crate) struct Accessor<T> {
 }
 
 impl<T> Accessor<T> {
+    /// An accessor of `types` through the C type `T` named `c_type`.
+    pub(crate) const fn new(
+        addressing: Addressing,
+        c_type: &'static str,
+        types: &'static [VarType],
+        to_c: fn(f64) -> T,
+        from_c: fn(T) -> f64,
+    ) -> Self {
+        Self {
+            addressing,
+            c_type,
+            types,
+            to_c,
+            from_c,
+        }
+    }
+
     /// The selections of `vrs` in `model`.
     pub(crate) fn resolve(&self, model: Model, vrs: &[u32]) -> Result<Vec<Selection>, FmiError> {
         vrs.iter()

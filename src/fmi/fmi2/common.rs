@@ -35,13 +35,7 @@ const fn accessor<T>(
     to_c: fn(f64) -> T,
     from_c: fn(T) -> f64,
 ) -> Accessor<T> {
-    Accessor {
-        addressing: Addressing::Elements,
-        c_type,
-        types,
-        to_c,
-        from_c,
-    }
+    Accessor::new(Addressing::Elements, c_type, types, to_c, from_c)
 }
 
 /// Real variables.
@@ -183,7 +177,7 @@ instance_calls! {
 
 /// The getter and setter of one type: `vr[0..nvr]` through `$accessor`.
 macro_rules! get_set {
-    ($get:ident, $set:ident, $t:ty, $accessor:ident, $get_doc:literal, $set_doc:literal) => {
+    ($($get:ident, $set:ident, $t:ty, $accessor:ident, $get_doc:literal, $set_doc:literal;)*) => {$(
         #[doc = concat!("`", stringify!($get), "`: ", $get_doc)]
         ///
         /// # Safety
@@ -220,42 +214,24 @@ macro_rules! get_set {
                 inst.set_values(&$accessor, vr, value)
             })
         }
-    };
+    )*};
 }
 
-get_set!(
-    fmi2GetReal,
-    fmi2SetReal,
-    fmi2Real,
-    REAL,
-    "outputs are solved first if inputs changed (`fmi2Warning` if that solve failed).",
-    "inputs and parameters, per the state table; a non-finite value is an error naming \
-     the variable."
-);
-get_set!(
-    fmi2GetInteger,
-    fmi2SetInteger,
-    fmi2Integer,
-    INTEGER,
-    "the Integer and Enumeration (`failure`) variables.",
-    "the Integer parameters."
-);
-get_set!(
-    fmi2GetBoolean,
-    fmi2SetBoolean,
-    fmi2Boolean,
-    BOOLEAN,
-    "`fmi2True` = 1, `fmi2False` = 0.",
-    "any non-zero value is true."
-);
-get_set!(
-    fmi2GetString,
-    fmi2SetString,
-    fmi2String,
-    STRING,
-    "there are no String variables.",
-    "there are no String variables."
-);
+get_set! {
+    fmi2GetReal, fmi2SetReal, fmi2Real, REAL,
+        "outputs are solved first if inputs changed (`fmi2Warning` if that solve failed).",
+        "inputs and parameters, per the state table; a non-finite value is an error naming \
+         the variable.";
+    fmi2GetInteger, fmi2SetInteger, fmi2Integer, INTEGER,
+        "the Integer and Enumeration (`failure`) variables.",
+        "the Integer parameters.";
+    fmi2GetBoolean, fmi2SetBoolean, fmi2Boolean, BOOLEAN,
+        "`fmi2True` = 1, `fmi2False` = 0.",
+        "any non-zero value is true.";
+    fmi2GetString, fmi2SetString, fmi2String, STRING,
+        "there are no String variables.",
+        "there are no String variables.";
+}
 
 fmu_state_functions! {
     shell: shell, status: fmi2Status, mask: MASK_FMU_STATE, byte: fmi2Byte, arg: "FMUstate",

@@ -78,7 +78,11 @@ macro_rules! status_queries {
             /// # Safety
             /// `value` is writable.
             #[no_mangle]
-            pub unsafe extern "C" fn $name(c: fmi2Component, s: c_int, value: *mut $t) -> fmi2Status {
+            pub unsafe extern "C" fn $name(
+                c: fmi2Component,
+                s: c_int,
+                value: *mut $t,
+            ) -> fmi2Status {
                 shell(c, stringify!($name), MASK_GET_STATUS, |inst| {
                     // SAFETY: `value` is writable (importer's duty).
                     let value = unsafe { out(value, "value") }?;

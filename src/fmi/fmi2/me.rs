@@ -137,7 +137,11 @@ macro_rules! no_states {
             #[doc = concat!("`", stringify!($array), "` holds `", stringify!($n),
                 "` elements (NULL if zero).")]
             #[no_mangle]
-            pub unsafe extern "C" fn $name(c: fmi2Component, $array: *mut fmi2Real, $n: usize) -> fmi2Status {
+            pub unsafe extern "C" fn $name(
+                c: fmi2Component,
+                $array: *mut fmi2Real,
+                $n: usize,
+            ) -> fmi2Status {
                 shell(c, stringify!($name), $mask, |inst| {
                     // SAFETY: `$n` writable elements (importer's duty).
                     unsafe { slice_mut($array, $n, stringify!($array)) }?;

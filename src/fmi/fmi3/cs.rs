@@ -53,13 +53,7 @@ const fn accessor<T>(
     to_c: fn(f64) -> T,
     from_c: fn(T) -> f64,
 ) -> Accessor<T> {
-    Accessor {
-        addressing: Addressing::Variables,
-        c_type,
-        types,
-        to_c,
-        from_c,
-    }
+    Accessor::new(Addressing::Variables, c_type, types, to_c, from_c)
 }
 
 /// Real variables.
@@ -282,7 +276,7 @@ instance_calls! {
 /// The getter and setter of one type: the variables `valueReferences`
 /// (arrays row-major, `nValues` values in all) through `$accessor`.
 macro_rules! get_set {
-    ($get:ident, $set:ident, $t:ty, $accessor:ident, $get_doc:literal, $set_doc:literal) => {
+    ($($get:ident, $set:ident, $t:ty, $accessor:ident, $get_doc:literal, $set_doc:literal;)*) => {$(
         #[doc = concat!("`", stringify!($get), "`: ", $get_doc)]
         ///
         /// # Safety
@@ -330,42 +324,24 @@ macro_rules! get_set {
                 inst.set_values(&$accessor, vr, values)
             })
         }
-    };
+    )*};
 }
 
-get_set!(
-    fmi3GetFloat64,
-    fmi3SetFloat64,
-    fmi3Float64,
-    FLOAT64,
-    "outputs are solved first if inputs changed.",
-    "inputs and parameters, per the state table; a non-finite value is an error naming \
-     the variable."
-);
-get_set!(
-    fmi3GetInt32,
-    fmi3SetInt32,
-    fmi3Int32,
-    INT32,
-    "the Integer variables.",
-    "the Integer parameters."
-);
-get_set!(
-    fmi3GetInt64,
-    fmi3SetInt64,
-    fmi3Int64,
-    INT64,
-    "the Enumeration variables (`failure`).",
-    "the Enumeration variables, all outputs (an error)."
-);
-get_set!(
-    fmi3GetBoolean,
-    fmi3SetBoolean,
-    fmi3Boolean,
-    BOOLEAN,
-    "`fmi3True` = 1, `fmi3False` = 0.",
-    "any non-zero byte is true."
-);
+get_set! {
+    fmi3GetFloat64, fmi3SetFloat64, fmi3Float64, FLOAT64,
+        "outputs are solved first if inputs changed.",
+        "inputs and parameters, per the state table; a non-finite value is an error naming \
+         the variable.";
+    fmi3GetInt32, fmi3SetInt32, fmi3Int32, INT32,
+        "the Integer variables.",
+        "the Integer parameters.";
+    fmi3GetInt64, fmi3SetInt64, fmi3Int64, INT64,
+        "the Enumeration variables (`failure`).",
+        "the Enumeration variables, all outputs (an error).";
+    fmi3GetBoolean, fmi3SetBoolean, fmi3Boolean, BOOLEAN,
+        "`fmi3True` = 1, `fmi3False` = 0.",
+        "any non-zero byte is true.";
+}
 
 /// The getter and setter of a type without variables: only the empty call
 /// succeeds. `$name` names the type in messages; the arguments after the
@@ -438,7 +414,7 @@ fmu_state_functions! {
 /// A derivative function: `$product` of `J = ∂unknowns/∂knowns` (Real
 /// outputs over Real inputs, arrays row-major).
 macro_rules! derivative_function {
-    ($name:ident, $product:expr, $doc:literal) => {
+    ($($name:ident, $product:expr, $doc:literal;)*) => {$(
         #[doc = concat!("`", stringify!($name), "`: ", $doc)]
         ///
         /// # Safety
@@ -470,20 +446,16 @@ macro_rules! derivative_function {
                 inst.derivative(&FLOAT64, $product, refs, seed, sensitivity)
             })
         }
-    };
+    )*};
 }
 
-derivative_function!(
-    fmi3GetDirectionalDerivative,
-    Product::Directional,
-    "`sensitivity = J · seed`, `J` the exact `∂unknowns/∂knowns` (Real outputs over Real \
-     inputs, arrays row-major)."
-);
-derivative_function!(
-    fmi3GetAdjointDerivative,
-    Product::Adjoint,
-    "`sensitivity = Jᵀ · seed` (seed over the unknowns, sensitivity over the knowns)."
-);
+derivative_function! {
+    fmi3GetDirectionalDerivative, Product::Directional,
+        "`sensitivity = J · seed`, `J` the exact `∂unknowns/∂knowns` (Real outputs over Real \
+         inputs, arrays row-major).";
+    fmi3GetAdjointDerivative, Product::Adjoint,
+        "`sensitivity = Jᵀ · seed` (seed over the unknowns, sensitivity over the knowns).";
+}
 
 /// Functions of features this FMU does not have (event mode, configuration
 /// mode, clocks, per-element dependencies, discrete states, Model Exchange,
