@@ -1,8 +1,9 @@
 //! The exported functions that FMI 2.0 and FMI 3.0 share, written once:
-//! the body of every instantiate function ([`new_instance`]), the
-//! functions that are one call on the instance ([`instance_calls`]) and the
-//! six FMU-state functions ([`fmu_state_functions`]); each interface invokes
-//! the macros with its names, masks and C types.
+//! the body of every instantiate function ([`new_instance`]), debug logging
+//! and freeing ([`logging_and_free_functions`]), the functions that are one
+//! call on the instance ([`instance_calls`]) and the six FMU-state functions
+//! ([`fmu_state_functions`]); each interface invokes the macros with its
+//! names, masks and C types.
 
 use std::ffi::c_void;
 
@@ -49,6 +50,47 @@ pub(crate) fn new_instance(
     }
     Box::into_raw(Box::new(inst)).cast()
 }
+
+/// `SetDebugLogging` and `FreeInstance` of one interface: `$boolean` and
+/// `$string` are its C types, `$mask` the states logging may be switched in.
+macro_rules! logging_and_free_functions {
+    (
+        shell: $shell:ident, status: $status:ty, boolean: $boolean:ty, string: $string:ty;
+        $set_debug_logging:ident($mask:expr), $free_instance:ident $(,)?
+    ) => {
+        #[doc = concat!("`", stringify!($set_debug_logging), "`: switch the named categories")]
+        /// (all if none).
+        ///
+        /// # Safety
+        /// `categories` points to `nCategories` NUL-terminated strings (or is
+        /// NULL with `nCategories = 0`).
+        #[no_mangle]
+        pub unsafe extern "C" fn $set_debug_logging(
+            instance: *mut ::std::ffi::c_void,
+            loggingOn: $boolean,
+            nCategories: usize,
+            categories: *const $string,
+        ) -> $status {
+            $shell(instance, stringify!($set_debug_logging), $mask, |inst| {
+                // SAFETY: `categories` holds `nCategories` strings (importer's duty).
+                let names = unsafe { $crate::fmi::shell::categories(categories, nCategories) }?;
+                inst.set_debug_logging(loggingOn != 0, &names)
+            })
+        }
+
+        #[doc = concat!("`", stringify!($free_instance), "`: free `instance` (NULL is ignored).")]
+        ///
+        /// # Safety
+        /// `instance` is NULL or an instance from this interface's
+        /// instantiate function, not used afterwards.
+        #[no_mangle]
+        pub unsafe extern "C" fn $free_instance(instance: *mut ::std::ffi::c_void) {
+            // SAFETY: forwarded from the importer's duty above.
+            unsafe { $crate::fmi::shell::free(instance, stringify!($free_instance)) }
+        }
+    };
+}
+pub(crate) use logging_and_free_functions;
 
 /// Exported functions whose only argument is the instance, each one call of
 /// an [`Instance`] method: `name(mask) => method, "doc";`. `shell` is the

@@ -8,10 +8,12 @@ use std::ffi::{c_char, c_int};
 use super::types::*;
 use super::{shell, Fmi2Logger};
 use crate::fmi::derivatives::Product;
-use crate::fmi::exports::{fmu_state_functions, instance_calls, new_instance};
+use crate::fmi::exports::{
+    fmu_state_functions, instance_calls, logging_and_free_functions, new_instance,
+};
 use crate::fmi::instance::Interface;
 use crate::fmi::logging::{to_cstring, Logger};
-use crate::fmi::shell::{categories, instantiate, slice, slice_mut, text};
+use crate::fmi::shell::{instantiate, slice, slice_mut, text};
 use crate::fmi::state::mask::*;
 use crate::fmi::table::VarType;
 use crate::fmi::values::{Accessor, Addressing};
@@ -115,35 +117,6 @@ pub unsafe extern "C" fn fmi2Instantiate(
     })
 }
 
-/// `fmi2FreeInstance`: free `c` (NULL is ignored).
-///
-/// # Safety
-/// `c` is NULL or an instance from `fmi2Instantiate`, not used afterwards.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    // SAFETY: forwarded from the importer's duty above.
-    unsafe { crate::fmi::shell::free(c, "fmi2FreeInstance") }
-}
-
-/// `fmi2SetDebugLogging`: switch the named categories (all if none).
-///
-/// # Safety
-/// `categories` points to `nCategories` NUL-terminated strings (or is NULL
-/// with `nCategories = 0`).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(
-    c: fmi2Component,
-    loggingOn: fmi2Boolean,
-    nCategories: usize,
-    categories_: *const fmi2String,
-) -> fmi2Status {
-    shell(c, "fmi2SetDebugLogging", MASK_SET_DEBUG_LOGGING, |inst| {
-        // SAFETY: `categories_` holds `nCategories` strings (importer's duty).
-        let names = unsafe { categories(categories_, nCategories) }?;
-        inst.set_debug_logging(loggingOn != FMI2_FALSE, &names)
-    })
-}
-
 /// `fmi2SetupExperiment`: start time and optional stop time (s). The
 /// tolerance is ignored: the solver tolerance is the parameter `tolerance`.
 ///
@@ -162,6 +135,11 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     shell(c, "fmi2SetupExperiment", MASK_SETUP_EXPERIMENT, |inst| {
         inst.setup_experiment(startTime, stop)
     })
+}
+
+logging_and_free_functions! {
+    shell: shell, status: fmi2Status, boolean: fmi2Boolean, string: fmi2String;
+    fmi2SetDebugLogging(MASK_SET_DEBUG_LOGGING), fmi2FreeInstance,
 }
 
 instance_calls! {

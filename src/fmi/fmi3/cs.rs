@@ -15,10 +15,12 @@ use std::ffi::c_char;
 use super::types::*;
 use super::{shell, Fmi3Logger};
 use crate::fmi::derivatives::Product;
-use crate::fmi::exports::{fmu_state_functions, instance_calls, new_instance};
+use crate::fmi::exports::{
+    fmu_state_functions, instance_calls, logging_and_free_functions, new_instance,
+};
 use crate::fmi::instance::Interface;
 use crate::fmi::logging::{Category, Level, Logger};
-use crate::fmi::shell::{categories, instantiate, out, slice, slice_mut, text};
+use crate::fmi::shell::{instantiate, out, slice, slice_mut, text};
 use crate::fmi::state::mask::*;
 use crate::fmi::status::{FmiError, FmiResult};
 use crate::fmi::table::VarType;
@@ -84,30 +86,6 @@ const BOOLEAN: Accessor<fmi3Boolean> = accessor(
 #[no_mangle]
 pub extern "C" fn fmi3GetVersion() -> *const c_char {
     c"3.0".as_ptr()
-}
-
-/// `fmi3SetDebugLogging`: switch the named categories (all if none).
-///
-/// # Safety
-/// `categories` points to `nCategories` NUL-terminated strings (or is NULL
-/// with `nCategories = 0`).
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetDebugLogging(
-    instance: fmi3Instance,
-    loggingOn: fmi3Boolean,
-    nCategories: usize,
-    categories_: *const fmi3String,
-) -> fmi3Status {
-    shell(
-        instance,
-        "fmi3SetDebugLogging",
-        MASK_SET_DEBUG_LOGGING,
-        |inst| {
-            // SAFETY: `categories_` holds `nCategories` strings (importer's duty).
-            let names = unsafe { categories(categories_, nCategories) }?;
-            inst.set_debug_logging(loggingOn != FMI3_FALSE, &names)
-        },
-    )
 }
 
 /// `fmi3InstantiateModelExchange`: not provided (NULL).
@@ -227,17 +205,6 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     })
 }
 
-/// `fmi3FreeInstance`: free `instance` (NULL is ignored).
-///
-/// # Safety
-/// `instance` is NULL or an instance from `fmi3InstantiateCoSimulation`,
-/// not used afterwards.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
-    // SAFETY: forwarded from the importer's duty above.
-    unsafe { crate::fmi::shell::free(instance, "fmi3FreeInstance") }
-}
-
 /// `fmi3EnterInitializationMode`: start and optional stop time (s). The
 /// tolerance is ignored: the solver tolerance is the parameter `tolerance`.
 ///
@@ -262,6 +229,11 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
                 .and(inst.enter_initialization())
         },
     )
+}
+
+logging_and_free_functions! {
+    shell: shell, status: fmi3Status, boolean: fmi3Boolean, string: fmi3String;
+    fmi3SetDebugLogging(MASK_SET_DEBUG_LOGGING), fmi3FreeInstance,
 }
 
 instance_calls! {
