@@ -3,7 +3,9 @@
 //! it names through `crate::`, `super::` or `self::` paths, in `use`
 //! declarations, in code and in macro bodies), no file reaches itself.
 //!
-//! Paths are resolved to the file that defines the item: a path ends in the
+//! A path in code counts when it starts with `crate`, `super`, `self` or a
+//! child module of the file's module (`args::parse`). Paths are resolved to
+//! the file that defines the item: a path ends in the
 //! deepest module that has a file, and a name that file re-exports
 //! (`pub use`) is followed to where it comes from, so a `mod.rs` that only
 //! re-exports is no hub of false circles. `mod` declarations are no
@@ -335,7 +337,11 @@ fn graph(src: &Path) -> Graph {
                         i = j;
                         continue;
                     }
-                    "crate" | "super" | "self" if t.get(i + 1).is_some_and(|s| s == "::") => {
+                    first
+                        if t.get(i + 1).is_some_and(|s| s == "::")
+                            && (i == 0 || t[i - 1] != "::")
+                            && first.bytes().all(is_ident) =>
+                    {
                         let mut path = vec![t[i].clone()];
                         let mut j = i + 1;
                         while t.get(j).is_some_and(|s| s == "::")
@@ -455,6 +461,7 @@ fn the_graph_sees_the_imports() {
     assert!(edge("fmi/exports.rs", "fmi/fmu_state.rs"));
     assert!(edge("fmi/fmi2/types.rs", "fmi/logging.rs"));
     assert!(edge("bin/pcr/main.rs", "bin/pcr/args.rs"));
+    assert!(edge("bin/pcr/main.rs", "bin/pcr/rigid.rs"));
     // A re-exporting `mod.rs` is passed through, `mod` declarations are no edges.
     assert!(!edge("lib.rs", "fmi/mod.rs"));
 }

@@ -10,8 +10,9 @@ use std::path::{Path, PathBuf};
 use pcr_fmu::fmi::Model;
 use zip::write::SimpleFileOptions;
 
+use crate::description::description;
 use crate::docs::{documentation, LICENSE};
-use crate::{Platform, Version};
+use crate::target::{Platform, Version};
 
 /// Write `<out_dir>/<modelIdentifier>.fmu` of `version` with the shared
 /// libraries `binaries` (the bytes of `libpcr_fmu.so` / `pcr_fmu.dll` of
@@ -30,7 +31,7 @@ pub fn write_fmu(
     let opts = SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644);
-    let (xml, token) = version.description(model);
+    let (xml, token) = description(version, model);
     let doc = documentation(model, version, &token);
     let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
     for (platform, bytes) in binaries {

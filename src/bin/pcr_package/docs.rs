@@ -4,8 +4,8 @@
 use pcr_fmu::fmi::table::{Causality, Var, VarType};
 use pcr_fmu::fmi::Model;
 
+use crate::target::Version;
 use crate::xml::{causality, description_of, escape, starts};
-use crate::Version;
 
 /// The MIT license shipped in every FMU (the repository's `LICENSE`).
 pub const LICENSE: &str = include_str!("../../../LICENSE");

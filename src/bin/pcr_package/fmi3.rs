@@ -6,8 +6,8 @@ use pcr_fmu::fmi::Model;
 
 use pcr_fmu::solver::outputs::ENUMERATION;
 
+use crate::target::Version;
 use crate::xml::*;
-use crate::Version;
 
 /// The FMI 3.0 description of `model` and its instantiation token.
 pub fn description(model: Model) -> (String, String) {

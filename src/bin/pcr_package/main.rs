@@ -15,7 +15,7 @@
 //! (`build.rs`), so it carries no XML generator.
 //!
 //! Every archive carries the binaries of the platforms given with `--lib`
-//! (see [`Platform`] for their folders):
+//! (see [`target::Platform`] for their folders):
 //!
 //! ```text
 //! pcr-package [--lib PLATFORM=PATH]... [--out DIR] [--write-model-descriptions] [--check]
@@ -30,10 +30,12 @@
 //! committed descriptions, write no archive.
 
 mod archive;
+mod description;
 mod docs;
 mod fmi2;
 mod fmi3;
 mod header;
+mod target;
 mod xml;
 
 use std::path::{Path, PathBuf};
@@ -41,126 +43,8 @@ use std::process::ExitCode;
 
 use pcr_fmu::fmi::Model;
 
-/// The FMI version of an archive.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Version {
-    /// FMI 2.0: Co-Simulation and Model Exchange.
-    Fmi2,
-    /// FMI 3.0: Co-Simulation.
-    Fmi3,
-}
-
-impl Version {
-    const ALL: [Version; 2] = [Version::Fmi2, Version::Fmi3];
-
-    fn dir(self) -> &'static str {
-        match self {
-            Version::Fmi2 => "fmi2",
-            Version::Fmi3 => "fmi3",
-        }
-    }
-
-    /// The description of `model` and its GUID / instantiation token.
-    fn description(self, model: Model) -> (String, String) {
-        match self {
-            Version::Fmi2 => fmi2::description(model),
-            Version::Fmi3 => fmi3::description(model),
-        }
-    }
-}
-
-/// A platform an archive carries a binary for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Platform {
-    /// Linux x86-64 (glibc).
-    Linux64,
-    /// Windows x86-64.
-    Win64,
-    /// Linux ARM64 (AArch64, glibc).
-    Aarch64Linux,
-}
-
-impl Platform {
-    const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Aarch64Linux];
-
-    /// The name in `--lib NAME=PATH` (and `scripts/build_fmus.sh --platforms`).
-    fn name(self) -> &'static str {
-        match self {
-            Platform::Linux64 => "linux64",
-            Platform::Win64 => "win64",
-            Platform::Aarch64Linux => "aarch64-linux",
-        }
-    }
-
-    fn from_name(name: &str) -> Option<Platform> {
-        Platform::ALL.into_iter().find(|p| p.name() == name)
-    }
-
-    /// The folder under `binaries/`. FMI 3.0: the platform tuples of the
-    /// standard. FMI 2.0 standardises `linux64` and `win64` (x86-64) and no
-    /// name for ARM64 ("further names can be introduced by vendors"), so the
-    /// ARM64 binary goes where the FMI 3.0 tuple puts it, `aarch64-linux`,
-    /// the name FMI 2.0 importers that support ARM64 Linux use; `linux64`
-    /// stays the x86-64 one, which FMI 2.0 importers on x86-64 Linux load.
-    /// (fmpy's FMI 2.0 loader looks in `linux64` on any Linux machine, so
-    /// on ARM64 fmpy takes the FMI 3.0 archive: docs/fmu.md, Platforms.)
-    pub fn folder(self, version: Version) -> &'static str {
-        match (self, version) {
-            (Platform::Linux64, Version::Fmi2) => "linux64",
-            (Platform::Linux64, Version::Fmi3) => "x86_64-linux",
-            (Platform::Win64, Version::Fmi2) => "win64",
-            (Platform::Win64, Version::Fmi3) => "x86_64-windows",
-            (Platform::Aarch64Linux, _) => "aarch64-linux",
-        }
-    }
-
-    /// The file extension of the shared library.
-    pub fn extension(self) -> &'static str {
-        match self {
-            Platform::Win64 => "dll",
-            Platform::Linux64 | Platform::Aarch64Linux => "so",
-        }
-    }
-
-    /// Whether `bytes` look like a shared library of this platform: an ELF
-    /// or PE file, of this machine where the header is long enough to say.
-    fn check(self, bytes: &[u8]) -> Result<(), String> {
-        let u16_at = |i: usize| {
-            bytes
-                .get(i..i + 2)
-                .map(|b| u16::from_le_bytes([b[0], b[1]]))
-        };
-        match self {
-            Platform::Linux64 | Platform::Aarch64Linux => {
-                if !bytes.starts_with(b"\x7fELF") {
-                    return Err("not an ELF file".into());
-                }
-                // e_machine: EM_X86_64 = 62, EM_AARCH64 = 183.
-                let want = if self == Platform::Linux64 { 62 } else { 183 };
-                match u16_at(18) {
-                    Some(m) if bytes.len() >= 64 && m != want => {
-                        Err(format!("an ELF file for machine {m}, not {want}"))
-                    }
-                    _ => Ok(()),
-                }
-            }
-            Platform::Win64 => {
-                if !bytes.starts_with(b"MZ") {
-                    return Err("not a PE (Windows) file".into());
-                }
-                // IMAGE_FILE_MACHINE_AMD64 = 0x8664, after "PE\0\0" at e_lfanew.
-                let pe = bytes
-                    .get(0x3c..0x40)
-                    .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
-                match pe.and_then(|o| u16_at(o + 4)) {
-                    Some(0x8664) => Ok(()),
-                    Some(m) => Err(format!("a PE file for machine {m:#x}, not 0x8664")),
-                    None => Err("a truncated PE file".into()),
-                }
-            }
-        }
-    }
-}
+use description::description;
+use target::{Platform, Version};
 
 /// Path of the committed model description.
 fn committed(root: &Path, version: Version, model: Model) -> PathBuf {
@@ -228,7 +112,7 @@ fn main() -> ExitCode {
     for version in Version::ALL {
         for model in Model::ALL {
             let path = committed(&root, version, model);
-            let (xml, _) = version.description(model);
+            let (xml, _) = description(version, model);
             if write {
                 let written = path
                     .parent()

@@ -5,7 +5,7 @@ use pcr_fmu::fmi::table::{Causality, Var, VarType, Variability};
 use pcr_fmu::fmi::{start_values, Model};
 use uuid::Uuid;
 
-use crate::Version;
+use crate::target::Version;
 
 /// Default experiment: start (s), stop (s), communication step (s).
 pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 1.0, 1e-2);
