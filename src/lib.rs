@@ -18,6 +18,7 @@
 #![warn(missing_docs)]
 
 pub mod capi;
+mod ffi;
 pub mod fmi;
 pub mod model;
 pub mod rigid;

@@ -24,6 +24,7 @@ use thiserror::Error;
 
 pub use result::{pcr_result, INTEGERS, REALS};
 
+use crate::ffi::panic_message;
 use crate::model::{ParamError, Pose, Robot, RobotParams, Wrench, LEGS};
 use crate::solver::{ForwardSolver, InverseSolver, Solution, SolveError};
 
@@ -96,14 +97,8 @@ fn remember(message: &str) {
 /// Run `body`: its status, or the status of its error or panic with the
 /// message kept for [`pcr_last_error`].
 fn shell(function: &str, body: impl FnOnce() -> Result<(), CallError>) -> c_int {
-    let outcome = catch_unwind(AssertUnwindSafe(body)).unwrap_or_else(|p| {
-        let msg = p
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| p.downcast_ref::<String>().cloned())
-            .unwrap_or_default();
-        Err(CallError::Panic(msg))
-    });
+    let outcome = catch_unwind(AssertUnwindSafe(body))
+        .unwrap_or_else(|p| Err(CallError::Panic(panic_message(p.as_ref()))));
     match outcome {
         Ok(()) => PCR_OK,
         Err(e) => {

@@ -4,6 +4,7 @@
 //! under `logStatusError`, naming the function). The interface files turn
 //! the [`Level`] into their `fmi2Status` / `fmi3Status`.
 
+use crate::ffi::panic_message;
 use std::ffi::{c_char, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -40,14 +41,7 @@ pub(crate) fn shell(
         }
         body(inst)
     }));
-    let result = result.unwrap_or_else(|p| {
-        let msg = p
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| p.downcast_ref::<String>().cloned())
-            .unwrap_or_default();
-        Err(FmiError::Panic(msg))
-    });
+    let result = result.unwrap_or_else(|p| Err(FmiError::Panic(panic_message(p.as_ref()))));
     // SAFETY: the borrow inside the closure has ended; `ptr` is still live.
     let inst = unsafe { &mut *ptr };
     if let Err(e) = &result {
