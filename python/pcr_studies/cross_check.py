@@ -191,10 +191,7 @@ def check(model_dir: Path) -> list[str]:
 
 def main(argv: list[str]) -> int:
     out, fmu_dir, pcr, version, *platforms = argv
-    licence = Path(__file__).resolve().parents[2] / "LICENSE"
-    if not licence.exists():
-        licence = Path(out) / "LICENSE.txt"
-        licence.write_text("MIT License\n")
+    licence = Path(__file__).resolve().parents[2] / "LICENSE"  # the repository's
     dirs = write(Path(out), Path(fmu_dir), pcr, version, platforms, licence)
     problems = [p for d in dirs for p in check(d)]
     for p in problems:

@@ -8,60 +8,55 @@
 
 #include "pcr.h"
 
-static int failures = 0;
-#define CHECK(c)                                                         \
-    do {                                                                 \
-        if (!(c)) {                                                      \
-            fprintf(stderr, "capi.c:%d: check failed: %s\n", __LINE__, #c); \
-            failures++;                                                  \
-        }                                                                \
-    } while (0)
+#include "check.h"
+
+#define EXPECT(c) CHECK(c, "check failed: %s", #c)
 
 int main(void) {
     const double zero[6] = {0};
     pcr_result r, fk;
     pcr_solver *s = NULL;
 
-    CHECK(sizeof(pcr_result) == pcr_result_size());
-    CHECK(strlen(pcr_version()) >= 5);
+    EXPECT(sizeof(pcr_result) == pcr_result_size());
+    EXPECT(strlen(pcr_version()) >= 5);
 
     /* bad JSON, an unknown field, an invalid value: refused, named */
-    CHECK(pcr_solver_new("{", &s) == PCR_INVALID && s == NULL);
-    CHECK(pcr_solver_new("{\"Lx\": 1}", &s) == PCR_INVALID && strstr(pcr_last_error(), "Lx"));
-    CHECK(pcr_solver_new("{\"L\": -1}", &s) == PCR_INVALID && strstr(pcr_last_error(), "`L`"));
-    CHECK(pcr_solver_new(NULL, NULL) == PCR_INVALID);
-    CHECK(pcr_solver_new(NULL, &s) == PCR_OK && s != NULL);
+    EXPECT(pcr_solver_new("{", &s) == PCR_INVALID && s == NULL);
+    EXPECT(pcr_solver_new("{\"Lx\": 1}", &s) == PCR_INVALID && strstr(pcr_last_error(), "Lx"));
+    EXPECT(pcr_solver_new("{\"L\": -1}", &s) == PCR_INVALID && strstr(pcr_last_error(), "`L`"));
+    EXPECT(pcr_solver_new(NULL, NULL) == PCR_INVALID);
+    EXPECT(pcr_solver_new(NULL, &s) == PCR_OK && s != NULL);
 
     /* home pose: the outputs land in their fields */
     const double home[6] = {0, 0, 0.5, 0, 0, 0};
-    CHECK(pcr_ik(s, home, zero, &r) == PCR_OK);
-    CHECK(r.converged == 1 && r.failure == PCR_FAILURE_CONVERGED && r.stable == 1);
-    CHECK(r.p[2] == 0.5 && r.quat[0] == 1.0 && r.iterations > 0);
-    CHECK(fabs(r.q[0] - 0.3949593287118365) < 1e-9 && fabs(r.q[5] - r.q[0]) < 1e-9);
-    CHECK(r.stability_margin > 0 && r.K[2][2] > 0 && r.error_estimate < 1e-8);
+    EXPECT(pcr_ik(s, home, zero, &r) == PCR_OK);
+    EXPECT(r.converged == 1 && r.failure == PCR_FAILURE_CONVERGED && r.stable == 1);
+    EXPECT(r.p[2] == 0.5 && r.quat[0] == 1.0 && r.iterations > 0);
+    EXPECT(fabs(r.q[0] - 0.3949593287118365) < 1e-9 && fabs(r.q[5] - r.q[0]) < 1e-9);
+    EXPECT(r.stability_margin > 0 && r.K[2][2] > 0 && r.error_estimate < 1e-8);
     double fz = 0;
     for (int i = 0; i < 6; i++) fz += r.f_leg[i][2];
-    CHECK(fabs(fz) < 1e-9); /* no load, no platform mass: the legs balance */
+    EXPECT(fabs(fz) < 1e-9); /* no load, no platform mass: the legs balance */
 
     /* the forward solve of those motor angles returns the pose */
     const double tilt[6] = {0.01, -0.02, 0.48, 0.05, -0.03, 0.1};
-    CHECK(pcr_ik(s, tilt, zero, &r) == PCR_OK);
-    CHECK(pcr_fk(s, r.q, zero, &fk) == PCR_OK);
-    for (int k = 0; k < 3; k++) CHECK(fabs(fk.p[k] - tilt[k]) < 1e-8 && fabs(fk.rpy[k] - tilt[3 + k]) < 1e-8);
+    EXPECT(pcr_ik(s, tilt, zero, &r) == PCR_OK);
+    EXPECT(pcr_fk(s, r.q, zero, &fk) == PCR_OK);
+    for (int k = 0; k < 3; k++) EXPECT(fabs(fk.p[k] - tilt[k]) < 1e-8 && fabs(fk.rpy[k] - tilt[3 + k]) < 1e-8);
 
     /* out of reach: PCR_FAILED, the code, no answer; the next solve works */
     const double far[6] = {0, 0, 2, 0, 0, 0};
-    CHECK(pcr_ik(s, far, zero, &r) == PCR_FAILED);
-    CHECK(r.failure == PCR_FAILURE_OUT_OF_REACH && r.converged == 0 && isnan(r.q[0]) && r.stable == 0);
-    CHECK(strstr(pcr_last_error(), "pcr_ik") && strstr(pcr_last_error(), "reach"));
-    CHECK(pcr_ik(s, tilt, zero, &r) == PCR_OK && r.branch_changed == 0);
+    EXPECT(pcr_ik(s, far, zero, &r) == PCR_FAILED);
+    EXPECT(r.failure == PCR_FAILURE_OUT_OF_REACH && r.converged == 0 && isnan(r.q[0]) && r.stable == 0);
+    EXPECT(strstr(pcr_last_error(), "pcr_ik") && strstr(pcr_last_error(), "reach"));
+    EXPECT(pcr_ik(s, tilt, zero, &r) == PCR_OK && r.branch_changed == 0);
 
     /* NaN and NULL: PCR_INVALID */
     double bad[6] = {0, 0, NAN, 0, 0, 0};
-    CHECK(pcr_ik(s, bad, zero, &r) == PCR_INVALID && r.failure == PCR_FAILURE_INVALID);
-    CHECK(pcr_ik(s, NULL, zero, &r) == PCR_INVALID && strstr(pcr_last_error(), "pose"));
-    CHECK(pcr_ik(NULL, home, zero, &r) == PCR_INVALID);
-    CHECK(pcr_fk(s, r.q, zero, NULL) == PCR_INVALID);
+    EXPECT(pcr_ik(s, bad, zero, &r) == PCR_INVALID && r.failure == PCR_FAILURE_INVALID);
+    EXPECT(pcr_ik(s, NULL, zero, &r) == PCR_INVALID && strstr(pcr_last_error(), "pose"));
+    EXPECT(pcr_ik(NULL, home, zero, &r) == PCR_INVALID);
+    EXPECT(pcr_fk(s, r.q, zero, NULL) == PCR_INVALID);
 
     pcr_solver_free(s);
     pcr_solver_free(NULL);

@@ -27,17 +27,7 @@ static const double PI = 3.14159265358979323846;
 
 enum { VR_P = 0, VR_RPY = 3, VR_Q = 10, VR_TAU = 16, VR_F_LEG = 22, VR_F = 52, VR_M = 55, VR_CONVERGED = 60 };
 
-static int failures = 0;
-
-#define CHECK(cond, ...)                                              \
-    do {                                                              \
-        if (!(cond)) {                                                \
-            failures++;                                               \
-            fprintf(stderr, "FAIL %s:%d: ", __FILE__, __LINE__);      \
-            fprintf(stderr, __VA_ARGS__);                             \
-            fputc('\n', stderr);                                      \
-        }                                                             \
-    } while (0)
+#include "check.h"
 
 #define OK(call) CHECK((call) == fmi3OK, "%s failed", #call)
 

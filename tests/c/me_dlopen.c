@@ -27,17 +27,7 @@
 
 enum { VR_P = 0, VR_Q = 10, VR_CONVERGED = 60 };
 
-static int failures = 0;
-
-#define CHECK(cond, ...)                                         \
-    do {                                                         \
-        if (!(cond)) {                                           \
-            failures++;                                          \
-            fprintf(stderr, "FAIL %s:%d: ", __FILE__, __LINE__); \
-            fprintf(stderr, __VA_ARGS__);                        \
-            fputc('\n', stderr);                                 \
-        }                                                        \
-    } while (0)
+#include "check.h"
 
 #define OK(call) CHECK((call) == fmi2OK, "%s failed", #call)
 
