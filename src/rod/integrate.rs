@@ -5,7 +5,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::ode::{Point, PointRate, RodConstants, Stage, Tan};
+use super::ode::{ForcePerturbation, Point, PointRate, RodConstants, Stage, Tan};
 use super::quat::Quat;
 use super::scalar::{splat, zero3, Real};
 use crate::model::Robot;
@@ -225,6 +225,7 @@ impl Rod {
             m: zero3(),
         };
         sample(0.0, y.p, &t);
+        let kinds: [ForcePerturbation; K] = std::array::from_fn(|k| ForcePerturbation::of(&dn[k]));
         // Stage buffers, filled before they are read in every step (set up
         // once: zeroing them per step costs as much as a stage).
         let mut ks = [zero_rate; STAGES];
@@ -250,6 +251,7 @@ impl Rod {
             // rod only through the stages: one tangent at a time over the
             // stored stages keeps the working set small.
             for k in 0..K {
+                let kind = kinds[k];
                 for j in 0..STAGES {
                     let mut tj = t[k];
                     for (a, kl) in tab.a[j].iter().zip(&kt).take(j) {
@@ -258,7 +260,7 @@ impl Rod {
                             tj = tan_axpy(&tj, splat(w), kl);
                         }
                     }
-                    kt[j] = c.tangent_rate(&stages[j], &tj, &dn[k]);
+                    kt[j] = c.tangent_rate(&stages[j], &tj, &dn[k], kind);
                 }
                 for (b, kj) in tab.b.iter().zip(&kt) {
                     let w = h * b;

@@ -1,89 +1,169 @@
 //! The six rods of the robot integrated at once, one rod per SIMD lane.
 //!
-//! The rods are laid out as structure-of-arrays in `f64` lanes
-//! ([`simba::simd::AutoF64x8`]: lanes 0–5 hold the six rods, lanes 6 and 7
-//! repeat rod 0 and are ignored) and run through the same Runge-Kutta loop
-//! and the same rod equations as one rod ([`Rod::run_lanes`], generic over
-//! the scalar). Every lane performs exactly the operations of the one-rod
-//! code in the same order, so each rod's result is bit-identical to
-//! [`Rod::integrate`] and [`Rod::integrate_with_tangents`].
+//! The rods are laid out as structure-of-arrays in `f64` lanes and run
+//! through the same Runge-Kutta loop and the same rod equations as one rod
+//! ([`Rod::run_lanes`], generic over the scalar). Every lane performs
+//! exactly the operations of the one-rod code in the same order, so each
+//! rod's result is bit-identical to [`Rod::integrate`] and
+//! [`Rod::integrate_with_tangents`].
 //!
-//! The kernels are compiled for AVX-512 and AVX2 as well as the baseline
-//! target and picked at run time ([`multiversion`]), so one binary runs on
-//! any x86-64 CPU (and on other architectures, on the baseline).
+//! The rods alone run in one pass of eight lanes
+//! ([`simba::simd::AutoF64x8`]): rods 0–5 in lanes 0–5. With tangents the
+//! lanes are chosen at run time for the CPU:
+//!
+//! - with AVX-512, one pass of eight lanes (one register per value);
+//! - otherwise (AVX2, ARM64, baseline x86-64), two passes of four lanes
+//!   ([`simba::simd::AutoF64x4`]): rods 0–3, then rods 4 and 5. Eight
+//!   lanes there take two registers per value and the tangent kernel, with
+//!   six tangents live, spills; four lanes run the same instructions with
+//!   half the registers live, about a fifth faster on AVX2
+//!   (`cargo bench --bench solver -- rod_`). The rods alone have few
+//!   values live and stay faster in one pass.
+//!
+//! Lanes without a rod repeat the pass's last rod and are ignored. The
+//! kernels are compiled for AVX-512 and AVX2 as well as the baseline target
+//! and picked at run time ([`multiversion`]).
 
 use multiversion::multiversion;
 use nalgebra::Vector3;
-use simba::simd::{AutoF64x8, AutoSimd};
+use simba::simd::{AutoF64x4, AutoF64x8};
 
 use super::integrate::{Rod, RodState, RodTangent};
 use super::ode::{Point, RodConstants, Tan};
 use super::quat::Quat;
+use super::scalar::Real;
 
 /// Number of rods integrated together (the robot's legs).
 pub const RODS: usize = 6;
 
-type L = AutoF64x8;
+/// Eight lanes, one pass (AVX-512).
+type L8 = AutoF64x8;
+/// Four lanes, two passes.
+type L4 = AutoF64x4;
 
-/// Observer of six rods' tangents at arc length `s` (m), see
-/// [`Rod::integrate_six_with_tangents_observed`].
-pub type SixObserver<'a> = dyn FnMut(f64, &[[RodTangent; 6]; RODS]) + 'a;
+/// Observer of one rod's tangents at arc length `s` (m): `(s, rod, dirs)`,
+/// see [`Rod::integrate_six_with_tangents_observed`].
+pub type SixObserver<'a> = dyn FnMut(f64, usize, &[RodTangent; 6]) + 'a;
 
-/// The lane of rod `i`: rods 0–5 in lanes 0–5, lanes 6 and 7 repeat rod 0.
-fn rod_of_lane(lane: usize) -> usize {
-    if lane < RODS {
-        lane
-    } else {
-        0
+/// Whether the eight-lane pass is the faster one on this CPU (AVX-512).
+fn eight_lanes() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512dq")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }
 
-/// One lane value per rod.
-fn pack(f: impl Fn(usize) -> f64) -> L {
-    AutoSimd(std::array::from_fn(|lane| f(rod_of_lane(lane))))
+/// The rod in `lane` of the pass starting at rod `first`.
+fn rod_of_lane(first: usize, lane: usize) -> usize {
+    (first + lane).min(RODS - 1)
 }
 
-fn pack3(f: impl Fn(usize) -> Vector3<f64>) -> Vector3<L> {
-    Vector3::new(pack(|i| f(i).x), pack(|i| f(i).y), pack(|i| f(i).z))
+/// One lane value per rod of the pass starting at `first`.
+fn pack<T: Real>(first: usize, f: impl Fn(usize) -> f64) -> T {
+    let mut v = T::splat(0.0);
+    for lane in 0..T::LANES {
+        v.replace(lane, f(rod_of_lane(first, lane)));
+    }
+    v
 }
 
-fn unpack3(v: &Vector3<L>, i: usize) -> Vector3<f64> {
-    Vector3::new(v.x.0[i], v.y.0[i], v.z.0[i])
+fn pack3<T: Real>(first: usize, f: impl Fn(usize) -> Vector3<f64>) -> Vector3<T> {
+    Vector3::new(
+        pack(first, |i| f(i).x),
+        pack(first, |i| f(i).y),
+        pack(first, |i| f(i).z),
+    )
 }
 
-fn unpack_quat(q: &Quat<L>, i: usize) -> Quat<f64> {
+fn unpack3<T: Real>(v: &Vector3<T>, lane: usize) -> Vector3<f64> {
+    Vector3::new(v.x.extract(lane), v.y.extract(lane), v.z.extract(lane))
+}
+
+fn unpack_quat<T: Real>(q: &Quat<T>, lane: usize) -> Quat<f64> {
     Quat {
-        w: q.w.0[i],
-        x: q.x.0[i],
-        y: q.y.0[i],
-        z: q.z.0[i],
+        w: q.w.extract(lane),
+        x: q.x.extract(lane),
+        y: q.y.extract(lane),
+        z: q.z.extract(lane),
     }
 }
 
-/// The base points of the six rods, in lanes.
-fn pack_bases(bases: &[RodState; RODS]) -> (Point<L>, Vector3<L>) {
-    let q: [Quat<f64>; RODS] = std::array::from_fn(|i| Quat::from_matrix(&bases[i].r));
+/// The rods of a pass starting at `first`: `(lane, rod)`.
+fn rods_of_pass<T: Real>(first: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..T::LANES)
+        .map(move |lane| (lane, first + lane))
+        .filter(|(_, i)| *i < RODS)
+}
+
+/// The base points of the pass starting at `first`, in lanes.
+fn pack_bases<T: Real>(
+    first: usize,
+    bases: &[RodState; RODS],
+    q: &[Quat<f64>; RODS],
+) -> (Point<T>, Vector3<T>) {
     let y = Point {
-        p: pack3(|i| bases[i].p),
+        p: pack3(first, |i| bases[i].p),
         q: Quat {
-            w: pack(|i| q[i].w),
-            x: pack(|i| q[i].x),
-            y: pack(|i| q[i].y),
-            z: pack(|i| q[i].z),
+            w: pack(first, |i| q[i].w),
+            x: pack(first, |i| q[i].x),
+            y: pack(first, |i| q[i].y),
+            z: pack(first, |i| q[i].z),
         },
-        m: pack3(|i| bases[i].m),
+        m: pack3(first, |i| bases[i].m),
     };
-    (y, pack3(|i| bases[i].n))
+    (y, pack3(first, |i| bases[i].n))
+}
+
+/// The base tangents of the pass starting at `first`, in lanes.
+fn pack_tangents<T: Real>(
+    first: usize,
+    dirs: &[[RodTangent; 6]; RODS],
+) -> ([Tan<T>; 6], [Vector3<T>; 6]) {
+    let t = std::array::from_fn(|k| Tan {
+        p: pack3(first, |i| dirs[i][k].dp),
+        th: pack3(first, |i| dirs[i][k].theta),
+        m: pack3(first, |i| dirs[i][k].dm),
+    });
+    let dn = std::array::from_fn(|k| pack3(first, |i| dirs[i][k].dn));
+    (t, dn)
+}
+
+/// Rod `lane`'s tangents from the lanes `t`, with the constant force
+/// perturbations `dn` of `like`.
+fn unpack_tangents<T: Real>(
+    like: &[RodTangent; 6],
+    t: &[Tan<T>; 6],
+    lane: usize,
+) -> [RodTangent; 6] {
+    std::array::from_fn(|k| RodTangent {
+        dp: unpack3(&t[k].p, lane),
+        theta: unpack3(&t[k].th, lane),
+        dn: like[k].dn,
+        dm: unpack3(&t[k].m, lane),
+    })
+}
+
+/// Base orientations as quaternions.
+fn base_quats(bases: &[RodState; RODS]) -> [Quat<f64>; RODS] {
+    std::array::from_fn(|i| Quat::from_matrix(&bases[i].r))
 }
 
 impl Rod {
     /// The tips of six rods from their bases: rod `i` of the result is
-    /// [`Rod::integrate`] of `bases[i]`, bit for bit, in one pass.
+    /// [`Rod::integrate`] of `bases[i]`, bit for bit.
     pub fn integrate_six(&self, bases: &[RodState; RODS]) -> [RodState; RODS] {
-        let (y, n0) = pack_bases(bases);
-        let consts = self.consts().splat::<L>();
-        let tip = run_plain(self, &consts, &n0, y);
-        std::array::from_fn(|i| self.tip_of_lane(&tip, &bases[i], i))
+        let q = base_quats(bases);
+        let mut tips = *bases;
+        let (y, n0) = pack_bases::<L8>(0, bases, &q);
+        let tip = run_plain(self, &self.consts().splat(), &n0, y);
+        self.store_tips(0, &tip, bases, &mut tips);
+        tips
     }
 
     /// As [`Rod::integrate_six`], carrying six tangents per rod
@@ -97,81 +177,127 @@ impl Rod {
         self.integrate_six_with_tangents_observed(bases, dirs, None)
     }
 
-    /// As [`Rod::integrate_six_with_tangents`], calling `observe(s, dirs)`
-    /// at every grid point `s = k L / steps`, `k = 1..=steps` (m), with
-    /// every rod's tangents there (as [`Rod::integrate_with_tangents_observed`]
-    /// does for one rod).
+    /// As [`Rod::integrate_six_with_tangents`], calling `observe(s, i,
+    /// dirs)` at every grid point `s = k L / steps`, `k = 1..=steps` (m),
+    /// with rod `i`'s tangents there (as
+    /// [`Rod::integrate_with_tangents_observed`] does for one rod). Each
+    /// rod's calls come in order of `s`; the rods may interleave.
     pub fn integrate_six_with_tangents_observed(
         &self,
         bases: &[RodState; RODS],
         dirs: &mut [[RodTangent; 6]; RODS],
         observe: Option<&mut SixObserver>,
     ) -> [RodState; RODS] {
-        let (y, n0) = pack_bases(bases);
-        let consts = self.consts().splat::<L>();
-        let t: [Tan<L>; 6] = std::array::from_fn(|k| Tan {
-            p: pack3(|i| dirs[i][k].dp),
-            th: pack3(|i| dirs[i][k].theta),
-            m: pack3(|i| dirs[i][k].dm),
-        });
-        let dn: [Vector3<L>; 6] = std::array::from_fn(|k| pack3(|i| dirs[i][k].dn));
-        let (tip, t) = match observe {
-            None => run_tangents(self, &consts, &n0, y, t, &dn, &mut |_, _| {}),
-            Some(f) => {
-                let start = *dirs;
-                let mut sample = |s: f64, t: &[Tan<L>; 6]| {
-                    if s > 0.0 {
-                        f(s, &unpack_tangents(&start, t));
-                    }
-                };
-                run_tangents(self, &consts, &n0, y, t, &dn, &mut sample)
-            }
-        };
-        *dirs = unpack_tangents(dirs, &t);
-        std::array::from_fn(|i| self.tip_of_lane(&tip, &bases[i], i))
+        self.six_with_tangents(eight_lanes(), bases, dirs, observe)
     }
 
-    /// Rod `i`'s tip state from the lanes of the integrated point.
-    fn tip_of_lane(&self, tip: &Point<L>, base: &RodState, i: usize) -> RodState {
-        RodState {
-            p: unpack3(&tip.p, i),
-            r: unpack_quat(&tip.q, i).to_matrix(),
-            n: base.n - self.consts().weight * self.length(),
-            m: unpack3(&tip.m, i),
+    /// [`Rod::integrate_six_with_tangents_observed`] in one pass of eight
+    /// lanes (`eight`) or two of four.
+    fn six_with_tangents(
+        &self,
+        eight: bool,
+        bases: &[RodState; RODS],
+        dirs: &mut [[RodTangent; 6]; RODS],
+        observe: Option<&mut SixObserver>,
+    ) -> [RodState; RODS] {
+        let q = base_quats(bases);
+        let start = *dirs;
+        let mut tips = *bases;
+        let mut observe = observe;
+        if eight {
+            let (y, n0) = pack_bases::<L8>(0, bases, &q);
+            let (t, dn) = pack_tangents::<L8>(0, &start);
+            let mut sample = |s: f64, t: &[Tan<L8>; 6]| {
+                if let Some(f) = observe.as_deref_mut().filter(|_| s > 0.0) {
+                    for (lane, i) in rods_of_pass::<L8>(0) {
+                        f(s, i, &unpack_tangents(&start[i], t, lane));
+                    }
+                }
+            };
+            let (tip, t) = run_tangents8(self, &self.consts().splat(), &n0, y, t, &dn, &mut sample);
+            self.store_tips(0, &tip, bases, &mut tips);
+            store_tangents(0, &t, &start, dirs);
+        } else {
+            let consts = self.consts().splat::<L4>();
+            for first in [0, 4] {
+                let (y, n0) = pack_bases::<L4>(first, bases, &q);
+                let (t, dn) = pack_tangents::<L4>(first, &start);
+                let mut sample = |s: f64, t: &[Tan<L4>; 6]| {
+                    if let Some(f) = observe.as_deref_mut().filter(|_| s > 0.0) {
+                        for (lane, i) in rods_of_pass::<L4>(first) {
+                            f(s, i, &unpack_tangents(&start[i], t, lane));
+                        }
+                    }
+                };
+                let (tip, t) = run_tangents4(self, &consts, &n0, y, t, &dn, &mut sample);
+                self.store_tips(first, &tip, bases, &mut tips);
+                store_tangents(first, &t, &start, dirs);
+            }
+        }
+        tips
+    }
+
+    /// Store the tips of the pass starting at `first` into `tips`.
+    fn store_tips<T: Real>(
+        &self,
+        first: usize,
+        tip: &Point<T>,
+        bases: &[RodState; RODS],
+        tips: &mut [RodState; RODS],
+    ) {
+        for (lane, i) in rods_of_pass::<T>(first) {
+            tips[i] = RodState {
+                p: unpack3(&tip.p, lane),
+                r: unpack_quat(&tip.q, lane).to_matrix(),
+                n: bases[i].n - self.consts().weight * self.length(),
+                m: unpack3(&tip.m, lane),
+            };
         }
     }
 }
 
+/// Store the tangents of the pass starting at `first` into `dirs`.
+fn store_tangents<T: Real>(
+    first: usize,
+    t: &[Tan<T>; 6],
+    start: &[[RodTangent; 6]; RODS],
+    dirs: &mut [[RodTangent; 6]; RODS],
+) {
+    for (lane, i) in rods_of_pass::<T>(first) {
+        dirs[i] = unpack_tangents(&start[i], t, lane);
+    }
+}
+
 #[multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))]
-fn run_plain(rod: &Rod, consts: &RodConstants<L>, n0: &Vector3<L>, y: Point<L>) -> Point<L> {
-    rod.run_lanes::<L, 0>(consts, n0, y, [], &[], |_, _, _| {})
+fn run_plain(rod: &Rod, consts: &RodConstants<L8>, n0: &Vector3<L8>, y: Point<L8>) -> Point<L8> {
+    rod.run_lanes::<L8, 0>(consts, n0, y, [], &[], |_, _, _| {})
         .0
 }
 
-#[multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))]
-fn run_tangents(
+#[multiversion(targets("x86_64+avx512f+avx512dq+avx512vl"))]
+fn run_tangents8(
     rod: &Rod,
-    consts: &RodConstants<L>,
-    n0: &Vector3<L>,
-    y: Point<L>,
-    t: [Tan<L>; 6],
-    dn: &[Vector3<L>; 6],
-    sample: &mut dyn FnMut(f64, &[Tan<L>; 6]),
-) -> (Point<L>, [Tan<L>; 6]) {
-    rod.run_lanes::<L, 6>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
+    consts: &RodConstants<L8>,
+    n0: &Vector3<L8>,
+    y: Point<L8>,
+    t: [Tan<L8>; 6],
+    dn: &[Vector3<L8>; 6],
+    sample: &mut dyn FnMut(f64, &[Tan<L8>; 6]),
+) -> (Point<L8>, [Tan<L8>; 6]) {
+    rod.run_lanes::<L8, 6>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
 }
 
-/// Every rod's tangents from the lanes `t`, with the constant force
-/// perturbations `dn` of `like`.
-fn unpack_tangents(like: &[[RodTangent; 6]; RODS], t: &[Tan<L>; 6]) -> [[RodTangent; 6]; RODS] {
-    std::array::from_fn(|i| {
-        std::array::from_fn(|k| RodTangent {
-            dp: unpack3(&t[k].p, i),
-            theta: unpack3(&t[k].th, i),
-            dn: like[i][k].dn,
-            dm: unpack3(&t[k].m, i),
-        })
-    })
+#[multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))]
+fn run_tangents4(
+    rod: &Rod,
+    consts: &RodConstants<L4>,
+    n0: &Vector3<L4>,
+    y: Point<L4>,
+    t: [Tan<L4>; 6],
+    dn: &[Vector3<L4>; 6],
+    sample: &mut dyn FnMut(f64, &[Tan<L4>; 6]),
+) -> (Point<L4>, [Tan<L4>; 6]) {
+    rod.run_lanes::<L4, 6>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
 }
 
 #[cfg(test)]
@@ -214,7 +340,7 @@ mod tests {
     fn six_rods_with_tangents_match_one_rod_bit_for_bit() {
         let (rod, b) = (rod(), bases());
         let unit = |k: usize| Vector3::ith(k % 3, 1.0);
-        let mut dirs: [[RodTangent; 6]; RODS] = std::array::from_fn(|i| {
+        let dirs: [[RodTangent; 6]; RODS] = std::array::from_fn(|i| {
             std::array::from_fn(|k| RodTangent {
                 dp: unit(k + i) * 0.1,
                 theta: if k >= 3 { unit(k) } else { Vector3::zeros() },
@@ -223,11 +349,31 @@ mod tests {
             })
         });
         let mut one = dirs;
-        let six = rod.integrate_six_with_tangents(&b, &mut dirs);
         for i in 0..RODS {
             let tip = rod.integrate_with_tangents(&b[i], &mut one[i]);
-            assert_eq!(six[i], tip, "rod {i}");
-            assert_eq!(dirs[i], one[i], "tangents of rod {i}");
+            for eight in [true, false] {
+                let mut six_dirs = dirs;
+                let six = rod.six_with_tangents(eight, &b, &mut six_dirs, None);
+                assert_eq!(six[i], tip, "rod {i}, eight lanes {eight}");
+                assert_eq!(
+                    six_dirs[i], one[i],
+                    "tangents of rod {i}, eight lanes {eight}"
+                );
+            }
         }
+        let mut observed = [[0usize; 6]; 2];
+        for (pass, eight) in [true, false].into_iter().enumerate() {
+            let mut d = dirs;
+            let mut count = |s: f64, i: usize, t: &[RodTangent; 6]| {
+                assert!(s > 0.0 && t.iter().all(|v| v.dp.iter().all(|x| x.is_finite())));
+                observed[pass][i] += 1;
+            };
+            rod.six_with_tangents(eight, &b, &mut d, Some(&mut count));
+        }
+        assert_eq!(
+            observed,
+            [[rod.steps() as usize; 6]; 2],
+            "one call per rod and grid point"
+        );
     }
 }

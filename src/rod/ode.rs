@@ -161,21 +161,78 @@ impl<T: Real> RodConstants<T> {
         (rate, stage)
     }
 
-    /// Rate of a tangent `t` (with constant force perturbation `dn`) at the
-    /// stage `st` returned by [`RodConstants::rate`].
+    /// Rate of a tangent `t` (with constant force perturbation `dn`, of the
+    /// form `kind`) at the stage `st` returned by [`RodConstants::rate`].
+    /// The special forms skip products with zeros and ones: the result
+    /// equals the general formula's (up to the sign of zero terms).
     #[inline(always)]
-    pub fn tangent_rate(&self, st: &Stage<T>, t: &Tan<T>, dn: &Vector3<T>) -> Tan<T> {
-        let dv = self
-            .kse_inv
-            .component_mul(&(tr_mul(&st.r, dn) - t.th.cross(&st.rt_n)));
+    pub fn tangent_rate(
+        &self,
+        st: &Stage<T>,
+        t: &Tan<T>,
+        dn: &Vector3<T>,
+        kind: ForcePerturbation,
+    ) -> Tan<T> {
+        let th_rt_n = t.th.cross(&st.rt_n);
+        let r = &st.r;
+        let force = match kind {
+            ForcePerturbation::Zero => -th_rt_n,
+            // `Rᵀ e_a` is row `a` of `R`.
+            ForcePerturbation::Unit(a) => Vector3::new(r[(a, 0)], r[(a, 1)], r[(a, 2)]) - th_rt_n,
+            ForcePerturbation::General => tr_mul(r, dn) - th_rt_n,
+        };
+        let dv = self.kse_inv.component_mul(&force);
         let du = self
             .kbt_inv
-            .component_mul(&(tr_mul(&st.r, &t.m) - t.th.cross(&st.rt_m)));
-        let dp = mul(&st.r, &(t.th.cross(&st.v) + dv));
+            .component_mul(&(tr_mul(r, &t.m) - t.th.cross(&st.rt_m)));
+        let dp = mul(r, &(t.th.cross(&st.v) + dv));
+        let dp_n = dp.cross(&st.n);
+        let m = match kind {
+            ForcePerturbation::Zero => -dp_n,
+            ForcePerturbation::Unit(a) => -(dp_n + cross_unit(&st.p_s, a)),
+            ForcePerturbation::General => -(dp_n + st.p_s.cross(dn)),
+        };
         Tan {
             p: dp,
             th: t.th.cross(&st.u) + du,
-            m: -(dp.cross(&st.n) + st.p_s.cross(dn)),
+            m,
         }
+    }
+}
+
+/// `v × e_a` for the unit vector `e_a` of axis `a`.
+#[inline(always)]
+fn cross_unit<T: Real>(v: &Vector3<T>, a: usize) -> Vector3<T> {
+    let z = T::zero();
+    match a {
+        0 => Vector3::new(z, v.z, -v.y),
+        1 => Vector3::new(-v.z, z, v.x),
+        _ => Vector3::new(v.y, -v.x, z),
+    }
+}
+
+/// The form of a tangent's constant force perturbation `δn` in every lane:
+/// the base tangents of a leg perturb `n(0)` along one axis or not at all,
+/// which saves a third of the force terms of the tangent equations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum ForcePerturbation {
+    /// `δn = 0`.
+    Zero,
+    /// `δn = e_a`, the unit vector of axis `a` (0, 1, 2 for x, y, z).
+    Unit(usize),
+    /// Anything else.
+    General,
+}
+
+impl ForcePerturbation {
+    /// The form of `dn` (the same in every lane, or [`Self::General`]).
+    pub fn of<T: Real>(dn: &Vector3<T>) -> Self {
+        let is = |c: usize, v: f64| (0..T::LANES).all(|l| dn[c].extract(l) == v);
+        if (0..3).all(|c| is(c, 0.0)) {
+            return Self::Zero;
+        }
+        (0..3)
+            .find(|&a| (0..3).all(|c| is(c, if c == a { 1.0 } else { 0.0 })))
+            .map_or(Self::General, Self::Unit)
     }
 }

@@ -158,11 +158,9 @@ impl Rod {
         let scan_steps = bases.map(|b| self.scan_steps(&b));
         let fine = scan_steps.map(|n| n > self.steps());
         let mut scans: [Scan; RODS] = std::array::from_fn(|_| Scan::new(reference));
-        let mut observe = |s: f64, d: &[[RodTangent; 6]; RODS]| {
-            for (i, scan) in scans.iter_mut().enumerate() {
-                if !fine[i] {
-                    scan.sample(self, &bases[i], &start[i], h, s, &d[i]);
-                }
+        let mut observe = |s: f64, i: usize, d: &[RodTangent; 6]| {
+            if !fine[i] {
+                scans[i].sample(self, &bases[i], &start[i], h, s, d);
             }
         };
         let tips = self.integrate_six_with_tangents_observed(bases, dirs, Some(&mut observe));

@@ -20,10 +20,11 @@ use crate::model::Wrench;
 
 /// The factorisation of a Newton matrix: by its bordered block structure
 /// ([`Bordered`]), or a dense LU where a leg block is singular.
+/// Both variants are boxed: a factorisation is built about once every
+/// three solves, but moved with the warm state in every one.
 #[derive(Clone)]
-#[allow(clippy::large_enum_variant)] // the common variant is kept inline: no allocation per factorisation
 enum Factorisation {
-    Bordered(Bordered),
+    Bordered(Box<Bordered>),
     Dense(Box<LU<f64, Const<DIM>, Const<DIM>>>),
 }
 
@@ -89,7 +90,7 @@ pub(crate) fn factor(sys: &System, x: &Unknowns) -> Option<Factored> {
         return None;
     }
     let f = match Bordered::factor(sys, &jac) {
-        Some(b) => Factorisation::Bordered(b),
+        Some(b) => Factorisation::Bordered(Box::new(b)),
         None => {
             let lu = jac.lu();
             if !lu.is_invertible() {
