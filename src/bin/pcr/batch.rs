@@ -199,23 +199,22 @@ pub fn run(
     out: impl Write,
     progress: &Progress,
 ) -> Result<usize, Failure> {
-    let mut writer = csv::Writer::from_writer(out);
-    writer
-        .write_record(Outputs::csv_header())
-        .map_err(csv_failure)?;
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, out);
+    out.write_all(&csv_header_line()?)?;
     let mut track = Track::new(solver);
     let mut failed = 0;
+    let mut line = Vec::with_capacity(4096);
     for (k, row) in rows.iter().enumerate() {
         let solved = track.step(k, row, cold);
         for m in &solved.messages {
             progress.eprintln(m);
         }
         failed += usize::from(solved.failed);
-        writer
-            .write_record(solved.outputs.csv_record())
-            .map_err(csv_failure)?;
+        line.clear();
+        solved.outputs.write_csv(&mut line)?;
+        out.write_all(&line)?;
         progress.inc();
     }
-    writer.flush()?;
+    out.flush()?;
     Ok(failed)
 }

@@ -41,7 +41,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::thread;
 
-use crate::batch::{csv_header_line, csv_line, Row, Solved, Track};
+use crate::batch::{csv_header_line, Row, Solved, Track};
 use crate::output::Outputs;
 use crate::problem::{Failure, Solver};
 use crate::progress::Progress;
@@ -83,7 +83,8 @@ struct Done {
 
 impl Done {
     fn of(solved: Solved) -> Result<Self, Failure> {
-        let line = csv_line(&solved.outputs.csv_record())?;
+        let mut line = Vec::with_capacity(4096);
+        solved.outputs.write_csv(&mut line)?;
         Ok(Self { solved, line })
     }
 }

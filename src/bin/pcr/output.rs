@@ -70,24 +70,39 @@ impl Outputs {
         h
     }
 
-    /// The CSV row matching [`Outputs::csv_header`]: flags 1 or 0, numbers
-    /// that parse back to the same f64, empty fields for the outputs of a
-    /// failed solve.
-    pub fn csv_record(&self) -> Vec<String> {
-        let mut r: Vec<String> = Vec::with_capacity(outputs::LEN + 1);
+    /// Append the CSV line (with its newline) matching
+    /// [`Outputs::csv_header`] to `out`: flags 1 or 0, numbers that parse
+    /// back to the same f64 ([`push_number`]), empty fields for the outputs
+    /// of a failed solve, the message quoted as the `csv` crate quotes it.
+    /// Nothing is allocated for a converged row.
+    pub fn write_csv(&self, out: &mut Vec<u8>) -> Result<(), Failure> {
+        let failed = !self.message.is_empty();
         let mut at = 0;
         for o in OUTPUTS {
             for &x in &self.values[at..at + o.len()] {
-                r.push(match o.kind {
-                    _ if x.is_nan() && !self.message.is_empty() => String::new(),
-                    Kind::Real => number(x),
-                    Kind::Integer | Kind::Boolean | Kind::Enumeration => format!("{}", x as i64),
-                });
+                match o.kind {
+                    _ if x.is_nan() && failed => {}
+                    Kind::Real => push_number(out, x),
+                    Kind::Integer | Kind::Boolean | Kind::Enumeration => {
+                        out.extend_from_slice(itoa::Buffer::new().format(x as i64).as_bytes())
+                    }
+                }
+                out.push(b',');
             }
             at += o.len();
         }
-        r.push(self.message.clone());
-        r
+        if failed {
+            let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
+            w.write_record([&self.message])
+                .map_err(|e| Failure::Run(format!("formatting a CSV row: {e}")))?;
+            let line = w
+                .into_inner()
+                .map_err(|e| Failure::Run(format!("formatting a CSV row: {e}")))?;
+            out.extend_from_slice(&line);
+        } else {
+            out.push(b'\n');
+        }
+        Ok(())
     }
 
     /// The values in the order of [`Outputs::csv_header`] without
@@ -193,16 +208,26 @@ pub fn warnings(sol: &Solution) -> Vec<String> {
     w
 }
 
-/// Shortest round-trip decimal of `x`; exponent form for very small or large
-/// magnitudes, `NaN` for NaN.
+/// Shortest round-trip decimal of `x` ([`push_number`]).
 pub fn number(x: f64) -> String {
+    let mut out = Vec::with_capacity(24);
+    push_number(&mut out, x);
+    String::from_utf8(out).expect("ASCII digits")
+}
+
+/// Append the shortest round-trip decimal of `x` to `out`: plain for
+/// `1e-5 <= |x| < 1e16` (`0.25`, `3`, no `.0` on whole numbers), exponent
+/// form otherwise (`1.5e-7`, `2e20`), `0` for ±0, `NaN`, `inf`, `-inf`.
+/// The digits are Ryū's (`ryu`), the same as Rust's `{}` and `{:e}`.
+pub fn push_number(out: &mut Vec<u8>, x: f64) {
     let x = x + 0.0; // -0 -> 0
-    let a = x.abs();
-    if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&a) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
+    if !x.is_finite() {
+        out.extend_from_slice(x.to_string().as_bytes());
+        return;
     }
+    let mut buf = ryu::Buffer::new();
+    let s = buf.format_finite(x);
+    out.extend_from_slice(s.strip_suffix(".0").unwrap_or(s).as_bytes());
 }
 
 #[cfg(test)]
@@ -210,12 +235,23 @@ mod tests {
     use super::*;
     use pcr_fmu::solver::FAILURES;
 
+    /// The fields of the CSV line of `out`.
+    fn record(out: &Outputs) -> Vec<String> {
+        let mut line = Vec::new();
+        out.write_csv(&mut line).unwrap();
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(line.as_slice());
+        let rec = r.records().next().unwrap().unwrap();
+        rec.iter().map(str::to_string).collect()
+    }
+
     #[test]
     fn header_and_record_have_the_same_width() {
         let out = Outputs::failed(&SolveError::NoSolution);
         let h = Outputs::csv_header();
         assert_eq!(h.len(), outputs::LEN + 1);
-        assert_eq!(out.csv_record().len(), h.len());
+        assert_eq!(record(&out).len(), h.len());
         assert_eq!(h[outputs::offset("f_leg") + 2], "f_leg[1,3]");
         assert_eq!(h.last().map(String::as_str), Some("message"));
     }
@@ -225,7 +261,7 @@ mod tests {
         let e = SolveError::Fold { fraction: 0.25 };
         let out = Outputs::failed(&e);
         let h = Outputs::csv_header();
-        let r = out.csv_record();
+        let r = record(&out);
         for (name, field) in h.iter().zip(&r) {
             match name.as_str() {
                 "converged" => assert_eq!(field, "0"),
@@ -254,5 +290,34 @@ mod tests {
             assert_eq!(number(x).parse::<f64>().unwrap(), x, "{}", number(x));
         }
         assert_eq!(number(f64::NAN), "NaN");
+        assert_eq!(number(-0.0), "0");
+        assert_eq!(number(3.0), "3");
+        assert_eq!(number(-1.5e-7), "-1.5e-7");
+    }
+
+    /// The text of Rust's formatting: `{}` for 1e-5 <= |x| < 1e16, `{:e}`
+    /// otherwise.
+    fn std_number(x: f64) -> String {
+        let x = x + 0.0;
+        let a = x.abs();
+        if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&a) {
+            format!("{x}")
+        } else {
+            format!("{x:e}")
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn numbers_are_rusts_text(bits in proptest::num::u64::ANY) {
+            let x = f64::from_bits(bits);
+            proptest::prop_assert_eq!(number(x), std_number(x));
+        }
+
+        #[test]
+        fn numbers_of_everyday_size_are_rusts_text(x in -1e3f64..1e3, e in -20i32..20) {
+            let x = x * 10f64.powi(e);
+            proptest::prop_assert_eq!(number(x), std_number(x));
+        }
     }
 }
