@@ -636,3 +636,30 @@ fn params_prints_the_defaults_and_a_completed_robot_file() {
     let out = pcr(&["params", "--robot", file.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2), "{}", stdout(&out));
 }
+
+#[test]
+fn columns_pick_the_outputs_of_a_batch() {
+    let rows = pose_rows();
+    let six: Vec<Vec<f64>> = rows.iter().map(|r| r[..6].to_vec()).collect();
+    let poses = temp_file("cli_columns.csv", &rows_csv("x,y,z,roll,pitch,yaw", &six));
+    let poses = poses.to_str().unwrap();
+    let (h_all, all) = run_csv(&["ik", "--poses", poses]);
+    for jobs in ["1", "2"] {
+        let (h, some) = run_csv(&["ik", "--poses", poses, "--columns", "tau,q", "--jobs", jobs]);
+        let mut expected: Vec<String> = (1..=6).map(|k| format!("q[{k}]")).collect();
+        expected.extend((1..=6).map(|k| format!("tau[{k}]")));
+        expected.push("message".into());
+        assert_eq!(h, expected, "--jobs {jobs}");
+        for name in &expected[..12] {
+            assert_eq!(
+                column(&h, &some, name),
+                column(&h_all, &all, name),
+                "{name}, --jobs {jobs}"
+            );
+        }
+    }
+    assert_usage_error(&["ik", "--poses", poses, "--columns", "q,torque"]);
+    assert_usage_error(&["ik", "--pose", "0,0,0.5,0,0,0", "--columns", "q"]);
+    let out = pcr(&["ik", "--poses", poses, "--columns", "q,torque"]);
+    assert!(stderr(&out).contains("`torque`"), "{}", stderr(&out));
+}

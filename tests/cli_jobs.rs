@@ -179,6 +179,30 @@ fn parallel_ik_batch_with_unreachable_rows_at_chunk_starts_is_the_serial_one() {
     let (hd, rd) = parse_csv(&out);
     assert_eq!(hd, h);
     assert_same_answers("ik helix, default --jobs", &h, &rows, &rd);
+
+    // --columns: the same rows, only the outputs asked for
+    let (hc, rc) = serial_and_parallel_agree(
+        &["ik", "--poses", path, "--columns", "q,failure"],
+        1,
+        "ik helix, --columns",
+    );
+    let mut names: Vec<String> = (1..=6).map(|k| format!("q[{k}]")).collect();
+    names.push("failure".into());
+    assert_eq!(hc[..7], names[..]);
+    assert_same_answers(
+        "ik helix, --columns",
+        &hc[..7],
+        &rows_of(&h, &rows, &names),
+        &rc,
+    );
+}
+
+/// The columns `names` of `rows` (header `h`).
+fn rows_of(h: &[String], rows: &[Vec<f64>], names: &[String]) -> Vec<Vec<f64>> {
+    let cols: Vec<Vec<f64>> = names.iter().map(|n| column(h, rows, n)).collect();
+    (0..rows.len())
+        .map(|k| cols.iter().map(|c| c[k]).collect())
+        .collect()
 }
 
 /// FK at the home motor angles: the load goes 0 → 80 N down and back (2 N

@@ -20,47 +20,15 @@
 
 use nalgebra::{Matrix6, Vector6, LU, U6};
 
-use super::leg::{MZ, N0X, Q1, Q2, Q3};
-use super::system::{Mat42, System, Vec42};
+use super::blocks::{Blocks, Layout};
+use super::system::{System, Vec42};
 use crate::model::LEGS;
 
-/// Leg variables that are inner unknowns, in block order.
-const INNER: [usize; 6] = [N0X, N0X + 1, N0X + 2, MZ, Q2, Q3];
-
-/// Where the blocks sit in the 42×42 matrix of one problem.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct Layout {
-    inner: [[usize; 6]; LEGS],
-    border: [usize; 6],
-}
-
-impl Layout {
-    fn of(sys: &System) -> Option<Self> {
-        let mut inner = [[0; 6]; LEGS];
-        for (i, cols) in inner.iter_mut().enumerate() {
-            for (k, &var) in INNER.iter().enumerate() {
-                cols[k] = sys.column(i, var)?;
-            }
-        }
-        let border = match sys.column(0, Q1) {
-            Some(_) => {
-                let mut b = [0; 6];
-                for (i, slot) in b.iter_mut().enumerate() {
-                    *slot = sys.column(i, Q1)?;
-                }
-                b
-            }
-            None => std::array::from_fn(|k| 36 + k),
-        };
-        Some(Self { inner, border })
-    }
-}
-
-/// The Schur complement `S = D − Σ C_i A_i⁻¹ B_i` of `jac` of `sys` (for
-/// the forward problem: the platform balance's stiffness); None if a leg
-/// block is singular.
-pub(crate) fn schur_complement(sys: &System, jac: &Mat42) -> Option<Matrix6<f64>> {
-    Elimination::of(sys, jac).map(|e| e.schur)
+/// The Schur complement `S = D − Σ C_i A_i⁻¹ B_i` of the Newton matrix
+/// `blocks` of `sys` (for the forward problem: the platform balance's
+/// stiffness); None if a leg block is singular.
+pub(crate) fn schur_complement(sys: &System, blocks: &Blocks) -> Option<Matrix6<f64>> {
+    Elimination::of(sys, blocks).map(|e| e.schur)
 }
 
 /// The leg blocks eliminated from a Newton matrix.
@@ -73,30 +41,23 @@ struct Elimination {
 }
 
 impl Elimination {
-    fn of(sys: &System, jac: &Mat42) -> Option<Self> {
-        let layout = Layout::of(sys)?;
-        let mut d = Matrix6::from_fn(|r, k| jac[(36 + r, layout.border[k])]);
+    fn of(sys: &System, m: &Blocks) -> Option<Self> {
+        let layout = sys.layout()?;
+        let mut d = m.d;
         let mut aib = [Matrix6::zeros(); LEGS];
-        let mut c = [Matrix6::zeros(); LEGS];
-        let mut blocks = Vec::with_capacity(LEGS);
-        for i in 0..LEGS {
-            let cols = &layout.inner[i];
-            let a = Matrix6::from_fn(|r, k| jac[(6 * i + r, cols[k])]);
-            let b = Matrix6::from_fn(|r, k| jac[(6 * i + r, layout.border[k])]);
-            c[i] = Matrix6::from_fn(|r, k| jac[(36 + r, cols[k])]);
-            let lu = a.lu();
-            aib[i] = lu.solve(&b)?;
+        let blocks = m.a.map(|a| a.lu());
+        for (i, lu) in blocks.iter().enumerate() {
+            aib[i] = lu.solve(&m.b[i])?;
             if !aib[i].iter().all(|v| v.is_finite()) {
                 return None;
             }
-            d -= c[i] * aib[i];
-            blocks.push(lu);
+            d -= m.c[i] * aib[i];
         }
         Some(Self {
             layout,
-            blocks: blocks.try_into().ok()?,
+            blocks,
             aib,
-            c,
+            c: m.c,
             schur: d,
         })
     }
@@ -115,10 +76,11 @@ pub(crate) struct Bordered {
 }
 
 impl Bordered {
-    /// Factor `jac` of `sys`; None if a leg block or the Schur complement
-    /// is singular (the caller then falls back to a dense factorisation).
-    pub fn factor(sys: &System, jac: &Mat42) -> Option<Self> {
-        let e = Elimination::of(sys, jac)?;
+    /// Factor the Newton matrix `blocks` of `sys`; None if a leg block or
+    /// the Schur complement is singular (the caller then falls back to a
+    /// dense factorisation).
+    pub fn factor(sys: &System, blocks: &Blocks) -> Option<Self> {
+        let e = Elimination::of(sys, blocks)?;
         let schur = e.schur.lu();
         if !schur.is_invertible() {
             return None;

@@ -8,6 +8,7 @@
 //! untouched.
 
 mod accuracy;
+mod blocks;
 mod bordered;
 mod continuation;
 mod error;

@@ -85,14 +85,15 @@ pub(crate) struct Converged {
 
 /// Fresh factored Newton matrix at `x` (on the coarser Jacobian grid).
 pub(crate) fn factor(sys: &System, x: &Unknowns) -> Option<Factored> {
-    let jac = sys.jacobian(x);
-    if !jac.iter().all(|v| v.is_finite()) {
+    let blocks = sys.jacobian_blocks(x);
+    let finite = |m: &[nalgebra::Matrix6<f64>]| m.iter().all(|b| b.iter().all(|v| v.is_finite()));
+    if !(finite(&blocks.a) && finite(&blocks.b) && finite(&blocks.c) && finite(&[blocks.d])) {
         return None;
     }
-    let f = match Bordered::factor(sys, &jac) {
+    let f = match Bordered::factor(sys, &blocks) {
         Some(b) => Factorisation::Bordered(Box::new(b)),
         None => {
-            let lu = jac.lu();
+            let lu = blocks.to_matrix(&sys.layout()?).lu();
             if !lu.is_invertible() {
                 return None;
             }

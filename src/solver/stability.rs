@@ -99,7 +99,7 @@ pub(crate) fn analyse(
         mode: Mode::Forward,
         wrench: *wrench,
     };
-    let Some(mut s) = bordered::schur_complement(&fk, &fk.jacobian_from_legs(x, &legs)) else {
+    let Some(mut s) = bordered::schur_complement(&fk, &fk.blocks_from_legs(x, &legs)) else {
         let st = Stability {
             stable: false,
             margin: f64::NAN,

@@ -11,9 +11,10 @@
 //! per leg `[n0 (3), mz, q2, q3]` then `p_e` (3) and a world-frame rotation
 //! increment `θ_e` (3) with `R_e ← exp([θ_e]×) R_e`.
 
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
+use super::blocks::{Blocks, Layout, INNER};
 use super::leg::{self, LegJacobian, LegVars, LEG_VARS, MZ, N0X, Q1, Q2, Q3};
 use crate::model::rotation::{exp_so3, skew};
 use crate::model::{Pose, Robot, Wrench, LEGS};
@@ -73,6 +74,11 @@ impl System<'_> {
         }
     }
 
+    /// Where the blocks of the Newton matrix sit ([`Layout`]).
+    pub fn layout(&self) -> Option<Layout> {
+        Layout::of(|leg, var| self.column(leg, var))
+    }
+
     /// Integrate all rods.
     pub fn tips(&self, x: &Unknowns) -> Tips {
         leg::tips(self.robot, self.rod, &x.legs)
@@ -119,13 +125,11 @@ impl System<'_> {
         })
     }
 
-    /// Newton matrix at `x` from the coarser [`System::jacobian_rod`].
-    pub fn jacobian(&self, x: &Unknowns) -> Mat42 {
-        let coarse = System {
-            rod: self.jacobian_rod,
-            ..*self
-        };
-        coarse.residual_jacobian(x).1
+    /// Newton matrix at `x` from the coarser [`System::jacobian_rod`], in
+    /// blocks.
+    pub fn jacobian_blocks(&self, x: &Unknowns) -> Blocks {
+        let legs = leg::tips_with_jacobians(self.robot, self.jacobian_rod, &x.legs);
+        self.blocks_from_legs(x, &legs)
     }
 
     /// Residual and exact Jacobian of `x` (forward sensitivities per leg).
@@ -144,39 +148,52 @@ impl System<'_> {
         x: &Unknowns,
         legs: &[(RodState, LegJacobian); LEGS],
     ) -> Mat42 {
-        let mut jac = Mat42::zeros();
+        let layout = self.layout().expect("every problem has a block layout");
+        self.blocks_from_legs(x, legs).to_matrix(&layout)
+    }
+
+    /// The Jacobian of `x` in blocks ([`Blocks`]) from each leg's tip and
+    /// tip derivatives: per leg variable, the tip position and moment rows
+    /// `(δp, δm)`, the force balance rows `δn` and the moment balance rows
+    /// `δp × n + p × δn + δm`; for the forward problem also the platform
+    /// pose columns.
+    pub fn blocks_from_legs(&self, x: &Unknowns, legs: &[(RodState, LegJacobian); LEGS]) -> Blocks {
+        let mut m = Blocks::zeros();
         for (i, (tip, lj)) in legs.iter().enumerate() {
-            for var in 0..LEG_VARS {
-                let Some(col) = self.column(i, var) else {
-                    continue;
-                };
+            let column = |var: usize| {
                 let dn = if var < MZ {
                     Vector3::ith(var - N0X, 1.0)
                 } else {
                     Vector3::zeros()
                 };
                 let dmom = lj.dp[var].cross(&tip.n) + tip.p.cross(&dn) + lj.dm[var];
-                jac.fixed_view_mut::<3, 1>(6 * i, col)
-                    .copy_from(&lj.dp[var]);
-                jac.fixed_view_mut::<3, 1>(6 * i + 3, col)
-                    .copy_from(&lj.dm[var]);
-                jac.fixed_view_mut::<3, 1>(36, col).copy_from(&dn);
-                jac.fixed_view_mut::<3, 1>(39, col).copy_from(&dmom);
+                (lj.dp[var].stacked(&lj.dm[var]), dn.stacked(&dmom))
+            };
+            for (k, &var) in INNER.iter().enumerate() {
+                let (top, bottom) = column(var);
+                m.a[i].set_column(k, &top);
+                m.c[i].set_column(k, &bottom);
+            }
+            if self.mode == Mode::Inverse {
+                let (top, bottom) = column(Q1);
+                m.b[i].set_column(i, &top);
+                m.d.set_column(i, &bottom);
             }
         }
         if self.mode == Mode::Forward {
             for i in 0..LEGS {
                 let arm = x.pose.rotation * self.robot.joint_pos[i];
-                jac.fixed_view_mut::<3, 3>(6 * i, 36)
+                m.b[i]
+                    .fixed_view_mut::<3, 3>(0, 0)
                     .copy_from(&(-Matrix3::identity()));
-                jac.fixed_view_mut::<3, 3>(6 * i, 39).copy_from(&skew(&arm));
+                m.b[i].fixed_view_mut::<3, 3>(0, 3).copy_from(&skew(&arm));
             }
             if !self.robot.params().legacy_bcs {
                 let w = self.robot.total_force(&self.wrench);
-                jac.fixed_view_mut::<3, 3>(39, 36).copy_from(&skew(&w));
+                m.d.fixed_view_mut::<3, 3>(3, 0).copy_from(&skew(&w));
             }
         }
-        jac
+        m
     }
 
     /// `x + alpha · dx` on the unknowns of this problem.
@@ -203,5 +220,16 @@ impl Unknowns {
     /// Motor angles `q1` of the six legs, rad.
     pub fn motor_angles(&self) -> [f64; LEGS] {
         self.legs.map(|l| l.q1)
+    }
+}
+
+/// `[a; b]` of two 3-vectors.
+trait Stack {
+    fn stacked(&self, b: &Vector3<f64>) -> Vector6<f64>;
+}
+
+impl Stack for Vector3<f64> {
+    fn stacked(&self, b: &Vector3<f64>) -> Vector6<f64> {
+        Vector6::new(self.x, self.y, self.z, b.x, b.y, b.z)
     }
 }

@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 use pcr_fmu::Wrench;
 
 use crate::args::parse_number;
-use crate::output::Outputs;
+use crate::output::{Columns, Outputs};
 use crate::problem::{Failure, Solver};
 use crate::progress::Progress;
 
@@ -172,9 +172,9 @@ pub fn csv_failure(e: csv::Error) -> Failure {
     }
 }
 
-/// The CSV header line (with its newline) of the batch output.
-pub fn csv_header_line() -> Result<Vec<u8>, Failure> {
-    csv_line(&Outputs::csv_header())
+/// The CSV header line (with its newline) of the batch output of `columns`.
+pub fn csv_header_line(columns: &Columns) -> Result<Vec<u8>, Failure> {
+    csv_line(&Outputs::csv_header(columns))
 }
 
 /// One CSV line (with its newline) of `fields`, quoted as the CSV writer
@@ -189,18 +189,19 @@ pub fn csv_line(fields: &[String]) -> Result<Vec<u8>, Failure> {
 }
 
 /// Solve `rows` in order on one thread (warm, or every row cold if `cold`)
-/// and write the CSV to `out` as the rows are solved. Returns the number of
+/// and write the CSV of `columns` to `out` as the rows are solved. Returns the number of
 /// rows that did not converge; their reasons go to stderr (through
 /// `progress`, so that a visible bar is not torn).
 pub fn run(
     solver: Solver,
     rows: &[Row],
     cold: bool,
+    columns: &Columns,
     out: impl Write,
     progress: &Progress,
 ) -> Result<usize, Failure> {
     let mut out = std::io::BufWriter::with_capacity(1 << 16, out);
-    out.write_all(&csv_header_line()?)?;
+    out.write_all(&csv_header_line(columns)?)?;
     let mut track = Track::new(solver);
     let mut failed = 0;
     let mut line = Vec::with_capacity(4096);
@@ -211,7 +212,7 @@ pub fn run(
         }
         failed += usize::from(solved.failed);
         line.clear();
-        solved.outputs.write_csv(&mut line)?;
+        solved.outputs.write_csv(columns, &mut line)?;
         out.write_all(&line)?;
         progress.inc();
     }

@@ -42,7 +42,7 @@ use std::sync::mpsc;
 use std::thread;
 
 use crate::batch::{csv_header_line, Row, Solved, Track};
-use crate::output::Outputs;
+use crate::output::{Columns, Outputs};
 use crate::problem::{Failure, Solver};
 use crate::progress::Progress;
 
@@ -82,9 +82,9 @@ struct Done {
 }
 
 impl Done {
-    fn of(solved: Solved) -> Result<Self, Failure> {
+    fn of(solved: Solved, columns: &Columns) -> Result<Self, Failure> {
         let mut line = Vec::with_capacity(4096);
-        solved.outputs.write_csv(&mut line)?;
+        solved.outputs.write_csv(columns, &mut line)?;
         Ok(Self { solved, line })
     }
 }
@@ -100,6 +100,8 @@ struct Work<'a> {
     solver: &'a Solver,
     rows: &'a [Row],
     cold: bool,
+    /// The outputs written.
+    columns: &'a Columns,
     /// Start row of each chunk, then the number of rows.
     bounds: Vec<usize>,
     /// The next chunk to take.
@@ -110,13 +112,14 @@ struct Work<'a> {
 }
 
 /// Solve `rows` on `jobs` threads (see the module docs; [`chunks`] must be
-/// at least 2) and write the CSV to `out`. Returns the number of rows that
+/// at least 2) and write the CSV of `columns` to `out`. Returns the number of rows that
 /// did not converge; their reasons go to stderr.
 pub fn run(
     solver: &Solver,
     rows: &[Row],
     cold: bool,
     jobs: usize,
+    columns: &Columns,
     out: impl Write,
     progress: &Progress,
 ) -> Result<usize, Failure> {
@@ -125,17 +128,18 @@ pub fn run(
         solver,
         rows,
         cold,
+        columns,
         bounds: (0..=n).map(|j| j * rows.len() / n).collect(),
         next: AtomicUsize::new(0),
         stop: AtomicBool::new(false),
         progress,
     };
     let mut out = std::io::BufWriter::with_capacity(1 << 16, out);
-    out.write_all(&csv_header_line()?)?;
+    out.write_all(&csv_header_line(columns)?)?;
     let mut seams = Seams {
         track: None,
         failed: 0,
-        columns: columns(),
+        columns: column_kinds(),
     };
     thread::scope(|s| {
         let (tx, rx) = mpsc::channel();
@@ -183,7 +187,10 @@ impl Work<'_> {
             if self.stop.load(Ordering::Relaxed) {
                 return Err(Failure::Closed);
             }
-            rows.push(Done::of(track.step(k, &self.rows[k], self.cold))?);
+            rows.push(Done::of(
+                track.step(k, &self.rows[k], self.cold),
+                self.columns,
+            )?);
             self.progress.inc();
         }
         Ok(Chunk { rows, track })
@@ -252,7 +259,7 @@ impl Seams {
                     } else {
                         0
                     };
-                    *slot = Done::of(solved)?;
+                    *slot = Done::of(solved, work.columns)?;
                 }
                 if agreed == SYNC_ROWS {
                     self.track = Some(track);
@@ -284,8 +291,8 @@ enum Column {
 }
 
 /// The [`Column`] kinds of the CSV columns, in order.
-fn columns() -> Vec<Column> {
-    Outputs::csv_header()
+fn column_kinds() -> Vec<Column> {
+    Outputs::csv_header(&Columns::all())
         .iter()
         .map(|name| match name.as_str() {
             "iterations" | "residual_norm" => Column::Path,

@@ -67,7 +67,7 @@ fn clap_exit(e: &clap::Error) -> ExitCode {
 }
 
 fn run(cli: Cli) -> Result<ExitCode, Failure> {
-    let (single, batch_file, common, columns) = match &cli.command {
+    let (single, batch_file, common, input_columns) = match &cli.command {
         Command::Ik(a) => (a.pose, a.poses.as_deref(), &a.common, &batch::POSE_COLUMNS),
         Command::Fk(a) => (a.q, a.qs.as_deref(), &a.common, &batch::Q_COLUMNS),
         Command::RigidFk(a) => return rigid::fk(a),
@@ -85,6 +85,16 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
             "--jobs applies to batch mode only (--poses/--qs)".into(),
         ));
     }
+    if common.columns.is_some() && batch_file.is_none() {
+        return Err(Failure::Usage(
+            "--columns applies to batch mode only (--poses/--qs); a single solve prints every output"
+                .into(),
+        ));
+    }
+    let columns = match &common.columns {
+        Some(list) => output::Columns::parse(list).map_err(Failure::Usage)?,
+        None => output::Columns::all(),
+    };
     let robot = common.robot()?;
     let wrench = common.wrench();
     let solver = match &cli.command {
@@ -93,15 +103,23 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
     };
     if let Some(path) = batch_file {
         let given = common.force.is_some() || common.moment.is_some();
-        let rows = batch::read(path, columns, wrench, given)?;
+        let rows = batch::read(path, input_columns, wrench, given)?;
         let name = solver.name();
         let jobs = common.jobs.unwrap_or_else(all_cores);
         let progress = Progress::new(name, rows.len());
         let stdout = std::io::stdout().lock();
         let failed = if jobs::chunks(rows.len(), jobs) > 1 {
-            jobs::run(&solver, &rows, common.cold, jobs, stdout, &progress)
+            jobs::run(
+                &solver,
+                &rows,
+                common.cold,
+                jobs,
+                &columns,
+                stdout,
+                &progress,
+            )
         } else {
-            batch::run(solver, &rows, common.cold, stdout, &progress)
+            batch::run(solver, &rows, common.cold, &columns, stdout, &progress)
         };
         progress.finish();
         let failed = failed?;

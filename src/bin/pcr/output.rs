@@ -58,27 +58,33 @@ impl Outputs {
         self
     }
 
-    /// CSV column names: the element names of every output in table order
-    /// (`p[1]`.., `f_leg[1,1]`..`f_leg[6,3]`, ..., `failure`, ...), then
-    /// `message`.
-    pub fn csv_header() -> Vec<String> {
+    /// CSV column names: the element names of every output of `columns`
+    /// in table order (`p[1]`.., `f_leg[1,1]`..`f_leg[6,3]`, ...,
+    /// `failure`, ...), then `message`.
+    pub fn csv_header(columns: &Columns) -> Vec<String> {
         let mut h: Vec<String> = OUTPUTS
             .iter()
-            .flat_map(|o| (0..o.len()).map(|k| o.element_name(k)))
+            .zip(&columns.pick)
+            .filter(|(_, &picked)| picked)
+            .flat_map(|(o, _)| (0..o.len()).map(|k| o.element_name(k)))
             .collect();
         h.push("message".into());
         h
     }
 
     /// Append the CSV line (with its newline) matching
-    /// [`Outputs::csv_header`] to `out`: flags 1 or 0, numbers that parse
-    /// back to the same f64 ([`push_number`]), empty fields for the outputs
-    /// of a failed solve, the message quoted as the `csv` crate quotes it.
-    /// Nothing is allocated for a converged row.
-    pub fn write_csv(&self, out: &mut Vec<u8>) -> Result<(), Failure> {
+    /// [`Outputs::csv_header`] of `columns` to `out`: flags 1 or 0, numbers
+    /// that parse back to the same f64 ([`push_number`]), empty fields for
+    /// the outputs of a failed solve, the message quoted as the `csv` crate
+    /// quotes it. Nothing is allocated for a converged row.
+    pub fn write_csv(&self, columns: &Columns, out: &mut Vec<u8>) -> Result<(), Failure> {
         let failed = !self.message.is_empty();
         let mut at = 0;
-        for o in OUTPUTS {
+        for (o, &picked) in OUTPUTS.iter().zip(&columns.pick) {
+            if !picked {
+                at += o.len();
+                continue;
+            }
             for &x in &self.values[at..at + o.len()] {
                 match o.kind {
                     _ if x.is_nan() && failed => {}
@@ -208,6 +214,39 @@ pub fn warnings(sol: &Solution) -> Vec<String> {
     w
 }
 
+/// Which outputs a batch writes (`--columns`; all by default): one flag
+/// per row of the output table.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Columns {
+    pick: Vec<bool>,
+}
+
+impl Columns {
+    /// Every output.
+    pub fn all() -> Self {
+        Self {
+            pick: vec![true; OUTPUTS.len()],
+        }
+    }
+
+    /// The outputs named in `list`, comma-separated (`q,tau,stable`); the
+    /// CSV keeps the table's order whatever the order of the list.
+    pub fn parse(list: &str) -> Result<Self, String> {
+        let mut pick = vec![false; OUTPUTS.len()];
+        for name in list.split(',').map(str::trim) {
+            let Some(i) = OUTPUTS.iter().position(|o| o.name == name) else {
+                let names: Vec<&str> = OUTPUTS.iter().map(|o| o.name).collect();
+                return Err(format!(
+                    "--columns: no output `{name}` (outputs: {})",
+                    names.join(", ")
+                ));
+            };
+            pick[i] = true;
+        }
+        Ok(Self { pick })
+    }
+}
+
 /// Shortest round-trip decimal of `x` ([`push_number`]).
 pub fn number(x: f64) -> String {
     let mut out = Vec::with_capacity(24);
@@ -218,7 +257,9 @@ pub fn number(x: f64) -> String {
 /// Append the shortest round-trip decimal of `x` to `out`: plain for
 /// `1e-5 <= |x| < 1e16` (`0.25`, `3`, no `.0` on whole numbers), exponent
 /// form otherwise (`1.5e-7`, `2e20`), `0` for ±0, `NaN`, `inf`, `-inf`.
-/// The digits are Ryū's (`ryu`), the same as Rust's `{}` and `{:e}`.
+/// The digits are Ryū's (`ryu`): as short as Rust's `{}` and `{:e}` and
+/// the same text, but for the rare number halfway between two shortest
+/// decimals, which the two round differently (both parse back to `x`).
 pub fn push_number(out: &mut Vec<u8>, x: f64) {
     let x = x + 0.0; // -0 -> 0
     if !x.is_finite() {
@@ -238,7 +279,7 @@ mod tests {
     /// The fields of the CSV line of `out`.
     fn record(out: &Outputs) -> Vec<String> {
         let mut line = Vec::new();
-        out.write_csv(&mut line).unwrap();
+        out.write_csv(&Columns::all(), &mut line).unwrap();
         let mut r = csv::ReaderBuilder::new()
             .has_headers(false)
             .from_reader(line.as_slice());
@@ -249,7 +290,7 @@ mod tests {
     #[test]
     fn header_and_record_have_the_same_width() {
         let out = Outputs::failed(&SolveError::NoSolution);
-        let h = Outputs::csv_header();
+        let h = Outputs::csv_header(&Columns::all());
         assert_eq!(h.len(), outputs::LEN + 1);
         assert_eq!(record(&out).len(), h.len());
         assert_eq!(h[outputs::offset("f_leg") + 2], "f_leg[1,3]");
@@ -260,7 +301,7 @@ mod tests {
     fn a_failed_record_is_empty_but_for_its_failure() {
         let e = SolveError::Fold { fraction: 0.25 };
         let out = Outputs::failed(&e);
-        let h = Outputs::csv_header();
+        let h = Outputs::csv_header(&Columns::all());
         let r = record(&out);
         for (name, field) in h.iter().zip(&r) {
             match name.as_str() {
@@ -295,6 +336,24 @@ mod tests {
         assert_eq!(number(-1.5e-7), "-1.5e-7");
     }
 
+    #[test]
+    fn columns_pick_outputs_in_table_order() {
+        let c = Columns::parse("stable, q").unwrap();
+        let h = Outputs::csv_header(&c);
+        let q: Vec<String> = (1..=6).map(|k| format!("q[{k}]")).collect();
+        assert_eq!(h[..6], q[..]);
+        assert_eq!(h[6..], ["stable".to_string(), "message".to_string()]);
+        let out = Outputs::failed(&SolveError::NoSolution);
+        let mut line = Vec::new();
+        out.write_csv(&c, &mut line).unwrap();
+        let text = String::from_utf8(line).unwrap();
+        assert_eq!(text.matches(',').count(), h.len() - 1, "{text}");
+        let e = Columns::parse("q,nope").unwrap_err();
+        assert!(e.contains("`nope`") && e.contains("stable"), "{e}");
+        let every: Vec<&str> = OUTPUTS.iter().map(|o| o.name).collect();
+        assert_eq!(Columns::parse(&every.join(",")), Ok(Columns::all()));
+    }
+
     /// The text of Rust's formatting: `{}` for 1e-5 <= |x| < 1e16, `{:e}`
     /// otherwise.
     fn std_number(x: f64) -> String {
@@ -307,17 +366,38 @@ mod tests {
         }
     }
 
+    /// `number(x)` parses back to `x` and is Rust's text, or as long as it
+    /// and in the same form where the last digit is a tie.
+    fn check_number(x: f64) -> Result<(), proptest::test_runner::TestCaseError> {
+        let (ours, std) = (number(x), std_number(x));
+        if x.is_nan() {
+            proptest::prop_assert_eq!(ours, "NaN");
+            return Ok(());
+        }
+        proptest::prop_assert_eq!(ours.parse::<f64>().unwrap(), x + 0.0, "{}", ours);
+        if ours != std {
+            proptest::prop_assert_eq!(ours.len(), std.len(), "{} vs {}", ours, std);
+            proptest::prop_assert_eq!(ours.contains('e'), std.contains('e'));
+        }
+        Ok(())
+    }
+
     proptest::proptest! {
         #[test]
         fn numbers_are_rusts_text(bits in proptest::num::u64::ANY) {
-            let x = f64::from_bits(bits);
-            proptest::prop_assert_eq!(number(x), std_number(x));
+            check_number(f64::from_bits(bits))?;
         }
 
         #[test]
         fn numbers_of_everyday_size_are_rusts_text(x in -1e3f64..1e3, e in -20i32..20) {
-            let x = x * 10f64.powi(e);
-            proptest::prop_assert_eq!(number(x), std_number(x));
+            check_number(x * 10f64.powi(e))?;
         }
+    }
+
+    #[test]
+    fn a_tie_is_rounded_by_ryu() {
+        let x = 7_889_412_596_115_418.0 / 8.0; // 986176574514427.25, exactly
+        assert_eq!(number(x), "986176574514427.2");
+        assert_eq!(std_number(x), "986176574514427.3");
     }
 }
