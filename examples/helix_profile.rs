@@ -52,22 +52,17 @@ fn main() {
         .map(|p| ik.solve(p, &none).expect("helix IK").q)
         .collect();
 
-    let mut best = f64::INFINITY;
-    let mut iterations = 0;
-    match problem {
+    // One pass: the Newton iterations of its solves.
+    let mut pass: Box<dyn FnMut() -> u32> = match problem {
         "ik" => {
             let mut start = InverseSolver::new(robot);
             start.set_checks(checks);
             start.solve(&poses[0], &none).expect("IK at the start");
-            for _ in 0..passes {
+            Box::new(move || {
                 let mut s = start.clone();
-                let t = Instant::now();
-                iterations = poses[1..]
-                    .iter()
-                    .map(|p| s.solve(p, &none).expect("warm IK").iterations)
-                    .sum();
-                best = best.min(t.elapsed().as_secs_f64());
-            }
+                let warm = |p: &Pose| s.solve(p, &none).expect("warm IK").iterations;
+                poses[1..].iter().map(warm).sum()
+            })
         }
         "fk" | "fk5" => {
             let w = match problem {
@@ -77,29 +72,29 @@ fn main() {
             let mut start = ForwardSolver::new(robot);
             start.set_checks(checks);
             start.solve(&qs[0], &w).expect("FK at the start");
-            for _ in 0..passes {
+            Box::new(move || {
                 let mut s = start.clone();
-                let t = Instant::now();
-                iterations = qs[1..]
-                    .iter()
-                    .map(|q| s.solve(q, &w).expect("warm FK").iterations)
-                    .sum();
-                best = best.min(t.elapsed().as_secs_f64());
-            }
+                let warm = |q: &[f64; LEGS]| s.solve(q, &w).expect("warm FK").iterations;
+                qs[1..].iter().map(warm).sum()
+            })
         }
         "cold-ik" => {
             let mut s = InverseSolver::new(robot);
             s.set_checks(checks);
             let home = Pose::home();
-            for _ in 0..passes {
-                let t = Instant::now();
-                iterations = (0..STEPS)
-                    .map(|_| s.solve_cold(&home, &none).expect("cold IK").iterations)
-                    .sum();
-                best = best.min(t.elapsed().as_secs_f64());
-            }
+            Box::new(move || {
+                let cold = |_| s.solve_cold(&home, &none).expect("cold IK").iterations;
+                (0..STEPS).map(cold).sum()
+            })
         }
         other => panic!("`{other}`: expected ik, fk, fk5 or cold-ik"),
+    };
+    let mut best = f64::INFINITY;
+    let mut iterations = 0;
+    for _ in 0..passes {
+        let t = Instant::now();
+        iterations = pass();
+        best = best.min(t.elapsed().as_secs_f64());
     }
     println!(
         "{problem}, {}: {STEPS} solves per pass, {:.2} iterations per solve, {:.2} us per solve (best of {passes} passes)",

@@ -204,34 +204,17 @@ impl Rod {
         let start = *dirs;
         let mut tips = *bases;
         let mut observe = observe;
+        let pass = |first| Pass {
+            first,
+            bases,
+            q: &q,
+            start: &start,
+        };
         if eight {
-            let (y, n0) = pack_bases::<L8>(0, bases, &q);
-            let (t, dn) = pack_tangents::<L8>(0, &start);
-            let mut sample = |s: f64, t: &[Tan<L8>; 6]| {
-                if let Some(f) = observe.as_deref_mut().filter(|_| s > 0.0) {
-                    for (lane, i) in rods_of_pass::<L8>(0) {
-                        f(s, i, &unpack_tangents(&start[i], t, lane));
-                    }
-                }
-            };
-            let (tip, t) = run_tangents8(self, &self.consts().splat(), &n0, y, t, &dn, &mut sample);
-            self.store_tips(0, &tip, bases, &mut tips);
-            store_tangents(0, &t, &start, dirs);
+            pass(0).run(self, run_tangents8, &mut tips, dirs, &mut observe);
         } else {
-            let consts = self.consts().splat::<L4>();
             for first in [0, 4] {
-                let (y, n0) = pack_bases::<L4>(first, bases, &q);
-                let (t, dn) = pack_tangents::<L4>(first, &start);
-                let mut sample = |s: f64, t: &[Tan<L4>; 6]| {
-                    if let Some(f) = observe.as_deref_mut().filter(|_| s > 0.0) {
-                        for (lane, i) in rods_of_pass::<L4>(first) {
-                            f(s, i, &unpack_tangents(&start[i], t, lane));
-                        }
-                    }
-                };
-                let (tip, t) = run_tangents4(self, &consts, &n0, y, t, &dn, &mut sample);
-                self.store_tips(first, &tip, bases, &mut tips);
-                store_tangents(first, &t, &start, dirs);
+                pass(first).run(self, run_tangents4, &mut tips, dirs, &mut observe);
             }
         }
         tips
@@ -253,6 +236,54 @@ impl Rod {
                 m: unpack3(&tip.m, lane),
             };
         }
+    }
+}
+
+/// A tangent kernel: `run_tangents8` or `run_tangents4`.
+type TangentKernel<T> = fn(
+    &Rod,
+    &RodConstants<T>,
+    &Vector3<T>,
+    Point<T>,
+    [Tan<T>; 6],
+    &[Vector3<T>; 6],
+    &mut dyn FnMut(f64, &[Tan<T>; 6]),
+) -> (Point<T>, [Tan<T>; 6]);
+
+/// One pass of [`Rod::integrate_six_with_tangents_observed`]: the rods
+/// from `first` in the lanes of one kernel call.
+struct Pass<'a> {
+    first: usize,
+    bases: &'a [RodState; RODS],
+    q: &'a [Quat<f64>; RODS],
+    /// The base tangents of every rod.
+    start: &'a [[RodTangent; 6]; RODS],
+}
+
+impl Pass<'_> {
+    /// Integrate this pass's rods with `kernel`, store their tips and tip
+    /// tangents, and call `observe` with each rod's tangents at every
+    /// grid point after the base.
+    fn run<T: Real>(
+        &self,
+        rod: &Rod,
+        kernel: TangentKernel<T>,
+        tips: &mut [RodState; RODS],
+        dirs: &mut [[RodTangent; 6]; RODS],
+        observe: &mut Option<&mut SixObserver>,
+    ) {
+        let (y, n0) = pack_bases::<T>(self.first, self.bases, self.q);
+        let (t, dn) = pack_tangents::<T>(self.first, self.start);
+        let mut sample = |s: f64, t: &[Tan<T>; 6]| {
+            if let Some(f) = observe.as_deref_mut().filter(|_| s > 0.0) {
+                for (lane, i) in rods_of_pass::<T>(self.first) {
+                    f(s, i, &unpack_tangents(&self.start[i], t, lane));
+                }
+            }
+        };
+        let (tip, t) = kernel(rod, &rod.consts().splat(), &n0, y, t, &dn, &mut sample);
+        rod.store_tips(self.first, &tip, self.bases, tips);
+        store_tangents(self.first, &t, self.start, dirs);
     }
 }
 

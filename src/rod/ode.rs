@@ -213,7 +213,7 @@ fn cross_unit<T: Real>(v: &Vector3<T>, a: usize) -> Vector3<T> {
 
 /// The form of a tangent's constant force perturbation `δn` in every lane:
 /// the base tangents of a leg perturb `n(0)` along one axis or not at all,
-/// which saves a third of the force terms of the tangent equations.
+/// so their rates need no products with `δn`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum ForcePerturbation {
     /// `δn = 0`.
@@ -234,5 +234,71 @@ impl ForcePerturbation {
         (0..3)
             .find(|&a| (0..3).all(|c| is(c, if c == a { 1.0 } else { 0.0 })))
             .map_or(Self::General, Self::Unit)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use simba::simd::AutoF64x4;
+
+    #[test]
+    fn force_perturbations_are_classified_in_every_lane() {
+        assert_eq!(
+            ForcePerturbation::of(&Vector3::<f64>::zeros()),
+            ForcePerturbation::Zero
+        );
+        for a in 0..3 {
+            let e = Vector3::<f64>::ith(a, 1.0);
+            assert_eq!(ForcePerturbation::of(&e), ForcePerturbation::Unit(a));
+            assert_eq!(
+                ForcePerturbation::of(&(e * 2.0)),
+                ForcePerturbation::General
+            );
+        }
+        let lanes = |x: [f64; 4]| Vector3::new(simba::simd::AutoSimd(x), splat(0.0), splat(0.0));
+        let same: Vector3<AutoF64x4> = lanes([1.0; 4]);
+        assert_eq!(ForcePerturbation::of(&same), ForcePerturbation::Unit(0));
+        let mixed: Vector3<AutoF64x4> = lanes([1.0, 1.0, 0.0, 1.0]);
+        assert_eq!(ForcePerturbation::of(&mixed), ForcePerturbation::General);
+    }
+
+    #[test]
+    fn special_forms_equal_the_general_formula() {
+        let c = RodConstants {
+            kse_inv: Vector3::new(1e-5, 1.2e-5, 5e-6),
+            kbt_inv: Vector3::new(2.0, 2.5, 1.5),
+            kappa: 1.3,
+            weight: Vector3::new(0.0, 0.0, -0.2),
+        };
+        let q = Quat {
+            w: 0.9,
+            x: 0.1,
+            y: -0.3,
+            z: 0.2,
+        };
+        let y = Point {
+            p: Vector3::new(0.1, 0.2, 0.3),
+            q,
+            m: Vector3::new(0.01, -0.02, 0.005),
+        };
+        let (_, st) = c.rate(0.2, &Vector3::new(0.5, -0.3, 1.0), &y);
+        let t = Tan {
+            p: Vector3::new(0.3, 0.1, -0.2),
+            th: Vector3::new(-0.4, 0.7, 0.2),
+            m: Vector3::new(0.02, 0.01, -0.03),
+        };
+        let zero = Vector3::zeros();
+        let general = |dn: &Vector3<f64>| c.tangent_rate(&st, &t, dn, ForcePerturbation::General);
+        let same = |a: &Tan, b: &Tan| a.p == b.p && a.th == b.th && a.m == b.m;
+        assert!(same(
+            &c.tangent_rate(&st, &t, &zero, ForcePerturbation::Zero),
+            &general(&zero)
+        ));
+        for a in 0..3 {
+            let e = Vector3::ith(a, 1.0);
+            let unit = c.tangent_rate(&st, &t, &e, ForcePerturbation::Unit(a));
+            assert!(same(&unit, &general(&e)), "axis {a}");
+        }
     }
 }
