@@ -210,13 +210,19 @@ run_on() {
       # The stand-in is found through WINEPATH; native before wine's builtin.
       export WINEPATH="$(winepath_of "$dlls")${WINEPATH:+;$WINEPATH}"
       export WINEDLLOVERRIDES="bcryptprimitives=n,b${WINEDLLOVERRIDES:+;$WINEDLLOVERRIDES}"
-      exec wine "$@"
+      exec "$(wine_loader)" "$@"
       ;;
     aarch64-linux)
       exec qemu-aarch64 -L /usr/aarch64-linux-gnu "$@"
       ;;
     *) triple "$p" ;;
   esac
+}
+
+# The wine loader: `wine` where Debian's `wine` package is installed, else
+# the 64-bit loader that the `wine64` package alone installs.
+wine_loader() {
+  command -v wine || command -v wine64 || echo /usr/lib/wine/wine64
 }
 
 # A Unix path as wine sees it (drive Z: maps /).

@@ -246,7 +246,7 @@ for p in "${platforms[@]}"; do
   cli="$(scripts/cross.sh outdir "$p")/pcr$exe"
   q1="$(home_q1 scripts/cross.sh run "$p" "$cli" || echo none)"
   run "$p pcr$exe ik --pose (home): q[1] = $q1" "$PY" -c \
-    'import sys; sys.exit(abs(float(sys.argv[1]) - 0.3949593287118365) > 1e-9)' "$q1"
+    'import sys; sys.exit(not abs(float(sys.argv[1]) - 0.3949593287118365) <= 1e-9)' "$q1"
   timed "C API and CLI on $p"
 done
 
