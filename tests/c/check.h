@@ -4,6 +4,7 @@
 #ifndef PCR_TEST_CHECK_H
 #define PCR_TEST_CHECK_H
 
+#include <math.h>
 #include <stdio.h>
 
 static int failures = 0;
@@ -19,5 +20,11 @@ static int checks = 0;
             fputc('\n', stderr);                                 \
         }                                                        \
     } while (0)
+
+/* The larger of a and b, NaN if either is NaN: a running maximum of errors
+ * that a NaN cannot drop out of (fmax returns the other argument). */
+static inline double worse(double a, double b) {
+    return (isnan(a) || isnan(b)) ? NAN : fmax(a, b);
+}
 
 #endif

@@ -164,7 +164,7 @@ int main(int argc, char **argv) {
         OK(B->SetFloat64(fwd, vr_q, 1, q, 6));
         step(B, fwd, k * 0.01, 0.01);
         OK(B->GetFloat64(fwd, vr_pose, 2, back, 6));
-        for (int i = 0; i < 6; i++) worst = fmax(worst, fabs(back[i] - pose[i]));
+        for (int i = 0; i < 6; i++) worst = worse(worst, fabs(back[i] - pose[i]));
         if (csv != NULL) {
             OK(A->GetFloat64(inv, vr_tau, 1, tau, 6));
             const double *groups[4] = {pose, q, tau, back};

@@ -165,7 +165,7 @@ static fmi2Boolean converged(const Api *a, fmi2Component c) {
 
 static double max_abs_diff(const double *x, const double *y, size_t n) {
     double m = 0.0;
-    for (size_t i = 0; i < n; i++) m = fmax(m, fabs(x[i] - y[i]));
+    for (size_t i = 0; i < n; i++) m = worse(m, fabs(x[i] - y[i]));
     return m;
 }
 
@@ -255,11 +255,11 @@ int main(int argc, char **argv) {
         STATUS(fwd.DoStep(cf, t, h, fmi2True), fmi2OK);
         STATUS(fwd.GetReal(cf, vr_pose, 6, back), fmi2OK);
         CHECK(converged(&inv, ci) && converged(&fwd, cf), "step %d did not converge", k);
-        worst = fmax(worst, max_abs_diff(pose, back, 6));
+        worst = worse(worst, max_abs_diff(pose, back, 6));
         for (int j = 0; j < 3; j++) { /* sum f_leg + F = 0 (m_platform = 0) */
             double sum = wrench[j];
             for (int i = 0; i < 6; i++) sum += f_leg[3 * i + j];
-            worst_balance = fmax(worst_balance, fabs(sum));
+            worst_balance = worse(worst_balance, fabs(sum));
         }
         if (k == n / 2) memcpy(q_saved, q, sizeof q);
         if (k == n / 2 + 1) memcpy(q_next, q, sizeof q);

@@ -68,8 +68,8 @@ int main(int argc, char **argv) {
     OK(fmi2GetReal(inv, vr_q, 6, qm));
     double scale = 0.0, err = 0.0;
     for (int i = 0; i < 6; i++) {
-        scale = fmax(scale, fabs(dq[i]));
-        err = fmax(err, fabs(dq[i] - (qp[i] - qm[i]) / (2 * hz)));
+        scale = worse(scale, fabs(dq[i]));
+        err = worse(err, fabs(dq[i] - (qp[i] - qm[i]) / (2 * hz)));
     }
     CHECK(scale > 0.1 && err < 1e-4 * scale, "dq/dz off: %g of %g", err, scale);
 
@@ -79,7 +79,7 @@ int main(int argc, char **argv) {
     fmi2Boolean conv = fmi2False;
     OK(fmi2GetBoolean(fwd, &vr_conv, 1, &conv));
     double worst = 0.0;
-    for (int i = 0; i < 6; i++) worst = fmax(worst, fabs(back[i] - pose[i]));
+    for (int i = 0; i < 6; i++) worst = worse(worst, fabs(back[i] - pose[i]));
     CHECK(conv == fmi2True && worst < 1e-8, "pose back off by %g", worst);
 
     /* nvr = 0 with NULL arrays is a no-op; a NULL component an error. */

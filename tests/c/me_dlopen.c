@@ -149,7 +149,7 @@ int main(int argc, char **argv) {
         OK(fwd.GetBoolean(cf, &vr_conv, 1, &conv_f));
         completed(&fwd, cf);
         CHECK(conv_i && conv_f, "not converged at t = %g", t);
-        for (int i = 0; i < 6; i++) worst = fmax(worst, fabs(back[i] - pose[i]));
+        for (int i = 0; i < 6; i++) worst = worse(worst, fabs(back[i] - pose[i]));
     }
     CHECK(worst < 1e-8, "pose round trip off by %g", worst);
     OK(inv.Terminate(ci));
