@@ -1,5 +1,7 @@
 //! The public check values of `model.md` (authors' README, `legacy_bcs = true`).
 
+mod common;
+
 use nalgebra::Vector3;
 use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Wrench};
 
@@ -53,6 +55,6 @@ fn corrected_model_moves_by_the_documented_amount() {
         .iter()
         .zip(Q_IK)
         .map(|(q, w)| (q - w).abs())
-        .fold(0.0, f64::max);
+        .fold(0.0, common::worst);
     assert!(max_dq > 2e-6 && max_dq < 2e-4, "max |dq| = {max_dq:e}");
 }

@@ -2,6 +2,8 @@
 //! against the library, round trips, batch warm/cold agreement, robot files,
 //! exit codes.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
@@ -50,14 +52,6 @@ fn csv_list(x: &[f64]) -> String {
         .map(|v| format!("{v:e}"))
         .collect::<Vec<_>>()
         .join(",")
-}
-
-fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
 }
 
 /// A file in the target's scratch directory with `contents`.
@@ -179,8 +173,11 @@ fn fk_of_the_ik_motor_angles_gives_back_the_pose() {
         let fk = json(&args);
         let want: Vec<f64> = pose.split(',').map(|x| x.parse().unwrap()).collect();
         let got: Vec<f64> = [vec_of(&fk, "p"), vec_of(&fk, "rpy")].concat();
-        assert!(max_diff(&got, &want) < 1e-9, "pose {pose}: got {got:?}");
-        assert!(max_diff(&vec_of(&fk, "tau"), &vec_of(&ik, "tau")) < 1e-8);
+        assert!(
+            common::max_abs_diff(&got, &want) < 1e-9,
+            "pose {pose}: got {got:?}"
+        );
+        assert!(common::max_abs_diff(&vec_of(&fk, "tau"), &vec_of(&ik, "tau")) < 1e-8);
     }
 }
 
@@ -258,11 +255,21 @@ fn batch_ik_and_fk_warm_and_cold_agree_and_honour_the_wrench() {
     assert_eq!(h_cold, h);
     let values = |rows: &[Vec<String>], name: &str| column(&h, rows, name);
     let quality = |n: &str| n.starts_with("K[") || n == "stability_margin" || n == "error_estimate";
-    for name in h
-        .iter()
-        .filter(|n| *n != "iterations" && *n != "residual_norm" && !quality(n))
-    {
-        let d = max_diff(&values(&warm, name), &values(&cold, name));
+    let text = |rows: &[Vec<String>]| {
+        rows.iter()
+            .map(|r| r[h.len() - 1].clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(h.last().map(String::as_str), Some("message"));
+    assert_eq!(
+        text(&warm),
+        text(&cold),
+        "messages of the warm and cold runs"
+    );
+    for name in h.iter().filter(|n| {
+        !matches!(n.as_str(), "iterations" | "residual_norm" | "message") && !quality(n)
+    }) {
+        let d = common::max_abs_diff(&values(&warm, name), &values(&cold, name));
         assert!(d < 1e-9, "column {name}: warm and cold differ by {d:e}");
     }
     // the stiffness agrees to the accuracy of its grid (relative 1e-6)
@@ -270,7 +277,7 @@ fn batch_ik_and_fk_warm_and_cold_agree_and_honour_the_wrench() {
         .iter()
         .filter(|n| n.starts_with("K[") || *n == "stability_margin")
     {
-        let d = max_diff(&values(&warm, name), &values(&cold, name));
+        let d = common::max_abs_diff(&values(&warm, name), &values(&cold, name));
         assert!(
             d < 1e-6 * 2000.0,
             "column {name}: warm and cold differ by {d:e}"
@@ -294,8 +301,8 @@ fn batch_ik_and_fk_warm_and_cold_agree_and_honour_the_wrench() {
     let row_q: Vec<f64> = (1..=6)
         .map(|i| values(&warm, &format!("q[{i}]"))[k])
         .collect();
-    assert!(max_diff(&row_q, &vec_of(&single, "q")) < 1e-9);
-    assert!(max_diff(&row_q, &vec_of(&unloaded, "q")) > 1e-5);
+    assert!(common::max_abs_diff(&row_q, &vec_of(&single, "q")) < 1e-9);
+    assert!(common::max_abs_diff(&row_q, &vec_of(&unloaded, "q")) > 1e-5);
 
     // FK of the motor angles with the same wrenches gives back the poses.
     let q_rows: Vec<Vec<f64>> = (0..rows.len())
@@ -321,11 +328,11 @@ fn batch_ik_and_fk_warm_and_cold_agree_and_honour_the_wrench() {
     {
         let want: Vec<f64> = rows.iter().map(|r| r[i]).collect();
         assert!(
-            max_diff(&column(&hf, &fk_warm, name), &want) < 1e-9,
+            common::max_abs_diff(&column(&hf, &fk_warm, name), &want) < 1e-9,
             "{name}"
         );
         assert!(
-            max_diff(&column(&hf, &fk_cold, name), &want) < 1e-9,
+            common::max_abs_diff(&column(&hf, &fk_cold, name), &want) < 1e-9,
             "{name}"
         );
     }
@@ -341,7 +348,7 @@ fn batch_without_wrench_columns_uses_the_force_option() {
     let q: Vec<f64> = (1..=6)
         .map(|i| column(&h, &rows, &format!("q[{i}]"))[1])
         .collect();
-    assert!(max_diff(&q, &vec_of(&single, "q")) < 1e-9);
+    assert!(common::max_abs_diff(&q, &vec_of(&single, "q")) < 1e-9);
 }
 
 #[test]
@@ -351,11 +358,11 @@ fn robot_file_is_honoured() {
     let pose = format!("0,0,0.5,{},0,0", 10f64.to_radians());
     let v = json(&["ik", "--pose", &pose, "--robot", legacy]);
     let q = vec_of(&v, "q");
-    assert!(max_diff(&q, &Q_CHECK) < 5e-7, "q = {q:?}");
+    assert!(common::max_abs_diff(&q, &Q_CHECK) < 5e-7, "q = {q:?}");
     let flag = json(&["ik", "--pose", &pose, "--legacy-bcs"]);
     assert_eq!(vec_of(&flag, "q"), q);
     let corrected = json(&["ik", "--pose", &pose]);
-    assert!(max_diff(&vec_of(&corrected, "q"), &Q_CHECK) > 2e-6);
+    assert!(common::max_abs_diff(&vec_of(&corrected, "q"), &Q_CHECK) > 2e-6);
 
     // m_platform from the file equals --platform-mass; the option wins.
     let q_check = csv_list(&Q_CHECK);

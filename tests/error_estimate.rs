@@ -4,6 +4,8 @@
 //! most 3× the estimate, and the estimate at most 100× the true error (both
 //! floored at 1e-12); and an automatic grid keeps the estimate ≤ 1e-9.
 
+mod common;
+
 use nalgebra::Vector3;
 use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Wrench, LEGS};
 
@@ -107,7 +109,7 @@ fn inverse_estimate_is_within_3x_below_and_100x_above_the_true_error() {
         };
         let truth = (0..LEGS)
             .map(|k| (coarse.q[k] - fine.q[k]).abs())
-            .fold(0.0, f64::max);
+            .fold(0.0, common::worst);
         let est = coarse.quality.error_estimate;
         report.push(format!(
             "case {i}: r = {:.4}, L = {:.3}, kappa = {:.2}: estimate {est:.2e}, true {truth:.2e}",
@@ -176,7 +178,7 @@ fn automatic_grid_meets_1e_9_and_refines_thin_rods() {
         };
         let truth = (0..LEGS)
             .map(|k| (sol.q[k] - fine.q[k]).abs())
-            .fold(0.0, f64::max);
+            .fold(0.0, common::worst);
         assert!(truth <= 3e-9, "automatic grid: true error {truth:e}");
         refined += usize::from(sol.quality.rod_steps > 4);
     }

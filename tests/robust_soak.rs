@@ -11,6 +11,8 @@ extern crate pcr_fmu;
 #[path = "robust/abi.rs"]
 #[allow(dead_code)]
 mod abi;
+#[path = "common/mod.rs"]
+mod common;
 #[path = "robust/fmu.rs"]
 #[allow(dead_code)]
 mod fmu;

@@ -26,13 +26,21 @@ pub fn rot(roll: f64, pitch: f64, yaw: f64) -> Matrix3<f64> {
     rpy_to_matrix(&Vector3::new(roll, pitch, yaw))
 }
 
-/// Largest absolute entry-wise difference of two slices.
+/// The larger of `a` and `b`, NaN if either is: the step of a running
+/// maximum of errors (`.fold(0.0, worst)`) that a NaN cannot drop out of,
+/// as it does from `f64::max`.
+pub fn worst(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
+    }
+}
+
+/// Largest absolute entry-wise difference of two slices (NaN if any is).
 pub fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, worst)
 }
 
 /// The default (PACOMA) robot with some fields changed by `f`.
@@ -66,4 +74,13 @@ pub fn test_wrenches() -> Vec<Wrench> {
         Wrench::new(Vector3::zeros(), Vector3::new(0.2, -0.1, 0.15)),
         Wrench::new(Vector3::new(1.5, -2.0, -4.0), Vector3::new(-0.1, 0.05, 0.1)),
     ]
+}
+
+#[test]
+fn worst_keeps_a_nan_that_f64_max_drops() {
+    let errors = [1e-12, f64::NAN, 3e-12];
+    assert_eq!(errors.iter().copied().fold(0.0, f64::max), 3e-12);
+    assert!(errors.iter().copied().fold(0.0, worst).is_nan());
+    assert!(max_abs_diff(&[0.0, f64::NAN], &[0.0, 0.0]).is_nan());
+    assert_eq!(max_abs_diff(&[1.0, 2.0], &[1.5, 2.0]), 0.5);
 }

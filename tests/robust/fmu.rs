@@ -443,10 +443,10 @@ pub fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
 }
 
-/// Largest |a - b| / (1 + |b|).
+/// Largest |a - b| / (1 + |b|) (NaN if any is).
 pub fn max_rel(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
         .map(|(x, y)| (x - y).abs() / (1.0 + y.abs()))
-        .fold(0.0, f64::max)
+        .fold(0.0, crate::common::worst)
 }

@@ -14,6 +14,8 @@
 extern crate pcr_fmu;
 
 mod abi;
+#[path = "../common/mod.rs"]
+mod common;
 mod driver;
 mod fmu;
 mod md;
