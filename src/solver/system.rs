@@ -167,7 +167,7 @@ impl System<'_> {
                     Vector3::zeros()
                 };
                 let dmom = lj.dp[var].cross(&tip.n) + tip.p.cross(&dn) + lj.dm[var];
-                (lj.dp[var].stacked(&lj.dm[var]), dn.stacked(&dmom))
+                (stacked(&lj.dp[var], &lj.dm[var]), stacked(&dn, &dmom))
             };
             for (k, &var) in INNER.iter().enumerate() {
                 let (top, bottom) = column(var);
@@ -224,12 +224,6 @@ impl Unknowns {
 }
 
 /// `[a; b]` of two 3-vectors.
-trait Stack {
-    fn stacked(&self, b: &Vector3<f64>) -> Vector6<f64>;
-}
-
-impl Stack for Vector3<f64> {
-    fn stacked(&self, b: &Vector3<f64>) -> Vector6<f64> {
-        Vector6::new(self.x, self.y, self.z, b.x, b.y, b.z)
-    }
+fn stacked(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6<f64> {
+    Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
 }
