@@ -2,7 +2,8 @@
 //! random valid robots (thin and thick, long and short rods, strong and weak
 //! precurvature, heavy loads) the true error against a 64× finer grid is at
 //! most 3× the estimate, and the estimate at most 100× the true error (both
-//! floored at 1e-12); and an automatic grid keeps the estimate ≤ 1e-9.
+//! floored at 1e-12); and an automatic grid keeps the estimate ≤ 1e-9,
+//! refines under a load and returns to its start grid once the load is gone.
 
 mod common;
 
@@ -185,5 +186,34 @@ fn automatic_grid_meets_1e_9_and_refines_thin_rods() {
     assert!(
         refined > 0,
         "no case needed a finer grid: the test exercises nothing"
+    );
+}
+
+#[test]
+fn automatic_grid_follows_a_load_up_and_back_down() {
+    let robot = Robot::new(RobotParams::default()).expect("default robot");
+    let none = Wrench::default();
+    // The start of the paper's helix, at its 0.25 m radius.
+    let start = Pose::from_rpy(Vector3::new(0.25, 0.0, 0.4), Vector3::zeros());
+    let q = InverseSolver::new(robot.clone())
+        .solve(&start, &none)
+        .expect("IK at the helix start")
+        .q;
+    let mut fk = ForwardSolver::new(robot);
+    let mut grids = Vec::new();
+    for fz in [0.0, -2.5, -5.0, -7.5, -5.0, -2.5, 0.0, 0.0, 0.0] {
+        let w = Wrench::new(Vector3::new(0.0, 0.0, fz), Vector3::zeros());
+        let sol = fk.solve(&q, &w).expect("FK under a vertical load");
+        let (steps, est) = (sol.quality.rod_steps, sol.quality.error_estimate);
+        assert!(est <= 1e-9, "{fz} N: estimate {est:e} on {steps} steps");
+        grids.push(steps);
+    }
+    eprintln!("grids: {grids:?}");
+    assert_eq!(grids[0], 4, "unloaded start: {grids:?}");
+    let loaded = grids[1..6].iter().copied().max().unwrap_or(0);
+    assert!(loaded > 4, "no load refined the grid: {grids:?}");
+    assert_eq!(
+        grids[8], 4,
+        "the grid does not return once the load is gone: {grids:?}"
     );
 }

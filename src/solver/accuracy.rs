@@ -129,23 +129,86 @@ fn primary(sys: &System, x: &Unknowns, dx: Option<Vec42>) -> f64 {
     }
 }
 
-/// Whether an automatic grid of `steps` could be halved and still meet
-/// [`ERROR_TARGET`] by the refinement margin (its discretisation error
-/// `est` would grow 256 times).
-pub(crate) fn can_coarsen(steps: u32, est: f64, min: u32) -> bool {
-    steps >= 2 * min && est * 2f64.powf(ORDER) < REFINE_MARGIN * ERROR_TARGET
+/// The coarser grid that an automatic grid of `steps` with the
+/// discretisation error `est` returns to: half the steps, but not below the
+/// start grid `min`, if that grid still meets [`ERROR_TARGET`] by the
+/// refinement margin (its error grows by the step ratio to the method's
+/// order, 256 times for half the steps).
+pub(crate) fn coarser_steps(steps: u32, est: f64, min: u32) -> Option<u32> {
+    let coarse = (steps / 2).max(min);
+    let growth = (f64::from(steps) / f64::from(coarse)).powf(ORDER);
+    (coarse < steps && est * growth < REFINE_MARGIN * ERROR_TARGET).then_some(coarse)
 }
+
+/// A refined grid has at least this many times the steps (its error is
+/// 1.5⁸ ≈ 26 times smaller): the smallest grid that meets the margin, and
+/// still far enough from the bound that a slowly growing error (a load
+/// ramp) does not refine again at every solve.
+const MIN_REFINEMENT: f64 = 1.5;
 
 /// Steps that bring the estimate `est` of a grid of `steps` to
 /// [`REFINE_MARGIN`] × [`ERROR_TARGET`] at the method's order, at least
-/// twice the steps and at most `max`.
+/// [`MIN_REFINEMENT`] times the steps (4 times for an estimate that is not
+/// finite) and at most `max`.
 pub(crate) fn refined_steps(steps: u32, est: f64, max: u32) -> u32 {
-    let ratio = (est / (REFINE_MARGIN * ERROR_TARGET)).max(1.0);
-    let factor = if ratio.is_finite() {
-        ratio.powf(1.0 / ORDER).max(2.0)
+    let factor = if est.is_finite() {
+        let ratio = (est / (REFINE_MARGIN * ERROR_TARGET)).max(1.0);
+        ratio.powf(1.0 / ORDER).max(MIN_REFINEMENT)
     } else {
         4.0
     };
     let n = (f64::from(steps) * factor).ceil();
     (n.min(f64::from(max)) as u32).max(steps + 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refinement_takes_the_smallest_grid_that_meets_the_margin() {
+        // 4 steps leaving 3e-9: the error must shrink 12 times, 12^(1/8) =
+        // 1.36, so 1.5 times the steps.
+        assert_eq!(refined_steps(4, 3e-9, 1024), 6);
+        // 1e-6: 4000 times, 4000^(1/8) = 2.82, 11.3 steps.
+        assert_eq!(refined_steps(4, 1e-6, 1024), 12);
+        // Just above the bound: still at least 1.5 times.
+        assert_eq!(refined_steps(8, 1.01e-9, 1024), 12);
+        assert_eq!(refined_steps(4, f64::INFINITY, 1024), 16);
+        assert_eq!(refined_steps(4, f64::NAN, 1024), 16);
+        assert_eq!(refined_steps(600, 1e-6, 1024), 1024);
+        // A one-step grid still gains a step.
+        assert_eq!(refined_steps(1, 2e-9, 1024), 2);
+    }
+
+    #[test]
+    fn coarsening_returns_towards_the_start_grid_with_the_margin() {
+        // 6 back to 4 multiplies the error by 1.5^8 = 25.6.
+        assert_eq!(coarser_steps(6, 9e-12, 4), Some(4));
+        assert_eq!(coarser_steps(6, 1.1e-11, 4), None);
+        // 16 to 8: 256 times.
+        assert_eq!(coarser_steps(16, 9e-13, 4), Some(8));
+        assert_eq!(coarser_steps(16, 1e-12, 4), None);
+        assert_eq!(coarser_steps(4, 0.0, 4), None);
+        assert_eq!(coarser_steps(5, f64::NAN, 4), None);
+    }
+
+    #[test]
+    fn a_refined_grid_is_not_coarsened_at_once() {
+        // After a refinement the estimate is near the margin; the coarser
+        // grid it came from would exceed it, so the grid stays.
+        for est in [1.01e-9, 3e-9, 1e-7, 1e-5] {
+            let fine = refined_steps(4, est, 1024);
+            let est_fine = est * (4.0 / f64::from(fine)).powf(ORDER);
+            assert!(
+                est_fine <= REFINE_MARGIN * ERROR_TARGET * 1.0001,
+                "{est}: {fine} steps"
+            );
+            assert_eq!(
+                coarser_steps(fine, est_fine, 4),
+                None,
+                "{est}: {fine} steps"
+            );
+        }
+    }
 }

@@ -258,15 +258,16 @@ impl Shooting {
             stability,
         };
         let solution = Solution::new(&self.robot, &c.point.x, c.iterations, c.residual, quality);
-        // A grid refined for a hard configuration is halved again for the
-        // next solve once it is four times finer than needed.
-        let coarser = error_estimate.is_some_and(|e| {
+        // A grid refined for a hard configuration returns to a coarser one
+        // for the next solve once that one meets the bound by the margin.
+        let coarser = error_estimate.and_then(|e| {
             let min = self.robot.params().initial_rod_steps();
-            self.robot.params().rod_steps == 0
-                && accuracy::can_coarsen(self.rod_steps(), e.discretisation, min)
+            let auto = self.robot.params().rod_steps == 0;
+            auto.then(|| accuracy::coarser_steps(self.rod_steps(), e.discretisation, min))
+                .flatten()
         });
-        if coarser {
-            self.set_rod_steps(self.rod_steps() / 2);
+        if let Some(steps) = coarser {
+            self.set_rod_steps(steps);
         }
         Ok(&self
             .warm
