@@ -50,11 +50,6 @@ fn forward_matches_published_pose() {
 fn corrected_model_moves_by_the_documented_amount() {
     let mut ik = InverseSolver::new(Robot::new(RobotParams::default()).unwrap());
     let sol = ik.solve(&check_pose(), &Wrench::default()).unwrap();
-    let max_dq = sol
-        .q
-        .iter()
-        .zip(Q_IK)
-        .map(|(q, w)| (q - w).abs())
-        .fold(0.0, common::worst);
+    let max_dq = common::max_abs_diff(&sol.q, &Q_IK);
     assert!(max_dq > 2e-6 && max_dq < 2e-4, "max |dq| = {max_dq:e}");
 }

@@ -8,7 +8,7 @@
 mod common;
 
 use nalgebra::Vector3;
-use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Wrench, LEGS};
+use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Wrench};
 
 const FLOOR: f64 = 1e-12;
 
@@ -108,9 +108,7 @@ fn inverse_estimate_is_within_3x_below_and_100x_above_the_true_error() {
         let Some(fine) = inverse(&c.params, 256, c) else {
             continue;
         };
-        let truth = (0..LEGS)
-            .map(|k| (coarse.q[k] - fine.q[k]).abs())
-            .fold(0.0, common::worst);
+        let truth = common::max_abs_diff(&coarse.q, &fine.q);
         let est = coarse.quality.error_estimate;
         report.push(format!(
             "case {i}: r = {:.4}, L = {:.3}, kappa = {:.2}: estimate {est:.2e}, true {truth:.2e}",
@@ -177,9 +175,7 @@ fn automatic_grid_meets_1e_9_and_refines_thin_rods() {
         let Some(fine) = inverse(&c.params, 64 * sol.quality.rod_steps, &c) else {
             continue;
         };
-        let truth = (0..LEGS)
-            .map(|k| (sol.q[k] - fine.q[k]).abs())
-            .fold(0.0, common::worst);
+        let truth = common::max_abs_diff(&sol.q, &fine.q);
         assert!(truth <= 3e-9, "automatic grid: true error {truth:e}");
         refined += usize::from(sol.quality.rod_steps > 4);
     }
@@ -199,13 +195,34 @@ fn automatic_grid_follows_a_load_up_and_back_down() {
         .solve(&start, &none)
         .expect("IK at the helix start")
         .q;
-    let mut fk = ForwardSolver::new(robot);
+    let pose = |s: &pcr_fmu::Solution| {
+        let p = s.pose.position;
+        let rpy = s.rpy();
+        [p.x, p.y, p.z, rpy.x, rpy.y, rpy.z]
+    };
+    let mut fk = ForwardSolver::new(robot.clone());
     let mut grids = Vec::new();
     for fz in [0.0, -2.5, -5.0, -7.5, -5.0, -2.5, 0.0, 0.0, 0.0] {
         let w = Wrench::new(Vector3::new(0.0, 0.0, fz), Vector3::zeros());
-        let sol = fk.solve(&q, &w).expect("FK under a vertical load");
+        let sol = *fk.solve(&q, &w).expect("FK under a vertical load");
         let (steps, est) = (sol.quality.rod_steps, sol.quality.error_estimate);
         assert!(est <= 1e-9, "{fz} N: estimate {est:e} on {steps} steps");
+        if steps > 4 {
+            let fine = Robot::new(RobotParams {
+                rod_steps: 16 * steps,
+                ..*robot.params()
+            })
+            .expect("fine robot");
+            let exact = *ForwardSolver::new(fine)
+                .solve(&q, &w)
+                .expect("FK on 16x the steps");
+            let truth = common::max_abs_diff(&pose(&sol), &pose(&exact));
+            eprintln!("{fz} N on {steps} steps: estimate {est:.2e}, true error {truth:.2e}");
+            assert!(
+                truth <= 3e-9,
+                "{fz} N on {steps} steps: true error {truth:e}"
+            );
+        }
         grids.push(steps);
     }
     eprintln!("grids: {grids:?}");

@@ -260,12 +260,16 @@ impl Shooting {
         let solution = Solution::new(&self.robot, &c.point.x, c.iterations, c.residual, quality);
         // A grid refined for a hard configuration returns to a coarser one
         // for the next solve once that one meets the bound by the margin.
-        let coarser = error_estimate.and_then(|e| {
-            let min = self.robot.params().initial_rod_steps();
-            let auto = self.robot.params().rod_steps == 0;
-            auto.then(|| accuracy::coarser_steps(self.rod_steps(), e.discretisation, min))
-                .flatten()
-        });
+        let params = self.robot.params();
+        let coarser = error_estimate
+            .filter(|_| params.rod_steps == 0)
+            .and_then(|e| {
+                accuracy::coarser_steps(
+                    self.rod_steps(),
+                    e.discretisation,
+                    params.initial_rod_steps(),
+                )
+            });
         if let Some(steps) = coarser {
             self.set_rod_steps(steps);
         }
