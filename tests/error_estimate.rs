@@ -1,9 +1,10 @@
 //! The error estimate is honest (`docs/model.md`, "Error estimate"): over
 //! random valid robots (thin and thick, long and short rods, strong and weak
-//! precurvature, heavy loads) the true error against a 64× finer grid is at
-//! most 3× the estimate, and the estimate at most 100× the true error (both
-//! floored at 1e-12); and an automatic grid keeps the estimate ≤ 1e-9,
-//! refines under a load and returns to its start grid once the load is gone.
+//! precurvature, heavy loads) the true error against a 64× finer grid
+//! (solved to a residual of 1e-13) is at most 3× the estimate, and the
+//! estimate at most 100× the true error (both floored at 1e-12); and an
+//! automatic grid keeps the estimate ≤ 1e-9, refines under a load and
+//! returns to its start grid once the load is gone.
 
 mod common;
 
@@ -11,6 +12,18 @@ use nalgebra::Vector3;
 use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Wrench};
 
 const FLOOR: f64 = 1e-12;
+/// Residual tolerance of the fine reference solves: far below the default
+/// 1e-10, so that the reference's own solver error (up to the tolerance
+/// times the norm of the inverse Jacobian) stays below [`FLOOR`].
+const REFERENCE_TOLERANCE: f64 = 1e-13;
+
+/// `p` with the residual tolerance of a reference solve.
+fn reference(p: &RobotParams) -> RobotParams {
+    RobotParams {
+        tolerance: REFERENCE_TOLERANCE,
+        ..*p
+    }
+}
 
 /// A small deterministic generator (64-bit LCG), uniform in [0, 1).
 struct Lcg(u64);
@@ -105,7 +118,7 @@ fn inverse_estimate_is_within_3x_below_and_100x_above_the_true_error() {
         let Some(coarse) = inverse(&c.params, 4, c) else {
             continue;
         };
-        let Some(fine) = inverse(&c.params, 256, c) else {
+        let Some(fine) = inverse(&reference(&c.params), 256, c) else {
             continue;
         };
         let truth = common::max_abs_diff(&coarse.q, &fine.q);
@@ -132,17 +145,18 @@ fn forward_estimate_is_within_3x_below_and_100x_above_the_true_error() {
         let Some(ik) = inverse(&c.params, 0, c) else {
             continue;
         };
-        let fk_on = |steps: u32| {
+        let fk_on = |steps: u32, p: &RobotParams| {
             let robot = Robot::new(RobotParams {
                 rod_steps: steps,
-                ..c.params
+                ..*p
             })
             .ok()?;
             let mut fk = ForwardSolver::new(robot);
             fk.solve(&ik.q, &Wrench::default()).ok()?;
             fk.solve(&ik.q, &c.wrench).ok().copied()
         };
-        let (Some(coarse), Some(fine)) = (fk_on(4), fk_on(256)) else {
+        let (Some(coarse), Some(fine)) = (fk_on(4, &c.params), fk_on(256, &reference(&c.params)))
+        else {
             continue;
         };
         let dp = (coarse.pose.position - fine.pose.position).amax();
@@ -172,7 +186,7 @@ fn automatic_grid_meets_1e_9_and_refines_thin_rods() {
             "automatic grid: estimate {est:e} on {} steps",
             sol.quality.rod_steps
         );
-        let Some(fine) = inverse(&c.params, 64 * sol.quality.rod_steps, &c) else {
+        let Some(fine) = inverse(&reference(&c.params), 64 * sol.quality.rod_steps, &c) else {
             continue;
         };
         let truth = common::max_abs_diff(&sol.q, &fine.q);

@@ -23,6 +23,7 @@ mod solution;
 mod stability;
 mod system;
 mod target;
+mod two_grid;
 
 pub use accuracy::{Checks, ERROR_TARGET};
 pub use error::{FailureKind, SolveError, FAILURES};

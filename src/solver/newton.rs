@@ -117,7 +117,32 @@ pub(crate) fn solve(
     max_iter: u32,
     h: &mut Option<Factored>,
 ) -> Result<Converged, SolveError> {
+    iterate(
+        sys,
+        &|x| Iterate::at(sys, x),
+        start,
+        tol,
+        max_iter,
+        h,
+        false,
+    )
+}
+
+/// Newton iteration from `start` with the residual `eval`, until the
+/// residual max-norm is ≤ `tol`; with `predict`, until the residual
+/// predicted after the next step is (the last step's contraction, at first
+/// [`REFRESH_CONTRACTION`]).
+pub(crate) fn iterate(
+    sys: &System,
+    eval: &dyn Fn(Unknowns) -> Iterate,
+    start: Iterate,
+    tol: f64,
+    max_iter: u32,
+    h: &mut Option<Factored>,
+    predict: bool,
+) -> Result<Converged, SolveError> {
     let mut it = start;
+    let mut rate = if predict { REFRESH_CONTRACTION } else { 1.0 };
     let mut best = it.r.amax();
     if !best.is_finite() {
         *h = None;
@@ -127,7 +152,7 @@ pub(crate) fn solve(
         });
     }
     let mut iterations = 0;
-    while best > tol {
+    while best * rate > tol {
         if iterations >= max_iter {
             return Err(SolveError::NotConverged {
                 iterations,
@@ -148,11 +173,14 @@ pub(crate) fn solve(
                 iteration: iterations,
             });
         };
-        match line_search(sys, &it, &dx, fresh) {
+        match line_search(sys, eval, &it, &dx, fresh) {
             Some((next, _)) => {
                 let ratio = next.r.norm() / it.r.norm();
                 if ratio > REFRESH_CONTRACTION {
                     *h = None;
+                }
+                if predict {
+                    rate = (next.r.amax() / best).min(1.0);
                 }
                 it = next;
                 best = it.r.amax();
@@ -175,11 +203,17 @@ pub(crate) fn solve(
 }
 
 /// Try `x + α dx` for α = 1, ½, ¼, … (only α = 1 with a reused factorisation).
-fn line_search(sys: &System, it: &Iterate, dx: &Vec42, fresh: bool) -> Option<(Iterate, f64)> {
+fn line_search(
+    sys: &System,
+    eval: &dyn Fn(Unknowns) -> Iterate,
+    it: &Iterate,
+    dx: &Vec42,
+    fresh: bool,
+) -> Option<(Iterate, f64)> {
     let phi0 = it.r.norm();
     let mut alpha = 1.0;
     while alpha >= MIN_STEP {
-        let next = Iterate::at(sys, sys.apply(&it.x, dx, alpha));
+        let next = eval(sys.apply(&it.x, dx, alpha));
         let phi = next.r.norm();
         if phi.is_finite() && phi <= (1.0 - 1e-4 * alpha) * phi0 {
             return Some((next, alpha));

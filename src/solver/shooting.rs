@@ -12,6 +12,7 @@ use super::solution::{Quality, Solution};
 use super::stability;
 use super::system::{Mode, System, Unknowns};
 use super::target::Target;
+use super::two_grid::{self, GridDefect};
 use crate::model::{Pose, Robot, Wrench};
 use crate::rod::{Rod, RodState};
 use serde::{Deserialize, Serialize};
@@ -33,6 +34,8 @@ struct Warm {
     h: Option<Factored>,
     point: Iterate,
     solution: Solution,
+    /// Grid defect at `point`, for a two-grid warm solve ([`two_grid`]).
+    defect: Option<GridDefect>,
 }
 
 /// Everything a solver carries from one solve to the next, as plain data
@@ -49,6 +52,8 @@ pub struct Snapshot {
     jacobian_at: Option<(Unknowns, Wrench, u32)>,
     /// Rod steps of the grid the next solve starts on.
     rod_steps: u32,
+    #[serde(default)]
+    defect: Option<GridDefect>,
 }
 
 /// Solver core: robot, rod and the last converged solution.
@@ -124,6 +129,7 @@ impl Shooting {
             solution: w.solution,
             jacobian_at: w.h.as_ref().map(|h| (h.at, h.wrench, h.steps)),
             rod_steps: self.rod_steps(),
+            defect: w.defect,
         })
     }
 
@@ -160,6 +166,7 @@ impl Shooting {
             h,
             point: snap.point,
             solution: snap.solution,
+            defect: snap.defect,
         });
         Ok(())
     }
@@ -182,6 +189,7 @@ impl Shooting {
         target: &Target,
         h: &mut Option<Factored>,
         max_iterations: u32,
+        defect: &mut Option<GridDefect>,
     ) -> Result<newton::Converged, SolveError> {
         let p = self.robot.params();
         let sys = self.system(target.wrench());
@@ -192,13 +200,16 @@ impl Shooting {
             x,
             tips,
         };
-        newton::solve(
-            &sys,
-            start,
-            p.tolerance,
-            max_iterations.min(p.max_iterations),
-            h,
-        )
+        let max = max_iterations.min(p.max_iterations);
+        let steps = self.rod_steps();
+        let Some(d) = defect.as_mut().filter(|d| d.steps == steps && steps >= 2) else {
+            return newton::solve(&sys, start, p.tolerance, max, h);
+        };
+        let (c, updated) = two_grid::solve(&sys, d, start, p.tolerance, max, h)?;
+        if let Some(u) = updated {
+            *d = u;
+        }
+        Ok(c)
     }
 
     /// Accept a converged point: refine an automatic grid until the error
@@ -210,8 +221,10 @@ impl Shooting {
         target: Target,
         mut h: Option<Factored>,
         branch_changed: bool,
+        defect: Option<GridDefect>,
     ) -> Result<&Solution, SolveError> {
         let wrench = *target.wrench();
+        let mut half_tips = None;
         let (stability, error_estimate) = loop {
             let (stability, legs) = match self.checks.stability {
                 true => {
@@ -225,7 +238,8 @@ impl Shooting {
             }
             let shared = stability::stability_steps(self.rod_steps()) == self.rod_steps() / 2;
             let tips = legs.filter(|_| shared).map(|l| l.map(|(tip, _)| tip));
-            let est = self.error_estimate(&c.point, &wrench, &mut h, tips.as_ref());
+            half_tips = tips.or_else(|| self.half_tips(&wrench, &c.point.x));
+            let est = self.error_estimate(&c.point, &wrench, &mut h, half_tips.as_ref());
             let auto = self.robot.params().rod_steps == 0;
             // Only the discretisation part is the grid's to fix; the part
             // left by the solver's residual is reported, not refined away.
@@ -236,9 +250,10 @@ impl Shooting {
                 accuracy::refined_steps(self.rod_steps(), est.discretisation, AUTO_MAX_STEPS);
             let saved = self.rod_steps();
             h = None;
+            half_tips = None;
             self.set_rod_steps(steps);
             let start = Iterate::at(&self.system(&wrench), c.point.x);
-            match self.newton(&start, &target, &mut h, u32::MAX) {
+            match self.newton(&start, &target, &mut h, u32::MAX, &mut None) {
                 Ok(fine) => {
                     c = newton::Converged {
                         iterations: c.iterations + fine.iterations,
@@ -258,6 +273,12 @@ impl Shooting {
             stability,
         };
         let solution = Solution::new(&self.robot, &c.point.x, c.iterations, c.residual, quality);
+        let steps = self.rod_steps();
+        let defect = defect.filter(|d| d.steps == steps).or_else(|| {
+            let half = half_tips.or_else(|| self.half_tips(&wrench, &c.point.x))?;
+            let coarse = self.system(&wrench).residual_from_tips(&c.point.x, &half);
+            Some(GridDefect::at_point(c.point.x, &c.point.r, &coarse, steps))
+        });
         // A grid refined for a hard configuration returns to a coarser one
         // for the next solve once that one meets the bound by the margin.
         let params = self.robot.params();
@@ -280,8 +301,22 @@ impl Shooting {
                 h,
                 point: c.point,
                 solution,
+                defect,
             })
             .solution)
+    }
+
+    /// The rod tips of `x` on half the grid (none for a one-step grid).
+    fn half_tips(&self, wrench: &Wrench, x: &Unknowns) -> Option<super::system::Tips> {
+        let n = self.rod_steps();
+        (n >= 2).then(|| {
+            let half = self.rod.with_steps(n / 2);
+            System {
+                rod: &half,
+                ..self.system(wrench)
+            }
+            .tips(x)
+        })
     }
 
     /// Stability of the configuration `x` under `wrench` with the motors
@@ -375,10 +410,11 @@ impl Shooting {
         };
         let n0 = warm.target.substeps_to(target);
         let mut h = warm.h.take();
+        let mut defect = warm.defect;
         let walked = self
-            .walk(&warm, target, n0, &mut h)
+            .walk(&warm, target, n0, &mut h, &mut defect)
             .and_then(|(c, jumped)| {
-                self.commit(c, *target, h, jumped || mark_branch)
+                self.commit(c, *target, h, jumped || mark_branch, defect)
                     .map(|_| ())
             });
         if walked.is_ok() {
@@ -399,7 +435,7 @@ impl Shooting {
             JUMP_ANGLE,
         );
         let committed = followed.and_then(|(c, jumped)| {
-            self.commit(c, *target, None, jumped || mark_branch)
+            self.commit(c, *target, None, jumped || mark_branch, None)
                 .map(|_| ())
         });
         if committed.is_err() {
@@ -410,13 +446,15 @@ impl Shooting {
 
     /// Walk from `warm` to `target` in `n` equal increments of the inputs;
     /// also says whether a joint angle jumped by more than [`JUMP_ANGLE`]
-    /// within one increment (a change of branch).
+    /// within one increment (a change of branch). Each increment updates
+    /// the grid `defect`.
     fn walk(
         &self,
         warm: &Warm,
         target: &Target,
         n: u32,
         h: &mut Option<Factored>,
+        defect: &mut Option<GridDefect>,
     ) -> Result<(newton::Converged, bool), SolveError> {
         let mut point = warm.point;
         let mut iterations = 0;
@@ -427,7 +465,7 @@ impl Shooting {
             } else {
                 warm.target.lerp(target, f64::from(k) / f64::from(n))
             };
-            let c = self.newton(&point, &tk, h, QUICK_ITERATIONS)?;
+            let c = self.newton(&point, &tk, h, QUICK_ITERATIONS, defect)?;
             iterations += c.iterations;
             jumped |= joint_jump(&point.x, &c.point.x) > JUMP_ANGLE;
             if k == n {
@@ -474,8 +512,8 @@ impl Shooting {
                 } else {
                     QUICK_ITERATIONS
                 };
-                match self.newton(&start, &target, &mut h, max) {
-                    Ok(c) => return self.commit(c, target, h, branch_changed),
+                match self.newton(&start, &target, &mut h, max, &mut None) {
+                    Ok(c) => return self.commit(c, target, h, branch_changed, None),
                     Err(e) => e,
                 }
             }
@@ -503,6 +541,7 @@ impl Shooting {
                 &home_ik,
                 &mut None,
                 u32::MAX,
+                &mut None,
             )
             .ok()?;
         let start = match self.mode {
@@ -521,6 +560,7 @@ impl Shooting {
             h: None,
             solution: Solution::new(&self.robot, &c.point.x, c.iterations, c.residual, quality),
             point: c.point,
+            defect: None,
         });
         if self.solve_warm(&target, branch_changed).is_err() {
             self.warm = saved;

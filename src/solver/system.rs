@@ -11,7 +11,7 @@
 //! per leg `[n0 (3), mz, q2, q3]` then `p_e` (3) and a world-frame rotation
 //! increment `θ_e` (3) with `R_e ← exp([θ_e]×) R_e`.
 
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector6};
+use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
 use super::blocks::{Blocks, Layout, INNER};
@@ -213,6 +213,42 @@ impl System<'_> {
             y.pose.rotation = exp_so3(&rot) * y.pose.rotation;
         }
         y
+    }
+}
+
+impl System<'_> {
+    /// The Newton step from `from` to `to` on the unknowns of this problem
+    /// (the inverse of [`System::apply`] with `alpha = 1`): leg variables
+    /// as differences; for the forward problem the platform position
+    /// difference (m) and the world-frame rotation vector from `from`'s
+    /// orientation to `to`'s (rad).
+    pub fn delta(&self, from: &Unknowns, to: &Unknowns) -> Vec42 {
+        let mut dx = Vec42::zeros();
+        for (i, (a, b)) in from.legs.iter().zip(&to.legs).enumerate() {
+            let dn = b.n0 - a.n0;
+            let diff = [
+                dn.x,
+                dn.y,
+                dn.z,
+                b.mz - a.mz,
+                b.q1 - a.q1,
+                b.q2 - a.q2,
+                b.q3 - a.q3,
+            ];
+            for (var, v) in diff.into_iter().enumerate() {
+                if let Some(c) = self.column(i, var) {
+                    dx[c] = v;
+                }
+            }
+        }
+        if self.mode == Mode::Forward {
+            dx.fixed_rows_mut::<3>(36)
+                .copy_from(&(to.pose.position - from.pose.position));
+            let turn = to.pose.rotation * from.pose.rotation.transpose();
+            dx.fixed_rows_mut::<3>(39)
+                .copy_from(&Rotation3::from_matrix_unchecked(turn).scaled_axis());
+        }
+        dx
     }
 }
 
