@@ -130,8 +130,8 @@ pub(crate) fn solve(
 
 /// Newton iteration from `start` with the residual `eval`, until the
 /// residual max-norm is ≤ `tol`; with `predict`, until the residual
-/// predicted after the next step is (the last step's contraction, at first
-/// [`REFRESH_CONTRACTION`]).
+/// predicted after the next step is: the residual times the last step's
+/// contraction (at first [`REFRESH_CONTRACTION`]).
 pub(crate) fn iterate(
     sys: &System,
     eval: &dyn Fn(Unknowns) -> Iterate,

@@ -52,6 +52,7 @@ pub struct Snapshot {
     jacobian_at: Option<(Unknowns, Wrench, u32)>,
     /// Rod steps of the grid the next solve starts on.
     rod_steps: u32,
+    /// Grid defect of the next warm solve ([`two_grid`]), if known.
     #[serde(default)]
     defect: Option<GridDefect>,
 }

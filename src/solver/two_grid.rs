@@ -8,11 +8,11 @@
 //! solution is predicted from the last one and its change over the last
 //! solve, in proportion to how far the first chord step moves the
 //! unknowns along the last solve's move. With `r_M(x) + d` in place of
-//! `r_N(x)`, a chord step costs half a full-grid evaluation and contracts
-//! as it would on the full grid, until the residual is as small as the
-//! error of the predicted defect (about 1e-12 along the paper's helix).
-//! The full grid then takes over, and the answer meets the same tolerance
-//! on `r_N` as a solve on the full grid alone ([`newton::solve`]).
+//! `r_N(x)`, a chord step integrates the rods on half the steps and
+//! contracts as it would on the full grid, until the residual is as small
+//! as the error of the predicted defect. The full grid then takes over,
+//! and the answer meets the same tolerance on `r_N` as a solve on the full
+//! grid alone ([`newton::solve`]).
 
 use serde::{Deserialize, Serialize};
 
