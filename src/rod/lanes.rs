@@ -13,12 +13,14 @@
 //!
 //! - with AVX-512, one pass of eight lanes (one register per value);
 //! - otherwise (AVX2, ARM64, baseline x86-64), two passes of four lanes
-//!   ([`simba::simd::AutoF64x4`]): rods 0–3, then rods 4 and 5. Eight
-//!   lanes there take two registers per value and the tangent kernel, with
-//!   six tangents live, spills; four lanes run the same instructions with
-//!   half the registers live, about a fifth faster on AVX2
-//!   (`cargo bench --bench solver -- rod_`). The rods alone have few
-//!   values live and stay faster in one pass.
+//!   ([`simba::simd::AutoF64x4`]): rods 0–3 with their six tangents, then
+//!   rods 4 and 5 twice, each lane with three of its rod's tangents
+//!   (`LaneMap::Split`), so that no lane repeats a rod's work. Eight lanes
+//!   there take two registers per value and the tangent kernel, with six
+//!   tangents live, spills; four lanes run the same instructions with half
+//!   the registers live, about a fifth faster on AVX2 (`cargo bench
+//!   --bench solver -- rod_`). The rods alone have few values live and
+//!   stay faster in one pass.
 //!
 //! Lanes without a rod repeat the pass's last rod and are ignored. The
 //! kernels are compiled for AVX-512 and AVX2 as well as the baseline target
@@ -59,25 +61,66 @@ fn eight_lanes() -> bool {
     }
 }
 
-/// The rod in `lane` of the pass starting at rod `first`.
-fn rod_of_lane(first: usize, lane: usize) -> usize {
-    (first + lane).min(RODS - 1)
+/// Which rod, and which of its six tangents, each lane of a pass carries.
+#[derive(Clone, Copy, Debug)]
+enum LaneMap {
+    /// Rods `first`, `first + 1`, … in lanes 0, 1, …, with all their
+    /// tangents; lanes beyond the last rod repeat it.
+    From(usize),
+    /// Rods 4 and 5 in four lanes, twice: lanes 0 and 1 with tangents 0–2,
+    /// lanes 2 and 3 with tangents 3–5.
+    Split,
 }
 
-/// One lane value per rod of the pass starting at `first`.
-fn pack<T: Real>(first: usize, f: impl Fn(usize) -> f64) -> T {
+impl LaneMap {
+    /// The rod in `lane`.
+    fn rod(self, lane: usize) -> usize {
+        match self {
+            Self::From(first) => (first + lane).min(RODS - 1),
+            Self::Split => 4 + lane % 2,
+        }
+    }
+
+    /// Index among its rod's six of the first tangent in `lane`.
+    fn first_tangent(self, lane: usize) -> usize {
+        match self {
+            Self::From(_) => 0,
+            Self::Split => 3 * (lane / 2),
+        }
+    }
+
+    /// The lane of rod `rod`'s tangent `k` (0–5) in this pass, which must
+    /// carry the rod; for `k = 0` also the lane of its tip.
+    fn lane_of(self, rod: usize, k: usize) -> usize {
+        match self {
+            Self::From(first) => rod - first,
+            Self::Split => rod - 4 + 2 * (k / 3),
+        }
+    }
+
+    /// The rods of this pass when it has `lanes` lanes.
+    fn rods(self, lanes: usize) -> std::ops::Range<usize> {
+        match self {
+            Self::From(first) => first..(first + lanes).min(RODS),
+            Self::Split => 4..RODS,
+        }
+    }
+}
+
+/// One lane value per rod of the pass `map`.
+fn pack<T: Real>(map: LaneMap, f: impl Fn(usize) -> f64) -> T {
     let mut v = T::splat(0.0);
     for lane in 0..T::LANES {
-        v.replace(lane, f(rod_of_lane(first, lane)));
+        v.replace(lane, f(map.rod(lane)));
     }
     v
 }
 
-fn pack3<T: Real>(first: usize, f: impl Fn(usize) -> Vector3<f64>) -> Vector3<T> {
+fn pack3<T: Real>(map: LaneMap, f: impl Fn(usize) -> Vector3<f64>) -> Vector3<T> {
     Vector3::new(
-        pack(first, |i| f(i).x),
-        pack(first, |i| f(i).y),
-        pack(first, |i| f(i).z),
+        pack(map, |i| f(i).x),
+        pack(map, |i| f(i).y),
+        pack(map, |i| f(i).z),
     )
 }
 
@@ -94,58 +137,66 @@ fn unpack_quat<T: Real>(q: &Quat<T>, lane: usize) -> Quat<f64> {
     }
 }
 
-/// The rods of a pass starting at `first`: `(lane, rod)`.
-fn rods_of_pass<T: Real>(first: usize) -> impl Iterator<Item = (usize, usize)> {
-    (0..T::LANES)
-        .map(move |lane| (lane, first + lane))
-        .filter(|(_, i)| *i < RODS)
-}
-
-/// The base points of the pass starting at `first`, in lanes.
+/// The base points of the pass `map`, in lanes.
 fn pack_bases<T: Real>(
-    first: usize,
+    map: LaneMap,
     bases: &[RodState; RODS],
     q: &[Quat<f64>; RODS],
 ) -> (Point<T>, Vector3<T>) {
     let y = Point {
-        p: pack3(first, |i| bases[i].p),
+        p: pack3(map, |i| bases[i].p),
         q: Quat {
-            w: pack(first, |i| q[i].w),
-            x: pack(first, |i| q[i].x),
-            y: pack(first, |i| q[i].y),
-            z: pack(first, |i| q[i].z),
+            w: pack(map, |i| q[i].w),
+            x: pack(map, |i| q[i].x),
+            y: pack(map, |i| q[i].y),
+            z: pack(map, |i| q[i].z),
         },
-        m: pack3(first, |i| bases[i].m),
+        m: pack3(map, |i| bases[i].m),
     };
-    (y, pack3(first, |i| bases[i].n))
+    (y, pack3(map, |i| bases[i].n))
 }
 
-/// The base tangents of the pass starting at `first`, in lanes.
-fn pack_tangents<T: Real>(
-    first: usize,
+/// The `K` base tangents of each lane of the pass `map`.
+fn pack_tangents<T: Real, const K: usize>(
+    map: LaneMap,
     dirs: &[[RodTangent; 6]; RODS],
-) -> ([Tan<T>; 6], [Vector3<T>; 6]) {
-    let t = std::array::from_fn(|k| Tan {
-        p: pack3(first, |i| dirs[i][k].dp),
-        th: pack3(first, |i| dirs[i][k].theta),
-        m: pack3(first, |i| dirs[i][k].dm),
-    });
-    let dn = std::array::from_fn(|k| pack3(first, |i| dirs[i][k].dn));
+) -> ([Tan<T>; K], [Vector3<T>; K]) {
+    let mut t = [Tan::zero(); K];
+    let mut dn = [Vector3::from_element(T::splat(0.0)); K];
+    for lane in 0..T::LANES {
+        let d = &dirs[map.rod(lane)][map.first_tangent(lane)..];
+        for k in 0..K {
+            let set = |v: &mut Vector3<T>, x: Vector3<f64>| {
+                for c in 0..3 {
+                    v[c].replace(lane, x[c]);
+                }
+            };
+            set(&mut t[k].p, d[k].dp);
+            set(&mut t[k].th, d[k].theta);
+            set(&mut t[k].m, d[k].dm);
+            set(&mut dn[k], d[k].dn);
+        }
+    }
     (t, dn)
 }
 
-/// Rod `lane`'s tangents from the lanes `t`, with the constant force
-/// perturbations `dn` of `like`.
-fn unpack_tangents<T: Real>(
+/// Rod `rod`'s six tangents from the lanes `t` of the pass `map`, with
+/// the constant force perturbations of `like`.
+fn unpack_tangents<T: Real, const K: usize>(
+    map: LaneMap,
+    rod: usize,
     like: &[RodTangent; 6],
-    t: &[Tan<T>; 6],
-    lane: usize,
+    t: &[Tan<T>; K],
 ) -> [RodTangent; 6] {
-    std::array::from_fn(|k| RodTangent {
-        dp: unpack3(&t[k].p, lane),
-        theta: unpack3(&t[k].th, lane),
-        dn: like[k].dn,
-        dm: unpack3(&t[k].m, lane),
+    std::array::from_fn(|k| {
+        let lane = map.lane_of(rod, k);
+        let j = k - map.first_tangent(lane);
+        RodTangent {
+            dp: unpack3(&t[j].p, lane),
+            theta: unpack3(&t[j].th, lane),
+            dn: like[k].dn,
+            dm: unpack3(&t[j].m, lane),
+        }
     })
 }
 
@@ -160,9 +211,10 @@ impl Rod {
     pub fn integrate_six(&self, bases: &[RodState; RODS]) -> [RodState; RODS] {
         let q = base_quats(bases);
         let mut tips = *bases;
-        let (y, n0) = pack_bases::<L8>(0, bases, &q);
+        let all = LaneMap::From(0);
+        let (y, n0) = pack_bases::<L8>(all, bases, &q);
         let tip = run_plain(self, &self.consts().splat(), &n0, y);
-        self.store_tips(0, &tip, bases, &mut tips);
+        self.store_tips(all, &tip, bases, &mut tips);
         tips
     }
 
@@ -204,31 +256,31 @@ impl Rod {
         let start = *dirs;
         let mut tips = *bases;
         let mut observe = observe;
-        let pass = |first| Pass {
-            first,
+        let pass = |map| Pass {
+            map,
             bases,
             q: &q,
             start: &start,
         };
         if eight {
-            pass(0).run(self, run_tangents8, &mut tips, dirs, &mut observe);
+            pass(LaneMap::From(0)).run(self, run_tangents8, &mut tips, dirs, &mut observe);
         } else {
-            for first in [0, 4] {
-                pass(first).run(self, run_tangents4, &mut tips, dirs, &mut observe);
-            }
+            pass(LaneMap::From(0)).run(self, run_tangents4, &mut tips, dirs, &mut observe);
+            pass(LaneMap::Split).run(self, run_tangents4_split, &mut tips, dirs, &mut observe);
         }
         tips
     }
 
-    /// Store the tips of the pass starting at `first` into `tips`.
+    /// Store the tips of the pass `map` into `tips`.
     fn store_tips<T: Real>(
         &self,
-        first: usize,
+        map: LaneMap,
         tip: &Point<T>,
         bases: &[RodState; RODS],
         tips: &mut [RodState; RODS],
     ) {
-        for (lane, i) in rods_of_pass::<T>(first) {
+        for i in map.rods(T::LANES) {
+            let lane = map.lane_of(i, 0);
             tips[i] = RodState {
                 p: unpack3(&tip.p, lane),
                 r: unpack_quat(&tip.q, lane).to_matrix(),
@@ -239,21 +291,22 @@ impl Rod {
     }
 }
 
-/// A tangent kernel: `run_tangents8` or `run_tangents4`.
-type TangentKernel<T> = fn(
+/// A tangent kernel of `K` tangents per lane: `run_tangents8`,
+/// `run_tangents4` or `run_tangents4_split`.
+type TangentKernel<T, const K: usize> = fn(
     &Rod,
     &RodConstants<T>,
     &Vector3<T>,
     Point<T>,
-    [Tan<T>; 6],
-    &[Vector3<T>; 6],
-    &mut dyn FnMut(f64, &[Tan<T>; 6]),
-) -> (Point<T>, [Tan<T>; 6]);
+    [Tan<T>; K],
+    &[Vector3<T>; K],
+    &mut dyn FnMut(f64, &[Tan<T>; K]),
+) -> (Point<T>, [Tan<T>; K]);
 
 /// One pass of [`Rod::integrate_six_with_tangents_observed`]: the rods
-/// from `first` in the lanes of one kernel call.
+/// and tangents of `map` in the lanes of one kernel call.
 struct Pass<'a> {
-    first: usize,
+    map: LaneMap,
     bases: &'a [RodState; RODS],
     q: &'a [Quat<f64>; RODS],
     /// The base tangents of every rod.
@@ -264,38 +317,29 @@ impl Pass<'_> {
     /// Integrate this pass's rods with `kernel`, store their tips and tip
     /// tangents, and call `observe` with each rod's tangents at every
     /// grid point after the base.
-    fn run<T: Real>(
+    fn run<T: Real, const K: usize>(
         &self,
         rod: &Rod,
-        kernel: TangentKernel<T>,
+        kernel: TangentKernel<T, K>,
         tips: &mut [RodState; RODS],
         dirs: &mut [[RodTangent; 6]; RODS],
         observe: &mut Option<&mut SixObserver>,
     ) {
-        let (y, n0) = pack_bases::<T>(self.first, self.bases, self.q);
-        let (t, dn) = pack_tangents::<T>(self.first, self.start);
-        let mut sample = |s: f64, t: &[Tan<T>; 6]| {
+        let map = self.map;
+        let (y, n0) = pack_bases::<T>(map, self.bases, self.q);
+        let (t, dn) = pack_tangents::<T, K>(map, self.start);
+        let mut sample = |s: f64, t: &[Tan<T>; K]| {
             if let Some(f) = observe.as_deref_mut().filter(|_| s > 0.0) {
-                for (lane, i) in rods_of_pass::<T>(self.first) {
-                    f(s, i, &unpack_tangents(&self.start[i], t, lane));
+                for i in map.rods(T::LANES) {
+                    f(s, i, &unpack_tangents(map, i, &self.start[i], t));
                 }
             }
         };
         let (tip, t) = kernel(rod, &rod.consts().splat(), &n0, y, t, &dn, &mut sample);
-        rod.store_tips(self.first, &tip, self.bases, tips);
-        store_tangents(self.first, &t, self.start, dirs);
-    }
-}
-
-/// Store the tangents of the pass starting at `first` into `dirs`.
-fn store_tangents<T: Real>(
-    first: usize,
-    t: &[Tan<T>; 6],
-    start: &[[RodTangent; 6]; RODS],
-    dirs: &mut [[RodTangent; 6]; RODS],
-) {
-    for (lane, i) in rods_of_pass::<T>(first) {
-        dirs[i] = unpack_tangents(&start[i], t, lane);
+        rod.store_tips(map, &tip, self.bases, tips);
+        for i in map.rods(T::LANES) {
+            dirs[i] = unpack_tangents(map, i, &self.start[i], &t);
+        }
     }
 }
 
@@ -329,6 +373,22 @@ fn run_tangents4(
     sample: &mut dyn FnMut(f64, &[Tan<L4>; 6]),
 ) -> (Point<L4>, [Tan<L4>; 6]) {
     rod.run_lanes::<L4, 6>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
+}
+
+/// Rods 4 and 5 with three tangents per lane ([`LaneMap::Split`]): half
+/// the tangent work of a pass of six tangents, where two of its four lanes
+/// would repeat rod 5.
+#[multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))]
+fn run_tangents4_split(
+    rod: &Rod,
+    consts: &RodConstants<L4>,
+    n0: &Vector3<L4>,
+    y: Point<L4>,
+    t: [Tan<L4>; 3],
+    dn: &[Vector3<L4>; 3],
+    sample: &mut dyn FnMut(f64, &[Tan<L4>; 3]),
+) -> (Point<L4>, [Tan<L4>; 3]) {
+    rod.run_lanes::<L4, 3>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
 }
 
 #[cfg(test)]
