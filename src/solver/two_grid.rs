@@ -191,6 +191,15 @@ mod tests {
             }
         }
 
+        /// A cold solve of `sys` at `pose(0)`, and its Newton matrix.
+        fn cold(&self, sys: &System) -> (Converged, Option<Factored>) {
+            let tol = self.robot.params().tolerance;
+            let x0 = guess::at_pose(&self.robot, &pose(0), &sys.wrench).expect("rigid guess");
+            let mut h = None;
+            let c = newton::solve(sys, Iterate::at(sys, x0), tol, 50, &mut h).expect("cold");
+            (c, h)
+        }
+
         /// The true defect at `x`.
         fn defect(&self, sys: &System, x: &Unknowns) -> Vec42 {
             let half = self.rod.with_steps(self.rod.steps() / 2);
@@ -238,9 +247,7 @@ mod tests {
         let s = Setup::new();
         let sys = s.system(Mode::Inverse);
         let tol = s.robot.params().tolerance;
-        let x0 = guess::at_pose(&s.robot, &pose(0), &sys.wrench).expect("rigid guess");
-        let mut h = None;
-        let first = newton::solve(&sys, Iterate::at(&sys, x0), tol, 50, &mut h).expect("cold");
+        let (first, h) = s.cold(&sys);
         let mut point = first.point;
         let mut defect =
             GridDefect::at_point(point.x, &s.defect(&sys, &point.x), &Vec42::zeros(), 4);
@@ -277,9 +284,7 @@ mod tests {
         let s = Setup::new();
         let sys = s.system(Mode::Inverse);
         let tol = s.robot.params().tolerance;
-        let x0 = guess::at_pose(&s.robot, &pose(0), &sys.wrench).expect("rigid guess");
-        let mut h = None;
-        let first = newton::solve(&sys, Iterate::at(&sys, x0), tol, 50, &mut h).expect("cold");
+        let (first, mut h) = s.cold(&sys);
         let wrong = Vec42::from_element(1e-4);
         let defect = GridDefect::at_point(first.point.x, &wrong, &Vec42::zeros(), 4);
         let (two, _) = solve(
