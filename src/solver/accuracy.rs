@@ -73,7 +73,8 @@ impl Estimate {
 
 /// Error estimate (rad or m) of the primary outputs of the converged
 /// `point` of `sys`, with the Newton matrix `h`; `half_tips` are the rod
-/// tips of `point.x` on half the grid, if already integrated.
+/// tips of `point.x` on half the grid, which a grid of two or more steps
+/// must give (`None` only for a one-step grid, compared with two steps).
 pub(crate) fn estimate(
     sys: &System,
     point: &Iterate,
@@ -82,24 +83,23 @@ pub(crate) fn estimate(
 ) -> Estimate {
     let x = &point.x;
     let n = sys.rod.steps();
-    let (other, divisor) = if n >= 2 {
-        let half = sys.rod.with_steps(n / 2);
-        let tips = match half_tips {
-            Some(t) => *t,
-            None => System { rod: &half, ..*sys }.tips(x),
-        };
-        let ratio = (f64::from(n) / f64::from(n / 2)).powf(ORDER);
-        (sys.residual_from_tips(x, &tips), 0.5 * (ratio - 1.0))
-    } else {
-        let double = sys.rod.with_steps(2 * n);
-        (
-            System {
-                rod: &double,
-                ..*sys
-            }
-            .residual(x),
-            1.0,
-        )
+    debug_assert_eq!(half_tips.is_some(), n >= 2, "half-grid tips of {n} steps");
+    let (other, divisor) = match half_tips {
+        Some(tips) => {
+            let ratio = (f64::from(n) / f64::from(n / 2)).powf(ORDER);
+            (sys.residual_from_tips(x, tips), 0.5 * (ratio - 1.0))
+        }
+        None => {
+            let double = sys.rod.with_steps(2 * n);
+            (
+                System {
+                    rod: &double,
+                    ..*sys
+                }
+                .residual(x),
+                1.0,
+            )
+        }
     };
     Estimate {
         discretisation: primary(sys, x, h.solve(&(other - point.r))) / divisor,

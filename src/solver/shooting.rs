@@ -337,7 +337,7 @@ impl Shooting {
     /// Error estimate of the primary outputs at the converged `point`
     /// ([`accuracy::estimate`]) with the Newton matrix `h` (built at the
     /// point when there is none); `half_tips` are the rod tips on half the
-    /// grid if already integrated (by the stability check).
+    /// grid (`None` for a one-step grid).
     fn error_estimate(
         &self,
         point: &Iterate,
