@@ -27,6 +27,13 @@ step "cargo test"
 cargo test --quiet 2>&1 | tee target/cargo-test.log
 grep -E '^test result: ' target/cargo-test.log | awk '{p+=$4; f+=$6} END {printf "Rust: %d passed, %d failed\n", p, f}'
 
+if [ "$(uname -m)" = x86_64 ]; then
+  # The default build runs the AVX-512 kernels where the CPU has them; this
+  # one runs the AVX2 kernels and their four-lane passes (src/rod/lanes.rs).
+  step "rod kernels without AVX-512, bit for bit against one rod"
+  RUSTFLAGS="--cfg pcr_no_avx512" cargo test --quiet --lib --target-dir target/no-avx512 rod::
+fi
+
 if [ -x scripts/build_fmus.sh ]; then
   step "build the FMUs"
   scripts/build_fmus.sh

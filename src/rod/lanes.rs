@@ -24,7 +24,10 @@
 //!
 //! Lanes without a rod repeat the pass's last rod and are ignored. The
 //! kernels are compiled for AVX-512 and AVX2 as well as the baseline target
-//! and picked at run time ([`multiversion`]).
+//! and picked at run time ([`multiversion`]). Built with `--cfg
+//! pcr_no_avx512` (in `RUSTFLAGS`), they leave AVX-512 out and run as on a
+//! CPU without it: the AVX2 kernels and their lanes, measured or tested
+//! on an AVX-512 machine.
 
 use multiversion::multiversion;
 use nalgebra::Vector3;
@@ -47,15 +50,16 @@ type L4 = AutoF64x4;
 /// see [`Rod::integrate_six_with_tangents_observed`].
 pub type SixObserver<'a> = dyn FnMut(f64, usize, &[RodTangent; 6]) + 'a;
 
-/// Whether the eight-lane pass is the faster one on this CPU (AVX-512).
+/// Whether the eight-lane pass is the faster one on this CPU (AVX-512,
+/// unless built with `--cfg pcr_no_avx512`).
 fn eight_lanes() -> bool {
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(target_arch = "x86_64", not(pcr_no_avx512)))]
     {
         std::arch::is_x86_feature_detected!("avx512f")
             && std::arch::is_x86_feature_detected!("avx512dq")
             && std::arch::is_x86_feature_detected!("avx512vl")
     }
-    #[cfg(not(target_arch = "x86_64"))]
+    #[cfg(any(not(target_arch = "x86_64"), pcr_no_avx512))]
     {
         false
     }
@@ -343,7 +347,11 @@ impl Pass<'_> {
     }
 }
 
-#[multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))]
+#[cfg_attr(
+    not(pcr_no_avx512),
+    multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))
+)]
+#[cfg_attr(pcr_no_avx512, multiversion(targets("x86_64+avx2+fma")))]
 fn run_plain(rod: &Rod, consts: &RodConstants<L8>, n0: &Vector3<L8>, y: Point<L8>) -> Point<L8> {
     rod.run_lanes::<L8, 0>(consts, n0, y, [], &[], |_, _, _| {})
         .0
@@ -362,7 +370,11 @@ fn run_tangents8(
     rod.run_lanes::<L8, 6>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
 }
 
-#[multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))]
+#[cfg_attr(
+    not(pcr_no_avx512),
+    multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))
+)]
+#[cfg_attr(pcr_no_avx512, multiversion(targets("x86_64+avx2+fma")))]
 fn run_tangents4(
     rod: &Rod,
     consts: &RodConstants<L4>,
@@ -378,7 +390,11 @@ fn run_tangents4(
 /// Rods 4 and 5 with three tangents per lane ([`LaneMap::Split`]): half
 /// the tangent work of a pass of six tangents, where two of its four lanes
 /// would repeat rod 5.
-#[multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))]
+#[cfg_attr(
+    not(pcr_no_avx512),
+    multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))
+)]
+#[cfg_attr(pcr_no_avx512, multiversion(targets("x86_64+avx2+fma")))]
 fn run_tangents4_split(
     rod: &Rod,
     consts: &RodConstants<L4>,
