@@ -184,24 +184,23 @@ fn pack_tangents<T: Real, const K: usize>(
     (t, dn)
 }
 
-/// Rod `rod`'s six tangents from the lanes `t` of the pass `map`, with
-/// the constant force perturbations of `like`.
+/// Rod `rod`'s six tangents from the lanes `t` of the pass `map` into
+/// `out`, with the constant force perturbations of `like`.
 fn unpack_tangents<T: Real, const K: usize>(
     map: LaneMap,
     rod: usize,
     like: &[RodTangent; 6],
     t: &[Tan<T>; K],
-) -> [RodTangent; 6] {
-    std::array::from_fn(|k| {
+    out: &mut [RodTangent; 6],
+) {
+    for (k, o) in out.iter_mut().enumerate() {
         let lane = map.lane_of(rod, k);
         let j = k - map.first_tangent(lane);
-        RodTangent {
-            dp: unpack3(&t[j].p, lane),
-            theta: unpack3(&t[j].th, lane),
-            dn: like[k].dn,
-            dm: unpack3(&t[j].m, lane),
-        }
-    })
+        o.dp = unpack3(&t[j].p, lane);
+        o.theta = unpack3(&t[j].th, lane);
+        o.dn = like[k].dn;
+        o.dm = unpack3(&t[j].m, lane);
+    }
 }
 
 /// Base orientations as quaternions.
@@ -335,14 +334,16 @@ impl Pass<'_> {
         let mut sample = |s: f64, t: &[Tan<T>; K]| {
             if let Some(f) = observe.as_deref_mut().filter(|_| s > 0.0) {
                 for i in map.rods(T::LANES) {
-                    f(s, i, &unpack_tangents(map, i, &self.start[i], t));
+                    let mut d = [RodTangent::default(); 6];
+                    unpack_tangents(map, i, &self.start[i], t, &mut d);
+                    f(s, i, &d);
                 }
             }
         };
         let (tip, t) = kernel(rod, &rod.consts().splat(), &n0, y, t, &dn, &mut sample);
         rod.store_tips(map, &tip, self.bases, tips);
         for i in map.rods(T::LANES) {
-            dirs[i] = unpack_tangents(map, i, &self.start[i], &t);
+            unpack_tangents(map, i, &self.start[i], &t, &mut dirs[i]);
         }
     }
 }

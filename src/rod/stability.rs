@@ -155,7 +155,7 @@ impl Rod {
         let h = self.length() / f64::from(self.steps());
         // Rods whose grid is too coarse for the scan are scanned on their
         // own finer grid (and skipped in the lanes' scan).
-        let scan_steps = bases.map(|b| self.scan_steps(&b));
+        let scan_steps = bases.each_ref().map(|b| self.scan_steps(b));
         let fine = scan_steps.map(|n| n > self.steps());
         let mut scans: [Scan; RODS] = std::array::from_fn(|_| Scan::new(reference));
         let mut observe = |s: f64, i: usize, d: &[RodTangent; 6]| {

@@ -44,11 +44,10 @@ impl Elimination {
     fn of(sys: &System, m: &Blocks) -> Option<Self> {
         let layout = sys.layout()?;
         let mut d = m.d;
-        let mut aib = [Matrix6::zeros(); LEGS];
+        let mut aib = m.b;
         let blocks = m.a.map(|a| a.lu());
         for (i, lu) in blocks.iter().enumerate() {
-            aib[i] = lu.solve(&m.b[i])?;
-            if !aib[i].iter().all(|v| v.is_finite()) {
+            if !lu.solve_mut(&mut aib[i]) || !aib[i].iter().all(|v| v.is_finite()) {
                 return None;
             }
             d -= m.c[i] * aib[i];

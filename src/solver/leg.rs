@@ -1,7 +1,7 @@
 //! One leg of the shooting problem: from the leg's base unknowns to the rod
 //! tip, with the tip's derivatives with respect to those unknowns.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Robot, LEGS};
@@ -42,6 +42,7 @@ pub(crate) struct LegJacobian {
 
 impl LegVars {
     /// Rod state at s = 0 for these values.
+    #[inline(always)]
     pub fn base_state(&self, robot: &Robot, leg: usize) -> RodState {
         RodState {
             p: robot.crank_tip(leg, self.q1),
@@ -67,7 +68,7 @@ impl LegVars {
 
 /// Tip states of the six legs (one pass, a rod per SIMD lane).
 pub(crate) fn tips(robot: &Robot, rod: &Rod, v: &[LegVars; LEGS]) -> [RodState; LEGS] {
-    rod.integrate_six(&std::array::from_fn(|i| v[i].base_state(robot, i)))
+    rod.integrate_six(&base_states(robot, v))
 }
 
 /// The six base tangents of leg `leg` in the order n0x, n0y, n0z, mz, q2,
@@ -97,24 +98,15 @@ pub(crate) fn base_directions(robot: &Robot, leg: usize, v: &LegVars) -> [RodTan
 }
 
 /// The [`LegJacobian`] of the tip tangents `dirs` of [`base_directions`].
+#[inline(always)]
 fn leg_jacobian(robot: &Robot, leg: usize, v: &LegVars, dirs: &[RodTangent; 6]) -> LegJacobian {
-    let z = Vector3::zeros();
-    let dq1 = robot.crank_tip_dq1(leg, v.q1);
-    let pick = |f: &dyn Fn(&RodTangent) -> Vector3<f64>, q1: Vector3<f64>| {
-        [
-            f(&dirs[0]),
-            f(&dirs[1]),
-            f(&dirs[2]),
-            f(&dirs[3]),
-            q1,
-            f(&dirs[4]),
-            f(&dirs[5]),
-        ]
-    };
-    LegJacobian {
-        dp: pick(&|d| d.dp, dq1),
-        dm: pick(&|d| d.dm, z),
+    let mut j = LegJacobian::default();
+    for (&var, d) in [N0X, N0X + 1, N0X + 2, MZ, Q2, Q3].iter().zip(dirs) {
+        j.dp[var] = d.dp;
+        j.dm[var] = d.dm;
     }
+    j.dp[Q1] = robot.crank_tip_dq1(leg, v.q1);
+    j
 }
 
 /// Tip states of the six legs and their derivatives (forward
@@ -124,30 +116,70 @@ pub(crate) fn tips_with_jacobians(
     rod: &Rod,
     v: &[LegVars; LEGS],
 ) -> [(RodState, LegJacobian); LEGS] {
-    let bases = std::array::from_fn(|i| v[i].base_state(robot, i));
-    let mut dirs = std::array::from_fn(|i| base_directions(robot, i, &v[i]));
+    let bases = base_states(robot, v);
+    let mut dirs = all_base_directions(robot, v);
     let tips = rod.integrate_six_with_tangents(&bases, &mut dirs);
-    std::array::from_fn(|i| (tips[i], leg_jacobian(robot, i, &v[i], &dirs[i])))
+    legs_from(robot, v, |i| tips[i], &dirs)
 }
 
 /// As [`tips_with_jacobians`], with the conjugate-point test of each rod
 /// held at the crank tip (motor fixed) and at its ball joint (platform
-/// fixed) against the stable sign `reference`: the arc length of each rod's
-/// first conjugate point, if any (m).
+/// fixed) against the stable sign `reference`; also the arc length of each
+/// rod's first conjugate point, if any (m).
 pub(crate) fn tips_with_stability(
     robot: &Robot,
     rod: &Rod,
     v: &[LegVars; LEGS],
     reference: f64,
-) -> [(RodState, LegJacobian, Option<f64>); LEGS] {
-    let bases = std::array::from_fn(|i| v[i].base_state(robot, i));
-    let mut dirs = std::array::from_fn(|i| base_directions(robot, i, &v[i]));
+) -> ([(RodState, LegJacobian); LEGS], [Option<f64>; LEGS]) {
+    let bases = base_states(robot, v);
+    let mut dirs = all_base_directions(robot, v);
     let scans = rod.integrate_six_with_stability(&bases, &mut dirs, reference);
-    std::array::from_fn(|i| {
-        (
-            scans[i].tip,
-            leg_jacobian(robot, i, &v[i], &dirs[i]),
-            scans[i].conjugate_point,
-        )
-    })
+    (
+        legs_from(robot, v, |i| scans[i].tip, &dirs),
+        scans.each_ref().map(|s| s.conjugate_point),
+    )
+}
+
+// The arrays of rod states, tangents and Jacobians below are filled in
+// place: built with `std::array::from_fn` or `map`, each element (over 128
+// bytes) would be moved through temporaries by a call of `memcpy`, a
+// hundred and more per solve.
+
+/// Rod states at s = 0 of the six legs.
+fn base_states(robot: &Robot, v: &[LegVars; LEGS]) -> [RodState; LEGS] {
+    let mut bases = [RodState {
+        p: Vector3::zeros(),
+        r: Matrix3::zeros(),
+        n: Vector3::zeros(),
+        m: Vector3::zeros(),
+    }; LEGS];
+    for (i, (b, vi)) in bases.iter_mut().zip(v).enumerate() {
+        *b = vi.base_state(robot, i);
+    }
+    bases
+}
+
+/// [`base_directions`] of the six legs.
+fn all_base_directions(robot: &Robot, v: &[LegVars; LEGS]) -> [[RodTangent; 6]; LEGS] {
+    let mut dirs = [[RodTangent::default(); 6]; LEGS];
+    for (i, (d, vi)) in dirs.iter_mut().zip(v).enumerate() {
+        *d = base_directions(robot, i, vi);
+    }
+    dirs
+}
+
+/// Each leg's tip `tip(i)` with its [`LegJacobian`] from the tip tangents
+/// `dirs` of [`base_directions`].
+fn legs_from(
+    robot: &Robot,
+    v: &[LegVars; LEGS],
+    tip: impl Fn(usize) -> RodState,
+    dirs: &[[RodTangent; 6]; LEGS],
+) -> [(RodState, LegJacobian); LEGS] {
+    let mut legs = [(tip(0), LegJacobian::default()); LEGS];
+    for (i, leg) in legs.iter_mut().enumerate() {
+        *leg = (tip(i), leg_jacobian(robot, i, &v[i], &dirs[i]));
+    }
+    legs
 }

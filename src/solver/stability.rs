@@ -89,9 +89,7 @@ pub(crate) fn analyse(
     wrench: &Wrench,
     x: &Unknowns,
 ) -> (Stability, [(RodState, LegJacobian); LEGS]) {
-    let scans = leg::tips_with_stability(robot, rod, &x.legs, reference);
-    let conjugate_points = scans.map(|s| s.2);
-    let legs: [(RodState, LegJacobian); LEGS] = scans.map(|s| (s.0, s.1));
+    let (legs, conjugate_points) = leg::tips_with_stability(robot, rod, &x.legs, reference);
     let fk = System {
         robot,
         rod,
