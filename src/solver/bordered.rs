@@ -28,7 +28,33 @@ use crate::model::LEGS;
 /// `blocks` of `sys` (for the forward problem: the platform balance's
 /// stiffness); None if a leg block is singular.
 pub(crate) fn schur_complement(sys: &System, blocks: &Blocks) -> Option<Matrix6<f64>> {
-    Elimination::of(sys, blocks).map(|e| e.schur)
+    sys.layout()?;
+    let mut d = blocks.d;
+    for i in 0..LEGS {
+        // Only the complement is wanted: the leg factorisations are
+        // dropped, not moved into an array.
+        let mut aib = blocks.b[i];
+        if !eliminate_leg(&blocks.a[i].lu(), &mut aib, &blocks.c[i], &mut d) {
+            return None;
+        }
+    }
+    Some(d)
+}
+
+/// One leg's step of the elimination: `aib` (`B_i` on entry) becomes
+/// `A_i⁻¹ B_i` with the factorisation `lu` of `A_i`, and `d` loses
+/// `C_i A_i⁻¹ B_i`; false if the solve fails or is not finite.
+fn eliminate_leg(
+    lu: &LU<f64, U6, U6>,
+    aib: &mut Matrix6<f64>,
+    c: &Matrix6<f64>,
+    d: &mut Matrix6<f64>,
+) -> bool {
+    if !lu.solve_mut(aib) || !aib.iter().all(|v| v.is_finite()) {
+        return false;
+    }
+    *d -= c * *aib;
+    true
 }
 
 /// The leg blocks eliminated from a Newton matrix.
@@ -47,10 +73,9 @@ impl Elimination {
         let mut aib = m.b;
         let blocks = m.a.map(|a| a.lu());
         for (i, lu) in blocks.iter().enumerate() {
-            if !lu.solve_mut(&mut aib[i]) || !aib[i].iter().all(|v| v.is_finite()) {
+            if !eliminate_leg(lu, &mut aib[i], &m.c[i], &mut d) {
                 return None;
             }
-            d -= m.c[i] * aib[i];
         }
         Some(Self {
             layout,

@@ -97,16 +97,21 @@ pub(crate) fn base_directions(robot: &Robot, leg: usize, v: &LegVars) -> [RodTan
     ]
 }
 
-/// The [`LegJacobian`] of the tip tangents `dirs` of [`base_directions`].
-#[inline(always)]
-fn leg_jacobian(robot: &Robot, leg: usize, v: &LegVars, dirs: &[RodTangent; 6]) -> LegJacobian {
-    let mut j = LegJacobian::default();
+/// The [`LegJacobian`] of the tip tangents `dirs` of [`base_directions`],
+/// into `j`.
+fn leg_jacobian(
+    robot: &Robot,
+    leg: usize,
+    v: &LegVars,
+    dirs: &[RodTangent; 6],
+    j: &mut LegJacobian,
+) {
     for (&var, d) in [N0X, N0X + 1, N0X + 2, MZ, Q2, Q3].iter().zip(dirs) {
         j.dp[var] = d.dp;
         j.dm[var] = d.dm;
     }
     j.dp[Q1] = robot.crank_tip_dq1(leg, v.q1);
-    j
+    j.dm[Q1] = Vector3::zeros();
 }
 
 /// Tip states of the six legs and their derivatives (forward
@@ -178,8 +183,9 @@ fn legs_from(
     dirs: &[[RodTangent; 6]; LEGS],
 ) -> [(RodState, LegJacobian); LEGS] {
     let mut legs = [(tip(0), LegJacobian::default()); LEGS];
-    for (i, leg) in legs.iter_mut().enumerate() {
-        *leg = (tip(i), leg_jacobian(robot, i, &v[i], &dirs[i]));
+    for (i, (t, j)) in legs.iter_mut().enumerate() {
+        *t = tip(i);
+        leg_jacobian(robot, i, &v[i], &dirs[i], j);
     }
     legs
 }
