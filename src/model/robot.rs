@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::rotation::{matrix_to_quat_wxyz, matrix_to_rpy, rpy_to_matrix, rx, ry, rz};
+use super::rotation::{matrix_to_quat_wxyz, matrix_to_rpy, rpy_to_matrix, rx, ry, ry_sin_cos, rz};
 use super::{ParamError, RobotParams};
 
 /// Number of legs.
@@ -160,23 +160,48 @@ impl Robot {
         self.motor_rot[leg] * ry(q2) * rx(q3)
     }
 
+    /// [`Robot::base_rotation`] and [`Robot::base_moment_dir`] at once, with
+    /// one `sin_cos` of `q2` (the same values bit for bit).
+    pub(crate) fn base_frame(&self, leg: usize, q2: f64, q3: f64) -> (Matrix3<f64>, Vector3<f64>) {
+        let sc = q2.sin_cos();
+        (
+            self.motor_rot[leg] * ry_sin_cos(sc) * rx(q3),
+            self.moment_dir(leg, sc),
+        )
+    }
+
     /// Unit direction of the base moment `m_i(0) = mz_i · dir`, world frame:
     /// `Rm_i Ry(q2) e_z` (exact U-joint condition) or `e_z` with `legacy_bcs`.
     pub fn base_moment_dir(&self, leg: usize, q2: f64) -> Vector3<f64> {
-        if self.params.legacy_bcs {
-            Vector3::z()
-        } else {
-            let (s, c) = q2.sin_cos();
-            self.motor_rot[leg] * Vector3::new(s, 0.0, c)
-        }
+        self.moment_dir(leg, q2.sin_cos())
     }
 
     /// Derivative of [`Robot::base_moment_dir`] with respect to `q2`.
     pub fn base_moment_dir_dq2(&self, leg: usize, q2: f64) -> Vector3<f64> {
+        self.moment_dir_dq2(leg, q2.sin_cos())
+    }
+
+    /// [`Robot::base_moment_dir`] and [`Robot::base_moment_dir_dq2`] at
+    /// once, with one `sin_cos` of `q2`.
+    pub(crate) fn base_moment_dirs(&self, leg: usize, q2: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let sc = q2.sin_cos();
+        (self.moment_dir(leg, sc), self.moment_dir_dq2(leg, sc))
+    }
+
+    /// [`Robot::base_moment_dir`] from `(sin q2, cos q2)`.
+    fn moment_dir(&self, leg: usize, (s, c): (f64, f64)) -> Vector3<f64> {
+        if self.params.legacy_bcs {
+            Vector3::z()
+        } else {
+            self.motor_rot[leg] * Vector3::new(s, 0.0, c)
+        }
+    }
+
+    /// [`Robot::base_moment_dir_dq2`] from `(sin q2, cos q2)`.
+    fn moment_dir_dq2(&self, leg: usize, (s, c): (f64, f64)) -> Vector3<f64> {
         if self.params.legacy_bcs {
             Vector3::zeros()
         } else {
-            let (s, c) = q2.sin_cos();
             self.motor_rot[leg] * Vector3::new(c, 0.0, -s)
         }
     }

@@ -11,7 +11,11 @@ pub fn rx(a: f64) -> Matrix3<f64> {
 
 /// Rotation by `a` (rad) about y.
 pub fn ry(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
+    ry_sin_cos(a.sin_cos())
+}
+
+/// [`ry`] from `(sin a, cos a)`.
+pub(crate) fn ry_sin_cos((s, c): (f64, f64)) -> Matrix3<f64> {
     Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
 }
 

@@ -44,11 +44,12 @@ impl LegVars {
     /// Rod state at s = 0 for these values.
     #[inline(always)]
     pub fn base_state(&self, robot: &Robot, leg: usize) -> RodState {
+        let (r, moment_dir) = robot.base_frame(leg, self.q2, self.q3);
         RodState {
             p: robot.crank_tip(leg, self.q1),
-            r: robot.base_rotation(leg, self.q2, self.q3),
+            r,
             n: self.n0,
-            m: robot.base_moment_dir(leg, self.q2) * self.mz,
+            m: moment_dir * self.mz,
         }
     }
 
@@ -75,6 +76,7 @@ pub(crate) fn tips(robot: &Robot, rod: &Rod, v: &[LegVars; LEGS]) -> [RodState; 
 /// q3 (q1 only translates the base and needs no integration).
 pub(crate) fn base_directions(robot: &Robot, leg: usize, v: &LegVars) -> [RodTangent; 6] {
     let (s3, c3) = v.q3.sin_cos();
+    let (moment_dir, moment_dir_dq2) = robot.base_moment_dirs(leg, v.q2);
     let z = Vector3::zeros();
     let e = |k: usize| Vector3::ith(k, 1.0);
     let tan = |th: Vector3<f64>, dn: Vector3<f64>, dm: Vector3<f64>| RodTangent {
@@ -87,12 +89,8 @@ pub(crate) fn base_directions(robot: &Robot, leg: usize, v: &LegVars) -> [RodTan
         tan(z, e(0), z),
         tan(z, e(1), z),
         tan(z, e(2), z),
-        tan(z, z, robot.base_moment_dir(leg, v.q2)),
-        tan(
-            Vector3::new(0.0, c3, -s3),
-            z,
-            robot.base_moment_dir_dq2(leg, v.q2) * v.mz,
-        ),
+        tan(z, z, moment_dir),
+        tan(Vector3::new(0.0, c3, -s3), z, moment_dir_dq2 * v.mz),
         tan(Vector3::x(), z, z),
     ]
 }
