@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::rotation::{matrix_to_quat_wxyz, matrix_to_rpy, rpy_to_matrix, rx, ry, ry_sin_cos, rz};
+use super::rotation::{matrix_to_quat_wxyz, matrix_to_rpy, rpy_to_matrix, rx, ry_sin_cos, rz};
 use super::{ParamError, RobotParams};
 
 /// Number of legs.
@@ -157,17 +157,19 @@ impl Robot {
 
     /// Rod base orientation `R_i(0) = Rm_i Ry(q2) Rx(q3)`.
     pub fn base_rotation(&self, leg: usize, q2: f64, q3: f64) -> Matrix3<f64> {
-        self.motor_rot[leg] * ry(q2) * rx(q3)
+        self.rotation(leg, q2.sin_cos(), q3)
     }
 
     /// [`Robot::base_rotation`] and [`Robot::base_moment_dir`] at once, with
     /// one `sin_cos` of `q2` (the same values bit for bit).
     pub(crate) fn base_frame(&self, leg: usize, q2: f64, q3: f64) -> (Matrix3<f64>, Vector3<f64>) {
         let sc = q2.sin_cos();
-        (
-            self.motor_rot[leg] * ry_sin_cos(sc) * rx(q3),
-            self.moment_dir(leg, sc),
-        )
+        (self.rotation(leg, sc, q3), self.moment_dir(leg, sc))
+    }
+
+    /// [`Robot::base_rotation`] from `(sin q2, cos q2)`.
+    fn rotation(&self, leg: usize, sc2: (f64, f64), q3: f64) -> Matrix3<f64> {
+        self.motor_rot[leg] * ry_sin_cos(sc2) * rx(q3)
     }
 
     /// Unit direction of the base moment `m_i(0) = mz_i · dir`, world frame:

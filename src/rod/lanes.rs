@@ -348,14 +348,24 @@ impl Pass<'_> {
     }
 }
 
-#[cfg_attr(
-    not(pcr_no_avx512),
-    multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))
-)]
-#[cfg_attr(pcr_no_avx512, multiversion(targets("x86_64+avx2+fma")))]
-fn run_plain(rod: &Rod, consts: &RodConstants<L8>, n0: &Vector3<L8>, y: Point<L8>) -> Point<L8> {
-    rod.run_lanes::<L8, 0>(consts, n0, y, [], &[], |_, _, _| {})
-        .0
+/// A SIMD kernel compiled for AVX-512 and AVX2 (AVX2 alone with `--cfg
+/// pcr_no_avx512`) as well as the baseline target, picked at run time.
+macro_rules! simd_kernel {
+    ($kernel:item) => {
+        #[cfg_attr(
+            not(pcr_no_avx512),
+            multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))
+        )]
+        #[cfg_attr(pcr_no_avx512, multiversion(targets("x86_64+avx2+fma")))]
+        $kernel
+    };
+}
+
+simd_kernel! {
+    fn run_plain(rod: &Rod, consts: &RodConstants<L8>, n0: &Vector3<L8>, y: Point<L8>) -> Point<L8> {
+        rod.run_lanes::<L8, 0>(consts, n0, y, [], &[], |_, _, _| {})
+            .0
+    }
 }
 
 #[multiversion(targets("x86_64+avx512f+avx512dq+avx512vl"))]
@@ -371,41 +381,35 @@ fn run_tangents8(
     rod.run_lanes::<L8, 6>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
 }
 
-#[cfg_attr(
-    not(pcr_no_avx512),
-    multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))
-)]
-#[cfg_attr(pcr_no_avx512, multiversion(targets("x86_64+avx2+fma")))]
-fn run_tangents4(
-    rod: &Rod,
-    consts: &RodConstants<L4>,
-    n0: &Vector3<L4>,
-    y: Point<L4>,
-    t: [Tan<L4>; 6],
-    dn: &[Vector3<L4>; 6],
-    sample: &mut dyn FnMut(f64, &[Tan<L4>; 6]),
-) -> (Point<L4>, [Tan<L4>; 6]) {
-    rod.run_lanes::<L4, 6>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
+simd_kernel! {
+    fn run_tangents4(
+        rod: &Rod,
+        consts: &RodConstants<L4>,
+        n0: &Vector3<L4>,
+        y: Point<L4>,
+        t: [Tan<L4>; 6],
+        dn: &[Vector3<L4>; 6],
+        sample: &mut dyn FnMut(f64, &[Tan<L4>; 6]),
+    ) -> (Point<L4>, [Tan<L4>; 6]) {
+        rod.run_lanes::<L4, 6>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
+    }
 }
 
-/// Rods 4 and 5 with three tangents per lane ([`LaneMap::Split`]): half
-/// the tangent work of a pass of six tangents, where two of its four lanes
-/// would repeat rod 5.
-#[cfg_attr(
-    not(pcr_no_avx512),
-    multiversion(targets("x86_64+avx512f+avx512dq+avx512vl", "x86_64+avx2+fma"))
-)]
-#[cfg_attr(pcr_no_avx512, multiversion(targets("x86_64+avx2+fma")))]
-fn run_tangents4_split(
-    rod: &Rod,
-    consts: &RodConstants<L4>,
-    n0: &Vector3<L4>,
-    y: Point<L4>,
-    t: [Tan<L4>; 3],
-    dn: &[Vector3<L4>; 3],
-    sample: &mut dyn FnMut(f64, &[Tan<L4>; 3]),
-) -> (Point<L4>, [Tan<L4>; 3]) {
-    rod.run_lanes::<L4, 3>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
+simd_kernel! {
+    /// Rods 4 and 5 with three tangents per lane ([`LaneMap::Split`]): half
+    /// the tangent work of a pass of six tangents, where two of its four lanes
+    /// would repeat rod 5.
+    fn run_tangents4_split(
+        rod: &Rod,
+        consts: &RodConstants<L4>,
+        n0: &Vector3<L4>,
+        y: Point<L4>,
+        t: [Tan<L4>; 3],
+        dn: &[Vector3<L4>; 3],
+        sample: &mut dyn FnMut(f64, &[Tan<L4>; 3]),
+    ) -> (Point<L4>, [Tan<L4>; 3]) {
+        rod.run_lanes::<L4, 3>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
+    }
 }
 
 #[cfg(test)]

@@ -150,8 +150,8 @@ fn output_differential(
         let dn0 = Vector3::new(dvars[N0X], dvars[N0X + 1], dvars[N0X + 2]);
         let arm = robot.crank_tip(i, lv.q1) - robot.motor_pos[i];
         let darm = robot.crank_tip_dq1(i, lv.q1) * dvars[Q1];
-        let dm0 = robot.base_moment_dir(i, lv.q2) * dvars[MZ]
-            + robot.base_moment_dir_dq2(i, lv.q2) * (lv.mz * dvars[Q2]);
+        let (dir, dir_dq2) = robot.base_moment_dirs(i, lv.q2);
+        let dm0 = dir * dvars[MZ] + dir_dq2 * (lv.mz * dvars[Q2]);
         let dtau = -robot
             .motor_axis(i)
             .dot(&(darm.cross(&lv.n0) + arm.cross(&dn0) + dm0));
