@@ -5,6 +5,7 @@
 //! Exchange, FMI 3.0 Co-Simulation).
 //!
 //! Layers, each depending only on those above it:
+//! - `linalg`: the 6×6 LU factorisation that the rod and the solver share;
 //! - [`model`]: parameters, layout, rotations (no solver, no FMI);
 //! - [`rod`]: one Cosserat rod and its Runge-Kutta integration with sensitivities;
 //! - [`rigid`]: the rigid 6-RUS baseline;
@@ -20,6 +21,7 @@
 pub mod capi;
 mod ffi;
 pub mod fmi;
+mod linalg;
 pub mod model;
 pub mod rigid;
 pub mod rod;

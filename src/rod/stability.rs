@@ -18,6 +18,7 @@
 use nalgebra::Matrix6;
 
 use super::{Rod, RodState, RodTangent, RODS};
+use crate::linalg::Lu6;
 
 /// Most grid steps of a conjugate-point scan. It resolves the Jacobi fields
 /// up to forces of about `EI (1024 / L)²` (5·10⁶ N for PACOMA's rods),
@@ -72,7 +73,7 @@ impl Rod {
         let mut short_dirs = *dirs;
         let short = self.truncated(REFERENCE_FRACTION * self.length(), 1);
         short.integrate_with_tangents(base, &mut short_dirs);
-        jacobi_matrix(&short_dirs).determinant().signum()
+        Lu6::new(&jacobi_matrix(&short_dirs)).determinant().signum()
     }
 
     /// Integrate from `base` with the six base tangents `dirs` (replaced by
@@ -212,7 +213,7 @@ const GOLDEN_ITERATIONS: usize = 48;
 
 /// `det J` times the stable sign (positive while the rod is stable).
 fn signed_det(j: &Matrix6<f64>, reference: f64) -> f64 {
-    j.determinant() * reference
+    Lu6::new(j).determinant() * reference
 }
 
 /// Streaming scan of the Jacobi determinant along the grid.

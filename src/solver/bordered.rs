@@ -18,10 +18,11 @@
 //! stiffness). Seven 6×6 LU factorisations replace one of 42×42: about
 //! fifty times fewer operations, and a third of the memory to carry.
 
-use nalgebra::{Matrix6, Vector6, LU, U6};
+use nalgebra::{Matrix6, Vector6};
 
 use super::blocks::{Blocks, Layout};
 use super::system::{System, Vec42};
+use crate::linalg::Lu6;
 use crate::model::LEGS;
 
 /// The Schur complement `S = D − Σ C_i A_i⁻¹ B_i` of the Newton matrix
@@ -34,7 +35,7 @@ pub(crate) fn schur_complement(sys: &System, blocks: &Blocks) -> Option<Matrix6<
         // Only the complement is wanted: the leg factorisations are
         // dropped, not moved into an array.
         let mut aib = blocks.b[i];
-        if !eliminate_leg(&blocks.a[i].lu(), &mut aib, &blocks.c[i], &mut d) {
+        if !eliminate_leg(&Lu6::new(&blocks.a[i]), &mut aib, &blocks.c[i], &mut d) {
             return None;
         }
     }
@@ -44,12 +45,7 @@ pub(crate) fn schur_complement(sys: &System, blocks: &Blocks) -> Option<Matrix6<
 /// One leg's step of the elimination: `aib` (`B_i` on entry) becomes
 /// `A_i⁻¹ B_i` with the factorisation `lu` of `A_i`, and `d` loses
 /// `C_i A_i⁻¹ B_i`; false if the solve fails or is not finite.
-fn eliminate_leg(
-    lu: &LU<f64, U6, U6>,
-    aib: &mut Matrix6<f64>,
-    c: &Matrix6<f64>,
-    d: &mut Matrix6<f64>,
-) -> bool {
+fn eliminate_leg(lu: &Lu6, aib: &mut Matrix6<f64>, c: &Matrix6<f64>, d: &mut Matrix6<f64>) -> bool {
     if !lu.solve_mut(aib) || !aib.iter().all(|v| v.is_finite()) {
         return false;
     }
@@ -60,7 +56,7 @@ fn eliminate_leg(
 /// The leg blocks eliminated from a Newton matrix.
 struct Elimination {
     layout: Layout,
-    blocks: [LU<f64, U6, U6>; LEGS],
+    blocks: [Lu6; LEGS],
     aib: [Matrix6<f64>; LEGS],
     c: [Matrix6<f64>; LEGS],
     schur: Matrix6<f64>,
@@ -71,7 +67,7 @@ impl Elimination {
         let layout = sys.layout()?;
         let mut d = m.d;
         let mut aib = m.b;
-        let blocks = m.a.map(|a| a.lu());
+        let blocks = m.a.each_ref().map(Lu6::new);
         for (i, lu) in blocks.iter().enumerate() {
             if !eliminate_leg(lu, &mut aib[i], &m.c[i], &mut d) {
                 return None;
@@ -91,12 +87,12 @@ impl Elimination {
 #[derive(Clone)]
 pub(crate) struct Bordered {
     layout: Layout,
-    blocks: [LU<f64, U6, U6>; LEGS],
+    blocks: [Lu6; LEGS],
     /// `A_i⁻¹ B_i`.
     aib: [Matrix6<f64>; LEGS],
     /// `C_i`.
     c: [Matrix6<f64>; LEGS],
-    schur: LU<f64, U6, U6>,
+    schur: Lu6,
 }
 
 impl Bordered {
@@ -105,7 +101,7 @@ impl Bordered {
     /// dense factorisation).
     pub fn factor(sys: &System, blocks: &Blocks) -> Option<Self> {
         let e = Elimination::of(sys, blocks)?;
-        let schur = e.schur.lu();
+        let schur = Lu6::new(&e.schur);
         if !schur.is_invertible() {
             return None;
         }

@@ -1,0 +1,253 @@
+//! The 6×6 LU factorisation that the rod and solver layers share.
+//!
+//! The solver factors a dozen 6×6 blocks per solve and solves with them
+//! about a hundred times (the Newton matrix's leg blocks and Schur
+//! complement, the stability test's Schur complement, the Jacobi
+//! determinants of the conjugate-point scan). [`Lu6`] factors with
+//! nalgebra's algorithm, operation for operation (partial pivoting on the
+//! first largest magnitude of each column, the column scaled by the
+//! reciprocal of its pivot), so its factors and determinant are
+//! nalgebra's bit for bit; the substitutions multiply by the pivots'
+//! reciprocals, kept from the factorisation, where nalgebra divides, and
+//! interleave the columns of a matrix right-hand side. It works on
+//! fixed-size arrays whose loops the compiler unrolls, without nalgebra's
+//! generic views, which cost more than the arithmetic at this size.
+
+// The loops index rows and columns as the algorithm's formulas do.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::{Matrix6, Vector6};
+
+const N: usize = 6;
+
+/// `P A = L U` of a 6×6 matrix `A`, with row pivoting (`P`), unit lower
+/// triangular `L` and upper triangular `U`. Unitless: it carries whatever
+/// units the entries of `A` have.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Lu6 {
+    /// Row-major (`lu[row][column]`): `L` below the diagonal, `U` on and
+    /// above it. Rows, as the pivoting swaps them and the elimination
+    /// updates them.
+    lu: [[f64; N]; N],
+    /// Step `k` swapped rows `k` and `swap[k]` (`swap[k] == k`: no swap).
+    swap: [usize; N],
+    /// Whether an odd number of rows were swapped.
+    odd: bool,
+    /// `1 / U_kk` (infinite where a pivot is zero).
+    inv_diag: [f64; N],
+}
+
+impl Lu6 {
+    /// Factor `a`. A column with no nonzero entry left is skipped, leaving
+    /// a zero pivot ([`Lu6::is_invertible`] is then false).
+    #[inline]
+    pub fn new(a: &Matrix6<f64>) -> Self {
+        let mut f = Self {
+            lu: a.transpose().data.0,
+            swap: [0, 1, 2, 3, 4, 5],
+            odd: false,
+            inv_diag: [f64::INFINITY; N],
+        };
+        let lu = &mut f.lu;
+        for k in 0..N {
+            let mut piv = k;
+            let mut largest = lu[k][k].abs();
+            for r in k + 1..N {
+                if lu[r][k].abs() > largest {
+                    largest = lu[r][k].abs();
+                    piv = r;
+                }
+            }
+            let diag = lu[piv][k];
+            if diag == 0.0 {
+                continue;
+            }
+            if piv != k {
+                lu.swap(k, piv);
+                f.swap[k] = piv;
+                f.odd = !f.odd;
+            }
+            let inv = 1.0 / diag;
+            f.inv_diag[k] = inv;
+            let (upper, lower) = lu.split_at_mut(k + 1);
+            let pivot_row = &upper[k];
+            for row in lower.iter_mut() {
+                let l = row[k] * inv;
+                row[k] = l;
+                for c in k + 1..N {
+                    row[c] -= l * pivot_row[c];
+                }
+            }
+        }
+        f
+    }
+
+    /// Whether no pivot is zero.
+    #[inline]
+    pub fn is_invertible(&self) -> bool {
+        (0..N).all(|k| self.lu[k][k] != 0.0)
+    }
+
+    /// `det A`.
+    #[inline]
+    pub fn determinant(&self) -> f64 {
+        let det = (0..N).fold(1.0, |d, k| d * self.lu[k][k]);
+        if self.odd {
+            -det
+        } else {
+            det
+        }
+    }
+
+    /// Overwrite the columns `b` with `A⁻¹ b`; false (with `b`
+    /// overwritten) if a pivot is zero. The columns are independent chains
+    /// of operations, interleaved step by step.
+    #[inline]
+    fn solve_columns<const M: usize>(&self, b: &mut [[f64; N]; M]) -> bool {
+        if !self.is_invertible() {
+            return false;
+        }
+        for col in b.iter_mut() {
+            for (k, &s) in self.swap.iter().enumerate() {
+                col.swap(k, s);
+            }
+        }
+        for k in 0..N - 1 {
+            for col in b.iter_mut() {
+                let coeff = col[k];
+                for r in k + 1..N {
+                    col[r] -= coeff * self.lu[r][k];
+                }
+            }
+        }
+        for k in (0..N).rev() {
+            let inv = self.inv_diag[k];
+            for col in b.iter_mut() {
+                let coeff = col[k] * inv;
+                col[k] = coeff;
+                for r in 0..k {
+                    col[r] -= coeff * self.lu[r][k];
+                }
+            }
+        }
+        true
+    }
+
+    /// `A⁻¹ b`; None if a pivot is zero.
+    #[inline]
+    pub fn solve(&self, b: &Vector6<f64>) -> Option<Vector6<f64>> {
+        let mut x = b.data.0;
+        self.solve_columns(&mut x).then(|| Vector6::from(x[0]))
+    }
+
+    /// Overwrite `b` with `A⁻¹ b`; false (with `b` unchanged) if a pivot
+    /// is zero.
+    #[inline]
+    pub fn solve_mut(&self, b: &mut Matrix6<f64>) -> bool {
+        self.solve_columns(&mut b.data.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Deterministic pseudo-random entries in [-1, 1).
+    fn matrix(seed: u64) -> Matrix6<f64> {
+        let mut s = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        Matrix6::from_fn(|_, _| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        })
+    }
+
+    /// `‖A x − b‖∞ ≤ 1e-14 (‖A‖∞ ‖x‖∞ + ‖b‖∞)`: backward stable.
+    fn assert_solves(a: &Matrix6<f64>, x: &Vector6<f64>, b: &Vector6<f64>) {
+        let norm_a = a.row_iter().map(|r| r.abs().sum()).fold(0.0, f64::max);
+        let bound = 1e-14 * (norm_a * x.amax() + b.amax());
+        assert!(
+            (a * x - b).amax() <= bound,
+            "residual {} > {bound}",
+            (a * x - b).amax()
+        );
+    }
+
+    fn assert_same_as_nalgebra(a: &Matrix6<f64>) {
+        let ours = Lu6::new(a);
+        let theirs = a.lu();
+        assert_eq!(ours.is_invertible(), theirs.is_invertible());
+        assert_eq!(ours.determinant().to_bits(), theirs.determinant().to_bits());
+        let (l, u) = (theirs.l(), theirs.u());
+        for (r, row) in ours.lu.iter().enumerate() {
+            for (c, v) in row.iter().enumerate() {
+                let theirs = if r <= c { u[(r, c)] } else { l[(r, c)] };
+                assert_eq!(v.to_bits(), theirs.to_bits(), "factor entry ({r}, {c})");
+            }
+        }
+        let b = Vector6::from_fn(|i, _| i as f64 - 2.5);
+        match (ours.solve(&b), theirs.solve(&b)) {
+            (Some(x), Some(_)) => assert_solves(a, &x, &b),
+            (None, None) => {}
+            (x, y) => panic!("solve: {x:?} against nalgebra's {y:?}"),
+        }
+        let mut x = a.transpose();
+        assert_eq!(ours.solve_mut(&mut x), theirs.is_invertible());
+        if ours.is_invertible() {
+            for c in 0..6 {
+                assert_solves(
+                    a,
+                    &x.column(c).into_owned(),
+                    &a.transpose().column(c).into_owned(),
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn nalgebras_factors_on_random_matrices() {
+        for seed in 0..500 {
+            assert_same_as_nalgebra(&matrix(seed));
+        }
+    }
+
+    #[test]
+    fn nalgebras_factors_on_singular_and_permuted_matrices() {
+        let mut a = matrix(7);
+        a.set_column(3, &Vector6::zeros());
+        assert_same_as_nalgebra(&a);
+        assert!(!Lu6::new(&a).is_invertible());
+        let mut b = matrix(8);
+        let row = b.row(1).into_owned();
+        b.set_row(4, &(row * 2.0));
+        assert_same_as_nalgebra(&b);
+        let p = Matrix6::from_fn(|r, c| f64::from(u8::from(c == (r + 2) % 6)));
+        assert_same_as_nalgebra(&p);
+        assert_same_as_nalgebra(&Matrix6::zeros());
+    }
+
+    #[test]
+    fn solves_a_known_system() {
+        let a = Matrix6::from_fn(|r, c| {
+            if r == c {
+                4.0
+            } else {
+                1.0 / (1.0 + (r + c) as f64)
+            }
+        });
+        let x = Vector6::new(1.0, -2.0, 0.5, 3.0, -1.5, 0.25);
+        let lu = Lu6::new(&a);
+        let solved = lu.solve(&(a * x)).expect("invertible");
+        assert!((solved - x).amax() < 1e-14);
+        let mut m = a * Matrix6::identity();
+        assert!(lu.solve_mut(&mut m));
+        assert!((m - Matrix6::identity()).amax() < 1e-14);
+        // det of a permutation matrix of a 6-cycle: (-1)^5.
+        let cycle = Matrix6::from_fn(|r, c| f64::from(u8::from(c == (r + 1) % 6)));
+        assert_eq!(Lu6::new(&cycle).determinant(), -1.0);
+        assert_eq!(Lu6::new(&(Matrix6::identity() * 2.0)).determinant(), 64.0);
+    }
+}
