@@ -235,11 +235,8 @@ impl Rod {
             let s = f64::from(i) * h;
             for j in 0..STAGES {
                 let mut yj = y;
-                for (a, kl) in tab.a[j].iter().zip(&ks).take(j) {
-                    let w = h * a;
-                    if w != 0.0 {
-                        yj = advance(&yj, splat(w), kl);
-                    }
+                for &l in A_NONZERO[j] {
+                    yj = advance(&yj, splat(h * tab.a[j][l]), &ks[l]);
                 }
                 let (kj, st) = c.rate(splat(s + tab.c[j] * h), n0, &yj);
                 ks[j] = kj;
@@ -254,26 +251,17 @@ impl Rod {
                 let kind = kinds[k];
                 for j in 0..STAGES {
                     let mut tj = t[k];
-                    for (a, kl) in tab.a[j].iter().zip(&kt).take(j) {
-                        let w = h * a;
-                        if w != 0.0 {
-                            tj = tan_axpy(&tj, splat(w), kl);
-                        }
+                    for &l in A_NONZERO[j] {
+                        tj = tan_axpy(&tj, splat(h * tab.a[j][l]), &kt[l]);
                     }
                     kt[j] = c.tangent_rate(&stages[j], &tj, &dn[k], kind);
                 }
-                for (b, kj) in tab.b.iter().zip(&kt) {
-                    let w = h * b;
-                    if w != 0.0 {
-                        t[k] = tan_axpy(&t[k], splat(w), kj);
-                    }
+                for &l in B_NONZERO {
+                    t[k] = tan_axpy(&t[k], splat(h * tab.b[l]), &kt[l]);
                 }
             }
-            for (b, kj) in tab.b.iter().zip(&ks) {
-                let w = h * b;
-                if w != 0.0 {
-                    y = advance(&y, splat(w), kj);
-                }
+            for &l in B_NONZERO {
+                y = advance(&y, splat(h * tab.b[l]), &ks[l]);
             }
             y.q = y.q.normalized();
             sample(f64::from(i + 1) * h, y.p, &t);
@@ -290,6 +278,24 @@ struct Tableau {
 }
 
 const STAGES: usize = 12;
+/// The stages `l` with `a[j][l] != 0`, for each stage `j` of [`TABLEAU`]
+/// (the tests check them against the tableau).
+const A_NONZERO: [&[usize]; STAGES] = [
+    &[],
+    &[0],
+    &[0, 1],
+    &[0, 2],
+    &[0, 2, 3],
+    &[0, 3, 4],
+    &[0, 3, 4, 5],
+    &[0, 3, 4, 5, 6],
+    &[0, 3, 4, 5, 6, 7],
+    &[0, 3, 4, 5, 6, 7, 8],
+    &[0, 3, 4, 5, 6, 7, 8, 9],
+    &[0, 3, 4, 5, 6, 7, 8, 9, 10],
+];
+/// The stages `l` with `b[l] != 0`.
+const B_NONZERO: &[usize] = &[0, 5, 6, 7, 8, 9, 10, 11];
 /// Dormand-Prince 8(5,3) ("DOP853"), eighth-order weights, coefficients of
 /// Hairer, Nørsett and Wanner, Solving ODEs I (the error estimators are not
 /// used: the step is fixed).
@@ -497,5 +503,21 @@ fn tan_axpy<T: Real>(t: &Tan<T>, h: T, d: &Tan<T>) -> Tan<T> {
         p: t.p + d.p * h,
         th: t.th + d.th * h,
         m: t.m + d.m * h,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nonzero_lists_are_those_of_the_tableau() {
+        for (j, row) in TABLEAU.a.iter().enumerate() {
+            let nonzero: Vec<usize> = (0..STAGES).filter(|&l| row[l] != 0.0).collect();
+            assert_eq!(nonzero, A_NONZERO[j], "stage {j}");
+            assert!(nonzero.iter().all(|&l| l < j), "stage {j} is explicit");
+        }
+        let nonzero: Vec<usize> = (0..STAGES).filter(|&l| TABLEAU.b[l] != 0.0).collect();
+        assert_eq!(nonzero, B_NONZERO);
     }
 }
