@@ -48,3 +48,30 @@ fn forward_snapshot_round_trip_is_bit_identical_and_mode_checked() {
     assert_eq!(wrong.restore(&snap), Err(SolveError::WrongSnapshot));
     assert!(wrong.last().is_none());
 }
+
+#[test]
+fn snapshots_along_a_path_restore_bit_for_bit_with_an_extrapolated_newton_matrix() {
+    let robot = Robot::new(RobotParams::default()).unwrap();
+    let w = Wrench::new(Vector3::new(0.0, 0.0, -2.0), Vector3::zeros());
+    let mut a = InverseSolver::new(robot.clone());
+    let mut restored_next = None;
+    let mut extrapolated = 0;
+    for k in 0..10 {
+        let t = 0.25 * f64::from(k);
+        let sa = *a.solve(&pose(t), &w).unwrap();
+        if let Some(sb) = restored_next {
+            assert_eq!(sa, sb, "step {k} after a restore must be bit-identical");
+        }
+        let json = serde_json::to_string(&a.snapshot().unwrap()).unwrap();
+        extrapolated += usize::from(json.contains("\"before\":{"));
+        let mut b = InverseSolver::new(robot.clone());
+        b.restore(&serde_json::from_str(&json).unwrap()).unwrap();
+        restored_next = Some(*b.solve(&pose(t + 0.25), &w).unwrap());
+    }
+    // Along a path the kept Newton matrix is the one extrapolated from the
+    // last two solutions: the restore rebuilds it too.
+    assert!(
+        extrapolated >= 5,
+        "{extrapolated} of 10 snapshots had an extrapolated matrix"
+    );
+}

@@ -38,6 +38,20 @@ impl Blocks {
         }
     }
 
+    /// The blocks extrapolated linearly one step past these, from the
+    /// blocks `before` of the step before: `2 self − before`.
+    pub fn extrapolated(&self, before: &Blocks) -> Self {
+        let ext = |here: &Matrix6<f64>, prev: &Matrix6<f64>| here * 2.0 - prev;
+        let mut m = Self::zeros();
+        for i in 0..LEGS {
+            m.a[i] = ext(&self.a[i], &before.a[i]);
+            m.b[i] = ext(&self.b[i], &before.b[i]);
+            m.c[i] = ext(&self.c[i], &before.c[i]);
+        }
+        m.d = ext(&self.d, &before.d);
+        m
+    }
+
     /// The 42×42 matrix of these blocks with the columns `layout` (zero
     /// outside the blocks).
     pub fn to_matrix(&self, layout: &Layout) -> SMatrix<f64, SIZE, SIZE> {

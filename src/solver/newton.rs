@@ -3,17 +3,18 @@
 //! The Newton matrix comes from the structured Jacobian (per-leg forward
 //! sensitivities on a coarser rod grid, see [`System::jacobian`]) and is kept
 //! factored by its bordered block structure ([`Bordered`]) across iterations
-//! and solves (a chord method). It is rebuilt
-//! when a step with a reused factorisation fails to reduce the residual or
-//! contracts it by less than [`REFRESH_CONTRACTION`]; rebuilding is cheap
-//! next to a residual evaluation, so the iteration is in effect Newton's. With
-//! a fresh matrix the step is halved until the residual 2-norm decreases
-//! (Armijo condition).
+//! and solves (a chord method). A solver with the stability test also
+//! extrapolates it from the sensitivities of its last two solutions
+//! ([`Origin`], `Shooting::extrapolated_matrix`). It is rebuilt when a step
+//! with a reused factorisation fails to reduce the residual or contracts it
+//! by less than [`REFRESH_CONTRACTION`]. With a fresh matrix the step is
+//! halved until the residual 2-norm decreases (Armijo condition).
 
 use super::error::SolveError;
 use nalgebra::{Const, LU};
 use serde::{Deserialize, Serialize};
 
+use super::blocks::Blocks;
 use super::bordered::Bordered;
 use super::system::{System, Tips, Unknowns, Vec42, DIM};
 use crate::model::Wrench;
@@ -28,17 +29,40 @@ enum Factorisation {
     Dense(Box<LU<f64, Const<DIM>, Const<DIM>>>),
 }
 
-/// Factored Newton matrix and where it was built: the configuration and
-/// load, from which the same factorisation can be rebuilt bit for bit.
+/// A configuration and load at which the Newton matrix's blocks are
+/// evaluated, and the rod grid: [`System::jacobian_blocks`] at `x` under
+/// `wrench` with `steps` Runge-Kutta steps per rod.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Basis {
+    /// Configuration of the sensitivities.
+    pub x: Unknowns,
+    /// Load of the system.
+    pub wrench: Wrench,
+    /// Rod steps of the sensitivities' grid.
+    pub steps: u32,
+}
+
+/// Where a Newton matrix comes from: the same factorisation is rebuilt from
+/// it bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Origin {
+    /// The blocks at this point,
+    pub at: Basis,
+    /// extrapolated linearly one step past `at` with the blocks of the
+    /// solution before it, if any: `2 B(at) − B(before)`
+    /// ([`Blocks::extrapolated`]).
+    pub before: Option<Basis>,
+}
+
+/// Factored Newton matrix and where it comes from.
 #[derive(Clone)]
 pub(crate) struct Factored {
     f: Factorisation,
-    /// Configuration at which the Jacobian was evaluated.
-    pub at: Unknowns,
-    /// Load of the system it was evaluated for.
-    pub wrench: Wrench,
-    /// Rod steps of the grid it was evaluated on.
-    pub steps: u32,
+    /// How to rebuild it.
+    pub origin: Origin,
+    /// Whether it was kept from an earlier solve (false while the solve
+    /// that built it runs).
+    pub kept: bool,
 }
 
 impl Factored {
@@ -85,12 +109,25 @@ pub(crate) struct Converged {
 
 /// Fresh factored Newton matrix at `x` (on the coarser Jacobian grid).
 pub(crate) fn factor(sys: &System, x: &Unknowns) -> Option<Factored> {
-    let blocks = sys.jacobian_blocks(x);
+    let origin = Origin {
+        at: Basis {
+            x: *x,
+            wrench: sys.wrench,
+            steps: sys.jacobian_rod.steps(),
+        },
+        before: None,
+    };
+    factor_blocks(sys, &sys.jacobian_blocks(x), origin)
+}
+
+/// The factored Newton matrix `blocks` of `sys`, built as `origin` says;
+/// None if a block is not finite or the matrix is singular.
+pub(crate) fn factor_blocks(sys: &System, blocks: &Blocks, origin: Origin) -> Option<Factored> {
     let finite = |m: &[nalgebra::Matrix6<f64>]| m.iter().all(|b| b.iter().all(|v| v.is_finite()));
     if !(finite(&blocks.a) && finite(&blocks.b) && finite(&blocks.c) && finite(&[blocks.d])) {
         return None;
     }
-    let f = match Bordered::factor(sys, &blocks) {
+    let f = match Bordered::factor(sys, blocks) {
         Some(b) => Factorisation::Bordered(Box::new(b)),
         None => {
             let lu = blocks.to_matrix(&sys.layout()?).lu();
@@ -102,9 +139,8 @@ pub(crate) fn factor(sys: &System, x: &Unknowns) -> Option<Factored> {
     };
     Some(Factored {
         f,
-        at: *x,
-        wrench: sys.wrench,
-        steps: sys.jacobian_rod.steps(),
+        origin,
+        kept: false,
     })
 }
 

@@ -2,11 +2,12 @@
 //! [`super::ForwardSolver`]: warm starts, continuation, cold starts.
 
 use super::accuracy::{self, Checks, ERROR_TARGET};
+use super::blocks::Blocks;
 use super::continuation;
 use super::error::SolveError;
 use super::guess;
 use super::leg::LegJacobian;
-use super::newton::{self, Factored, Iterate};
+use super::newton::{self, Basis, Factored, Iterate, Origin};
 use super::reach;
 use super::solution::{Quality, Solution};
 use super::stability;
@@ -36,6 +37,19 @@ struct Warm {
     solution: Solution,
     /// Grid defect at `point`, for a two-grid warm solve ([`two_grid`]).
     defect: Option<GridDefect>,
+    /// The Newton matrix's blocks at `point`, from its stability test.
+    blocks: Option<SolutionBlocks>,
+}
+
+/// The Newton matrix's blocks at a solution, computed from the tangents of
+/// its stability test (no integration of their own), for the next solve's
+/// extrapolated matrix.
+#[derive(Clone)]
+struct SolutionBlocks {
+    blocks: Box<Blocks>,
+    /// Where they were evaluated: [`System::jacobian_blocks`] there gives
+    /// them bit for bit.
+    basis: Basis,
 }
 
 /// Everything a solver carries from one solve to the next, as plain data
@@ -49,7 +63,11 @@ pub struct Snapshot {
     target: Target,
     point: Iterate,
     solution: Solution,
-    jacobian_at: Option<(Unknowns, Wrench, u32)>,
+    /// Where the kept Newton matrix comes from.
+    jacobian: Option<Origin>,
+    /// Where the blocks of `point` were evaluated, if they were.
+    #[serde(default)]
+    blocks_at: Option<Basis>,
     /// Rod steps of the grid the next solve starts on.
     rod_steps: u32,
     /// Grid defect of the next warm solve ([`two_grid`]), if known.
@@ -128,7 +146,8 @@ impl Shooting {
             target: w.target,
             point: w.point,
             solution: w.solution,
-            jacobian_at: w.h.as_ref().map(|h| (h.at, h.wrench, h.steps)),
+            jacobian: w.h.as_ref().map(|h| h.origin),
+            blocks_at: w.blocks.as_ref().map(|b| b.basis),
             rod_steps: self.rod_steps(),
             defect: w.defect,
         })
@@ -146,20 +165,19 @@ impl Shooting {
             return Err(SolveError::WrongSnapshot);
         }
         self.set_rod_steps(steps);
-        let h = match &snap.jacobian_at {
-            Some((_, _, steps)) if *steps == 0 || *steps > 100_000 => {
-                return Err(SolveError::WrongSnapshot);
+        let h = match &snap.jacobian {
+            Some(origin) => {
+                let mut h = self.refactor(origin)?;
+                h.kept = true;
+                Some(h)
             }
-            Some((at, wrench, steps)) => Some(
-                newton::factor(
-                    &System {
-                        jacobian_rod: &self.rod.with_steps(*steps),
-                        ..self.system(wrench)
-                    },
-                    at,
-                )
-                .ok_or(SolveError::Singular { iteration: 0 })?,
-            ),
+            None => None,
+        };
+        let blocks = match snap.blocks_at {
+            Some(basis) => Some(SolutionBlocks {
+                blocks: Box::new(self.blocks_at(&basis)?),
+                basis,
+            }),
             None => None,
         };
         self.warm = Some(Warm {
@@ -168,8 +186,32 @@ impl Shooting {
             point: snap.point,
             solution: snap.solution,
             defect: snap.defect,
+            blocks,
         });
         Ok(())
+    }
+
+    /// The Newton matrix's blocks at `basis` ([`System::jacobian_blocks`]);
+    /// a grid of no or absurdly many steps is refused.
+    fn blocks_at(&self, basis: &Basis) -> Result<Blocks, SolveError> {
+        if basis.steps == 0 || basis.steps > 100_000 {
+            return Err(SolveError::WrongSnapshot);
+        }
+        let sys = System {
+            jacobian_rod: &self.rod.with_steps(basis.steps),
+            ..self.system(&basis.wrench)
+        };
+        Ok(sys.jacobian_blocks(&basis.x))
+    }
+
+    /// The factored Newton matrix that `origin` describes, bit for bit.
+    fn refactor(&self, origin: &Origin) -> Result<Factored, SolveError> {
+        let mut blocks = self.blocks_at(&origin.at)?;
+        if let Some(before) = &origin.before {
+            blocks = blocks.extrapolated(&self.blocks_at(before)?);
+        }
+        newton::factor_blocks(&self.system(&origin.at.wrench), &blocks, *origin)
+            .ok_or(SolveError::Singular { iteration: 0 })
     }
 
     pub(crate) fn system(&self, wrench: &Wrench) -> System<'_> {
@@ -223,9 +265,11 @@ impl Shooting {
         mut h: Option<Factored>,
         branch_changed: bool,
         defect: Option<GridDefect>,
+        before: Option<SolutionBlocks>,
     ) -> Result<&Solution, SolveError> {
         let wrench = *target.wrench();
         let mut half_tips = None;
+        let mut last_legs;
         let (stability, error_estimate) = loop {
             let (stability, legs) = match self.checks.stability {
                 true => {
@@ -234,6 +278,7 @@ impl Shooting {
                 }
                 false => (None, None),
             };
+            last_legs = legs;
             if !self.checks.error_estimate {
                 break (stability, None);
             }
@@ -280,6 +325,17 @@ impl Shooting {
             let coarse = self.system(&wrench).residual_from_tips(&c.point.x, &half);
             Some(GridDefect::at_point(c.point.x, &c.point.r, &coarse, steps))
         });
+        let blocks = last_legs.map(|legs| SolutionBlocks {
+            blocks: Box::new(self.system(&wrench).blocks_from_legs(&c.point.x, &legs)),
+            basis: Basis {
+                x: c.point.x,
+                wrench,
+                steps: self.stability_rod.steps(),
+            },
+        });
+        if let Some(next) = self.extrapolated_matrix(blocks.as_ref(), before.as_ref(), h.as_ref()) {
+            h = Some(next);
+        }
         // A grid refined for a hard configuration returns to a coarser one
         // for the next solve once that one meets the bound by the margin.
         let params = self.robot.params();
@@ -295,6 +351,9 @@ impl Shooting {
         if let Some(steps) = coarser {
             self.set_rod_steps(steps);
         }
+        if let Some(h) = h.as_mut() {
+            h.kept = true;
+        }
         Ok(&self
             .warm
             .insert(Warm {
@@ -303,8 +362,37 @@ impl Shooting {
                 point: c.point,
                 solution,
                 defect,
+                blocks,
             })
             .solution)
+    }
+
+    /// The Newton matrix for the next solve: the blocks `here` of this
+    /// solution and `before` of the one before (each from its stability
+    /// test, on the same grid) extrapolated one step on. A path of equal
+    /// steps then starts the next solve with a matrix that lags its answer
+    /// by the square of a step, where a matrix kept from an earlier point
+    /// lags by a step or more: along the paper's helix a chord step
+    /// contracts the residual by about 1e-4 instead of 1e-2. None (keep
+    /// `h`) without both blocks, or where `h` was built within this solve:
+    /// it was built near this solution, and the next solve may need no
+    /// factorisation at all.
+    fn extrapolated_matrix(
+        &self,
+        here: Option<&SolutionBlocks>,
+        before: Option<&SolutionBlocks>,
+        h: Option<&Factored>,
+    ) -> Option<Factored> {
+        let (here, before) = (here?, before?);
+        if here.basis.steps != before.basis.steps || h.is_some_and(|h| !h.kept) {
+            return None;
+        }
+        let origin = Origin {
+            at: here.basis,
+            before: Some(before.basis),
+        };
+        let blocks = here.blocks.extrapolated(&before.blocks);
+        newton::factor_blocks(&self.system(&here.basis.wrench), &blocks, origin)
     }
 
     /// The rod tips of `x` on half the grid (none for a one-step grid).
@@ -415,7 +503,8 @@ impl Shooting {
         let walked = self
             .walk(&warm, target, n0, &mut h, &mut defect)
             .and_then(|(c, jumped)| {
-                self.commit(c, *target, h, jumped || mark_branch, defect)
+                let before = warm.blocks.take();
+                self.commit(c, *target, h, jumped || mark_branch, defect, before)
                     .map(|_| ())
             });
         if walked.is_ok() {
@@ -436,7 +525,7 @@ impl Shooting {
             JUMP_ANGLE,
         );
         let committed = followed.and_then(|(c, jumped)| {
-            self.commit(c, *target, None, jumped || mark_branch, None)
+            self.commit(c, *target, None, jumped || mark_branch, None, None)
                 .map(|_| ())
         });
         if committed.is_err() {
@@ -514,7 +603,7 @@ impl Shooting {
                     QUICK_ITERATIONS
                 };
                 match self.newton(&start, &target, &mut h, max, &mut None) {
-                    Ok(c) => return self.commit(c, target, h, branch_changed, None),
+                    Ok(c) => return self.commit(c, target, h, branch_changed, None, None),
                     Err(e) => e,
                 }
             }
@@ -562,6 +651,7 @@ impl Shooting {
             solution: Solution::new(&self.robot, &c.point.x, c.iterations, c.residual, quality),
             point: c.point,
             defect: None,
+            blocks: None,
         });
         if self.solve_warm(&target, branch_changed).is_err() {
             self.warm = saved;
