@@ -60,9 +60,6 @@ pub(crate) struct Factored {
     f: Factorisation,
     /// How to rebuild it.
     pub origin: Origin,
-    /// Whether it was kept from an earlier solve (false while the solve
-    /// that built it runs).
-    pub kept: bool,
 }
 
 impl Factored {
@@ -137,11 +134,7 @@ pub(crate) fn factor_blocks(sys: &System, blocks: &Blocks, origin: Origin) -> Op
             Factorisation::Dense(Box::new(lu))
         }
     };
-    Some(Factored {
-        f,
-        origin,
-        kept: false,
-    })
+    Some(Factored { f, origin })
 }
 
 /// Iterate from `start` until the residual max-norm is ≤ `tol`, reusing
@@ -203,6 +196,11 @@ pub(crate) fn iterate(
                 iteration: iterations,
             })?),
         };
+        // The first step of a warm solve moves the unknowns by a whole
+        // input step, and its contraction is set by the system's curvature
+        // over that step rather than by the matrix: an extrapolated matrix
+        // is not rebuilt for it.
+        let lenient = predict && iterations == 1 && hm.origin.before.is_some();
         let Some(dx) = hm.solve(&(-it.r)) else {
             *h = None;
             return Err(SolveError::Singular {
@@ -212,7 +210,7 @@ pub(crate) fn iterate(
         match line_search(sys, eval, &it, &dx, fresh) {
             Some((next, _)) => {
                 let ratio = next.r.norm() / it.r.norm();
-                if ratio > REFRESH_CONTRACTION {
+                if ratio > REFRESH_CONTRACTION && !lenient {
                     *h = None;
                 }
                 if predict {

@@ -166,11 +166,7 @@ impl Shooting {
         }
         self.set_rod_steps(steps);
         let h = match &snap.jacobian {
-            Some(origin) => {
-                let mut h = self.refactor(origin)?;
-                h.kept = true;
-                Some(h)
-            }
+            Some(origin) => Some(self.refactor(origin)?),
             None => None,
         };
         let blocks = match snap.blocks_at {
@@ -333,7 +329,7 @@ impl Shooting {
                 steps: self.stability_rod.steps(),
             },
         });
-        if let Some(next) = self.extrapolated_matrix(blocks.as_ref(), before.as_ref(), h.as_ref()) {
+        if let Some(next) = self.extrapolated_matrix(blocks.as_ref(), before.as_ref()) {
             h = Some(next);
         }
         // A grid refined for a hard configuration returns to a coarser one
@@ -350,9 +346,6 @@ impl Shooting {
             });
         if let Some(steps) = coarser {
             self.set_rod_steps(steps);
-        }
-        if let Some(h) = h.as_mut() {
-            h.kept = true;
         }
         Ok(&self
             .warm
@@ -373,18 +366,15 @@ impl Shooting {
     /// steps then starts the next solve with a matrix that lags its answer
     /// by the square of a step, where a matrix kept from an earlier point
     /// lags by a step or more: along the paper's helix a chord step
-    /// contracts the residual by about 1e-4 instead of 1e-2. None (keep
-    /// `h`) without both blocks, or where `h` was built within this solve:
-    /// it was built near this solution, and the next solve may need no
-    /// factorisation at all.
+    /// contracts the residual by about 1e-4 instead of 1e-2. None (keep the
+    /// matrix of this solve) without both blocks on the same grid.
     fn extrapolated_matrix(
         &self,
         here: Option<&SolutionBlocks>,
         before: Option<&SolutionBlocks>,
-        h: Option<&Factored>,
     ) -> Option<Factored> {
         let (here, before) = (here?, before?);
-        if here.basis.steps != before.basis.steps || h.is_some_and(|h| !h.kept) {
+        if here.basis.steps != before.basis.steps {
             return None;
         }
         let origin = Origin {
