@@ -71,38 +71,50 @@ impl Estimate {
     }
 }
 
+/// The solution on half the grid, for [`estimate`].
+pub(crate) enum HalfGrid<'a> {
+    /// The rod tips of the solution on half the grid.
+    Tips(&'a Tips),
+    /// The grid defect `r_N − r_M` at the solution, from the two-grid
+    /// iteration that reached it ([`super::two_grid::GridDefect`]).
+    Defect(&'a Vec42),
+}
+
 /// Error estimate (rad or m) of the primary outputs of the converged
-/// `point` of `sys`, with the Newton matrix `h`; `half_tips` are the rod
-/// tips of `point.x` on half the grid, which a grid of two or more steps
-/// must give (`None` only for a one-step grid, compared with two steps).
+/// `point` of `sys`, with the Newton matrix `h`; `half` compares it with
+/// half the grid, which a grid of two or more steps must give (`None`
+/// only for a one-step grid, compared with two steps).
 pub(crate) fn estimate(
     sys: &System,
     point: &Iterate,
     h: &Factored,
-    half_tips: Option<&Tips>,
+    half: Option<HalfGrid>,
 ) -> Estimate {
     let x = &point.x;
     let n = sys.rod.steps();
-    debug_assert_eq!(half_tips.is_some(), n >= 2, "half-grid tips of {n} steps");
-    let (other, divisor) = match half_tips {
-        Some(tips) => {
+    debug_assert_eq!(half.is_some(), n >= 2, "half-grid solution of {n} steps");
+    // `r_other − r_N` at x: the other grid's residual less this one's.
+    let (difference, divisor) = match half {
+        Some(half) => {
             let ratio = (f64::from(n) / f64::from(n / 2)).powf(ORDER);
-            (sys.residual_from_tips(x, tips), 0.5 * (ratio - 1.0))
+            let difference = match half {
+                HalfGrid::Tips(tips) => sys.residual_from_tips(x, tips) - point.r,
+                HalfGrid::Defect(d) => -d,
+            };
+            (difference, 0.5 * (ratio - 1.0))
         }
         None => {
             let double = sys.rod.with_steps(2 * n);
-            (
-                System {
-                    rod: &double,
-                    ..*sys
-                }
-                .residual(x),
-                1.0,
-            )
+            let other = System {
+                rod: &double,
+                ..*sys
+            }
+            .residual(x);
+            (other - point.r, 1.0)
         }
     };
     Estimate {
-        discretisation: primary(sys, x, h.solve(&(other - point.r))) / divisor,
+        discretisation: primary(sys, x, h.solve(&difference)) / divisor,
         solver: primary(sys, x, h.solve(&point.r)),
     }
 }

@@ -46,11 +46,10 @@ pub(crate) struct Basis {
 /// it bit for bit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub(crate) struct Origin {
-    /// The blocks at this point,
+    /// The point whose blocks the matrix is built from.
     pub at: Basis,
-    /// extrapolated linearly one step past `at` with the blocks of the
-    /// solution before it, if any: `2 B(at) − B(before)`
-    /// ([`Blocks::extrapolated`]).
+    /// The solution before `at` where the blocks are extrapolated linearly
+    /// one step past `at`: `2 B(at) − B(before)` ([`Blocks::extrapolated`]).
     pub before: Option<Basis>,
 }
 

@@ -1,7 +1,7 @@
 //! The stateful shooting solver shared by [`super::InverseSolver`] and
 //! [`super::ForwardSolver`]: warm starts, continuation, cold starts.
 
-use super::accuracy::{self, Checks, ERROR_TARGET};
+use super::accuracy::{self, Checks, HalfGrid, ERROR_TARGET};
 use super::blocks::Blocks;
 use super::continuation;
 use super::error::SolveError;
@@ -278,10 +278,26 @@ impl Shooting {
             if !self.checks.error_estimate {
                 break (stability, None);
             }
-            let shared = stability::stability_steps(self.rod_steps()) == self.rod_steps() / 2;
+            let steps = self.rod_steps();
+            let shared = stability::stability_steps(steps) == steps / 2;
             let tips = legs.filter(|_| shared).map(|l| l.map(|(tip, _)| tip));
-            half_tips = tips.or_else(|| self.half_tips(&wrench, &c.point.x));
-            let est = self.error_estimate(&c.point, &wrench, &mut h, half_tips.as_ref());
+            // Where the stability test's grid is not half the grid, the
+            // grid defect that the two-grid iteration took at this answer
+            // stands for the rod tips on half the grid, which would cost an
+            // integration of their own.
+            let fresh = defect
+                .as_ref()
+                .filter(|d| tips.is_none() && d.steps == steps && d.at == c.point.x);
+            half_tips = match fresh {
+                Some(_) => None,
+                None => tips.or_else(|| self.half_tips(&wrench, &c.point.x)),
+            };
+            let half = match (&half_tips, fresh) {
+                (Some(t), _) => Some(HalfGrid::Tips(t)),
+                (None, Some(d)) => Some(HalfGrid::Defect(&d.r)),
+                (None, None) => None,
+            };
+            let est = self.error_estimate(&c.point, &wrench, &mut h, half);
             let auto = self.robot.params().rod_steps == 0;
             // Only the discretisation part is the grid's to fix; the part
             // left by the solver's residual is reported, not refined away.
@@ -414,21 +430,21 @@ impl Shooting {
 
     /// Error estimate of the primary outputs at the converged `point`
     /// ([`accuracy::estimate`]) with the Newton matrix `h` (built at the
-    /// point when there is none); `half_tips` are the rod tips on half the
-    /// grid (`None` for a one-step grid).
+    /// point when there is none); `half` is the solution on half the grid
+    /// (`None` for a one-step grid).
     fn error_estimate(
         &self,
         point: &Iterate,
         wrench: &Wrench,
         h: &mut Option<Factored>,
-        half_tips: Option<&super::system::Tips>,
+        half: Option<HalfGrid>,
     ) -> accuracy::Estimate {
         let sys = self.system(wrench);
         if h.is_none() {
             *h = newton::factor(&sys, &point.x);
         }
         match h {
-            Some(hm) => accuracy::estimate(&sys, point, hm, half_tips),
+            Some(hm) => accuracy::estimate(&sys, point, hm, half),
             None => accuracy::Estimate {
                 discretisation: f64::INFINITY,
                 solver: f64::INFINITY,
@@ -680,4 +696,63 @@ fn joint_jump(a: &Unknowns, b: &Unknowns) -> f64 {
                 .max((u.q3 - v.q3).abs())
         })
         .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::RobotParams;
+    use nalgebra::Vector3;
+
+    /// On 6 steps, whose half (3) is not the stability test's grid (2), a
+    /// warm solve estimates its error from the grid defect of its two-grid
+    /// iteration: the same estimate, within 1e-2, as from the rod tips on
+    /// half the grid at its answer.
+    #[test]
+    fn estimates_from_the_grid_defect_match_those_from_half_the_grid() {
+        let params = RobotParams {
+            rod_steps: 6,
+            ..RobotParams::default()
+        };
+        let robot = Robot::new(params).expect("robot on 6 steps");
+        let mut ik = Shooting::new(robot.clone(), Mode::Inverse);
+        let mut fk = Shooting::new(robot, Mode::Forward);
+        let load = Wrench::new(Vector3::new(0.0, 0.0, -5.0), Vector3::zeros());
+        let mut compared = 0;
+        for k in 0..20 {
+            let s = f64::from(k) * 0.003;
+            let pose = Pose::from_rpy(
+                Vector3::new(0.1 + s, 0.05 - 0.5 * s, 0.45),
+                Vector3::zeros(),
+            );
+            let q = ik
+                .solve(Target::inverse(pose, Wrench::default()))
+                .expect("IK")
+                .q;
+            fk.solve(Target::forward(q, load)).expect("FK under load");
+            let warm = fk.warm.as_ref().expect("a solution");
+            let Some(d) = warm.defect.as_ref().filter(|d| d.at == warm.point.x) else {
+                continue;
+            };
+            assert_eq!(fk.rod_steps(), 6);
+            let h = warm.h.as_ref().expect("a Newton matrix");
+            let sys = fk.system(&load);
+            let tips = fk
+                .half_tips(&load, &warm.point.x)
+                .expect("6 steps have a half");
+            let from_tips = accuracy::estimate(&sys, &warm.point, h, Some(HalfGrid::Tips(&tips)));
+            let from_defect =
+                accuracy::estimate(&sys, &warm.point, h, Some(HalfGrid::Defect(&d.r)));
+            let (a, b) = (from_defect.discretisation, from_tips.discretisation);
+            assert!(
+                (a - b).abs() <= 1e-2 * b,
+                "sample {k}: {a:e} from the defect, {b:e} from the tips"
+            );
+            compared += 1;
+        }
+        assert!(
+            compared >= 15,
+            "{compared} warm solves had a defect at their answer"
+        );
+    }
 }
