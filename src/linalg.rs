@@ -1,7 +1,7 @@
 //! The 6×6 LU factorisation that the rod and solver layers share.
 //!
-//! The solver factors a dozen 6×6 blocks per solve and solves with them
-//! about a hundred times (the Newton matrix's leg blocks and Schur
+//! A checked warm solve factors about 25 6×6 matrices and solves with
+//! them about a hundred times (the Newton matrix's leg blocks and Schur
 //! complement, the stability test's Schur complement, the Jacobi
 //! determinants of the conjugate-point scan). [`Lu6`] factors with
 //! nalgebra's algorithm, operation for operation (partial pivoting on the
@@ -10,8 +10,8 @@
 //! nalgebra's bit for bit; the substitutions multiply by the pivots'
 //! reciprocals, kept from the factorisation, where nalgebra divides, and
 //! interleave the columns of a matrix right-hand side. It works on
-//! fixed-size arrays whose loops the compiler unrolls, without nalgebra's
-//! generic views, which cost more than the arithmetic at this size.
+//! fixed-size arrays, without nalgebra's generic views, which cost more
+//! than the arithmetic at this size.
 
 // The loops index rows and columns as the algorithm's formulas do.
 #![allow(clippy::needless_range_loop)]
@@ -99,9 +99,9 @@ impl Lu6 {
         }
     }
 
-    /// Overwrite the columns `b` with `A⁻¹ b`; false (with `b`
-    /// overwritten) if a pivot is zero. The columns are independent chains
-    /// of operations, interleaved step by step.
+    /// Overwrite the columns `b` with `A⁻¹ b`; false (with `b` unchanged)
+    /// if a pivot is zero. The columns are independent chains of
+    /// operations, interleaved step by step.
     #[inline]
     fn solve_columns<const M: usize>(&self, b: &mut [[f64; N]; M]) -> bool {
         if !self.is_invertible() {
