@@ -42,44 +42,62 @@ impl Lu6 {
     /// a zero pivot ([`Lu6::is_invertible`] is then false).
     #[inline]
     pub fn new(a: &Matrix6<f64>) -> Self {
-        let mut f = Self {
+        let [f] = Self::new_many([a]);
+        f
+    }
+
+    /// Factor each of `a`, each as [`Lu6::new`] does, with the steps of
+    /// the factorisations interleaved: each one is a chain of dependent
+    /// operations, and the CPU overlaps independent chains.
+    #[inline]
+    pub fn new_many<const M: usize>(a: [&Matrix6<f64>; M]) -> [Self; M] {
+        let mut fs = a.map(|a| Self {
             lu: a.transpose().data.0,
             swap: [0, 1, 2, 3, 4, 5],
             odd: false,
             inv_diag: [f64::INFINITY; N],
-        };
-        let lu = &mut f.lu;
+        });
         for k in 0..N {
-            let mut piv = k;
-            let mut largest = lu[k][k].abs();
-            for r in k + 1..N {
-                if lu[r][k].abs() > largest {
-                    largest = lu[r][k].abs();
-                    piv = r;
-                }
-            }
-            let diag = lu[piv][k];
-            if diag == 0.0 {
-                continue;
-            }
-            if piv != k {
-                lu.swap(k, piv);
-                f.swap[k] = piv;
-                f.odd = !f.odd;
-            }
-            let inv = 1.0 / diag;
-            f.inv_diag[k] = inv;
-            let (upper, lower) = lu.split_at_mut(k + 1);
-            let pivot_row = &upper[k];
-            for row in lower.iter_mut() {
-                let l = row[k] * inv;
-                row[k] = l;
-                for c in k + 1..N {
-                    row[c] -= l * pivot_row[c];
-                }
+            for f in fs.iter_mut() {
+                f.eliminate(k);
             }
         }
-        f
+        fs
+    }
+
+    /// Step `k` of the factorisation: pivot on column `k` and eliminate it
+    /// below the diagonal.
+    #[inline(always)]
+    fn eliminate(&mut self, k: usize) {
+        let lu = &mut self.lu;
+        let mut piv = k;
+        let mut largest = lu[k][k].abs();
+        for r in k + 1..N {
+            if lu[r][k].abs() > largest {
+                largest = lu[r][k].abs();
+                piv = r;
+            }
+        }
+        let diag = lu[piv][k];
+        if diag == 0.0 {
+            return;
+        }
+        if piv != k {
+            lu.swap(k, piv);
+            self.swap[k] = piv;
+            self.odd = !self.odd;
+        }
+        let inv = 1.0 / diag;
+        self.inv_diag[k] = inv;
+        let (upper, lower) = lu.split_at_mut(k + 1);
+        let pivot_row = &upper[k];
+        for row in lower.iter_mut() {
+            let l = row[k] * inv;
+            row[k] = l;
+            for c in k + 1..N {
+                row[c] -= l * pivot_row[c];
+            }
+        }
     }
 
     /// Whether no pivot is zero.
@@ -227,6 +245,24 @@ mod tests {
         let p = Matrix6::from_fn(|r, c| f64::from(u8::from(c == (r + 2) % 6)));
         assert_same_as_nalgebra(&p);
         assert_same_as_nalgebra(&Matrix6::zeros());
+    }
+
+    #[test]
+    fn interleaved_factorisations_equal_single_ones_bit_for_bit() {
+        let mut singular = matrix(11);
+        singular.set_column(2, &Vector6::zeros());
+        let a = [matrix(9), singular, matrix(10), Matrix6::zeros()];
+        let many = Lu6::new_many([&a[0], &a[1], &a[2], &a[3]]);
+        for (m, f) in a.iter().zip(&many) {
+            let one = Lu6::new(m);
+            assert_eq!(f.swap, one.swap);
+            assert_eq!(f.odd, one.odd);
+            let bits = |g: &Lu6| g.lu.map(|row| row.map(f64::to_bits));
+            assert_eq!(bits(f), bits(&one));
+            assert_eq!(f.inv_diag.map(f64::to_bits), one.inv_diag.map(f64::to_bits));
+            assert_same_as_nalgebra(m);
+        }
+        assert!(!many[1].is_invertible() && !many[3].is_invertible());
     }
 
     #[test]

@@ -2,12 +2,13 @@
 //! sensitivities and centre-line sampling. The orientation is a quaternion,
 //! renormalised after every step, so `R` stays on SO(3).
 
+use arrayvec::ArrayVec;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::ode::{ForcePerturbation, Point, PointRate, RodConstants, Stage, Tan};
 use super::quat::Quat;
-use super::scalar::{splat, zero3, Real};
+use super::scalar::{splat, Real};
 use crate::model::Robot;
 
 /// Full rod state at one arc length, world frame.
@@ -219,29 +220,25 @@ impl Rod {
     ) -> (Point<T>, [Tan<T>; K]) {
         let tab = &TABLEAU;
         let h = self.length / f64::from(self.steps);
-        let zero_rate = PointRate {
-            p: zero3(),
-            q: Quat::zero(),
-            m: zero3(),
-        };
         sample(0.0, y.p, &t);
         let kinds: [ForcePerturbation; K] = std::array::from_fn(|k| ForcePerturbation::of(&dn[k]));
-        // Stage buffers, filled before they are read in every step (set up
-        // once: zeroing them per step costs as much as a stage).
-        let mut ks = [zero_rate; STAGES];
-        let mut stages = [Stage::zero(); STAGES];
-        let mut kt = [Tan::zero(); STAGES];
+        // Stage buffers: stage `j` reads only the stages before it, written
+        // earlier in the same step, so the buffers are filled in the first
+        // step (never zeroed) and overwritten in the later ones.
+        let mut ks = ArrayVec::<PointRate<T>, STAGES>::new();
+        let mut stages = ArrayVec::<Stage<T>, STAGES>::new();
+        let mut kt = ArrayVec::<Tan<T>, STAGES>::new();
         for i in 0..self.steps {
             let s = f64::from(i) * h;
-            for j in 0..STAGES {
+            for (j, nonzero) in A_NONZERO.iter().enumerate() {
                 let mut yj = y;
-                for &l in A_NONZERO[j] {
+                for &l in *nonzero {
                     yj = advance(&yj, splat(h * tab.a[j][l]), &ks[l]);
                 }
                 let (kj, st) = c.rate(splat(s + tab.c[j] * h), n0, &yj);
-                ks[j] = kj;
+                put(&mut ks, j, kj);
                 if K > 0 {
-                    stages[j] = st;
+                    put(&mut stages, j, st);
                 }
             }
             // The tangent equations are linear in the tangent and see the
@@ -254,7 +251,7 @@ impl Rod {
                     for &l in A_NONZERO[j] {
                         tj = tan_axpy(&tj, splat(h * tab.a[j][l]), &kt[l]);
                     }
-                    kt[j] = c.tangent_rate(&stages[j], &tj, &dn[k], kind);
+                    put(&mut kt, j, c.tangent_rate(&stages[j], &tj, &dn[k], kind));
                 }
                 for &l in B_NONZERO {
                     t[k] = tan_axpy(&t[k], splat(h * tab.b[l]), &kt[l]);
@@ -503,6 +500,15 @@ fn tan_axpy<T: Real>(t: &Tan<T>, h: T, d: &Tan<T>) -> Tan<T> {
         p: t.p + d.p * h,
         th: t.th + d.th * h,
         m: t.m + d.m * h,
+    }
+}
+
+/// Store `v` as stage `j` of `buf`, whose stages before `j` are filled.
+#[inline(always)]
+fn put<V, const N: usize>(buf: &mut ArrayVec<V, N>, j: usize, v: V) {
+    match buf.get_mut(j) {
+        Some(slot) => *slot = v,
+        None => buf.push(v),
     }
 }
 

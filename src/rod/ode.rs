@@ -103,23 +103,6 @@ pub(crate) struct Stage<T: Real = f64> {
     p_s: Vector3<T>,
 }
 
-impl<T: Real> Stage<T> {
-    /// A placeholder stage (all zero) to be overwritten.
-    #[inline(always)]
-    pub fn zero() -> Self {
-        let z = zero3();
-        Self {
-            r: Matrix3::from_columns(&[z, z, z]),
-            n: z,
-            rt_n: z,
-            rt_m: z,
-            v: z,
-            u: z,
-            p_s: z,
-        }
-    }
-}
-
 impl RodConstants<f64> {
     /// The constants in every lane of `T`.
     #[inline(always)]

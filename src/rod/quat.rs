@@ -35,17 +35,6 @@ impl Quat<f64> {
 }
 
 impl<T: Real> Quat<T> {
-    /// The zero quaternion.
-    #[inline(always)]
-    pub fn zero() -> Self {
-        Quat {
-            w: T::zero(),
-            x: T::zero(),
-            y: T::zero(),
-            z: T::zero(),
-        }
-    }
-
     /// Rotation matrix of `q / |q|` (exact for any non-zero norm).
     #[inline(always)]
     pub fn to_matrix(self) -> Matrix3<T> {

@@ -31,25 +31,50 @@ use crate::model::LEGS;
 pub(crate) fn schur_complement(sys: &System, blocks: &Blocks) -> Option<Matrix6<f64>> {
     sys.layout()?;
     let mut d = blocks.d;
-    for i in 0..LEGS {
-        // Only the complement is wanted: the leg factorisations are
-        // dropped, not moved into an array.
+    for (i, lu) in leg_factors(blocks).iter().enumerate() {
         let mut aib = blocks.b[i];
-        if !eliminate_leg(&Lu6::new(&blocks.a[i]), &mut aib, &blocks.c[i], &mut d) {
+        if !eliminate_leg(lu, &mut aib, &blocks.c[i], &mut d) {
             return None;
         }
     }
     Some(d)
 }
 
+/// The factorisations of the leg blocks `A_i`, interleaved.
+fn leg_factors(blocks: &Blocks) -> [Lu6; LEGS] {
+    let [a0, a1, a2, a3, a4, a5] = &blocks.a;
+    Lu6::new_many([a0, a1, a2, a3, a4, a5])
+}
+
 /// One leg's step of the elimination: `aib` (`B_i` on entry) becomes
 /// `A_i⁻¹ B_i` with the factorisation `lu` of `A_i`, and `d` loses
-/// `C_i A_i⁻¹ B_i`; false if the solve fails or is not finite.
+/// `C_i A_i⁻¹ B_i`; false if the solve fails or is not finite. A zero
+/// column of `B_i` stays zero and leaves its column of `d` as it is: the
+/// inverse problem's `B_i` has one nonzero column (the leg's motor angle),
+/// which is all that is solved for.
 fn eliminate_leg(lu: &Lu6, aib: &mut Matrix6<f64>, c: &Matrix6<f64>, d: &mut Matrix6<f64>) -> bool {
-    if !lu.solve_mut(aib) || !aib.iter().all(|v| v.is_finite()) {
+    if !lu.is_invertible() {
         return false;
     }
-    *d -= c * *aib;
+    let nonzero: [bool; 6] = std::array::from_fn(|k| aib.column(k).iter().any(|&v| v != 0.0));
+    if nonzero.iter().all(|&n| n) {
+        if !lu.solve_mut(aib) || !aib.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        *d -= c * *aib;
+        return true;
+    }
+    for k in (0..6).filter(|&k| nonzero[k]) {
+        let Some(x) = lu.solve(&aib.column(k).into_owned()) else {
+            return false;
+        };
+        if !x.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        aib.set_column(k, &x);
+        let dk = d.column(k) - c * x;
+        d.set_column(k, &dk);
+    }
     true
 }
 
@@ -67,7 +92,7 @@ impl Elimination {
         let layout = sys.layout()?;
         let mut d = m.d;
         let mut aib = m.b;
-        let blocks = m.a.each_ref().map(Lu6::new);
+        let blocks = leg_factors(m);
         for (i, lu) in blocks.iter().enumerate() {
             if !eliminate_leg(lu, &mut aib[i], &m.c[i], &mut d) {
                 return None;
@@ -134,5 +159,68 @@ impl Bordered {
             dx[col] = dz[k];
         }
         Some(dx)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Deterministic pseudo-random entries in [-1, 1), plus `diag` on the
+    /// diagonal.
+    fn matrix(seed: u64, diag: f64) -> Matrix6<f64> {
+        let mut s = seed
+            .wrapping_mul(2862933555777941757)
+            .wrapping_add(3037000493);
+        Matrix6::from_fn(|r, c| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let v = (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0;
+            if r == c {
+                v + diag
+            } else {
+                v
+            }
+        })
+    }
+
+    /// `eliminate_leg` against `D − C A⁻¹ B` by nalgebra's LU.
+    fn check_elimination(a: &Matrix6<f64>, b: &Matrix6<f64>) {
+        let (c, d) = (matrix(5, 0.0), matrix(6, 0.0));
+        let mut aib = *b;
+        let mut ours = d;
+        assert!(eliminate_leg(&Lu6::new(a), &mut aib, &c, &mut ours));
+        let x = a.lu().solve(b).expect("invertible");
+        assert!((aib - x).amax() <= 1e-13 * x.amax().max(1.0));
+        let theirs = d - c * x;
+        assert!((ours - theirs).amax() <= 1e-13 * theirs.amax());
+        for k in (0..6).filter(|&k| b.column(k).iter().all(|&v| v == 0.0)) {
+            assert_eq!(aib.column(k), Matrix6::zeros().column(k), "column {k}");
+            assert_eq!(ours.column(k), d.column(k), "column {k}");
+        }
+    }
+
+    #[test]
+    fn eliminating_a_leg_solves_only_the_nonzero_columns_of_b() {
+        let a = matrix(1, 3.0);
+        check_elimination(&a, &matrix(2, 0.0));
+        let mut one = Matrix6::zeros();
+        one.set_column(4, &matrix(3, 0.0).column(0));
+        check_elimination(&a, &one);
+        let mut two = one;
+        two.set_column(0, &matrix(4, 0.0).column(1));
+        check_elimination(&a, &two);
+    }
+
+    #[test]
+    fn a_singular_leg_block_fails_even_where_b_is_zero() {
+        let mut a = matrix(1, 3.0);
+        a.set_row(2, &Matrix6::<f64>::zeros().row(0));
+        let (c, mut d) = (matrix(5, 0.0), matrix(6, 0.0));
+        for b in [Matrix6::zeros(), matrix(2, 0.0)] {
+            let mut aib = b;
+            assert!(!eliminate_leg(&Lu6::new(&a), &mut aib, &c, &mut d));
+        }
     }
 }
