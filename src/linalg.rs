@@ -1,15 +1,17 @@
 //! The 6×6 LU factorisation that the rod and solver layers share.
 //!
-//! A checked warm solve factors about 25 6×6 matrices and solves with
-//! them about a hundred times (the Newton matrix's leg blocks and Schur
-//! complement, the stability test's Schur complement, the Jacobi
-//! determinants of the conjugate-point scan). [`Lu6`] factors with
+//! A checked warm solve factors 19 6×6 matrices and solves with them
+//! about a hundred times (the Newton matrix's leg blocks and Schur
+//! complement, the stability test's leg blocks, which are also the rods'
+//! Jacobi matrices at their tips, and the Jacobi matrices at mid-rod of
+//! the conjugate-point scan). [`Lu6`] factors with
 //! nalgebra's algorithm, operation for operation (partial pivoting on the
 //! first largest magnitude of each column, the column scaled by the
 //! reciprocal of its pivot), so its factors and determinant are
 //! nalgebra's bit for bit; the substitutions multiply by the pivots'
 //! reciprocals, kept from the factorisation, where nalgebra divides, and
-//! interleave the columns of a matrix right-hand side. It works on
+//! interleave the columns of a matrix right-hand side; independent
+//! factorisations interleave their steps ([`Lu6::new_many`]). It works on
 //! fixed-size arrays, without nalgebra's generic views, which cost more
 //! than the arithmetic at this size.
 
@@ -23,7 +25,7 @@ const N: usize = 6;
 /// `P A = L U` of a 6×6 matrix `A`, with row pivoting (`P`), unit lower
 /// triangular `L` and upper triangular `U`. Unitless: it carries whatever
 /// units the entries of `A` have.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Lu6 {
     /// Row-major (`lu[row][column]`): `L` below the diagonal, `U` on and
     /// above it. Rows, as the pivoting swaps them and the elimination

@@ -152,23 +152,45 @@ impl Rod {
         dirs: &mut [[RodTangent; 6]; RODS],
         reference: f64,
     ) -> [RodStability; RODS] {
+        self.integrate_six_with_stability_at_tips(bases, dirs, reference)
+            .0
+    }
+
+    /// [`Rod::integrate_six_with_stability`], and the factorisations of the
+    /// six rods' Jacobi matrices at the tip (s = L), interleaved, from
+    /// which the scans take their last determinant. A rod's Jacobi matrix
+    /// at the tip is the leg block `A_i` of the Newton matrix of the leg
+    /// (the same tangents in the same order), so its factorisation serves
+    /// the Schur complement too.
+    pub(crate) fn integrate_six_with_stability_at_tips(
+        &self,
+        bases: &[RodState; RODS],
+        dirs: &mut [[RodTangent; 6]; RODS],
+        reference: f64,
+    ) -> ([RodStability; RODS], [Lu6; RODS]) {
         let start = *dirs;
         let h = self.length() / f64::from(self.steps());
+        // The last grid point, as the Runge-Kutta loop computes it.
+        let tip_s = f64::from(self.steps()) * h;
         // Rods whose grid is too coarse for the scan are scanned on their
         // own finer grid (and skipped in the lanes' scan).
         let scan_steps = bases.each_ref().map(|b| self.scan_steps(b));
         let fine = scan_steps.map(|n| n > self.steps());
         let mut scans: [Scan; RODS] = std::array::from_fn(|_| Scan::new(reference));
         let mut observe = |s: f64, i: usize, d: &[RodTangent; 6]| {
-            if !fine[i] {
+            if !fine[i] && s != tip_s {
                 scans[i].sample(self, &bases[i], &start[i], h, s, d);
             }
         };
         let tips = self.integrate_six_with_tangents_observed(bases, dirs, Some(&mut observe));
-        std::array::from_fn(|i| {
+        let jacobi = dirs.each_ref().map(jacobi_matrix);
+        let at_tips = Lu6::new_many(jacobi.each_ref());
+        let stability = std::array::from_fn(|i| {
             let conjugate_point = if fine[i] {
                 self.fine_scan(&bases[i], &start[i], reference, scan_steps[i])
             } else {
+                let det = at_tips[i].determinant();
+                scans[i].sample_det(self, &bases[i], &start[i], h, tip_s, det);
                 scans[i].finish(self, &bases[i], &start[i], h);
                 scans[i].found
             };
@@ -176,7 +198,8 @@ impl Rod {
                 tip: tips[i],
                 conjugate_point,
             }
-        })
+        });
+        (stability, at_tips)
     }
 
     /// Steps of the conjugate-point scan from `base`: the rod's grid, or a
@@ -233,6 +256,7 @@ impl Scan {
         }
     }
 
+    /// The grid point `s` (m) with the tangents `d` there.
     fn sample(
         &mut self,
         rod: &Rod,
@@ -242,10 +266,26 @@ impl Scan {
         s: f64,
         d: &[RodTangent; 6],
     ) {
+        if self.found.is_none() {
+            let det = Lu6::new(&jacobi_matrix(d)).determinant();
+            self.sample_det(rod, base, start, h, s, det);
+        }
+    }
+
+    /// The grid point `s` (m) with the Jacobi determinant `det` there.
+    fn sample_det(
+        &mut self,
+        rod: &Rod,
+        base: &RodState,
+        start: &[RodTangent; 6],
+        h: f64,
+        s: f64,
+        det: f64,
+    ) {
         if self.found.is_some() {
             return;
         }
-        let g = signed_det(&jacobi_matrix(d), self.reference);
+        let g = det * self.reference;
         if !g.is_finite() || g <= 0.0 {
             let s0 = self.prev[1].map_or(0.0, |p| p.0);
             self.found = Some(match self.prev[1] {

@@ -27,11 +27,16 @@ use crate::model::LEGS;
 
 /// The Schur complement `S = D − Σ C_i A_i⁻¹ B_i` of the Newton matrix
 /// `blocks` of `sys` (for the forward problem: the platform balance's
-/// stiffness); None if a leg block is singular.
-pub(crate) fn schur_complement(sys: &System, blocks: &Blocks) -> Option<Matrix6<f64>> {
+/// stiffness), with the factorisations `leg_blocks` of its `A_i`; None if
+/// a leg block is singular.
+pub(crate) fn schur_complement(
+    sys: &System,
+    blocks: &Blocks,
+    leg_blocks: &[Lu6; LEGS],
+) -> Option<Matrix6<f64>> {
     sys.layout()?;
     let mut d = blocks.d;
-    for (i, lu) in leg_factors(blocks).iter().enumerate() {
+    for (i, lu) in leg_blocks.iter().enumerate() {
         let mut aib = blocks.b[i];
         if !eliminate_leg(lu, &mut aib, &blocks.c[i], &mut d) {
             return None;
@@ -41,7 +46,7 @@ pub(crate) fn schur_complement(sys: &System, blocks: &Blocks) -> Option<Matrix6<
 }
 
 /// The factorisations of the leg blocks `A_i`, interleaved.
-fn leg_factors(blocks: &Blocks) -> [Lu6; LEGS] {
+pub(crate) fn leg_factors(blocks: &Blocks) -> [Lu6; LEGS] {
     let [a0, a1, a2, a3, a4, a5] = &blocks.a;
     Lu6::new_many([a0, a1, a2, a3, a4, a5])
 }

@@ -4,6 +4,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::linalg::Lu6;
 use crate::model::{Robot, LEGS};
 use crate::rod::{Rod, RodState, RodTangent};
 
@@ -125,23 +126,38 @@ pub(crate) fn tips_with_jacobians(
     legs_from(robot, v, |i| tips[i], &dirs)
 }
 
+/// The legs with their stability: what [`tips_with_stability`] finds.
+pub(crate) struct StableLegs {
+    /// Each leg's rod tip and its [`LegJacobian`].
+    pub legs: [(RodState, LegJacobian); LEGS],
+    /// Arc length of each rod's first conjugate point, if any (m).
+    pub conjugate_points: [Option<f64>; LEGS],
+    /// The factorisations of the leg blocks `A_i` of the legs' Jacobian
+    /// ([`System::blocks_from_legs`]), which the test factors for its last
+    /// determinants.
+    ///
+    /// [`System::blocks_from_legs`]: super::system::System::blocks_from_legs
+    pub leg_blocks: [Lu6; LEGS],
+}
+
 /// As [`tips_with_jacobians`], with the conjugate-point test of each rod
 /// held at the crank tip (motor fixed) and at its ball joint (platform
-/// fixed) against the stable sign `reference`; also the arc length of each
-/// rod's first conjugate point, if any (m).
+/// fixed) against the stable sign `reference`.
 pub(crate) fn tips_with_stability(
     robot: &Robot,
     rod: &Rod,
     v: &[LegVars; LEGS],
     reference: f64,
-) -> ([(RodState, LegJacobian); LEGS], [Option<f64>; LEGS]) {
+) -> StableLegs {
     let bases = base_states(robot, v);
     let mut dirs = all_base_directions(robot, v);
-    let scans = rod.integrate_six_with_stability(&bases, &mut dirs, reference);
-    (
-        legs_from(robot, v, |i| scans[i].tip, &dirs),
-        scans.each_ref().map(|s| s.conjugate_point),
-    )
+    let (scans, leg_blocks) =
+        rod.integrate_six_with_stability_at_tips(&bases, &mut dirs, reference);
+    StableLegs {
+        legs: legs_from(robot, v, |i| scans[i].tip, &dirs),
+        conjugate_points: scans.each_ref().map(|s| s.conjugate_point),
+        leg_blocks,
+    }
 }
 
 // The arrays of rod states, tangents and Jacobians below are filled in

@@ -89,7 +89,11 @@ pub(crate) fn analyse(
     wrench: &Wrench,
     x: &Unknowns,
 ) -> (Stability, [(RodState, LegJacobian); LEGS]) {
-    let (legs, conjugate_points) = leg::tips_with_stability(robot, rod, &x.legs, reference);
+    let leg::StableLegs {
+        legs,
+        conjugate_points,
+        leg_blocks,
+    } = leg::tips_with_stability(robot, rod, &x.legs, reference);
     let fk = System {
         robot,
         rod,
@@ -97,7 +101,8 @@ pub(crate) fn analyse(
         mode: Mode::Forward,
         wrench: *wrench,
     };
-    let Some(mut s) = bordered::schur_complement(&fk, &fk.blocks_from_legs(x, &legs)) else {
+    let blocks = fk.blocks_from_legs(x, &legs);
+    let Some(mut s) = bordered::schur_complement(&fk, &blocks, &leg_blocks) else {
         let st = Stability {
             stable: false,
             margin: f64::NAN,
@@ -145,4 +150,36 @@ pub(crate) fn scaled_margin(k: &Matrix6<f64>, radius: f64) -> f64 {
         return f64::NAN;
     }
     sym.symmetric_eigenvalues().min()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Pose, RobotParams};
+    use crate::solver::{bordered, guess};
+    use nalgebra::Vector3;
+
+    #[test]
+    fn the_tip_factorisations_of_the_test_are_those_of_the_leg_blocks() {
+        let robot = Robot::new(RobotParams::default()).expect("default robot");
+        let rod = Rod::of_robot(&robot).with_steps(2);
+        let wrench = Wrench::new(Vector3::new(0.5, -0.3, -2.0), Vector3::zeros());
+        let pose = Pose::from_rpy(
+            Vector3::new(0.01, -0.02, 0.45),
+            Vector3::new(0.05, 0.0, 0.1),
+        );
+        let x = guess::at_pose(&robot, &pose, &wrench).expect("rigid guess");
+        let sign = reference_sign(&robot, &rod);
+        let found = leg::tips_with_stability(&robot, &rod, &x.legs, sign);
+        let (legs, at_tips) = (found.legs, found.leg_blocks);
+        let fk = System {
+            robot: &robot,
+            rod: &rod,
+            jacobian_rod: &rod,
+            mode: Mode::Forward,
+            wrench,
+        };
+        let blocks = fk.blocks_from_legs(&x, &legs);
+        assert_eq!(bordered::leg_factors(&blocks), at_tips);
+    }
 }
