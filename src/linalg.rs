@@ -168,22 +168,24 @@ impl Lu6 {
     }
 }
 
+/// A 6×6 matrix of deterministic pseudo-random entries in [-1, 1), for
+/// the tests of the 6×6 algebra here and in the solver.
+#[cfg(test)]
+pub(crate) fn test_matrix(seed: u64) -> Matrix6<f64> {
+    let mut s = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    Matrix6::from_fn(|_, _| {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Deterministic pseudo-random entries in [-1, 1).
-    fn matrix(seed: u64) -> Matrix6<f64> {
-        let mut s = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        Matrix6::from_fn(|_, _| {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        })
-    }
 
     /// `‖A x − b‖∞ ≤ 1e-14 (‖A‖∞ ‖x‖∞ + ‖b‖∞)`: backward stable.
     fn assert_solves(a: &Matrix6<f64>, x: &Vector6<f64>, b: &Vector6<f64>) {
@@ -230,17 +232,17 @@ mod tests {
     #[test]
     fn nalgebras_factors_on_random_matrices() {
         for seed in 0..500 {
-            assert_same_as_nalgebra(&matrix(seed));
+            assert_same_as_nalgebra(&test_matrix(seed));
         }
     }
 
     #[test]
     fn nalgebras_factors_on_singular_and_permuted_matrices() {
-        let mut a = matrix(7);
+        let mut a = test_matrix(7);
         a.set_column(3, &Vector6::zeros());
         assert_same_as_nalgebra(&a);
         assert!(!Lu6::new(&a).is_invertible());
-        let mut b = matrix(8);
+        let mut b = test_matrix(8);
         let row = b.row(1).into_owned();
         b.set_row(4, &(row * 2.0));
         assert_same_as_nalgebra(&b);
@@ -251,9 +253,9 @@ mod tests {
 
     #[test]
     fn interleaved_factorisations_equal_single_ones_bit_for_bit() {
-        let mut singular = matrix(11);
+        let mut singular = test_matrix(11);
         singular.set_column(2, &Vector6::zeros());
-        let a = [matrix(9), singular, matrix(10), Matrix6::zeros()];
+        let a = [test_matrix(9), singular, test_matrix(10), Matrix6::zeros()];
         let many = Lu6::new_many([&a[0], &a[1], &a[2], &a[3]]);
         for (m, f) in a.iter().zip(&many) {
             let one = Lu6::new(m);

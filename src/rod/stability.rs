@@ -112,7 +112,7 @@ impl Rod {
         let start = *dirs;
         let mut scan = Scan::new(reference);
         let tip = self.integrate_with_tangents_observed(base, dirs, |s, _, d| {
-            scan.sample(self, base, &start, h, s, d)
+            scan.sample(self, base, &start, h, s, || jacobi_det(d))
         });
         scan.finish(self, base, &start, h);
         RodStability {
@@ -136,7 +136,7 @@ impl Rod {
         let mut fine_dirs = *dirs;
         self.with_steps(scan_steps)
             .integrate_with_tangents_observed(base, &mut fine_dirs, |s, _, d| {
-                scan.sample(self, base, dirs, h, s, d)
+                scan.sample(self, base, dirs, h, s, || jacobi_det(d))
             });
         scan.finish(self, base, dirs, h);
         scan.found
@@ -179,7 +179,7 @@ impl Rod {
         let mut scans: [Scan; RODS] = std::array::from_fn(|_| Scan::new(reference));
         let mut observe = |s: f64, i: usize, d: &[RodTangent; 6]| {
             if !fine[i] && s != tip_s {
-                scans[i].sample(self, &bases[i], &start[i], h, s, d);
+                scans[i].sample(self, &bases[i], &start[i], h, s, || jacobi_det(d));
             }
         };
         let tips = self.integrate_six_with_tangents_observed(bases, dirs, Some(&mut observe));
@@ -189,8 +189,8 @@ impl Rod {
             let conjugate_point = if fine[i] {
                 self.fine_scan(&bases[i], &start[i], reference, scan_steps[i])
             } else {
-                let det = at_tips[i].determinant();
-                scans[i].sample_det(self, &bases[i], &start[i], h, tip_s, det);
+                let det = || at_tips[i].determinant();
+                scans[i].sample(self, &bases[i], &start[i], h, tip_s, det);
                 scans[i].finish(self, &bases[i], &start[i], h);
                 scans[i].found
             };
@@ -239,6 +239,11 @@ fn signed_det(j: &Matrix6<f64>, reference: f64) -> f64 {
     Lu6::new(j).determinant() * reference
 }
 
+/// The Jacobi determinant of the tangents `d` ([`jacobi_matrix`]).
+fn jacobi_det(d: &[RodTangent; 6]) -> f64 {
+    Lu6::new(&jacobi_matrix(d)).determinant()
+}
+
 /// Streaming scan of the Jacobi determinant along the grid.
 struct Scan {
     reference: f64,
@@ -256,7 +261,8 @@ impl Scan {
         }
     }
 
-    /// The grid point `s` (m) with the tangents `d` there.
+    /// The grid point `s` (m) with the Jacobi determinant `det()` there
+    /// (not evaluated once a conjugate point is found).
     fn sample(
         &mut self,
         rod: &Rod,
@@ -264,28 +270,12 @@ impl Scan {
         start: &[RodTangent; 6],
         h: f64,
         s: f64,
-        d: &[RodTangent; 6],
-    ) {
-        if self.found.is_none() {
-            let det = Lu6::new(&jacobi_matrix(d)).determinant();
-            self.sample_det(rod, base, start, h, s, det);
-        }
-    }
-
-    /// The grid point `s` (m) with the Jacobi determinant `det` there.
-    fn sample_det(
-        &mut self,
-        rod: &Rod,
-        base: &RodState,
-        start: &[RodTangent; 6],
-        h: f64,
-        s: f64,
-        det: f64,
+        det: impl FnOnce() -> f64,
     ) {
         if self.found.is_some() {
             return;
         }
-        let g = det * self.reference;
+        let g = det() * self.reference;
         if !g.is_finite() || g <= 0.0 {
             let s0 = self.prev[1].map_or(0.0, |p| p.0);
             self.found = Some(match self.prev[1] {

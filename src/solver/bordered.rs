@@ -171,23 +171,9 @@ impl Bordered {
 mod tests {
     use super::*;
 
-    /// Deterministic pseudo-random entries in [-1, 1), plus `diag` on the
-    /// diagonal.
+    /// [`crate::linalg::test_matrix`] plus `diag` on the diagonal.
     fn matrix(seed: u64, diag: f64) -> Matrix6<f64> {
-        let mut s = seed
-            .wrapping_mul(2862933555777941757)
-            .wrapping_add(3037000493);
-        Matrix6::from_fn(|r, c| {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            let v = (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0;
-            if r == c {
-                v + diag
-            } else {
-                v
-            }
-        })
+        crate::linalg::test_matrix(seed) + Matrix6::identity() * diag
     }
 
     /// `eliminate_leg` against `D − C A⁻¹ B` by nalgebra's LU.

@@ -6,7 +6,6 @@ use super::blocks::Blocks;
 use super::continuation;
 use super::error::SolveError;
 use super::guess;
-use super::leg::LegJacobian;
 use super::newton::{self, Basis, Factored, Iterate, Origin};
 use super::reach;
 use super::solution::{Quality, Solution};
@@ -15,7 +14,7 @@ use super::system::{Mode, System, Unknowns};
 use super::target::Target;
 use super::two_grid::{self, GridDefect};
 use crate::model::{Pose, Robot, Wrench};
-use crate::rod::{Rod, RodState};
+use crate::rod::Rod;
 use serde::{Deserialize, Serialize};
 
 /// Newton iterations of a walk increment and of a quick cold retry: a
@@ -265,22 +264,28 @@ impl Shooting {
     ) -> Result<&Solution, SolveError> {
         let wrench = *target.wrench();
         let mut half_tips = None;
-        let mut last_legs;
+        let mut sensitivities;
         let (stability, error_estimate) = loop {
-            let (stability, legs) = match self.checks.stability {
+            let stability = match self.checks.stability {
                 true => {
-                    let (st, legs) = self.stability(&wrench, &c.point.x);
-                    (Some(st), Some(legs))
+                    let (st, found) = self.stability(&wrench, &c.point.x);
+                    sensitivities = Some(found);
+                    Some(st)
                 }
-                false => (None, None),
+                false => {
+                    sensitivities = None;
+                    None
+                }
             };
-            last_legs = legs;
             if !self.checks.error_estimate {
                 break (stability, None);
             }
             let steps = self.rod_steps();
             let shared = stability::stability_steps(steps) == steps / 2;
-            let tips = legs.filter(|_| shared).map(|l| l.map(|(tip, _)| tip));
+            let tips = sensitivities
+                .as_ref()
+                .filter(|_| shared)
+                .map(|f| f.legs.map(|(tip, _)| tip));
             // Where the stability test's grid is not half the grid, the
             // grid defect that the two-grid iteration took at this answer
             // stands for the rod tips on half the grid, which would cost an
@@ -337,8 +342,15 @@ impl Shooting {
             let coarse = self.system(&wrench).residual_from_tips(&c.point.x, &half);
             Some(GridDefect::at_point(c.point.x, &c.point.r, &coarse, steps))
         });
-        let blocks = last_legs.map(|legs| SolutionBlocks {
-            blocks: Box::new(self.system(&wrench).blocks_from_legs(&c.point.x, &legs)),
+        let blocks = sensitivities.map(|found| SolutionBlocks {
+            // The stability test built the forward problem's blocks; the
+            // inverse problem's differ in `B_i` and `D`.
+            blocks: Box::new(match self.mode {
+                Mode::Forward => found.forward_blocks,
+                Mode::Inverse => self
+                    .system(&wrench)
+                    .blocks_from_legs(&c.point.x, &found.legs),
+            }),
             basis: Basis {
                 x: c.point.x,
                 wrench,
@@ -415,15 +427,12 @@ impl Shooting {
     }
 
     /// Stability of the configuration `x` under `wrench` with the motors
-    /// held, and the rod tips on the stability grid.
+    /// held, and the sensitivities on the stability grid.
     pub(crate) fn stability(
         &self,
         wrench: &Wrench,
         x: &Unknowns,
-    ) -> (
-        stability::Stability,
-        [(RodState, LegJacobian); crate::model::LEGS],
-    ) {
+    ) -> (stability::Stability, stability::Sensitivities) {
         let rod = &self.stability_rod;
         stability::analyse(&self.robot, rod, self.stable_sign, wrench, x)
     }

@@ -26,6 +26,7 @@
 use nalgebra::Matrix6;
 use serde::{Deserialize, Serialize};
 
+use super::blocks::Blocks;
 use super::bordered;
 use super::leg::{self, LegJacobian, LegVars};
 use super::system::{Mode, System, Unknowns};
@@ -78,17 +79,26 @@ pub(crate) fn stability_steps(steps: u32) -> u32 {
     (steps / 4).max(2)
 }
 
+/// What the stability test integrates on its grid besides the verdict.
+pub(crate) struct Sensitivities {
+    /// Each leg's rod tip and its derivatives ([`LegJacobian`]).
+    pub legs: [(RodState, LegJacobian); LEGS],
+    /// The forward problem's Newton matrix blocks from `legs`
+    /// ([`System::blocks_from_legs`]), whose Schur complement gives `K`.
+    pub forward_blocks: Blocks,
+}
+
 /// Stability of the configuration `x` of `robot` (integrated with `rod`,
 /// whose Jacobi determinant of a stable rod has the sign `reference`)
-/// under `wrench`, with the motor angles `x.legs[i].q1` held; and the rod
-/// tips with their derivatives on `rod`'s grid.
+/// under `wrench`, with the motor angles `x.legs[i].q1` held; and the
+/// sensitivities on `rod`'s grid that it is computed from.
 pub(crate) fn analyse(
     robot: &Robot,
     rod: &Rod,
     reference: f64,
     wrench: &Wrench,
     x: &Unknowns,
-) -> (Stability, [(RodState, LegJacobian); LEGS]) {
+) -> (Stability, Sensitivities) {
     let leg::StableLegs {
         legs,
         conjugate_points,
@@ -101,15 +111,20 @@ pub(crate) fn analyse(
         mode: Mode::Forward,
         wrench: *wrench,
     };
-    let blocks = fk.blocks_from_legs(x, &legs);
-    let Some(mut s) = bordered::schur_complement(&fk, &blocks, &leg_blocks) else {
+    let forward_blocks = fk.blocks_from_legs(x, &legs);
+    let schur = bordered::schur_complement(&fk, &forward_blocks, &leg_blocks);
+    let found = Sensitivities {
+        legs,
+        forward_blocks,
+    };
+    let Some(mut s) = schur else {
         let st = Stability {
             stable: false,
             margin: f64::NAN,
             stiffness: Matrix6::from_element(f64::NAN),
             conjugate_points,
         };
-        return (st, legs);
+        return (st, found);
     };
     if robot.params().legacy_bcs {
         // The corrected moment balance (with p_e × W) also for `legacy_bcs`:
@@ -130,7 +145,7 @@ pub(crate) fn analyse(
         stiffness: k,
         conjugate_points,
     };
-    (st, legs)
+    (st, found)
 }
 
 /// Smallest eigenvalue of the symmetric part of `K` with rotations scaled
