@@ -230,6 +230,7 @@ pub(crate) fn follow<'a>(
                         point: it,
                         iterations,
                         residual,
+                        contraction: None,
                     };
                     return Ok((point, jumped));
                 }

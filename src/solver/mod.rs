@@ -16,6 +16,7 @@ mod guess;
 mod leg;
 mod newton;
 pub mod outputs;
+mod predictor;
 mod reach;
 mod sensitivity;
 mod shooting;

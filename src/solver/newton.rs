@@ -101,6 +101,9 @@ pub(crate) struct Converged {
     pub point: Iterate,
     pub iterations: u32,
     pub residual: f64,
+    /// Max-norm ratio of the residuals across the last step that was not a
+    /// predicted one, if any.
+    pub contraction: Option<f64>,
 }
 
 /// Fresh factored Newton matrix at `x` (on the coarser Jacobian grid).
@@ -153,13 +156,19 @@ pub(crate) fn solve(
         max_iter,
         h,
         false,
+        None,
     )
 }
 
 /// Newton iteration from `start` with the residual `eval`, until the
 /// residual max-norm is ≤ `tol`; with `predict`, until the residual
 /// predicted after the next step is: the residual times the last step's
-/// contraction (at first [`REFRESH_CONTRACTION`]).
+/// contraction (at first [`REFRESH_CONTRACTION`]). A predicted `first`
+/// step `(dx, c)` is tried before the first chord step (with a reused
+/// factorisation `h`), and `c` is the contraction expected of the chord
+/// steps after it; where it does not reduce the residual, the chord step
+/// follows.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn iterate(
     sys: &System,
     eval: &dyn Fn(Unknowns) -> Iterate,
@@ -168,6 +177,7 @@ pub(crate) fn iterate(
     max_iter: u32,
     h: &mut Option<Factored>,
     predict: bool,
+    mut first: Option<(Vec42, f64)>,
 ) -> Result<Converged, SolveError> {
     let mut it = start;
     let mut rate = if predict { REFRESH_CONTRACTION } else { 1.0 };
@@ -180,6 +190,8 @@ pub(crate) fn iterate(
         });
     }
     let mut iterations = 0;
+    let mut stepped = false;
+    let mut contraction = None;
     while best * rate > tol {
         if iterations >= max_iter {
             return Err(SolveError::NotConverged {
@@ -199,8 +211,9 @@ pub(crate) fn iterate(
         // input step, and its contraction is set by the system's curvature
         // over that step rather than by the matrix: an extrapolated matrix
         // is not rebuilt for it.
-        let lenient = predict && iterations == 1 && hm.origin.before.is_some();
-        let Some(dx) = hm.solve(&(-it.r)) else {
+        let lenient = predict && !stepped && hm.origin.before.is_some();
+        let tried = first.take().filter(|_| !fresh);
+        let Some(dx) = tried.map(|(dx, _)| dx).or_else(|| hm.solve(&(-it.r))) else {
             *h = None;
             return Err(SolveError::Singular {
                 iteration: iterations,
@@ -212,12 +225,18 @@ pub(crate) fn iterate(
                 if ratio > REFRESH_CONTRACTION && !lenient {
                     *h = None;
                 }
+                let step_rate = (next.r.amax() / best).min(1.0);
+                if tried.is_none() {
+                    contraction = Some(step_rate);
+                }
                 if predict {
-                    rate = (next.r.amax() / best).min(1.0);
+                    rate = tried.map_or(step_rate, |(_, expected)| expected.min(1.0));
                 }
                 it = next;
                 best = it.r.amax();
+                stepped = true;
             }
+            None if tried.is_some() => {}
             None if fresh => {
                 *h = None;
                 return Err(SolveError::NotConverged {
@@ -232,6 +251,7 @@ pub(crate) fn iterate(
         point: it,
         iterations,
         residual: best,
+        contraction,
     })
 }
 

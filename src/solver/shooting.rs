@@ -7,12 +7,13 @@ use super::continuation;
 use super::error::SolveError;
 use super::guess;
 use super::newton::{self, Basis, Factored, Iterate, Origin};
+use super::predictor::Miss;
 use super::reach;
 use super::solution::{Quality, Solution};
 use super::stability;
 use super::system::{Mode, System, Unknowns};
 use super::target::Target;
-use super::two_grid::{self, GridDefect};
+use super::two_grid::{self, GridDefect, Track};
 use crate::model::{Pose, Robot, Wrench};
 use crate::rod::Rod;
 use serde::{Deserialize, Serialize};
@@ -34,8 +35,9 @@ struct Warm {
     h: Option<Factored>,
     point: Iterate,
     solution: Solution,
-    /// Grid defect at `point`, for a two-grid warm solve ([`two_grid`]).
-    defect: Option<GridDefect>,
+    /// Grid defect at `point` and the last first step's miss, for the next
+    /// two-grid warm solve ([`two_grid`]).
+    track: Track,
     /// The Newton matrix's blocks at `point`, from its stability test.
     blocks: Option<SolutionBlocks>,
 }
@@ -72,6 +74,9 @@ pub struct Snapshot {
     /// Grid defect of the next warm solve ([`two_grid`]), if known.
     #[serde(default)]
     defect: Option<GridDefect>,
+    /// The last first step's miss, for the next warm solve's predictor.
+    #[serde(default)]
+    miss: Option<Miss>,
 }
 
 /// Solver core: robot, rod and the last converged solution.
@@ -148,7 +153,8 @@ impl Shooting {
             jacobian: w.h.as_ref().map(|h| h.origin),
             blocks_at: w.blocks.as_ref().map(|b| b.basis),
             rod_steps: self.rod_steps(),
-            defect: w.defect,
+            defect: w.track.defect,
+            miss: w.track.miss,
         })
     }
 
@@ -180,7 +186,10 @@ impl Shooting {
             h,
             point: snap.point,
             solution: snap.solution,
-            defect: snap.defect,
+            track: Track {
+                defect: snap.defect,
+                miss: snap.miss,
+            },
             blocks,
         });
         Ok(())
@@ -227,7 +236,7 @@ impl Shooting {
         target: &Target,
         h: &mut Option<Factored>,
         max_iterations: u32,
-        defect: &mut Option<GridDefect>,
+        track: &mut Track,
     ) -> Result<newton::Converged, SolveError> {
         let p = self.robot.params();
         let sys = self.system(target.wrench());
@@ -239,15 +248,7 @@ impl Shooting {
             tips,
         };
         let max = max_iterations.min(p.max_iterations);
-        let steps = self.rod_steps();
-        let Some(d) = defect.as_mut().filter(|d| d.steps == steps && steps >= 2) else {
-            return newton::solve(&sys, start, p.tolerance, max, h);
-        };
-        let (c, updated) = two_grid::solve(&sys, d, start, p.tolerance, max, h)?;
-        if let Some(u) = updated {
-            *d = u;
-        }
-        Ok(c)
+        two_grid::solve(&sys, track, start, p.tolerance, max, h)
     }
 
     /// Accept a converged point: refine an automatic grid until the error
@@ -259,9 +260,10 @@ impl Shooting {
         target: Target,
         mut h: Option<Factored>,
         branch_changed: bool,
-        defect: Option<GridDefect>,
+        track: Track,
         before: Option<SolutionBlocks>,
     ) -> Result<&Solution, SolveError> {
+        let Track { defect, miss } = track;
         let wrench = *target.wrench();
         let mut half_tips = None;
         let mut sensitivities;
@@ -316,7 +318,7 @@ impl Shooting {
             half_tips = None;
             self.set_rod_steps(steps);
             let start = Iterate::at(&self.system(&wrench), c.point.x);
-            match self.newton(&start, &target, &mut h, u32::MAX, &mut None) {
+            match self.newton(&start, &target, &mut h, u32::MAX, &mut Track::default()) {
                 Ok(fine) => {
                     c = newton::Converged {
                         iterations: c.iterations + fine.iterations,
@@ -382,7 +384,7 @@ impl Shooting {
                 h,
                 point: c.point,
                 solution,
-                defect,
+                track: Track { defect, miss },
                 blocks,
             })
             .solution)
@@ -514,12 +516,12 @@ impl Shooting {
         };
         let n0 = warm.target.substeps_to(target);
         let mut h = warm.h.take();
-        let mut defect = warm.defect;
+        let mut track = warm.track;
         let walked = self
-            .walk(&warm, target, n0, &mut h, &mut defect)
+            .walk(&warm, target, n0, &mut h, &mut track)
             .and_then(|(c, jumped)| {
                 let before = warm.blocks.take();
-                self.commit(c, *target, h, jumped || mark_branch, defect, before)
+                self.commit(c, *target, h, jumped || mark_branch, track, before)
                     .map(|_| ())
             });
         if walked.is_ok() {
@@ -540,8 +542,15 @@ impl Shooting {
             JUMP_ANGLE,
         );
         let committed = followed.and_then(|(c, jumped)| {
-            self.commit(c, *target, None, jumped || mark_branch, None, None)
-                .map(|_| ())
+            self.commit(
+                c,
+                *target,
+                None,
+                jumped || mark_branch,
+                Track::default(),
+                None,
+            )
+            .map(|_| ())
         });
         if committed.is_err() {
             self.warm = Some(warm);
@@ -552,14 +561,14 @@ impl Shooting {
     /// Walk from `warm` to `target` in `n` equal increments of the inputs;
     /// also says whether a joint angle jumped by more than [`JUMP_ANGLE`]
     /// within one increment (a change of branch). Each increment updates
-    /// the grid `defect`.
+    /// the grid defect and the first step's miss in `track`.
     fn walk(
         &self,
         warm: &Warm,
         target: &Target,
         n: u32,
         h: &mut Option<Factored>,
-        defect: &mut Option<GridDefect>,
+        track: &mut Track,
     ) -> Result<(newton::Converged, bool), SolveError> {
         let mut point = warm.point;
         let mut iterations = 0;
@@ -570,7 +579,7 @@ impl Shooting {
             } else {
                 warm.target.lerp(target, f64::from(k) / f64::from(n))
             };
-            let c = self.newton(&point, &tk, h, QUICK_ITERATIONS, defect)?;
+            let c = self.newton(&point, &tk, h, QUICK_ITERATIONS, track)?;
             iterations += c.iterations;
             jumped |= joint_jump(&point.x, &c.point.x) > JUMP_ANGLE;
             if k == n {
@@ -617,8 +626,10 @@ impl Shooting {
                 } else {
                     QUICK_ITERATIONS
                 };
-                match self.newton(&start, &target, &mut h, max, &mut None) {
-                    Ok(c) => return self.commit(c, target, h, branch_changed, None, None),
+                match self.newton(&start, &target, &mut h, max, &mut Track::default()) {
+                    Ok(c) => {
+                        return self.commit(c, target, h, branch_changed, Track::default(), None)
+                    }
                     Err(e) => e,
                 }
             }
@@ -646,7 +657,7 @@ impl Shooting {
                 &home_ik,
                 &mut None,
                 u32::MAX,
-                &mut None,
+                &mut Track::default(),
             )
             .ok()?;
         let start = match self.mode {
@@ -665,7 +676,7 @@ impl Shooting {
             h: None,
             solution: Solution::new(&self.robot, &c.point.x, c.iterations, c.residual, quality),
             point: c.point,
-            defect: None,
+            track: Track::default(),
             blocks: None,
         });
         if self.solve_warm(&target, branch_changed).is_err() {
@@ -740,7 +751,7 @@ mod tests {
                 .q;
             fk.solve(Target::forward(q, load)).expect("FK under load");
             let warm = fk.warm.as_ref().expect("a solution");
-            let Some(d) = warm.defect.as_ref().filter(|d| d.at == warm.point.x) else {
+            let Some(d) = warm.track.defect.as_ref().filter(|d| d.at == warm.point.x) else {
                 continue;
             };
             assert_eq!(fk.rod_steps(), 6);
@@ -763,5 +774,41 @@ mod tests {
             compared >= 15,
             "{compared} warm solves had a defect at their answer"
         );
+    }
+
+    /// Along a path of equal steps, a checked warm solve predicts its first
+    /// step from the misses of the last two: one evaluation on half the
+    /// grid and one on the full grid. Its answers are those of solves that
+    /// do not predict (the checks off) within 1e-9 rad.
+    #[test]
+    fn warm_solves_along_a_path_take_a_predicted_first_step() {
+        let robot = Robot::new(RobotParams::default()).expect("default robot");
+        let mut checked = Shooting::new(robot.clone(), Mode::Inverse);
+        let mut plain = Shooting::new(robot, Mode::Inverse);
+        plain.set_checks(Checks {
+            error_estimate: false,
+            stability: false,
+        });
+        for k in 0..12 {
+            let s = f64::from(k) * 0.003;
+            let pose = Pose::from_rpy(
+                Vector3::new(0.1 + s, 0.05 - 0.5 * s, 0.45 + 0.3 * s),
+                Vector3::new(0.0, 0.0, 0.5 * s),
+            );
+            let target = Target::inverse(pose, Wrench::default());
+            let a = *checked.solve(target).expect("checked IK");
+            let b = plain.solve(target).expect("unchecked IK");
+            let dq =
+                a.q.iter()
+                    .zip(&b.q)
+                    .map(|(u, v)| (u - v).abs())
+                    .fold(0.0, f64::max);
+            assert!(dq <= 1e-9, "sample {k}: motor angles {dq:e} apart");
+            let miss = checked.warm.as_ref().and_then(|w| w.track.miss);
+            if k >= 4 {
+                assert!(miss.is_some_and(|m| m.before.is_some()), "sample {k}");
+                assert_eq!(a.iterations, 2, "sample {k}");
+            }
+        }
     }
 }

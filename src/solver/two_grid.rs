@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::SolveError;
 use super::newton::{self, Converged, Factored, Iterate};
+use super::predictor::Miss;
 use super::system::{System, Unknowns, Vec42};
 
 /// The grid defect `r_N(x) − r_M(x)` at a converged configuration `x`
@@ -71,10 +72,23 @@ impl GridDefect {
     }
 }
 
+/// What a warm solve learns along a path for the next one.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Track {
+    /// The grid defect at the last answer.
+    pub defect: Option<GridDefect>,
+    /// The last solve's first chord step and its miss ([`super::predictor`]).
+    pub miss: Option<Miss>,
+}
+
 /// A warm Newton solve from `start` on the full grid of `sys` and on half
-/// of it, with the grid `defect` of a nearby solution
-/// ([`GridDefect::steps`] must be the steps of `sys`, at least 2).
-/// Returns the answer and the defect there, with its slope.
+/// of it, with the grid defect of a nearby solution in `track`, and the
+/// first step predicted from the last solve's miss ([`super::predictor`]).
+/// Without a defect of this grid (of at least 2 steps), on the full grid
+/// alone ([`newton::solve`]). Returns the answer; `track` then holds the
+/// defect there, with its slope, and the first step's miss (the miss is
+/// `None`, and the defect the old one, where the coarse phase did not take
+/// a step).
 ///
 /// First chord steps with the residual `r_M(x) + d`, `d` the predicted
 /// defect, until the residual predicted after the next step (the last
@@ -88,20 +102,32 @@ impl GridDefect {
 /// grid starts again from `start`.
 pub(crate) fn solve(
     sys: &System,
-    defect: &GridDefect,
+    track: &mut Track,
     start: Iterate,
     tol: f64,
     max_iter: u32,
     h: &mut Option<Factored>,
-) -> Result<(Converged, Option<GridDefect>), SolveError> {
+) -> Result<Converged, SolveError> {
+    let last_miss = track.miss.take();
     let full = |h: &mut Option<Factored>| newton::solve(sys, start, tol, max_iter, h);
+    let steps = sys.rod.steps();
+    let Some(defect) = track.defect.filter(|d| d.steps == steps && steps >= 2) else {
+        return full(h);
+    };
     if start.r.amax() <= tol {
-        return full(h).map(|c| (c, None));
+        return full(h);
     }
     let half = sys.rod.with_steps(defect.steps / 2);
     let coarse_sys = System { rod: &half, ..*sys };
     let step = h.as_ref().and_then(|hm| hm.solve(&(-start.r)));
-    let d = defect.predicted(sys, &start.x, step);
+    // Only an extrapolated matrix misses by what the path's curvature
+    // sets: a kept one's miss changes with its age.
+    let extrapolated = h.as_ref().is_some_and(|hm| hm.origin.before.is_some());
+    let predicted = step
+        .filter(|_| extrapolated)
+        .zip(last_miss.as_ref())
+        .and_then(|(s, m)| m.predict(&s).map(|p| (s + p, m.contraction)));
+    let d = defect.predicted(sys, &start.x, predicted.map(|(p, _)| p).or(step));
     let coarse = |x| {
         let mut it = Iterate::at(&coarse_sys, x);
         it.r += d;
@@ -115,24 +141,25 @@ pub(crate) fn solve(
         max_iter.saturating_sub(1),
         h,
         true,
+        predicted,
     );
     let Ok(pre) = pre else {
-        return full(h).map(|c| (c, None));
+        return full(h);
     };
     let Some(dx) = h.as_ref().and_then(|hm| hm.solve(&(-pre.point.r))) else {
-        return full(h).map(|c| (c, None));
+        return full(h);
     };
     let first = Iterate::at(sys, sys.apply(&pre.point.x, &dx, 1.0));
     if !first.r.amax().is_finite() || first.r.norm() >= start.r.norm() {
-        return full(h).map(|c| (c, None));
+        return full(h);
     }
     let used = pre.iterations + 1;
     let end = newton::solve(sys, first, tol, max_iter.saturating_sub(used), h)?;
     // Only a coarse step tells the defect: at `start`, `r_M + d` was not
     // evaluated.
-    let updated = (pre.iterations > 0).then(|| {
+    if pre.iterations > 0 {
         let r = d + first.r;
-        GridDefect {
+        track.defect = Some(GridDefect {
             at: end.point.x,
             r,
             steps: defect.steps,
@@ -140,13 +167,30 @@ pub(crate) fn solve(
                 dd: r - defect.r,
                 dx: sys.delta(&defect.at, &end.point.x),
             }),
-        }
-    });
-    let c = Converged {
+        });
+        // The full-grid step's contraction also holds the error of the
+        // predicted defect: it bounds the chord contraction from above. A
+        // coarse chord step measures it; without one, the last measure
+        // stands while the full grid's first point meets the tolerance.
+        let full_step = first.r.amax() / pre.point.r.amax();
+        let kept = last_miss
+            .as_ref()
+            .filter(|_| end.iterations == 0)
+            .map(|m| m.contraction);
+        let contraction = pre
+            .contraction
+            .or(kept)
+            .map_or(full_step, |c| c.min(full_step));
+        track.miss = step.filter(|_| extrapolated).map(|s| {
+            let reached = sys.apply(&start.x, &s, 1.0);
+            let miss = sys.delta(&reached, &end.point.x);
+            Miss::after(last_miss.as_ref(), s, miss, contraction)
+        });
+    }
+    Ok(Converged {
         iterations: end.iterations + used,
         ..end
-    };
-    Ok((c, updated))
+    })
 }
 
 /// The coarse phase ends where the residual predicted after its next step
@@ -249,12 +293,20 @@ mod tests {
         let tol = s.robot.params().tolerance;
         let (first, h) = s.cold(&sys);
         let mut point = first.point;
-        let mut defect =
-            GridDefect::at_point(point.x, &s.defect(&sys, &point.x), &Vec42::zeros(), 4);
+        let mut track = Track {
+            defect: Some(GridDefect::at_point(
+                point.x,
+                &s.defect(&sys, &point.x),
+                &Vec42::zeros(),
+                4,
+            )),
+            miss: None,
+        };
         for k in 1..=4 {
             let from = start(&sys, &point, pose(k));
-            let (two, updated) =
-                solve(&sys, &defect, from, tol, 8, &mut h.clone()).expect("two-grid solve");
+            let defect = track.defect.expect("a defect");
+            let two =
+                solve(&sys, &mut track, from, tol, 8, &mut h.clone()).expect("two-grid solve");
             let plain = newton::solve(&sys, from, tol, 8, &mut h.clone()).expect("plain solve");
             let full = sys.residual(&two.point.x).amax();
             assert!(full <= tol, "step {k}: full-grid residual {full:e}");
@@ -263,7 +315,8 @@ mod tests {
                 dq <= 1e-9,
                 "step {k}: motor angles {dq:e} from the plain solve"
             );
-            let updated = updated.expect("the coarse phase took a step");
+            let updated = track.defect.expect("a defect");
+            assert_ne!(updated, defect, "step {k}: the coarse phase took a step");
             // The defect moves by more than 1e-10 a step; the update
             // follows it to the chord step's error.
             let truth = s.defect(&sys, &two.point.x);
@@ -275,7 +328,6 @@ mod tests {
             );
             assert!(updated.slope.is_some());
             point = two.point;
-            defect = updated;
         }
     }
 
@@ -286,10 +338,18 @@ mod tests {
         let tol = s.robot.params().tolerance;
         let (first, mut h) = s.cold(&sys);
         let wrong = Vec42::from_element(1e-4);
-        let defect = GridDefect::at_point(first.point.x, &wrong, &Vec42::zeros(), 4);
-        let (two, _) = solve(
+        let mut track = Track {
+            defect: Some(GridDefect::at_point(
+                first.point.x,
+                &wrong,
+                &Vec42::zeros(),
+                4,
+            )),
+            miss: None,
+        };
+        let two = solve(
             &sys,
-            &defect,
+            &mut track,
             start(&sys, &first.point, pose(1)),
             tol,
             50,
