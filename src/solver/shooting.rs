@@ -53,6 +53,18 @@ struct SolutionBlocks {
     basis: Basis,
 }
 
+/// How a solve arrived at its answer, for what [`Shooting::commit`] keeps.
+// Built once per solve and moved once: not worth a box.
+#[allow(clippy::large_enum_variant)]
+enum Arrival {
+    /// From the rigid-model guess: no path behind it, and often another
+    /// cold solve after it.
+    Cold,
+    /// From the last solution, by a walk or continuation; with the Newton
+    /// matrix's blocks at the last solution, if they were taken.
+    Warm(Option<SolutionBlocks>),
+}
+
 /// Everything a solver carries from one solve to the next, as plain data
 /// (no pointers): restoring it with `restore` makes the next solve
 /// bit-identical to the one the original solver would have made. The Newton
@@ -253,7 +265,9 @@ impl Shooting {
 
     /// Accept a converged point: refine an automatic grid until the error
     /// estimate meets [`ERROR_TARGET`], qualify the solution (error
-    /// estimate, stability, branch) and keep it as the warm start.
+    /// estimate, stability, branch) and keep it as the warm start, with
+    /// the Newton matrix's blocks at the answer and the next solve's matrix
+    /// ([`Shooting::extrapolated_matrix`]).
     fn commit(
         &mut self,
         mut c: newton::Converged,
@@ -261,9 +275,13 @@ impl Shooting {
         mut h: Option<Factored>,
         branch_changed: bool,
         track: Track,
-        before: Option<SolutionBlocks>,
+        arrival: Arrival,
     ) -> Result<&Solution, SolveError> {
         let Track { defect, miss } = track;
+        let (warm, before) = match arrival {
+            Arrival::Cold => (false, None),
+            Arrival::Warm(before) => (true, before),
+        };
         let wrench = *target.wrench();
         let mut half_tips = None;
         let mut sensitivities;
@@ -344,21 +362,36 @@ impl Shooting {
             let coarse = self.system(&wrench).residual_from_tips(&c.point.x, &half);
             Some(GridDefect::at_point(c.point.x, &c.point.r, &coarse, steps))
         });
-        let blocks = sensitivities.map(|found| SolutionBlocks {
-            // The stability test built the forward problem's blocks; the
-            // inverse problem's differ in `B_i` and `D`.
-            blocks: Box::new(match self.mode {
-                Mode::Forward => found.forward_blocks,
-                Mode::Inverse => self
-                    .system(&wrench)
-                    .blocks_from_legs(&c.point.x, &found.legs),
+        let blocks = match sensitivities {
+            Some(found) => Some(SolutionBlocks {
+                // The stability test built the forward problem's blocks; the
+                // inverse problem's differ in `B_i` and `D`.
+                blocks: Box::new(match self.mode {
+                    Mode::Forward => found.forward_blocks,
+                    Mode::Inverse => self
+                        .system(&wrench)
+                        .blocks_from_legs(&c.point.x, &found.legs),
+                }),
+                basis: Basis {
+                    x: c.point.x,
+                    wrench,
+                    steps: self.stability_rod.steps(),
+                },
             }),
-            basis: Basis {
-                x: c.point.x,
-                wrench,
-                steps: self.stability_rod.steps(),
-            },
-        });
+            // Without the stability test a warm answer takes its blocks on
+            // the Newton matrix's grid, for the extrapolated matrix of the
+            // solve after next; a cold one does not, as the next solve is
+            // often cold too.
+            None if warm => Some(SolutionBlocks {
+                blocks: Box::new(self.system(&wrench).jacobian_blocks(&c.point.x)),
+                basis: Basis {
+                    x: c.point.x,
+                    wrench,
+                    steps: self.jacobian_rod.steps(),
+                },
+            }),
+            None => None,
+        };
         if let Some(next) = self.extrapolated_matrix(blocks.as_ref(), before.as_ref()) {
             h = Some(next);
         }
@@ -392,7 +425,8 @@ impl Shooting {
 
     /// The Newton matrix for the next solve: the blocks `here` of this
     /// solution and `before` of the one before (each from its stability
-    /// test, on the same grid) extrapolated one step on. A path of equal
+    /// test, or with the checks off on the Newton matrix's grid; both on
+    /// the same grid) extrapolated one step on. A path of equal
     /// steps then starts the next solve with a matrix that lags its answer
     /// by the square of a step, where a matrix kept from an earlier point
     /// lags by a step or more: along the paper's helix a chord step
@@ -520,8 +554,8 @@ impl Shooting {
         let walked = self
             .walk(&warm, target, n0, &mut h, &mut track)
             .and_then(|(c, jumped)| {
-                let before = warm.blocks.take();
-                self.commit(c, *target, h, jumped || mark_branch, track, before)
+                let arrival = Arrival::Warm(warm.blocks.take());
+                self.commit(c, *target, h, jumped || mark_branch, track, arrival)
                     .map(|_| ())
             });
         if walked.is_ok() {
@@ -548,7 +582,7 @@ impl Shooting {
                 None,
                 jumped || mark_branch,
                 Track::default(),
-                None,
+                Arrival::Warm(None),
             )
             .map(|_| ())
         });
@@ -628,7 +662,14 @@ impl Shooting {
                 };
                 match self.newton(&start, &target, &mut h, max, &mut Track::default()) {
                     Ok(c) => {
-                        return self.commit(c, target, h, branch_changed, Track::default(), None)
+                        return self.commit(
+                            c,
+                            target,
+                            h,
+                            branch_changed,
+                            Track::default(),
+                            Arrival::Cold,
+                        )
                     }
                     Err(e) => e,
                 }
