@@ -53,19 +53,39 @@ impl Lu6 {
     /// operations, and the CPU overlaps independent chains.
     #[inline]
     pub fn new_many<const M: usize>(a: [&Matrix6<f64>; M]) -> [Self; M] {
-        let mut fs = a.map(|a| Self {
-            lu: a.transpose().data.0,
-            swap: [0, 1, 2, 3, 4, 5],
-            odd: false,
-            inv_diag: [f64::INFINITY; N],
-        });
+        let mut fs = [Self::EMPTY; M];
+        Self::factor_many(a, &mut fs);
+        fs
+    }
+
+    /// [`Lu6::new_many`] into `fs`, where they live (not moved).
+    #[inline]
+    pub fn factor_many<const M: usize>(a: [&Matrix6<f64>; M], fs: &mut [Self; M]) {
+        for (f, a) in fs.iter_mut().zip(a) {
+            for (r, row) in f.lu.iter_mut().enumerate() {
+                for (c, v) in row.iter_mut().enumerate() {
+                    *v = a[(r, c)];
+                }
+            }
+            f.swap = [0, 1, 2, 3, 4, 5];
+            f.odd = false;
+            f.inv_diag = [f64::INFINITY; N];
+        }
         for k in 0..N {
             for f in fs.iter_mut() {
                 f.eliminate(k);
             }
         }
-        fs
     }
+
+    /// A placeholder to factor into ([`Lu6::factor_many`]): all zero, not
+    /// invertible.
+    pub const EMPTY: Self = Self {
+        lu: [[0.0; N]; N],
+        swap: [0, 1, 2, 3, 4, 5],
+        odd: false,
+        inv_diag: [f64::INFINITY; N],
+    };
 
     /// Step `k` of the factorisation: pivot on column `k` and eliminate it
     /// below the diagonal.

@@ -46,9 +46,17 @@ pub(crate) fn schur_complement(
 }
 
 /// The factorisations of the leg blocks `A_i`, interleaved.
+#[cfg(test)]
 pub(crate) fn leg_factors(blocks: &Blocks) -> [Lu6; LEGS] {
+    let mut fs = [Lu6::EMPTY; LEGS];
+    leg_factors_into(blocks, &mut fs);
+    fs
+}
+
+/// [`leg_factors`] into `fs`.
+fn leg_factors_into(blocks: &Blocks, fs: &mut [Lu6; LEGS]) {
     let [a0, a1, a2, a3, a4, a5] = &blocks.a;
-    Lu6::new_many([a0, a1, a2, a3, a4, a5])
+    Lu6::factor_many([a0, a1, a2, a3, a4, a5], fs);
 }
 
 /// One leg's step of the elimination: `aib` (`B_i` on entry) becomes
@@ -83,36 +91,6 @@ fn eliminate_leg(lu: &Lu6, aib: &mut Matrix6<f64>, c: &Matrix6<f64>, d: &mut Mat
     true
 }
 
-/// The leg blocks eliminated from a Newton matrix.
-struct Elimination {
-    layout: Layout,
-    blocks: [Lu6; LEGS],
-    aib: [Matrix6<f64>; LEGS],
-    c: [Matrix6<f64>; LEGS],
-    schur: Matrix6<f64>,
-}
-
-impl Elimination {
-    fn of(sys: &System, m: &Blocks) -> Option<Self> {
-        let layout = sys.layout()?;
-        let mut d = m.d;
-        let mut aib = m.b;
-        let blocks = leg_factors(m);
-        for (i, lu) in blocks.iter().enumerate() {
-            if !eliminate_leg(lu, &mut aib[i], &m.c[i], &mut d) {
-                return None;
-            }
-        }
-        Some(Self {
-            layout,
-            blocks,
-            aib,
-            c: m.c,
-            schur: d,
-        })
-    }
-}
-
 /// The factored Newton matrix.
 #[derive(Clone)]
 pub(crate) struct Bordered {
@@ -126,22 +104,29 @@ pub(crate) struct Bordered {
 }
 
 impl Bordered {
-    /// Factor the Newton matrix `blocks` of `sys`; None if a leg block or
-    /// the Schur complement is singular (the caller then falls back to a
-    /// dense factorisation).
-    pub fn factor(sys: &System, blocks: &Blocks) -> Option<Self> {
-        let e = Elimination::of(sys, blocks)?;
-        let schur = Lu6::new(&e.schur);
-        if !schur.is_invertible() {
-            return None;
+    /// Factor the Newton matrix `m` of `sys`; None if a leg block or the
+    /// Schur complement is singular (the caller then falls back to a dense
+    /// factorisation). Built in its box: the factorisation (14 kB) is not
+    /// moved.
+    pub fn factor(sys: &System, m: &Blocks) -> Option<Box<Self>> {
+        let layout = sys.layout()?;
+        let mut f = Box::new(Self {
+            layout,
+            blocks: [Lu6::EMPTY; LEGS],
+            aib: m.b,
+            c: m.c,
+            schur: Lu6::EMPTY,
+        });
+        leg_factors_into(m, &mut f.blocks);
+        let mut d = m.d;
+        let Self { blocks, aib, c, .. } = &mut *f;
+        for (i, lu) in blocks.iter().enumerate() {
+            if !eliminate_leg(lu, &mut aib[i], &c[i], &mut d) {
+                return None;
+            }
         }
-        Some(Self {
-            layout: e.layout,
-            blocks: e.blocks,
-            aib: e.aib,
-            c: e.c,
-            schur,
-        })
+        f.schur = Lu6::new(&d);
+        f.schur.is_invertible().then_some(f)
     }
 
     /// Solve `J dx = rhs`.

@@ -113,13 +113,12 @@ fn leg_jacobian(
     j.dm[Q1] = Vector3::zeros();
 }
 
+/// Each leg's rod tip and its [`LegJacobian`].
+pub(crate) type Legs = [(RodState, LegJacobian); LEGS];
+
 /// Tip states of the six legs and their derivatives (forward
 /// sensitivities), in one pass (a rod per SIMD lane).
-pub(crate) fn tips_with_jacobians(
-    robot: &Robot,
-    rod: &Rod,
-    v: &[LegVars; LEGS],
-) -> [(RodState, LegJacobian); LEGS] {
+pub(crate) fn tips_with_jacobians(robot: &Robot, rod: &Rod, v: &[LegVars; LEGS]) -> Box<Legs> {
     let bases = base_states(robot, v);
     let mut dirs = all_base_directions(robot, v);
     let tips = rod.integrate_six_with_tangents(&bases, &mut dirs);
@@ -129,7 +128,7 @@ pub(crate) fn tips_with_jacobians(
 /// The legs with their stability: what [`tips_with_stability`] finds.
 pub(crate) struct StableLegs {
     /// Each leg's rod tip and its [`LegJacobian`].
-    pub legs: [(RodState, LegJacobian); LEGS],
+    pub legs: Box<Legs>,
     /// Arc length of each rod's first conjugate point, if any (m).
     pub conjugate_points: [Option<f64>; LEGS],
     /// The factorisations of the leg blocks `A_i` of the legs' Jacobian
@@ -189,14 +188,14 @@ fn all_base_directions(robot: &Robot, v: &[LegVars; LEGS]) -> [[RodTangent; 6]; 
 }
 
 /// Each leg's tip `tip(i)` with its [`LegJacobian`] from the tip tangents
-/// `dirs` of [`base_directions`].
+/// `dirs` of [`base_directions`], in a box (2.9 kB, moved as a pointer).
 fn legs_from(
     robot: &Robot,
     v: &[LegVars; LEGS],
     tip: impl Fn(usize) -> RodState,
     dirs: &[[RodTangent; 6]; LEGS],
-) -> [(RodState, LegJacobian); LEGS] {
-    let mut legs = [(tip(0), LegJacobian::default()); LEGS];
+) -> Box<Legs> {
+    let mut legs = Box::new([(tip(0), LegJacobian::default()); LEGS]);
     for (i, (t, j)) in legs.iter_mut().enumerate() {
         *t = tip(i);
         leg_jacobian(robot, i, &v[i], &dirs[i], j);

@@ -127,7 +127,7 @@ pub(crate) fn factor_blocks(sys: &System, blocks: &Blocks, origin: Origin) -> Op
         return None;
     }
     let f = match Bordered::factor(sys, blocks) {
-        Some(b) => Factorisation::Bordered(Box::new(b)),
+        Some(b) => Factorisation::Bordered(b),
         None => {
             let lu = blocks.to_matrix(&sys.layout()?).lu();
             if !lu.is_invertible() {

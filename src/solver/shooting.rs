@@ -188,7 +188,7 @@ impl Shooting {
         };
         let blocks = match snap.blocks_at {
             Some(basis) => Some(SolutionBlocks {
-                blocks: Box::new(self.blocks_at(&basis)?),
+                blocks: self.blocks_at(&basis)?,
                 basis,
             }),
             None => None,
@@ -209,7 +209,7 @@ impl Shooting {
 
     /// The Newton matrix's blocks at `basis` ([`System::jacobian_blocks`]);
     /// a grid of no or absurdly many steps is refused.
-    fn blocks_at(&self, basis: &Basis) -> Result<Blocks, SolveError> {
+    fn blocks_at(&self, basis: &Basis) -> Result<Box<Blocks>, SolveError> {
         if basis.steps == 0 || basis.steps > 100_000 {
             return Err(SolveError::WrongSnapshot);
         }
@@ -224,7 +224,7 @@ impl Shooting {
     fn refactor(&self, origin: &Origin) -> Result<Factored, SolveError> {
         let mut blocks = self.blocks_at(&origin.at)?;
         if let Some(before) = &origin.before {
-            blocks = blocks.extrapolated(&self.blocks_at(before)?);
+            *blocks = blocks.extrapolated(&*self.blocks_at(before)?);
         }
         newton::factor_blocks(&self.system(&origin.at.wrench), &blocks, *origin)
             .ok_or(SolveError::Singular { iteration: 0 })
@@ -366,12 +366,12 @@ impl Shooting {
             Some(found) => Some(SolutionBlocks {
                 // The stability test built the forward problem's blocks; the
                 // inverse problem's differ in `B_i` and `D`.
-                blocks: Box::new(match self.mode {
+                blocks: match self.mode {
                     Mode::Forward => found.forward_blocks,
                     Mode::Inverse => self
                         .system(&wrench)
                         .blocks_from_legs(&c.point.x, &found.legs),
-                }),
+                },
                 basis: Basis {
                     x: c.point.x,
                     wrench,
@@ -383,7 +383,7 @@ impl Shooting {
             // solve after next; a cold one does not, as the next solve is
             // often cold too.
             None if warm => Some(SolutionBlocks {
-                blocks: Box::new(self.system(&wrench).jacobian_blocks(&c.point.x)),
+                blocks: self.system(&wrench).jacobian_blocks(&c.point.x),
                 basis: Basis {
                     x: c.point.x,
                     wrench,

@@ -28,11 +28,11 @@ use serde::{Deserialize, Serialize};
 
 use super::blocks::Blocks;
 use super::bordered;
-use super::leg::{self, LegJacobian, LegVars};
+use super::leg::{self, LegVars};
 use super::system::{Mode, System, Unknowns};
 use crate::model::rotation::skew;
 use crate::model::{Robot, Wrench, LEGS};
-use crate::rod::{Rod, RodState};
+use crate::rod::Rod;
 
 /// Stability of one equilibrium with the motors held.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -81,11 +81,11 @@ pub(crate) fn stability_steps(steps: u32) -> u32 {
 
 /// What the stability test integrates on its grid besides the verdict.
 pub(crate) struct Sensitivities {
-    /// Each leg's rod tip and its derivatives ([`LegJacobian`]).
-    pub legs: [(RodState, LegJacobian); LEGS],
+    /// Each leg's rod tip and its derivatives ([`leg::LegJacobian`]).
+    pub legs: Box<leg::Legs>,
     /// The forward problem's Newton matrix blocks from `legs`
     /// ([`System::blocks_from_legs`]), whose Schur complement gives `K`.
-    pub forward_blocks: Blocks,
+    pub forward_blocks: Box<Blocks>,
 }
 
 /// Stability of the configuration `x` of `robot` (integrated with `rod`,

@@ -127,7 +127,7 @@ impl System<'_> {
 
     /// Newton matrix at `x` from the coarser [`System::jacobian_rod`], in
     /// blocks.
-    pub fn jacobian_blocks(&self, x: &Unknowns) -> Blocks {
+    pub fn jacobian_blocks(&self, x: &Unknowns) -> Box<Blocks> {
         let legs = leg::tips_with_jacobians(self.robot, self.jacobian_rod, &x.legs);
         self.blocks_from_legs(x, &legs)
     }
@@ -157,8 +157,13 @@ impl System<'_> {
     /// `(δp, δm)`, the force balance rows `δn` and the moment balance rows
     /// `δp × n + p × δn + δm`; for the forward problem also the platform
     /// pose columns.
-    pub fn blocks_from_legs(&self, x: &Unknowns, legs: &[(RodState, LegJacobian); LEGS]) -> Blocks {
-        let mut m = Blocks::zeros();
+    pub fn blocks_from_legs(
+        &self,
+        x: &Unknowns,
+        legs: &[(RodState, LegJacobian); LEGS],
+    ) -> Box<Blocks> {
+        // Filled in its box: the blocks (5.5 kB) are not moved.
+        let mut m = Box::new(Blocks::zeros());
         for (i, (tip, lj)) in legs.iter().enumerate() {
             let column = |var: usize| {
                 let dn = if var < MZ {
