@@ -49,11 +49,18 @@ impl Miss {
     /// `σ`, the length of `step` along this one's step, where `step` lies
     /// on its line and is of a comparable length.
     fn scale(&self, step: &Vec42) -> Option<f64> {
-        let sigma = step.dot(&self.step) / self.step.norm_squared();
-        let off = (step - self.step * sigma).norm();
+        let (mut dot, mut last, mut this) = (0.0, 0.0, 0.0);
+        for (a, b) in step.iter().zip(self.step.iter()) {
+            dot += a * b;
+            last += b * b;
+            this += a * a;
+        }
+        let sigma = dot / last;
+        // `|step − σ self.step|²`, from the three products in one pass.
+        let off = this - sigma * dot;
         let along = sigma.is_finite()
             && (1.0 / SCALE_LIMIT..=SCALE_LIMIT).contains(&sigma)
-            && off <= OFF_LINE_LIMIT * step.norm();
+            && off <= OFF_LINE_LIMIT * OFF_LINE_LIMIT * this;
         along.then_some(sigma)
     }
 
