@@ -38,13 +38,17 @@ struct Warm {
     /// Grid defect at `point` and the last first step's miss, for the next
     /// two-grid warm solve ([`two_grid`]).
     track: Track,
-    /// The Newton matrix's blocks at `point`, from its stability test.
+    /// The Newton matrix's blocks at `point` (none at a cold answer with
+    /// the stability test off).
     blocks: Option<SolutionBlocks>,
 }
 
-/// The Newton matrix's blocks at a solution, computed from the tangents of
-/// its stability test (no integration of their own), for the next solve's
-/// extrapolated matrix.
+/// The Newton matrix's blocks at a solution, for the next solve's
+/// extrapolated matrix: from the tangents of its stability test (no
+/// integration of their own), or with the test off from the sensitivities
+/// on the Newton matrix's grid ([`System::jacobian_blocks`]).
+///
+/// [`System::jacobian_blocks`]: super::system::System::jacobian_blocks
 #[derive(Clone)]
 struct SolutionBlocks {
     blocks: Box<Blocks>,
@@ -817,19 +821,26 @@ mod tests {
         );
     }
 
-    /// Along a path of equal steps, a checked warm solve predicts its first
-    /// step from the misses of the last two: one evaluation on half the
-    /// grid and one on the full grid. Its answers are those of solves that
-    /// do not predict (the checks off) within 1e-9 rad.
+    /// Along a path of equal steps, a warm solve (checks on or off)
+    /// predicts its first step from the misses of the last two: one
+    /// evaluation on half the grid and one on the full grid. Its answers
+    /// are those of cold solves, which do not predict, within 1e-9 rad.
     #[test]
     fn warm_solves_along_a_path_take_a_predicted_first_step() {
-        let robot = Robot::new(RobotParams::default()).expect("default robot");
-        let mut checked = Shooting::new(robot.clone(), Mode::Inverse);
-        let mut plain = Shooting::new(robot, Mode::Inverse);
-        plain.set_checks(Checks {
+        let checks_off = Checks {
             error_estimate: false,
             stability: false,
-        });
+        };
+        for checks in [Checks::default(), checks_off] {
+            walk_with_predicted_first_steps(checks);
+        }
+    }
+
+    fn walk_with_predicted_first_steps(checks: Checks) {
+        let robot = Robot::new(RobotParams::default()).expect("default robot");
+        let mut warm = Shooting::new(robot.clone(), Mode::Inverse);
+        warm.set_checks(checks);
+        let mut cold = Shooting::new(robot, Mode::Inverse);
         for k in 0..12 {
             let s = f64::from(k) * 0.003;
             let pose = Pose::from_rpy(
@@ -837,18 +848,27 @@ mod tests {
                 Vector3::new(0.0, 0.0, 0.5 * s),
             );
             let target = Target::inverse(pose, Wrench::default());
-            let a = *checked.solve(target).expect("checked IK");
-            let b = plain.solve(target).expect("unchecked IK");
+            let a = *warm.solve(target).expect("warm IK");
+            let b = cold.solve_cold(target).expect("cold IK");
             let dq =
                 a.q.iter()
                     .zip(&b.q)
                     .map(|(u, v)| (u - v).abs())
                     .fold(0.0, f64::max);
-            assert!(dq <= 1e-9, "sample {k}: motor angles {dq:e} apart");
-            let miss = checked.warm.as_ref().and_then(|w| w.track.miss);
-            if k >= 4 {
-                assert!(miss.is_some_and(|m| m.before.is_some()), "sample {k}");
-                assert_eq!(a.iterations, 2, "sample {k}");
+            assert!(
+                dq <= 1e-9,
+                "{checks:?}, sample {k}: motor angles {dq:e} apart"
+            );
+            let miss = warm.warm.as_ref().and_then(|w| w.track.miss);
+            // The matrix is extrapolated from the third solve on (with the
+            // checks off, whose cold first answer takes no blocks, from the
+            // fourth), which records the first miss; the next solve
+            // predicts from one miss, the one after from two.
+            let predicting = if checks.stability { 4 } else { 5 };
+            if k >= predicting {
+                let m = miss.is_some_and(|m| m.before.is_some());
+                assert!(m, "{checks:?}, sample {k}: no miss before");
+                assert_eq!(a.iterations, 2, "{checks:?}, sample {k}");
             }
         }
     }
