@@ -72,8 +72,9 @@ impl GridDefect {
     }
 }
 
-/// What a warm solve learns along a path for the next one.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+/// What a warm solve learns along a path for the next one (kept in the
+/// solver state as its two parts).
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Track {
     /// The grid defect at the last answer.
     pub defect: Option<GridDefect>,
