@@ -366,6 +366,11 @@ impl Shooting {
             let coarse = self.system(&wrench).residual_from_tips(&c.point.x, &half);
             Some(GridDefect::at_point(c.point.x, &c.point.r, &coarse, steps))
         });
+        let basis = |steps| Basis {
+            x: c.point.x,
+            wrench,
+            steps,
+        };
         let blocks = match sensitivities {
             Some(found) => Some(SolutionBlocks {
                 // The stability test built the forward problem's blocks; the
@@ -376,11 +381,7 @@ impl Shooting {
                         .system(&wrench)
                         .blocks_from_legs(&c.point.x, &found.legs),
                 },
-                basis: Basis {
-                    x: c.point.x,
-                    wrench,
-                    steps: self.stability_rod.steps(),
-                },
+                basis: basis(self.stability_rod.steps()),
             }),
             // Without the stability test a warm answer takes its blocks on
             // the Newton matrix's grid, for the extrapolated matrix of the
@@ -388,11 +389,7 @@ impl Shooting {
             // often cold too.
             None if warm => Some(SolutionBlocks {
                 blocks: self.system(&wrench).jacobian_blocks(&c.point.x),
-                basis: Basis {
-                    x: c.point.x,
-                    wrench,
-                    steps: self.jacobian_rod.steps(),
-                },
+                basis: basis(self.jacobian_rod.steps()),
             }),
             None => None,
         };

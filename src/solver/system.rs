@@ -15,7 +15,7 @@ use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
 use super::blocks::{Blocks, Layout, INNER};
-use super::leg::{self, LegJacobian, LegVars, LEG_VARS, MZ, N0X, Q1, Q2, Q3};
+use super::leg::{self, LegVars, Legs, LEG_VARS, MZ, N0X, Q1, Q2, Q3};
 use crate::model::rotation::{exp_so3, skew};
 use crate::model::{Pose, Robot, Wrench, LEGS};
 use crate::rod::{Rod, RodState};
@@ -143,11 +143,7 @@ impl System<'_> {
     }
 
     /// The Jacobian of `x` from each leg's tip and tip derivatives.
-    pub fn jacobian_from_legs(
-        &self,
-        x: &Unknowns,
-        legs: &[(RodState, LegJacobian); LEGS],
-    ) -> Mat42 {
+    pub fn jacobian_from_legs(&self, x: &Unknowns, legs: &Legs) -> Mat42 {
         let layout = self.layout().expect("every problem has a block layout");
         self.blocks_from_legs(x, legs).to_matrix(&layout)
     }
@@ -157,11 +153,7 @@ impl System<'_> {
     /// `(δp, δm)`, the force balance rows `δn` and the moment balance rows
     /// `δp × n + p × δn + δm`; for the forward problem also the platform
     /// pose columns.
-    pub fn blocks_from_legs(
-        &self,
-        x: &Unknowns,
-        legs: &[(RodState, LegJacobian); LEGS],
-    ) -> Box<Blocks> {
+    pub fn blocks_from_legs(&self, x: &Unknowns, legs: &Legs) -> Box<Blocks> {
         // Filled in its box: the blocks (5.5 kB) are not moved.
         let mut m = Box::new(Blocks::zeros());
         for (i, (tip, lj)) in legs.iter().enumerate() {
