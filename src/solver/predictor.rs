@@ -5,9 +5,11 @@
 //! step, and it misses the next answer by `m`, of second order in the step:
 //! the path's curvature and the lag of `H`. Along a path whose steps change
 //! slowly the miss changes slowly too, so the next one is predicted from
-//! the last two: extrapolated linearly along the path, and scaled with the
-//! square of the step. The first step then takes `s` plus the predicted
-//! miss.
+//! the last three: extrapolated quadratically along the path (linearly
+//! from two, or where the second difference of the misses exceeds their
+//! first, the path not being smooth on the scale of three steps), and
+//! scaled with the square of the step. The first step then takes `s` plus
+//! the predicted miss.
 //!
 //! The step's size relative to the last one, `σ`, is the projection of
 //! `s` on the last first step. Without a last step in nearly the same
@@ -29,6 +31,11 @@ pub(crate) struct Miss {
     /// The miss of the solve before, scaled to this one's step (`σ²` times
     /// it), where that solve stepped in nearly the same direction.
     pub before: Option<Vec42>,
+    /// The miss of the solve before that, scaled to this one's step in
+    /// the same way, where the three solves stepped in nearly the same
+    /// direction.
+    #[serde(default)]
+    pub earlier: Option<Vec42>,
     /// The contraction of the residual (max-norm) across a chord step after
     /// the first one, at most 1: what the next solve expects after its
     /// predicted step.
@@ -68,8 +75,17 @@ impl Miss {
     /// solve, if it continues this one's direction.
     pub fn predict(&self, step: &Vec42) -> Option<Vec42> {
         let sigma = self.scale(step)?;
+        // Newton's backward differences at the last three misses, one
+        // step apart, evaluated `σ` steps on.
         let slope = self.before.map_or(Vec42::zeros(), |b| self.miss - b);
-        let predicted = (self.miss + slope * sigma) * (sigma * sigma);
+        let bend = self
+            .before
+            .zip(self.earlier)
+            .map(|(b, e)| self.miss - b * 2.0 + e)
+            .filter(|bend| bend.amax() <= slope.amax())
+            .unwrap_or_else(Vec42::zeros);
+        let along = slope * sigma + bend * (0.5 * sigma * (sigma + 1.0));
+        let predicted = (self.miss + along) * (sigma * sigma);
         let small = predicted.amax() <= MISS_LIMIT * step.amax();
         (small && predicted.iter().all(|v| v.is_finite())).then_some(predicted)
     }
@@ -79,14 +95,16 @@ impl Miss {
     /// residual by `contraction`, after the solve recorded in `last` (if
     /// any).
     pub fn after(last: Option<&Miss>, step: Vec42, miss: Vec42, contraction: f64) -> Self {
-        let before = last.and_then(|l| {
+        let scaled = last.and_then(|l| {
             let sigma = l.scale(&step)?;
-            Some(l.miss * (sigma * sigma))
+            let square = sigma * sigma;
+            Some((l.miss * square, l.before.map(|b| b * square)))
         });
         Self {
             step,
             miss,
-            before,
+            before: scaled.map(|(b, _)| b),
+            earlier: scaled.and_then(|(_, e)| e),
             contraction: if contraction.is_nan() {
                 1.0
             } else {
@@ -140,6 +158,51 @@ mod tests {
             .expect("a prediction");
         let left1 = (m2 - alone).amax();
         assert!(left1 < 0.1 * m2.amax() && left1 > 10.0 * left, "{left1:e}");
+    }
+
+    #[test]
+    fn three_records_predict_to_one_order_more() {
+        let h = 0.01;
+        let records = |n: usize| {
+            let mut last = None;
+            for k in 0..n {
+                let (s, m) = chord(k as f64 * h, h);
+                last = Some(Miss::after(last.as_ref(), s, m, 1e-4));
+            }
+            last.expect("n > 0")
+        };
+        let (s3, m3) = chord(3.0 * h, h);
+        let three = records(3);
+        assert!(three.earlier.is_some());
+        let left = (m3 - three.predict(&s3).expect("a prediction")).amax();
+        // Two records leave the miss's second difference, O(h⁴); three
+        // leave its third, O(h⁵), and the O(h⁴) by which `σ`, a projection,
+        // falls short of the ratio of the steps' lengths on a curved path.
+        let two = Miss {
+            earlier: None,
+            ..three
+        };
+        let left2 = (m3 - two.predict(&s3).expect("a prediction")).amax();
+        assert!(left < 0.5 * left2, "three {left:e}, two {left2:e}");
+        assert_eq!(records(2).earlier, None);
+    }
+
+    #[test]
+    fn a_bend_larger_than_the_slope_is_not_extrapolated() {
+        let h = 0.01;
+        let (s0, m0) = chord(0.0, h);
+        let (s1, m1) = chord(h, h);
+        let (s2, m2) = chord(2.0 * h, h);
+        let two = Miss::after(Some(&Miss::after(None, s0, m0, 1e-4)), s1, m1, 1e-4);
+        let linear = two.predict(&s2).expect("a prediction");
+        // A miss record that zigzags: its second difference exceeds its
+        // first, and the prediction stays linear.
+        let zigzag = Miss {
+            earlier: Some(two.miss),
+            ..two
+        };
+        assert_eq!(zigzag.predict(&s2), Some(linear));
+        assert!((m2 - linear).amax() < 1e-2 * m2.amax());
     }
 
     #[test]
