@@ -379,7 +379,7 @@ impl Shooting {
                     Mode::Forward => found.forward_blocks,
                     Mode::Inverse => self
                         .system(&wrench)
-                        .blocks_from_legs(&c.point.x, &found.legs),
+                        .inverse_from_forward(found.forward_blocks, &found.legs),
                 },
                 basis: basis(self.stability_rod.steps()),
             }),

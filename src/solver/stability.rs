@@ -175,7 +175,8 @@ mod tests {
     use nalgebra::Vector3;
 
     #[test]
-    fn the_tip_factorisations_of_the_test_are_those_of_the_leg_blocks() {
+    fn the_tip_factorisations_of_the_test_are_those_of_the_leg_blocks_and_give_the_inverse_blocks()
+    {
         let robot = Robot::new(RobotParams::default()).expect("default robot");
         let rod = Rod::of_robot(&robot).with_steps(2);
         let wrench = Wrench::new(Vector3::new(0.5, -0.3, -2.0), Vector3::zeros());
@@ -196,5 +197,13 @@ mod tests {
         };
         let blocks = fk.blocks_from_legs(&x, &legs);
         assert_eq!(bordered::leg_factors(&blocks), at_tips);
+        // The inverse problem's blocks follow from the forward ones.
+        let ik = System {
+            mode: Mode::Inverse,
+            ..fk
+        };
+        let inverse = ik.blocks_from_legs(&x, &legs);
+        assert_ne!(inverse, blocks);
+        assert_eq!(ik.inverse_from_forward(blocks, &legs), inverse);
     }
 }

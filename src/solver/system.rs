@@ -11,11 +11,11 @@
 //! per leg `[n0 (3), mz, q2, q3]` then `p_e` (3) and a world-frame rotation
 //! increment `θ_e` (3) with `R_e ← exp([θ_e]×) R_e`.
 
-use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Rotation3, SMatrix, SVector, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
 use super::blocks::{Blocks, Layout, INNER};
-use super::leg::{self, LegVars, Legs, LEG_VARS, MZ, N0X, Q1, Q2, Q3};
+use super::leg::{self, LegJacobian, LegVars, Legs, LEG_VARS, MZ, N0X, Q1, Q2, Q3};
 use crate::model::rotation::{exp_so3, skew};
 use crate::model::{Pose, Robot, Wrench, LEGS};
 use crate::rod::{Rod, RodState};
@@ -114,15 +114,17 @@ impl System<'_> {
     /// Rod tips of `to`, derived without integration from the tips of
     /// `from`, where the two differ only in the motor angles: a crank turn
     /// translates the rod base, and nothing in the rod depends on position.
+    /// A leg whose motor angle is the same (every leg of an inverse
+    /// problem's new pose) keeps its tip.
     pub fn shifted_tips(&self, from: &Unknowns, tips: &Tips, to: &Unknowns) -> Tips {
-        std::array::from_fn(|i| {
-            let shift =
-                self.robot.crank_tip(i, to.legs[i].q1) - self.robot.crank_tip(i, from.legs[i].q1);
-            RodState {
-                p: tips[i].p + shift,
-                ..tips[i]
+        let mut shifted = *tips;
+        for (i, tip) in shifted.iter_mut().enumerate() {
+            let (a, b) = (from.legs[i].q1, to.legs[i].q1);
+            if a != b {
+                tip.p += self.robot.crank_tip(i, b) - self.robot.crank_tip(i, a);
             }
-        })
+        }
+        shifted
     }
 
     /// Newton matrix at `x` from the coarser [`System::jacobian_rod`], in
@@ -157,40 +159,56 @@ impl System<'_> {
         // Filled in its box: the blocks (5.5 kB) are not moved.
         let mut m = Box::new(Blocks::zeros());
         for (i, (tip, lj)) in legs.iter().enumerate() {
-            let column = |var: usize| {
-                let dn = if var < MZ {
-                    Vector3::ith(var - N0X, 1.0)
-                } else {
-                    Vector3::zeros()
-                };
-                let dmom = lj.dp[var].cross(&tip.n) + tip.p.cross(&dn) + lj.dm[var];
-                (stacked(&lj.dp[var], &lj.dm[var]), stacked(&dn, &dmom))
-            };
             for (k, &var) in INNER.iter().enumerate() {
-                let (top, bottom) = column(var);
+                let (top, bottom) = leg_column(tip, lj, var);
                 m.a[i].set_column(k, &top);
                 m.c[i].set_column(k, &bottom);
             }
-            if self.mode == Mode::Inverse {
-                let (top, bottom) = column(Q1);
-                m.b[i].set_column(i, &top);
-                m.d.set_column(i, &bottom);
-            }
         }
-        if self.mode == Mode::Forward {
-            for i in 0..LEGS {
-                let arm = x.pose.rotation * self.robot.joint_pos[i];
-                m.b[i]
-                    .fixed_view_mut::<3, 3>(0, 0)
-                    .copy_from(&(-Matrix3::identity()));
-                m.b[i].fixed_view_mut::<3, 3>(0, 3).copy_from(&skew(&arm));
-            }
-            if !self.robot.params().legacy_bcs {
-                let w = self.robot.total_force(&self.wrench);
-                m.d.fixed_view_mut::<3, 3>(3, 0).copy_from(&skew(&w));
-            }
+        match self.mode {
+            Mode::Inverse => self.inverse_border(&mut m, legs),
+            Mode::Forward => self.forward_border(&mut m, x),
         }
         m
+    }
+
+    /// The inverse problem's blocks from the forward problem's `forward`
+    /// of the same legs ([`System::blocks_from_legs`] of both): the inner
+    /// blocks `A_i`, `C_i` are the same, the border blocks `B_i`, `D` are
+    /// those of the motor angles. Bit for bit those of
+    /// `blocks_from_legs` for this (inverse) system.
+    pub fn inverse_from_forward(&self, mut forward: Box<Blocks>, legs: &Legs) -> Box<Blocks> {
+        debug_assert_eq!(self.mode, Mode::Inverse);
+        forward.b = [Matrix6::zeros(); LEGS];
+        forward.d = Matrix6::zeros();
+        self.inverse_border(&mut forward, legs);
+        forward
+    }
+
+    /// The inverse problem's border blocks into zero `B_i` and `D`: column
+    /// `i` is leg i's motor angle `q1`.
+    fn inverse_border(&self, m: &mut Blocks, legs: &Legs) {
+        for (i, (tip, lj)) in legs.iter().enumerate() {
+            let (top, bottom) = leg_column(tip, lj, Q1);
+            m.b[i].set_column(i, &top);
+            m.d.set_column(i, &bottom);
+        }
+    }
+
+    /// The forward problem's border blocks into zero `B_i` and `D`: the
+    /// platform pose columns.
+    fn forward_border(&self, m: &mut Blocks, x: &Unknowns) {
+        for i in 0..LEGS {
+            let arm = x.pose.rotation * self.robot.joint_pos[i];
+            m.b[i]
+                .fixed_view_mut::<3, 3>(0, 0)
+                .copy_from(&(-Matrix3::identity()));
+            m.b[i].fixed_view_mut::<3, 3>(0, 3).copy_from(&skew(&arm));
+        }
+        if !self.robot.params().legacy_bcs {
+            let w = self.robot.total_force(&self.wrench);
+            m.d.fixed_view_mut::<3, 3>(3, 0).copy_from(&skew(&w));
+        }
     }
 
     /// `x + alpha · dx` on the unknowns of this problem.
@@ -254,6 +272,20 @@ impl Unknowns {
     pub fn motor_angles(&self) -> [f64; LEGS] {
         self.legs.map(|l| l.q1)
     }
+}
+
+/// The column of leg variable `var` in a leg's rows of the Newton matrix,
+/// from the leg's rod tip and [`LegJacobian`]: the tip position and moment
+/// rows `(δp, δm)` (m, N·m per unit of `var`) and the balance rows
+/// `(δn, δp × n + p × δn + δm)` (N, N·m).
+fn leg_column(tip: &RodState, lj: &LegJacobian, var: usize) -> (Vector6<f64>, Vector6<f64>) {
+    let dn = if var < MZ {
+        Vector3::ith(var - N0X, 1.0)
+    } else {
+        Vector3::zeros()
+    };
+    let dmom = lj.dp[var].cross(&tip.n) + tip.p.cross(&dn) + lj.dm[var];
+    (stacked(&lj.dp[var], &lj.dm[var]), stacked(&dn, &dmom))
 }
 
 /// `[a; b]` of two 3-vectors.
