@@ -1,4 +1,6 @@
-//! The 6×6 LU factorisation that the rod and solver layers share.
+//! The 6×6 LU factorisation that the rod and solver layers share, and the
+//! smallest eigenvalue of a symmetric 6×6 matrix that the stability test
+//! reports ([`smallest_symmetric_eigenvalue`]).
 //!
 //! A checked warm solve factors 19 6×6 matrices and solves with them
 //! about a hundred times (the Newton matrix's leg blocks and Schur
@@ -186,7 +188,79 @@ impl Lu6 {
     pub fn solve_mut(&self, b: &mut Matrix6<f64>) -> bool {
         self.solve_columns(&mut b.data.0)
     }
+
+    /// Overwrite the `M` columns `b` with `A⁻¹ b`; false (with `b`
+    /// unchanged) if a pivot is zero.
+    #[inline]
+    pub fn solve_many<const M: usize>(&self, b: &mut [[f64; N]; M]) -> bool {
+        self.solve_columns(b)
+    }
 }
+
+/// The smallest eigenvalue of the symmetric 6×6 matrix `a` (its upper
+/// triangle is read; units those of `a`), NaN if an entry is not finite.
+///
+/// `a` is reduced to tridiagonal form `T` (nalgebra's Householder
+/// reduction), whose characteristic polynomial `p(λ) = det(T − λI)` and
+/// its derivative follow from the three-term recurrence of its leading
+/// minors. Newton's method on `p` from Gershgorin's lower bound climbs
+/// monotonically to the smallest root, as every root of `p` is real, and
+/// stops where rounding ends the climb: the eigenvalue to within a few
+/// units of `‖a‖ ε`, as a symmetric QR iteration gives it, at a third of
+/// its cost. A climb that has not ended after [`MAX_CLIMB`] steps (a
+/// cluster of eigenvalues slows it) falls back to nalgebra's
+/// `symmetric_eigenvalues`.
+pub(crate) fn smallest_symmetric_eigenvalue(a: &Matrix6<f64>) -> f64 {
+    if !a.iter().all(|v| v.is_finite()) {
+        return f64::NAN;
+    }
+    let t = nalgebra::linalg::SymmetricTridiagonal::new(*a);
+    let (d, e) = (t.diagonal(), t.off_diagonal());
+    // A power of two scales `p` away from overflow without rounding.
+    let norm = (0..N)
+        .map(|i| {
+            d[i].abs()
+                + if i > 0 { e[i - 1].abs() } else { 0.0 }
+                + if i < N - 1 { e[i].abs() } else { 0.0 }
+        })
+        .fold(0.0, f64::max);
+    if norm == 0.0 {
+        return 0.0;
+    }
+    let scale = 2f64.powi(-(norm.log2().ceil() as i32));
+    let d: [f64; N] = std::array::from_fn(|i| d[i] * scale);
+    let e2: [f64; N - 1] = std::array::from_fn(|i| (e[i] * scale).powi(2));
+    let mut x = (0..N)
+        .map(|i| {
+            let left = if i > 0 { e2[i - 1].sqrt() } else { 0.0 };
+            let right = if i < N - 1 { e2[i].sqrt() } else { 0.0 };
+            d[i] - left - right
+        })
+        .fold(f64::INFINITY, f64::min);
+    for _ in 0..MAX_CLIMB {
+        // `p_k(x)` of the leading k×k block and its derivative.
+        let (mut p0, mut p1) = (1.0, d[0] - x);
+        let (mut q0, mut q1) = (0.0, -1.0);
+        for k in 1..N {
+            let p2 = (d[k] - x) * p1 - e2[k - 1] * p0;
+            let q2 = (d[k] - x) * q1 - p1 - e2[k - 1] * q0;
+            (p0, p1, q0, q1) = (p1, p2, q1, q2);
+        }
+        let next = x - p1 / q1;
+        // Not higher (or NaN): rounding has ended the climb.
+        if next.partial_cmp(&x) != Some(std::cmp::Ordering::Greater) {
+            return x / scale;
+        }
+        x = next;
+    }
+    a.symmetric_eigenvalues().min()
+}
+
+/// Newton steps of [`smallest_symmetric_eigenvalue`] before it falls back
+/// to a QR iteration: an isolated eigenvalue takes 6 to 20 (the tests' 2,400
+/// random matrices), a double one about 50 (its convergence is linear,
+/// halving the distance).
+const MAX_CLIMB: usize = 200;
 
 /// A 6×6 matrix of deterministic pseudo-random entries in [-1, 1), for
 /// the tests of the 6×6 algebra here and in the solver.
@@ -309,5 +383,40 @@ mod tests {
         let cycle = Matrix6::from_fn(|r, c| f64::from(u8::from(c == (r + 1) % 6)));
         assert_eq!(Lu6::new(&cycle).determinant(), -1.0);
         assert_eq!(Lu6::new(&(Matrix6::identity() * 2.0)).determinant(), 64.0);
+    }
+
+    /// The smallest eigenvalue agrees with nalgebra's symmetric QR
+    /// iteration to a few units of `‖a‖ ε`, across scales, definiteness,
+    /// a diagonal (already tridiagonal, decoupled) matrix and a double
+    /// eigenvalue.
+    #[test]
+    fn the_smallest_eigenvalue_is_that_of_a_qr_iteration() {
+        let check = |a: &Matrix6<f64>| {
+            let ours = smallest_symmetric_eigenvalue(a);
+            let qr = a.symmetric_eigenvalues().min();
+            let norm = a.amax();
+            assert!(
+                (ours - qr).abs() <= 64.0 * f64::EPSILON * norm,
+                "{ours} against {qr}, norm {norm}"
+            );
+        };
+        for seed in 0..200 {
+            let m = test_matrix(seed);
+            let sym = (m + m.transpose()) * 0.5;
+            for scale in [1e-8, 1.0, 3e4, 1e12] {
+                check(&(sym * scale));
+                check(&(m * m.transpose() * scale));
+                check(&(-(m * m.transpose()) * scale));
+            }
+        }
+        let diagonal = Matrix6::from_diagonal(&Vector6::new(5.0, -2.0, 7.0, 1.0, -2.5, 3.0));
+        assert_eq!(smallest_symmetric_eigenvalue(&diagonal), -2.5);
+        // Eigenvalues 1, 1, 2, 3, 4, 5 in a rotated basis.
+        let q = test_matrix(7).qr().q();
+        let double =
+            q * Matrix6::from_diagonal(&Vector6::new(1.0, 1.0, 2.0, 3.0, 4.0, 5.0)) * q.transpose();
+        check(&((double + double.transpose()) * 0.5));
+        assert!(smallest_symmetric_eigenvalue(&Matrix6::from_element(f64::NAN)).is_nan());
+        assert_eq!(smallest_symmetric_eigenvalue(&Matrix6::zeros()), 0.0);
     }
 }

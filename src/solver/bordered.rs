@@ -18,7 +18,7 @@
 //! stiffness). Seven 6×6 LU factorisations replace one of 42×42: about
 //! fifty times fewer operations, and a third of the memory to carry.
 
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{Matrix3, Matrix6, SMatrix, Vector6};
 
 use super::blocks::{Blocks, Layout};
 use super::system::{System, Vec42};
@@ -64,10 +64,36 @@ fn leg_factors_into(blocks: &Blocks, fs: &mut [Lu6; LEGS]) {
 /// `C_i A_i⁻¹ B_i`; false if the solve fails or is not finite. A zero
 /// column of `B_i` stays zero and leaves its column of `d` as it is: the
 /// inverse problem's `B_i` has one nonzero column (the leg's motor angle),
-/// which is all that is solved for.
+/// which is all that is solved for. The forward problem's `B_i` is
+/// `[−I, S; 0, 0]` (the tip position's change with the platform pose,
+/// `S` the skew matrix of the joint's arm, and nothing in the tip moment
+/// rows): with `Y = A_i⁻¹ [I; 0]` (three columns) and `G = C_i Y`,
+/// `A_i⁻¹ B_i = [−Y, Y S]` and `C_i A_i⁻¹ B_i = [−G, G S]`.
 fn eliminate_leg(lu: &Lu6, aib: &mut Matrix6<f64>, c: &Matrix6<f64>, d: &mut Matrix6<f64>) -> bool {
     if !lu.is_invertible() {
         return false;
+    }
+    if let Some(s) = pose_border(aib) {
+        let mut y = [[0.0; 6]; 3];
+        for (k, col) in y.iter_mut().enumerate() {
+            col[k] = 1.0;
+        }
+        if !lu.solve_many(&mut y) {
+            return false;
+        }
+        let y = SMatrix::<f64, 6, 3>::from_fn(|r, k| y[k][r]);
+        if !y.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        let g = c * y;
+        let (gs, ys) = (g * s, y * s);
+        for k in 0..3 {
+            d.set_column(k, &(d.column(k) + g.column(k)));
+            d.set_column(k + 3, &(d.column(k + 3) - gs.column(k)));
+            aib.set_column(k, &(-y.column(k)));
+            aib.set_column(k + 3, &ys.column(k));
+        }
+        return true;
     }
     let nonzero: [bool; 6] = std::array::from_fn(|k| aib.column(k).iter().any(|&v| v != 0.0));
     if nonzero.iter().all(|&n| n) {
@@ -89,6 +115,14 @@ fn eliminate_leg(lu: &Lu6, aib: &mut Matrix6<f64>, c: &Matrix6<f64>, d: &mut Mat
         d.set_column(k, &dk);
     }
     true
+}
+
+/// `S` where `b` is `[−I, S; 0, 0]` (3×3 blocks), the forward problem's
+/// border block of a leg.
+fn pose_border(b: &Matrix6<f64>) -> Option<Matrix3<f64>> {
+    let top_left = b.fixed_view::<3, 3>(0, 0) == -Matrix3::identity();
+    let bottom = b.fixed_rows::<3>(3).iter().all(|&v| v == 0.0);
+    (top_left && bottom).then(|| b.fixed_view::<3, 3>(0, 3).into_owned())
 }
 
 /// The factored Newton matrix.
@@ -187,6 +221,17 @@ mod tests {
         let mut two = one;
         two.set_column(0, &matrix(4, 0.0).column(1));
         check_elimination(&a, &two);
+        // The forward problem's border `[−I, S; 0, 0]`.
+        let s = matrix(7, 0.0).fixed_view::<3, 3>(0, 0).into_owned();
+        let mut pose = Matrix6::zeros();
+        pose.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(-Matrix3::identity()));
+        pose.fixed_view_mut::<3, 3>(0, 3).copy_from(&s);
+        assert_eq!(pose_border(&pose), Some(s));
+        check_elimination(&a, &pose);
+        pose[(4, 1)] = 1e-3;
+        assert_eq!(pose_border(&pose), None);
+        check_elimination(&a, &pose);
     }
 
     #[test]

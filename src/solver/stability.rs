@@ -160,11 +160,7 @@ pub(crate) fn scaled_margin(k: &Matrix6<f64>, radius: f64) -> f64 {
         1.0 / radius,
     ));
     let ks = d * k * d;
-    let sym = (ks + ks.transpose()) * 0.5;
-    if !sym.iter().all(|v| v.is_finite()) {
-        return f64::NAN;
-    }
-    sym.symmetric_eigenvalues().min()
+    crate::linalg::smallest_symmetric_eigenvalue(&((ks + ks.transpose()) * 0.5))
 }
 
 #[cfg(test)]
