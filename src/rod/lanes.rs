@@ -233,10 +233,11 @@ impl Rod {
     }
 
     /// As [`Rod::integrate_six_with_tangents`], calling `observe(s, i,
-    /// dirs)` at every grid point `s = k L / steps`, `k = 1..=steps` (m),
-    /// with rod `i`'s tangents there (as
-    /// [`Rod::integrate_with_tangents_observed`] does for one rod). Each
-    /// rod's calls come in order of `s`; the rods may interleave.
+    /// dirs)` at every interior grid point `s = k L / steps`,
+    /// `k = 1..steps` (m), with rod `i`'s tangents there (as
+    /// [`Rod::integrate_with_tangents_observed`] does for one rod, but for
+    /// the tip, whose tangents the call returns in `dirs`). Each rod's
+    /// calls come in order of `s`; the rods may interleave.
     pub fn integrate_six_with_tangents_observed(
         &self,
         bases: &[RodState; RODS],
@@ -319,7 +320,7 @@ struct Pass<'a> {
 impl Pass<'_> {
     /// Integrate this pass's rods with `kernel`, store their tips and tip
     /// tangents, and call `observe` with each rod's tangents at every
-    /// grid point after the base.
+    /// grid point between the base and the tip.
     fn run<T: Real, const K: usize>(
         &self,
         rod: &Rod,
@@ -331,8 +332,10 @@ impl Pass<'_> {
         let map = self.map;
         let (y, n0) = pack_bases::<T>(map, self.bases, self.q);
         let (t, dn) = pack_tangents::<T, K>(map, self.start);
+        // The tip's arc length as the Runge-Kutta loop computes it.
+        let tip_s = f64::from(rod.steps()) * (rod.length() / f64::from(rod.steps()));
         let mut sample = |s: f64, t: &[Tan<T>; K]| {
-            if let Some(f) = observe.as_deref_mut().filter(|_| s > 0.0) {
+            if let Some(f) = observe.as_deref_mut().filter(|_| s > 0.0 && s != tip_s) {
                 for i in map.rods(T::LANES) {
                     let mut d = [RodTangent::default(); 6];
                     unpack_tangents(map, i, &self.start[i], t, &mut d);
@@ -482,10 +485,11 @@ mod tests {
             };
             rod.six_with_tangents(eight, &b, &mut d, Some(&mut count));
         }
+        assert!(rod.steps() >= 2);
         assert_eq!(
             observed,
-            [[rod.steps() as usize; 6]; 2],
-            "one call per rod and grid point"
+            [[rod.steps() as usize - 1; 6]; 2],
+            "one call per rod and interior grid point"
         );
     }
 }

@@ -178,7 +178,7 @@ impl Rod {
         let fine = scan_steps.map(|n| n > self.steps());
         let mut scans: [Scan; RODS] = std::array::from_fn(|_| Scan::new(reference));
         let mut observe = |s: f64, i: usize, d: &[RodTangent; 6]| {
-            if !fine[i] && s != tip_s {
+            if !fine[i] {
                 scans[i].sample(self, &bases[i], &start[i], h, s, || jacobi_det(d));
             }
         };
