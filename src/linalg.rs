@@ -197,13 +197,15 @@ impl Lu6 {
     }
 }
 
-/// The smallest eigenvalue of the symmetric 6×6 matrix `a` (its upper
-/// triangle is read; units those of `a`), NaN if an entry is not finite.
+/// The smallest eigenvalue of the symmetric 6×6 matrix `a` (its lower
+/// triangle and diagonal are read, as by nalgebra's symmetric
+/// decompositions; units those of `a`), NaN if an entry is not finite.
 ///
 /// `a` is reduced to tridiagonal form `T` (nalgebra's Householder
 /// reduction), whose characteristic polynomial `p(λ) = det(T − λI)` and
 /// its derivative follow from the three-term recurrence of its leading
-/// minors. Newton's method on `p` from Gershgorin's lower bound climbs
+/// minors. Newton's method on `p` from Gershgorin's lower bound (less a few
+/// units of rounding, so that it lies below every root) climbs
 /// monotonically to the smallest root, as every root of `p` is real, and
 /// stops where rounding ends the climb: the eigenvalue to within a few
 /// units of `‖a‖ ε`, as a symmetric QR iteration gives it, at a third of
@@ -230,13 +232,15 @@ pub(crate) fn smallest_symmetric_eigenvalue(a: &Matrix6<f64>) -> f64 {
     let scale = 2f64.powi(-(norm.log2().ceil() as i32));
     let d: [f64; N] = std::array::from_fn(|i| d[i] * scale);
     let e2: [f64; N - 1] = std::array::from_fn(|i| (e[i] * scale).powi(2));
-    let mut x = (0..N)
+    let gershgorin = (0..N)
         .map(|i| {
             let left = if i > 0 { e2[i - 1].sqrt() } else { 0.0 };
             let right = if i < N - 1 { e2[i].sqrt() } else { 0.0 };
             d[i] - left - right
         })
         .fold(f64::INFINITY, f64::min);
+    // The scaled matrix has a norm of at most 1.
+    let mut x = gershgorin - 8.0 * f64::EPSILON;
     for _ in 0..MAX_CLIMB {
         // `p_k(x)` of the leading k×k block and its derivative.
         let (mut p0, mut p1) = (1.0, d[0] - x);
@@ -410,7 +414,7 @@ mod tests {
             }
         }
         let diagonal = Matrix6::from_diagonal(&Vector6::new(5.0, -2.0, 7.0, 1.0, -2.5, 3.0));
-        assert_eq!(smallest_symmetric_eigenvalue(&diagonal), -2.5);
+        assert!((smallest_symmetric_eigenvalue(&diagonal) + 2.5).abs() <= 4.0 * f64::EPSILON);
         // Eigenvalues 1, 1, 2, 3, 4, 5 in a rotated basis.
         let q = test_matrix(7).qr().q();
         let double =
