@@ -218,29 +218,24 @@ pub(crate) fn smallest_symmetric_eigenvalue(a: &Matrix6<f64>) -> f64 {
     }
     let t = nalgebra::linalg::SymmetricTridiagonal::new(*a);
     let (d, e) = (t.diagonal(), t.off_diagonal());
-    // A power of two scales `p` away from overflow without rounding.
+    // The off-diagonal entries beside row `i` of `T`.
+    let left = |i: usize| if i > 0 { e[i - 1].abs() } else { 0.0 };
+    let right = |i: usize| if i < N - 1 { e[i].abs() } else { 0.0 };
     let norm = (0..N)
-        .map(|i| {
-            d[i].abs()
-                + if i > 0 { e[i - 1].abs() } else { 0.0 }
-                + if i < N - 1 { e[i].abs() } else { 0.0 }
-        })
+        .map(|i| d[i].abs() + left(i) + right(i))
         .fold(0.0, f64::max);
     if norm == 0.0 {
         return 0.0;
     }
+    // A power of two scales `p` away from overflow without rounding.
     let scale = 2f64.powi(-(norm.log2().ceil() as i32));
+    let gershgorin = (0..N)
+        .map(|i| d[i] - left(i) - right(i))
+        .fold(f64::INFINITY, f64::min);
     let d: [f64; N] = std::array::from_fn(|i| d[i] * scale);
     let e2: [f64; N - 1] = std::array::from_fn(|i| (e[i] * scale).powi(2));
-    let gershgorin = (0..N)
-        .map(|i| {
-            let left = if i > 0 { e2[i - 1].sqrt() } else { 0.0 };
-            let right = if i < N - 1 { e2[i].sqrt() } else { 0.0 };
-            d[i] - left - right
-        })
-        .fold(f64::INFINITY, f64::min);
     // The scaled matrix has a norm of at most 1.
-    let mut x = gershgorin - 8.0 * f64::EPSILON;
+    let mut x = gershgorin * scale - 8.0 * f64::EPSILON;
     for _ in 0..MAX_CLIMB {
         // `p_k(x)` of the leading k×k block and its derivative.
         let (mut p0, mut p1) = (1.0, d[0] - x);

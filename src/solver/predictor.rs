@@ -138,14 +138,22 @@ mod tests {
         (s, path(t + h) - path(t) - s)
     }
 
+    /// The record after `n` solves along the path, of steps `h` from 0.
+    fn records(n: usize, h: f64) -> Miss {
+        let mut last = None;
+        for k in 0..n {
+            let (s, m) = chord(k as f64 * h, h);
+            last = Some(Miss::after(last.as_ref(), s, m, 1e-4));
+        }
+        last.expect("n > 0")
+    }
+
     #[test]
     fn the_prediction_removes_the_second_and_third_order_of_the_miss() {
         let h = 0.01;
-        let (s0, m0) = chord(0.0, h);
         let (s1, m1) = chord(h, h);
         let (s2, m2) = chord(2.0 * h, h);
-        let first = Miss::after(None, s0, m0, 1e-4);
-        let second = Miss::after(Some(&first), s1, m1, 1e-4);
+        let second = records(2, h);
         assert!(second.before.is_some());
         let predicted = second.predict(&s2).expect("a prediction");
         let left = (m2 - predicted).amax();
@@ -163,16 +171,8 @@ mod tests {
     #[test]
     fn three_records_predict_to_one_order_more() {
         let h = 0.01;
-        let records = |n: usize| {
-            let mut last = None;
-            for k in 0..n {
-                let (s, m) = chord(k as f64 * h, h);
-                last = Some(Miss::after(last.as_ref(), s, m, 1e-4));
-            }
-            last.expect("n > 0")
-        };
         let (s3, m3) = chord(3.0 * h, h);
-        let three = records(3);
+        let three = records(3, h);
         assert!(three.earlier.is_some());
         let left = (m3 - three.predict(&s3).expect("a prediction")).amax();
         // Two records leave the miss's second difference, O(h⁴); three
@@ -184,16 +184,14 @@ mod tests {
         };
         let left2 = (m3 - two.predict(&s3).expect("a prediction")).amax();
         assert!(left < 0.5 * left2, "three {left:e}, two {left2:e}");
-        assert_eq!(records(2).earlier, None);
+        assert_eq!(records(2, h).earlier, None);
     }
 
     #[test]
     fn a_bend_larger_than_the_slope_is_not_extrapolated() {
         let h = 0.01;
-        let (s0, m0) = chord(0.0, h);
-        let (s1, m1) = chord(h, h);
         let (s2, m2) = chord(2.0 * h, h);
-        let two = Miss::after(Some(&Miss::after(None, s0, m0, 1e-4)), s1, m1, 1e-4);
+        let two = records(2, h);
         let linear = two.predict(&s2).expect("a prediction");
         // A miss record that zigzags: its second difference exceeds its
         // first, and the prediction stays linear.

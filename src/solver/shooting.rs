@@ -819,7 +819,7 @@ mod tests {
     }
 
     /// Along a path of equal steps, a warm solve (checks on or off)
-    /// predicts its first step from the misses of the last two: one
+    /// predicts its first step from the misses of the last solves: one
     /// evaluation on half the grid and one on the full grid. Its answers
     /// are those of cold solves, which do not predict, within 1e-9 rad.
     #[test]
