@@ -2,7 +2,7 @@
 //! through serde, in a fresh solver.
 
 use nalgebra::Vector3;
-use pcr_fmu::solver::Snapshot;
+use pcr_fmu::solver::{Checks, Snapshot};
 use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, SolveError, Wrench};
 
 fn pose(k: f64) -> Pose {
@@ -51,27 +51,64 @@ fn forward_snapshot_round_trip_is_bit_identical_and_mode_checked() {
 
 #[test]
 fn snapshots_along_a_path_restore_bit_for_bit_with_an_extrapolated_newton_matrix() {
+    let off = Checks {
+        error_estimate: false,
+        stability: false,
+    };
+    for checks in [Checks::default(), off] {
+        restore_along_a_path(checks);
+    }
+}
+
+/// Snapshots after each of ten solves along a path, with `checks`: the
+/// three solves after each restore bit for bit (the Newton matrix of the
+/// first and the blocks that the next ones extrapolate from).
+fn restore_along_a_path(checks: Checks) {
     let robot = Robot::new(RobotParams::default()).unwrap();
     let w = Wrench::new(Vector3::new(0.0, 0.0, -2.0), Vector3::zeros());
+    let t = |k: usize| 0.25 * k as f64;
     let mut a = InverseSolver::new(robot.clone());
-    let mut restored_next = None;
-    let mut extrapolated = 0;
-    for k in 0..10 {
-        let t = 0.25 * f64::from(k);
-        let sa = *a.solve(&pose(t), &w).unwrap();
-        if let Some(sb) = restored_next {
-            assert_eq!(sa, sb, "step {k} after a restore must be bit-identical");
-        }
-        let json = serde_json::to_string(&a.snapshot().unwrap()).unwrap();
-        extrapolated += usize::from(json.contains("\"before\":{"));
+    a.set_checks(checks);
+    let mut snaps = Vec::new();
+    // Compared as printed (every float's shortest round-trip digits): a
+    // solve without the error estimate reports it as NaN.
+    let mut solved = Vec::new();
+    for k in 0..13 {
+        solved.push(format!("{:?}", a.solve(&pose(t(k)), &w).unwrap()));
+        snaps.push(a.snapshot().unwrap());
+    }
+    let (mut extrapolated, mut quadratic) = (0, 0);
+    for (k, snap) in snaps.into_iter().enumerate().take(10) {
+        let shown = format!("{snap:?}");
+        extrapolated += usize::from(shown.contains("path: Some"));
+        quadratic += usize::from(shown.contains("earlier: Some"));
+        // Through JSON where the solution's qualities are numbers: JSON has
+        // no NaN for the error estimate of a solve without it.
+        let snap = match checks.error_estimate {
+            true => serde_json::from_str(&serde_json::to_string(&snap).unwrap()).unwrap(),
+            false => snap,
+        };
         let mut b = InverseSolver::new(robot.clone());
-        b.restore(&serde_json::from_str(&json).unwrap()).unwrap();
-        restored_next = Some(*b.solve(&pose(t + 0.25), &w).unwrap());
+        b.set_checks(checks);
+        b.restore(&snap).unwrap();
+        for (j, sa) in solved.iter().enumerate().skip(k + 1).take(3) {
+            let sb = format!("{:?}", b.solve(&pose(t(j)), &w).unwrap());
+            assert!(
+                sb == *sa,
+                "{checks:?}: solve {j} after a restore at {k} must be bit-identical"
+            );
+        }
     }
     // Along a path the kept Newton matrix is the one extrapolated from the
-    // last two solutions: the restore rebuilds it too.
+    // last solutions' blocks: the restore rebuilds it too. With the checks
+    // off those are taken at every other solve, and the matrix is
+    // extrapolated quadratically from the last three.
     assert!(
         extrapolated >= 5,
-        "{extrapolated} of 10 snapshots had an extrapolated matrix"
+        "{checks:?}: {extrapolated} of 10 snapshots had an extrapolated matrix"
     );
+    match checks.stability {
+        true => assert_eq!(quadratic, 0, "{checks:?}"),
+        false => assert!(quadratic >= 5, "{checks:?}: {quadratic} of 10 quadratic"),
+    }
 }

@@ -3,6 +3,7 @@
 //! balance-border block `D` (the structure `bordered.rs` factors), with
 //! where those blocks sit in the 42×42 matrix.
 
+use arrayvec::ArrayVec;
 use nalgebra::{Matrix6, SMatrix};
 
 use super::leg::{MZ, N0X, Q1, Q2, Q3};
@@ -38,18 +39,28 @@ impl Blocks {
         }
     }
 
-    /// The blocks extrapolated linearly one step past these, from the
-    /// blocks `before` of the step before: `2 self − before`.
-    pub fn extrapolated(&self, before: &Blocks) -> Self {
-        let ext = |here: &Matrix6<f64>, prev: &Matrix6<f64>| here * 2.0 - prev;
-        let mut m = Self::zeros();
+    /// Overwrite these blocks with the ones extrapolated along a path to a
+    /// solve from `points`: the blocks of earlier solutions, newest first, each with the number of
+    /// solves it lies before that one (distinct). Each block is the
+    /// Lagrange polynomial in the solve count through the points, at the
+    /// solve: linear through two, quadratic through three, and one point's
+    /// own blocks (unchanged for none). For the blocks one and two solves
+    /// back that is `2 B₁ − B₂`. Written in place: a returned value of
+    /// this size is moved through a copy.
+    pub fn extrapolate(&mut self, points: &[(&Blocks, u32)]) {
+        assert!((1..=3).contains(&points.len()), "one to three points");
+        let ages: ArrayVec<f64, 3> = points.iter().map(|&(_, a)| f64::from(a)).collect();
+        let weight = |k: usize| {
+            let others = ages.iter().enumerate().filter(|&(j, _)| j != k);
+            others.map(|(_, aj)| aj / (aj - ages[k])).product::<f64>()
+        };
+        let w: ArrayVec<f64, 3> = (0..points.len()).map(weight).collect();
         for i in 0..LEGS {
-            m.a[i] = ext(&self.a[i], &before.a[i]);
-            m.b[i] = ext(&self.b[i], &before.b[i]);
-            m.c[i] = ext(&self.c[i], &before.c[i]);
+            self.a[i] = combined(points, &w, |b| &b.a[i]);
+            self.b[i] = combined(points, &w, |b| &b.b[i]);
+            self.c[i] = combined(points, &w, |b| &b.c[i]);
         }
-        m.d = ext(&self.d, &before.d);
-        m
+        self.d = combined(points, &w, |b| &b.d);
     }
 
     /// The 42×42 matrix of these blocks with the columns `layout` (zero
@@ -104,5 +115,82 @@ impl Layout {
             None => std::array::from_fn(|k| 36 + k),
         };
         Some(Self { inner, border })
+    }
+}
+
+/// `Σ w_k block(B_k)` over one to three `points`, summed newest first:
+/// `2 B₁ − B₂` comes out bit for bit.
+#[inline(always)]
+fn combined(
+    points: &[(&Blocks, u32)],
+    w: &[f64],
+    block: impl Fn(&Blocks) -> &Matrix6<f64>,
+) -> Matrix6<f64> {
+    let term = |k: usize| block(points[k].0) * w[k];
+    match points.len() {
+        1 => term(0),
+        2 => term(0) + term(1),
+        _ => term(0) + term(1) + term(2),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Blocks whose entries are `f(t)` at solve count `t`, entry by entry
+    /// shifted.
+    fn at(t: f64, f: impl Fn(f64) -> f64) -> Blocks {
+        let mut b = Blocks::zeros();
+        let entry = |k: usize, r: usize, c: usize| f(t + 0.1 * (k * 36 + r * 6 + c) as f64);
+        for i in 0..LEGS {
+            b.a[i] = Matrix6::from_fn(|r, c| entry(3 * i, r, c));
+            b.b[i] = Matrix6::from_fn(|r, c| entry(3 * i + 1, r, c));
+            b.c[i] = Matrix6::from_fn(|r, c| entry(3 * i + 2, r, c));
+        }
+        b.d = Matrix6::from_fn(|r, c| entry(3 * LEGS, r, c));
+        b
+    }
+
+    fn max_diff(x: &Blocks, y: &Blocks) -> f64 {
+        let d = |p: &Matrix6<f64>, q: &Matrix6<f64>| (p - q).amax();
+        (0..LEGS)
+            .map(|i| {
+                d(&x.a[i], &y.a[i])
+                    .max(d(&x.b[i], &y.b[i]))
+                    .max(d(&x.c[i], &y.c[i]))
+            })
+            .fold(d(&x.d, &y.d), f64::max)
+    }
+
+    #[test]
+    fn extrapolation_is_exact_for_polynomials_of_its_order() {
+        let line = |t: f64| 0.5 + 2.0 * t;
+        let parabola = |t: f64| 1.0 - 0.3 * t + 0.7 * t * t;
+        // Linear through the last two solves: `2 B₁ − B₂`, bit for bit.
+        let (b1, b2) = (at(-1.0, line), at(-2.0, line));
+        let mut two = Blocks::zeros();
+        two.extrapolate(&[(&b1, 1), (&b2, 2)]);
+        let mut by_hand = Blocks::zeros();
+        for i in 0..LEGS {
+            by_hand.a[i] = b1.a[i] * 2.0 - b2.a[i];
+            by_hand.b[i] = b1.b[i] * 2.0 - b2.b[i];
+            by_hand.c[i] = b1.c[i] * 2.0 - b2.c[i];
+        }
+        by_hand.d = b1.d * 2.0 - b2.d;
+        assert_eq!(two, by_hand);
+        assert!(max_diff(&two, &at(0.0, line)) < 1e-12);
+        // Quadratic through points two solves apart, from one or two
+        // solves on.
+        for ages in [[1, 3, 5], [2, 4, 6], [1, 3, 4]] {
+            let b: Vec<Blocks> = ages.iter().map(|&a| at(-f64::from(a), parabola)).collect();
+            let mut three = Blocks::zeros();
+            three.extrapolate(&[(&b[0], ages[0]), (&b[1], ages[1]), (&b[2], ages[2])]);
+            assert!(max_diff(&three, &at(0.0, parabola)) < 1e-10, "{ages:?}");
+            // A line through two of them misses the curvature.
+            let mut two = Blocks::zeros();
+            two.extrapolate(&[(&b[0], ages[0]), (&b[1], ages[1])]);
+            assert!(max_diff(&two, &at(0.0, parabola)) > 1.0, "{ages:?}");
+        }
     }
 }

@@ -3,19 +3,22 @@
 //! The Newton matrix comes from the structured Jacobian (per-leg forward
 //! sensitivities on a coarser rod grid, see [`System::jacobian`]) and is kept
 //! factored by its bordered block structure ([`Bordered`]) across iterations
-//! and solves (a chord method). A solver with the stability test also
-//! extrapolates it from the sensitivities of its last two solutions
-//! ([`Origin`], `Shooting::extrapolated_matrix`). It is rebuilt when a step
+//! and solves (a chord method). Along a path a solver extrapolates it from
+//! the sensitivities of its last solutions ([`Origin`],
+//! `Shooting::extrapolated_matrix`). It is rebuilt when a step
 //! with a reused factorisation fails to reduce the residual or contracts it
 //! by less than [`REFRESH_CONTRACTION`]. With a fresh matrix the step is
 //! halved until the residual 2-norm decreases (Armijo condition).
 
 use super::error::SolveError;
+use arrayvec::ArrayVec;
 use nalgebra::{Const, LU};
 use serde::{Deserialize, Serialize};
 
 use super::blocks::Blocks;
 use super::bordered::Bordered;
+#[cfg(doc)]
+use super::predictor::Pattern;
 use super::system::{System, Tips, Unknowns, Vec42, DIM};
 use crate::model::Wrench;
 
@@ -46,11 +49,52 @@ pub(crate) struct Basis {
 /// it bit for bit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub(crate) struct Origin {
-    /// The point whose blocks the matrix is built from.
+    /// The point whose blocks the matrix is built from (the newest one
+    /// where they are extrapolated).
     pub at: Basis,
-    /// The solution before `at` where the blocks are extrapolated linearly
-    /// one step past `at`: `2 B(at) − B(before)` ([`Blocks::extrapolated`]).
-    pub before: Option<Basis>,
+    /// The earlier solutions the blocks are extrapolated from along the
+    /// path, if they are.
+    pub path: Option<Path>,
+}
+
+/// The solutions a Newton matrix's blocks are extrapolated from along the
+/// path, with [`Origin::at`] ([`Blocks::extrapolate`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Path {
+    /// The solution before `at` that took its blocks.
+    pub before: Basis,
+    /// The one before that, for a quadratic extrapolation.
+    pub earlier: Option<Basis>,
+    /// Solves from `at`, `before` and `earlier` (if any) to the solve the
+    /// matrix is for.
+    pub ages: [u32; 3],
+}
+
+impl Origin {
+    /// The points of the extrapolation with their ages, newest first
+    /// (`at` alone, of age 0, for a matrix at `at`).
+    pub fn points(&self) -> ArrayVec<(Basis, u32), 3> {
+        let mut p = ArrayVec::new();
+        match &self.path {
+            None => p.push((self.at, 0)),
+            Some(path) => {
+                p.push((self.at, path.ages[0]));
+                p.push((path.before, path.ages[1]));
+                if let Some(e) = path.earlier {
+                    p.push((e, path.ages[2]));
+                }
+            }
+        }
+        p
+    }
+
+    /// Whether the matrix is extrapolated from solutions two solves apart,
+    /// which took their sensitivities at every other solve: the lag of the
+    /// matrices, and the first steps' misses, then alternate from solve to
+    /// solve ([`Pattern::Alternating`]).
+    pub fn every_other(&self) -> bool {
+        self.path.is_some_and(|p| p.ages[1] == p.ages[0] + 2)
+    }
 }
 
 /// Factored Newton matrix and where it comes from.
@@ -114,7 +158,7 @@ pub(crate) fn factor(sys: &System, x: &Unknowns) -> Option<Factored> {
             wrench: sys.wrench,
             steps: sys.jacobian_rod.steps(),
         },
-        before: None,
+        path: None,
     };
     factor_blocks(sys, &sys.jacobian_blocks(x), origin)
 }
@@ -211,7 +255,7 @@ pub(crate) fn iterate(
         // input step, and its contraction is set by the system's curvature
         // over that step rather than by the matrix: an extrapolated matrix
         // is not rebuilt for it.
-        let lenient = predict && !stepped && hm.origin.before.is_some();
+        let lenient = predict && !stepped && hm.origin.path.is_some();
         let tried = first.take().filter(|_| !fresh);
         let Some(dx) = tried.map(|(dx, _)| dx).or_else(|| hm.solve(&(-it.r))) else {
             *h = None;

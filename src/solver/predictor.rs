@@ -5,11 +5,19 @@
 //! step, and it misses the next answer by `m`, of second order in the step:
 //! the path's curvature and the lag of `H`. Along a path whose steps change
 //! slowly the miss changes slowly too, so the next one is predicted from
-//! the last three: extrapolated quadratically along the path (linearly
-//! from two, or where the second difference of the misses exceeds their
-//! first, the path not being smooth on the scale of three steps), and
-//! scaled with the square of the step. The first step then takes `s` plus
-//! the predicted miss.
+//! the last ones ([`Pattern`]), scaled with the square of the step. The
+//! first step then takes `s` plus the predicted miss.
+//!
+//! - Where every solve's matrix is made the same way ([`Pattern::Smooth`]),
+//!   the miss is extrapolated quadratically from the last three (linearly
+//!   from two, or where the second difference of the misses exceeds their
+//!   first, the path not being smooth on the scale of three steps).
+//! - Where the matrix's sensitivities are taken at every other solve
+//!   ([`Pattern::Alternating`]), its lag, and with it the miss, alternates
+//!   from solve to solve: the miss is a smooth part plus one that changes
+//!   sign at every solve, each changing slowly. The last five misses
+//!   determine both, the smooth part to second order and the alternating
+//!   one to first; without five, the smooth extrapolation stands in.
 //!
 //! The step's size relative to the last one, `σ`, is the projection of
 //! `s` on the last first step. Without a last step in nearly the same
@@ -20,6 +28,9 @@ use serde::{Deserialize, Serialize};
 
 use super::system::Vec42;
 
+/// Misses of the solves before the last one that a record keeps.
+const KEPT: usize = 4;
+
 /// The first chord step of a warm solve and what it missed (both in the
 /// coordinates of a Newton step, [`super::system::System::delta`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -28,23 +39,36 @@ pub(crate) struct Miss {
     pub step: Vec42,
     /// The answer less the point that `s` reached.
     pub miss: Vec42,
-    /// The miss of the solve before, scaled to this one's step (`σ²` times
-    /// it), where that solve stepped in nearly the same direction.
-    pub before: Option<Vec42>,
-    /// The miss of the solve before that, scaled to this one's step in
-    /// the same way, where the three solves stepped in nearly the same
-    /// direction.
-    #[serde(default)]
-    pub earlier: Option<Vec42>,
+    /// The misses of the solves before, newest first, each scaled to this
+    /// one's step (`σ²` times it), back to the first solve that did not
+    /// step in nearly the same direction as the one after it (none from
+    /// there on).
+    pub before: [Option<Vec42>; KEPT],
     /// The contraction of the residual (max-norm) across a chord step after
     /// the first one, at most 1: what the next solve expects after its
     /// predicted step.
     pub contraction: f64,
 }
 
+/// How the misses of successive solves change, by how their Newton
+/// matrices are made (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Pattern {
+    /// Every solve's matrix is made the same way: the misses change
+    /// smoothly.
+    Smooth,
+    /// The matrices' sensitivities are taken at every other solve: the
+    /// misses alternate about a smooth part.
+    Alternating,
+}
+
 /// A step this much shorter or longer than the last one (`σ` out of
 /// `[1/SCALE_LIMIT, SCALE_LIMIT]`) gets no prediction.
 const SCALE_LIMIT: f64 = 2.0;
+/// The alternating part is extrapolated solve by solve, which holds for
+/// steps of about the same length: a step this much shorter or longer
+/// than the last one gets the smooth extrapolation.
+const EQUAL_STEPS: f64 = 1.25;
 /// The part of a step off the line of the last step (2-norm, relative)
 /// beyond which it gets no prediction.
 const OFF_LINE_LIMIT: f64 = 0.1;
@@ -72,22 +96,36 @@ impl Miss {
     }
 
     /// The miss predicted for the first chord step `step` of the next
-    /// solve, if it continues this one's direction.
-    pub fn predict(&self, step: &Vec42) -> Option<Vec42> {
+    /// solve, if it continues this one's direction, for misses that change
+    /// as `pattern` says.
+    pub fn predict(&self, step: &Vec42, pattern: Pattern) -> Option<Vec42> {
         let sigma = self.scale(step)?;
-        // Newton's backward differences at the last three misses, one
-        // step apart, evaluated `σ` steps on.
-        let slope = self.before.map_or(Vec42::zeros(), |b| self.miss - b);
-        let bend = self
-            .before
-            .zip(self.earlier)
+        let equal = (1.0 / EQUAL_STEPS..=EQUAL_STEPS).contains(&sigma);
+        let at_unit_steps = match (pattern, self.before) {
+            // Zero of `(E − 1)³ (E + 1)²` on the last five misses: exact
+            // for a quadratic plus a linear term times `(−1)^k`.
+            (Pattern::Alternating, [Some(b1), Some(b2), Some(b3), Some(b4)]) if equal => {
+                Some(self.miss + b1 * 2.0 - b2 * 2.0 - b3 + b4)
+            }
+            _ => None,
+        };
+        let predicted = at_unit_steps.unwrap_or_else(|| self.smooth(sigma)) * (sigma * sigma);
+        let small = predicted.amax() <= MISS_LIMIT * step.amax();
+        (small && predicted.iter().all(|v| v.is_finite())).then_some(predicted)
+    }
+
+    /// The next miss at this one's scale, `σ` steps on: Newton's backward
+    /// differences at the last three misses, one step apart.
+    fn smooth(&self, sigma: f64) -> Vec42 {
+        let [before, earlier, ..] = self.before;
+        let slope = before.map_or(Vec42::zeros(), |b| self.miss - b);
+        let bend = before
+            .zip(earlier)
             .map(|(b, e)| self.miss - b * 2.0 + e)
             .filter(|bend| bend.amax() <= slope.amax())
             .unwrap_or_else(Vec42::zeros);
         let along = slope * sigma + bend * (0.5 * sigma * (sigma + 1.0));
-        let predicted = (self.miss + along) * (sigma * sigma);
-        let small = predicted.amax() <= MISS_LIMIT * step.amax();
-        (small && predicted.iter().all(|v| v.is_finite())).then_some(predicted)
+        self.miss + along
     }
 
     /// The record of a solve whose first chord step `step` missed its
@@ -95,16 +133,18 @@ impl Miss {
     /// residual by `contraction`, after the solve recorded in `last` (if
     /// any).
     pub fn after(last: Option<&Miss>, step: Vec42, miss: Vec42, contraction: f64) -> Self {
-        let scaled = last.and_then(|l| {
-            let sigma = l.scale(&step)?;
+        let mut before = [None; KEPT];
+        if let Some((l, sigma)) = last.and_then(|l| Some((l, l.scale(&step)?))) {
             let square = sigma * sigma;
-            Some((l.miss * square, l.before.map(|b| b * square)))
-        });
+            before[0] = Some(l.miss * square);
+            for (b, older) in before[1..].iter_mut().zip(&l.before) {
+                *b = older.map(|m| m * square);
+            }
+        }
         Self {
             step,
             miss,
-            before: scaled.map(|(b, _)| b),
-            earlier: scaled.and_then(|(_, e)| e),
+            before,
             contraction: if contraction.is_nan() {
                 1.0
             } else {
@@ -154,15 +194,15 @@ mod tests {
         let (s1, m1) = chord(h, h);
         let (s2, m2) = chord(2.0 * h, h);
         let second = records(2, h);
-        assert!(second.before.is_some());
-        let predicted = second.predict(&s2).expect("a prediction");
+        assert!(second.before[0].is_some());
+        let predicted = second.predict(&s2, Pattern::Smooth).expect("a prediction");
         let left = (m2 - predicted).amax();
         // The miss is O(h²); what the prediction leaves is O(h⁴).
         assert!(m2.amax() > 1e-5, "miss {:e}", m2.amax());
         assert!(left < 1e-2 * m2.amax(), "left {left:e} of {:e}", m2.amax());
         // One record alone predicts to first order: O(h³).
         let alone = Miss::after(None, s1, m1, 1e-4)
-            .predict(&s2)
+            .predict(&s2, Pattern::Smooth)
             .expect("a prediction");
         let left1 = (m2 - alone).amax();
         assert!(left1 < 0.1 * m2.amax() && left1 > 10.0 * left, "{left1:e}");
@@ -173,18 +213,74 @@ mod tests {
         let h = 0.01;
         let (s3, m3) = chord(3.0 * h, h);
         let three = records(3, h);
-        assert!(three.earlier.is_some());
-        let left = (m3 - three.predict(&s3).expect("a prediction")).amax();
+        assert!(three.before[1].is_some());
+        let left = (m3 - three.predict(&s3, Pattern::Smooth).expect("a prediction")).amax();
         // Two records leave the miss's second difference, O(h⁴); three
         // leave its third, O(h⁵), and the O(h⁴) by which `σ`, a projection,
         // falls short of the ratio of the steps' lengths on a curved path.
         let two = Miss {
-            earlier: None,
+            before: [three.before[0], None, None, None],
             ..three
         };
-        let left2 = (m3 - two.predict(&s3).expect("a prediction")).amax();
+        let left2 = (m3 - two.predict(&s3, Pattern::Smooth).expect("a prediction")).amax();
         assert!(left < 0.5 * left2, "three {left:e}, two {left2:e}");
-        assert_eq!(records(2, h).earlier, None);
+        assert_eq!(records(2, h).before[1], None);
+    }
+
+    /// The records after `n` solves along the path whose misses also
+    /// carry `±alt(t)`, the sign changing from solve to solve, and the next
+    /// solve's step and miss.
+    fn alternating(n: usize, h: f64) -> (Miss, Vec42, Vec42) {
+        let alt = |k: usize| {
+            let t = k as f64 * h;
+            let sign = if k.is_multiple_of(2) { 1.0 } else { -1.0 };
+            Vec42::from_fn(|i, _| sign * h * h * (0.5 + 0.2 * (t + 0.1 * i as f64).cos()))
+        };
+        let mut last = None;
+        for k in 0..n {
+            let (s, m) = chord(k as f64 * h, h);
+            last = Some(Miss::after(last.as_ref(), s, m + alt(k), 1e-4));
+        }
+        let (s, m) = chord(n as f64 * h, h);
+        (last.expect("n > 0"), s, m + alt(n))
+    }
+
+    #[test]
+    fn an_alternating_part_of_the_misses_is_predicted_from_five() {
+        let h = 0.01;
+        let (five, s, m) = alternating(5, h);
+        assert!(five.before.iter().all(Option::is_some));
+        let left = (m - five
+            .predict(&s, Pattern::Alternating)
+            .expect("a prediction"))
+        .amax();
+        let smooth = (m - five.predict(&s, Pattern::Smooth).expect("a prediction")).amax();
+        // The alternating part is O(h²) as the miss; five records leave
+        // the third difference of the smooth part and the second of the
+        // alternating one, O(h⁴).
+        assert!(m.amax() > 1e-5, "miss {:e}", m.amax());
+        assert!(left < 1e-2 * m.amax(), "left {left:e} of {:e}", m.amax());
+        assert!(
+            smooth > 30.0 * left,
+            "smooth {smooth:e}, alternating {left:e}"
+        );
+        // Misses that do not alternate are predicted as well.
+        let (s5, m5) = chord(5.0 * h, h);
+        let plain = records(5, h).predict(&s5, Pattern::Alternating);
+        assert!((m5 - plain.expect("a prediction")).amax() < 1e-2 * m5.amax());
+        // With fewer than five records, or steps of unequal length, the
+        // smooth extrapolation stands in.
+        let (four, s4, _) = alternating(4, h);
+        assert!(four.before[3].is_none());
+        assert_eq!(
+            four.predict(&s4, Pattern::Alternating),
+            four.predict(&s4, Pattern::Smooth)
+        );
+        let longer = s * 1.4;
+        assert_eq!(
+            five.predict(&longer, Pattern::Alternating),
+            five.predict(&longer, Pattern::Smooth)
+        );
     }
 
     #[test]
@@ -192,14 +288,14 @@ mod tests {
         let h = 0.01;
         let (s2, m2) = chord(2.0 * h, h);
         let two = records(2, h);
-        let linear = two.predict(&s2).expect("a prediction");
+        let linear = two.predict(&s2, Pattern::Smooth).expect("a prediction");
         // A miss record that zigzags: its second difference exceeds its
         // first, and the prediction stays linear.
         let zigzag = Miss {
-            earlier: Some(two.miss),
+            before: [two.before[0], Some(two.miss), None, None],
             ..two
         };
-        assert_eq!(zigzag.predict(&s2), Some(linear));
+        assert_eq!(zigzag.predict(&s2, Pattern::Smooth), Some(linear));
         assert!((m2 - linear).amax() < 1e-2 * m2.amax());
     }
 
@@ -209,11 +305,11 @@ mod tests {
         let (s0, m0) = chord(0.0, h);
         let (s1, m1) = chord(h, 0.6 * h);
         let last = Miss::after(None, s0, m0, 1e-4);
-        let predicted = last.predict(&s1).expect("a shorter step");
+        let predicted = last.predict(&s1, Pattern::Smooth).expect("a shorter step");
         assert!((m1 - predicted).amax() < 0.1 * m1.amax());
         // `after` scales the older miss to the newer step.
         let rec = Miss::after(Some(&last), s1, m1, 1e-4);
-        let before = rec.before.expect("on the same line");
+        let before = rec.before[0].expect("on the same line");
         assert!((before - m0 * 0.36).amax() < 5e-2 * m0.amax());
     }
 
@@ -222,15 +318,21 @@ mod tests {
         let h = 0.01;
         let (s0, m0) = chord(0.0, h);
         let last = Miss::after(None, s0, m0, 1e-4);
-        assert!(last.predict(&(-s0)).is_none(), "reversal");
-        assert!(last.predict(&(s0 * 3.0)).is_none(), "jump");
-        assert!(last.predict(&(s0 * 0.3)).is_none(), "stop");
+        assert!(last.predict(&(-s0), Pattern::Smooth).is_none(), "reversal");
+        assert!(last.predict(&(s0 * 3.0), Pattern::Smooth).is_none(), "jump");
+        assert!(last.predict(&(s0 * 0.3), Pattern::Smooth).is_none(), "stop");
         let mut turned = s0;
         turned[0] += s0.norm();
-        assert!(last.predict(&turned).is_none(), "turn");
-        assert!(last.predict(&Vec42::zeros()).is_none(), "no step");
+        assert!(last.predict(&turned, Pattern::Smooth).is_none(), "turn");
+        assert!(
+            last.predict(&Vec42::zeros(), Pattern::Smooth).is_none(),
+            "no step"
+        );
         let stale = Miss::after(None, s0, s0 * 0.5, 1e-4);
-        assert!(stale.predict(&s0).is_none(), "a miss as large as the step");
-        assert!(Miss::after(Some(&last), -s0, m0, 1e-4).before.is_none());
+        assert!(
+            stale.predict(&s0, Pattern::Smooth).is_none(),
+            "a miss as large as the step"
+        );
+        assert!(Miss::after(Some(&last), -s0, m0, 1e-4).before[0].is_none());
     }
 }

@@ -6,7 +6,7 @@ use super::blocks::Blocks;
 use super::continuation;
 use super::error::SolveError;
 use super::guess;
-use super::newton::{self, Basis, Factored, Iterate, Origin};
+use super::newton::{self, Basis, Factored, Iterate, Origin, Path};
 use super::predictor::Miss;
 use super::reach;
 use super::solution::{Quality, Solution};
@@ -16,6 +16,7 @@ use super::target::Target;
 use super::two_grid::{self, GridDefect, Track};
 use crate::model::{Pose, Robot, Wrench};
 use crate::rod::Rod;
+use arrayvec::ArrayVec;
 use serde::{Deserialize, Serialize};
 
 /// Newton iterations of a walk increment and of a quick cold retry: a
@@ -38,13 +39,12 @@ struct Warm {
     /// Grid defect at `point` and the last first step's miss, for the next
     /// two-grid warm solve ([`two_grid`]).
     track: Track,
-    /// The Newton matrix's blocks at `point` (none at a cold answer with
-    /// the stability test off).
-    blocks: Option<SolutionBlocks>,
+    /// The Newton matrix's blocks at the last solutions that took them.
+    kept: KeptBlocks,
 }
 
-/// The Newton matrix's blocks at a solution, for the next solve's
-/// extrapolated matrix: from the tangents of its stability test (no
+/// The Newton matrix's blocks at a solution, for the next solves'
+/// extrapolated matrices: from the tangents of its stability test (no
 /// integration of their own), or with the test off from the sensitivities
 /// on the Newton matrix's grid ([`System::jacobian_blocks`]).
 ///
@@ -55,6 +55,65 @@ struct SolutionBlocks {
     /// Where they were evaluated: [`System::jacobian_blocks`] there gives
     /// them bit for bit.
     basis: Basis,
+    /// Solves from the one that took them to the last one (0: the last
+    /// answer's own).
+    age: u32,
+}
+
+/// The blocks of the last solutions that took them, newest first, all on
+/// one grid: with the stability test, which takes them at every solve, the
+/// last two, extrapolated linearly; without it, where a warm solve takes
+/// them at every other answer ([`Shooting::commit`]), the last three,
+/// extrapolated quadratically ([`Blocks::extrapolate`]).
+#[derive(Clone, Default)]
+struct KeptBlocks(ArrayVec<SolutionBlocks, 3>);
+
+impl KeptBlocks {
+    /// The blocks one solve older, with `fresh` (of age 0) in front, the
+    /// oldest dropped beyond `len` and any on another grid than `fresh`.
+    fn push(mut self, fresh: Option<SolutionBlocks>, len: usize) -> Self {
+        for b in &mut self.0 {
+            b.age += 1;
+        }
+        if let Some(f) = fresh {
+            self.0.retain(|b| b.basis.steps == f.basis.steps);
+            self.0.truncate(len - 1);
+            self.0.insert(0, f);
+        }
+        self.0.truncate(len);
+        self
+    }
+
+    /// Whether the last solve took blocks, and there are enough to
+    /// extrapolate from without this one's.
+    fn skip_next(&self) -> bool {
+        self.0.len() >= 2 && self.0[0].age == 0
+    }
+
+    /// Where the next solve's matrix comes from: the blocks extrapolated
+    /// to it (none from fewer than two).
+    fn origin(&self) -> Option<Origin> {
+        let [at, before, rest @ ..] = &self.0[..] else {
+            return None;
+        };
+        let earlier = rest.first();
+        Some(Origin {
+            at: at.basis,
+            path: Some(Path {
+                before: before.basis,
+                earlier: earlier.map(|e| e.basis),
+                ages: [at.age + 1, before.age + 1, earlier.map_or(0, |e| e.age + 1)],
+            }),
+        })
+    }
+
+    /// The kept blocks at `basis`, if any.
+    fn at(&self, basis: &Basis) -> Option<&Blocks> {
+        self.0
+            .iter()
+            .find(|b| b.basis == *basis)
+            .map(|b| &*b.blocks)
+    }
 }
 
 /// How a solve arrived at its answer, for what [`Shooting::commit`] keeps.
@@ -65,8 +124,9 @@ enum Arrival {
     /// cold solve after it.
     Cold,
     /// From the last solution, by a walk or continuation; with the Newton
-    /// matrix's blocks at the last solution, if they were taken.
-    Warm(Option<SolutionBlocks>),
+    /// matrix's blocks at the last solutions that took them (none after a
+    /// continuation).
+    Warm(KeptBlocks),
 }
 
 /// Everything a solver carries from one solve to the next, as plain data
@@ -82,9 +142,10 @@ pub struct Snapshot {
     solution: Solution,
     /// Where the kept Newton matrix comes from.
     jacobian: Option<Origin>,
-    /// Where the blocks of `point` were evaluated, if they were.
+    /// Where the kept blocks of the last solutions were evaluated, newest
+    /// first, with the solves from each to `point`.
     #[serde(default)]
-    blocks_at: Option<Basis>,
+    kept: Vec<(Basis, u32)>,
     /// Rod steps of the grid the next solve starts on.
     rod_steps: u32,
     /// Grid defect of the next warm solve ([`two_grid`]), if known.
@@ -167,7 +228,7 @@ impl Shooting {
             point: w.point,
             solution: w.solution,
             jacobian: w.h.as_ref().map(|h| h.origin),
-            blocks_at: w.blocks.as_ref().map(|b| b.basis),
+            kept: w.kept.0.iter().map(|b| (b.basis, b.age)).collect(),
             rod_steps: self.rod_steps(),
             defect: w.track.defect,
             miss: w.track.miss,
@@ -186,15 +247,25 @@ impl Shooting {
             return Err(SolveError::WrongSnapshot);
         }
         self.set_rod_steps(steps);
-        let h = match &snap.jacobian {
-            Some(origin) => Some(self.refactor(origin)?),
-            None => None,
-        };
-        let blocks = match snap.blocks_at {
-            Some(basis) => Some(SolutionBlocks {
+        // Blocks of one solve twice would make the extrapolation divide by
+        // zero.
+        let origin_ages = snap.jacobian.iter().flat_map(|o| o.points());
+        if snap.kept.len() > 3
+            || !increasing(snap.kept.iter().map(|&(_, age)| age))
+            || !increasing(origin_ages.map(|(_, age)| age))
+        {
+            return Err(SolveError::WrongSnapshot);
+        }
+        let mut kept = KeptBlocks::default();
+        for &(basis, age) in &snap.kept {
+            kept.0.push(SolutionBlocks {
                 blocks: self.blocks_at(&basis)?,
                 basis,
-            }),
+                age,
+            });
+        }
+        let h = match &snap.jacobian {
+            Some(origin) => Some(self.refactor(origin, &kept)?),
             None => None,
         };
         self.warm = Some(Warm {
@@ -206,7 +277,7 @@ impl Shooting {
                 defect: snap.defect,
                 miss: snap.miss,
             },
-            blocks,
+            kept,
         });
         Ok(())
     }
@@ -224,12 +295,23 @@ impl Shooting {
         Ok(sys.jacobian_blocks(&basis.x))
     }
 
-    /// The factored Newton matrix that `origin` describes, bit for bit.
-    fn refactor(&self, origin: &Origin) -> Result<Factored, SolveError> {
-        let mut blocks = self.blocks_at(&origin.at)?;
-        if let Some(before) = &origin.before {
-            *blocks = blocks.extrapolated(&*self.blocks_at(before)?);
+    /// The factored Newton matrix that `origin` describes, bit for bit,
+    /// from the `kept` blocks where they were taken at its points.
+    fn refactor(&self, origin: &Origin, kept: &KeptBlocks) -> Result<Factored, SolveError> {
+        let wanted = origin.points();
+        let mut own = ArrayVec::<Box<Blocks>, 3>::new();
+        for (basis, _) in wanted.iter().filter(|(b, _)| kept.at(b).is_none()) {
+            own.push(self.blocks_at(basis)?);
         }
+        let mut own = own.iter();
+        let points: ArrayVec<(&Blocks, u32), 3> = wanted
+            .iter()
+            .filter_map(|(basis, age)| {
+                Some((kept.at(basis).or_else(|| own.next().map(|b| &**b))?, *age))
+            })
+            .collect();
+        let mut blocks = Blocks::zeros();
+        blocks.extrapolate(&points);
         newton::factor_blocks(&self.system(&origin.at.wrench), &blocks, *origin)
             .ok_or(SolveError::Singular { iteration: 0 })
     }
@@ -282,9 +364,9 @@ impl Shooting {
         arrival: Arrival,
     ) -> Result<&Solution, SolveError> {
         let Track { defect, miss } = track;
-        let (warm, before) = match arrival {
-            Arrival::Cold => (false, None),
-            Arrival::Warm(before) => (true, before),
+        let (warm, kept) = match arrival {
+            Arrival::Cold => (false, KeptBlocks::default()),
+            Arrival::Warm(kept) => (true, kept),
         };
         let wrench = *target.wrench();
         let mut half_tips = None;
@@ -371,29 +453,35 @@ impl Shooting {
             wrench,
             steps,
         };
-        let blocks = match sensitivities {
-            Some(found) => Some(SolutionBlocks {
-                // The stability test built the forward problem's blocks; the
-                // inverse problem's differ in `B_i` and `D`.
-                blocks: match self.mode {
+        let fresh = |blocks, steps| SolutionBlocks {
+            blocks,
+            basis: basis(steps),
+            age: 0,
+        };
+        let (fresh, keep) = match sensitivities {
+            // The stability test built the forward problem's blocks; the
+            // inverse problem's differ in `B_i` and `D`.
+            Some(found) => {
+                let blocks = match self.mode {
                     Mode::Forward => found.forward_blocks,
                     Mode::Inverse => self
                         .system(&wrench)
                         .inverse_from_forward(found.forward_blocks, &found.legs),
-                },
-                basis: basis(self.stability_rod.steps()),
-            }),
+                };
+                (Some(fresh(blocks, self.stability_rod.steps())), 2)
+            }
             // Without the stability test a warm answer takes its blocks on
-            // the Newton matrix's grid, for the extrapolated matrix of the
-            // solve after next; a cold one does not, as the next solve is
-            // often cold too.
-            None if warm => Some(SolutionBlocks {
-                blocks: self.system(&wrench).jacobian_blocks(&c.point.x),
-                basis: basis(self.jacobian_rod.steps()),
-            }),
-            None => None,
+            // the Newton matrix's grid where the last one did not, for the
+            // extrapolated matrices of the next two solves; a cold one does
+            // not, as the next solve is often cold too.
+            None if warm && !kept.skip_next() => {
+                let blocks = self.system(&wrench).jacobian_blocks(&c.point.x);
+                (Some(fresh(blocks, self.jacobian_rod.steps())), 3)
+            }
+            None => (None, 3),
         };
-        if let Some(next) = self.extrapolated_matrix(blocks.as_ref(), before.as_ref()) {
+        let kept = kept.push(fresh, keep);
+        if let Some(next) = self.extrapolated_matrix(&kept) {
             h = Some(next);
         }
         // A grid refined for a hard configuration returns to a coarser one
@@ -411,43 +499,51 @@ impl Shooting {
         if let Some(steps) = coarser {
             self.set_rod_steps(steps);
         }
-        Ok(&self
-            .warm
-            .insert(Warm {
-                target,
-                h,
-                point: c.point,
-                solution,
-                track: Track { defect, miss },
-                blocks,
-            })
-            .solution)
+        let track = Track { defect, miss };
+        match &mut self.warm {
+            // Overwritten field by field, not rebuilt and moved in.
+            Some(w) => {
+                w.target = target;
+                w.h = h;
+                w.point = c.point;
+                w.solution = solution;
+                w.track = track;
+                w.kept = kept;
+            }
+            None => {
+                self.warm = Some(Warm {
+                    target,
+                    h,
+                    point: c.point,
+                    solution,
+                    track,
+                    kept,
+                })
+            }
+        }
+        self.last().ok_or(SolveError::NoSolution)
     }
 
-    /// The Newton matrix for the next solve: the blocks `here` of this
-    /// solution and `before` of the one before (each from its stability
-    /// test, or with the checks off on the Newton matrix's grid; both on
-    /// the same grid) extrapolated one step on. A path of equal
-    /// steps then starts the next solve with a matrix that lags its answer
-    /// by the square of a step, where a matrix kept from an earlier point
-    /// lags by a step or more: along the paper's helix a chord step
-    /// contracts the residual by about 1e-4 instead of 1e-2. None (keep the
-    /// matrix of this solve) without both blocks on the same grid.
-    fn extrapolated_matrix(
-        &self,
-        here: Option<&SolutionBlocks>,
-        before: Option<&SolutionBlocks>,
-    ) -> Option<Factored> {
-        let (here, before) = (here?, before?);
-        if here.basis.steps != before.basis.steps {
-            return None;
-        }
-        let origin = Origin {
-            at: here.basis,
-            before: Some(before.basis),
-        };
-        let blocks = here.blocks.extrapolated(&before.blocks);
-        newton::factor_blocks(&self.system(&here.basis.wrench), &blocks, origin)
+    /// The Newton matrix for the next solve: the `kept` blocks of this
+    /// solution and the last ones (each from its stability test, or with the
+    /// checks off on the Newton matrix's grid) extrapolated to it. A path of
+    /// equal steps then starts the next solve with a matrix that lags its
+    /// answer by the square of a step (the cube, quadratically from blocks
+    /// two solves apart), where a matrix kept from an earlier point lags by
+    /// a step or more: along the paper's helix a chord step contracts the
+    /// residual by about 1e-4 instead of 1e-2. None (keep the matrix of this
+    /// solve) with fewer than two kept.
+    fn extrapolated_matrix(&self, kept: &KeptBlocks) -> Option<Factored> {
+        let origin = kept.origin()?;
+        let points: ArrayVec<(&Blocks, u32), 3> = kept
+            .0
+            .iter()
+            .zip(origin.points())
+            .map(|(b, (_, age))| (&*b.blocks, age))
+            .collect();
+        let mut blocks = Blocks::zeros();
+        blocks.extrapolate(&points);
+        newton::factor_blocks(&self.system(&origin.at.wrench), &blocks, origin)
     }
 
     /// The rod tips of `x` on half the grid (none for a one-step grid).
@@ -544,24 +640,31 @@ impl Shooting {
     /// The walks of [`Shooting::solve`] from the last solution (which must
     /// exist), without the cold fallback.
     fn solve_warm(&mut self, target: &Target, mark_branch: bool) -> Result<(), SolveError> {
-        // Taken out, not cloned (it holds a 14 KB factorisation); put back
-        // unless a walk arrives and replaces it.
-        let Some(mut warm) = self.warm.take() else {
+        // The warm state stays in place (it holds a 14 KB factorisation);
+        // a solve that arrives overwrites it, one that fails leaves it
+        // without its matrix and blocks.
+        let Some(warm) = self.warm.as_mut() else {
+            return Err(SolveError::NoSolution);
+        };
+        let mut h = warm.h.take();
+        let mut track = warm.track;
+        let Some(warm) = self.warm.as_ref() else {
             return Err(SolveError::NoSolution);
         };
         let n0 = warm.target.substeps_to(target);
-        let mut h = warm.h.take();
-        let mut track = warm.track;
-        let walked = self
-            .walk(&warm, target, n0, &mut h, &mut track)
-            .and_then(|(c, jumped)| {
-                let arrival = Arrival::Warm(warm.blocks.take());
-                self.commit(c, *target, h, jumped || mark_branch, track, arrival)
-                    .map(|_| ())
-            });
-        if walked.is_ok() {
-            return Ok(());
+        if let Ok((c, jumped)) = self.walk(warm, target, n0, &mut h, &mut track) {
+            let kept = self.warm.as_mut().map(|w| std::mem::take(&mut w.kept));
+            let arrival = Arrival::Warm(kept.unwrap_or_default());
+            if self
+                .commit(c, *target, h, jumped || mark_branch, track, arrival)
+                .is_ok()
+            {
+                return Ok(());
+            }
         }
+        let Some(warm) = self.warm.as_ref() else {
+            return Err(SolveError::NoSolution);
+        };
         let p = self.robot.params();
         let settings = continuation::Settings {
             tol: p.tolerance,
@@ -576,21 +679,17 @@ impl Shooting {
             joint_jump,
             JUMP_ANGLE,
         );
-        let committed = followed.and_then(|(c, jumped)| {
+        followed.and_then(|(c, jumped)| {
             self.commit(
                 c,
                 *target,
                 None,
                 jumped || mark_branch,
                 Track::default(),
-                Arrival::Warm(None),
+                Arrival::Warm(KeptBlocks::default()),
             )
             .map(|_| ())
-        });
-        if committed.is_err() {
-            self.warm = Some(warm);
-        }
-        committed
+        })
     }
 
     /// Walk from `warm` to `target` in `n` equal increments of the inputs;
@@ -719,7 +818,7 @@ impl Shooting {
             solution: Solution::new(&self.robot, &c.point.x, c.iterations, c.residual, quality),
             point: c.point,
             track: Track::default(),
-            blocks: None,
+            kept: KeptBlocks::default(),
         });
         if self.solve_warm(&target, branch_changed).is_err() {
             self.warm = saved;
@@ -758,6 +857,18 @@ fn joint_jump(a: &Unknowns, b: &Unknowns) -> f64 {
                 .max((u.q3 - v.q3).abs())
         })
         .fold(0.0, f64::max)
+}
+
+/// Whether `ages` increase strictly.
+fn increasing(mut ages: impl Iterator<Item = u32>) -> bool {
+    let Some(mut last) = ages.next() else {
+        return true;
+    };
+    ages.all(|age| {
+        let up = age > last;
+        last = age;
+        up
+    })
 }
 
 #[cfg(test)]
@@ -857,16 +968,51 @@ mod tests {
                 "{checks:?}, sample {k}: motor angles {dq:e} apart"
             );
             let miss = warm.warm.as_ref().and_then(|w| w.track.miss);
-            // The matrix is extrapolated from the third solve on (with the
-            // checks off, whose cold first answer takes no blocks, from the
-            // fourth), which records the first miss; the next solve
-            // predicts from one miss, the one after from two.
-            let predicting = if checks.stability { 4 } else { 5 };
+            // The matrix is extrapolated from the third solve on, which
+            // records the first miss; the next solve predicts from one miss,
+            // the one after from two. With the checks off the cold first
+            // answer takes no blocks, and the warm ones take them at every
+            // other solve after the first two: the matrices alternate from
+            // the fifth solve on, whose misses the sixth and seventh predict
+            // from fewer than the five the alternating pattern needs.
+            let predicting = if checks.stability { 4 } else { 6 };
             if k >= predicting {
-                let m = miss.is_some_and(|m| m.before.is_some());
+                let m = miss.is_some_and(|m| m.before[0].is_some());
                 assert!(m, "{checks:?}, sample {k}: no miss before");
                 assert_eq!(a.iterations, 2, "{checks:?}, sample {k}");
             }
         }
+    }
+
+    /// A snapshot whose kept blocks or whose matrix's points repeat a solve
+    /// is refused: the extrapolation through them would divide by zero.
+    #[test]
+    fn a_snapshot_with_repeated_ages_is_refused() {
+        let robot = Robot::new(RobotParams::default()).expect("default robot");
+        let mut a = Shooting::new(robot.clone(), Mode::Inverse);
+        a.set_checks(Checks {
+            error_estimate: false,
+            stability: false,
+        });
+        for k in 0..8 {
+            let pose = Pose::from_rpy(
+                Vector3::new(0.003 * f64::from(k), 0.0, 0.45),
+                Vector3::zeros(),
+            );
+            a.solve(Target::inverse(pose, Wrench::default()))
+                .expect("IK");
+        }
+        let snap = a.snapshot().expect("a snapshot");
+        assert_eq!(snap.kept.len(), 3);
+        let mut b = Shooting::new(robot, Mode::Inverse);
+        assert_eq!(b.restore(&snap), Ok(()));
+        let mut kept = snap.clone();
+        kept.kept[1].1 = kept.kept[0].1;
+        assert_eq!(b.restore(&kept), Err(SolveError::WrongSnapshot));
+        let mut matrix = snap;
+        let path = matrix.jacobian.as_mut().and_then(|o| o.path.as_mut());
+        let path = path.expect("an extrapolated matrix");
+        path.ages[1] = path.ages[0];
+        assert_eq!(b.restore(&matrix), Err(SolveError::WrongSnapshot));
     }
 }

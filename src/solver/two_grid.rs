@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::SolveError;
 use super::newton::{self, Converged, Factored, Iterate};
-use super::predictor::Miss;
+use super::predictor::{Miss, Pattern};
 use super::system::{System, Unknowns, Vec42};
 
 /// The grid defect `r_N(x) − r_M(x)` at a converged configuration `x`
@@ -123,11 +123,15 @@ pub(crate) fn solve(
     let step = h.as_ref().and_then(|hm| hm.solve(&(-start.r)));
     // Only an extrapolated matrix misses by what the path's curvature
     // sets: a kept one's miss changes with its age.
-    let extrapolated = h.as_ref().is_some_and(|hm| hm.origin.before.is_some());
+    let extrapolated = h.as_ref().is_some_and(|hm| hm.origin.path.is_some());
+    let pattern = match h.as_ref().is_some_and(|hm| hm.origin.every_other()) {
+        true => Pattern::Alternating,
+        false => Pattern::Smooth,
+    };
     let predicted = step
         .filter(|_| extrapolated)
         .zip(last_miss.as_ref())
-        .and_then(|(s, m)| m.predict(&s).map(|p| (s + p, m.contraction)));
+        .and_then(|(s, m)| m.predict(&s, pattern).map(|p| (s + p, m.contraction)));
     let d = defect.predicted(sys, &start.x, predicted.map(|(p, _)| p).or(step));
     let coarse = |x| {
         let mut it = Iterate::at(&coarse_sys, x);
