@@ -180,9 +180,9 @@ mod tests {
         by_hand.d = b1.d * 2.0 - b2.d;
         assert_eq!(two, by_hand);
         assert!(max_diff(&two, &at(0.0, line)) < 1e-12);
-        // Quadratic through points two solves apart, from one or two
-        // solves on.
-        for ages in [[1, 3, 5], [2, 4, 6], [1, 3, 4]] {
+        // Quadratic through points three solves apart, from one to three
+        // solves on, and through the uneven points after a cold start.
+        for ages in [[1, 4, 7], [2, 5, 8], [3, 6, 9], [1, 4, 5]] {
             let b: Vec<Blocks> = ages.iter().map(|&a| at(-f64::from(a), parabola)).collect();
             let mut three = Blocks::zeros();
             three.extrapolate(&[(&b[0], ages[0]), (&b[1], ages[1]), (&b[2], ages[2])]);

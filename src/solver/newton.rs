@@ -88,12 +88,12 @@ impl Origin {
         p
     }
 
-    /// Whether the matrix is extrapolated from solutions two solves apart,
-    /// which took their sensitivities at every other solve: the lag of the
-    /// matrices, and the first steps' misses, then alternate from solve to
-    /// solve ([`Pattern::Alternating`]).
-    pub fn every_other(&self) -> bool {
-        self.path.is_some_and(|p| p.ages[1] == p.ages[0] + 2)
+    /// Solves between the newest two points of an extrapolated matrix: 1
+    /// where every solve takes its sensitivities; where they are taken at
+    /// every third, the lag of the matrices, and the first steps' misses,
+    /// repeat with a period of three solves ([`Pattern::EveryThird`]).
+    pub fn spacing(&self) -> Option<u32> {
+        self.path.map(|p| p.ages[1] - p.ages[0])
     }
 }
 

@@ -12,12 +12,12 @@
 //!   the miss is extrapolated quadratically from the last three (linearly
 //!   from two, or where the second difference of the misses exceeds their
 //!   first, the path not being smooth on the scale of three steps).
-//! - Where the matrix's sensitivities are taken at every other solve
-//!   ([`Pattern::Alternating`]), its lag, and with it the miss, alternates
-//!   from solve to solve: the miss is a smooth part plus one that changes
-//!   sign at every solve, each changing slowly. The last five misses
-//!   determine both, the smooth part to second order and the alternating
-//!   one to first; without five, the smooth extrapolation stands in.
+//! - Where the matrix's sensitivities are taken at every third solve
+//!   ([`Pattern::EveryThird`]), its lag, and with it the miss, repeats
+//!   with a period of three solves: the miss is a smooth part plus one of
+//!   period three, each changing slowly. The last seven misses determine
+//!   both, the smooth part to second order and the periodic one to first;
+//!   without seven, the smooth extrapolation stands in.
 //!
 //! The step's size relative to the last one, `σ`, is the projection of
 //! `s` on the last first step. Without a last step in nearly the same
@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 use super::system::Vec42;
 
 /// Misses of the solves before the last one that a record keeps.
-const KEPT: usize = 4;
+const KEPT: usize = 6;
 
 /// The first chord step of a warm solve and what it missed (both in the
 /// coordinates of a Newton step, [`super::system::System::delta`]).
@@ -57,17 +57,17 @@ pub(crate) enum Pattern {
     /// Every solve's matrix is made the same way: the misses change
     /// smoothly.
     Smooth,
-    /// The matrices' sensitivities are taken at every other solve: the
-    /// misses alternate about a smooth part.
-    Alternating,
+    /// The matrices' sensitivities are taken at every third solve: the
+    /// misses repeat with a period of three solves about a smooth part.
+    EveryThird,
 }
 
 /// A step this much shorter or longer than the last one (`σ` out of
 /// `[1/SCALE_LIMIT, SCALE_LIMIT]`) gets no prediction.
 const SCALE_LIMIT: f64 = 2.0;
-/// The alternating part is extrapolated solve by solve, which holds for
-/// steps of about the same length: a step this much shorter or longer
-/// than the last one gets the smooth extrapolation.
+/// The periodic part is extrapolated solve by solve, which holds for steps
+/// of about the same length: a step this much shorter or longer than the
+/// last one gets the smooth extrapolation.
 const EQUAL_STEPS: f64 = 1.25;
 /// The part of a step off the line of the last step (2-norm, relative)
 /// beyond which it gets no prediction.
@@ -102,10 +102,11 @@ impl Miss {
         let sigma = self.scale(step)?;
         let equal = (1.0 / EQUAL_STEPS..=EQUAL_STEPS).contains(&sigma);
         let at_unit_steps = match (pattern, self.before) {
-            // Zero of `(E − 1)³ (E + 1)²` on the last five misses: exact
-            // for a quadratic plus a linear term times `(−1)^k`.
-            (Pattern::Alternating, [Some(b1), Some(b2), Some(b3), Some(b4)]) if equal => {
-                Some(self.miss + b1 * 2.0 - b2 * 2.0 - b3 + b4)
+            // Zero of `(E − 1)³ (E² + E + 1)²` on the last seven misses:
+            // exact for a quadratic plus a sequence of period three times a
+            // linear term.
+            (Pattern::EveryThird, [_, Some(b2), Some(b3), _, Some(b5), Some(b6)]) if equal => {
+                Some(self.miss + b2 * 2.0 - b3 * 2.0 - b5 + b6)
             }
             _ => None,
         };
@@ -219,7 +220,7 @@ mod tests {
         // leave its third, O(h⁵), and the O(h⁴) by which `σ`, a projection,
         // falls short of the ratio of the steps' lengths on a curved path.
         let two = Miss {
-            before: [three.before[0], None, None, None],
+            before: [three.before[0], None, None, None, None, None],
             ..three
         };
         let left2 = (m3 - two.predict(&s3, Pattern::Smooth).expect("a prediction")).amax();
@@ -227,59 +228,56 @@ mod tests {
         assert_eq!(records(2, h).before[1], None);
     }
 
-    /// The records after `n` solves along the path whose misses also
-    /// carry `±alt(t)`, the sign changing from solve to solve, and the next
+    /// The records after `n` solves along the path whose misses also carry
+    /// a part of period three (of a slowly changing size), and the next
     /// solve's step and miss.
-    fn alternating(n: usize, h: f64) -> (Miss, Vec42, Vec42) {
-        let alt = |k: usize| {
+    fn periodic(n: usize, h: f64) -> (Miss, Vec42, Vec42) {
+        let part = |k: usize| {
             let t = k as f64 * h;
-            let sign = if k.is_multiple_of(2) { 1.0 } else { -1.0 };
-            Vec42::from_fn(|i, _| sign * h * h * (0.5 + 0.2 * (t + 0.1 * i as f64).cos()))
+            let phase = [1.0, -0.3, 0.6][k % 3];
+            Vec42::from_fn(|i, _| phase * h * h * (0.5 + 0.2 * (t + 0.1 * i as f64).cos()))
         };
         let mut last = None;
         for k in 0..n {
             let (s, m) = chord(k as f64 * h, h);
-            last = Some(Miss::after(last.as_ref(), s, m + alt(k), 1e-4));
+            last = Some(Miss::after(last.as_ref(), s, m + part(k), 1e-4));
         }
         let (s, m) = chord(n as f64 * h, h);
-        (last.expect("n > 0"), s, m + alt(n))
+        (last.expect("n > 0"), s, m + part(n))
     }
 
     #[test]
-    fn an_alternating_part_of_the_misses_is_predicted_from_five() {
+    fn a_part_of_period_three_is_predicted_from_seven_misses() {
         let h = 0.01;
-        let (five, s, m) = alternating(5, h);
-        assert!(five.before.iter().all(Option::is_some));
-        let left = (m - five
-            .predict(&s, Pattern::Alternating)
+        let (seven, s, m) = periodic(7, h);
+        assert!(seven.before.iter().all(Option::is_some));
+        let left = (m - seven
+            .predict(&s, Pattern::EveryThird)
             .expect("a prediction"))
         .amax();
-        let smooth = (m - five.predict(&s, Pattern::Smooth).expect("a prediction")).amax();
-        // The alternating part is O(h²) as the miss; five records leave
-        // the third difference of the smooth part and the second of the
-        // alternating one, O(h⁴).
+        let smooth = (m - seven.predict(&s, Pattern::Smooth).expect("a prediction")).amax();
+        // The periodic part is O(h²) as the miss; seven records leave the
+        // third difference of the smooth part and the second of the
+        // periodic one's size, O(h⁴).
         assert!(m.amax() > 1e-5, "miss {:e}", m.amax());
         assert!(left < 1e-2 * m.amax(), "left {left:e} of {:e}", m.amax());
-        assert!(
-            smooth > 30.0 * left,
-            "smooth {smooth:e}, alternating {left:e}"
-        );
-        // Misses that do not alternate are predicted as well.
-        let (s5, m5) = chord(5.0 * h, h);
-        let plain = records(5, h).predict(&s5, Pattern::Alternating);
-        assert!((m5 - plain.expect("a prediction")).amax() < 1e-2 * m5.amax());
-        // With fewer than five records, or steps of unequal length, the
+        assert!(smooth > 30.0 * left, "smooth {smooth:e}, periodic {left:e}");
+        // Misses without a periodic part are predicted as well.
+        let (s7, m7) = chord(7.0 * h, h);
+        let plain = records(7, h).predict(&s7, Pattern::EveryThird);
+        assert!((m7 - plain.expect("a prediction")).amax() < 1e-2 * m7.amax());
+        // With fewer than seven records, or steps of unequal length, the
         // smooth extrapolation stands in.
-        let (four, s4, _) = alternating(4, h);
-        assert!(four.before[3].is_none());
+        let (six, s6, _) = periodic(6, h);
+        assert!(six.before[5].is_none());
         assert_eq!(
-            four.predict(&s4, Pattern::Alternating),
-            four.predict(&s4, Pattern::Smooth)
+            six.predict(&s6, Pattern::EveryThird),
+            six.predict(&s6, Pattern::Smooth)
         );
         let longer = s * 1.4;
         assert_eq!(
-            five.predict(&longer, Pattern::Alternating),
-            five.predict(&longer, Pattern::Smooth)
+            seven.predict(&longer, Pattern::EveryThird),
+            seven.predict(&longer, Pattern::Smooth)
         );
     }
 
@@ -292,7 +290,7 @@ mod tests {
         // A miss record that zigzags: its second difference exceeds its
         // first, and the prediction stays linear.
         let zigzag = Miss {
-            before: [two.before[0], Some(two.miss), None, None],
+            before: [two.before[0], Some(two.miss), None, None, None, None],
             ..two
         };
         assert_eq!(zigzag.predict(&s2, Pattern::Smooth), Some(linear));

@@ -8,6 +8,8 @@ use super::error::SolveError;
 use super::guess;
 use super::newton::{self, Basis, Factored, Iterate, Origin, Path};
 use super::predictor::Miss;
+#[cfg(doc)]
+use super::predictor::Pattern;
 use super::reach;
 use super::solution::{Quality, Solution};
 use super::stability;
@@ -25,6 +27,12 @@ use serde::{Deserialize, Serialize};
 const QUICK_ITERATIONS: u32 = 8;
 /// Most rod steps an automatic grid refines to.
 const AUTO_MAX_STEPS: u32 = 1024;
+/// Without the stability test, a warm answer takes the Newton matrix's
+/// blocks (sensitivities on a quarter of the grid) if the newest kept ones
+/// are this many solves old: along a path the matrix is extrapolated
+/// quadratically from blocks this many solves apart, and the first steps'
+/// misses repeat with this period ([`Pattern::EveryThird`]).
+const BLOCKS_EVERY: u32 = 3;
 /// A joint angle that moves by more than this (rad) within one Newton
 /// solve of a walk increment has jumped to another branch.
 const JUMP_ANGLE: f64 = 0.5;
@@ -63,8 +71,8 @@ struct SolutionBlocks {
 /// The blocks of the last solutions that took them, newest first, all on
 /// one grid: with the stability test, which takes them at every solve, the
 /// last two, extrapolated linearly; without it, where a warm solve takes
-/// them at every other answer ([`Shooting::commit`]), the last three,
-/// extrapolated quadratically ([`Blocks::extrapolate`]).
+/// them at every [`BLOCKS_EVERY`]th answer ([`Shooting::commit`]), the last
+/// three, extrapolated quadratically ([`Blocks::extrapolate`]).
 #[derive(Clone, Default)]
 struct KeptBlocks(ArrayVec<SolutionBlocks, 3>);
 
@@ -84,10 +92,11 @@ impl KeptBlocks {
         self
     }
 
-    /// Whether the last solve took blocks, and there are enough to
-    /// extrapolate from without this one's.
+    /// Whether the newest blocks are less than [`BLOCKS_EVERY`] solves
+    /// older than the next answer, and there are enough to extrapolate from
+    /// without that one's.
     fn skip_next(&self) -> bool {
-        self.0.len() >= 2 && self.0[0].age == 0
+        self.0.len() >= 2 && self.0[0].age + 1 < BLOCKS_EVERY
     }
 
     /// Where the next solve's matrix comes from: the blocks extrapolated
@@ -471,9 +480,9 @@ impl Shooting {
                 (Some(fresh(blocks, self.stability_rod.steps())), 2)
             }
             // Without the stability test a warm answer takes its blocks on
-            // the Newton matrix's grid where the last one did not, for the
-            // extrapolated matrices of the next two solves; a cold one does
-            // not, as the next solve is often cold too.
+            // the Newton matrix's grid at every third solve, for the
+            // extrapolated matrices of the next ones; a cold one does not,
+            // as the next solve is often cold too.
             None if warm && !kept.skip_next() => {
                 let blocks = self.system(&wrench).jacobian_blocks(&c.point.x);
                 (Some(fresh(blocks, self.jacobian_rod.steps())), 3)
@@ -529,7 +538,7 @@ impl Shooting {
     /// checks off on the Newton matrix's grid) extrapolated to it. A path of
     /// equal steps then starts the next solve with a matrix that lags its
     /// answer by the square of a step (the cube, quadratically from blocks
-    /// two solves apart), where a matrix kept from an earlier point lags by
+    /// three solves apart), where a matrix kept from an earlier point lags by
     /// a step or more: along the paper's helix a chord step contracts the
     /// residual by about 1e-4 instead of 1e-2. None (keep the matrix of this
     /// solve) with fewer than two kept.
@@ -949,7 +958,7 @@ mod tests {
         let mut warm = Shooting::new(robot.clone(), Mode::Inverse);
         warm.set_checks(checks);
         let mut cold = Shooting::new(robot, Mode::Inverse);
-        for k in 0..12 {
+        for k in 0..16 {
             let s = f64::from(k) * 0.003;
             let pose = Pose::from_rpy(
                 Vector3::new(0.1 + s, 0.05 - 0.5 * s, 0.45 + 0.3 * s),
@@ -972,10 +981,10 @@ mod tests {
             // records the first miss; the next solve predicts from one miss,
             // the one after from two. With the checks off the cold first
             // answer takes no blocks, and the warm ones take them at every
-            // other solve after the first two: the matrices alternate from
-            // the fifth solve on, whose misses the sixth and seventh predict
-            // from fewer than the five the alternating pattern needs.
-            let predicting = if checks.stability { 4 } else { 6 };
+            // third solve after the first two: the matrices' lag repeats
+            // with that period from the sixth solve on, and the seven misses
+            // its prediction needs are there from the fourteenth.
+            let predicting = if checks.stability { 4 } else { 13 };
             if k >= predicting {
                 let m = miss.is_some_and(|m| m.before[0].is_some());
                 assert!(m, "{checks:?}, sample {k}: no miss before");

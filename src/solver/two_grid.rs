@@ -124,9 +124,9 @@ pub(crate) fn solve(
     // Only an extrapolated matrix misses by what the path's curvature
     // sets: a kept one's miss changes with its age.
     let extrapolated = h.as_ref().is_some_and(|hm| hm.origin.path.is_some());
-    let pattern = match h.as_ref().is_some_and(|hm| hm.origin.every_other()) {
-        true => Pattern::Alternating,
-        false => Pattern::Smooth,
+    let pattern = match h.as_ref().and_then(|hm| hm.origin.spacing()) {
+        Some(3) => Pattern::EveryThird,
+        _ => Pattern::Smooth,
     };
     let predicted = step
         .filter(|_| extrapolated)
