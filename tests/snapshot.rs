@@ -82,12 +82,9 @@ fn restore_along_a_path(checks: Checks) {
         let shown = format!("{snap:?}");
         extrapolated += usize::from(shown.contains("path: Some"));
         quadratic += usize::from(shown.contains("earlier: Some"));
-        // Through JSON where the solution's qualities are numbers: JSON has
-        // no NaN for the error estimate of a solve without it.
-        let snap = match checks.error_estimate {
-            true => serde_json::from_str(&serde_json::to_string(&snap).unwrap()).unwrap(),
-            false => snap,
-        };
+        // Through JSON, which writes the error estimate of a solve without
+        // it (NaN) as null.
+        let snap = serde_json::from_str(&serde_json::to_string(&snap).unwrap()).unwrap();
         let mut b = InverseSolver::new(robot.clone());
         b.set_checks(checks);
         b.restore(&snap).unwrap();

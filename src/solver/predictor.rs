@@ -31,6 +31,11 @@ use super::system::Vec42;
 /// Misses of the solves before the last one that a record keeps.
 const KEPT: usize = 6;
 
+/// The period of the misses' periodic part in [`Pattern::EveryThird`]: the
+/// solves between two that take the Newton matrix's sensitivities without
+/// the stability test.
+pub(crate) const PERIOD: u32 = 3;
+
 /// The first chord step of a warm solve and what it missed (both in the
 /// coordinates of a Newton step, [`super::system::System::delta`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

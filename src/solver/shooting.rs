@@ -7,9 +7,9 @@ use super::continuation;
 use super::error::SolveError;
 use super::guess;
 use super::newton::{self, Basis, Factored, Iterate, Origin, Path};
-use super::predictor::Miss;
 #[cfg(doc)]
 use super::predictor::Pattern;
+use super::predictor::{Miss, PERIOD};
 use super::reach;
 use super::solution::{Quality, Solution};
 use super::stability;
@@ -32,7 +32,7 @@ const AUTO_MAX_STEPS: u32 = 1024;
 /// are this many solves old: along a path the matrix is extrapolated
 /// quadratically from blocks this many solves apart, and the first steps'
 /// misses repeat with this period ([`Pattern::EveryThird`]).
-const BLOCKS_EVERY: u32 = 3;
+const BLOCKS_EVERY: u32 = PERIOD;
 /// A joint angle that moves by more than this (rad) within one Newton
 /// solve of a walk increment has jumped to another branch.
 const JUMP_ANGLE: f64 = 0.5;

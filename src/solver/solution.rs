@@ -19,7 +19,9 @@ pub struct Quality {
     /// Estimated discretisation error of the primary outputs (max-norm):
     /// motor angles `q` (rad) for the inverse problem, platform position
     /// (m) and roll, pitch, yaw (rad) for the forward problem
-    /// ([`crate::solver::Checks::error_estimate`]; NaN when not computed).
+    /// ([`crate::solver::Checks::error_estimate`]; NaN when not computed,
+    /// serialised as a missing value, `null` in JSON, which has no NaN).
+    #[serde(with = "nan_as_none")]
     pub error_estimate: f64,
     /// Runge-Kutta steps per rod of the grid the solution was computed on.
     pub rod_steps: u32,
@@ -30,6 +32,24 @@ pub struct Quality {
     /// Elastic stability with the motors held and the platform stiffness
     /// (None when [`crate::solver::Checks::stability`] is off).
     pub stability: Option<Stability>,
+}
+
+/// A number that is NaN where it was not computed, serialised as an
+/// optional one: formats without NaN (JSON writes it as `null`) read it
+/// back.
+mod nan_as_none {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        match v.is_nan() {
+            true => s.serialize_none(),
+            false => s.serialize_some(v),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
 }
 
 /// A converged solution with its derived outputs. Frames: world unless said.

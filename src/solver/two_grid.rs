@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::SolveError;
 use super::newton::{self, Converged, Factored, Iterate};
-use super::predictor::{Miss, Pattern};
+use super::predictor::{Miss, Pattern, PERIOD};
 use super::system::{System, Unknowns, Vec42};
 
 /// The grid defect `r_N(x) − r_M(x)` at a converged configuration `x`
@@ -125,7 +125,7 @@ pub(crate) fn solve(
     // sets: a kept one's miss changes with its age.
     let extrapolated = h.as_ref().is_some_and(|hm| hm.origin.path.is_some());
     let pattern = match h.as_ref().and_then(|hm| hm.origin.spacing()) {
-        Some(3) => Pattern::EveryThird,
+        Some(PERIOD) => Pattern::EveryThird,
         _ => Pattern::Smooth,
     };
     let predicted = step
