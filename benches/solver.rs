@@ -70,10 +70,7 @@ fn helix_benches(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(3))
         .throughput(Throughput::Elements(HELIX_STEPS as u64));
 
-    let off = Checks {
-        error_estimate: false,
-        stability: false,
-    };
+    let off = Checks::NONE;
     for (suffix, checks) in [("", Checks::default()), ("_checks_off", off)] {
         let mut ik0 = InverseSolver::new(robot());
         ik0.set_checks(checks);
@@ -119,10 +116,7 @@ fn cold_benches(c: &mut Criterion) {
         .solve_cold(&home, &none)
         .expect("home IK")
         .q;
-    let off = Checks {
-        error_estimate: false,
-        stability: false,
-    };
+    let off = Checks::NONE;
 
     let mut g = c.benchmark_group("cold_home");
     g.sample_size(20)

@@ -30,10 +30,7 @@ fn main() {
     let problem = args.first().map_or("ik", String::as_str);
     let checks = match args.get(1).map_or("checks", String::as_str) {
         "checks" => Checks::default(),
-        "no-checks" => Checks {
-            error_estimate: false,
-            stability: false,
-        },
+        "no-checks" => Checks::NONE,
         other => panic!("`{other}`: expected checks or no-checks"),
     };
     let passes: usize = args.get(2).map_or(20, |p| p.parse().expect("passes"));

@@ -51,10 +51,7 @@ fn forward_snapshot_round_trip_is_bit_identical_and_mode_checked() {
 
 #[test]
 fn snapshots_along_a_path_restore_bit_for_bit_with_an_extrapolated_newton_matrix() {
-    let off = Checks {
-        error_estimate: false,
-        stability: false,
-    };
+    let off = Checks::NONE;
     for checks in [Checks::default(), off] {
         restore_along_a_path(checks);
     }

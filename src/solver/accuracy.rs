@@ -46,6 +46,14 @@ pub struct Checks {
     pub stability: bool,
 }
 
+impl Checks {
+    /// Neither quality: the solve alone.
+    pub const NONE: Self = Self {
+        error_estimate: false,
+        stability: false,
+    };
+}
+
 impl Default for Checks {
     fn default() -> Self {
         Self {

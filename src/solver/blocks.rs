@@ -40,13 +40,13 @@ impl Blocks {
     }
 
     /// Overwrite these blocks with the ones extrapolated along a path to a
-    /// solve from `points`: the blocks of earlier solutions, newest first, each with the number of
-    /// solves it lies before that one (distinct). Each block is the
-    /// Lagrange polynomial in the solve count through the points, at the
-    /// solve: linear through two, quadratic through three, and one point's
-    /// own blocks (unchanged for none). For the blocks one and two solves
-    /// back that is `2 B₁ − B₂`. Written in place: a returned value of
-    /// this size is moved through a copy.
+    /// solve from `points` (one to three): the blocks of earlier solutions,
+    /// newest first, each with the number of solves it lies before that one
+    /// (distinct). Each block is the Lagrange polynomial in the solve count
+    /// through the points, at the solve: linear through two, quadratic
+    /// through three, and one point's own blocks. For the blocks one and
+    /// two solves back that is `2 B₁ − B₂`. Written in place: a returned
+    /// value of this size is moved through a copy.
     pub fn extrapolate(&mut self, points: &[(&Blocks, u32)]) {
         assert!((1..=3).contains(&points.len()), "one to three points");
         let ages: ArrayVec<f64, 3> = points.iter().map(|&(_, a)| f64::from(a)).collect();

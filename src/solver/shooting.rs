@@ -657,9 +657,7 @@ impl Shooting {
         };
         let mut h = warm.h.take();
         let mut track = warm.track;
-        let Some(warm) = self.warm.as_ref() else {
-            return Err(SolveError::NoSolution);
-        };
+        let warm = self.warm.as_ref().ok_or(SolveError::NoSolution)?;
         let n0 = warm.target.substeps_to(target);
         if let Ok((c, jumped)) = self.walk(warm, target, n0, &mut h, &mut track) {
             let kept = self.warm.as_mut().map(|w| std::mem::take(&mut w.kept));
@@ -671,9 +669,7 @@ impl Shooting {
                 return Ok(());
             }
         }
-        let Some(warm) = self.warm.as_ref() else {
-            return Err(SolveError::NoSolution);
-        };
+        let warm = self.warm.as_ref().ok_or(SolveError::NoSolution)?;
         let p = self.robot.params();
         let settings = continuation::Settings {
             tol: p.tolerance,
@@ -944,10 +940,7 @@ mod tests {
     /// are those of cold solves, which do not predict, within 1e-9 rad.
     #[test]
     fn warm_solves_along_a_path_take_a_predicted_first_step() {
-        let checks_off = Checks {
-            error_estimate: false,
-            stability: false,
-        };
+        let checks_off = Checks::NONE;
         for checks in [Checks::default(), checks_off] {
             walk_with_predicted_first_steps(checks);
         }
@@ -999,10 +992,7 @@ mod tests {
     fn a_snapshot_with_repeated_ages_is_refused() {
         let robot = Robot::new(RobotParams::default()).expect("default robot");
         let mut a = Shooting::new(robot.clone(), Mode::Inverse);
-        a.set_checks(Checks {
-            error_estimate: false,
-            stability: false,
-        });
+        a.set_checks(Checks::NONE);
         for k in 0..8 {
             let pose = Pose::from_rpy(
                 Vector3::new(0.003 * f64::from(k), 0.0, 0.45),
