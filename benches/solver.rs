@@ -25,7 +25,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, SamplingMode, Throughput};
 use nalgebra::Vector3;
-use pcr_fmu::rod::{Rod, RodTangent};
+use pcr_fmu::rod::{RodTangent, Rods};
 use pcr_fmu::solver::{Checks, SolveError};
 use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Wrench, LEGS};
 
@@ -150,7 +150,8 @@ fn rod_benches(c: &mut Criterion) {
         .solve(&Pose::home(), &Wrench::default())
         .expect("home IK");
     let base = sol.legs()[0].base_state(&robot, 0);
-    let rod = Rod::of_robot(&robot);
+    let rods = Rods::of_robot(&robot);
+    let rod = rods.rod(0);
     let unit = |k: usize| Vector3::from_fn(|i, _| if i == k % 3 { 1.0 } else { 0.0 });
     let dirs: [RodTangent; 6] = std::array::from_fn(|k| RodTangent {
         dn: if k < 3 { unit(k) } else { Vector3::zeros() },
@@ -158,7 +159,7 @@ fn rod_benches(c: &mut Criterion) {
         ..RodTangent::default()
     });
 
-    let mut g = c.benchmark_group(format!("rod_{}_steps", robot.params().initial_rod_steps()));
+    let mut g = c.benchmark_group(format!("rod_{}_steps", robot.initial_rod_steps()));
     g.sample_size(20)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
@@ -174,12 +175,12 @@ fn rod_benches(c: &mut Criterion) {
     });
     let bases: [_; LEGS] = std::array::from_fn(|i| sol.legs()[i].base_state(&robot, i));
     g.bench_function("integrate_six_rods", |b| {
-        b.iter(|| black_box(rod.integrate_six(black_box(&bases))))
+        b.iter(|| black_box(rods.integrate_six(black_box(&bases))))
     });
     g.bench_function("integrate_six_rods_with_6_tangents", |b| {
         b.iter(|| {
             let mut d = [dirs; LEGS];
-            let tips = rod.integrate_six_with_tangents(black_box(&bases), &mut d);
+            let tips = rods.integrate_six_with_tangents(black_box(&bases), &mut d);
             black_box((tips, d))
         })
     });

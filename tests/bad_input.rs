@@ -21,6 +21,7 @@ enum Kind {
     Negative,
     NotFinite,
     OutOfRange,
+    Conflict,
 }
 
 fn kind_and_name(e: &ParamError) -> (Kind, &'static str) {
@@ -29,6 +30,7 @@ fn kind_and_name(e: &ParamError) -> (Kind, &'static str) {
         ParamError::Negative { name, .. } => (Kind::Negative, name),
         ParamError::NotFinite { name, .. } => (Kind::NotFinite, name),
         ParamError::OutOfRange { name, .. } => (Kind::OutOfRange, name),
+        ParamError::Conflict { name, .. } => (Kind::Conflict, name),
     }
 }
 
@@ -222,16 +224,16 @@ fn accepted_parameters_have_finite_rod_constants() {
         edit(&mut p);
         if let Ok(robot) = Robot::new(p) {
             let w = robot.total_force(&Wrench::default());
-            let finite = robot.kse_inv.iter().all(|v| v.is_finite())
-                && robot.kbt_inv.iter().all(|v| v.is_finite())
-                && robot.rod_weight.iter().all(|v| v.is_finite())
+            let finite = robot.leg(0).kse_inv.iter().all(|v| v.is_finite())
+                && robot.leg(0).kbt_inv.iter().all(|v| v.is_finite())
+                && robot.leg(0).rod_weight.iter().all(|v| v.is_finite())
                 && w.iter().all(|v| v.is_finite());
             if !finite {
                 accepted.push(format!(
                     "{what}: kse_inv {:?}, kbt_inv {:?}, rod weight {:?}, W {:?}",
-                    robot.kse_inv.as_slice(),
-                    robot.kbt_inv.as_slice(),
-                    robot.rod_weight.as_slice(),
+                    robot.leg(0).kse_inv.as_slice(),
+                    robot.leg(0).kbt_inv.as_slice(),
+                    robot.leg(0).rod_weight.as_slice(),
                     w.as_slice()
                 ));
             }
@@ -340,7 +342,11 @@ fn unreachable_pose_is_an_error_and_keeps_last_solution() {
     let mut ik = InverseSolver::new(default_robot());
     let good = *ik.solve(&test_poses()[3], &Wrench::default()).unwrap();
     let far = Pose::from_rpy(Vector3::new(0.0, 0.0, 2.0), Vector3::zeros());
-    let reach = default_robot().params().rod_length * 1.01;
+    let reach = default_robot()
+        .params()
+        .expect("PACOMA parameters")
+        .rod_length
+        * 1.01;
     for err in [
         ik.solve(&far, &Wrench::default()).unwrap_err(),
         ik.solve_cold(&far, &Wrench::default()).unwrap_err(),
@@ -640,7 +646,7 @@ proptest! {
                 prop_assert!(FIELDS.contains(&name), "unknown field {name}");
             }
             Ok(robot) => {
-                let tol = robot.params().tolerance;
+                let tol = robot.params().expect("PACOMA parameters").tolerance;
                 // Each solve runs under a 20 s watchdog (it takes < 1 ms to
                 // ~0.1 s), so a hang fails the property instead of CI.
                 let r = robot.clone();

@@ -22,13 +22,13 @@ const TOL: f64 = 1e-9;
 
 /// Every invariant of one solution of `robot` under `wrench`.
 fn check(robot: &Robot, sol: &Solution, wrench: &Wrench, residual: &[f64; 42], what: &str) {
-    let legacy = robot.params().legacy_bcs;
+    let legacy = robot.params().expect("PACOMA parameters").legacy_bcs;
     let w = robot.total_force(wrench);
 
     // The solver's own residual at the solution is within tolerance.
     let rmax = residual.iter().fold(0.0f64, |a, r| a.max(r.abs()));
     assert!(
-        rmax <= robot.params().tolerance,
+        rmax <= robot.params().expect("PACOMA parameters").tolerance,
         "{what}: residual {rmax:e} above tolerance"
     );
     // m_i(L) = 0 and tip on its joint, from the solver's rod tips.
@@ -71,8 +71,10 @@ fn check(robot: &Robot, sol: &Solution, wrench: &Wrench, residual: &[f64; 42], w
     }
 
     // Independent integration of each rod from the reported base state.
-    let rod = Rod::of_robot(robot).with_steps(sol.quality.rod_steps);
     for (i, lv) in sol.legs().iter().enumerate() {
+        let rod = Rod::of_leg(robot, i)
+            .with_steps(sol.quality.rod_steps)
+            .with_length(lv.rod_length(robot, i));
         let base = lv.base_state(robot, i);
         assert_eq!(base.n, sol.base_force[i]);
         assert!((base.m - sol.base_moment[i]).amax() < 1e-15);

@@ -224,7 +224,7 @@ fn automatic_grid_follows_a_load_up_and_back_down() {
         if steps > 4 {
             let fine = Robot::new(RobotParams {
                 rod_steps: 16 * steps,
-                ..*robot.params()
+                ..*robot.params().expect("PACOMA parameters")
             })
             .expect("fine robot");
             let exact = *ForwardSolver::new(fine)

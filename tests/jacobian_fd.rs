@@ -17,9 +17,10 @@
 
 mod common;
 
-use common::{robot_with, rot, test_poses, test_wrenches};
+use common::{preset_with, robot_with, rot, test_poses, test_wrenches};
 use nalgebra::Vector3;
 use pcr_fmu::model::rotation::exp_so3;
+use pcr_fmu::model::{BaseKind, TipKind};
 use pcr_fmu::solver::{
     OutputJacobian, Unknowns, DIM, INPUTS, IN_F, IN_M, IN_POSE_OR_Q, IN_RPY, MOTION_LEN, OUT_F_LEG,
     OUT_P, OUT_Q, OUT_QUAT, OUT_Q_U, OUT_RPY, OUT_TAU,
@@ -35,17 +36,51 @@ const H_MOMENT: f64 = 1e-4;
 const H_ANGLE: f64 = 1e-5;
 const H_POS: f64 = 1e-5;
 
+/// The scales of a robot's rod loads, as factors of PACOMA's (whose rods
+/// have `EI/L² ≈ 5 N`, `EI/L ≈ 2.6 N·m`): the finite-difference steps and
+/// the moves off a solution of forces and moments are multiplied by them.
+#[derive(Clone, Copy)]
+struct Scales {
+    /// Factor on forces.
+    force: f64,
+    /// Factor on moments.
+    moment: f64,
+    /// Factor on the steps of positions and angles of the output
+    /// Jacobians' re-solves (their truncation error grows with the loads'
+    /// nonlinearity).
+    motion: f64,
+}
+
+/// PACOMA's scales.
+const PACOMA: Scales = Scales {
+    force: 1.0,
+    moment: 1.0,
+    motion: 1.0,
+};
+
+/// The continuum Stewart–Gough robots' scales: rods of 0.65–1 mm radius,
+/// `EI/L² ≈ 0.1–0.6 N`.
+const CSG: Scales = Scales {
+    force: 0.02,
+    moment: 0.02,
+    motion: 0.1,
+};
+
 /// A non-solution point: a converged configuration with every leg's
-/// unknowns moved (forces by ~0.5 N, moments by 0.01 N·m, angles by
-/// ~0.02 rad) and, for FK, the pose moved and turned.
-fn off_solution(sol: &Solution, forward: bool) -> Unknowns {
+/// unknowns moved (at PACOMA's scales forces by ~0.5 N, moments by
+/// 0.01 N·m, angles by ~0.02 rad) and, for FK, the pose moved and turned.
+/// What `mz`, `q2` and `q3` mean follows from the base joint (moments of a
+/// prismatic base: then `q2` moves by a moment).
+fn off_solution(robot: &Robot, sol: &Solution, forward: bool, k: Scales) -> Unknowns {
     let mut x = sol.unknowns;
     for (i, lv) in x.legs.iter_mut().enumerate() {
         let s = i as f64;
-        lv.n0 += Vector3::new(0.3 - 0.1 * s, -0.2 + 0.05 * s, 0.5);
-        lv.mz += 0.01 * (s - 2.5);
-        lv.q2 += 0.01 * (1.0 - 0.3 * s);
-        lv.q3 += 0.015;
+        let revolute = robot.leg(i).is_revolute();
+        let angle_or_moment = if revolute { 1.0 } else { k.moment };
+        lv.n0 += Vector3::new(0.3 - 0.1 * s, -0.2 + 0.05 * s, 0.5) * k.force;
+        lv.mz += 0.01 * (s - 2.5) * k.moment;
+        lv.q2 += 0.01 * (1.0 - 0.3 * s) * angle_or_moment;
+        lv.q3 += 0.015 * angle_or_moment;
         if !forward {
             lv.q1 += 0.02 - 0.005 * s;
         }
@@ -81,7 +116,8 @@ fn perturb(x: &Unknowns, c: usize, h: f64, forward: bool) -> Unknowns {
     y
 }
 
-fn step_for(c: usize, forward: bool) -> f64 {
+/// The finite-difference step of unknown column `c` on `robot`.
+fn step_for(robot: &Robot, c: usize, forward: bool, k: Scales) -> f64 {
     let per_leg = if forward { 6 } else { 7 };
     if c >= per_leg * LEGS {
         return if c < per_leg * LEGS + 3 {
@@ -90,24 +126,29 @@ fn step_for(c: usize, forward: bool) -> f64 {
             H_ANGLE
         };
     }
-    match c % per_leg {
-        0..=2 => H_FORCE,
-        3 => H_MOMENT,
-        _ => H_ANGLE,
+    let revolute = robot.leg(c / per_leg).is_revolute();
+    match (c % per_leg, forward) {
+        (0..=2, _) => H_FORCE * k.force,
+        (3, _) => H_MOMENT * k.moment,
+        (4, false) => H_ANGLE,
+        _ if revolute => H_ANGLE,
+        _ => H_MOMENT * k.moment,
     }
 }
 
 /// Largest column-relative error `|J_c - FD_c|∞ / |FD_c|∞` over all columns,
 /// with the residual function `res` and the analytic rows `jac`.
 fn worst_column_error(
+    robot: &Robot,
     x: &Unknowns,
     forward: bool,
+    k: Scales,
     res: impl Fn(&Unknowns) -> [f64; DIM],
     jac: &[[f64; DIM]],
 ) -> f64 {
     let mut worst: f64 = 0.0;
     for c in 0..DIM {
-        let h = step_for(c, forward);
+        let h = step_for(robot, c, forward, k);
         let rp = res(&perturb(x, c, h, forward));
         let rm = res(&perturb(x, c, -h, forward));
         let fd: Vec<f64> = (0..DIM).map(|i| (rp[i] - rm[i]) / (2.0 * h)).collect();
@@ -122,24 +163,24 @@ fn worst_column_error(
     worst
 }
 
-fn inverse_case(robot: Robot, pose: &Pose, wrench: &Wrench) -> f64 {
-    let mut ik = InverseSolver::new(robot);
+fn inverse_case(robot: Robot, pose: &Pose, wrench: &Wrench, k: Scales) -> f64 {
+    let mut ik = InverseSolver::new(robot.clone());
     let sol = *ik.solve(pose, wrench).unwrap();
-    let x = off_solution(&sol, false);
+    let x = off_solution(&robot, &sol, false, k);
     let (r, jac) = ik.residual_jacobian(&x, wrench);
     assert_eq!(r, ik.residual(&x, wrench), "same residual both ways");
     assert!(r.iter().any(|v| v.abs() > 1e-4), "not a solution point");
-    worst_column_error(&x, false, |y| ik.residual(y, wrench), &jac)
+    worst_column_error(&robot, &x, false, k, |y| ik.residual(y, wrench), &jac)
 }
 
-fn forward_case(robot: Robot, q: &[f64; LEGS], wrench: &Wrench) -> f64 {
-    let mut fk = ForwardSolver::new(robot);
+fn forward_case(robot: Robot, q: &[f64; LEGS], wrench: &Wrench, k: Scales) -> f64 {
+    let mut fk = ForwardSolver::new(robot.clone());
     let sol = *fk.solve(q, wrench).unwrap();
-    let x = off_solution(&sol, true);
+    let x = off_solution(&robot, &sol, true, k);
     let (r, jac) = fk.residual_jacobian(&x, wrench);
     assert_eq!(r, fk.residual(&x, wrench), "same residual both ways");
     assert!(r.iter().any(|v| v.abs() > 1e-4), "not a solution point");
-    worst_column_error(&x, true, |y| fk.residual(y, wrench), &jac)
+    worst_column_error(&robot, &x, true, k, |y| fk.residual(y, wrench), &jac)
 }
 
 #[test]
@@ -152,7 +193,7 @@ fn inverse_residual_jacobian_matches_central_differences() {
                 p.legacy_bcs = legacy;
                 p.platform_mass = 0.2;
             });
-            worst = worst.max(inverse_case(robot, &pose, &wrench));
+            worst = worst.max(inverse_case(robot, &pose, &wrench, PACOMA));
         }
     }
     eprintln!("IK Jacobian vs FD: worst column-relative error {worst:.2e}");
@@ -169,7 +210,7 @@ fn forward_residual_jacobian_matches_central_differences() {
             p.legacy_bcs = legacy;
             p.platform_mass = 0.2;
         });
-        worst = worst.max(forward_case(robot, &q, &wrench));
+        worst = worst.max(forward_case(robot, &q, &wrench, PACOMA));
     }
     eprintln!("FK Jacobian vs FD: worst column-relative error {worst:.2e}");
     assert!(worst < 1e-5, "worst column-relative error {worst:e}");
@@ -183,8 +224,13 @@ fn jacobian_mismatch_shrinks_with_rod_steps() {
     let wrench = test_wrenches()[3];
     let pose = test_poses()[4];
     let steps = pcr_fmu::RobotParams::default().initial_rod_steps();
-    let coarse = inverse_case(robot_with(|_| {}), &pose, &wrench);
-    let fine = inverse_case(robot_with(|p| p.rod_steps = 4 * steps), &pose, &wrench);
+    let coarse = inverse_case(robot_with(|_| {}), &pose, &wrench, PACOMA);
+    let fine = inverse_case(
+        robot_with(|p| p.rod_steps = 4 * steps),
+        &pose,
+        &wrench,
+        PACOMA,
+    );
     eprintln!(
         "IK Jacobian mismatch: {steps} steps {coarse:.2e}, {} steps {fine:.2e}",
         4 * steps
@@ -255,22 +301,17 @@ fn compare_output_jacobian(jac: &OutputJacobian, fd_col: impl Fn(usize) -> [f64;
     eprintln!("output Jacobian: worst error / bound = {worst:.2e}");
 }
 
-#[test]
-fn inverse_output_jacobian_matches_resolved_differences() {
-    let robot = robot_with(|p| {
-        p.tolerance = 1e-13;
-        p.platform_mass = 0.2;
-    });
-    let pose = test_poses()[4];
-    let wrench = test_wrenches()[3];
+/// The inverse output Jacobian of `robot` at `pose` under `wrench` against
+/// central differences of re-solves (steps at the scales `k`).
+fn inverse_output_case(robot: Robot, pose: &Pose, wrench: &Wrench, k: Scales) {
     let mut ik = InverseSolver::new(robot);
-    ik.solve(&pose, &wrench).unwrap();
+    ik.solve(pose, wrench).unwrap();
     let jac = ik.output_jacobian().unwrap();
     let p0 = pose.position;
     let rpy0 = pose.rpy();
     let solve_at = |c: usize, h: f64| {
         let mut s = ik.clone();
-        let (mut p, mut rpy, mut w) = (p0, rpy0, wrench);
+        let (mut p, mut rpy, mut w) = (p0, rpy0, *wrench);
         match c {
             _ if c < IN_RPY => p[c - IN_POSE_OR_Q] += h,
             _ if c < IN_F => rpy[c - IN_RPY] += h,
@@ -280,10 +321,38 @@ fn inverse_output_jacobian_matches_resolved_differences() {
         outputs(s.solve(&Pose::from_rpy(p, rpy), &w).unwrap())
     };
     let h_of = |c: usize| match c {
-        _ if c < IN_RPY => H_POS,
-        _ if c < IN_F => H_ANGLE,
-        _ if c < IN_M => H_FORCE,
-        _ => H_MOMENT,
+        _ if c < IN_RPY => H_POS * k.motion,
+        _ if c < IN_F => H_ANGLE * k.motion,
+        _ if c < IN_M => H_FORCE * k.force,
+        _ => H_MOMENT * k.moment,
+    };
+    compare_output_jacobian(&jac, |c| {
+        let h = h_of(c);
+        let (a, b) = (solve_at(c, h), solve_at(c, -h));
+        std::array::from_fn(|i| (a[i] - b[i]) / (2.0 * h))
+    });
+}
+
+/// The forward output Jacobian of `robot` at the actuator coordinates `q0`
+/// under `wrench` against central differences of re-solves.
+fn forward_output_case(robot: Robot, q0: &[f64; LEGS], wrench: &Wrench, k: Scales) {
+    let mut fk = ForwardSolver::new(robot);
+    fk.solve(q0, wrench).unwrap();
+    let jac = fk.output_jacobian().unwrap();
+    let solve_at = |c: usize, h: f64| {
+        let mut s = fk.clone();
+        let (mut q, mut w) = (*q0, *wrench);
+        match c {
+            _ if c < IN_F => q[c - IN_POSE_OR_Q] += h,
+            _ if c < IN_M => w.force[c - IN_F] += h,
+            _ => w.moment[c - IN_M] += h,
+        }
+        outputs(s.solve(&q, &w).unwrap())
+    };
+    let h_of = |c: usize| match c {
+        _ if c < IN_F => H_ANGLE * k.motion,
+        _ if c < IN_M => H_FORCE * k.force,
+        _ => H_MOMENT * k.moment,
     };
     compare_output_jacobian(&jac, |c| {
         let h = h_of(c);
@@ -293,36 +362,87 @@ fn inverse_output_jacobian_matches_resolved_differences() {
 }
 
 #[test]
+fn inverse_output_jacobian_matches_resolved_differences() {
+    let robot = robot_with(|p| {
+        p.tolerance = 1e-13;
+        p.platform_mass = 0.2;
+    });
+    inverse_output_case(robot, &test_poses()[4], &test_wrenches()[3], PACOMA);
+}
+
+#[test]
 fn forward_output_jacobian_matches_resolved_differences() {
     let robot = robot_with(|p| {
         p.tolerance = 1e-13;
         p.platform_mass = 0.2;
     });
     let q0 = [0.3, 0.5, 0.4, 0.2, 0.6, 0.35];
-    let wrench = test_wrenches()[3];
-    let mut fk = ForwardSolver::new(robot);
-    fk.solve(&q0, &wrench).unwrap();
-    let jac = fk.output_jacobian().unwrap();
-    let solve_at = |c: usize, h: f64| {
-        let mut s = fk.clone();
-        let (mut q, mut w) = (q0, wrench);
-        match c {
-            _ if c < IN_F => q[c - IN_POSE_OR_Q] += h,
-            _ if c < IN_M => w.force[c - IN_F] += h,
-            _ => w.moment[c - IN_M] += h,
+    forward_output_case(robot, &q0, &test_wrenches()[3], PACOMA);
+}
+
+/// A pose and load of the continuum Stewart–Gough robots off every
+/// symmetry: moved, turned about three axes, a force and a moment.
+fn csg_case() -> (Pose, Wrench) {
+    let deg = f64::to_radians;
+    (
+        Pose::from_rpy(
+            Vector3::new(0.012, -0.021, 0.46),
+            Vector3::new(deg(6.0), deg(-4.0), deg(7.0)),
+        ),
+        Wrench::new(
+            Vector3::new(0.04, -0.03, -0.15),
+            Vector3::new(0.002, -0.0015, 0.001),
+        ),
+    )
+}
+
+/// The continuum Stewart–Gough robots: the twist-free preset, whose twist
+/// is a gauge, and the same robot with every joint clamped.
+fn csg_robots(tolerance: f64) -> [Robot; 3] {
+    let clamp = |d: &mut pcr_fmu::model::RobotDescription| {
+        for leg in &mut d.legs {
+            leg.base.joint = BaseKind::Prismatic;
+            leg.tip.joint = TipKind::Clamped;
         }
-        outputs(s.solve(&q, &w).unwrap())
     };
-    let h_of = |c: usize| match c {
-        _ if c < IN_F => H_ANGLE,
-        _ if c < IN_M => H_FORCE,
-        _ => H_MOMENT,
-    };
-    compare_output_jacobian(&jac, |c| {
-        let h = h_of(c);
-        let (a, b) = (solve_at(c, h), solve_at(c, -h));
-        std::array::from_fn(|i| (a[i] - b[i]) / (2.0 * h))
-    });
+    [
+        preset_with("csg_ik", |d| d.solver.tolerance = tolerance),
+        preset_with("csg_benchmark", |d| d.solver.tolerance = tolerance),
+        preset_with("csg_ik", |d| {
+            d.solver.tolerance = tolerance;
+            clamp(d);
+        }),
+    ]
+}
+
+#[test]
+fn csg_residual_jacobians_match_central_differences() {
+    let (pose, wrench) = csg_case();
+    let mut worst: f64 = 0.0;
+    for robot in csg_robots(1e-10) {
+        worst = worst.max(inverse_case(robot.clone(), &pose, &wrench, CSG));
+        let q = InverseSolver::new(robot.clone())
+            .solve(&pose, &wrench)
+            .unwrap()
+            .q;
+        let q_off = std::array::from_fn(|i| q[i] + 0.002 * (i as f64 - 2.5));
+        worst = worst.max(forward_case(robot, &q_off, &wrench, CSG));
+    }
+    eprintln!("CSG Jacobians vs FD: worst column-relative error {worst:.2e}");
+    assert!(worst < 1e-5, "worst column-relative error {worst:e}");
+}
+
+#[test]
+fn csg_output_jacobians_match_resolved_differences() {
+    let (pose, wrench) = csg_case();
+    for robot in csg_robots(1e-13) {
+        let q = InverseSolver::new(robot.clone())
+            .solve(&pose, &wrench)
+            .unwrap()
+            .q;
+        inverse_output_case(robot.clone(), &pose, &wrench, CSG);
+        forward_output_case(robot, &q, &wrench, CSG);
+    }
 }
 
 /// Before any solve there is no output Jacobian.

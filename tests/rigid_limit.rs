@@ -28,7 +28,7 @@ fn stiff_straight_weightless() -> Robot {
 #[test]
 fn stiff_straight_weightless_continuum_ik_equals_rigid_ik() {
     let robot = stiff_straight_weightless();
-    let len = robot.params().rod_length;
+    let len = robot.params().expect("PACOMA parameters").rod_length;
     let rigid = RigidRobot::with_leg_length(&robot, len).unwrap();
     let mut ik = InverseSolver::new(robot.clone());
     for wrench in test_wrenches() {
@@ -66,7 +66,11 @@ fn default_stiffness_under_load_departs_from_rigid() {
         p.precurvature = 0.0;
         p.gravity = [0.0; 3];
     });
-    let rigid = RigidRobot::with_leg_length(&robot, robot.params().rod_length).unwrap();
+    let rigid = RigidRobot::with_leg_length(
+        &robot,
+        robot.params().expect("PACOMA parameters").rod_length,
+    )
+    .unwrap();
     let pose = test_poses()[4];
     let wrench = test_wrenches()[3];
     let sol = *InverseSolver::new(robot).solve(&pose, &wrench).unwrap();
@@ -155,7 +159,9 @@ fn weightless_unloaded_continuum_is_the_chord_model() {
         p.rod_steps = 128;
     });
     let rigid = RigidRobot::new(&robot);
-    let half_arc = 0.5 * robot.params().precurvature * robot.params().rod_length;
+    let half_arc = 0.5
+        * robot.params().expect("PACOMA parameters").precurvature
+        * robot.params().expect("PACOMA parameters").rod_length;
     let mut ik = InverseSolver::new(robot);
     for (k, pose) in test_poses().iter().enumerate() {
         let sol = *ik.solve(pose, &Wrench::default()).unwrap();
@@ -196,9 +202,9 @@ fn chord_model_vs_continuum_differs_by_rod_weight() {
     let half = dq_for(0.5);
     eprintln!("chord model vs continuum, zero load: {full:.3e} rad (half density {half:.3e})");
     let robot = Robot::new(Default::default()).unwrap();
-    let p = robot.params();
-    let w = robot.rod_weight.norm();
-    let estimate = w * p.rod_length.powi(4) * robot.kbt_inv.x / 8.0 / p.crank_length;
+    let p = robot.params().expect("PACOMA parameters");
+    let w = robot.leg(0).rod_weight.norm();
+    let estimate = w * p.rod_length.powi(4) * robot.leg(0).kbt_inv.x / 8.0 / p.crank_length;
     assert!(
         full < 3.0 * estimate,
         "{full:e} rad vs estimate {estimate:e}"

@@ -36,7 +36,7 @@ fn unit_rod(kse_inv: f64, kappa: f64, len: f64, steps: u32) -> Rod {
     Rod::new(
         Vector3::repeat(kse_inv),
         Vector3::new(1.0 / EI, 1.0 / EI, 1.0 / GJ),
-        kappa,
+        Vector3::new(kappa, 0.0, 0.0),
         Vector3::zeros(),
         len,
         steps,
@@ -118,7 +118,7 @@ fn pure_end_moment_bends_into_circular_arc() {
         let stiff = Rod::new(
             Vector3::repeat(1e-3),
             Vector3::new(0.5 / EI, 0.5 / EI, 1.0 / GJ),
-            0.0,
+            Vector3::zeros(),
             Vector3::zeros(),
             1.0,
             100,
@@ -165,7 +165,7 @@ fn precurved_stress_free_rod_is_arc_of_radius_one_over_kappa() {
         ..RobotParams::default()
     })
     .unwrap();
-    let kappa = robot.params().precurvature;
+    let kappa = robot.params().expect("PACOMA parameters").precurvature;
     let r0 = rot(0.1, 0.7, -0.3);
     let base = state(
         Vector3::new(0.2, 0.0, 0.05),
@@ -173,8 +173,11 @@ fn precurved_stress_free_rod_is_arc_of_radius_one_over_kappa() {
         Vector3::zeros(),
         Vector3::zeros(),
     );
-    let rod = Rod::of_robot(&robot);
-    let steps = robot.params().initial_rod_steps();
+    let rod = Rod::of_leg(&robot, 0);
+    let steps = robot
+        .params()
+        .expect("PACOMA parameters")
+        .initial_rod_steps();
     // κ L = 1.77 rad. At the default step count the bound is 1e-8, the
     // accuracy the crate promises for the robot solution (observed: 9.7e-9 m
     // / 8.6e-9 rad with 32 RK4 steps, 4.5e-12 m / 6.4e-13 rad with 4 DP8
@@ -196,8 +199,9 @@ fn precurved_stress_free_rod_is_arc_of_radius_one_over_kappa() {
     // Chord length and chord direction (model.md "starting guess").
     let tip = fine.integrate(&base);
     let chord = tip.p - base.p;
-    assert!((chord.norm() - robot.chord_length()).abs() < 1e-12);
-    let dir = r0 * rx(0.5 * kappa * robot.params().rod_length) * Vector3::z();
+    assert!((chord.norm() - robot.chord_length(0)).abs() < 1e-12);
+    let dir =
+        r0 * rx(0.5 * kappa * robot.params().expect("PACOMA parameters").rod_length) * Vector3::z();
     assert!((chord.normalize() - dir).norm() < 1e-12);
 }
 
@@ -321,7 +325,7 @@ fn euler_buckling_load_of_pinned_pinned_rod() {
         let rod = Rod::new(
             Vector3::new(1.0 / ga, 1.0 / ga, 1.0 / ea),
             Vector3::new(1.0 / EI, 1.0 / EI, 1.0 / GJ),
-            0.0,
+            Vector3::zeros(),
             Vector3::zeros(),
             len,
             200,
@@ -406,8 +410,11 @@ fn buckled_branch_exists_only_above_critical_load() {
 #[test]
 fn rod_tip_converges_with_default_steps() {
     let robot = Robot::new(RobotParams::default()).unwrap();
-    let steps = robot.params().initial_rod_steps();
-    let coarse = Rod::of_robot(&robot);
+    let steps = robot
+        .params()
+        .expect("PACOMA parameters")
+        .initial_rod_steps();
+    let coarse = Rod::of_leg(&robot, 0);
     let fine = coarse.with_steps(16 * steps);
     let cases = [
         (
@@ -446,8 +453,11 @@ fn rod_tip_converges_with_default_steps() {
 #[test]
 fn rod_integrator_is_at_least_fourth_order() {
     let robot = Robot::new(RobotParams::default()).unwrap();
-    let steps = robot.params().initial_rod_steps();
-    let rod = Rod::of_robot(&robot);
+    let steps = robot
+        .params()
+        .expect("PACOMA parameters")
+        .initial_rod_steps();
+    let rod = Rod::of_leg(&robot, 0);
     let base = state(
         Vector3::new(0.1, 0.2, 0.0),
         rot(0.3, 0.2, -0.4),

@@ -6,7 +6,7 @@ mod common;
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use pcr_fmu::model::rotation::exp_so3;
-use pcr_fmu::rod::{Rod, RodState, RodTangent};
+use pcr_fmu::rod::{HeldTip, Rod, RodState, RodTangent};
 use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Wrench, LEGS};
 
 fn home_q(robot: &Robot) -> [f64; LEGS] {
@@ -145,7 +145,7 @@ fn stiffness_matches_finite_differences_of_forward_solves() {
 fn stability_flag_crossing_agrees_with_the_eigenvalue_crossing() {
     let robot = Robot::new(RobotParams::default()).unwrap();
     let q = home_q(&robot);
-    let radius = robot.params().platform_edge / 3f64.sqrt();
+    let radius = robot.params().expect("PACOMA parameters").platform_edge / 3f64.sqrt();
     // the flag, by bisection on the load
     let (mut lo, mut hi): (f64, f64) = (-45.0, -55.0);
     while (hi - lo).abs() > 0.05 {
@@ -193,7 +193,7 @@ fn straight_rod_buckles_at_the_euler_load() {
     let i = std::f64::consts::PI * r.powi(4) / 4.0;
     let kse_inv = Vector3::new(1.0 / (g * a), 1.0 / (g * a), 1.0 / (e * a));
     let kbt_inv = Vector3::new(1.0 / (e * i), 1.0 / (e * i), 1.0 / (2.0 * g * i));
-    let rod = Rod::new(kse_inv, kbt_inv, 0.0, Vector3::zeros(), l, 16);
+    let rod = Rod::new(kse_inv, kbt_inv, Vector3::zeros(), Vector3::zeros(), l, 16);
     let euler = std::f64::consts::PI.powi(2) * e * i / (l * l);
     let z = Vector3::zeros();
     let t = |th: Vector3<f64>, dn: Vector3<f64>, dm: Vector3<f64>| RodTangent {
@@ -216,10 +216,10 @@ fn straight_rod_buckles_at_the_euler_load() {
         n: Vector3::new(0.0, 0.0, -p),
         m: z,
     };
-    let reference = rod.jacobi_reference_sign(&base(0.0), &dirs);
+    let reference = rod.jacobi_reference_sign(&base(0.0), &dirs, &HeldTip::BALL);
     let buckled = |p: f64| {
         let mut d = dirs;
-        rod.integrate_with_stability(&base(p), &mut d, reference)
+        rod.integrate_with_stability(&base(p), &mut d, &HeldTip::BALL, reference)
             .conjugate_point
             .is_some()
     };
@@ -243,7 +243,7 @@ fn straight_rod_buckles_at_the_euler_load() {
     let p = 2.0 * euler;
     let mut d = dirs;
     let s = rod
-        .integrate_with_stability(&base(p), &mut d, reference)
+        .integrate_with_stability(&base(p), &mut d, &HeldTip::BALL, reference)
         .conjugate_point
         .unwrap();
     let expected = std::f64::consts::PI * (e * i / p).sqrt();
@@ -258,7 +258,7 @@ fn straight_rod_buckles_at_the_euler_load() {
 #[test]
 fn reference_sign_is_the_same_for_every_leg_state() {
     let robot = Robot::new(RobotParams::default()).unwrap();
-    let rod = Rod::of_robot(&robot).with_steps(4);
+    let rod = Rod::of_leg(&robot, 0).with_steps(4);
     let mut ik = InverseSolver::new(robot.clone());
     let mut signs = Vec::new();
     for pose in common::test_poses() {
@@ -269,7 +269,11 @@ fn reference_sign_is_the_same_for_every_leg_state() {
                 let mut rotated = base;
                 rotated.r = exp_so3(&Vector3::new(0.3, -0.2, 0.1)) * base.r;
                 for b in [base, rotated] {
-                    signs.push(rod.jacobi_reference_sign(&b, &leg_dirs(&robot, leg, v)));
+                    signs.push(rod.jacobi_reference_sign(
+                        &b,
+                        &leg_dirs(&robot, leg, v),
+                        &HeldTip::BALL,
+                    ));
                 }
             }
         }
@@ -306,7 +310,7 @@ fn leg_dirs(robot: &Robot, leg: usize, v: &pcr_fmu::solver::LegVars) -> [RodTang
 #[test]
 fn legacy_bcs_report_the_symmetric_part() {
     let robot = common::robot_with(|p| p.legacy_bcs = true);
-    let radius = robot.params().platform_edge / 3f64.sqrt();
+    let radius = robot.params().expect("PACOMA parameters").platform_edge / 3f64.sqrt();
     let q = home_q(&robot);
     let mut fk = ForwardSolver::new(robot.clone());
     // unloaded, the legacy model is nearly the corrected one

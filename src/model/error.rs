@@ -42,4 +42,44 @@ pub enum ParamError {
         /// Upper bound.
         max: f64,
     },
+    /// A field that contradicts another or that this kind of joint does
+    /// not take.
+    #[error("parameter `{name}`: {reason}")]
+    Conflict {
+        /// Field name.
+        name: &'static str,
+        /// What is wrong.
+        reason: &'static str,
+    },
+}
+
+/// A robot description ([`crate::model::RobotDescription`]) that cannot be
+/// solved: the leg (1-based) and the field.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum DescriptionError {
+    /// A field of the robot as a whole (platform, gravity, home, solver).
+    #[error("robot: {0}")]
+    Robot(ParamError),
+    /// A field of one leg (`base.…`, `tip.…` or `rod.…`).
+    #[error("leg {leg}: {source}")]
+    Leg {
+        /// The leg, 1-based.
+        leg: usize,
+        /// What is wrong with the field.
+        source: ParamError,
+    },
+    /// The home pose is out of a leg's reach.
+    #[error("leg {leg}: the rod cannot reach its platform joint at the home pose: {reason}")]
+    Unreachable {
+        /// The leg, 1-based.
+        leg: usize,
+        /// Distances in m.
+        reason: String,
+    },
+    /// The text is not a robot description or a PACOMA parameter file.
+    #[error("not a robot description: {0}")]
+    Syntax(String),
+    /// A preset name that does not exist.
+    #[error("no preset robot `{0}` (presets: pacoma, csg_benchmark, csg_ik)")]
+    UnknownPreset(String),
 }

@@ -3,11 +3,15 @@
 //! Pure Rust, no FMI, no solver. Frames: world frame with z up; motor frames
 //! `Rm_i`; the platform frame with origin `p_e` and orientation `R_e`.
 
+pub mod description;
 mod error;
 mod params;
+pub mod presets;
 mod robot;
 pub mod rotation;
 
-pub use error::ParamError;
+pub use description::{BaseKind, RobotDescription, TipKind, LEGS};
+pub use error::{DescriptionError, ParamError};
 pub use params::{RobotParams, AUTO_START_STEPS, DEFAULT_ROD_STEPS};
-pub use robot::{Pose, Robot, Wrench, LEGS, MOTOR_LIMITS};
+pub use presets::MOTOR_LIMITS;
+pub use robot::{Leg, Pose, Robot, Wrench};

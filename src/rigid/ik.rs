@@ -26,7 +26,7 @@ impl RigidRobot {
     /// `q1 = φ - acos(·)`). The leg direction then gives `q3` and `q2`.
     pub fn leg_ik(&self, leg: usize, pose: &Pose) -> Result<LegAngles, RigidError> {
         let rob = &self.robot;
-        let l1 = rob.params().crank_length;
+        let l1 = rob.leg(leg).crank_length;
         let l2 = self.leg_length;
         let s = rob.joint_world(leg, pose);
         let w = rob.motor_rot[leg].tr_mul(&(s - rob.motor_pos[leg]));

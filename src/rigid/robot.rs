@@ -38,10 +38,11 @@ pub struct RigidRobot {
 
 impl RigidRobot {
     /// Rigid robot with legs as chords of the stress-free rods
-    /// (`L2 = 2 sin(kappa L / 2) / kappa`).
+    /// (`L2 = 2 sin(kappa L / 2) / kappa`, of leg 1's rod: the rigid model
+    /// has one leg length). Meant for 6-RUS robots ([`Robot::is_rus`]).
     pub fn new(robot: &Robot) -> Self {
         Self {
-            leg_length: robot.chord_length(),
+            leg_length: robot.chord_length(0),
             robot: robot.clone(),
         }
     }

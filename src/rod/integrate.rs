@@ -48,31 +48,33 @@ pub struct Rod {
 }
 
 impl Rod {
-    /// The rod of `robot` (all six legs share it), on the robot's fixed
-    /// grid, or on [`crate::model::AUTO_START_STEPS`] steps for an automatic
-    /// grid (`rod_steps = 0`).
-    pub fn of_robot(robot: &Robot) -> Self {
-        let p = robot.params();
+    /// The rod of leg `leg` of `robot`, on the robot's fixed grid, or on
+    /// [`crate::model::AUTO_START_STEPS`] steps for an automatic grid
+    /// (`rod_steps = 0`). A prismatic leg's length is its actuator
+    /// coordinate: NaN here until [`Rod::with_length`] sets it.
+    pub fn of_leg(robot: &Robot, leg: usize) -> Self {
+        let l = robot.leg(leg);
         Self {
             consts: RodConstants {
-                kse_inv: robot.kse_inv,
-                kbt_inv: robot.kbt_inv,
-                kappa: p.precurvature,
-                weight: robot.rod_weight,
+                kse_inv: l.kse_inv,
+                kbt_inv: l.kbt_inv,
+                ustar: l.precurvature,
+                weight: l.rod_weight,
             },
-            length: p.rod_length,
-            steps: p.initial_rod_steps(),
+            length: l.length,
+            steps: robot.initial_rod_steps(),
         }
     }
 
     /// A rod from raw constants: inverse stiffness diagonals `kse_inv` (1/N:
     /// shear x, shear y, extension) and `kbt_inv` (1/(N·m²): bending x,
-    /// bending y, torsion), precurvature `kappa` about local x (1/m),
-    /// distributed load `weight` (world, N/m), `length` (m) and Runge-Kutta `steps`.
+    /// bending y, torsion), precurvature `ustar` (rod frame, 1/m),
+    /// distributed load `weight` (world, N/m), `length` (m) and Runge-Kutta
+    /// `steps`.
     pub fn new(
         kse_inv: Vector3<f64>,
         kbt_inv: Vector3<f64>,
-        kappa: f64,
+        ustar: Vector3<f64>,
         weight: Vector3<f64>,
         length: f64,
         steps: u32,
@@ -81,7 +83,7 @@ impl Rod {
             consts: RodConstants {
                 kse_inv,
                 kbt_inv,
-                kappa,
+                ustar,
                 weight,
             },
             length,
@@ -92,6 +94,12 @@ impl Rod {
     /// The same rod with another step count.
     pub fn with_steps(mut self, steps: u32) -> Self {
         self.steps = steps.max(1);
+        self
+    }
+
+    /// The same rod with another length (m), on the same number of steps.
+    pub fn with_length(mut self, length: f64) -> Self {
+        self.length = length;
         self
     }
 
@@ -111,11 +119,30 @@ impl Rod {
     }
 
     /// The material and load constants: inverse stiffness diagonals
-    /// `Kse⁻¹` (1/N) and `Kbt⁻¹` (1/(N·m²)), precurvature (1/m) and
-    /// distributed load (world frame, N/m).
-    pub fn constants(&self) -> (Vector3<f64>, Vector3<f64>, f64, Vector3<f64>) {
+    /// `Kse⁻¹` (1/N) and `Kbt⁻¹` (1/(N·m²)), precurvature `u*` (rod frame,
+    /// 1/m) and distributed load (world frame, N/m).
+    pub fn constants(&self) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         let c = &self.consts;
-        (c.kse_inv, c.kbt_inv, c.kappa, c.weight)
+        (c.kse_inv, c.kbt_inv, c.ustar, c.weight)
+    }
+
+    /// The rate of the state with arc length at `state` (the tip, say), as
+    /// a tangent: `δp = p'` (m/m), `θ = u` (rod frame, 1/m),
+    /// `δm = m'` (N·m/m) and `δn = -f` (N/m): the change of the tip with
+    /// the rod's length.
+    pub fn rate_at(&self, state: &RodState) -> RodTangent {
+        let y = Point {
+            p: state.p,
+            q: Quat::from_matrix(&state.r),
+            m: state.m,
+        };
+        let (rate, stage) = self.consts.rate(0.0, &state.n, &y);
+        RodTangent {
+            dp: rate.p,
+            theta: stage.curvature(),
+            dn: -self.consts.weight,
+            dm: rate.m,
+        }
     }
 
     /// The same rod cut to `length` (m), with `steps` steps: the first
@@ -141,26 +168,35 @@ impl Rod {
         self.run(base, dirs, |_, _, _| {})
     }
 
-    /// As [`Rod::integrate_with_tangents`], calling `observe(s, p, dirs)`
-    /// at every grid point `s = k L / steps` for `k = 1..=steps` with the
-    /// centre-line position `p` (m) and the tangents there (`dn` is the
-    /// constant force perturbation).
+    /// As [`Rod::integrate_with_tangents`], calling `observe(s, state,
+    /// dirs)` at every grid point `s = k L / steps` for `k = 1..=steps`
+    /// with the rod's state and the tangents there (`dn` is the constant
+    /// force perturbation).
     pub fn integrate_with_tangents_observed<const K: usize>(
         &self,
         base: &RodState,
         dirs: &mut [RodTangent; K],
-        mut observe: impl FnMut(f64, Vector3<f64>, &[RodTangent; K]),
+        mut observe: impl FnMut(f64, &RodState, &[RodTangent; K]),
     ) -> RodState {
         let dn: [Vector3<f64>; K] = std::array::from_fn(|k| dirs[k].dn);
-        self.run(base, dirs, |s, p, t| {
-            if s > 0.0 {
+        let h = self.length / f64::from(self.steps);
+        let weight = self.consts.weight;
+        self.run(base, dirs, |k, y, t| {
+            if k > 0 {
+                let s = f64::from(k) * h;
+                let state = RodState {
+                    p: y.p,
+                    r: y.q.to_matrix(),
+                    n: base.n - weight * s,
+                    m: y.m,
+                };
                 let d = std::array::from_fn(|k| RodTangent {
                     dp: t[k].p,
                     theta: t[k].th,
                     dn: dn[k],
                     dm: t[k].m,
                 });
-                observe(s, p, &d);
+                observe(s, &state, &d);
             }
         })
     }
@@ -169,7 +205,7 @@ impl Rod {
     /// grid points (world frame, m) together with the tip state.
     pub fn centerline(&self, base: &RodState) -> (Vec<Vector3<f64>>, RodState) {
         let mut pts = Vec::with_capacity(self.steps as usize + 1);
-        let tip = self.run::<0>(base, &mut [], |_, p, _| pts.push(p));
+        let tip = self.run::<0>(base, &mut [], |_, y, _| pts.push(y.p));
         (pts, tip)
     }
 
@@ -177,7 +213,7 @@ impl Rod {
         &self,
         base: &RodState,
         dirs: &mut [RodTangent; K],
-        mut sample: impl FnMut(f64, Vector3<f64>, &[Tan; K]),
+        mut sample: impl FnMut(u32, &Point, &[Tan; K]),
     ) -> RodState {
         let y = Point {
             p: base.p,
@@ -190,7 +226,12 @@ impl Rod {
             th: dirs[k].theta,
             m: dirs[k].dm,
         });
-        let (y, t) = self.run_lanes(&self.consts, &base.n, y, t, &dn, |s, p, t| sample(s, p, t));
+        let grid = Grid {
+            consts: self.consts,
+            h: self.length / f64::from(self.steps),
+            steps: self.steps,
+        };
+        let (y, t) = run_lanes(&grid, &base.n, y, t, &dn, &mut sample);
         for k in 0..K {
             dirs[k].dp = t[k].p;
             dirs[k].theta = t[k].th;
@@ -203,68 +244,77 @@ impl Rod {
             m: y.m,
         }
     }
+}
 
-    /// The Runge-Kutta loop on scalar `T` (one rod, or one rod per lane):
-    /// from the base point `y` with base force `n0` and tangents `t`
-    /// (constant force perturbations `dn`) to the tip, calling `sample` at
-    /// `s = 0` and after every step.
-    #[inline(always)]
-    pub(crate) fn run_lanes<T: Real, const K: usize>(
-        &self,
-        c: &RodConstants<T>,
-        n0: &Vector3<T>,
-        mut y: Point<T>,
-        mut t: [Tan<T>; K],
-        dn: &[Vector3<T>; K],
-        mut sample: impl FnMut(f64, Vector3<T>, &[Tan<T>; K]),
-    ) -> (Point<T>, [Tan<T>; K]) {
-        let tab = &TABLEAU;
-        let h = self.length / f64::from(self.steps);
-        sample(0.0, y.p, &t);
-        let kinds: [ForcePerturbation; K] = std::array::from_fn(|k| ForcePerturbation::of(&dn[k]));
-        // Stage buffers: stage `j` reads only the stages before it, written
-        // earlier in the same step, so the buffers are filled in the first
-        // step (never zeroed) and overwritten in the later ones.
-        let mut ks = ArrayVec::<PointRate<T>, STAGES>::new();
-        let mut stages = ArrayVec::<Stage<T>, STAGES>::new();
-        let mut kt = ArrayVec::<Tan<T>, STAGES>::new();
-        for i in 0..self.steps {
-            let s = f64::from(i) * h;
-            for (j, nonzero) in A_NONZERO.iter().enumerate() {
-                let mut yj = y;
-                for &l in *nonzero {
-                    yj = advance(&yj, splat(h * tab.a[j][l]), &ks[l]);
-                }
-                let (kj, st) = c.rate(splat(s + tab.c[j] * h), n0, &yj);
-                put(&mut ks, j, kj);
-                if K > 0 {
-                    put(&mut stages, j, st);
-                }
+/// Rods on their grid, on scalar `T` (one rod, or one rod per lane): the
+/// constants, the step `h` (m) and the number of steps.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Grid<T: Real> {
+    pub consts: RodConstants<T>,
+    pub h: T,
+    pub steps: u32,
+}
+
+/// The Runge-Kutta loop on scalar `T` (one rod, or one rod per lane): from
+/// the base point `y` with base force `n0` and tangents `t` (constant force
+/// perturbations `dn`) to the tip on `grid`, calling `sample(k, y, t)` at
+/// the grid point `k` (`s = k h`): at the base (`k = 0`) and after every
+/// step.
+#[inline(always)]
+pub(crate) fn run_lanes<T: Real, const K: usize>(
+    grid: &Grid<T>,
+    n0: &Vector3<T>,
+    mut y: Point<T>,
+    mut t: [Tan<T>; K],
+    dn: &[Vector3<T>; K],
+    mut sample: impl FnMut(u32, &Point<T>, &[Tan<T>; K]),
+) -> (Point<T>, [Tan<T>; K]) {
+    let (c, h, steps) = (&grid.consts, grid.h, grid.steps);
+    let tab = &TABLEAU;
+    sample(0, &y, &t);
+    let kinds: [ForcePerturbation; K] = std::array::from_fn(|k| ForcePerturbation::of(&dn[k]));
+    // Stage buffers: stage `j` reads only the stages before it, written
+    // earlier in the same step, so the buffers are filled in the first
+    // step (never zeroed) and overwritten in the later ones.
+    let mut ks = ArrayVec::<PointRate<T>, STAGES>::new();
+    let mut stages = ArrayVec::<Stage<T>, STAGES>::new();
+    let mut kt = ArrayVec::<Tan<T>, STAGES>::new();
+    for i in 0..steps {
+        let s = splat::<T>(f64::from(i)) * h;
+        for (j, nonzero) in A_NONZERO.iter().enumerate() {
+            let mut yj = y;
+            for &l in *nonzero {
+                yj = advance(&yj, h * splat(tab.a[j][l]), &ks[l]);
             }
-            // The tangent equations are linear in the tangent and see the
-            // rod only through the stages: one tangent at a time over the
-            // stored stages keeps the working set small.
-            for k in 0..K {
-                let kind = kinds[k];
-                for j in 0..STAGES {
-                    let mut tj = t[k];
-                    for &l in A_NONZERO[j] {
-                        tj = tan_axpy(&tj, splat(h * tab.a[j][l]), &kt[l]);
-                    }
-                    put(&mut kt, j, c.tangent_rate(&stages[j], &tj, &dn[k], kind));
+            let (kj, st) = c.rate(s + splat::<T>(tab.c[j]) * h, n0, &yj);
+            put(&mut ks, j, kj);
+            if K > 0 {
+                put(&mut stages, j, st);
+            }
+        }
+        // The tangent equations are linear in the tangent and see the
+        // rod only through the stages: one tangent at a time over the
+        // stored stages keeps the working set small.
+        for k in 0..K {
+            let kind = kinds[k];
+            for j in 0..STAGES {
+                let mut tj = t[k];
+                for &l in A_NONZERO[j] {
+                    tj = tan_axpy(&tj, h * splat(tab.a[j][l]), &kt[l]);
                 }
-                for &l in B_NONZERO {
-                    t[k] = tan_axpy(&t[k], splat(h * tab.b[l]), &kt[l]);
-                }
+                put(&mut kt, j, c.tangent_rate(&stages[j], &tj, &dn[k], kind));
             }
             for &l in B_NONZERO {
-                y = advance(&y, splat(h * tab.b[l]), &ks[l]);
+                t[k] = tan_axpy(&t[k], h * splat(tab.b[l]), &kt[l]);
             }
-            y.q = y.q.normalized();
-            sample(f64::from(i + 1) * h, y.p, &t);
         }
-        (y, t)
+        for &l in B_NONZERO {
+            y = advance(&y, h * splat(tab.b[l]), &ks[l]);
+        }
+        y.q = y.q.normalized();
+        sample(i + 1, &y, &t);
     }
+    (y, t)
 }
 
 /// Butcher tableau of an explicit Runge-Kutta method.

@@ -1,10 +1,11 @@
 //! The six rods of the robot integrated at once, one rod per SIMD lane.
 //!
-//! The rods are laid out as structure-of-arrays in `f64` lanes and run
-//! through the same Runge-Kutta loop and the same rod equations as one rod
-//! ([`Rod::run_lanes`], generic over the scalar). Every lane performs
-//! exactly the operations of the one-rod code in the same order, so each
-//! rod's result is bit-identical to [`Rod::integrate`] and
+//! The rods ([`Rods`]: six rods of their own constants and lengths on one
+//! number of steps) are laid out as structure-of-arrays in `f64` lanes and
+//! run through the same Runge-Kutta loop and the same rod equations as one
+//! rod (`run_lanes`, generic over the scalar). Every lane performs exactly
+//! the operations of the one-rod code in the same order, so each rod's
+//! result is bit-identical to [`Rod::integrate`] and
 //! [`Rod::integrate_with_tangents`].
 //!
 //! The rods alone run in one pass of eight lanes
@@ -33,7 +34,7 @@ use multiversion::multiversion;
 use nalgebra::Vector3;
 use simba::simd::{AutoF64x4, AutoF64x8};
 
-use super::integrate::{Rod, RodState, RodTangent};
+use super::integrate::{run_lanes, Grid, Rod, RodState, RodTangent};
 use super::ode::{Point, RodConstants, Tan};
 use super::quat::Quat;
 use super::scalar::Real;
@@ -46,9 +47,81 @@ type L8 = AutoF64x8;
 /// Four lanes, two passes.
 type L4 = AutoF64x4;
 
-/// Observer of one rod's tangents at arc length `s` (m): `(s, rod, dirs)`,
-/// see [`Rod::integrate_six_with_tangents_observed`].
-pub type SixObserver<'a> = dyn FnMut(f64, usize, &[RodTangent; 6]) + 'a;
+/// Observer of one rod's state and tangents at arc length `s` (m): `(s,
+/// rod, state, dirs)`, see [`Rods::integrate_six_with_tangents_observed`].
+pub type SixObserver<'a> = dyn FnMut(f64, usize, &RodState, &[RodTangent; 6]) + 'a;
+
+/// Six rods, each with its own constants and length, on one number of
+/// Runge-Kutta steps: the legs of a robot, integrated a rod per SIMD lane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rods {
+    rods: [Rod; RODS],
+}
+
+impl Rods {
+    /// Six rods on the steps of the first.
+    pub fn new(rods: [Rod; RODS]) -> Self {
+        let steps = rods[0].steps();
+        Self {
+            rods: rods.map(|r| r.with_steps(steps)),
+        }
+    }
+
+    /// Six copies of `rod`.
+    pub fn same(rod: Rod) -> Self {
+        Self { rods: [rod; RODS] }
+    }
+
+    /// The legs' rods of `robot` ([`Rod::of_leg`]).
+    pub fn of_robot(robot: &crate::model::Robot) -> Self {
+        Self::new(std::array::from_fn(|i| Rod::of_leg(robot, i)))
+    }
+
+    /// Rod `i`.
+    pub fn rod(&self, i: usize) -> &Rod {
+        &self.rods[i]
+    }
+
+    /// Number of Runge-Kutta steps along each rod.
+    pub fn steps(&self) -> u32 {
+        self.rods[0].steps()
+    }
+
+    /// The same rods on `steps` steps.
+    pub fn with_steps(mut self, steps: u32) -> Self {
+        for r in &mut self.rods {
+            *r = r.with_steps(steps);
+        }
+        self
+    }
+
+    /// The same rods, rod `i` with the length `length(i)` (m) where that is
+    /// `Some`.
+    pub fn with_lengths(mut self, length: impl Fn(usize) -> Option<f64>) -> Self {
+        for (i, r) in self.rods.iter_mut().enumerate() {
+            if let Some(l) = length(i) {
+                *r = r.with_length(l);
+            }
+        }
+        self
+    }
+
+    /// The rods of the pass `map` on their grid, a rod per lane.
+    fn grid<T: Real>(&self, map: LaneMap) -> Grid<T> {
+        let c = |i: usize| self.rods[i].consts();
+        let n = f64::from(self.steps());
+        Grid {
+            consts: RodConstants {
+                kse_inv: pack3(map, |i| c(i).kse_inv),
+                kbt_inv: pack3(map, |i| c(i).kbt_inv),
+                ustar: pack3(map, |i| c(i).ustar),
+                weight: pack3(map, |i| c(i).weight),
+            },
+            h: pack(map, |i| self.rods[i].length() / n),
+            steps: self.steps(),
+        }
+    }
+}
 
 /// Whether the eight-lane pass is the faster one on this CPU (AVX-512,
 /// unless built with `--cfg pcr_no_avx512`).
@@ -208,20 +281,20 @@ fn base_quats(bases: &[RodState; RODS]) -> [Quat<f64>; RODS] {
     std::array::from_fn(|i| Quat::from_matrix(&bases[i].r))
 }
 
-impl Rod {
-    /// The tips of six rods from their bases: rod `i` of the result is
-    /// [`Rod::integrate`] of `bases[i]`, bit for bit.
+impl Rods {
+    /// The tips of the six rods from their bases: rod `i` of the result is
+    /// [`Rod::integrate`] of rod `i` from `bases[i]`, bit for bit.
     pub fn integrate_six(&self, bases: &[RodState; RODS]) -> [RodState; RODS] {
         let q = base_quats(bases);
         let mut tips = *bases;
         let all = LaneMap::From(0);
         let (y, n0) = pack_bases::<L8>(all, bases, &q);
-        let tip = run_plain(self, &self.consts().splat(), &n0, y);
+        let tip = run_plain(&self.grid(all), &n0, y);
         self.store_tips(all, &tip, bases, &mut tips);
         tips
     }
 
-    /// As [`Rod::integrate_six`], carrying six tangents per rod
+    /// As [`Rods::integrate_six`], carrying six tangents per rod
     /// (`dirs[i]` for rod `i`, replaced by their tip values): each rod is
     /// [`Rod::integrate_with_tangents`], bit for bit.
     pub fn integrate_six_with_tangents(
@@ -232,9 +305,9 @@ impl Rod {
         self.integrate_six_with_tangents_observed(bases, dirs, None)
     }
 
-    /// As [`Rod::integrate_six_with_tangents`], calling `observe(s, i,
-    /// dirs)` at every interior grid point `s = k L / steps`,
-    /// `k = 1..steps` (m), with rod `i`'s tangents there (as
+    /// As [`Rods::integrate_six_with_tangents`], calling `observe(s, i,
+    /// state, dirs)` at every interior grid point `s = k L_i / steps`,
+    /// `k = 1..steps` (m), with rod `i`'s state and tangents there (as
     /// [`Rod::integrate_with_tangents_observed`] does for one rod, but for
     /// the tip, whose tangents the call returns in `dirs`). Each rod's
     /// calls come in order of `s`; the rods may interleave.
@@ -247,7 +320,7 @@ impl Rod {
         self.six_with_tangents(eight_lanes(), bases, dirs, observe)
     }
 
-    /// [`Rod::integrate_six_with_tangents_observed`] in one pass of eight
+    /// [`Rods::integrate_six_with_tangents_observed`] in one pass of eight
     /// lanes (`eight`) or two of four.
     fn six_with_tangents(
         &self,
@@ -285,10 +358,11 @@ impl Rod {
     ) {
         for i in map.rods(T::LANES) {
             let lane = map.lane_of(i, 0);
+            let rod = &self.rods[i];
             tips[i] = RodState {
                 p: unpack3(&tip.p, lane),
                 r: unpack_quat(&tip.q, lane).to_matrix(),
-                n: bases[i].n - self.consts().weight * self.length(),
+                n: bases[i].n - rod.consts().weight * rod.length(),
                 m: unpack3(&tip.m, lane),
             };
         }
@@ -298,16 +372,19 @@ impl Rod {
 /// A tangent kernel of `K` tangents per lane: `run_tangents8`,
 /// `run_tangents4` or `run_tangents4_split`.
 type TangentKernel<T, const K: usize> = fn(
-    &Rod,
-    &RodConstants<T>,
+    &Grid<T>,
     &Vector3<T>,
     Point<T>,
     [Tan<T>; K],
     &[Vector3<T>; K],
-    &mut dyn FnMut(f64, &[Tan<T>; K]),
+    &mut Sampler<T, K>,
 ) -> (Point<T>, [Tan<T>; K]);
 
-/// One pass of [`Rod::integrate_six_with_tangents_observed`]: the rods
+/// What a tangent kernel calls at each grid point `k` with the state and
+/// the tangents there.
+type Sampler<'a, T, const K: usize> = dyn FnMut(u32, &Point<T>, &[Tan<T>; K]) + 'a;
+
+/// One pass of [`Rods::integrate_six_with_tangents_observed`]: the rods
 /// and tangents of `map` in the lanes of one kernel call.
 struct Pass<'a> {
     map: LaneMap,
@@ -323,7 +400,7 @@ impl Pass<'_> {
     /// grid point between the base and the tip.
     fn run<T: Real, const K: usize>(
         &self,
-        rod: &Rod,
+        rods: &Rods,
         kernel: TangentKernel<T, K>,
         tips: &mut [RodState; RODS],
         dirs: &mut [[RodTangent; 6]; RODS],
@@ -332,19 +409,28 @@ impl Pass<'_> {
         let map = self.map;
         let (y, n0) = pack_bases::<T>(map, self.bases, self.q);
         let (t, dn) = pack_tangents::<T, K>(map, self.start);
-        // The tip's arc length as the Runge-Kutta loop computes it.
-        let tip_s = f64::from(rod.steps()) * (rod.length() / f64::from(rod.steps()));
-        let mut sample = |s: f64, t: &[Tan<T>; K]| {
-            if let Some(f) = observe.as_deref_mut().filter(|_| s > 0.0 && s != tip_s) {
+        let steps = rods.steps();
+        let mut sample = |k: u32, y: &Point<T>, t: &[Tan<T>; K]| {
+            if let Some(f) = observe.as_deref_mut().filter(|_| k > 0 && k != steps) {
                 for i in map.rods(T::LANES) {
+                    let rod = rods.rod(i);
+                    // The arc length as the Runge-Kutta loop computes it.
+                    let s = f64::from(k) * (rod.length() / f64::from(steps));
+                    let lane = map.lane_of(i, 0);
+                    let state = RodState {
+                        p: unpack3(&y.p, lane),
+                        r: unpack_quat(&y.q, lane).to_matrix(),
+                        n: self.bases[i].n - rod.constants().3 * s,
+                        m: unpack3(&y.m, lane),
+                    };
                     let mut d = [RodTangent::default(); 6];
                     unpack_tangents(map, i, &self.start[i], t, &mut d);
-                    f(s, i, &d);
+                    f(s, i, &state, &d);
                 }
             }
         };
-        let (tip, t) = kernel(rod, &rod.consts().splat(), &n0, y, t, &dn, &mut sample);
-        rod.store_tips(map, &tip, self.bases, tips);
+        let (tip, t) = kernel(&rods.grid(map), &n0, y, t, &dn, &mut sample);
+        rods.store_tips(map, &tip, self.bases, tips);
         for i in map.rods(T::LANES) {
             unpack_tangents(map, i, &self.start[i], &t, &mut dirs[i]);
         }
@@ -365,36 +451,33 @@ macro_rules! simd_kernel {
 }
 
 simd_kernel! {
-    fn run_plain(rod: &Rod, consts: &RodConstants<L8>, n0: &Vector3<L8>, y: Point<L8>) -> Point<L8> {
-        rod.run_lanes::<L8, 0>(consts, n0, y, [], &[], |_, _, _| {})
-            .0
+    fn run_plain(grid: &Grid<L8>, n0: &Vector3<L8>, y: Point<L8>) -> Point<L8> {
+        run_lanes::<L8, 0>(grid, n0, y, [], &[], |_, _, _| {}).0
     }
 }
 
 #[multiversion(targets("x86_64+avx512f+avx512dq+avx512vl"))]
 fn run_tangents8(
-    rod: &Rod,
-    consts: &RodConstants<L8>,
+    grid: &Grid<L8>,
     n0: &Vector3<L8>,
     y: Point<L8>,
     t: [Tan<L8>; 6],
     dn: &[Vector3<L8>; 6],
-    sample: &mut dyn FnMut(f64, &[Tan<L8>; 6]),
+    sample: &mut Sampler<L8, 6>,
 ) -> (Point<L8>, [Tan<L8>; 6]) {
-    rod.run_lanes::<L8, 6>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
+    run_lanes::<L8, 6>(grid, n0, y, t, dn, sample)
 }
 
 simd_kernel! {
     fn run_tangents4(
-        rod: &Rod,
-        consts: &RodConstants<L4>,
+        grid: &Grid<L4>,
         n0: &Vector3<L4>,
         y: Point<L4>,
         t: [Tan<L4>; 6],
         dn: &[Vector3<L4>; 6],
-        sample: &mut dyn FnMut(f64, &[Tan<L4>; 6]),
+        sample: &mut Sampler<L4, 6>,
     ) -> (Point<L4>, [Tan<L4>; 6]) {
-        rod.run_lanes::<L4, 6>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
+        run_lanes::<L4, 6>(grid, n0, y, t, dn, sample)
     }
 }
 
@@ -403,15 +486,14 @@ simd_kernel! {
     /// the tangent work of a pass of six tangents, where two of its four lanes
     /// would repeat rod 5.
     fn run_tangents4_split(
-        rod: &Rod,
-        consts: &RodConstants<L4>,
+        grid: &Grid<L4>,
         n0: &Vector3<L4>,
         y: Point<L4>,
         t: [Tan<L4>; 3],
         dn: &[Vector3<L4>; 3],
-        sample: &mut dyn FnMut(f64, &[Tan<L4>; 3]),
+        sample: &mut Sampler<L4, 3>,
     ) -> (Point<L4>, [Tan<L4>; 3]) {
-        rod.run_lanes::<L4, 3>(consts, n0, y, t, dn, |s, _, t| sample(s, t))
+        run_lanes::<L4, 3>(grid, n0, y, t, dn, sample)
     }
 }
 
@@ -431,29 +513,33 @@ mod tests {
         })
     }
 
-    fn rod() -> Rod {
-        Rod::new(
-            Vector3::new(1e-5, 1e-5, 5e-6),
-            Vector3::new(2.0, 2.0, 1.5),
-            1.3,
-            Vector3::new(0.0, 0.0, -0.2),
-            0.6,
-            5,
-        )
+    /// Six rods of different constants and lengths.
+    fn rods() -> Rods {
+        Rods::new(std::array::from_fn(|i| {
+            let a = i as f64;
+            Rod::new(
+                Vector3::new(1e-5, 1e-5, 5e-6) * (1.0 + 0.1 * a),
+                Vector3::new(2.0, 2.0, 1.5) * (1.0 - 0.05 * a),
+                Vector3::new(1.3 - 0.2 * a, 0.1 * a, -0.05 * a),
+                Vector3::new(0.0, 0.01 * a, -0.2),
+                0.6 - 0.03 * a,
+                5,
+            )
+        }))
     }
 
     #[test]
     fn six_rods_match_one_rod_bit_for_bit() {
-        let (rod, b) = (rod(), bases());
-        let six = rod.integrate_six(&b);
+        let (rods, b) = (rods(), bases());
+        let six = rods.integrate_six(&b);
         for i in 0..RODS {
-            assert_eq!(six[i], rod.integrate(&b[i]), "rod {i}");
+            assert_eq!(six[i], rods.rod(i).integrate(&b[i]), "rod {i}");
         }
     }
 
     #[test]
     fn six_rods_with_tangents_match_one_rod_bit_for_bit() {
-        let (rod, b) = (rod(), bases());
+        let (rods, b) = (rods(), bases());
         let unit = |k: usize| Vector3::ith(k % 3, 1.0);
         let dirs: [[RodTangent; 6]; RODS] = std::array::from_fn(|i| {
             std::array::from_fn(|k| RodTangent {
@@ -465,10 +551,10 @@ mod tests {
         });
         let mut one = dirs;
         for i in 0..RODS {
-            let tip = rod.integrate_with_tangents(&b[i], &mut one[i]);
+            let tip = rods.rod(i).integrate_with_tangents(&b[i], &mut one[i]);
             for eight in [true, false] {
                 let mut six_dirs = dirs;
-                let six = rod.six_with_tangents(eight, &b, &mut six_dirs, None);
+                let six = rods.six_with_tangents(eight, &b, &mut six_dirs, None);
                 assert_eq!(six[i], tip, "rod {i}, eight lanes {eight}");
                 assert_eq!(
                     six_dirs[i], one[i],
@@ -479,16 +565,21 @@ mod tests {
         let mut observed = [[0usize; 6]; 2];
         for (pass, eight) in [true, false].into_iter().enumerate() {
             let mut d = dirs;
-            let mut count = |s: f64, i: usize, t: &[RodTangent; 6]| {
+            let mut count = |s: f64, i: usize, y: &RodState, t: &[RodTangent; 6]| {
                 assert!(s > 0.0 && t.iter().all(|v| v.dp.iter().all(|x| x.is_finite())));
+                // The state is the one-rod integration's at the same s.
+                let h = rods.rod(i).length() / f64::from(rods.steps());
+                let k = (s / h).round() as u32;
+                let cut = rods.rod(i).truncated(s, k).integrate(&b[i]);
+                assert!((cut.p - y.p).amax() < 1e-12 && (cut.m - y.m).amax() < 1e-12);
                 observed[pass][i] += 1;
             };
-            rod.six_with_tangents(eight, &b, &mut d, Some(&mut count));
+            rods.six_with_tangents(eight, &b, &mut d, Some(&mut count));
         }
-        assert!(rod.steps() >= 2);
+        assert!(rods.steps() >= 2);
         assert_eq!(
             observed,
-            [[rod.steps() as usize - 1; 6]; 2],
+            [[rods.steps() as usize - 1; 6]; 2],
             "one call per rod and interior grid point"
         );
     }

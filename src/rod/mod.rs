@@ -14,7 +14,9 @@ mod ode;
 mod quat;
 mod scalar;
 mod stability;
+mod tip;
 
 pub use integrate::{Rod, RodState, RodTangent};
-pub use lanes::RODS;
-pub use stability::{jacobi_matrix, RodStability};
+pub use lanes::{Rods, SixObserver, RODS};
+pub use stability::{jacobi_matrix, HeldTip, RodStability};
+pub use tip::{jacobi_matrix as held_jacobi_matrix, TipHold};

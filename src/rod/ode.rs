@@ -3,7 +3,8 @@
 //!
 //! Rod ODE (`model.md`), all vectors world frame except `v`, `u` (rod frame):
 //! `p' = R v`, `R' = R û`, `m' = -p' × n`, `n(s) = n0 - f s`, with
-//! `v = Kse⁻¹ Rᵀ n + (0, 0, 1)` and `u = Kbt⁻¹ Rᵀ m + (kappa, 0, 0)`.
+//! `v = Kse⁻¹ Rᵀ n + (0, 0, 1)` and `u = Kbt⁻¹ Rᵀ m + u*` (`u*` the
+//! precurvature, rod frame).
 //!
 //! Tangents perturb the state as `p + δp`, `R exp([θ]×)` (θ in the rod frame),
 //! `m + δm`, `n + δn` (δn constant along s). Linearising gives
@@ -18,7 +19,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::quat::Quat;
-use super::scalar::{splat, splat3, zero3, Real};
+use super::scalar::{zero3, Real};
 
 /// `r v`, written out so that it inlines into the SIMD kernels (nalgebra's
 /// generic product does not, and costs a call per stage).
@@ -41,15 +42,15 @@ fn tr_mul<T: Real>(r: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
     )
 }
 
-/// Material and load constants of one rod (the same in every lane).
+/// Material and load constants of one rod (in lanes: one rod per lane).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct RodConstants<T: Real = f64> {
     /// `Kse⁻¹` diagonal, 1/N.
     pub kse_inv: Vector3<T>,
     /// `Kbt⁻¹` diagonal, 1/(N·m²).
     pub kbt_inv: Vector3<T>,
-    /// Precurvature about the local x axis, 1/m.
-    pub kappa: T,
+    /// Precurvature `u*`, rod frame, 1/m.
+    pub ustar: Vector3<T>,
     /// Distributed load per unit length `f`, world frame, N/m.
     pub weight: Vector3<T>,
 }
@@ -92,6 +93,8 @@ impl<T: Real> Tan<T> {
 }
 
 /// Quantities of one evaluation that the tangent equations reuse.
+///
+/// [`Stage::curvature`] is the curvature `u` (rod frame, 1/m).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Stage<T: Real = f64> {
     r: Matrix3<T>,
@@ -103,16 +106,11 @@ pub(crate) struct Stage<T: Real = f64> {
     p_s: Vector3<T>,
 }
 
-impl RodConstants<f64> {
-    /// The constants in every lane of `T`.
+impl<T: Real> Stage<T> {
+    /// The curvature `u = Kbt⁻¹ Rᵀ m + u*` of this evaluation, rod frame, 1/m.
     #[inline(always)]
-    pub fn splat<T: Real>(&self) -> RodConstants<T> {
-        RodConstants {
-            kse_inv: splat3(&self.kse_inv),
-            kbt_inv: splat3(&self.kbt_inv),
-            kappa: splat(self.kappa),
-            weight: splat3(&self.weight),
-        }
+    pub fn curvature(&self) -> Vector3<T> {
+        self.u
     }
 }
 
@@ -125,7 +123,7 @@ impl<T: Real> RodConstants<T> {
         let rt_n = tr_mul(&r, &n);
         let rt_m = tr_mul(&r, &y.m);
         let v = self.kse_inv.component_mul(&rt_n) + Vector3::z();
-        let u = self.kbt_inv.component_mul(&rt_m) + Vector3::new(self.kappa, T::zero(), T::zero());
+        let u = self.kbt_inv.component_mul(&rt_m) + self.ustar;
         let p_s = mul(&r, &v);
         let rate = PointRate {
             p: p_s,
@@ -222,6 +220,7 @@ impl ForcePerturbation {
 
 #[cfg(test)]
 mod tests {
+    use super::super::scalar::splat;
     use super::*;
     use simba::simd::AutoF64x4;
 
@@ -251,7 +250,7 @@ mod tests {
         let c = RodConstants {
             kse_inv: Vector3::new(1e-5, 1.2e-5, 5e-6),
             kbt_inv: Vector3::new(2.0, 2.5, 1.5),
-            kappa: 1.3,
+            ustar: Vector3::new(1.3, 0.0, 0.0),
             weight: Vector3::new(0.0, 0.0, -0.2),
         };
         let q = Quat {

@@ -14,12 +14,6 @@ pub(crate) fn splat<T: Real>(v: f64) -> T {
     T::splat(v)
 }
 
-/// A world-frame vector with `v` in every lane.
-#[inline(always)]
-pub(crate) fn splat3<T: Real>(v: &Vector3<f64>) -> Vector3<T> {
-    Vector3::new(splat(v.x), splat(v.y), splat(v.z))
-}
-
 /// The zero vector (built directly: cheaper than `Vector3::zeros` for lanes).
 #[inline(always)]
 pub(crate) fn zero3<T: Real>() -> Vector3<T> {

@@ -15,9 +15,10 @@
 //! first vanishes (a conjugate point). So the rod is stable when `det J(s)`
 //! keeps, on `(0, L]`, the sign it has on a very short piece of the rod.
 
-use nalgebra::Matrix6;
+use nalgebra::{Matrix3, Matrix6};
 
-use super::{Rod, RodState, RodTangent, RODS};
+use super::tip::{self, TipHold};
+use super::{Rod, RodState, RodTangent, Rods, RODS};
 use crate::linalg::Lu6;
 
 /// Most grid steps of a conjugate-point scan. It resolves the Jacobi fields
@@ -29,7 +30,8 @@ const MAX_SCAN_STEPS: u32 = 1024;
 /// gives the reference (stable) sign.
 const REFERENCE_FRACTION: f64 = 1e-4;
 
-/// The Jacobi matrix `[δp; δm]` (rows) of six tangents (columns).
+/// The Jacobi matrix `[δp; δm]` (rows) of six tangents (columns): that of
+/// a ball-jointed tip ([`tip::jacobi_matrix`] of [`TipHold::Ball`]).
 pub fn jacobi_matrix(dirs: &[RodTangent; 6]) -> Matrix6<f64> {
     Matrix6::from_fn(|r, c| {
         if r < 3 {
@@ -38,6 +40,37 @@ pub fn jacobi_matrix(dirs: &[RodTangent; 6]) -> Matrix6<f64> {
             dirs[c].dm[r - 3]
         }
     })
+}
+
+/// How the tip of a rod under test is held, and where: the hold and the
+/// target frame at the tip (tip frame → world). Inside the rod the
+/// Jacobi matrix takes the rod's own frame there as the target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeldTip {
+    /// The constraint.
+    pub hold: TipHold,
+    /// The target frame at `s = L`.
+    pub target: Matrix3<f64>,
+}
+
+impl HeldTip {
+    /// A ball joint (the target frame does not enter).
+    pub const BALL: Self = Self {
+        hold: TipHold::Ball,
+        target: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+    };
+
+    /// The Jacobi matrix of `dirs` at `state`, with the rod's own frame as
+    /// the target unless `at_tip`.
+    fn jacobi(&self, state: &RodState, dirs: &[RodTangent; 6], at_tip: bool) -> Matrix6<f64> {
+        match self.hold {
+            TipHold::Ball => jacobi_matrix(dirs),
+            hold => {
+                let target = if at_tip { self.target } else { state.r };
+                tip::jacobi_matrix(hold, state, &target, dirs)
+            }
+        }
+    }
 }
 
 /// Result of [`Rod::integrate_with_stability`].
@@ -56,10 +89,10 @@ impl Rod {
     /// `π / max(√(|n|/EI), |u|)`, bounded with the largest force
     /// `|n(0)| + |f| L` and curvature `|kappa| + |m(0)|/EI + |n| L / EI`.
     fn conjugate_resolution(&self, base: &RodState) -> f64 {
-        let (_, kbt_inv, kappa, weight) = self.constants();
+        let (_, kbt_inv, ustar, weight) = self.constants();
         let flex = kbt_inv.x.max(kbt_inv.y);
         let n = base.n.norm() + weight.norm() * self.length();
-        let u = kappa.abs() + (base.m.norm() + n * self.length()) * flex;
+        let u = ustar.norm() + (base.m.norm() + n * self.length()) * flex;
         let wave = (n * flex).sqrt().max(u).max(1e-12);
         0.5 * std::f64::consts::PI / wave
     }
@@ -69,11 +102,18 @@ impl Rod {
     /// `dirs`: the sign of a stable rod. A short piece is stable whatever
     /// its state, and its determinant never vanishes, so for a given choice
     /// of base unknowns this sign is the same for every state.
-    pub fn jacobi_reference_sign(&self, base: &RodState, dirs: &[RodTangent; 6]) -> f64 {
+    pub fn jacobi_reference_sign(
+        &self,
+        base: &RodState,
+        dirs: &[RodTangent; 6],
+        held: &HeldTip,
+    ) -> f64 {
         let mut short_dirs = *dirs;
         let short = self.truncated(REFERENCE_FRACTION * self.length(), 1);
-        short.integrate_with_tangents(base, &mut short_dirs);
-        Lu6::new(&jacobi_matrix(&short_dirs)).determinant().signum()
+        let state = short.integrate_with_tangents(base, &mut short_dirs);
+        Lu6::new(&held.jacobi(&state, &short_dirs, false))
+            .determinant()
+            .signum()
     }
 
     /// Integrate from `base` with the six base tangents `dirs` (replaced by
@@ -97,11 +137,12 @@ impl Rod {
         &self,
         base: &RodState,
         dirs: &mut [RodTangent; 6],
+        held: &HeldTip,
         reference: f64,
     ) -> RodStability {
         let scan_steps = self.scan_steps(base);
         if scan_steps > self.steps() {
-            let conjugate_point = self.fine_scan(base, dirs, reference, scan_steps);
+            let conjugate_point = self.fine_scan(base, dirs, held, reference, scan_steps);
             let tip = self.integrate_with_tangents(base, dirs);
             return RodStability {
                 tip,
@@ -110,9 +151,10 @@ impl Rod {
         }
         let h = self.length() / f64::from(scan_steps);
         let start = *dirs;
-        let mut scan = Scan::new(reference);
-        let tip = self.integrate_with_tangents_observed(base, dirs, |s, _, d| {
-            scan.sample(self, base, &start, h, s, || jacobi_det(d))
+        let mut scan = Scan::new(reference, *held);
+        let tip = self.integrate_with_tangents_observed(base, dirs, |s, y, d| {
+            let at_tip = s == f64::from(scan_steps) * h;
+            scan.sample(self, base, &start, h, s, || det(&held.jacobi(y, d, at_tip)))
         });
         scan.finish(self, base, &start, h);
         RodStability {
@@ -128,70 +170,80 @@ impl Rod {
         &self,
         base: &RodState,
         dirs: &[RodTangent; 6],
+        held: &HeldTip,
         reference: f64,
         scan_steps: u32,
     ) -> Option<f64> {
         let h = self.length() / f64::from(scan_steps);
-        let mut scan = Scan::new(reference);
+        let mut scan = Scan::new(reference, *held);
         let mut fine_dirs = *dirs;
         self.with_steps(scan_steps)
-            .integrate_with_tangents_observed(base, &mut fine_dirs, |s, _, d| {
-                scan.sample(self, base, dirs, h, s, || jacobi_det(d))
+            .integrate_with_tangents_observed(base, &mut fine_dirs, |s, y, d| {
+                let at_tip = s == f64::from(scan_steps) * h;
+                scan.sample(self, base, dirs, h, s, || det(&held.jacobi(y, d, at_tip)))
             });
         scan.finish(self, base, dirs, h);
         scan.found
     }
+}
 
-    /// [`Rod::integrate_with_stability`] of six rods at once (a rod per SIMD
-    /// lane, [`Rod::integrate_six_with_tangents_observed`]), with the same
+impl Rods {
+    /// [`Rod::integrate_with_stability`] of the six rods at once (a rod per
+    /// SIMD lane, [`Rods::integrate_six_with_tangents_observed`]), rod `i`
+    /// held as `held[i]` with the stable sign `reference[i]`, with the same
     /// results bit for bit. A rod whose grid is too coarse for its scan is
     /// scanned again on its own finer grid.
     pub fn integrate_six_with_stability(
         &self,
         bases: &[RodState; RODS],
         dirs: &mut [[RodTangent; 6]; RODS],
-        reference: f64,
+        held: &[HeldTip; RODS],
+        reference: &[f64; RODS],
     ) -> [RodStability; RODS] {
-        self.integrate_six_with_stability_at_tips(bases, dirs, reference)
+        self.integrate_six_with_stability_at_tips(bases, dirs, held, reference)
             .0
     }
 
-    /// [`Rod::integrate_six_with_stability`], and the factorisations of the
+    /// [`Rods::integrate_six_with_stability`], and the factorisations of the
     /// six rods' Jacobi matrices at the tip (s = L), interleaved, from
     /// which the scans take their last determinant. A rod's Jacobi matrix
     /// at the tip is the leg block `A_i` of the Newton matrix of the leg
-    /// (the same tangents in the same order), so its factorisation serves
-    /// the Schur complement too.
+    /// (the same rows of the same tangents in the same order), so its
+    /// factorisation serves the Schur complement too.
     pub(crate) fn integrate_six_with_stability_at_tips(
         &self,
         bases: &[RodState; RODS],
         dirs: &mut [[RodTangent; 6]; RODS],
-        reference: f64,
+        held: &[HeldTip; RODS],
+        reference: &[f64; RODS],
     ) -> ([RodStability; RODS], [Lu6; RODS]) {
         let start = *dirs;
-        let h = self.length() / f64::from(self.steps());
-        // The last grid point, as the Runge-Kutta loop computes it.
-        let tip_s = f64::from(self.steps()) * h;
+        let rod = |i: usize| self.rod(i);
+        let h = |i: usize| rod(i).length() / f64::from(self.steps());
         // Rods whose grid is too coarse for the scan are scanned on their
         // own finer grid (and skipped in the lanes' scan).
-        let scan_steps = bases.each_ref().map(|b| self.scan_steps(b));
+        let scan_steps: [u32; RODS] = std::array::from_fn(|i| rod(i).scan_steps(&bases[i]));
         let fine = scan_steps.map(|n| n > self.steps());
-        let mut scans: [Scan; RODS] = std::array::from_fn(|_| Scan::new(reference));
-        let mut observe = |s: f64, i: usize, d: &[RodTangent; 6]| {
+        let mut scans: [Scan; RODS] = std::array::from_fn(|i| Scan::new(reference[i], held[i]));
+        let mut observe = |s: f64, i: usize, y: &RodState, d: &[RodTangent; 6]| {
             if !fine[i] {
-                scans[i].sample(self, &bases[i], &start[i], h, s, || jacobi_det(d));
+                let det = || det(&held[i].jacobi(y, d, false));
+                scans[i].sample(rod(i), &bases[i], &start[i], h(i), s, det);
             }
         };
         let tips = self.integrate_six_with_tangents_observed(bases, dirs, Some(&mut observe));
-        let jacobi = dirs.each_ref().map(jacobi_matrix);
+        let jacobi: [Matrix6<f64>; RODS] =
+            std::array::from_fn(|i| held[i].jacobi(&tips[i], &dirs[i], true));
         let at_tips = Lu6::new_many(jacobi.each_ref());
         let stability = std::array::from_fn(|i| {
             let conjugate_point = if fine[i] {
-                self.fine_scan(&bases[i], &start[i], reference, scan_steps[i])
+                rod(i).fine_scan(&bases[i], &start[i], &held[i], reference[i], scan_steps[i])
             } else {
+                // The last grid point, as the Runge-Kutta loop computes it.
+                let tip_s = f64::from(self.steps()) * h(i);
                 let det = || at_tips[i].determinant();
-                scans[i].sample(self, &bases[i], &start[i], h, tip_s, det);
-                scans[i].finish(self, &bases[i], &start[i], h);
+                scans[i].sample(rod(i), &bases[i], &start[i], h(i), tip_s, det);
+                scans[i].finish(rod(i), &bases[i], &start[i], h(i));
                 scans[i].found
             };
             RodStability {
@@ -201,7 +253,9 @@ impl Rod {
         });
         (stability, at_tips)
     }
+}
 
+impl Rod {
     /// Steps of the conjugate-point scan from `base`: the rod's grid, or a
     /// finer one where that is too coarse (at most [`MAX_SCAN_STEPS`]).
     fn scan_steps(&self, base: &RodState) -> u32 {
@@ -213,14 +267,22 @@ impl Rod {
         }
     }
 
-    /// The Jacobi matrix at arc length `s` (m), integrated afresh from
-    /// `base` with steps of at most `h`.
-    fn jacobi_at(&self, base: &RodState, dirs: &[RodTangent; 6], s: f64, h: f64) -> Matrix6<f64> {
+    /// The Jacobi matrix at arc length `s` (m) under `held` (inside the
+    /// rod), integrated afresh from `base` with steps of at most `h`.
+    fn jacobi_at(
+        &self,
+        base: &RodState,
+        dirs: &[RodTangent; 6],
+        held: &HeldTip,
+        s: f64,
+        h: f64,
+    ) -> Matrix6<f64> {
         let steps = (s / h).ceil().max(1.0) as u32;
         let mut d = *dirs;
-        self.truncated(s, steps)
+        let state = self
+            .truncated(s, steps)
             .integrate_with_tangents(base, &mut d);
-        jacobi_matrix(&d)
+        held.jacobi(&state, &d, false)
     }
 }
 
@@ -236,26 +298,28 @@ const GOLDEN_ITERATIONS: usize = 48;
 
 /// `det J` times the stable sign (positive while the rod is stable).
 fn signed_det(j: &Matrix6<f64>, reference: f64) -> f64 {
-    Lu6::new(j).determinant() * reference
+    det(j) * reference
 }
 
-/// The Jacobi determinant of the tangents `d` ([`jacobi_matrix`]).
-fn jacobi_det(d: &[RodTangent; 6]) -> f64 {
-    Lu6::new(&jacobi_matrix(d)).determinant()
+/// The determinant of a Jacobi matrix.
+fn det(j: &Matrix6<f64>) -> f64 {
+    Lu6::new(j).determinant()
 }
 
 /// Streaming scan of the Jacobi determinant along the grid.
 struct Scan {
     reference: f64,
+    held: HeldTip,
     /// The last two samples `(s, signed determinant)`.
     prev: [Option<(f64, f64)>; 2],
     found: Option<f64>,
 }
 
 impl Scan {
-    fn new(reference: f64) -> Self {
+    fn new(reference: f64, held: HeldTip) -> Self {
         Self {
             reference,
+            held,
             prev: [None, None],
             found: None,
         }
@@ -288,7 +352,7 @@ impl Scan {
         }
         if let [Some((s0, g0)), Some((_, g1))] = self.prev {
             if g1 <= g0 && g1 <= g && g1 < DIP * g0.max(g) {
-                self.found = rod.double_root(base, start, h, s0, s, self.reference);
+                self.found = rod.double_root(base, start, &self.held, h, (s0, s), self.reference);
             }
         }
         self.prev = [self.prev[1], Some((s, g))];
@@ -302,7 +366,7 @@ impl Scan {
         if let [Some((s0, g0)), Some((s1, g1))] = self.prev {
             if g1 < DIP * g0 {
                 self.found = rod
-                    .double_root(base, start, h, s0, s1, self.reference)
+                    .double_root(base, start, &self.held, h, (s0, s1), self.reference)
                     .filter(|s| *s < s1 - 1e-9 * s1);
             }
         }
@@ -317,12 +381,12 @@ impl Rod {
         &self,
         base: &RodState,
         dirs: &[RodTangent; 6],
+        held: &HeldTip,
         h: f64,
-        a: f64,
-        b: f64,
+        (a, b): (f64, f64),
         reference: f64,
     ) -> Option<f64> {
-        let g = |s: f64| signed_det(&self.jacobi_at(base, dirs, s, h), reference);
+        let g = |s: f64| signed_det(&self.jacobi_at(base, dirs, held, s, h), reference);
         let scale = g(a).max(g(b));
         let phi = 0.5 * (5f64.sqrt() - 1.0);
         let (mut lo, mut hi) = (a, b);

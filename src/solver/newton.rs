@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use super::blocks::Blocks;
 use super::bordered::Bordered;
 #[cfg(doc)]
-use super::predictor::Pattern;
+use super::predictor::{Pattern, PERIOD};
 use super::system::{System, Tips, Unknowns, Vec42, DIM};
 use crate::model::Wrench;
 
@@ -90,8 +90,8 @@ impl Origin {
 
     /// Solves between the newest two points of an extrapolated matrix: 1
     /// where every solve takes its sensitivities; where they are taken at
-    /// every third, the lag of the matrices, and the first steps' misses,
-    /// repeat with a period of three solves ([`Pattern::EveryThird`]).
+    /// every [`PERIOD`]th, the lag of the matrices, and the first steps' misses,
+    /// repeat with that period ([`Pattern::Periodic`]).
     pub fn spacing(&self) -> Option<u32> {
         self.path.map(|p| p.ages[1] - p.ages[0])
     }

@@ -12,12 +12,13 @@
 //!   the miss is extrapolated quadratically from the last three (linearly
 //!   from two, or where the second difference of the misses exceeds their
 //!   first, the path not being smooth on the scale of three steps).
-//! - Where the matrix's sensitivities are taken at every third solve
-//!   ([`Pattern::EveryThird`]), its lag, and with it the miss, repeats
-//!   with a period of three solves: the miss is a smooth part plus one of
-//!   period three, each changing slowly. The last seven misses determine
-//!   both, the smooth part to second order and the periodic one to first;
-//!   without seven, the smooth extrapolation stands in.
+//! - Where the matrix's sensitivities are taken at every [`PERIOD`]th
+//!   solve ([`Pattern::Periodic`]), its lag, and with it the miss, repeats
+//!   with that period: the miss is a smooth part plus one of period
+//!   [`PERIOD`], each changing slowly. The last `2 PERIOD + 1` misses
+//!   determine both, the smooth part to second order and the periodic one
+//!   to first ([`PERIODIC_WEIGHTS`]); without them, the smooth
+//!   extrapolation stands in.
 //!
 //! The step's size relative to the last one, `σ`, is the projection of
 //! `s` on the last first step. Without a last step in nearly the same
@@ -28,13 +29,64 @@ use serde::{Deserialize, Serialize};
 
 use super::system::Vec42;
 
-/// Misses of the solves before the last one that a record keeps.
-const KEPT: usize = 6;
-
-/// The period of the misses' periodic part in [`Pattern::EveryThird`]: the
+/// The period of the misses' periodic part in [`Pattern::Periodic`]: the
 /// solves between two that take the Newton matrix's sensitivities without
 /// the stability test.
 pub(crate) const PERIOD: u32 = 3;
+
+/// Misses of the solves before the last one that a record keeps: what the
+/// periodic prediction needs besides the last.
+const KEPT: usize = 2 * PERIOD as usize;
+
+/// Most coefficients of an [`annihilator`].
+const MAX_COEFFICIENTS: usize = 32;
+
+/// The coefficients `c_0, c_1, …` (of `E⁰, E¹, …`) of the polynomial
+/// `(E − 1)³ (1 + E + ⋯ + E^(period−1))²` in the shift `E` (`E m_k =
+/// m_(k+1)`), of degree `2 period + 1`: it annihilates every sequence that is
+/// a quadratic plus one of period `period` times a linear term (the first
+/// factor the quadratic, the second squared the periodic part of a linearly
+/// changing size).
+pub(crate) const fn annihilator(period: usize) -> [i64; MAX_COEFFICIENTS] {
+    let mut c = [0i64; MAX_COEFFICIENTS];
+    c[0] = 1;
+    let mut degree = 0;
+    let mut f = 0;
+    while f < 5 {
+        // Three factors (E − 1), then two of the sum.
+        let width = if f < 3 { 2 } else { period };
+        let mut next = [0i64; MAX_COEFFICIENTS];
+        let mut j = 0;
+        while j < degree + width {
+            let mut i = 0;
+            while i < width && i <= j {
+                let factor = if f < 3 && i == 0 { -1 } else { 1 };
+                next[j] += factor * c[j - i];
+                i += 1;
+            }
+            j += 1;
+        }
+        c = next;
+        degree += width - 1;
+        f += 1;
+    }
+    c
+}
+
+/// The weights `w_k` of the periodic prediction `m_(n+1) = Σ w_k m_(n−k)`,
+/// `k = 0 … 2 PERIOD`, from the last `2 PERIOD + 1` misses: the zero of the
+/// [`annihilator`] of [`PERIOD`] (`w_k = −c_(2 PERIOD − k)`, its leading
+/// coefficient being 1).
+pub(crate) const PERIODIC_WEIGHTS: [f64; KEPT + 1] = {
+    let c = annihilator(PERIOD as usize);
+    let mut w = [0.0; KEPT + 1];
+    let mut k = 0;
+    while k <= KEPT {
+        w[k] = -(c[KEPT - k] as f64);
+        k += 1;
+    }
+    w
+};
 
 /// The first chord step of a warm solve and what it missed (both in the
 /// coordinates of a Newton step, [`super::system::System::delta`]).
@@ -62,9 +114,9 @@ pub(crate) enum Pattern {
     /// Every solve's matrix is made the same way: the misses change
     /// smoothly.
     Smooth,
-    /// The matrices' sensitivities are taken at every third solve: the
-    /// misses repeat with a period of three solves about a smooth part.
-    EveryThird,
+    /// The matrices' sensitivities are taken at every [`PERIOD`]th solve:
+    /// the misses repeat with that period about a smooth part.
+    Periodic,
 }
 
 /// A step this much shorter or longer than the last one (`σ` out of
@@ -106,18 +158,27 @@ impl Miss {
     pub fn predict(&self, step: &Vec42, pattern: Pattern) -> Option<Vec42> {
         let sigma = self.scale(step)?;
         let equal = (1.0 / EQUAL_STEPS..=EQUAL_STEPS).contains(&sigma);
-        let at_unit_steps = match (pattern, self.before) {
-            // Zero of `(E − 1)³ (E² + E + 1)²` on the last seven misses:
-            // exact for a quadratic plus a sequence of period three times a
-            // linear term.
-            (Pattern::EveryThird, [_, Some(b2), Some(b3), _, Some(b5), Some(b6)]) if equal => {
-                Some(self.miss + b2 * 2.0 - b3 * 2.0 - b5 + b6)
-            }
+        let at_unit_steps = match pattern {
+            Pattern::Periodic if equal => self.periodic(),
             _ => None,
         };
         let predicted = at_unit_steps.unwrap_or_else(|| self.smooth(sigma)) * (sigma * sigma);
         let small = predicted.amax() <= MISS_LIMIT * step.amax();
         (small && predicted.iter().all(|v| v.is_finite())).then_some(predicted)
+    }
+
+    /// The next miss at this one's scale, one step on, from this one and
+    /// the [`KEPT`] before it by the [`PERIODIC_WEIGHTS`] (zero weights
+    /// skipped); None without all of them.
+    fn periodic(&self) -> Option<Vec42> {
+        let mut next = self.miss * PERIODIC_WEIGHTS[0];
+        for (b, &w) in self.before.iter().zip(&PERIODIC_WEIGHTS[1..]) {
+            let b = (*b)?;
+            if w != 0.0 {
+                next += b * w;
+            }
+        }
+        Some(next)
     }
 
     /// The next miss at this one's scale, `σ` steps on: Newton's backward
@@ -256,10 +317,7 @@ mod tests {
         let h = 0.01;
         let (seven, s, m) = periodic(7, h);
         assert!(seven.before.iter().all(Option::is_some));
-        let left = (m - seven
-            .predict(&s, Pattern::EveryThird)
-            .expect("a prediction"))
-        .amax();
+        let left = (m - seven.predict(&s, Pattern::Periodic).expect("a prediction")).amax();
         let smooth = (m - seven.predict(&s, Pattern::Smooth).expect("a prediction")).amax();
         // The periodic part is O(h²) as the miss; seven records leave the
         // third difference of the smooth part and the second of the
@@ -269,21 +327,63 @@ mod tests {
         assert!(smooth > 30.0 * left, "smooth {smooth:e}, periodic {left:e}");
         // Misses without a periodic part are predicted as well.
         let (s7, m7) = chord(7.0 * h, h);
-        let plain = records(7, h).predict(&s7, Pattern::EveryThird);
+        let plain = records(7, h).predict(&s7, Pattern::Periodic);
         assert!((m7 - plain.expect("a prediction")).amax() < 1e-2 * m7.amax());
         // With fewer than seven records, or steps of unequal length, the
         // smooth extrapolation stands in.
         let (six, s6, _) = periodic(6, h);
         assert!(six.before[5].is_none());
         assert_eq!(
-            six.predict(&s6, Pattern::EveryThird),
+            six.predict(&s6, Pattern::Periodic),
             six.predict(&s6, Pattern::Smooth)
         );
         let longer = s * 1.4;
         assert_eq!(
-            seven.predict(&longer, Pattern::EveryThird),
+            seven.predict(&longer, Pattern::Periodic),
             seven.predict(&longer, Pattern::Smooth)
         );
+    }
+
+    /// `Σ c_j x_j` over the window `x` of a sequence.
+    fn apply(c: &[i64], x: &[f64]) -> f64 {
+        c.iter().zip(x).map(|(&c, x)| c as f64 * x).sum()
+    }
+
+    #[test]
+    fn the_annihilator_of_each_period_zeroes_its_sequences_and_no_other() {
+        for period in 1..=5 {
+            let c = annihilator(period);
+            let n = 2 * period + 2;
+            assert_eq!(c[n - 1], 1, "period {period}: monic of degree 2p + 1");
+            assert!(c[n..].iter().all(|&x| x == 0));
+            let phase = |k: usize| [0.7, -1.3, 0.4, 2.0, -0.6][k % period];
+            let seq = |k: usize| {
+                let t = k as f64;
+                1.5 - 0.4 * t + 0.03 * t * t + phase(k) * (2.0 + 0.5 * t)
+            };
+            for start in 0..4 {
+                let x: Vec<f64> = (start..start + n).map(seq).collect();
+                let r = apply(&c[..n], &x);
+                assert!(r.abs() < 1e-9, "period {period}: {r:e}");
+            }
+            // A cubic is not annihilated, nor a period-p part of quadratic
+            // size: the prediction is exact for what it claims, no more.
+            let cubic: Vec<f64> = (0..n).map(|k| (k as f64).powi(3)).collect();
+            assert!(apply(&c[..n], &cubic).abs() > 1.0);
+            if period > 1 {
+                let growing: Vec<f64> = (0..n).map(|k| phase(k) * (k as f64).powi(2)).collect();
+                assert!(apply(&c[..n], &growing).abs() > 1e-3, "period {period}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_periodic_weights_are_those_of_the_period() {
+        let c = annihilator(PERIOD as usize);
+        for (k, w) in PERIODIC_WEIGHTS.iter().enumerate() {
+            assert_eq!(*w, -(c[KEPT - k] as f64));
+        }
+        assert_eq!(PERIODIC_WEIGHTS.len(), 2 * PERIOD as usize + 1);
     }
 
     #[test]

@@ -25,18 +25,25 @@ fn distance_to_circle(
 }
 
 /// [`SolveError::OutOfReach`] for the first leg whose platform joint at
-/// `pose` lies beyond its rod's reach from the crank-tip circle.
+/// `pose` lies beyond its rod's reach: from the crank-tip circle (revolute
+/// legs), or from the hole with the longest inserted length (prismatic
+/// legs).
 pub(crate) fn check_pose(robot: &Robot, pose: &Pose) -> Result<(), SolveError> {
-    let p = robot.params();
-    let reach = p.rod_length * (1.0 + MAX_STRAIN);
     for i in 0..LEGS {
+        let leg = robot.leg(i);
         let joint = robot.joint_world(i, pose);
-        let distance = distance_to_circle(
-            &joint,
-            &robot.motor_pos[i],
-            &robot.motor_axis(i),
-            p.crank_length,
-        );
+        let (distance, reach) = if leg.is_revolute() {
+            let d = distance_to_circle(
+                &joint,
+                &robot.motor_pos[i],
+                &robot.motor_axis(i),
+                leg.crank_length,
+            );
+            (d, leg.length * (1.0 + MAX_STRAIN))
+        } else {
+            let d = (joint - robot.motor_pos[i]).norm();
+            (d, leg.limits.1 * (1.0 + MAX_STRAIN))
+        };
         if distance > reach {
             return Err(SolveError::OutOfReach {
                 leg: i + 1,
@@ -69,7 +76,7 @@ mod tests {
                 &point,
                 &robot.motor_pos[i],
                 &robot.motor_axis(i),
-                robot.params().crank_length,
+                robot.leg(0).crank_length,
             );
             assert!(
                 (sampled - exact).abs() < 1e-6,

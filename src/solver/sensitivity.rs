@@ -3,18 +3,19 @@
 //! the analytic derivatives of the output maps.
 //!
 //! Input vector `u` (12): inverse `[p (m), rpy (rad), F (N), M (N·m)]`,
-//! forward `[q (rad, 6), F (N), M (N·m)]`. Output vector `y`: the
+//! forward `[q (6; rad for a crank, m for an insertion), F (N), M (N·m)]`. Output vector `y`: the
 //! [`MOTION_LEN`] values of the motion outputs, laid out as in
 //! [`outputs`] (the `OUT_*` offsets).
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::error::SolveError;
-use super::leg::{LEG_VARS, MZ, N0X, Q1, Q2, Q3};
+use super::leg::{self, LEG_VARS, N0X, Q1, Q2, Q3};
 use super::outputs::{self, MOTION_LEN};
-use super::system::{Mode, System, Unknowns, Vec42};
+use super::system::{leg_column, Mode, System, Tips, Unknowns, Vec42};
 use crate::model::rotation::rpy_rate_matrix;
 use crate::model::{Robot, LEGS};
+use crate::rod::TipHold;
 
 /// Number of inputs.
 pub const INPUTS: usize = 12;
@@ -24,13 +25,14 @@ pub const OUT_P: usize = outputs::offset("p");
 pub const OUT_RPY: usize = outputs::offset("rpy");
 /// Offset of `quat[1..4]` (w, x, y, z).
 pub const OUT_QUAT: usize = outputs::offset("quat");
-/// Offset of `q[1..6]` (rad).
+/// Offset of `q[1..6]` (rad for a crank, m for an insertion).
 pub const OUT_Q: usize = outputs::offset("q");
-/// Offset of `tau[1..6]` (N·m).
+/// Offset of `tau[1..6]` (N·m for a crank, N for an insertion).
 pub const OUT_TAU: usize = outputs::offset("tau");
 /// Offset of `f_leg[1..6, 1..3]` (N), row-major by leg.
 pub const OUT_F_LEG: usize = outputs::offset("f_leg");
-/// Offset of `q_u[1..6, 1..2]` (rad), row-major by leg.
+/// Offset of `q_u[1..6, 1..2]` (rad; 0 for a prismatic leg), row-major by
+/// leg.
 pub const OUT_Q_U: usize = outputs::offset("q_u");
 /// Offset of `F[1..3]` in the input vector (both problems).
 pub const IN_F: usize = 6;
@@ -52,17 +54,17 @@ pub(crate) fn output_jacobian(sys: &System, x: &Unknowns) -> Result<OutputJacobi
     let mut out = OutputJacobian::zeros();
     for c in 0..INPUTS {
         let du = SVector::<f64, INPUTS>::ith(c, 1.0);
-        let ru = input_column(sys, x, &tips.map(|t| t.n), c);
+        let ru = input_column(sys, x, &tips, c);
         let dx = -lu.solve(&ru).ok_or(SolveError::Singular { iteration: 0 })?;
         out.set_column(c, &output_differential(sys, x, &dx, &du));
     }
     Ok(out)
 }
 
-/// Column `c` of `∂r/∂u`.
-fn input_column(sys: &System, x: &Unknowns, tip_n: &[Vector3<f64>; LEGS], c: usize) -> Vec42 {
+/// Column `c` of `∂r/∂u` at the rod tips `tips` of `x`.
+fn input_column(sys: &System, x: &Unknowns, tips: &Tips, c: usize) -> Vec42 {
     let robot = sys.robot;
-    let legacy = robot.params().legacy_bcs;
+    let legacy = robot.legacy_bcs();
     let w = robot.total_force(&sys.wrench);
     let mut r = Vec42::zeros();
     let moment = |r: &mut Vec42, v: Vector3<f64>| {
@@ -95,17 +97,25 @@ fn input_column(sys: &System, x: &Unknowns, tip_n: &[Vector3<f64>; LEGS], c: usi
             let omega = rpy_rate_matrix(&x.pose.rpy())
                 .column(c - IN_RPY)
                 .into_owned();
-            for i in 0..LEGS {
+            for (i, tip) in tips.iter().enumerate() {
                 let arm = x.pose.rotation * robot.joint_pos[i];
                 r.fixed_rows_mut::<3>(6 * i)
                     .copy_from(&(-omega.cross(&arm)));
+                let held = leg::held_tip(robot, i, &x.pose);
+                if held.hold != TipHold::Ball {
+                    let turn = held.hold.frame_rows(tip, &held.target) * omega;
+                    r.fixed_rows_mut::<3>(6 * i + 3).copy_from(&turn);
+                }
             }
         }
         Mode::Forward => {
             let i = c;
-            let dp = robot.crank_tip_dq1(i, x.legs[i].q1);
-            r.fixed_rows_mut::<3>(6 * i).copy_from(&dp);
-            moment(&mut r, dp.cross(&tip_n[i]));
+            let rods = leg::rods_at(robot, sys.rod, &x.legs);
+            let d = leg::actuator_tangent(robot, &rods, i, &x.legs[i], &tips[i]);
+            let held = leg::held_tip(robot, i, &x.pose);
+            let (top, bottom) = leg_column(held.hold, &held.target, &tips[i], &d);
+            r.fixed_rows_mut::<6>(6 * i).copy_from(&top);
+            r.fixed_rows_mut::<6>(36).copy_from(&bottom);
         }
     }
     r
@@ -148,18 +158,23 @@ fn output_differential(
         };
         let dvars: [f64; LEG_VARS] = std::array::from_fn(d);
         let dn0 = Vector3::new(dvars[N0X], dvars[N0X + 1], dvars[N0X + 2]);
-        let arm = robot.crank_tip(i, lv.q1) - robot.motor_pos[i];
-        let darm = robot.crank_tip_dq1(i, lv.q1) * dvars[Q1];
-        let (dir, dir_dq2) = robot.base_moment_dirs(i, lv.q2);
-        let dm0 = dir * dvars[MZ] + dir_dq2 * (lv.mz * dvars[Q2]);
-        let dtau = -robot
-            .motor_axis(i)
-            .dot(&(darm.cross(&lv.n0) + arm.cross(&dn0) + dm0));
+        let revolute = robot.leg(i).is_revolute();
+        let dtau = lv.motor_torque_differential(robot, i, &dvars);
         y[OUT_Q + i] = dvars[Q1];
         y[OUT_TAU + i] = dtau;
-        y.fixed_rows_mut::<3>(OUT_F_LEG + 3 * i).copy_from(&(-dn0));
-        y[OUT_Q_U + 2 * i] = dvars[Q2];
-        y[OUT_Q_U + 2 * i + 1] = dvars[Q3];
+        // `f_leg = w L − n(0)`: a prismatic leg's weight grows with its
+        // inserted length.
+        let dweight = if revolute {
+            Vector3::zeros()
+        } else {
+            robot.leg(i).rod_weight * dvars[Q1]
+        };
+        y.fixed_rows_mut::<3>(OUT_F_LEG + 3 * i)
+            .copy_from(&(dweight - dn0));
+        if revolute {
+            y[OUT_Q_U + 2 * i] = dvars[Q2];
+            y[OUT_Q_U + 2 * i + 1] = dvars[Q3];
+        }
     }
     y
 }

@@ -13,11 +13,11 @@ use super::predictor::{Miss, PERIOD};
 use super::reach;
 use super::solution::{Quality, Solution};
 use super::stability;
-use super::system::{Mode, System, Unknowns};
+use super::system::{Mode, System, Tips, Unknowns};
 use super::target::Target;
 use super::two_grid::{self, GridDefect, Track};
-use crate::model::{Pose, Robot, Wrench};
-use crate::rod::Rod;
+use crate::model::{Robot, Wrench, LEGS};
+use crate::rod::Rods;
 use arrayvec::ArrayVec;
 use serde::{Deserialize, Serialize};
 
@@ -31,7 +31,7 @@ const AUTO_MAX_STEPS: u32 = 1024;
 /// blocks (sensitivities on a quarter of the grid) if the newest kept ones
 /// are this many solves old: along a path the matrix is extrapolated
 /// quadratically from blocks this many solves apart, and the first steps'
-/// misses repeat with this period ([`Pattern::EveryThird`]).
+/// misses repeat with this period ([`Pattern::Periodic`]).
 const BLOCKS_EVERY: u32 = PERIOD;
 /// A joint angle that moves by more than this (rad) within one Newton
 /// solve of a walk increment has jumped to another branch.
@@ -138,6 +138,20 @@ enum Arrival {
     Warm(KeptBlocks),
 }
 
+/// A converged point with what its checks found ([`Shooting::qualify`]).
+struct Qualified {
+    /// The point, on the grid its error estimate was met on.
+    c: newton::Converged,
+    /// The stability test's verdict, if it ran.
+    stability: Option<stability::Stability>,
+    /// The error estimate, if it was computed.
+    error_estimate: Option<accuracy::Estimate>,
+    /// The stability test's sensitivities, if it ran.
+    sensitivities: Option<stability::Sensitivities>,
+    /// The point's rod tips on half the grid, if they were integrated.
+    half_tips: Option<Tips>,
+}
+
 /// Everything a solver carries from one solve to the next, as plain data
 /// (no pointers): restoring it with `restore` makes the next solve
 /// bit-identical to the one the original solver would have made. The Newton
@@ -169,12 +183,12 @@ pub struct Snapshot {
 #[derive(Clone)]
 pub(crate) struct Shooting {
     robot: Robot,
-    rod: Rod,
-    jacobian_rod: Rod,
-    /// Coarser rod of the stability test and `K`.
-    stability_rod: Rod,
-    /// Jacobi determinant sign of a stable rod.
-    stable_sign: f64,
+    rod: Rods,
+    jacobian_rod: Rods,
+    /// Coarser rods of the stability test and `K`.
+    stability_rod: Rods,
+    /// Jacobi determinant sign of each stable rod.
+    stable_sign: [f64; LEGS],
     mode: Mode,
     checks: Checks,
     warm: Option<Warm>,
@@ -182,12 +196,12 @@ pub(crate) struct Shooting {
 
 impl Shooting {
     pub fn new(robot: Robot, mode: Mode) -> Self {
-        let steps = robot.params().initial_rod_steps();
-        let rod = Rod::of_robot(&robot).with_steps(steps);
+        let steps = robot.initial_rod_steps();
+        let rod = Rods::of_robot(&robot).with_steps(steps);
         Self {
             jacobian_rod: rod.with_steps(jacobian_steps(steps)),
             stability_rod: rod.with_steps(stability::stability_steps(steps)),
-            stable_sign: stability::reference_sign(&robot, &rod),
+            stable_sign: stability::reference_signs(&robot, &rod),
             rod,
             robot,
             mode,
@@ -251,7 +265,7 @@ impl Shooting {
             return Err(SolveError::WrongSnapshot);
         }
         let steps = snap.rod_steps;
-        let fixed = self.robot.params().rod_steps;
+        let fixed = self.robot.settings().rod_steps;
         if steps == 0 || steps > 100_000 || (fixed != 0 && steps != fixed) {
             return Err(SolveError::WrongSnapshot);
         }
@@ -345,7 +359,7 @@ impl Shooting {
         max_iterations: u32,
         track: &mut Track,
     ) -> Result<newton::Converged, SolveError> {
-        let p = self.robot.params();
+        let p = self.robot.settings();
         let sys = self.system(target.wrench());
         let x = target.apply_to(&from.x);
         let tips = sys.shifted_tips(&from.x, &from.tips, &x);
@@ -358,14 +372,14 @@ impl Shooting {
         two_grid::solve(&sys, track, start, p.tolerance, max, h)
     }
 
-    /// Accept a converged point: refine an automatic grid until the error
-    /// estimate meets [`ERROR_TARGET`], qualify the solution (error
-    /// estimate, stability, branch) and keep it as the warm start, with
-    /// the Newton matrix's blocks at the answer and the next solve's matrix
-    /// ([`Shooting::extrapolated_matrix`]).
+    /// Accept a converged point: qualify it ([`Shooting::qualify`]: error
+    /// estimate, stability, an automatic grid refined to meet
+    /// [`ERROR_TARGET`]) and keep it as the warm start, with the Newton
+    /// matrix's blocks at the answer ([`Shooting::fresh_blocks`]) and the
+    /// next solve's matrix ([`Shooting::extrapolated_matrix`]).
     fn commit(
         &mut self,
-        mut c: newton::Converged,
+        c: newton::Converged,
         target: Target,
         mut h: Option<Factored>,
         branch_changed: bool,
@@ -378,143 +392,229 @@ impl Shooting {
             Arrival::Warm(kept) => (true, kept),
         };
         let wrench = *target.wrench();
-        let mut half_tips = None;
-        let mut sensitivities;
-        let (stability, error_estimate) = loop {
-            let stability = match self.checks.stability {
-                true => {
-                    let (st, found) = self.stability(&wrench, &c.point.x);
-                    sensitivities = Some(found);
-                    Some(st)
-                }
-                false => {
-                    sensitivities = None;
-                    None
-                }
-            };
-            if !self.checks.error_estimate {
-                break (stability, None);
-            }
-            let steps = self.rod_steps();
-            let shared = stability::stability_steps(steps) == steps / 2;
-            let tips = sensitivities
-                .as_ref()
-                .filter(|_| shared)
-                .map(|f| f.legs.map(|(tip, _)| tip));
-            // Where the stability test's grid is not half the grid, the
-            // grid defect that the two-grid iteration took at this answer
-            // stands for the rod tips on half the grid, which would cost an
-            // integration of their own.
-            let fresh = defect
-                .as_ref()
-                .filter(|d| tips.is_none() && d.steps == steps && d.at == c.point.x);
-            half_tips = match fresh {
-                Some(_) => None,
-                None => tips.or_else(|| self.half_tips(&wrench, &c.point.x)),
-            };
-            let half = match (&half_tips, fresh) {
-                (Some(t), _) => Some(HalfGrid::Tips(t)),
-                (None, Some(d)) => Some(HalfGrid::Defect(&d.r)),
-                (None, None) => None,
-            };
-            let est = self.error_estimate(&c.point, &wrench, &mut h, half);
-            let auto = self.robot.params().rod_steps == 0;
-            // Only the discretisation part is the grid's to fix; the part
-            // left by the solver's residual is reported, not refined away.
-            if !auto || est.discretisation <= ERROR_TARGET || self.rod_steps() >= AUTO_MAX_STEPS {
-                break (stability, Some(est));
-            }
-            let steps =
-                accuracy::refined_steps(self.rod_steps(), est.discretisation, AUTO_MAX_STEPS);
-            let saved = self.rod_steps();
-            h = None;
-            half_tips = None;
-            self.set_rod_steps(steps);
-            let start = Iterate::at(&self.system(&wrench), c.point.x);
-            match self.newton(&start, &target, &mut h, u32::MAX, &mut Track::default()) {
-                Ok(fine) => {
-                    c = newton::Converged {
-                        iterations: c.iterations + fine.iterations,
-                        ..fine
-                    };
-                }
-                Err(e) => {
-                    self.set_rod_steps(saved);
-                    return Err(e);
-                }
-            }
-        };
+        let q = self.qualify(c, &target, &mut h, defect.as_ref())?;
         let quality = Quality {
-            error_estimate: error_estimate.map_or(f64::NAN, |e| e.total()),
+            error_estimate: q.error_estimate.map_or(f64::NAN, |e| e.total()),
             rod_steps: self.rod_steps(),
             branch_changed,
-            stability,
+            stability: q.stability,
         };
-        let solution = Solution::new(&self.robot, &c.point.x, c.iterations, c.residual, quality);
-        let steps = self.rod_steps();
-        let defect = defect.filter(|d| d.steps == steps).or_else(|| {
-            let half = half_tips.or_else(|| self.half_tips(&wrench, &c.point.x))?;
-            let coarse = self.system(&wrench).residual_from_tips(&c.point.x, &half);
-            Some(GridDefect::at_point(c.point.x, &c.point.r, &coarse, steps))
-        });
-        let basis = |steps| Basis {
-            x: c.point.x,
-            wrench,
-            steps,
-        };
-        let fresh = |blocks, steps| SolutionBlocks {
-            blocks,
-            basis: basis(steps),
-            age: 0,
-        };
-        let (fresh, keep) = match sensitivities {
-            // The stability test built the forward problem's blocks; the
-            // inverse problem's differ in `B_i` and `D`.
-            Some(found) => {
-                let blocks = match self.mode {
-                    Mode::Forward => found.forward_blocks,
-                    Mode::Inverse => self
-                        .system(&wrench)
-                        .inverse_from_forward(found.forward_blocks, &found.legs),
-                };
-                (Some(fresh(blocks, self.stability_rod.steps())), 2)
-            }
-            // Without the stability test a warm answer takes its blocks on
-            // the Newton matrix's grid at every third solve, for the
-            // extrapolated matrices of the next ones; a cold one does not,
-            // as the next solve is often cold too.
-            None if warm && !kept.skip_next() => {
-                let blocks = self.system(&wrench).jacobian_blocks(&c.point.x);
-                (Some(fresh(blocks, self.jacobian_rod.steps())), 3)
-            }
-            None => (None, 3),
-        };
+        let x = q.c.point.x;
+        let solution = Solution::new(&self.robot, &x, q.c.iterations, q.c.residual, quality);
+        let defect = self.next_defect(defect, &q, &wrench);
+        // Without the stability test a warm answer takes its blocks at every
+        // `BLOCKS_EVERY`th solve; a cold one does not, as the next solve is
+        // often cold too.
+        let take = warm && !kept.skip_next();
+        let (fresh, keep) = self.fresh_blocks(q.sensitivities, take, &x, &wrench);
         let kept = kept.push(fresh, keep);
         if let Some(next) = self.extrapolated_matrix(&kept) {
             h = Some(next);
         }
-        // A grid refined for a hard configuration returns to a coarser one
-        // for the next solve once that one meets the bound by the margin.
-        let params = self.robot.params();
-        let coarser = error_estimate
-            .filter(|_| params.rod_steps == 0)
-            .and_then(|e| {
-                accuracy::coarser_steps(
-                    self.rod_steps(),
-                    e.discretisation,
-                    params.initial_rod_steps(),
-                )
-            });
+        self.coarsen_grid(q.error_estimate);
+        let track = Track { defect, miss };
+        self.keep_warm(target, h, q.c.point, solution, track, kept);
+        self.last().ok_or(SolveError::NoSolution)
+    }
+
+    /// The checks of a converged point `c` of `target`: the stability test
+    /// and the error estimate as [`Shooting::checks`] asks, on an automatic
+    /// grid refined (and `c` solved again on it) until the estimate's
+    /// discretisation part meets [`ERROR_TARGET`] or the grid has
+    /// [`AUTO_MAX_STEPS`]. `defect` is the grid defect that the two-grid
+    /// iteration took, if any; `h` the Newton matrix (rebuilt on a refined
+    /// grid).
+    fn qualify(
+        &mut self,
+        mut c: newton::Converged,
+        target: &Target,
+        h: &mut Option<Factored>,
+        defect: Option<&GridDefect>,
+    ) -> Result<Qualified, SolveError> {
+        let wrench = *target.wrench();
+        loop {
+            let (stability, sensitivities) = match self.checks.stability {
+                true => {
+                    let (st, found) = self.stability(&wrench, &c.point.x);
+                    (Some(st), Some(found))
+                }
+                false => (None, None),
+            };
+            let mut q = Qualified {
+                c,
+                stability,
+                error_estimate: None,
+                sensitivities,
+                half_tips: None,
+            };
+            if !self.checks.error_estimate {
+                return Ok(q);
+            }
+            let (est, half_tips) = self.estimate_at(&q, &wrench, h, defect);
+            let auto = self.robot.settings().rod_steps == 0;
+            // Only the discretisation part is the grid's to fix; the part
+            // left by the solver's residual is reported, not refined away.
+            if !auto || est.discretisation <= ERROR_TARGET || self.rod_steps() >= AUTO_MAX_STEPS {
+                q.error_estimate = Some(est);
+                q.half_tips = half_tips;
+                return Ok(q);
+            }
+            c = self.solve_finer(q.c, target, &est, h)?;
+        }
+    }
+
+    /// The error estimate of the qualified point `q` and the rod tips on
+    /// half the grid it integrated (if any): those of the stability test
+    /// where its grid is half the grid; else the grid defect `defect` where
+    /// the two-grid iteration took it at this point on this grid, which
+    /// stands for the tips on half the grid; else the tips integrated.
+    fn estimate_at(
+        &self,
+        q: &Qualified,
+        wrench: &Wrench,
+        h: &mut Option<Factored>,
+        defect: Option<&GridDefect>,
+    ) -> (accuracy::Estimate, Option<Tips>) {
+        let steps = self.rod_steps();
+        let x = &q.c.point.x;
+        let shared = stability::stability_steps(steps) == steps / 2;
+        let tips = q
+            .sensitivities
+            .as_ref()
+            .filter(|_| shared)
+            .map(|f| f.legs.map(|(tip, _)| tip));
+        let fresh = defect.filter(|d| tips.is_none() && d.steps == steps && d.at == *x);
+        let half_tips = match fresh {
+            Some(_) => None,
+            None => tips.or_else(|| self.half_tips(wrench, x)),
+        };
+        let half = match (&half_tips, fresh) {
+            (Some(t), _) => Some(HalfGrid::Tips(t)),
+            (None, Some(d)) => Some(HalfGrid::Defect(&d.r)),
+            (None, None) => None,
+        };
+        (self.error_estimate(&q.c.point, wrench, h, half), half_tips)
+    }
+
+    /// `c` solved again on the grid that the estimate `est` asks for, from
+    /// `c` itself; on failure the grid is restored.
+    fn solve_finer(
+        &mut self,
+        c: newton::Converged,
+        target: &Target,
+        est: &accuracy::Estimate,
+        h: &mut Option<Factored>,
+    ) -> Result<newton::Converged, SolveError> {
+        let steps = accuracy::refined_steps(self.rod_steps(), est.discretisation, AUTO_MAX_STEPS);
+        let saved = self.rod_steps();
+        *h = None;
+        self.set_rod_steps(steps);
+        let start = Iterate::at(&self.system(target.wrench()), c.point.x);
+        match self.newton(&start, target, h, u32::MAX, &mut Track::default()) {
+            Ok(fine) => Ok(newton::Converged {
+                iterations: c.iterations + fine.iterations,
+                ..fine
+            }),
+            Err(e) => {
+                self.set_rod_steps(saved);
+                Err(e)
+            }
+        }
+    }
+
+    /// The grid defect for the next warm solve: `defect` if it is of this
+    /// grid, else the one at the qualified point `q` from its rod tips on
+    /// half the grid (integrated if `q` has none).
+    fn next_defect(
+        &self,
+        defect: Option<GridDefect>,
+        q: &Qualified,
+        wrench: &Wrench,
+    ) -> Option<GridDefect> {
+        let steps = self.rod_steps();
+        let x = &q.c.point.x;
+        defect.filter(|d| d.steps == steps).or_else(|| {
+            let half = q.half_tips.or_else(|| self.half_tips(wrench, x))?;
+            let coarse = self.system(wrench).residual_from_tips(x, &half);
+            Some(GridDefect::at_point(*x, &q.c.point.r, &coarse, steps))
+        })
+    }
+
+    /// The Newton matrix's blocks at the answer `x` under `wrench`, and how
+    /// many kept blocks they join: from the stability test's
+    /// `sensitivities` (the forward problem's blocks; the inverse problem's
+    /// differ in `B_i` and `D`), two kept; without them, if `take`, on the
+    /// Newton matrix's grid, three kept.
+    fn fresh_blocks(
+        &self,
+        sensitivities: Option<stability::Sensitivities>,
+        take: bool,
+        x: &Unknowns,
+        wrench: &Wrench,
+    ) -> (Option<SolutionBlocks>, usize) {
+        let fresh = |blocks, steps| SolutionBlocks {
+            blocks,
+            basis: Basis {
+                x: *x,
+                wrench: *wrench,
+                steps,
+            },
+            age: 0,
+        };
+        match sensitivities {
+            Some(found) => {
+                let blocks = match self.mode {
+                    Mode::Forward => found.forward_blocks,
+                    Mode::Inverse => self.system(wrench).inverse_from_forward(
+                        found.forward_blocks,
+                        x,
+                        &found.legs,
+                    ),
+                };
+                (Some(fresh(blocks, self.stability_rod.steps())), 2)
+            }
+            None if take => {
+                let blocks = self.system(wrench).jacobian_blocks(x);
+                (Some(fresh(blocks, self.jacobian_rod.steps())), 3)
+            }
+            None => (None, 3),
+        }
+    }
+
+    /// A grid refined for a hard configuration returns to a coarser one for
+    /// the next solve once that one meets the bound by the margin
+    /// ([`accuracy::coarser_steps`]); automatic grids only.
+    fn coarsen_grid(&mut self, estimate: Option<accuracy::Estimate>) {
+        let auto = self.robot.settings().rod_steps == 0;
+        let coarser = estimate.filter(|_| auto).and_then(|e| {
+            accuracy::coarser_steps(
+                self.rod_steps(),
+                e.discretisation,
+                self.robot.initial_rod_steps(),
+            )
+        });
         if let Some(steps) = coarser {
             self.set_rod_steps(steps);
         }
-        let track = Track { defect, miss };
+    }
+
+    /// Keep the answer as the warm start: the fields of an existing warm
+    /// state are overwritten one by one (its 14 KB matrix is not rebuilt and
+    /// moved in).
+    fn keep_warm(
+        &mut self,
+        target: Target,
+        h: Option<Factored>,
+        point: Iterate,
+        solution: Solution,
+        track: Track,
+        kept: KeptBlocks,
+    ) {
         match &mut self.warm {
-            // Overwritten field by field, not rebuilt and moved in.
             Some(w) => {
                 w.target = target;
                 w.h = h;
-                w.point = c.point;
+                w.point = point;
                 w.solution = solution;
                 w.track = track;
                 w.kept = kept;
@@ -523,14 +623,13 @@ impl Shooting {
                 self.warm = Some(Warm {
                     target,
                     h,
-                    point: c.point,
+                    point,
                     solution,
                     track,
                     kept,
                 })
             }
         }
-        self.last().ok_or(SolveError::NoSolution)
     }
 
     /// The Newton matrix for the next solve: the `kept` blocks of this
@@ -556,7 +655,7 @@ impl Shooting {
     }
 
     /// The rod tips of `x` on half the grid (none for a one-step grid).
-    fn half_tips(&self, wrench: &Wrench, x: &Unknowns) -> Option<super::system::Tips> {
+    fn half_tips(&self, wrench: &Wrench, x: &Unknowns) -> Option<Tips> {
         let n = self.rod_steps();
         (n >= 2).then(|| {
             let half = self.rod.with_steps(n / 2);
@@ -576,7 +675,7 @@ impl Shooting {
         x: &Unknowns,
     ) -> (stability::Stability, stability::Sensitivities) {
         let rod = &self.stability_rod;
-        stability::analyse(&self.robot, rod, self.stable_sign, wrench, x)
+        stability::analyse(&self.robot, rod, &self.stable_sign, wrench, x)
     }
 
     /// Error estimate of the primary outputs at the converged `point`
@@ -670,7 +769,7 @@ impl Shooting {
             }
         }
         let warm = self.warm.as_ref().ok_or(SolveError::NoSolution)?;
-        let p = self.robot.params();
+        let p = self.robot.settings();
         let settings = continuation::Settings {
             tol: p.tolerance,
             first_dt: 1.0 / f64::from(n0),
@@ -791,7 +890,7 @@ impl Shooting {
     /// Fallback of a cold solve: reach the target from the unloaded home
     /// configuration by continuation.
     fn cold_by_continuation(&mut self, target: Target, branch_changed: bool) -> Option<&Solution> {
-        let home_pose = Pose::home();
+        let home_pose = self.robot.home();
         let wrench = Wrench::default();
         let home_ik = Target::inverse(home_pose, wrench);
         let x_home = guess::at_pose(&self.robot, &home_pose, &wrench).ok()?;
@@ -879,7 +978,7 @@ fn increasing(mut ages: impl Iterator<Item = u32>) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::RobotParams;
+    use crate::model::{Pose, RobotParams};
     use nalgebra::Vector3;
 
     /// On 6 steps, whose half (3) is not the stability test's grid (2), a

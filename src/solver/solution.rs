@@ -57,13 +57,16 @@ mod nan_as_none {
 pub struct Solution {
     /// Platform pose.
     pub pose: Pose,
-    /// Motor angles `q1` of legs 1–6, rad.
+    /// Actuator coordinates of legs 1–6: motor angles `q1` (rad) or
+    /// inserted lengths (m).
     pub q: [f64; LEGS],
-    /// Universal-joint angles `[q2, q3]` of each leg, rad.
+    /// Universal-joint angles `[q2, q3]` of each revolute leg, rad (0 for
+    /// prismatic legs).
     pub q_u: [[f64; 2]; LEGS],
     /// Force of each leg on the platform `f_i = -n_i(L)`, N.
     pub f_leg: [Vector3<f64>; LEGS],
-    /// Motor torques about `a_i = Rm_i e_x`, N·m.
+    /// Actuator efforts: motor torques about `a_i = Rm_i e_x` (N·m), or
+    /// insertion forces along the hole axes (N).
     pub tau: [f64; LEGS],
     /// Force of each rod on its crank tip, `n_i(0)`, N.
     pub base_force: [Vector3<f64>; LEGS],
@@ -88,13 +91,19 @@ impl Solution {
         residual_norm: f64,
         quality: Quality,
     ) -> Self {
-        let weight = robot.rod_weight * robot.params().rod_length;
         let legs = &x.legs;
+        let weight = |i: usize| robot.leg(i).rod_weight * legs[i].rod_length(robot, i);
         Self {
             pose: x.pose,
             q: legs.map(|l| l.q1),
-            q_u: legs.map(|l| [l.q2, l.q3]),
-            f_leg: legs.map(|l| weight - l.n0),
+            q_u: std::array::from_fn(|i| {
+                if robot.leg(i).is_revolute() {
+                    [legs[i].q2, legs[i].q3]
+                } else {
+                    [0.0; 2]
+                }
+            }),
+            f_leg: std::array::from_fn(|i| weight(i) - legs[i].n0),
             tau: std::array::from_fn(|i| legs[i].motor_torque(robot, i)),
             base_force: legs.map(|l| l.n0),
             base_moment: std::array::from_fn(|i| legs[i].base_moment(robot, i)),
@@ -121,10 +130,13 @@ impl Solution {
         self.quality.stability.map(|s| s.stable)
     }
 
-    /// Whether every motor angle lies within [`crate::model::MOTOR_LIMITS`].
-    pub fn within_motor_limits(&self) -> bool {
-        let (lo, hi) = crate::model::MOTOR_LIMITS;
-        self.q.iter().all(|q| (lo..=hi).contains(q))
+    /// Whether every actuator coordinate lies within its leg's limits
+    /// (PACOMA: [`crate::model::MOTOR_LIMITS`]).
+    pub fn within_limits(&self, robot: &Robot) -> bool {
+        (0..LEGS).all(|i| {
+            let (lo, hi) = robot.leg(i).limits;
+            (lo..=hi).contains(&self.q[i])
+        })
     }
 
     /// Per-leg variables of this solution.
@@ -139,9 +151,12 @@ impl Solution {
     /// error of the solve (about 1e-9 m).
     pub fn centerlines(&self, robot: &Robot) -> [Vec<Vector3<f64>>; LEGS] {
         let steps = self.quality.rod_steps.max(CENTERLINE_POINTS - 1);
-        let rod = Rod::of_robot(robot).with_steps(steps);
         std::array::from_fn(|i| {
-            rod.centerline(&self.unknowns.legs[i].base_state(robot, i))
+            let lv = &self.unknowns.legs[i];
+            Rod::of_leg(robot, i)
+                .with_steps(steps)
+                .with_length(lv.rod_length(robot, i))
+                .centerline(&lv.base_state(robot, i))
                 .0
         })
     }

@@ -23,7 +23,7 @@
 //! `K = d(F, M)/d(p_e, θ)` (N/m, N/rad, N·m/m, N·m/rad), the change of the
 //! external wrench that holds the platform displaced by `(δp, δθ)`.
 
-use nalgebra::Matrix6;
+use nalgebra::{Matrix3, Matrix6};
 use serde::{Deserialize, Serialize};
 
 use super::blocks::Blocks;
@@ -32,7 +32,7 @@ use super::leg::{self, LegVars};
 use super::system::{Mode, System, Unknowns};
 use crate::model::rotation::skew;
 use crate::model::{Robot, Wrench, LEGS};
-use crate::rod::Rod;
+use crate::rod::{HeldTip, Rods};
 
 /// Stability of one equilibrium with the motors held.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -61,14 +61,28 @@ pub struct Stability {
     pub conjugate_points: [Option<f64>; LEGS],
 }
 
-/// The Jacobi determinant sign of a stable rod for the base unknowns of
-/// the legs (`n0`, `mz`, `q2`, `q3`), from an unloaded leg at zero joint
-/// angles ([`crate::rod::Rod::jacobi_reference_sign`]; the same for every
-/// state, which `tests/stability.rs` checks).
-pub(crate) fn reference_sign(robot: &Robot, rod: &Rod) -> f64 {
-    let v = LegVars::default();
-    let base = v.base_state(robot, 0);
-    rod.jacobi_reference_sign(&base, &leg::base_directions(robot, 0, &v))
+/// The Jacobi determinant sign of each stable rod for the base unknowns of
+/// its leg (`n0`, `mz`, `q2`, `q3`) under its platform joint, from an
+/// unloaded leg at zero joint values
+/// ([`crate::rod::Rod::jacobi_reference_sign`]; the same for every state,
+/// which `tests/stability.rs` checks). A prismatic leg's rod is taken at
+/// its longest inserted length.
+pub(crate) fn reference_signs(robot: &Robot, rods: &Rods) -> [f64; LEGS] {
+    std::array::from_fn(|i| {
+        let leg = robot.leg(i);
+        let v = LegVars::default();
+        let base = v.base_state(robot, i);
+        let rod = if leg.is_revolute() {
+            *rods.rod(i)
+        } else {
+            rods.rod(i).with_length(leg.limits.1)
+        };
+        let held = HeldTip {
+            hold: leg::hold(robot, i),
+            target: Matrix3::identity(),
+        };
+        rod.jacobi_reference_sign(&base, &leg::base_directions(robot, i, &v), &held)
+    })
 }
 
 /// Rod grid of the stability test and of `K` for a residual grid of
@@ -89,13 +103,13 @@ pub(crate) struct Sensitivities {
 }
 
 /// Stability of the configuration `x` of `robot` (integrated with `rod`,
-/// whose Jacobi determinant of a stable rod has the sign `reference`)
+/// whose Jacobi determinants of stable rods have the signs `reference`)
 /// under `wrench`, with the motor angles `x.legs[i].q1` held; and the
 /// sensitivities on `rod`'s grid that it is computed from.
 pub(crate) fn analyse(
     robot: &Robot,
-    rod: &Rod,
-    reference: f64,
+    rod: &Rods,
+    reference: &[f64; LEGS],
     wrench: &Wrench,
     x: &Unknowns,
 ) -> (Stability, Sensitivities) {
@@ -103,7 +117,7 @@ pub(crate) fn analyse(
         legs,
         conjugate_points,
         leg_blocks,
-    } = leg::tips_with_stability(robot, rod, &x.legs, reference);
+    } = leg::tips_with_stability(robot, rod, &x.legs, &x.pose, reference);
     let fk = System {
         robot,
         rod,
@@ -126,7 +140,7 @@ pub(crate) fn analyse(
         };
         return (st, found);
     };
-    if robot.params().legacy_bcs {
+    if robot.legacy_bcs() {
         // The corrected moment balance (with p_e × W) also for `legacy_bcs`:
         // there, K is the corrected model's stiffness at the legacy solution.
         let w = robot.total_force(wrench);
@@ -138,7 +152,7 @@ pub(crate) fn analyse(
     let shift = skew(&x.pose.position) * top;
     let bottom = s.fixed_rows::<3>(3) - shift;
     k.fixed_rows_mut::<3>(3).copy_from(&bottom);
-    let margin = scaled_margin(&k, robot.params().platform_edge / 3f64.sqrt());
+    let margin = scaled_margin(&k, robot.platform_radius());
     let st = Stability {
         stable: margin > 0.0 && conjugate_points.iter().all(Option::is_none),
         margin,
@@ -174,15 +188,15 @@ mod tests {
     fn the_tip_factorisations_of_the_test_are_those_of_the_leg_blocks_and_give_the_inverse_blocks()
     {
         let robot = Robot::new(RobotParams::default()).expect("default robot");
-        let rod = Rod::of_robot(&robot).with_steps(2);
+        let rod = Rods::of_robot(&robot).with_steps(2);
         let wrench = Wrench::new(Vector3::new(0.5, -0.3, -2.0), Vector3::zeros());
         let pose = Pose::from_rpy(
             Vector3::new(0.01, -0.02, 0.45),
             Vector3::new(0.05, 0.0, 0.1),
         );
         let x = guess::at_pose(&robot, &pose, &wrench).expect("rigid guess");
-        let sign = reference_sign(&robot, &rod);
-        let found = leg::tips_with_stability(&robot, &rod, &x.legs, sign);
+        let sign = reference_signs(&robot, &rod);
+        let found = leg::tips_with_stability(&robot, &rod, &x.legs, &x.pose, &sign);
         let (legs, at_tips) = (found.legs, found.leg_blocks);
         let fk = System {
             robot: &robot,
@@ -200,6 +214,6 @@ mod tests {
         };
         let inverse = ik.blocks_from_legs(&x, &legs);
         assert_ne!(inverse, blocks);
-        assert_eq!(ik.inverse_from_forward(blocks, &legs), inverse);
+        assert_eq!(ik.inverse_from_forward(blocks, &x, &legs), inverse);
     }
 }

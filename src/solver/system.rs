@@ -1,24 +1,27 @@
 //! The 42×42 shooting system of `model.md` for both problems: unknowns,
 //! residual and structured Jacobian.
 //!
-//! Residual layout (mixed units): for leg i, rows `6i..6i+3` are
-//! `p_i(L) - (p_e + R_e C_i)` (m) and rows `6i+3..6i+6` are `m_i(L)` (N·m);
-//! rows 36..39 are `Σ n_i(L) - W` (N) and rows 39..42 are
+//! Residual layout (mixed units): for leg i, rows `6i..6i+6` are its platform
+//! joint's six equations (`rod/tip.rs`): rows `6i..6i+3` are
+//! `p_i(L) - (p_e + R_e C_i)` (m), rows `6i+3..6i+6` are `m_i(L)` (N·m) for a
+//! spherical joint, the frame or tangent and twist of a clamped one; rows
+//! 36..39 are `Σ n_i(L) - W` (N) and rows 39..42 are
 //! `Σ (p_i(L) × n_i(L) + m_i(L)) - p_e × W - M` (N·m; no `p_e × W` with
 //! `legacy_bcs`).
 //!
-//! Unknown layout: inverse, 7 per leg `[n0 (3), mz, q1, q2, q3]`; forward, 6
-//! per leg `[n0 (3), mz, q2, q3]` then `p_e` (3) and a world-frame rotation
-//! increment `θ_e` (3) with `R_e ← exp([θ_e]×) R_e`.
+//! Unknown layout: inverse, 7 per leg `[n0 (3), mz, q1, q2, q3]` (their
+//! meaning per base joint: `leg.rs`); forward, 6 per leg `[n0 (3), mz, q2,
+//! q3]` then `p_e` (3) and a world-frame rotation increment `θ_e` (3) with
+//! `R_e ← exp([θ_e]×) R_e`.
 
 use nalgebra::{Matrix3, Matrix6, Rotation3, SMatrix, SVector, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
 use super::blocks::{Blocks, Layout, INNER};
-use super::leg::{self, LegJacobian, LegVars, Legs, LEG_VARS, MZ, N0X, Q1, Q2, Q3};
+use super::leg::{self, LegVars, Legs, LEG_VARS, MZ, N0X, Q1, Q2, Q3};
 use crate::model::rotation::{exp_so3, skew};
 use crate::model::{Pose, Robot, Wrench, LEGS};
-use crate::rod::{Rod, RodState};
+use crate::rod::{RodState, RodTangent, Rods, TipHold};
 
 /// Number of unknowns and equations.
 pub const DIM: usize = 42;
@@ -54,9 +57,10 @@ pub struct Unknowns {
 #[derive(Clone, Copy)]
 pub(crate) struct System<'a> {
     pub robot: &'a Robot,
-    pub rod: &'a Rod,
-    /// Coarser rod used for the Newton matrix only.
-    pub jacobian_rod: &'a Rod,
+    /// The legs' rods (prismatic legs take their lengths from the unknowns).
+    pub rod: &'a Rods,
+    /// Coarser rods used for the Newton matrix only.
+    pub jacobian_rod: &'a Rods,
     pub mode: Mode,
     pub wrench: Wrench,
 }
@@ -90,16 +94,20 @@ impl System<'_> {
         let mut force = Vector3::zeros();
         let mut moment = Vector3::zeros();
         for (i, tip) in tips.iter().enumerate() {
-            let e = tip.p - self.robot.joint_world(i, &x.pose);
-            r.fixed_rows_mut::<3>(6 * i).copy_from(&e);
-            r.fixed_rows_mut::<3>(6 * i + 3).copy_from(&tip.m);
+            let held = leg::held_tip(self.robot, i, &x.pose);
+            let target = self.robot.joint_world(i, &x.pose);
+            let mut rows = held.hold.residual(tip, &target, &held.target);
+            if held.hold == TipHold::FreeTwistGauge {
+                rows[5] = x.legs[i].q3;
+            }
+            r.fixed_rows_mut::<6>(6 * i).copy_from(&rows);
             force += tip.n;
             moment += tip.p.cross(&tip.n) + tip.m;
         }
         let w = self.robot.total_force(&self.wrench);
         r.fixed_rows_mut::<3>(36).copy_from(&(force - w));
         let mut m_ext = self.wrench.moment;
-        if !self.robot.params().legacy_bcs {
+        if !self.robot.legacy_bcs() {
             m_ext += x.pose.position.cross(&w);
         }
         r.fixed_rows_mut::<3>(39).copy_from(&(moment - m_ext));
@@ -112,11 +120,17 @@ impl System<'_> {
     }
 
     /// Rod tips of `to`, derived without integration from the tips of
-    /// `from`, where the two differ only in the motor angles: a crank turn
-    /// translates the rod base, and nothing in the rod depends on position.
-    /// A leg whose motor angle is the same (every leg of an inverse
-    /// problem's new pose) keeps its tip.
+    /// `from`, where the two differ only in the actuator coordinates: a
+    /// crank turn translates the rod base, and nothing in the rod depends on
+    /// position. A leg whose actuator is the same (every leg of an inverse
+    /// problem's new pose) keeps its tip. A changed insertion changes the
+    /// rod: then every rod is integrated afresh.
     pub fn shifted_tips(&self, from: &Unknowns, tips: &Tips, to: &Unknowns) -> Tips {
+        let lengthened =
+            (0..LEGS).any(|i| !self.robot.leg(i).is_revolute() && from.legs[i].q1 != to.legs[i].q1);
+        if lengthened {
+            return self.tips(to);
+        }
         let mut shifted = *tips;
         for (i, tip) in shifted.iter_mut().enumerate() {
             let (a, b) = (from.legs[i].q1, to.legs[i].q1);
@@ -159,15 +173,19 @@ impl System<'_> {
         // Filled in its box: the blocks (5.5 kB) are not moved.
         let mut m = Box::new(Blocks::zeros());
         for (i, (tip, lj)) in legs.iter().enumerate() {
+            let held = leg::held_tip(self.robot, i, &x.pose);
             for (k, &var) in INNER.iter().enumerate() {
-                let (top, bottom) = leg_column(tip, lj, var);
+                let (mut top, bottom) = leg_column(held.hold, &held.target, tip, &lj.d[var]);
+                if held.hold == TipHold::FreeTwistGauge && var == Q3 {
+                    top[5] = 1.0;
+                }
                 m.a[i].set_column(k, &top);
                 m.c[i].set_column(k, &bottom);
             }
         }
         match self.mode {
-            Mode::Inverse => self.inverse_border(&mut m, legs),
-            Mode::Forward => self.forward_border(&mut m, x),
+            Mode::Inverse => self.inverse_border(&mut m, x, legs),
+            Mode::Forward => self.forward_border(&mut m, x, legs),
         }
         m
     }
@@ -177,19 +195,25 @@ impl System<'_> {
     /// blocks `A_i`, `C_i` are the same, the border blocks `B_i`, `D` are
     /// those of the motor angles. Bit for bit those of
     /// `blocks_from_legs` for this (inverse) system.
-    pub fn inverse_from_forward(&self, mut forward: Box<Blocks>, legs: &Legs) -> Box<Blocks> {
+    pub fn inverse_from_forward(
+        &self,
+        mut forward: Box<Blocks>,
+        x: &Unknowns,
+        legs: &Legs,
+    ) -> Box<Blocks> {
         debug_assert_eq!(self.mode, Mode::Inverse);
         forward.b = [Matrix6::zeros(); LEGS];
         forward.d = Matrix6::zeros();
-        self.inverse_border(&mut forward, legs);
+        self.inverse_border(&mut forward, x, legs);
         forward
     }
 
     /// The inverse problem's border blocks into zero `B_i` and `D`: column
-    /// `i` is leg i's motor angle `q1`.
-    fn inverse_border(&self, m: &mut Blocks, legs: &Legs) {
+    /// `i` is leg i's actuator `q1`.
+    fn inverse_border(&self, m: &mut Blocks, x: &Unknowns, legs: &Legs) {
         for (i, (tip, lj)) in legs.iter().enumerate() {
-            let (top, bottom) = leg_column(tip, lj, Q1);
+            let held = leg::held_tip(self.robot, i, &x.pose);
+            let (top, bottom) = leg_column(held.hold, &held.target, tip, &lj.d[Q1]);
             m.b[i].set_column(i, &top);
             m.d.set_column(i, &bottom);
         }
@@ -197,15 +221,20 @@ impl System<'_> {
 
     /// The forward problem's border blocks into zero `B_i` and `D`: the
     /// platform pose columns.
-    fn forward_border(&self, m: &mut Blocks, x: &Unknowns) {
-        for i in 0..LEGS {
+    fn forward_border(&self, m: &mut Blocks, x: &Unknowns, legs: &Legs) {
+        for (i, (tip, _)) in legs.iter().enumerate() {
             let arm = x.pose.rotation * self.robot.joint_pos[i];
             m.b[i]
                 .fixed_view_mut::<3, 3>(0, 0)
                 .copy_from(&(-Matrix3::identity()));
             m.b[i].fixed_view_mut::<3, 3>(0, 3).copy_from(&skew(&arm));
+            let held = leg::held_tip(self.robot, i, &x.pose);
+            if held.hold != TipHold::Ball {
+                let frame = held.hold.frame_rows(tip, &held.target);
+                m.b[i].fixed_view_mut::<3, 3>(3, 3).copy_from(&frame);
+            }
         }
-        if !self.robot.params().legacy_bcs {
+        if !self.robot.legacy_bcs() {
             let w = self.robot.total_force(&self.wrench);
             m.d.fixed_view_mut::<3, 3>(3, 0).copy_from(&skew(&w));
         }
@@ -274,21 +303,20 @@ impl Unknowns {
     }
 }
 
-/// The column of leg variable `var` in a leg's rows of the Newton matrix,
-/// from the leg's rod tip and [`LegJacobian`]: the tip position and moment
-/// rows `(δp, δm)` (m, N·m per unit of `var`) and the balance rows
-/// `(δn, δp × n + p × δn + δm)` (N, N·m).
-fn leg_column(tip: &RodState, lj: &LegJacobian, var: usize) -> (Vector6<f64>, Vector6<f64>) {
-    let dn = if var < MZ {
-        Vector3::ith(var - N0X, 1.0)
-    } else {
-        Vector3::zeros()
-    };
-    let dmom = lj.dp[var].cross(&tip.n) + tip.p.cross(&dn) + lj.dm[var];
-    (stacked(&lj.dp[var], &lj.dm[var]), stacked(&dn, &dmom))
-}
-
-/// `[a; b]` of two 3-vectors.
-fn stacked(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6<f64> {
-    Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
+/// The column of a leg variable in a leg's rows of the Newton matrix, from
+/// the leg's rod tip `tip` and the variable's tip tangent `d`: the platform
+/// joint's rows ([`TipHold::rows`] against the target frame `target`; per
+/// unit of the variable) and the balance rows `(δn, δp × n + p × δn + δm)`
+/// (N, N·m).
+pub(crate) fn leg_column(
+    hold: TipHold,
+    target: &Matrix3<f64>,
+    tip: &RodState,
+    d: &RodTangent,
+) -> (Vector6<f64>, Vector6<f64>) {
+    let dmom = d.dp.cross(&tip.n) + tip.p.cross(&d.dn) + d.dm;
+    (
+        hold.rows(tip, target, d),
+        Vector6::new(d.dn.x, d.dn.y, d.dn.z, dmom.x, dmom.y, dmom.z),
+    )
 }

@@ -125,7 +125,7 @@ pub(crate) fn solve(
     // sets: a kept one's miss changes with its age.
     let extrapolated = h.as_ref().is_some_and(|hm| hm.origin.path.is_some());
     let pattern = match h.as_ref().and_then(|hm| hm.origin.spacing()) {
-        Some(PERIOD) => Pattern::EveryThird,
+        Some(PERIOD) => Pattern::Periodic,
         _ => Pattern::Smooth,
     };
     let predicted = step
@@ -207,7 +207,7 @@ const COARSE_PHASE_END: f64 = 0.1;
 mod tests {
     use super::*;
     use crate::model::{Pose, Robot, RobotParams, Wrench};
-    use crate::rod::Rod;
+    use crate::rod::Rods;
     use crate::solver::guess;
     use crate::solver::system::Mode;
     use crate::solver::target::Target;
@@ -215,14 +215,14 @@ mod tests {
 
     struct Setup {
         robot: Robot,
-        rod: Rod,
-        jacobian_rod: Rod,
+        rod: Rods,
+        jacobian_rod: Rods,
     }
 
     impl Setup {
         fn new() -> Self {
             let robot = Robot::new(RobotParams::default()).expect("default robot");
-            let rod = Rod::of_robot(&robot);
+            let rod = Rods::of_robot(&robot);
             Self {
                 jacobian_rod: rod.with_steps(1),
                 rod,
@@ -242,7 +242,7 @@ mod tests {
 
         /// A cold solve of `sys` at `pose(0)`, and its Newton matrix.
         fn cold(&self, sys: &System) -> (Converged, Option<Factored>) {
-            let tol = self.robot.params().tolerance;
+            let tol = self.robot.settings().tolerance;
             let x0 = guess::at_pose(&self.robot, &pose(0), &sys.wrench).expect("rigid guess");
             let mut h = None;
             let c = newton::solve(sys, Iterate::at(sys, x0), tol, 50, &mut h).expect("cold");
@@ -295,7 +295,7 @@ mod tests {
     fn a_two_grid_walk_meets_the_full_grid_tolerance_and_tracks_the_defect() {
         let s = Setup::new();
         let sys = s.system(Mode::Inverse);
-        let tol = s.robot.params().tolerance;
+        let tol = s.robot.settings().tolerance;
         let (first, h) = s.cold(&sys);
         let mut point = first.point;
         let mut track = Track {
@@ -340,7 +340,7 @@ mod tests {
     fn a_wrong_defect_still_gives_a_full_grid_answer() {
         let s = Setup::new();
         let sys = s.system(Mode::Inverse);
-        let tol = s.robot.params().tolerance;
+        let tol = s.robot.settings().tolerance;
         let (first, mut h) = s.cold(&sys);
         let wrong = Vec42::from_element(1e-4);
         let mut track = Track {

@@ -6,6 +6,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 use pcr_fmu::model::rotation::rpy_to_matrix;
+use pcr_fmu::model::RobotDescription;
 use pcr_fmu::{Pose, Robot, RobotParams, Wrench};
 
 /// Rotation angle (rad) of `a` relative to `b`, i.e. the angle of `bᵀ a`,
@@ -48,6 +49,14 @@ pub fn robot_with(f: impl FnOnce(&mut RobotParams)) -> Robot {
     let mut p = RobotParams::default();
     f(&mut p);
     Robot::new(p).expect("valid parameters")
+}
+
+/// The preset robot `name` with some fields of its description changed by
+/// `f`.
+pub fn preset_with(name: &str, f: impl FnOnce(&mut RobotDescription)) -> Robot {
+    let mut d = pcr_fmu::model::presets::preset(name).expect("a preset");
+    f(&mut d);
+    Robot::from_description(d).expect("a valid description")
 }
 
 /// A set of poses around the workspace centre: home, pure translations

@@ -103,10 +103,15 @@ stability_margin too), so no failed row passes for an answer. The reason is
 also printed on stderr, the later rows are still solved (warm from the last
 converged row), and the exit code is 1.
 
-Robot file (--robot FILE.json): a JSON object with any of the fields b, D, t,
-d, l1, L, r, E, nu, rho, kappa, m_platform, gravity, legacy_bcs, tolerance,
-max_iterations, rod_steps (SI units, defaults: PACOMA); unknown fields are an
-error. --platform-mass and --legacy-bcs override the file.";
+Robot (--robot NAME|FILE.json, before or after the subcommand): a preset
+(`pcr robots` lists them; default pacoma), a robot description (a JSON object
+with `legs`, as `pcr robot show NAME` prints it; docs/robots.md), or PACOMA
+parameters (a JSON object with any of the fields b, D, t, d, l1, L, r, E, nu,
+rho, kappa, m_platform, gravity, legacy_bcs, tolerance, max_iterations,
+rod_steps; SI units, defaults: PACOMA). Unknown fields are an error.
+--platform-mass and --legacy-bcs override the robot's. The actuator
+coordinates q are crank angles (rad) or inserted lengths (m), and tau their
+efforts (N.m or N), by the legs' base joints.";
 
 /// `pcr`: command line of the 6-RUS PCR statics solver.
 #[derive(Debug, Parser)]
@@ -115,6 +120,9 @@ pub struct Cli {
     /// The problem to solve.
     #[command(subcommand)]
     pub command: Command,
+    /// The robot: a preset name (`pcr robots`) or a JSON file (a description or PACOMA parameters) [default: pacoma].
+    #[arg(long, global = true, value_name = "NAME|FILE.json")]
+    pub robot: Option<String>,
 }
 
 /// The two problems, and the rigid 6-RUS baseline.
@@ -134,6 +142,21 @@ pub enum Command {
     Urdf(UrdfArgs),
     /// Robot parameters as JSON: the PACOMA defaults, or a --robot file completed.
     Params(crate::params::ParamsArgs),
+    /// The preset robots, one per line: name and summary.
+    Robots,
+    /// A robot's full description as JSON (`pcr robot show NAME > my.json`, then `--robot my.json`).
+    #[command(subcommand)]
+    Robot(RobotCommand),
+}
+
+/// `pcr robot …`.
+#[derive(Debug, Subcommand)]
+pub enum RobotCommand {
+    /// Print the description of preset NAME (or of --robot) as pretty JSON.
+    Show {
+        /// A preset name (`pcr robots`); without it, the --robot robot.
+        name: Option<String>,
+    },
 }
 
 const RIGID_FK_HELP: &str = "\
@@ -175,9 +198,6 @@ pub struct RigidFkArgs {
     /// Batch: CSV with header q1,q2,q3,q4,q5,q6.
     #[arg(long = "qs", id = "batch", value_name = "FILE.csv")]
     pub qs: Option<PathBuf>,
-    /// Robot parameters as JSON (field names of model.md; missing fields: PACOMA defaults).
-    #[arg(long, value_name = "FILE.json")]
-    pub robot: Option<PathBuf>,
     /// Single solve only: pretty-print the JSON.
     #[arg(long, conflicts_with = "batch")]
     pub pretty: bool,
@@ -186,9 +206,6 @@ pub struct RigidFkArgs {
 /// Arguments of `pcr urdf`.
 #[derive(Debug, Args)]
 pub struct UrdfArgs {
-    /// Robot parameters as JSON (field names of model.md; missing fields: PACOMA defaults).
-    #[arg(long, value_name = "FILE.json")]
-    pub robot: Option<PathBuf>,
     /// Platform mass m_platform, kg (overrides --robot).
     #[arg(long, value_name = "KG", value_parser = parse_number, allow_hyphen_values = true)]
     pub platform_mass: Option<f64>,
@@ -259,9 +276,6 @@ pub struct Common {
     /// Use the authors' script boundary conditions (model.md; overrides --robot).
     #[arg(long)]
     pub legacy_bcs: bool,
-    /// Robot parameters as JSON (field names of model.md; missing fields: PACOMA defaults).
-    #[arg(long, value_name = "FILE.json")]
-    pub robot: Option<PathBuf>,
     /// Batch only: solve every row cold (from the rigid-model guess), no warm start.
     #[arg(long)]
     pub cold: bool,
@@ -280,10 +294,10 @@ pub struct Common {
 }
 
 impl Common {
-    /// Robot parameters from `--robot` (or the PACOMA defaults), with
-    /// `--platform-mass` and `--legacy-bcs` applied, validated.
-    pub fn robot(&self) -> Result<Robot, Failure> {
-        robot_from(self.robot.as_deref(), self.platform_mass, self.legacy_bcs)
+    /// The robot `robot` (`--robot`: a preset or a file; default pacoma),
+    /// with `--platform-mass` and `--legacy-bcs` applied, validated.
+    pub fn robot(&self, robot: Option<&str>) -> Result<Robot, Failure> {
+        robot_from(robot, self.platform_mass, self.legacy_bcs)
     }
 
     /// The wrench of `--force` and `--moment` (N, N·m, world), zero if absent.

@@ -133,9 +133,10 @@ impl Track {
     pub fn step(&mut self, k: usize, row: &Row, cold: bool) -> Solved {
         let name = self.solver.name();
         let mut messages = Vec::new();
+        let limits = self.solver.robot().legs().map(|l| l.limits);
         let (outputs, failed, steps) = match self.solver.solve(&row.input, &row.wrench, cold) {
             Ok(sol) => {
-                for w in crate::output::warnings(sol) {
+                for w in crate::output::warnings(&limits, sol) {
                     messages.push(format!(
                         "pcr {name}: warning: row {} (line {}): {w}",
                         k + 1,

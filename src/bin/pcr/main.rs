@@ -70,9 +70,13 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
     let (single, batch_file, common, input_columns) = match &cli.command {
         Command::Ik(a) => (a.pose, a.poses.as_deref(), &a.common, &batch::POSE_COLUMNS),
         Command::Fk(a) => (a.q, a.qs.as_deref(), &a.common, &batch::Q_COLUMNS),
-        Command::RigidFk(a) => return rigid::fk(a),
-        Command::Urdf(a) => return rigid::urdf(a),
-        Command::Params(a) => return params::print(a),
+        Command::RigidFk(a) => return rigid::fk(a, cli.robot.as_deref()),
+        Command::Urdf(a) => return rigid::urdf(a, cli.robot.as_deref()),
+        Command::Params(a) => return params::print(a, cli.robot.as_deref()),
+        Command::Robots => return params::list(),
+        Command::Robot(args::RobotCommand::Show { name }) => {
+            return params::show(name.as_deref(), cli.robot.as_deref())
+        }
     };
     if common.cold && batch_file.is_none() {
         return Err(Failure::Usage(
@@ -95,7 +99,7 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
         Some(list) => output::Columns::parse(list).map_err(Failure::Usage)?,
         None => output::Columns::all(),
     };
-    let robot = common.robot()?;
+    let robot = common.robot(cli.robot.as_deref())?;
     let wrench = common.wrench();
     let solver = match &cli.command {
         Command::Ik(_) => Solver::Inverse(InverseSolver::new(robot)),
@@ -161,7 +165,7 @@ fn single_solve(
             return Err(failure);
         }
     };
-    for w in output::warnings(&sol) {
+    for w in output::warnings(&robot.legs().map(|l| l.limits), &sol) {
         eprintln!("warning: {w}");
     }
     let mut out = Outputs::of(&sol);

@@ -165,6 +165,13 @@ pub fn help_table() -> String {
     s
 }
 
+/// Write `line` and a newline to stdout.
+pub fn print_line(line: &str) -> Result<(), Failure> {
+    let mut stdout = std::io::stdout().lock();
+    writeln!(stdout, "{line}").and_then(|()| stdout.flush())?;
+    Ok(())
+}
+
 /// Write `value` to stdout as one line of JSON (or pretty-printed).
 pub fn print_json<T: Serialize>(value: &T, pretty: bool) -> Result<(), Failure> {
     let json = if pretty {
@@ -180,7 +187,7 @@ pub fn print_json<T: Serialize>(value: &T, pretty: bool) -> Result<(), Failure> 
 
 /// The warnings of a converged solution for stderr: unstable, branch
 /// changed, motor limits (none if all is well).
-pub fn warnings(sol: &Solution) -> Vec<String> {
+pub fn warnings(limits: &[(f64, f64); 6], sol: &Solution) -> Vec<String> {
     let mut w = Vec::new();
     if let Some(st) = sol.quality.stability.filter(|s| !s.stable) {
         let rods: Vec<String> = st
@@ -205,9 +212,14 @@ pub fn warnings(sol: &Solution) -> Vec<String> {
                 .into(),
         );
     }
-    if !sol.within_motor_limits() {
+    if !sol
+        .q
+        .iter()
+        .zip(limits)
+        .all(|(q, (lo, hi))| (lo..=hi).contains(&q))
+    {
         w.push(format!(
-            "motor angles outside the limits -20°..90° (model.md): {:?} rad",
+            "actuator coordinates {:?} outside the legs' limits {limits:?}",
             sol.q
         ));
     }

@@ -1,12 +1,14 @@
 //! `pcr params`: the robot parameters as JSON, the PACOMA defaults or those
-//! of a `--robot` file with its missing fields filled in, validated.
+//! of a `--robot` file with its missing fields filled in, validated; `pcr
+//! robots` and `pcr robot show`: the presets and a robot's description.
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
 
 use crate::output::print_json;
+use pcr_fmu::model::presets::PRESETS;
+
 use crate::problem::{robot_from, Failure};
 
 /// Help of `pcr params`.
@@ -26,14 +28,33 @@ pub struct ParamsArgs {
     /// Pretty-print the JSON over several lines.
     #[arg(long)]
     pub pretty: bool,
-    /// Robot parameters as JSON (field names of model.md; missing fields: PACOMA defaults).
-    #[arg(long, value_name = "FILE.json")]
-    pub robot: Option<PathBuf>,
 }
 
 /// `pcr params`: the validated parameters on stdout.
-pub fn print(args: &ParamsArgs) -> Result<ExitCode, Failure> {
-    let robot = robot_from(args.robot.as_deref(), None, false)?;
-    print_json(robot.params(), args.pretty)?;
+pub fn print(args: &ParamsArgs, robot: Option<&str>) -> Result<ExitCode, Failure> {
+    let robot = robot_from(robot, None, false)?;
+    let params = robot.params().ok_or_else(|| {
+        Failure::Usage(
+            "this robot is a description, not PACOMA parameters: print it with `pcr robot show`"
+                .into(),
+        )
+    })?;
+    print_json(params, args.pretty)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `pcr robots`: the presets, a line each (name, a tab, the summary).
+pub fn list() -> Result<ExitCode, Failure> {
+    for (name, summary) in PRESETS {
+        crate::output::print_line(&format!("{name}\t{summary}"))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `pcr robot show [NAME]`: the description of preset `name`, or of the
+/// `--robot` robot, as pretty JSON.
+pub fn show(name: Option<&str>, robot: Option<&str>) -> Result<ExitCode, Failure> {
+    let robot = robot_from(name.or(robot), None, false)?;
+    print_json(robot.description(), true)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -4,37 +4,49 @@
 use std::path::Path;
 
 use nalgebra::Vector3;
+use pcr_fmu::model::presets::PRESETS;
+use pcr_fmu::model::DescriptionError;
 use pcr_fmu::{
     ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Solution, SolveError, Wrench,
 };
 
 pub use crate::failure::Failure;
 
-/// Robot parameters from the file `path` (or the PACOMA defaults), with the
-/// platform mass and `legacy_bcs` overrides applied, validated.
+/// The robot `spec` (`--robot`: a preset name, or a JSON file with a
+/// description or PACOMA parameters; default pacoma), with the platform
+/// mass and `legacy_bcs` overrides applied, validated.
 pub fn robot_from(
-    path: Option<&Path>,
+    spec: Option<&str>,
     platform_mass: Option<f64>,
     legacy_bcs: bool,
 ) -> Result<Robot, Failure> {
-    let mut params = match path {
-        Some(path) => read_params(path)?,
-        None => RobotParams::default(),
+    let spec = spec.unwrap_or("pacoma");
+    let invalid = |e: DescriptionError| Failure::Usage(format!("--robot {spec}: {e}"));
+    let is_preset = PRESETS.iter().any(|(name, _)| *name == spec);
+    let robot = if is_preset || !Path::new(spec).exists() && !spec.ends_with(".json") {
+        Robot::preset(spec).map_err(invalid)?
+    } else {
+        let text = std::fs::read_to_string(spec)
+            .map_err(|e| Failure::Usage(format!("cannot read --robot {spec}: {e}")))?;
+        Robot::from_json(&text).map_err(invalid)?
     };
+    if platform_mass.is_none() && !legacy_bcs {
+        return Ok(robot);
+    }
+    if let Some(&params) = robot.params() {
+        let params = RobotParams {
+            platform_mass: platform_mass.unwrap_or(params.platform_mass),
+            legacy_bcs: params.legacy_bcs || legacy_bcs,
+            ..params
+        };
+        return Robot::new(params).map_err(|e| invalid(DescriptionError::Robot(e)));
+    }
+    let mut d = robot.description().clone();
     if let Some(m) = platform_mass {
-        params.platform_mass = m;
+        d.platform_mass = m;
     }
-    if legacy_bcs {
-        params.legacy_bcs = true;
-    }
-    Robot::new(params).map_err(|e| Failure::Usage(format!("invalid robot parameters: {e}")))
-}
-
-fn read_params(path: &Path) -> Result<RobotParams, Failure> {
-    let shown = path.display();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Failure::Usage(format!("cannot read --robot {shown}: {e}")))?;
-    serde_json::from_str(&text).map_err(|e| Failure::Usage(format!("--robot {shown}: {e}")))
+    d.legacy_bcs |= legacy_bcs;
+    Robot::from_description(d).map_err(invalid)
 }
 
 /// Which problem, with its stateful solver.

@@ -15,8 +15,9 @@ use crate::output::{self, number};
 use crate::problem::{robot_from, Failure};
 
 /// `pcr urdf`: the URDF of the rigid robot on stdout.
-pub fn urdf(args: &UrdfArgs) -> Result<ExitCode, Failure> {
-    let robot = robot_from(args.robot.as_deref(), args.platform_mass, false)?;
+pub fn urdf(args: &UrdfArgs, robot: Option<&str>) -> Result<ExitCode, Failure> {
+    let robot = robot_from(robot, args.platform_mass, false)?;
+    rus_only(&robot)?;
     let text = Urdf::new(&RigidRobot::new(&robot)).xml();
     let mut stdout = std::io::stdout().lock();
     stdout.write_all(text.as_bytes())?;
@@ -105,8 +106,9 @@ fn solve(
 }
 
 /// `pcr rigid-fk`: one JSON object (`--q`) or a CSV (`--qs`).
-pub fn fk(args: &RigidFkArgs) -> Result<ExitCode, Failure> {
-    let robot = robot_from(args.robot.as_deref(), None, false)?;
+pub fn fk(args: &RigidFkArgs, robot: Option<&str>) -> Result<ExitCode, Failure> {
+    let robot = robot_from(robot, None, false)?;
+    rus_only(&robot)?;
     let rigid = RigidRobot::new(&robot);
     if let Some(path) = &args.qs {
         let rows = batch::read(path, &batch::Q_COLUMNS, Wrench::default(), false)?;
@@ -165,4 +167,15 @@ fn batch_fk(rigid: &RigidRobot, rows: &[batch::Row]) -> Result<ExitCode, Failure
         return Ok(ExitCode::from(1));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The rigid model is that of a 6-RUS robot (revolute bases, spherical tips).
+fn rus_only(robot: &pcr_fmu::Robot) -> Result<(), Failure> {
+    if robot.is_rus() {
+        Ok(())
+    } else {
+        Err(Failure::Usage(
+            "the rigid model is a 6-RUS robot's (revolute_universal bases, spherical tips)".into(),
+        ))
+    }
 }

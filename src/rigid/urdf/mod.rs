@@ -197,10 +197,11 @@ fn comment() -> String {
 
 fn build(rigid: &RigidRobot) -> RobotEl {
     let rob = rigid.robot();
-    let p = rob.params();
-    let l1 = p.crank_length;
+    let d = rob.description();
+    let rod = &d.legs[0].rod;
+    let l1 = rob.leg(0).crank_length;
     let l2 = rigid.leg_length();
-    let r = p.rod_radius;
+    let r = rod.radius;
     let joint_radius = rob.joint_pos[0].norm();
     let base_radius = rob.motor_pos[0].norm() + CRANK_SECTION[0];
 
@@ -221,7 +222,7 @@ fn build(rigid: &RigidRobot) -> RobotEl {
 
     let crank_mass = CRANK_DENSITY * CRANK_SECTION[0] * CRANK_SECTION[1] * l1;
     let [cw, ct] = CRANK_SECTION;
-    let rod_mass = p.density * PI * r * r * p.rod_length;
+    let rod_mass = rod.density * PI * r * r * rob.leg(0).length;
     for leg in 0..LEGS {
         let n = leg + 1;
         let (crank, cross, leg_link) =
@@ -303,7 +304,7 @@ fn build(rigid: &RigidRobot) -> RobotEl {
         }
     }
 
-    let m_e = p.platform_mass.max(PLATFORM_MASS_FLOOR);
+    let m_e = d.platform_mass.max(PLATFORM_MASS_FLOOR);
     links.push(link(
         "platform",
         m_e,

@@ -125,7 +125,7 @@ fn the_ik_joint_positions_close_every_loop_at_the_pose() {
 #[test]
 fn masses_follow_the_parameters() {
     let (r, u) = pacoma();
-    let p = r.robot().params();
+    let p = r.robot().params().expect("PACOMA parameters");
     let rod = p.density * PI * p.rod_radius.powi(2) * p.rod_length;
     assert!((link_mass(&u, "leg3") - rod).abs() < 1e-15);
     assert!((rod - 0.0295).abs() < 1e-3, "PACOMA rod mass {rod} kg");

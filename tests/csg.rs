@@ -1,0 +1,252 @@
+//! The continuum Stewart–Gough presets against the independent reference
+//! of `common/csg_reference.rs` (RK4 with Richardson extrapolation and a
+//! finite-difference Newton, sharing no code with the library): inserted
+//! lengths, base loads and the forward problem, for the twist-free joints
+//! of the presets and for every joint clamped (42 unknowns).
+//!
+//! Bound: the library solves to a residual max-norm of 1e-10 with an
+//! estimated discretisation error under 1e-9; the reference is converged to
+//! about 1e-13 m. Lengths must agree within 1e-9 m.
+
+mod common;
+#[path = "common/csg_reference.rs"]
+mod csg_reference;
+
+use common::preset_with;
+use csg_reference as reference;
+use nalgebra::{Matrix3, Vector3};
+use pcr_fmu::model::{BaseKind, RobotDescription, TipKind};
+use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, Solution, Wrench};
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// Largest allowed difference of a length from the reference, m.
+const LENGTH_BOUND: f64 = 1e-9;
+
+/// One case: a preset, its reference robot, a pose and a wrench.
+struct Case {
+    name: &'static str,
+    clamped: bool,
+    pose: Pose,
+    wrench: Wrench,
+}
+
+impl Case {
+    fn robot(&self) -> Robot {
+        preset_with(self.name, |d| {
+            if self.clamped {
+                clamp(d)
+            }
+        })
+    }
+
+    fn reference(&self) -> reference::Solution {
+        let robot = match self.name {
+            "csg_benchmark" => reference::CsgRobot::benchmark(),
+            _ => reference::CsgRobot::ik_example(),
+        };
+        let robot = if self.clamped {
+            robot.all_clamped()
+        } else {
+            robot
+        };
+        let pose = reference::Pose::new(self.pose.position, self.pose.rotation);
+        let wrench = reference::Wrench {
+            force: self.wrench.force,
+            moment: self.wrench.moment,
+        };
+        let s = reference::inverse(&robot, &pose, &wrench).expect("the reference converges");
+        assert!(s.residual < 1e-12, "reference residual {:e}", s.residual);
+        s
+    }
+}
+
+/// Every joint of `d` clamped: `prismatic` bases, `clamped` tips.
+fn clamp(d: &mut RobotDescription) {
+    for leg in &mut d.legs {
+        leg.base.joint = BaseKind::Prismatic;
+        leg.tip.joint = TipKind::Clamped;
+    }
+}
+
+fn rpy(roll: f64, pitch: f64, yaw: f64) -> Matrix3<f64> {
+    pcr_fmu::model::rotation::rpy_to_matrix(&Vector3::new(roll, pitch, yaw))
+}
+
+/// The cases: the benchmark's start, Till's IK example pose, and a pose and
+/// load off every symmetry, each free to twist and clamped.
+fn cases() -> Vec<Case> {
+    let generic = Pose {
+        position: Vector3::new(0.012, -0.021, 0.46),
+        rotation: rpy(6.0 * DEG, -4.0 * DEG, 7.0 * DEG),
+    };
+    let load = Wrench::new(
+        Vector3::new(0.4, -0.3, -1.5),
+        Vector3::new(0.02, -0.015, 0.01),
+    );
+    let mut out = Vec::new();
+    for clamped in [false, true] {
+        out.push(Case {
+            name: "csg_benchmark",
+            clamped,
+            pose: Pose {
+                position: Vector3::new(0.0, 0.02, 0.48),
+                rotation: Matrix3::identity(),
+            },
+            wrench: Wrench::default(),
+        });
+        out.push(Case {
+            name: "csg_ik",
+            clamped,
+            pose: Pose {
+                position: Vector3::new(0.0, 0.0, 0.4),
+                rotation: rpy(0.0, 10.0 * DEG, 0.0),
+            },
+            wrench: Wrench::default(),
+        });
+        out.push(Case {
+            name: "csg_ik",
+            clamped,
+            pose: generic,
+            wrench: load,
+        });
+    }
+    out
+}
+
+fn label(c: &Case) -> String {
+    format!(
+        "{}{} at {:?}",
+        c.name,
+        if c.clamped { " (clamped)" } else { "" },
+        c.pose.position.as_slice()
+    )
+}
+
+fn inverse(c: &Case) -> Solution {
+    let mut ik = InverseSolver::new(c.robot());
+    let sol = *ik
+        .solve(&c.pose, &c.wrench)
+        .unwrap_or_else(|e| panic!("{}: {e}", label(c)));
+    assert_eq!(sol.stable(), Some(true), "{}", label(c));
+    sol
+}
+
+#[test]
+fn inverse_lengths_and_base_forces_match_the_reference() {
+    for c in cases() {
+        let sol = inverse(&c);
+        let r = c.reference();
+        for i in 0..6 {
+            let dl = (sol.q[i] - r.lengths[i]).abs();
+            assert!(
+                dl < LENGTH_BOUND,
+                "{}, leg {}: L {} vs reference {} ({dl:e} m)",
+                label(&c),
+                i + 1,
+                sol.q[i],
+                r.lengths[i]
+            );
+            // The base forces carry the load: within 1e-7 of the largest.
+            let scale = r.base_forces.iter().map(|f| f.norm()).fold(1e-3, f64::max);
+            let dn = (sol.legs()[i].n0 - r.base_forces[i]).norm();
+            assert!(
+                dn < 1e-7 * scale,
+                "{}, leg {}: n(0) off by {dn:e} N",
+                label(&c),
+                i + 1
+            );
+        }
+        // The rods bend: some length differs from its straight chord by far
+        // more than the bound, so the agreement is not the rigid limit's.
+        let robot = c.robot();
+        let bent = (0..6)
+            .map(|i| (robot.joint_world(i, &c.pose) - robot.motor_pos[i]).norm() - r.lengths[i])
+            .fold(0.0, |a: f64, d| a.max(d.abs()));
+        assert!(
+            bent > 1e3 * LENGTH_BOUND,
+            "{}: chords {bent:e} m off",
+            label(&c)
+        );
+    }
+}
+
+#[test]
+fn clamping_every_joint_gives_the_42_unknown_robot() {
+    let free = inverse(&cases()[2]);
+    let clamped_case = &cases()[5];
+    assert!(clamped_case.clamped);
+    let clamped = inverse(clamped_case);
+    // The clamped rods carry twisting moments that the free ones cannot.
+    let twist = |s: &Solution, i: usize| {
+        let lv = s.legs()[i];
+        lv.q3.abs()
+    };
+    let most = (0..6).map(|i| twist(&clamped, i)).fold(0.0, f64::max);
+    assert!(
+        most > 1e-6,
+        "clamped bases hold a twisting moment ({most:e} N·m)"
+    );
+    assert!(
+        (0..6).all(|i| twist(&free, i) < 1e-12),
+        "free twist is a gauge"
+    );
+    // And their lengths differ, by more than the solver's accuracy.
+    let moved = free
+        .q
+        .iter()
+        .zip(&clamped.q)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(moved > 1e-8, "clamping moves the lengths ({moved:e} m)");
+}
+
+#[test]
+fn forward_at_the_reference_lengths_returns_the_pose() {
+    for c in cases() {
+        let r = c.reference();
+        let mut fk = ForwardSolver::new(c.robot());
+        let sol = fk
+            .solve(&r.lengths, &c.wrench)
+            .unwrap_or_else(|e| panic!("{}: {e}", label(&c)));
+        let dp = (sol.pose.position - c.pose.position).norm();
+        let turn = common::rotation_angle_between(&sol.pose.rotation, &c.pose.rotation);
+        assert!(dp < 1e-8, "{}: position off by {dp:e} m", label(&c));
+        assert!(
+            turn < 1e-7,
+            "{}: orientation off by {turn:e} rad",
+            label(&c)
+        );
+    }
+}
+
+#[test]
+fn the_cli_gives_the_benchmark_start_lengths() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_pcr"))
+        .args([
+            "--robot",
+            "csg_benchmark",
+            "ik",
+            "--pose",
+            "0,0.02,0.48,0,0,0",
+        ])
+        .output()
+        .expect("pcr runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON output");
+    let q: Vec<f64> = json["q"]
+        .as_array()
+        .expect("q")
+        .iter()
+        .map(|v| v.as_f64().expect("a number"))
+        .collect();
+    let r = cases().remove(0).reference();
+    assert_eq!(q.len(), 6);
+    for (i, (q, l)) in q.iter().zip(r.lengths).enumerate() {
+        assert!((q - l).abs() < LENGTH_BOUND, "leg {}: {q} vs {l}", i + 1);
+    }
+}
