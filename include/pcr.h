@@ -118,11 +118,15 @@ typedef struct pcr_result {
  * from its last converged solution. */
 typedef struct pcr_solver pcr_solver;
 
-/* Create a solver from a JSON object of robot parameters (b, D, t, d, l1, L,
- * r, E, nu, rho, kappa, m_platform, gravity, legacy_bcs, tolerance,
- * max_iterations, rod_steps; SI units; missing ones take the PACOMA
- * defaults; NULL or "{}" for all defaults). PCR_OK or PCR_INVALID. */
-int pcr_solver_new(const char *params_json, pcr_solver **solver);
+/* Create a solver for a robot: a preset name ("pacoma", "csg_benchmark",
+ * "csg_ik"), a robot description as JSON (an object with "legs", as
+ * `pcr robot show` prints it; docs/robots.md), or a JSON object of PACOMA
+ * parameters (b, D, t, d, l1, L, r, E, nu, rho, kappa, m_platform, gravity,
+ * legacy_bcs, tolerance, max_iterations, rod_steps; SI units; missing ones
+ * take the PACOMA defaults; NULL or "{}" for all defaults). The actuator
+ * coordinates q are crank angles (rad) or inserted lengths (m) by the legs'
+ * base joints. PCR_OK or PCR_INVALID. */
+int pcr_solver_new(const char *robot, pcr_solver **solver);
 
 /* Free a solver (NULL: nothing happens). */
 void pcr_solver_free(pcr_solver *solver);

@@ -338,7 +338,8 @@ fn bad_parameters_are_refused_at_exit_initialization_naming_them() {
         assert!(f.logged(ERROR, text), "{name}: {:?}", f.lines());
         // Still in initialization mode: fix it and go on.
         let (var, k) = Model::Forward.fmi2_scalar(name).unwrap();
-        let d = pcr_fmu::fmi::start_values(Model::Forward, var).unwrap()[k];
+        let d = pcr_fmu::fmi::start_values(Model::Forward, &pcr_fmu::fmi::FmuRobot::Pacoma, var)
+            .unwrap()[k];
         assert_eq!(f.set_real(&[name], &[d]), OK);
         // SAFETY: live instance.
         unsafe { assert_eq!(fmi2ExitInitializationMode(f.c), OK) };

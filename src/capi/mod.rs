@@ -25,7 +25,7 @@ use thiserror::Error;
 pub use result::{pcr_result, INTEGERS, REALS};
 
 use crate::ffi::panic_message;
-use crate::model::{ParamError, Pose, Robot, RobotParams, Wrench, LEGS};
+use crate::model::{DescriptionError, ParamError, Pose, Robot, RobotParams, Wrench, LEGS};
 use crate::solver::{ForwardSolver, InverseSolver, Solution, SolveError};
 
 /// The call succeeded; the result holds a converged solution.
@@ -63,6 +63,9 @@ enum CallError {
     /// The parameters are out of range.
     #[error("robot parameters: {0}")]
     Params(#[from] ParamError),
+    /// The robot description or preset is invalid or unknown.
+    #[error("robot: {0}")]
+    Robot(#[from] DescriptionError),
     /// The solve failed.
     #[error(transparent)]
     Solve(#[from] SolveError),
@@ -79,6 +82,7 @@ impl CallError {
             CallError::Null(_)
             | CallError::Json(_)
             | CallError::Params(_)
+            | CallError::Robot(_)
             | CallError::Solve(_) => PCR_INVALID,
             CallError::Panic(_) => PCR_PANIC,
         }
@@ -137,43 +141,58 @@ fn wrench(w: &[f64; 6]) -> Wrench {
     )
 }
 
+/// The robot of `pcr_solver_new`'s text: JSON (a description or PACOMA's
+/// parameters), or a preset's name.
+fn robot_of(text: &str) -> Result<Robot, CallError> {
+    let text = text.trim();
+    if text.starts_with('{') {
+        Ok(Robot::from_json(text)?)
+    } else {
+        Ok(Robot::preset(text)?)
+    }
+}
+
 /// Write the result of a solve and pass its error on.
 fn report(ending: Result<&Solution, SolveError>, result: &mut pcr_result) -> Result<(), CallError> {
     *result = pcr_result::of(ending.as_ref().copied());
     ending.map(|_| ()).map_err(CallError::from)
 }
 
-/// Create a solver for the robot described by `params_json`: a JSON object
-/// with any of the robot's parameters (`b`, `D`, `t`, `d`, `l1`, `L`, `r`,
-/// `E`, `nu`, `rho`, `kappa`, `m_platform`, `gravity`, `legacy_bcs`,
+/// Create a solver for the robot `robot`: a preset name (`"pacoma"`,
+/// `"csg_benchmark"`, `"csg_ik"`), a robot description as JSON (an object
+/// with `legs`, as `pcr robot show` prints it; docs/robots.md), or a JSON
+/// object with any of PACOMA's parameters (`b`, `D`, `t`, `d`, `l1`, `L`,
+/// `r`, `E`, `nu`, `rho`, `kappa`, `m_platform`, `gravity`, `legacy_bcs`,
 /// `tolerance`, `max_iterations`, `rod_steps`; SI units), the others taking
-/// the PACOMA defaults; NULL or `"{}"` for the defaults. On success
-/// `*solver` is the new handle (free it with [`pcr_solver_free`]).
+/// the PACOMA defaults; NULL or `"{}"` for PACOMA. On success `*solver` is
+/// the new handle (free it with [`pcr_solver_free`]). The actuator
+/// coordinates `q` of [`pcr_ik`] and [`pcr_fk`] are crank angles (rad) or
+/// inserted lengths (m), by the legs' base joints.
 ///
-/// Returns [`PCR_OK`], or [`PCR_INVALID`] (bad JSON, unknown field, value
-/// out of range, NULL `solver`) with `*solver` unchanged.
+/// Returns [`PCR_OK`], or [`PCR_INVALID`] (bad JSON, unknown field or
+/// preset, value out of range, a rod that cannot reach its platform joint,
+/// NULL `solver`) with `*solver` unchanged.
 ///
 /// # Safety
-/// `params_json` is NULL or a NUL-terminated string; `solver` is NULL or
+/// `robot` is NULL or a NUL-terminated string; `solver` is NULL or
 /// points to a writable pointer.
 #[no_mangle]
 pub unsafe extern "C" fn pcr_solver_new(
-    params_json: *const c_char,
+    robot: *const c_char,
     solver: *mut *mut pcr_solver,
 ) -> c_int {
     shell("pcr_solver_new", || {
         // SAFETY: `solver` is NULL or writable (the caller's duty).
         let out = unsafe { solver.as_mut() }.ok_or(CallError::Null("solver"))?;
-        let params = if params_json.is_null() {
-            RobotParams::default()
+        let robot = if robot.is_null() {
+            Robot::new(RobotParams::default())?
         } else {
-            // SAFETY: a non-null `params_json` is NUL-terminated (the caller's duty).
-            let text = unsafe { CStr::from_ptr(params_json) }
+            // SAFETY: a non-null `robot` is NUL-terminated (the caller's duty).
+            let text = unsafe { CStr::from_ptr(robot) }
                 .to_str()
                 .map_err(|e| CallError::Json(e.to_string()))?;
-            serde_json::from_str(text).map_err(|e| CallError::Json(e.to_string()))?
+            robot_of(text)?
         };
-        let robot = Robot::new(params)?;
         *out = Box::into_raw(Box::new(pcr_solver {
             magic: SOLVER_MAGIC,
             inverse: InverseSolver::new(robot.clone()),

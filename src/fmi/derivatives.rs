@@ -38,8 +38,8 @@ impl Instance {
         seed: &[f64],
         sensitivity: &mut [f64],
     ) -> FmiResult {
-        let unknowns = &reals.resolve(self.model, unknowns)?;
-        let knowns = &reals.resolve(self.model, knowns)?;
+        let unknowns = &reals.resolve(self.model, &self.robot, unknowns)?;
+        let knowns = &reals.resolve(self.model, &self.robot, knowns)?;
         if let Some(v) = unknowns
             .iter()
             .map(|s| s.var)

@@ -10,6 +10,7 @@ use std::ffi::c_void;
 use super::instance::{Instance, Interface};
 use super::logging::{Category, Level, Logger};
 use super::resource::resource_path;
+use super::robot::{FmuRobot, ROBOT_RESOURCE};
 use super::tokens::model_by_token;
 
 /// The end of an instantiate function: an instance of the model whose
@@ -32,14 +33,22 @@ pub(crate) fn new_instance(
         Ok(i) => i,
         Err(why) => return refuse(why),
     };
-    let Some(model) = token.and_then(|t| model_by_token(interface, t)) else {
+    let robot = match robot_of(resources) {
+        Ok(r) => r,
+        Err(why) => return refuse(why),
+    };
+    let Some(model) = token.and_then(|t| model_by_token(interface, &robot, t)) else {
         let what = interface.token_name();
-        return refuse(match token {
-            Some(t) => format!("unknown {what} {t:?}"),
-            None => format!("no {what} given (NULL)"),
+        return refuse(match (token, &robot) {
+            (Some(t), FmuRobot::Pacoma) => format!("unknown {what} {t:?}"),
+            (Some(t), FmuRobot::Described(_)) => format!(
+                "{what} {t:?} is not that of the robot in resources/{ROBOT_RESOURCE} (the \
+                 resource was edited, or the FMU is of another version)"
+            ),
+            (None, _) => format!("no {what} given (NULL)"),
         });
     };
-    let inst = Instance::new(model, interface, log);
+    let inst = Instance::new(model, interface, robot, log);
     if inst.log.enabled(Category::Calls) {
         let msg = format!(
             "{function}: {} ({interface:?}), resources {:?}",
@@ -49,6 +58,22 @@ pub(crate) fn new_instance(
         inst.log.log(Level::Ok, Category::Calls, &msg);
     }
     Box::into_raw(Box::new(inst)).cast()
+}
+
+/// The robot of an FMU whose resources are at `resources`: the
+/// description in [`ROBOT_RESOURCE`] there, else PACOMA; a resource that
+/// cannot be read or is no valid description is the reason to refuse.
+fn robot_of(resources: Option<&str>) -> Result<FmuRobot, String> {
+    let Some(file) = resources
+        .and_then(resource_path)
+        .map(|dir| dir.join(ROBOT_RESOURCE))
+        .filter(|f| f.exists())
+    else {
+        return Ok(FmuRobot::Pacoma);
+    };
+    let text = std::fs::read_to_string(&file)
+        .map_err(|e| format!("cannot read the robot {}: {e}", file.display()))?;
+    FmuRobot::from_text(&text).map_err(|e| format!("the robot {}: {e}", file.display()))
 }
 
 /// `SetDebugLogging` and `FreeInstance` of one interface: `$boolean` and

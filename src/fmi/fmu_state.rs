@@ -416,7 +416,8 @@ pub(crate) fn deserialize(
 }
 
 fn decode(model: Model, f: &Records) -> Result<ModelData, FmiError> {
-    let mut d = ModelData::start(model);
+    // Every field is read from the blob: the start values are placeholders.
+    let mut d = ModelData::start(model, &super::robot::FmuRobot::Pacoma);
     for v in model.vars() {
         let x = f.floats(v.name)?;
         if x.len() != v.len() {

@@ -10,11 +10,12 @@
 //! importer's `fmi2SetTime` in Model Exchange.
 
 use super::logging::{Category, Level, Logger};
-use super::solvers::{legs_outside_limits, ModelSolver};
+use super::robot::FmuRobot;
+use super::solvers::ModelSolver;
 use super::state::FmiState;
 use super::status::{self, FmiError, FmiResult, Outcome, SolveContext};
 use super::table::Model;
-use crate::model::{ParamError, Robot, RobotParams, LEGS};
+use crate::model::{ParamError, RobotParams, LEGS};
 use crate::solver::outputs;
 use crate::solver::{
     OutputJacobian, Solution, SolveError, INPUTS, IN_F, IN_M, IN_POSE_OR_Q, IN_RPY,
@@ -122,13 +123,26 @@ pub(crate) struct ModelData {
 }
 
 impl ModelData {
-    /// The data right after `fmi2Instantiate` / `fmi2Reset`: start values.
-    pub(crate) fn start(model: Model) -> Self {
-        let params = RobotParams::default();
+    /// The data right after `fmi2Instantiate` / `fmi2Reset`: start values
+    /// (for a described robot, its home pose and the actuator coordinates
+    /// there).
+    pub(crate) fn start(model: Model, robot: &FmuRobot) -> Self {
+        let params = robot.start_params();
         let mut inputs = [0.0; INPUTS];
-        match model {
-            Model::Forward => inputs[IN_POSE_OR_Q..IN_POSE_OR_Q + 6].copy_from_slice(&HOME_Q),
-            Model::Inverse => inputs[IN_POSE_OR_Q..IN_POSE_OR_Q + 3].copy_from_slice(&HOME_P),
+        match (model, robot.description()) {
+            (Model::Forward, None) => {
+                inputs[IN_POSE_OR_Q..IN_POSE_OR_Q + 6].copy_from_slice(&HOME_Q)
+            }
+            (Model::Inverse, None) => {
+                inputs[IN_POSE_OR_Q..IN_POSE_OR_Q + 3].copy_from_slice(&HOME_P)
+            }
+            (Model::Forward, Some(_)) => {
+                inputs[IN_POSE_OR_Q..IN_POSE_OR_Q + 6].copy_from_slice(&home_q(robot, params))
+            }
+            (Model::Inverse, Some(d)) => {
+                inputs[IN_POSE_OR_Q..IN_POSE_OR_Q + 3].copy_from_slice(&d.home.position);
+                inputs[IN_RPY..IN_RPY + 3].copy_from_slice(&d.home.rpy);
+            }
         }
         Self {
             state: FmiState::Instantiated,
@@ -177,6 +191,19 @@ impl ModelData {
     }
 }
 
+/// The actuator coordinates of a described robot at its home pose without
+/// load (NaN where the robot does not build or the solve fails: the
+/// description was checked when the FMU was made and instantiated).
+fn home_q(robot: &FmuRobot, params: RobotParams) -> [f64; LEGS] {
+    let Ok(r) = robot.build(params) else {
+        return [f64::NAN; LEGS];
+    };
+    let home = r.home();
+    let mut ik = crate::solver::InverseSolver::new(r);
+    ik.solve(&home, &crate::model::Wrench::default())
+        .map_or([f64::NAN; LEGS], |s| s.q)
+}
+
 /// One FMU instance.
 pub(crate) struct Instance {
     /// Always [`INSTANCE_MAGIC`].
@@ -185,6 +212,8 @@ pub(crate) struct Instance {
     pub(crate) model: Model,
     /// Which interface.
     pub(crate) interface: Interface,
+    /// The robot it serves.
+    pub(crate) robot: FmuRobot,
     /// The importer's logger.
     pub(crate) log: Logger,
     /// The state-carrying data.
@@ -192,14 +221,15 @@ pub(crate) struct Instance {
 }
 
 impl Instance {
-    /// A fresh instance of `model` for `interface`.
-    pub(crate) fn new(model: Model, interface: Interface, log: Logger) -> Self {
+    /// A fresh instance of `model` for `interface` serving `robot`.
+    pub(crate) fn new(model: Model, interface: Interface, robot: FmuRobot, log: Logger) -> Self {
         Self {
             magic: INSTANCE_MAGIC,
             model,
             interface,
+            data: ModelData::start(model, &robot),
+            robot,
             log,
-            data: ModelData::start(model),
         }
     }
 
@@ -270,7 +300,7 @@ impl Instance {
 
     /// Reset: back to the start values in state instantiated.
     pub(crate) fn reset(&mut self) -> FmiResult {
-        self.data = ModelData::start(self.model);
+        self.data = ModelData::start(self.model, &self.robot);
         Ok(Outcome::Ok)
     }
 
@@ -280,7 +310,7 @@ impl Instance {
         if self.data.solver.is_some() && self.data.solver_params == Some(p) {
             return Ok(());
         }
-        let robot = Robot::new(p)?;
+        let robot = self.robot.build(p)?;
         self.data.solver = Some(ModelSolver::new(self.model, robot));
         self.data.solver_params = Some(p);
         self.data.solved_inputs = None;
@@ -403,10 +433,10 @@ impl Instance {
             self.log.log(Level::Ok, Category::Solver, &msg);
         }
         if self.model == Model::Inverse {
-            let legs = legs_outside_limits(&s.q);
+            let (legs, limits) = self.robot.legs_outside_limits(&s.q);
             if !legs.is_empty() {
                 self.warn(&format!(
-                    "motor angles of legs {legs:?} lie outside -20 deg .. 90 deg: q = {:?}",
+                    "actuator coordinates of legs {legs:?} lie outside {limits}: q = {:?}",
                     s.q
                 ));
                 return Outcome::Warning;

@@ -35,6 +35,7 @@ mod fmu_state;
 mod instance;
 mod logging;
 mod resource;
+pub mod robot;
 mod shell;
 mod solvers;
 mod state;
@@ -45,6 +46,7 @@ mod tokens;
 mod values;
 
 pub use instance::{HOME_P, HOME_Q};
+pub use robot::{FmuRobot, ROBOT_RESOURCE};
 pub use table::Model;
 pub use tokens::{guid, instantiation_token};
 pub use values::start_values;

@@ -13,8 +13,6 @@ use crate::solver::{
     IN_M, IN_POSE_OR_Q, IN_RPY,
 };
 
-use crate::model::MOTOR_LIMITS;
-
 /// The solver of one model, with its warm start.
 #[derive(Clone)]
 pub(crate) enum ModelSolver {
@@ -77,13 +75,4 @@ impl ModelSolver {
             ModelSolver::Inverse(s) => s.output_jacobian(),
         }
     }
-}
-
-/// The legs whose motor angle (rad) lies outside [`MOTOR_LIMITS`], 1-based.
-pub(crate) fn legs_outside_limits(q: &[f64]) -> Vec<usize> {
-    let (lo, hi) = MOTOR_LIMITS;
-    (0..q.len())
-        .filter(|&i| !(lo..=hi).contains(&q[i]))
-        .map(|i| i + 1)
-        .collect()
 }

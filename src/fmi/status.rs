@@ -16,7 +16,7 @@
 use thiserror::Error;
 
 use super::logging::Level;
-use crate::model::ParamError;
+use crate::model::{DescriptionError, ParamError};
 use crate::solver::SolveError;
 
 /// How a call that did not fail ended.
@@ -69,6 +69,10 @@ pub(crate) enum FmiError {
     /// An invalid parameter, found when the robot is built.
     #[error(transparent)]
     Param(#[from] ParamError),
+    /// A described robot that its parameters make invalid (a leg that
+    /// cannot reach its joint at home, a bad mass or gravity).
+    #[error(transparent)]
+    Description(#[from] DescriptionError),
     /// A solve failed where no last converged solution exists.
     #[error("solve failed with no converged solution to fall back to: {0}")]
     Solve(SolveError),

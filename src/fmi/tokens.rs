@@ -3,6 +3,7 @@
 //! packager writes from the variable table and checks).
 
 use super::instance::Interface;
+use super::robot::FmuRobot;
 use super::table::Model;
 
 include!(concat!(env!("OUT_DIR"), "/tokens.rs"));
@@ -17,11 +18,12 @@ pub(crate) fn token(model: Model, interface: Interface) -> &'static str {
     }
 }
 
-/// The model whose token for `interface` is `token` (never the empty one).
-pub(crate) fn model_by_token(interface: Interface, t: &str) -> Option<Model> {
+/// The model whose token for `interface` and `robot` is `t` (never the
+/// empty one; [`FmuRobot::token`]).
+pub(crate) fn model_by_token(interface: Interface, robot: &FmuRobot, t: &str) -> Option<Model> {
     Model::ALL
         .into_iter()
-        .find(|m| !t.is_empty() && token(*m, interface) == t)
+        .find(|m| !t.is_empty() && robot.token_for(*m, interface) == t)
 }
 
 /// The FMI 2.0 GUID of `model` (`{xxxxxxxx-xxxx-5xxx-xxxx-xxxxxxxxxxxx}`).

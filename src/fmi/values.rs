@@ -7,7 +7,7 @@
 use std::ops::Range;
 
 use super::instance::{Instance, ModelData};
-use super::solvers::legs_outside_limits;
+use super::robot::FmuRobot;
 use super::state::settable;
 use super::status::{FmiError, FmiResult, Outcome, SolveContext};
 use super::table::{Binding, Causality, Model, Var, VarType};
@@ -68,8 +68,14 @@ impl<T> Accessor<T> {
         }
     }
 
-    /// The selections of `vrs` in `model`.
-    pub(crate) fn resolve(&self, model: Model, vrs: &[u32]) -> Result<Vec<Selection>, FmiError> {
+    /// The selections of `vrs` in `model` for `robot` (whose FMUs may lack
+    /// some of the model's variables, [`FmuRobot::has`]).
+    pub(crate) fn resolve(
+        &self,
+        model: Model,
+        robot: &FmuRobot,
+        vrs: &[u32],
+    ) -> Result<Vec<Selection>, FmiError> {
         vrs.iter()
             .map(|&vr| {
                 let selection = match self.addressing {
@@ -82,12 +88,12 @@ impl<T> Accessor<T> {
                         elements: 0..var.len(),
                     }),
                 };
-                selection.filter(|s| self.types.contains(&s.var.ty)).ok_or(
-                    FmiError::UnknownReference {
+                selection
+                    .filter(|s| self.types.contains(&s.var.ty) && robot.has(s.var))
+                    .ok_or(FmiError::UnknownReference {
                         vr,
                         ty: self.c_type,
-                    },
-                )
+                    })
             })
             .collect()
     }
@@ -146,10 +152,10 @@ impl ModelData {
     }
 }
 
-/// The start values of `var` in `model` (None for outputs): the values of
-/// a fresh instance.
-pub fn start_values(model: Model, var: &Var) -> Option<Vec<f64>> {
-    let d = ModelData::start(model);
+/// The start values of `var` in `model` for `robot` (None for outputs):
+/// the values of a fresh instance.
+pub fn start_values(model: Model, robot: &FmuRobot, var: &Var) -> Option<Vec<f64>> {
+    let d = ModelData::start(model, robot);
     var.has_start()
         .then(|| (0..var.len()).map(|k| d.read(var, k)).collect())
 }
@@ -163,7 +169,7 @@ impl Instance {
         vrs: &[u32],
         out: &mut [T],
     ) -> FmiResult {
-        let selections = accessor.resolve(self.model, vrs)?;
+        let selections = accessor.resolve(self.model, &self.robot, vrs)?;
         self.get(&selections, out, accessor.to_c)
     }
 
@@ -174,7 +180,7 @@ impl Instance {
         vrs: &[u32],
         values: &[T],
     ) -> FmiResult {
-        let selections = accessor.resolve(self.model, vrs)?;
+        let selections = accessor.resolve(self.model, &self.robot, vrs)?;
         let values: Vec<f64> = values.iter().map(|&x| (accessor.from_c)(x)).collect();
         self.set(&selections, &values)
     }
@@ -246,12 +252,12 @@ impl Instance {
             return Ok(Outcome::Ok);
         }
         let q = &self.data.inputs[IN_POSE_OR_Q..IN_POSE_OR_Q + 6];
-        let legs = legs_outside_limits(q);
+        let (legs, limits) = self.robot.legs_outside_limits(q);
         if legs.is_empty() {
             return Ok(Outcome::Ok);
         }
         self.warn(&format!(
-            "motor angles of legs {legs:?} lie outside -20 deg .. 90 deg (q = {q:?}); solving anyway"
+            "actuator coordinates of legs {legs:?} lie outside {limits} (q = {q:?}); solving anyway"
         ));
         Ok(Outcome::Warning)
     }

@@ -1,6 +1,7 @@
 /* The plain C API (include/pcr.h) from C: the result's layout against the
  * library, IK/FK round trip, failures that keep the last good solution,
- * and bad input (NULL, NaN, bad JSON) refused with a message.
+ * bad input (NULL, NaN, bad JSON, an unknown preset) refused with a
+ * message, and a preset robot by name.
  * Usage: capi            Exit 0 when every check passes. */
 #include <math.h>
 #include <stdio.h>
@@ -60,6 +61,20 @@ int main(void) {
 
     pcr_solver_free(s);
     pcr_solver_free(NULL);
+
+    /* a preset by name: Till's CSG benchmark robot at its start pose. The
+     * inserted lengths (m) are those of the independent reference solver of
+     * tests/common/csg_reference.rs. */
+    EXPECT(pcr_solver_new("no_such_robot", &s) == PCR_INVALID && strstr(pcr_last_error(), "no_such_robot"));
+    s = NULL;
+    EXPECT(pcr_solver_new("csg_benchmark", &s) == PCR_OK && s != NULL);
+    const double start[6] = {0, 0.02, 0.48, 0, 0, 0};
+    const double lengths[3] = {0.482314669008891, 0.487571084139873, 0.484905823498152};
+    EXPECT(pcr_ik(s, start, zero, &r) == PCR_OK && r.converged == 1 && r.stable == 1);
+    for (int i = 0; i < 6; i++) EXPECT(fabs(r.q[i] - lengths[i % 3]) < 1e-9);
+    EXPECT(pcr_fk(s, r.q, zero, &fk) == PCR_OK);
+    for (int k = 0; k < 3; k++) EXPECT(fabs(fk.p[k] - start[k]) < 1e-8);
+    pcr_solver_free(s);
     printf("capi: %s\n", failures ? "FAILED" : "ok");
     return failures != 0;
 }

@@ -147,6 +147,8 @@ pub enum Command {
     /// A robot's full description as JSON (`pcr robot show NAME > my.json`, then `--robot my.json`).
     #[command(subcommand)]
     Robot(RobotCommand),
+    /// An FMU for the --robot robot, with the binaries of the shipped FMUs (docs/robots.md).
+    Fmu(crate::fmu::FmuArgs),
 }
 
 /// `pcr robot …`.

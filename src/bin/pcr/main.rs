@@ -13,6 +13,7 @@
 mod args;
 mod batch;
 mod failure;
+mod fmu;
 mod jobs;
 mod output;
 mod params;
@@ -74,6 +75,7 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Urdf(a) => return rigid::urdf(a, cli.robot.as_deref()),
         Command::Params(a) => return params::print(a, cli.robot.as_deref()),
         Command::Robots => return params::list(),
+        Command::Fmu(a) => return fmu::make(a, cli.robot.as_deref()).map(|()| ExitCode::SUCCESS),
         Command::Robot(args::RobotCommand::Show { name }) => {
             return params::show(name.as_deref(), cli.robot.as_deref())
         }

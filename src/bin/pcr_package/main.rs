@@ -29,22 +29,16 @@
 //! builds the libraries and passes them. `--check`: only compare the
 //! committed descriptions, write no archive.
 
-mod archive;
-mod description;
-mod docs;
-mod fmi2;
-mod fmi3;
 mod header;
-mod target;
-mod xml;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use pcr_fmu::fmi::Model;
 
-use description::description;
-use target::{Platform, Version};
+use pcr_fmu::fmi::FmuRobot;
+use pcr_fmu::package as docs;
+use pcr_fmu::package::{self as archive, description, Platform, Version};
 
 /// Path of the committed model description.
 fn committed(root: &Path, version: Version, model: Model) -> PathBuf {
@@ -112,7 +106,7 @@ fn main() -> ExitCode {
     for version in Version::ALL {
         for model in Model::ALL {
             let path = committed(&root, version, model);
-            let (xml, _) = description(version, model);
+            let (xml, _) = description(version, model, &FmuRobot::Pacoma);
             if write {
                 let written = path
                     .parent()

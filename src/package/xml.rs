@@ -1,11 +1,11 @@
 //! What the FMI 2.0 and FMI 3.0 model descriptions share: escaping, number
 //! formatting, units, the GUID / instantiation token, the header attributes.
 
-use pcr_fmu::fmi::table::{Causality, Var, VarType, Variability};
-use pcr_fmu::fmi::{start_values, Model};
+use crate::fmi::table::{Causality, Var, VarType, Variability};
+use crate::fmi::{start_values, FmuRobot, Model};
 use uuid::Uuid;
 
-use crate::target::Version;
+use super::target::Version;
 
 /// Default experiment: start (s), stop (s), communication step (s).
 pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 1.0, 1e-2);
@@ -37,9 +37,9 @@ pub fn start_text(ty: VarType, x: f64) -> String {
     }
 }
 
-/// The start values of `var` (None for outputs), as XML text.
-pub fn starts(model: Model, var: &Var) -> Option<Vec<String>> {
-    start_values(model, var).map(|xs| xs.iter().map(|&x| start_text(var.ty, x)).collect())
+/// The start values of `var` for `robot` (None for outputs), as XML text.
+pub fn starts(model: Model, robot: &FmuRobot, var: &Var) -> Option<Vec<String>> {
+    start_values(model, robot, var).map(|xs| xs.iter().map(|&x| start_text(var.ty, x)).collect())
 }
 
 /// `causality` attribute value.
@@ -111,7 +111,7 @@ pub fn unit_definitions() -> String {
 /// The `<TypeDefinitions>` element: the enumeration of the failure codes
 /// (FMI 2.0 `SimpleType`, FMI 3.0 `EnumerationType`).
 pub fn type_definitions(version: Version) -> String {
-    let items: String = pcr_fmu::solver::FAILURES
+    let items: String = crate::solver::FAILURES
         .iter()
         .map(|f| {
             format!(
@@ -122,7 +122,7 @@ pub fn type_definitions(version: Version) -> String {
             )
         })
         .collect();
-    let name = pcr_fmu::solver::outputs::ENUMERATION;
+    let name = crate::solver::outputs::ENUMERATION;
     let desc = "why a solve failed (0: it converged)";
     match version {
         Version::Fmi2 => format!(
@@ -140,7 +140,7 @@ pub fn type_definitions(version: Version) -> String {
 /// The `<LogCategories>` element.
 pub fn log_categories() -> String {
     let mut s = String::from("  <LogCategories>\n");
-    for (name, d) in pcr_fmu::fmi::log_categories() {
+    for (name, d) in crate::fmi::log_categories() {
         s.push_str(&format!(
             "    <Category name=\"{name}\" description=\"{}\"/>\n",
             escape(d)
@@ -179,12 +179,46 @@ pub fn sign(unsigned: &str) -> (String, String) {
     (unsigned.replace(TOKEN, &token), token)
 }
 
-/// The value of `var` (or its element) for a description attribute.
-pub fn description_of(var: &Var, k: Option<usize>) -> String {
-    match k {
-        Some(k) if !var.dims.is_empty() => {
-            format!("{}; element {}", var.description, var.element_name(k))
+/// Sign the unsigned description `unsigned` of `model` for `robot`: PACOMA's
+/// token follows from the text ([`sign`]); a described robot's from the
+/// shipped one and its resource ([`FmuRobot::token`]).
+pub fn sign_for(unsigned: &str, model: Model, robot: &FmuRobot, fmi3: bool) -> (String, String) {
+    match robot {
+        FmuRobot::Pacoma => sign(unsigned),
+        FmuRobot::Described(_) => {
+            let token = robot.token(model, fmi3);
+            (unsigned.replace(TOKEN, &token), token)
         }
-        _ => var.description.to_string(),
+    }
+}
+
+/// `modelName` and `description` of `model` for `robot`.
+pub fn names(model: Model, robot: &FmuRobot) -> (String, String) {
+    match robot.description() {
+        None => (
+            model.identifier().to_string(),
+            model.description().to_string(),
+        ),
+        Some(d) => {
+            let problem = match model {
+                Model::Inverse => {
+                    "Inverse kinetostatics: platform pose and external wrench -> actuator \
+                     coordinates, leg forces, actuator efforts"
+                }
+                Model::Forward => {
+                    "Forward kinetostatics: actuator coordinates and external wrench -> \
+                     platform pose, leg forces, actuator efforts"
+                }
+            };
+            (
+                format!("{} ({})", model.identifier(), d.name),
+                format!(
+                    "{problem}, of the parallel continuum robot `{}` (six Cosserat rods, \
+                     described in resources/{})",
+                    d.name,
+                    crate::fmi::ROBOT_RESOURCE
+                ),
+            )
+        }
     }
 }

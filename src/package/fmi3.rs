@@ -1,24 +1,27 @@
 //! `modelDescription.xml` for FMI 3.0 Co-Simulation: the arrays of the
 //! table as arrays with `<Dimension>`, row-major.
 
-use pcr_fmu::fmi::table::{Causality, VarType};
-use pcr_fmu::fmi::Model;
+use crate::fmi::table::{Causality, VarType};
+use crate::fmi::{FmuRobot, Model};
 
-use pcr_fmu::solver::outputs::ENUMERATION;
+use crate::solver::outputs::ENUMERATION;
 
-use crate::target::Version;
-use crate::xml::*;
+use super::target::Version;
+use super::xml::*;
 
-/// The FMI 3.0 description of `model` and its instantiation token.
-pub fn description(model: Model) -> (String, String) {
+/// The FMI 3.0 description of `model` for `robot` and its instantiation
+/// token.
+pub fn description(model: Model, robot: &FmuRobot) -> (String, String) {
     let id = model.identifier();
+    let (name, about) = names(model, robot);
     let version = env!("CARGO_PKG_VERSION");
     let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     s.push_str(&format!(
-        "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{id}\" instantiationToken=\"{TOKEN}\" \
+        "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{}\" instantiationToken=\"{TOKEN}\" \
          description=\"{}\" version=\"{version}\" license=\"MIT\" \
          generationTool=\"pcr-fmu {version}\" variableNamingConvention=\"structured\">\n",
-        escape(model.description())
+        escape(&name),
+        escape(&about)
     ));
     s.push_str(&format!(
         "  <CoSimulation modelIdentifier=\"{id}\" needsExecutionTool=\"false\" \
@@ -35,7 +38,7 @@ pub fn description(model: Model) -> (String, String) {
     s.push_str(&log_categories());
     s.push_str(&default_experiment());
     s.push_str("  <ModelVariables>\n");
-    for v in model.vars() {
+    for v in robot.vars(model) {
         let tag = match v.ty {
             VarType::Real => "Float64",
             VarType::Integer => "Int32",
@@ -46,20 +49,20 @@ pub fn description(model: Model) -> (String, String) {
             "name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
             escape(v.name),
             v.vr,
-            escape(v.description),
+            escape(&robot.var_description(v, None)),
             causality(v.causality),
             variability(v.variability),
         );
         if let Some(i) = initial(v.causality) {
             attrs.push_str(&format!(" initial=\"{i}\""));
         }
-        if let Some(u) = v.unit {
+        if let Some(u) = robot.unit(v) {
             attrs.push_str(&format!(" unit=\"{}\"", escape(u)));
         }
         if v.ty == VarType::Enumeration {
             attrs.push_str(&format!(" declaredType=\"{ENUMERATION}\""));
         }
-        if let Some(xs) = starts(model, v) {
+        if let Some(xs) = starts(model, robot, v) {
             attrs.push_str(&format!(" start=\"{}\"", xs.join(" ")));
         }
         if v.dims.is_empty() {
@@ -73,16 +76,15 @@ pub fn description(model: Model) -> (String, String) {
         }
     }
     s.push_str("  </ModelVariables>\n");
-    s.push_str(&structure(model));
+    s.push_str(&structure(model, robot));
     s.push_str("</fmiModelDescription>\n");
-    sign(&s)
+    sign_for(&s, model, robot, true)
 }
 
-fn structure(model: Model) -> String {
-    let vrs = |pred: &dyn Fn(&pcr_fmu::fmi::table::Var) -> bool| -> String {
-        let v: Vec<String> = model
-            .vars()
-            .iter()
+fn structure(model: Model, robot: &FmuRobot) -> String {
+    let vrs = |pred: &dyn Fn(&crate::fmi::table::Var) -> bool| -> String {
+        let v: Vec<String> = robot
+            .vars(model)
             .filter(|v| pred(v))
             .map(|v| v.vr.to_string())
             .collect();
@@ -95,9 +97,8 @@ fn structure(model: Model) -> String {
         v.causality == Causality::Input || (v.causality == Causality::Parameter && !v.is_tunable())
     });
     let mut s = String::from("  <ModelStructure>\n");
-    let outputs: Vec<_> = model
-        .vars()
-        .iter()
+    let outputs: Vec<_> = robot
+        .vars(model)
         .filter(|v| v.causality == Causality::Output)
         .collect();
     for v in &outputs {

@@ -1,22 +1,26 @@
 //! What the archives carry beside the binary: `documentation/index.html`
 //! (the model, conventions and every variable) and the licence.
 
-use pcr_fmu::fmi::table::{Causality, Var, VarType};
-use pcr_fmu::fmi::Model;
+use crate::fmi::table::{Causality, Var, VarType};
+use crate::fmi::{FmuRobot, Model};
 
-use crate::target::Version;
-use crate::xml::{causality, description_of, escape, starts};
+use super::target::Version;
+use super::xml::{causality, escape, names, starts};
 
 /// The MIT license shipped in every FMU (the repository's `LICENSE`).
-pub const LICENSE: &str = include_str!("../../../LICENSE");
+pub const LICENSE: &str = include_str!("../../LICENSE");
 
-/// `documentation/index.html` of `model`: what it is, the two problems,
-/// conventions, and every variable with unit, start value and meaning.
-pub fn documentation(model: Model, version: Version, token: &str) -> String {
+/// `documentation/index.html` of `model` for `robot`: what it is, the two
+/// problems, conventions, and every variable with unit, start value and
+/// meaning.
+pub fn documentation(model: Model, version: Version, robot: &FmuRobot, token: &str) -> String {
     // FMI 2.0: one row per scalar (`f_leg[2,3]`); FMI 3.0: one per variable.
     let entries: Vec<(&Var, Option<usize>)> = match version {
-        Version::Fmi2 => model.fmi2_scalars().map(|(v, k)| (v, Some(k))).collect(),
-        Version::Fmi3 => model.vars().iter().map(|v| (v, None)).collect(),
+        Version::Fmi2 => robot
+            .fmi2_scalars(model)
+            .map(|(v, k)| (v, Some(k)))
+            .collect(),
+        Version::Fmi3 => robot.vars(model).map(|v| (v, None)).collect(),
     };
     let mut rows = String::new();
     for (v, k) in entries {
@@ -28,7 +32,7 @@ pub fn documentation(model: Model, version: Version, token: &str) -> String {
             (Version::Fmi3, VarType::Real) => "Float64",
             (Version::Fmi3, VarType::Integer) => "Int32",
         };
-        let starts = starts(model, v);
+        let starts = starts(model, robot, v);
         let (name, vr, start) = match k {
             Some(k) => (
                 v.element_name(k),
@@ -49,12 +53,17 @@ pub fn documentation(model: Model, version: Version, token: &str) -> String {
              <td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(&name),
             causality(v.causality),
-            escape(k.map_or(v.unit, |k| v.element_unit(k)).unwrap_or("")),
+            escape(
+                k.map_or(robot.unit(v), |k| robot.element_unit(v, k))
+                    .unwrap_or("")
+            ),
             start.unwrap_or_default(),
-            escape(&description_of(v, k))
+            escape(&robot.var_description(v, k))
         ));
     }
     let id = model.identifier();
+    let (_, about) = names(model, robot);
+    let robot_html = robot_section(robot);
     format!(
         r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{id}</title>
@@ -64,12 +73,7 @@ pub fn documentation(model: Model, version: Version, token: &str) -> String {
 <p>{desc}.</p>
 <p>{interfaces}, {token_name} <code>{token}</code>, built by pcr-fmu {version}.</p>
 <h2>The model</h2>
-<p>A 6-RUS parallel continuum robot (PACOMA): six motors on a base triangle turn rigid
-cranks; each crank carries a pre-curved Cosserat rod through a universal joint; the rods
-meet the platform in spherical joints. The statics of the coupled rods is solved by
-shooting: 42 unknowns and 42 equations (tip positions, free tip moments, platform force
-and moment balance), Newton with analytic sensitivities, warm-started from the last
-converged solution, with continuation when a step is too large.</p>
+{robot_html}
 <h2>The two problems</h2>
 <ul>
 <li><b>PcrInverse</b>: platform pose <code>p</code>, <code>rpy</code> and external wrench
@@ -85,7 +89,6 @@ default (0, 0, -9.81) m/s<sup>2</sup>. All vectors in the world frame.</li>
 (ZYX, about fixed axes); <code>quat = (w, x, y, z)</code> with w &ge; 0.</li>
 <li>External force and moment act at the platform origin. <code>f_leg[i,:]</code> is the force of
 leg i on the platform; <code>tau[i]</code> the torque motor i applies about its axis.</li>
-<li>Motor limits -20&deg; &le; q &le; 90&deg; (outside: a warning, the solve still runs).</li>
 <li>Quasi-static: outputs are an algebraic function of the inputs (direct feedthrough);
 outputs read after setting inputs reflect them; a Co-Simulation step advances time; in Model Exchange the importer sets the time.</li>
 <li>A solve that fails (unreachable pose, load beyond buckling) keeps the last converged
@@ -102,7 +105,7 @@ returns a warning.</li>
 {rows}</table>
 </body></html>
 "#,
-        desc = escape(model.description()),
+        desc = escape(&about),
         interfaces = match version {
             Version::Fmi2 => "FMI 2.0 Co-Simulation and Model Exchange (zero continuous states, zero event indicators)",
             Version::Fmi3 => "FMI 3.0 Co-Simulation (arrays with Dimension, row-major; adjoint derivatives)",
@@ -114,6 +117,58 @@ returns a warning.</li>
         token = escape(token),
         version = env!("CARGO_PKG_VERSION"),
     )
+}
+
+/// The documentation's paragraphs on the robot: PACOMA, or the joints of a
+/// described robot's legs.
+fn robot_section(robot: &FmuRobot) -> String {
+    let solver = "The statics of the coupled rods is solved by shooting: 42 unknowns and 42 \
+                  equations (the platform joints' conditions, platform force and moment \
+                  balance), Newton with analytic sensitivities, warm-started from the last \
+                  converged solution, with continuation when a step is too large.";
+    match robot.description() {
+        None => format!(
+            "<p>A 6-RUS parallel continuum robot (PACOMA): six motors on a base triangle turn \
+             rigid cranks; each crank carries a pre-curved Cosserat rod through a universal \
+             joint; the rods meet the platform in spherical joints. {solver} Motor limits \
+             -20&deg; &le; q &le; 90&deg; (outside: a warning, the solve still runs).</p>"
+        ),
+        Some(d) => {
+            let rows: String = d
+                .legs
+                .iter()
+                .enumerate()
+                .map(|(i, l)| {
+                    format!(
+                        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{} .. {}</td></tr>\n",
+                        i + 1,
+                        kind_name(&l.base.joint),
+                        kind_name(&l.tip.joint),
+                        l.base.limits[0],
+                        l.base.limits[1]
+                    )
+                })
+                .collect();
+            format!(
+                "<p>The parallel continuum robot <code>{}</code>: six legs, each one Cosserat \
+                 rod between a base joint and a platform joint, described in \
+                 <code>resources/{}</code> (the format: pcr-fmu's docs/robots.md). {solver} \
+                 Actuator coordinates outside their limits give a warning; the solve still \
+                 runs.</p>\n<table><tr><th>leg</th><th>base joint</th><th>platform \
+                 joint</th><th>limits (rad or m)</th></tr>\n{rows}</table>",
+                escape(&d.name),
+                crate::fmi::ROBOT_RESOURCE
+            )
+        }
+    }
+}
+
+/// The serde name of a joint kind (`prismatic_free_twist`).
+fn kind_name<T: serde::Serialize>(kind: &T) -> String {
+    serde_json::to_value(kind)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
 }
 
 /// First line of the generated part of `docs/fmu.md`.
@@ -171,7 +226,9 @@ pub fn markdown_tables() -> String {
             .or_else(|| Model::Forward.var(name))
             .expect("a name of one of the models");
         if v.causality == Causality::Parameter {
-            let start = starts(Model::Inverse, v).unwrap_or_default().join(", ");
+            let start = starts(Model::Inverse, &FmuRobot::Pacoma, v)
+                .unwrap_or_default()
+                .join(", ");
             params.push_str(&format!(
                 "| {} | {} | {start} | {} | {} | {} |\n",
                 shape(v),
@@ -198,7 +255,7 @@ pub fn markdown_tables() -> String {
     s.push_str("|---|---|---|---|---|---|\n");
     s.push_str(&params);
     s.push_str("\nThe codes of `failure`:\n\n| code | name | meaning |\n|---|---|---|\n");
-    for f in pcr_fmu::solver::FAILURES {
+    for f in crate::solver::FAILURES {
         s.push_str(&format!(
             "| {} | `{}` | {} |\n",
             f.code,

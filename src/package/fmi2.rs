@@ -1,25 +1,27 @@
 //! `modelDescription.xml` for FMI 2.0, Co-Simulation and Model Exchange in
 //! one description: every array of the table expanded to its scalars.
 
-use pcr_fmu::fmi::table::{Causality, VarType};
-use pcr_fmu::fmi::Model;
+use crate::fmi::table::{Causality, VarType};
+use crate::fmi::{FmuRobot, Model};
 
-use pcr_fmu::solver::outputs::ENUMERATION;
+use crate::solver::outputs::ENUMERATION;
 
-use crate::target::Version;
-use crate::xml::*;
+use super::target::Version;
+use super::xml::*;
 
-/// The FMI 2.0 description of `model` and its GUID.
-pub fn description(model: Model) -> (String, String) {
+/// The FMI 2.0 description of `model` for `robot` and its GUID.
+pub fn description(model: Model, robot: &FmuRobot) -> (String, String) {
     let id = model.identifier();
+    let (name, about) = names(model, robot);
     let version = env!("CARGO_PKG_VERSION");
     let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     s.push_str(&format!(
-        "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{id}\" guid=\"{TOKEN}\" \
+        "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{}\" guid=\"{TOKEN}\" \
          description=\"{}\" version=\"{version}\" license=\"MIT\" \
          generationTool=\"pcr-fmu {version}\" variableNamingConvention=\"structured\" \
          numberOfEventIndicators=\"0\">\n",
-        escape(model.description())
+        escape(&name),
+        escape(&about)
     ));
     let common = "needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" \
                   canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
@@ -38,13 +40,13 @@ pub fn description(model: Model) -> (String, String) {
     s.push_str(&log_categories());
     s.push_str(&default_experiment());
     s.push_str("  <ModelVariables>\n");
-    for (v, k) in model.fmi2_scalars() {
-        let start = starts(model, v).map(|xs| xs[k].clone());
+    for (v, k) in robot.fmi2_scalars(model) {
+        let start = starts(model, robot, v).map(|xs| xs[k].clone());
         let mut attrs = format!(
             "name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
             escape(&v.element_name(k)),
             v.vr + k as u32,
-            escape(&description_of(v, Some(k))),
+            escape(&robot.var_description(v, Some(k))),
             causality(v.causality),
             variability(v.variability),
         );
@@ -52,7 +54,7 @@ pub fn description(model: Model) -> (String, String) {
             attrs.push_str(&format!(" initial=\"{i}\""));
         }
         let mut ty = String::new();
-        if let Some(u) = v.element_unit(k) {
+        if let Some(u) = robot.element_unit(v, k) {
             ty.push_str(&format!(" unit=\"{}\"", escape(u)));
         }
         if let Some(x) = start {
@@ -72,13 +74,13 @@ pub fn description(model: Model) -> (String, String) {
         ));
     }
     s.push_str("  </ModelVariables>\n");
-    s.push_str(&structure(model));
+    s.push_str(&structure(model, robot));
     s.push_str("</fmiModelDescription>\n");
-    sign(&s)
+    sign_for(&s, model, robot, false)
 }
 
-fn structure(model: Model) -> String {
-    let scalars: Vec<_> = model.fmi2_scalars().collect();
+fn structure(model: Model, robot: &FmuRobot) -> String {
+    let scalars: Vec<_> = robot.fmi2_scalars(model).collect();
     let indices = |pred: &dyn Fn(usize) -> bool| -> Vec<String> {
         (1..=scalars.len())
             .filter(|&i| pred(i - 1))
