@@ -189,27 +189,31 @@ fn default_gravity() -> [f64; 3] {
     [0.0, 0.0, -9.81]
 }
 
-/// The three kinds of base joint, without their data.
+/// The three kinds of base joint (`docs/robots.md`: their unknowns).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BaseKind {
-    /// [`BaseJoint::RevoluteUniversal`].
+    /// A motor turns a rigid crank (actuator: the crank angle, rad); a
+    /// universal joint at the crank tip holds the rod base.
     RevoluteUniversal,
-    /// [`BaseJoint::Prismatic`].
+    /// The rod slides through a fixed hole that clamps it (actuator: the
+    /// inserted length from the hole to the platform, m).
     Prismatic,
-    /// [`BaseJoint::PrismaticFreeTwist`].
+    /// As [`BaseKind::Prismatic`], the rod free to turn about its own axis
+    /// in the hole.
     PrismaticFreeTwist,
 }
 
-/// The three kinds of platform joint, without their data.
+/// The three kinds of platform joint (`docs/robots.md`: their residuals).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TipKind {
-    /// [`TipJoint::Spherical`].
+    /// The rod tip is a point of the platform; no moment.
     Spherical,
-    /// [`TipJoint::Clamped`].
+    /// The tip frame is fixed to the platform.
     Clamped,
-    /// [`TipJoint::ClampedFreeTwist`].
+    /// The tip position and tangent are fixed to the platform; turning
+    /// about the tangent is free.
     ClampedFreeTwist,
 }
 
