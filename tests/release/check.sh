@@ -2,8 +2,9 @@
 # Checks of the release bundle that scripts/build_release.sh wrote:
 # its checksums, its files for every platform, the C example built with
 # pkg-config against the bundle (shared and static, Linux x64), the
-# Windows CLI under wine and the ARM64 CLI under qemu, and fmpy's
-# validation of the cross-check layout (pcr_studies.cross_check).
+# Windows CLI under wine and the ARM64 CLI under qemu, an FMU for another
+# robot made by the bundle's CLI, and fmpy's validation of the cross-check
+# layout (pcr_studies.cross_check).
 # Usage: tests/release/check.sh DIST    Last line: "Release: N passed, M failed".
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -57,6 +58,23 @@ home() { "$PY" -c 'import sys; sys.exit(not abs(float(sys.argv[1]) - 0.394959328
 run "bin/linux64/pcr ik --pose" home "$(q1 "$dist/bin/linux64/pcr" || echo nan)"
 run "bin/win64/pcr.exe ik --pose under wine" home "$(q1 scripts/cross.sh run win64 "$dist/bin/win64/pcr.exe" || echo nan)"
 run "bin/aarch64-linux/pcr ik --pose under qemu" home "$(q1 scripts/cross.sh run aarch64-linux "$dist/bin/aarch64-linux/pcr" || echo nan)"
+
+# The bundle's pcr makes an FMU for another robot from the bundle's FMUs
+# (no --from: it finds fmus/ beside bin/), and fmpy simulates it to the
+# bundle CLI's answer.
+csg_fmu() {
+  "$dist/bin/linux64/pcr" --robot csg_benchmark fmu --model inverse --fmi 2 --out "$tmp/csg.fmu" >/dev/null &&
+    "$dist/bin/linux64/pcr" --robot csg_benchmark ik --pose 0,0.02,0.48,0,0,0 >"$tmp/csg.json" &&
+    "$PY" -c '
+import json, sys
+from fmpy import simulate_fmu
+from fmpy.validation import validate_fmu
+assert validate_fmu(sys.argv[1]) == []
+res = simulate_fmu(sys.argv[1], stop_time=0.02, output=[f"q[{i}]" for i in range(1, 7)])
+q = json.load(open(sys.argv[2]))["q"]
+sys.exit(not all(abs(res[f"q[{i + 1}]"][-1] - q[i]) < 1e-12 for i in range(6)))' "$tmp/csg.fmu" "$tmp/csg.json"
+}
+run "bin/linux64/pcr fmu --robot csg_benchmark: validated, simulated to the CLI's q" csg_fmu
 
 entries="$(find "$dist/cross-check/fmus" -name '*.fmu' | wc -l)"
 run "cross-check: 18 entries (FMI 2.0 cs + me, 3.0 cs; 3 platforms; 2 models)" test "$entries" = 18
