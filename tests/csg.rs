@@ -250,3 +250,59 @@ fn the_cli_gives_the_benchmark_start_lengths() {
         assert!((q - l).abs() < LENGTH_BOUND, "leg {}: {q} vs {l}", i + 1);
     }
 }
+
+#[test]
+fn a_warm_zigzag_walk_keeps_its_branch_and_quality_and_ends_on_the_reference() {
+    // The first steps of Till's benchmark path: y and z up 1 mm a step.
+    let mut ik = InverseSolver::new(Robot::preset("csg_benchmark").expect("a preset"));
+    let mut pose = Pose {
+        position: Vector3::new(0.0, 0.02, 0.48),
+        rotation: Matrix3::identity(),
+    };
+    for _ in 0..20 {
+        pose.position += Vector3::new(0.0, 1e-3, 1e-3);
+        let s = ik.solve(&pose, &Wrench::default()).expect("a warm solve");
+        assert_eq!(s.stable(), Some(true));
+        assert!(!s.quality.branch_changed);
+        assert!(
+            s.quality.error_estimate < 1e-9,
+            "{:e}",
+            s.quality.error_estimate
+        );
+        assert!(s.quality.stability.is_some_and(|st| st.margin > 0.0));
+    }
+    let last = ik.last().expect("a solution").q;
+    let case = Case {
+        name: "csg_benchmark",
+        clamped: false,
+        pose,
+        wrench: Wrench::default(),
+    };
+    let r = case.reference();
+    for i in 0..6 {
+        assert!(
+            (last[i] - r.lengths[i]).abs() < LENGTH_BOUND,
+            "leg {}",
+            i + 1
+        );
+    }
+}
+
+#[test]
+fn an_unreachable_pose_fails_with_its_code_and_keeps_the_last_solution() {
+    let mut ik = InverseSolver::new(Robot::preset("csg_benchmark").expect("a preset"));
+    let start = Pose {
+        position: Vector3::new(0.0, 0.02, 0.48),
+        rotation: Matrix3::identity(),
+    };
+    let q = ik.solve(&start, &Wrench::default()).expect("solved").q;
+    // Beyond the insertion limit of 2 m.
+    let far = Pose {
+        position: Vector3::new(0.0, 0.0, 3.0),
+        rotation: Matrix3::identity(),
+    };
+    let e = ik.solve(&far, &Wrench::default()).unwrap_err();
+    assert!(matches!(e, pcr_fmu::SolveError::OutOfReach { .. }), "{e}");
+    assert_eq!(ik.last().expect("kept").q, q, "the last good state is kept");
+    assert!(ik.solve(&start, &Wrench::default()).is_ok());
+}
