@@ -279,12 +279,8 @@ fn a_warm_zigzag_walk_keeps_its_branch_and_quality_and_ends_on_the_reference() {
         wrench: Wrench::default(),
     };
     let r = case.reference();
-    for i in 0..6 {
-        assert!(
-            (last[i] - r.lengths[i]).abs() < LENGTH_BOUND,
-            "leg {}",
-            i + 1
-        );
+    for (i, (q, l)) in last.iter().zip(r.lengths).enumerate() {
+        assert!((q - l).abs() < LENGTH_BOUND, "leg {}: {q} vs {l}", i + 1);
     }
 }
 
