@@ -11,7 +11,6 @@ use super::instance::{Instance, Interface};
 use super::logging::{Category, Level, Logger};
 use super::resource::resource_path;
 use super::robot::{FmuRobot, ROBOT_RESOURCE};
-use super::tokens::model_by_token;
 
 /// The end of an instantiate function: an instance of the model whose
 /// token for `interface` is `token`, or NULL with the reason logged under
@@ -37,7 +36,8 @@ pub(crate) fn new_instance(
         Ok(r) => r,
         Err(why) => return refuse(why),
     };
-    let Some(model) = token.and_then(|t| model_by_token(interface, &robot, t)) else {
+    let fmi3 = !interface.uses_guid();
+    let Some(model) = token.and_then(|t| robot.model_of_token(fmi3, t)) else {
         let what = interface.token_name();
         return refuse(match (token, &robot) {
             (Some(t), FmuRobot::Pacoma) => format!("unknown {what} {t:?}"),

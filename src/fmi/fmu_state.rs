@@ -192,7 +192,7 @@ impl Writer {
 }
 
 fn header(model: Model, interface: Interface) -> Vec<u8> {
-    let g = token(model, interface).as_bytes();
+    let g = token(model, !interface.uses_guid()).as_bytes();
     let mut out = Vec::with_capacity(64);
     out.extend_from_slice(BLOB_MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
@@ -390,7 +390,7 @@ pub(crate) fn deserialize(
     let from = Interface::ALL.get(r.u8()? as usize).copied();
     let n = r.u16()? as usize;
     let g = r.take(n)?;
-    let want = token(model, interface);
+    let want = token(model, !interface.uses_guid());
     if from != Some(interface) || g != want.as_bytes() {
         return Err(bad(&format!(
             "state of {from:?} with GUID/token {}, not of {} ({interface:?}) {want}",

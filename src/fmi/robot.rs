@@ -14,7 +14,6 @@ use std::sync::Arc;
 
 use uuid::Uuid;
 
-use super::instance::Interface;
 use super::table::{Binding, Model, Var};
 use super::tokens;
 use crate::model::{DescriptionError, Robot, RobotDescription, RobotParams, LEGS};
@@ -155,11 +154,7 @@ impl FmuRobot {
     /// robot: the shipped one for PACOMA; for a described robot the UUID v5
     /// of the resource's text in the shipped token's namespace.
     pub fn token(&self, model: Model, fmi3: bool) -> String {
-        let shipped = if fmi3 {
-            tokens::instantiation_token(model)
-        } else {
-            tokens::guid(model)
-        };
+        let shipped = tokens::token(model, fmi3);
         match self {
             FmuRobot::Pacoma => shipped.to_string(),
             FmuRobot::Described(d) => {
@@ -170,9 +165,12 @@ impl FmuRobot {
         }
     }
 
-    /// The token for `interface` (see [`FmuRobot::token`]).
-    pub(crate) fn token_for(&self, model: Model, interface: Interface) -> String {
-        self.token(model, !interface.uses_guid())
+    /// The model whose token for this robot ([`FmuRobot::token`]) is `t`
+    /// (never the empty one).
+    pub(crate) fn model_of_token(&self, fmi3: bool, t: &str) -> Option<Model> {
+        Model::ALL
+            .into_iter()
+            .find(|m| !t.is_empty() && self.token(*m, fmi3) == t)
     }
 
     /// The parameters a fresh instance starts from: PACOMA's defaults, or
