@@ -3,9 +3,12 @@
 `pcr_fmus` runs scripts/build_fmus.sh when target/fmu/PcrForward.fmu or
 PcrInverse.fmu is missing or older than the sources (src/, modelDescription/,
 Cargo.toml, Cargo.lock, the packager script), and returns {model: path}.
+`coupling_fmu_dir` is target/fmu with the PCR FMUs (built if missing) and the
+coupling's pythonfmu FMUs (scripts/build_coupling_fmus.sh).
 """
 import os
 import subprocess
+import sys
 
 import pytest
 
@@ -31,6 +34,17 @@ def pcr_fmus():
         subprocess.run(["bash", os.path.join(ROOT, "scripts", "build_fmus.sh")], check=True,
                        stdout=subprocess.DEVNULL)
     return fmus
+
+
+@pytest.fixture(scope="session")
+def coupling_fmu_dir():
+    for m in MODELS:
+        if not os.path.exists(os.path.join(FMU_DIR, f"{m}.fmu")):
+            subprocess.run(["bash", os.path.join(ROOT, "scripts", "build_fmus.sh")], check=True)
+    env = dict(os.environ, PY=sys.executable)
+    subprocess.run(["bash", os.path.join(ROOT, "scripts", "build_coupling_fmus.sh")], check=True, env=env,
+                   stdout=subprocess.DEVNULL)
+    return FMU_DIR
 
 
 @pytest.fixture(scope="session", autouse=True)

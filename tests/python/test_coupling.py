@@ -9,7 +9,6 @@ Run: "$(scripts/venv.sh)" -m pytest tests/python/test_coupling.py
 import os
 import shutil
 import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -18,7 +17,8 @@ from pcr_studies.coupling.cosim import run_loop
 from pcr_studies.coupling.drive_math import predicted_error
 from pcr_studies.coupling.run import PAYLOAD, c_columns, fast_config, path_error, run_c, ssp_positions
 from pcr_studies.coupling.ssp import NS, PARAMETER_SET, run_ssp, write_ssp
-from pcr_studies.coupling.ssp_master import simulate_ssp_gauss_seidel
+from pcr_studies.coupling.ssp_master import read_system, simulate_ssp_gauss_seidel
+from pcr_studies.coupling.wiring import CONNECTIONS, FILES, gauss_seidel_stages, output_dependencies
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -27,14 +27,8 @@ COUPLING_FMUS = ("ServoMotors", "PidControllers", "HelixReference")
 
 
 @pytest.fixture(scope="module")
-def fmu_dir():
-    for m in ("PcrForward", "PcrInverse"):
-        if not os.path.exists(os.path.join(FMU_DIR, f"{m}.fmu")):
-            subprocess.run(["bash", os.path.join(ROOT, "scripts", "build_fmus.sh")], check=True)
-    env = dict(os.environ, PY=sys.executable)
-    subprocess.run(["bash", os.path.join(ROOT, "scripts", "build_coupling_fmus.sh")], check=True, env=env,
-                   stdout=subprocess.DEVNULL)
-    return FMU_DIR
+def fmu_dir(coupling_fmu_dir):
+    return coupling_fmu_dir
 
 
 @pytest.fixture(scope="module")
@@ -150,6 +144,49 @@ def test_a_standard_reading_gauss_seidel_engine_gives_the_python_masters_path(fm
     assert d[5:].max() < 1e-4, d.max()  # 0.1 mm after the first steps
     q = np.stack([res[f"motors.q[{k}]"] for k in range(1, 7)], axis=1)
     assert np.abs(q - gs["q"][:n]).max() < 1e-8
+
+
+@pytest.fixture(scope="module")
+def dependencies(fmu_dir):
+    from fmpy import read_model_description
+
+    return {c: output_dependencies(read_model_description(os.path.join(fmu_dir, f), validate=False))
+            for c, f in FILES.items()}
+
+
+def test_gauss_seidel_stages_set_every_input_before_the_outputs_that_depend_on_it(dependencies):
+    stages = gauss_seidel_stages(CONNECTIONS, dependencies)
+    assert sorted(map(repr, (c for s in stages for c in s))) == sorted(map(repr, CONNECTIONS))
+    connected = {c.end for c in CONNECTIONS}
+    set_before = set()
+    for stage in stages:
+        for c in stage:
+            comp, out = c.start
+            needs = {(comp, i) for i in dependencies[comp][out]} & connected
+            assert needs <= set_before, (c, needs - set_before)
+        set_before |= {c.end for c in stage}
+    # Nothing is delayed: the PCR outputs are read after their inputs are set.
+    first = {c.start for c in stages[0]}
+    assert ("forward", "tau[1]") not in first and ("inverse", "q[1]") not in first
+
+
+def test_an_algebraic_loop_is_refused(dependencies):
+    # Motors whose angle depends on their load torque close the loop
+    # motors -> PcrForward -> motors without a state in it.
+    deps = dict(dependencies, motors={o: ["tau_load[1]"] for o in dependencies["motors"]})
+    with pytest.raises(ValueError, match="algebraic loop"):
+        gauss_seidel_stages(CONNECTIONS, deps)
+
+
+def test_the_ssp_file_holds_the_wiring_the_masters_run(ssp_run, tmp_path):
+    import zipfile
+
+    path, _ = ssp_run
+    with zipfile.ZipFile(path) as z:
+        z.extractall(tmp_path)
+    comps, conns, _, _ = read_system(str(tmp_path))
+    assert list(comps) == list(FILES)
+    assert conns == list(CONNECTIONS)
 
 
 def test_c_program_runs_green_and_matches_the_python_master(fmu_dir, runs, tmp_path):

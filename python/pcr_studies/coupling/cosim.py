@@ -2,23 +2,24 @@
 loop  HelixReference -> PcrInverse -> PidControllers -> ServoMotors ->
 PcrForward -> (tau) -> ServoMotors.
 
-Two schedules:
+Both schedules run the wiring of :mod:`.wiring` (its components and
+connections, one description for every master and the SSP file).
 
 ``gauss-seidel`` (default, the right one for this system). At each
-communication point t_k, with every output read at t_k:
+communication point t_k the inputs are set in the stages that
+:func:`.wiring.gauss_seidel_stages` derives from the connections and the
+FMUs' declared output dependencies; for this loop they are
 
-    1. HelixReference.get(p, rpy)                  (state output)
-    2. PcrInverse.set(p, rpy) ; get(q, tau)        (algebraic: same step)
-    3. ServoMotors.get(q, w)                       (state outputs, no feedthrough)
-    4. PcrForward.set(q = motor q) ; get(p, tau)   (algebraic: same step)
-    5. PidControllers.set(q_ref = PcrInverse.q, q, w = motor q, w) ; get(u)  (feedthrough)
-    6. ServoMotors.set(u, tau_load = PcrForward.tau)
-    7. doStep(t_k, h) on every FMU
+    1. the outputs without feedthrough: HelixReference p, rpy -> PcrInverse;
+       ServoMotors q, w -> PidControllers and q -> PcrForward (states)
+    2. PcrInverse q -> PidControllers q_ref; PcrForward tau -> ServoMotors
+       tau_load (algebraic in the inputs of stage 1)
+    3. PidControllers u -> ServoMotors u (feedthrough of q_ref, q, w)
 
-The only loop, ServoMotors -> PcrForward -> ServoMotors, is not algebraic
-because the motor outputs are states; the PCR and PID outputs are algebraic in
-their inputs, so they are evaluated in dependency order inside the step and
-nothing is delayed: no iteration is needed.
+then every FMU steps from t_k to t_k + h. The only loop, ServoMotors ->
+PcrForward -> ServoMotors, is not algebraic because the motor outputs are
+states; the PCR and PID outputs are evaluated after their inputs inside the
+step and nothing is delayed: no iteration is needed.
 
 ``jacobi`` reproduces fmpy.ssp.simulate_ssp (fmpy 0.3.32) exactly: every
 connector starts at 0.0; at each step every FMU in turn gets its inputs from
@@ -34,9 +35,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..fmi import Fmu
-from .drive_math import N_MOTORS, HelixParams, MotorParams, PidParams, helix_pose, pid_gains
-
-LEGS = range(1, N_MOTORS + 1)
+from .drive_math import HelixParams, MotorParams, PidParams, helix_pose, pid_gains
+from .wiring import COMPONENTS, CONNECTIONS, FILES, evaluate, gauss_seidel_stages, output_dependencies
 
 
 def names(base, n):
@@ -102,28 +102,6 @@ def component_parameters(cfg: LoopConfig, q0, tau0):
     }
 
 
-FILES = {
-    "reference": "HelixReference.fmu",
-    "inverse": "PcrInverse.fmu",
-    "controllers": "PidControllers.fmu",
-    "motors": "ServoMotors.fmu",
-    "forward": "PcrForward.fmu",
-}
-
-# (from component, from variable) -> (to component, to variable): the wiring
-# of the closed loop, the same list the SSP file is written from.
-CONNECTIONS = (
-    [(("reference", f"p[{k}]"), ("inverse", f"p[{k}]")) for k in (1, 2, 3)]
-    + [(("reference", f"rpy[{k}]"), ("inverse", f"rpy[{k}]")) for k in (1, 2, 3)]
-    + [(("inverse", f"q[{k}]"), ("controllers", f"q_ref[{k}]")) for k in LEGS]
-    + [(("motors", f"q[{k}]"), ("controllers", f"q[{k}]")) for k in LEGS]
-    + [(("motors", f"w[{k}]"), ("controllers", f"w[{k}]")) for k in LEGS]
-    + [(("controllers", f"u[{k}]"), ("motors", f"u[{k}]")) for k in LEGS]
-    + [(("forward", f"tau[{k}]"), ("motors", f"tau_load[{k}]")) for k in LEGS]
-    + [(("motors", f"q[{k}]"), ("forward", f"q[{k}]")) for k in LEGS]
-)
-ORDER = ["reference", "inverse", "controllers", "motors", "forward"]
-
 # Signals recorded (component, variable base, count) -> result key.
 RECORD = {
     "p_ref": ("reference", "p", 3),
@@ -145,7 +123,7 @@ def run_loop(cfg: LoopConfig, progress=None):
     plus 'converged' of both PCR FMUs)."""
     q0, tau0 = initial_angles(cfg.fmu_dir, cfg.helix, cfg.payload)
     params = component_parameters(cfg, q0, tau0)
-    fmus = {c: Fmu(os.path.join(cfg.fmu_dir, FILES[c]), c, start_values=params[c]) for c in ORDER}
+    fmus = {c: Fmu(os.path.join(cfg.fmu_dir, FILES[c]), c, start_values=params[c]) for c in COMPONENTS}
     try:
         if cfg.schedule == "gauss-seidel":
             out = _gauss_seidel(cfg, fmus, progress)
@@ -161,28 +139,18 @@ def run_loop(cfg: LoopConfig, progress=None):
 
 
 def _gauss_seidel(cfg, fmus, progress):
-    ref, inv, ctl, mot, fwd = (fmus[c] for c in ORDER)
+    stages = gauss_seidel_stages(CONNECTIONS, {c: output_dependencies(f.md) for c, f in fmus.items()})
     n = cfg.steps
     rec = {k: np.zeros((n + 1, c)) for k, (_, _, c) in RECORD.items()}
     conv = np.zeros((n + 1, 2), bool)
     t = np.arange(n + 1) * cfg.h
-    P, RPY, Q, TAU = names("p", 3), names("rpy", 3), names("q", 6), names("tau", 6)
     for k in range(n + 1):
-        pose = ref.get_many(P + RPY)  # 1
-        _set(inv, P + RPY, pose)  # 2
-        q_ref = inv.get_many(Q)
-        q_mot = mot.get_many(Q)  # 3
-        _set(fwd, Q, q_mot)  # 4
-        tau = fwd.get_many(TAU)
-        w_mot = mot.get_many(names("w", 6))
-        _set(ctl, names("q_ref", 6) + names("q", 6) + names("w", 6), list(q_ref) + list(q_mot) + list(w_mot))  # 5
-        u = ctl.get_many(names("u", 6))
-        _set(mot, names("u", 6) + names("tau_load", 6), list(u) + list(tau))  # 6
+        evaluate(fmus, stages)
         for key, (comp, base, cnt) in RECORD.items():
             rec[key][k] = fmus[comp].get_many([base])
-        conv[k] = inv.get("converged"), fwd.get("converged")
-        if k < n:  # 7
-            for f in (ref, inv, ctl, mot, fwd):
+        conv[k] = fmus["inverse"].get("converged"), fmus["forward"].get("converged")
+        if k < n:
+            for f in fmus.values():
                 f.step(cfg.h, at=t[k])
         if progress:
             progress(k, n)
@@ -195,9 +163,10 @@ def _jacobi(cfg, fmus, progress):
     after the step from t_k to t_k + h, labelled t_k as fmpy does."""
     n = cfg.steps
     value = {}  # (component, variable) -> connector value
-    inputs = {c: [] for c in ORDER}
-    outputs = {c: [] for c in ORDER}
-    for (a, b) in CONNECTIONS:
+    inputs = {c: [] for c in COMPONENTS}
+    outputs = {c: [] for c in COMPONENTS}
+    for con in CONNECTIONS:
+        a, b = con.start, con.end
         value[a] = value[b] = 0.0
         if a[1] not in outputs[a[0]]:
             outputs[a[0]].append(a[1])
@@ -206,7 +175,7 @@ def _jacobi(cfg, fmus, progress):
     conv = np.zeros((n, 2), bool)
     t = np.arange(n) * cfg.h
     for k in range(n):
-        for c in ORDER:
+        for c in COMPONENTS:
             f = fmus[c]
             if inputs[c]:
                 _set(f, inputs[c], [value[(c, v)] for v in inputs[c]])
@@ -214,8 +183,8 @@ def _jacobi(cfg, fmus, progress):
             if outputs[c]:
                 for v, x in zip(outputs[c], f.get_many(outputs[c])):
                     value[(c, v)] = x
-        for a, b in CONNECTIONS:
-            value[b] = value[a]
+        for con in CONNECTIONS:
+            value[con.end] = con.value(value[con.start])
         for key, (comp, base, cnt) in RECORD.items():
             rec[key][k] = fmus[comp].get_many([base])
         conv[k] = fmus["inverse"].get("converged"), fmus["forward"].get("converged")

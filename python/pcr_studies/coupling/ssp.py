@@ -59,7 +59,8 @@ import zipfile
 
 import numpy as np
 
-from .cosim import CONNECTIONS, FILES, ORDER, LoopConfig, component_parameters, initial_angles
+from .cosim import LoopConfig, component_parameters, initial_angles
+from .wiring import COMPONENTS, CONNECTIONS, FILES
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -119,10 +120,10 @@ def write_ssp(path, cfg: LoopConfig, name="PcrClosedLoop"):
     q0, tau0 = initial_angles(cfg.fmu_dir, cfg.helix, cfg.payload)
     params = component_parameters(cfg, q0, tau0)
 
-    connectors = {c: {} for c in ORDER}  # component -> {name: kind}
-    for (a, b) in CONNECTIONS:
-        connectors[a[0]].setdefault(a[1], "output")
-        connectors[b[0]][b[1]] = "input"
+    connectors = {c: {} for c in COMPONENTS}  # component -> {name: kind}
+    for con in CONNECTIONS:
+        connectors[con.start[0]].setdefault(con.start[1], "output")
+        connectors[con.end[0]][con.end[1]] = "input"
     for c, vs in RECORDED.items():
         for v in vs:
             connectors[c].setdefault(v, "output")
@@ -131,7 +132,7 @@ def write_ssp(path, cfg: LoopConfig, name="PcrClosedLoop"):
     system = ET.SubElement(root, q("ssd:System"), {"name": name, "description": (
         "PCR closed loop: helix reference -> PcrInverse -> PID -> DC motors -> PcrForward -> load torque")})
     elements = ET.SubElement(system, q("ssd:Elements"))
-    for c in ORDER:
+    for c in COMPONENTS:
         comp = ET.SubElement(elements, q("ssd:Component"), {
             "name": c, "type": "application/x-fmu-sharedlibrary", "source": f"resources/{FILES[c]}"})
         cons = ET.SubElement(comp, q("ssd:Connectors"))
@@ -153,9 +154,13 @@ def write_ssp(path, cfg: LoopConfig, name="PcrClosedLoop"):
             else:
                 ET.SubElement(par, q("ssv:Real"), {"value": repr(float(value))})
     conns = ET.SubElement(system, q("ssd:Connections"))
-    for (a, b) in CONNECTIONS:
-        ET.SubElement(conns, q("ssd:Connection"), {
-            "startElement": a[0], "startConnector": a[1], "endElement": b[0], "endConnector": b[1]})
+    for con in CONNECTIONS:
+        (a, av), (b, bv) = con.start, con.end
+        el = ET.SubElement(conns, q("ssd:Connection"), {
+            "startElement": a, "startConnector": av, "endElement": b, "endConnector": bv})
+        if (con.factor, con.offset) != (1.0, 0.0):
+            ET.SubElement(el, q("ssc:LinearTransformation"),
+                          {"factor": repr(con.factor), "offset": repr(con.offset)})
     units = ET.SubElement(root, q("ssd:Units"))
     for u, exps in UNITS.items():
         unit = ET.SubElement(units, q("ssc:Unit"), {"name": u})
@@ -167,7 +172,7 @@ def write_ssp(path, cfg: LoopConfig, name="PcrClosedLoop"):
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
         z.writestr("SystemStructure.ssd", ssd)
-        for c in ORDER:
+        for c in COMPONENTS:
             z.write(os.path.join(cfg.fmu_dir, FILES[c]), f"resources/{FILES[c]}")
     return path
 

@@ -24,7 +24,9 @@ attribute means all inputs) and that is connected has been set at t_k
 (unconnected inputs keep their bound or start values). Outputs without feedthrough
 (states) are thus read first, algebraic outputs after their inputs, and no
 connection is delayed; an algebraic loop is an error. Then every FMU steps
-from t_k to t_k + h. Row k holds the connector values at t_k.
+from t_k to t_k + h. Row k holds the connector values at t_k. The order is
+:func:`.wiring.gauss_seidel_stages` of the file's connections, the one the
+Python master derives from its own.
 
 fmpy.ssp.simulate_ssp (0.3.32) is the odd one out: a Jacobi master whose
 connections all delay by one step (see ssp.py).
@@ -40,6 +42,7 @@ import zipfile
 import numpy as np
 
 from ..fmi import Fmu
+from .wiring import Connection, evaluate, gauss_seidel_stages, output_dependencies
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -84,24 +87,12 @@ def read_system(root_dir):
     for k in system.findall("ssd:Connections/ssd:Connection", NS):
         lt = k.find("ssc:LinearTransformation", NS)
         factor, offset = (1.0, 0.0) if lt is None else (float(lt.get("factor", 1)), float(lt.get("offset", 0)))
-        conns.append(((k.get("startElement"), k.get("startConnector")),
-                      (k.get("endElement"), k.get("endConnector")), factor, offset))
+        conns.append(Connection((k.get("startElement"), k.get("startConnector")),
+                                (k.get("endElement"), k.get("endConnector")), factor, offset))
     exp = root.find("ssd:DefaultExperiment", NS)
     start = float(exp.get("startTime", 0)) if exp is not None else 0.0
     stop = float(exp.get("stopTime")) if exp is not None and exp.get("stopTime") else None
     return comps, conns, start, stop
-
-
-class _Component(Fmu):
-    """One component: its FMU with the bound parameters, and which inputs each output depends on."""
-
-    def __init__(self, name, spec, start):
-        super().__init__(spec["source"], name, start_values=dict(spec["parameters"]), start_time=start)
-        inputs = [v.name for v in self.md.modelVariables if v.causality == "input"]
-        # output -> the inputs it depends on (None in the file: all inputs)
-        self.deps = {u.variable.name: (inputs if u.dependencies is None else
-                                       [d.name for d in u.dependencies if d.causality == "input"])
-                     for u in self.md.outputs}
 
 
 def simulate_ssp_gauss_seidel(ssp_path, step_size, stop_time=None):
@@ -113,14 +104,16 @@ def simulate_ssp_gauss_seidel(ssp_path, step_size, stop_time=None):
             z.extractall(tmp)
         specs, conns, start, stop = read_system(tmp)
         stop = stop_time if stop_time is not None else stop
-        comps = {name: _Component(name, spec, start) for name, spec in specs.items()}
+        comps = {name: Fmu(spec["source"], name, start_values=dict(spec["parameters"]), start_time=start)
+                 for name, spec in specs.items()}
         n = int(round((stop - start) / step_size))
         fields = [(c, k) for c, s in specs.items() for k in s["connectors"]]
         out = np.zeros(n + 1, dtype=[("time", np.float64)] + [(f"{c}.{k}", np.float64) for c, k in fields])
         try:
+            stages = gauss_seidel_stages(conns, {name: output_dependencies(c.md) for name, c in comps.items()})
             for step in range(n + 1):
                 t = start + step * step_size
-                _evaluate(comps, conns)
+                evaluate(comps, stages)
                 out["time"][step] = t
                 for c, k in fields:
                     out[f"{c}.{k}"][step] = comps[c].get(k)
@@ -133,20 +126,3 @@ def simulate_ssp_gauss_seidel(ssp_path, step_size, stop_time=None):
         return out
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-
-
-def _evaluate(comps, conns):
-    """Set every connected input at the current point, in dependency order."""
-    pending = list(conns)
-    connected = {b for _, b, _, _ in conns}  # unconnected inputs keep their bound values
-    done = set()  # (component, input) set at this point
-    while pending:
-        ready = [k for k in pending
-                 if all((k[0][0], i) in done or (k[0][0], i) not in connected
-                        for i in comps[k[0][0]].deps.get(k[0][1], []))]
-        if not ready:
-            raise RuntimeError(f"algebraic loop among {[(a, b) for a, b, _, _ in pending]}")
-        for (a, b, factor, offset) in ready:
-            comps[b[0]].set({b[1]: factor * comps[a[0]].get(a[1]) + offset})
-            done.add(b)
-            pending.remove((a, b, factor, offset))
