@@ -13,8 +13,8 @@ import subprocess
 import numpy as np
 import pytest
 
-from pcr_studies.coupling.cosim import run_loop
-from pcr_studies.coupling.drive_math import predicted_error
+from pcr_studies.coupling.cosim import LoopConfig, run_loop
+from pcr_studies.coupling.drive_math import HelixParams, MotorParams, predicted_error, pid_gains
 from pcr_studies.coupling.run import PAYLOAD, c_columns, fast_config, path_error, run_c, ssp_positions
 from pcr_studies.coupling.ssp import NS, PARAMETER_SET, run_ssp, write_ssp
 from pcr_studies.coupling.ssp_master import read_system, simulate_ssp_gauss_seidel
@@ -189,20 +189,53 @@ def test_the_ssp_file_holds_the_wiring_the_masters_run(ssp_run, tmp_path):
     assert conns == list(CONNECTIONS)
 
 
-def test_c_program_runs_green_and_matches_the_python_master(fmu_dir, runs, tmp_path):
+@pytest.fixture(scope="module")
+def c_program(tmp_path_factory):
     import fmpy
 
     gcc = shutil.which("gcc") or shutil.which("cc")
     assert gcc, "a C compiler is needed"
-    exe = str(tmp_path / "coupled_loop")
+    exe = str(tmp_path_factory.mktemp("c") / "coupled_loop")
     include = os.path.join(os.path.dirname(fmpy.__file__), "c-code")
     src = os.path.join(ROOT, "scripts", "coupling", "c", "coupled_loop.c")
     subprocess.run([gcc, "-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-I", include, src, "-ldl", "-lm",
                     "-o", exe], check=True)
+    return exe
+
+
+def test_c_program_runs_green_and_matches_the_python_master(fmu_dir, runs, c_program):
     cfg = fast_config(fmu_dir, payload=PAYLOAD)
-    proc, data = run_c(exe, fmu_dir, cfg, PAYLOAD[2])
+    proc, data = run_c(c_program, fmu_dir, cfg, PAYLOAD[2])
     assert proc.returncode == 0, proc.stdout + proc.stderr
     r = runs["payload"]
     assert len(data) == len(r["t"])
     assert np.abs(c_columns(data, "p", 3) - r["p"]).max() < 1e-8
     assert np.abs(c_columns(data, "tau_m", 6) - r["tau_m"]).max() < 1e-6
+
+
+def test_c_program_takes_every_model_number_from_its_arguments(fmu_dir, c_program):
+    """Another motor, other gains and another helix, given to the Python
+    master and the C program alike: the same path."""
+    motor = MotorParams(J_load=8e-3, R=2.0, k_t=0.03)
+    helix = HelixParams(radius=0.2, z_start=0.42, z_end=0.5, z_home=0.48, t_approach=0.4, t_helix=0.8,
+                        t_hold=0.2)
+    cfg = LoopConfig(fmu_dir=fmu_dir, h=5e-3, helix=helix, motor=motor, pid=pid_gains(motor, omega=45.0),
+                     payload=(0.0, 0.0, -3.0))
+    r = run_loop(cfg)
+    proc, data = run_c(c_program, fmu_dir, cfg, -3.0)
+    assert data is not None and len(data) == len(r["t"]), proc.stderr
+    assert np.abs(c_columns(data, "p_ref", 3) - r["p_ref"]).max() < 1e-12
+    assert np.abs(c_columns(data, "p", 3) - r["p"]).max() < 1e-8
+    assert np.abs(c_columns(data, "u", 6) - r["u"]).max() < 1e-6
+
+
+def test_c_program_refuses_a_missing_or_unknown_argument(fmu_dir, c_program, tmp_path):
+    from pcr_studies.coupling.run import c_parameters
+
+    args = [f"{k}={v!r}" for k, v in c_parameters(fast_config(fmu_dir), 0.0).items()]
+    fwd, inv, csv = (str(tmp_path / n) for n in ("fwd", "inv", "out.csv"))
+    for bad, message in ((args[1:], "missing parameter h=VALUE"), (args + ["J=1"], 'unknown parameter "J"'),
+                         (args[:-1] + ["u_max=volts"], "u_max")):
+        proc = subprocess.run([c_program, fwd, inv, csv, *bad], capture_output=True, text=True)
+        assert proc.returncode == 2 and message in proc.stderr, proc.stderr
+    assert not os.path.exists(csv)

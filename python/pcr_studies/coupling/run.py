@@ -46,6 +46,13 @@ def ssp_positions(res):
     return np.stack([res[f"forward.p[{k}]"] for k in (1, 2, 3)], axis=1)
 
 
+def c_parameters(cfg, fz):
+    """The C program's NAME=VALUE arguments: step, payload force Fz [N] and
+    the fields of the run's helix, motor and PID parameters."""
+    values = {"h": cfg.h, "Fz": fz, **cfg.helix.as_dict(), **cfg.motor.as_dict(), **cfg.pid.as_dict()}
+    return {k: float(v) for k, v in values.items()}
+
+
 def run_c(program, fmu_dir, cfg, fz):
     """Run the C program on unzipped copies of the PCR FMUs; returns the CSV as
     a dict of arrays and the program's output line."""
@@ -57,8 +64,7 @@ def run_c(program, fmu_dir, cfg, fz):
                 z.extractall(d)
             dirs.append(d)
         csv = os.path.join(tmp, "c.csv")
-        hp = cfg.helix
-        cmd = [program, *dirs, csv] + [repr(x) for x in (cfg.h, hp.t_approach, hp.t_helix, hp.t_hold, fz)]
+        cmd = [program, *dirs, csv] + [f"{k}={v!r}" for k, v in c_parameters(cfg, fz).items()]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         data = np.genfromtxt(csv, delimiter=",", names=True) if os.path.exists(csv) else None
     return proc, data

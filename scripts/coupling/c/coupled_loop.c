@@ -9,22 +9,32 @@
  * references, by name), binaries/linux64/<modelIdentifier>.so is loaded with
  * dlopen and its fmi2* functions looked up with dlsym. Nothing else is linked.
  *
- * The motor, PID and reference are the same models as scripts/coupling/
- * drive_math.py (same parameters, same exact zero-order-hold discretisation),
- * and the schedule is the Python master's Gauss-Seidel order, so the CSV this
- * writes matches the Python run to rounding.
+ * The motor, PID and reference are the models of
+ * python/pcr_studies/coupling/drive_math.py (same exact zero-order-hold
+ * discretisation), and the schedule is the Gauss-Seidel order that
+ * python/pcr_studies/coupling/wiring.py derives, so the CSV this writes
+ * matches the Python run to rounding. Every number of the models is an
+ * argument: the Python driver (pcr_studies.coupling.run.run_c) passes the
+ * values of its MotorParams, PidParams and HelixParams, the latter read from
+ * reference_paths.json.
  *
- * Usage: coupled_loop FWD_DIR INV_DIR OUT.csv [h t_approach t_helix t_hold Fz]
+ * Usage: coupled_loop FWD_DIR INV_DIR OUT.csv NAME=VALUE...
  *   FWD_DIR, INV_DIR: unzipped PcrForward.fmu / PcrInverse.fmu
- *   defaults: h = 0.002 s, 1.5 s, 4.0 s, 1.0 s, Fz = 0 N
+ *   NAME=VALUE, every one of PARAMS below, no defaults:
+ *     h [s] communication step; Fz [N] payload force on the platform, z;
+ *     radius, z_start, z_end, z_home [m], t_approach, t_helix, t_hold [s] (helix);
+ *     R [Ohm], L [H], k_t [N.m/A], J_rotor [kg.m^2], b_rotor [N.m.s/rad], N [1],
+ *     J_load [kg.m^2] (motor); Kp [V/rad], Ki [V/(rad.s)], Kd [V.s/rad], u_max [V] (PID)
  * Exit status 0 when every solve converged, the path error stayed below
- * 10 mm and the joint error at the end of the hold is below 1e-6 rad.
+ * 10 mm and the joint error at the end of the hold is below 1e-6 rad;
+ * 2 on bad arguments or a failing FMU call.
  * Build: gcc -std=c11 -O2 -Wall -Wextra -I<fmpy>/c-code coupled_loop.c -ldl -lm
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dlfcn.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -181,10 +191,71 @@ static void fmu_free(Fmu *f) {
     free(f->xml);
 }
 
-/* ------------------------------------------------- motor, PID, helix --- */
-/* The models of scripts/coupling/drive_math.py, same parameters. */
+/* ------------------------------------------------------- parameters --- */
+/* The names are the fields of drive_math's HelixParams, MotorParams and
+ * PidParams (and h, Fz), as the Python driver passes them. */
 
-static const double R = 2.3, L = 0.24e-3, KT = 0.0234, J_ROTOR = 1.1e-6, B_ROTOR = 1.0e-6, N = 100.0, J_LOAD = 5.0e-3;
+typedef struct {
+    double h, fz;
+    double radius, z_start, z_end, z_home, t_approach, t_helix, t_hold;
+    double r, l, k_t, j_rotor, b_rotor, n, j_load;
+    double kp, ki, kd, u_max;
+} Params;
+
+static const struct {
+    const char *name;
+    size_t offset;
+} PARAMS[] = {
+    {"h", offsetof(Params, h)},
+    {"Fz", offsetof(Params, fz)},
+    {"radius", offsetof(Params, radius)},
+    {"z_start", offsetof(Params, z_start)},
+    {"z_end", offsetof(Params, z_end)},
+    {"z_home", offsetof(Params, z_home)},
+    {"t_approach", offsetof(Params, t_approach)},
+    {"t_helix", offsetof(Params, t_helix)},
+    {"t_hold", offsetof(Params, t_hold)},
+    {"R", offsetof(Params, r)},
+    {"L", offsetof(Params, l)},
+    {"k_t", offsetof(Params, k_t)},
+    {"J_rotor", offsetof(Params, j_rotor)},
+    {"b_rotor", offsetof(Params, b_rotor)},
+    {"N", offsetof(Params, n)},
+    {"J_load", offsetof(Params, j_load)},
+    {"Kp", offsetof(Params, kp)},
+    {"Ki", offsetof(Params, ki)},
+    {"Kd", offsetof(Params, kd)},
+    {"u_max", offsetof(Params, u_max)},
+};
+#define N_PARAMS (sizeof PARAMS / sizeof PARAMS[0])
+
+/* Every PARAMS entry from NAME=VALUE arguments, each exactly once. */
+static void parse_params(int argc, char **argv, Params *p) {
+    int seen[N_PARAMS] = {0};
+    for (int a = 0; a < argc; a++) {
+        const char *eq = strchr(argv[a], '=');
+        if (!eq) die("argument \"%s\" is not NAME=VALUE", argv[a]);
+        size_t len = (size_t)(eq - argv[a]), k = 0;
+        while (k < N_PARAMS && !(strlen(PARAMS[k].name) == len && strncmp(PARAMS[k].name, argv[a], len) == 0)) k++;
+        if (k == N_PARAMS) die("unknown parameter \"%.*s\"", (int)len, argv[a]);
+        if (seen[k]) die("parameter %s given twice", PARAMS[k].name);
+        char *end;
+        double v = strtod(eq + 1, &end);
+        if (end == eq + 1 || *end || !isfinite(v)) die("%s: \"%s\" is not a finite number", PARAMS[k].name, eq + 1);
+        *(double *)((char *)p + PARAMS[k].offset) = v;
+        seen[k] = 1;
+    }
+    for (size_t k = 0; k < N_PARAMS; k++)
+        if (!seen[k]) die("missing parameter %s=VALUE", PARAMS[k].name);
+    if (!(p->h > 0 && p->t_approach > 0 && p->t_helix > 0 && p->t_hold >= 0))
+        die("h, t_approach and t_helix must be > 0 and t_hold >= 0");
+    if (!(p->l > 0 && p->n > 0 && p->n * p->n * p->j_rotor + p->j_load > 0 && p->k_t != 0 && p->u_max > 0))
+        die("L, N, the inertia N^2 J_rotor + J_load and u_max must be > 0, k_t nonzero");
+}
+
+/* ------------------------------------------------- motor, PID, helix --- */
+/* The models of python/pcr_studies/coupling/drive_math.py. */
+
 #define NS 5 /* 3 states (i, w, q) + 2 held inputs (u, tau_load) */
 
 static void matmul(const double a[NS][NS], const double b[NS][NS], double c[NS][NS]) {
@@ -230,8 +301,10 @@ typedef struct {
     double x[NM][3]; /* i [A], w [rad/s], q [rad] */
 } Motors;
 
-static void motors_init(Motors *m, double h, const double *q0) {
-    double jeq = N * N * J_ROTOR + J_LOAD, beq = N * N * B_ROTOR;
+/* The state space of drive_math.motor_matrices, discretised over h (drive_math.zoh). */
+static void motors_init(Motors *m, const Params *p, const double *q0) {
+    const double N = p->n, R = p->r, L = p->l, KT = p->k_t, h = p->h;
+    double jeq = N * N * p->j_rotor + p->j_load, beq = N * N * p->b_rotor;
     double a[3][3] = {{-R / L, -KT * N / L, 0}, {N * KT / jeq, -beq / jeq, 0}, {0, 1, 0}};
     double b[3][2] = {{1 / L, 0}, {0, -1 / jeq}, {0, 0}};
     double mm[NS][NS] = {{0}}, e[NS][NS];
@@ -259,19 +332,16 @@ static void motors_step(Motors *m, const double *u, const double *tau_load) {
     }
 }
 
-/* PID gains: the poles of the reduced plant at -60 rad/s (drive_math.pid_gains). */
+/* drive_math.DiscretePid with the gains of the arguments. */
 typedef struct {
     double kp, ki, kd, umax, integral[NM];
 } Pid;
 
-static void pid_init(Pid *c, double omega) {
-    double jeq = N * N * J_ROTOR + J_LOAD, beq = N * N * B_ROTOR;
-    double den = R * beq + N * N * KT * KT;
-    double kv = N * KT / den, tm = jeq * R / den;
-    c->kp = 3 * omega * omega * tm / kv;
-    c->ki = omega * omega * omega * tm / kv;
-    c->kd = (3 * omega * tm - 1) / kv;
-    c->umax = 24.0;
+static void pid_init(Pid *c, const Params *p) {
+    c->kp = p->kp;
+    c->ki = p->ki;
+    c->kd = p->kd;
+    c->umax = p->u_max;
 }
 
 static double pid_raw(const Pid *c, int k, double qref, double q, double w) {
@@ -291,8 +361,9 @@ static double quintic(double s) {
     return s * s * s * (10 - 15 * s + 6 * s * s);
 }
 
-static void helix(double t, double ta, double th, double *p) {
-    const double rad = 0.25, z0 = 0.40, z1 = 0.55, zh = 0.50;
+/* drive_math.helix_pose: the position at time t (the orientation is zero). */
+static void helix(const Params *hp, double t, double *p) {
+    const double rad = hp->radius, z0 = hp->z_start, z1 = hp->z_end, zh = hp->z_home, ta = hp->t_approach, th = hp->t_helix;
     if (t < ta) {
         double s = quintic(t / ta);
         p[0] = s * rad;
@@ -309,10 +380,11 @@ static void helix(double t, double ta, double th, double *p) {
 /* ----------------------------------------------------------------- main --- */
 
 int main(int argc, char **argv) {
-    if (argc < 4) die("usage: coupled_loop FWD_DIR INV_DIR OUT.csv [h t_approach t_helix t_hold Fz]");
-    double h = argc > 4 ? atof(argv[4]) : 0.002, ta = argc > 5 ? atof(argv[5]) : 1.5, th = argc > 6 ? atof(argv[6]) : 4.0,
-           thold = argc > 7 ? atof(argv[7]) : 1.0, fz = argc > 8 ? atof(argv[8]) : 0.0;
-    int n = (int)lround((ta + th + thold) / h);
+    if (argc < 4) die("usage: coupled_loop FWD_DIR INV_DIR OUT.csv NAME=VALUE... (see the head of coupled_loop.c)");
+    Params par;
+    parse_params(argc - 4, argv + 4, &par);
+    const double h = par.h, fz = par.fz, N = par.n, R = par.r, KT = par.k_t;
+    int n = (int)lround((par.t_approach + par.t_helix + par.t_hold) / h);
 
     Fmu fwd, inv;
     fmu_load(&fwd, argv[1], "forward");
@@ -338,15 +410,15 @@ int main(int argc, char **argv) {
 
     /* Start at rest at the reference pose of t = 0 under the load. */
     double pref[3], qref[NM], tau0[NM];
-    helix(0.0, ta, th, pref);
+    helix(&par, 0.0, pref);
     check(inv.setReal(inv.c, vi_p, 3, pref), "set p");
     check(inv.setReal(inv.c, vi_rpy, 3, zero3), "set rpy");
     check(inv.getReal(inv.c, vi_q, NM, qref), "get q");
     check(inv.getReal(inv.c, vi_tau, NM, tau0), "get tau");
     Motors mot;
-    motors_init(&mot, h, qref);
+    motors_init(&mot, &par, qref);
     Pid pid;
-    pid_init(&pid, 60.0);
+    pid_init(&pid, &par);
     for (int k = 0; k < NM; k++) pid.integral[k] = R * tau0[k] / (N * KT);
 
     FILE *out = fopen(argv[3], "w");
@@ -362,14 +434,17 @@ int main(int argc, char **argv) {
     for (int step = 0; step <= n; step++) {
         double t = step * h, q[NM], w[NM], tau[NM], u[NM], p[3];
         fmi2Boolean cf, ci;
-        helix(t, ta, th, pref);                                       /* 1 reference */
-        check(inv.setReal(inv.c, vi_p, 3, pref), "set p");            /* 2 PcrInverse */
+        /* stage 1: the outputs without feedthrough (reference pose, motor states) to their inputs */
+        helix(&par, t, pref);
+        for (int k = 0; k < NM; k++) q[k] = mot.x[k][2], w[k] = mot.x[k][1];
+        check(inv.setReal(inv.c, vi_p, 3, pref), "set p");
+        check(fwd.setReal(fwd.c, vf_q, NM, q), "set q");
+        /* stage 2: the PCR outputs of those inputs (set-points, load torques) */
         check(inv.getReal(inv.c, vi_q, NM, qref), "get q");
-        for (int k = 0; k < NM; k++) q[k] = mot.x[k][2], w[k] = mot.x[k][1]; /* 3 motors */
-        check(fwd.setReal(fwd.c, vf_q, NM, q), "set q");              /* 4 PcrForward */
         check(fwd.getReal(fwd.c, vf_tau, NM, tau), "get tau");
         check(fwd.getReal(fwd.c, vf_p, 3, p), "get p");
-        for (int k = 0; k < NM; k++) u[k] = clamp(pid_raw(&pid, k, qref[k], q[k], w[k]), pid.umax); /* 5 PID */
+        /* stage 3: the PID output of set-point, angle and speed */
+        for (int k = 0; k < NM; k++) u[k] = clamp(pid_raw(&pid, k, qref[k], q[k], w[k]), pid.umax);
         check(fwd.getBoolean(fwd.c, &vf_conv, 1, &cf), "get converged");
         check(inv.getBoolean(inv.c, &vi_conv, 1, &ci), "get converged");
         ok &= cf && ci;
@@ -387,7 +462,7 @@ int main(int argc, char **argv) {
         for (int k = 0; k < NM; k++) fprintf(out, ",%.17g", u[k]);
         fprintf(out, "\n");
 
-        if (step < n) { /* 7 advance every part from t to t + h (6: inputs held) */
+        if (step < n) { /* advance every part from t to t + h, inputs held */
             check(inv.doStep(inv.c, t, h, fmi2True), "PcrInverse doStep");
             check(fwd.doStep(fwd.c, t, h, fmi2True), "PcrForward doStep");
             for (int k = 0; k < NM; k++) pid_advance(&pid, k, qref[k], q[k], w[k], h);
