@@ -34,6 +34,8 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 
+from .pythonfmu_exit import release_interpreter_states
+
 _STATUS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
 _DISCARD = 2
 _ELEMENT = re.compile(r"^(?P<base>[^\[\]]+)\[(?P<index>[0-9, ]+)\]$")
@@ -54,6 +56,10 @@ def _cleanup():
 
 
 atexit.register(_cleanup)
+# Runs before _cleanup (atexit is last in, first out): pythonfmu FMUs' state
+# is released while the interpreter runs, so their exit path writes no freed
+# memory (pythonfmu_exit.py).
+atexit.register(release_interpreter_states)
 
 
 def unzipped(path) -> str:
