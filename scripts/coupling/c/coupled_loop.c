@@ -13,10 +13,10 @@
  * python/pcr_studies/coupling/drive_math.py (same exact zero-order-hold
  * discretisation), and the schedule is the Gauss-Seidel order that
  * python/pcr_studies/coupling/wiring.py derives, so the CSV this writes
- * matches the Python run to rounding. Every number of the models is an
- * argument: the Python driver (pcr_studies.coupling.run.run_c) passes the
- * values of its MotorParams, PidParams and HelixParams, the latter read from
- * reference_paths.json.
+ * matches the Python run to the solvers' tolerance. Every number of the
+ * models is an argument: the Python driver (pcr_studies.coupling.run.run_c)
+ * passes the values of its MotorParams, PidParams and HelixParams, the
+ * latter read from reference_paths.json.
  *
  * Usage: coupled_loop FWD_DIR INV_DIR OUT.csv NAME=VALUE...
  *   FWD_DIR, INV_DIR: unzipped PcrForward.fmu / PcrInverse.fmu
