@@ -27,6 +27,8 @@ import ctypes
 import ctypes.util
 import os
 
+import _ctypes
+
 #: The pythonfmu export library's reset of its interpreter state.
 SYMBOL = "finalizePythonInterpreter"
 
@@ -58,18 +60,26 @@ def loaded_libraries() -> list[str]:
     return names
 
 
+def _opened(path):
+    """A handle on the already loaded library `path` (None if it is not loaded)."""
+    try:
+        return ctypes.CDLL(path, mode=os.RTLD_NOLOAD | os.RTLD_LAZY)
+    except OSError:
+        return None
+
+
 def fmu_libraries_exporting(symbol: str = SYMBOL) -> list[str]:
     """The loaded FMU binaries (a ``binaries/`` folder in the path) that export `symbol`."""
     found = []
     for path in loaded_libraries():
         if f"{os.sep}binaries{os.sep}" not in path:
             continue
-        try:
-            lib = ctypes.CDLL(path, mode=os.RTLD_NOLOAD | os.RTLD_LAZY)
-        except OSError:
+        lib = _opened(path)
+        if lib is None:
             continue
         if hasattr(lib, symbol):
             found.append(path)
+        _ctypes.dlclose(lib._handle)
     return found
 
 
@@ -78,9 +88,12 @@ def release_interpreter_states() -> list[str]:
     library; returns their paths."""
     paths = fmu_libraries_exporting(SYMBOL)
     for path in paths:
-        lib = ctypes.CDLL(path, mode=os.RTLD_NOLOAD | os.RTLD_LAZY)
+        lib = _opened(path)
+        if lib is None:
+            continue
         release = getattr(lib, SYMBOL)
         release.restype = None
         release.argtypes = []
         release()
+        _ctypes.dlclose(lib._handle)
     return paths

@@ -22,11 +22,14 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
+import numpy as np
 import pytest
 
 from pcr_studies.coupling.cosim import LoopConfig
 from pcr_studies.coupling.drive_math import HelixParams
 from pcr_studies.coupling.ssp import write_ssp
+from pcr_studies.fmi import Fmu
+from pcr_studies.pythonfmu_exit import release_interpreter_states
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RUNS = 20
@@ -142,3 +145,15 @@ def test_twenty_coupling_runs_exit_cleanly(coupling_fmu_dir, ssp_path):
     failed = [(p.returncode, p.stderr[-500:]) for p in procs
               if p.returncode != 0 or "coupling ran" not in p.stdout or "corrupted" in p.stderr]
     assert not failed, failed
+
+
+def test_a_pythonfmu_fmu_runs_again_after_the_release(coupling_fmu_dir):
+    """The release is safe before the exit too: the next instance makes a new state."""
+    path = os.path.join(coupling_fmu_dir, "HelixReference.fmu")
+    with Fmu(path) as fmu:
+        fmu.step(0.5)
+        p = fmu.get("p")
+    assert any(lib.endswith("HelixReference.so") for lib in release_interpreter_states())
+    with Fmu(path) as fmu:
+        fmu.step(0.5)
+        assert np.array_equal(fmu.get("p"), p)
