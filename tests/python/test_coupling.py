@@ -9,16 +9,16 @@ Run: "$(scripts/venv.sh)" -m pytest tests/python/test_coupling.py
 import os
 import shutil
 import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from pcr_studies.coupling.cosim import run_loop
-from pcr_studies.coupling.drive_math import predicted_error
+from pcr_studies.coupling.cosim import LoopConfig, run_loop
+from pcr_studies.coupling.drive_math import HelixParams, MotorParams, predicted_error, pid_gains
 from pcr_studies.coupling.run import PAYLOAD, c_columns, fast_config, path_error, run_c, ssp_positions
 from pcr_studies.coupling.ssp import NS, PARAMETER_SET, run_ssp, write_ssp
-from pcr_studies.coupling.ssp_master import simulate_ssp_gauss_seidel
+from pcr_studies.coupling.ssp_master import read_system, simulate_ssp_gauss_seidel
+from pcr_studies.coupling.wiring import CONNECTIONS, FILES, gauss_seidel_stages, output_dependencies
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -27,14 +27,8 @@ COUPLING_FMUS = ("ServoMotors", "PidControllers", "HelixReference")
 
 
 @pytest.fixture(scope="module")
-def fmu_dir():
-    for m in ("PcrForward", "PcrInverse"):
-        if not os.path.exists(os.path.join(FMU_DIR, f"{m}.fmu")):
-            subprocess.run(["bash", os.path.join(ROOT, "scripts", "build_fmus.sh")], check=True)
-    env = dict(os.environ, PY=sys.executable)
-    subprocess.run(["bash", os.path.join(ROOT, "scripts", "build_coupling_fmus.sh")], check=True, env=env,
-                   stdout=subprocess.DEVNULL)
-    return FMU_DIR
+def fmu_dir(coupling_fmu_dir):
+    return coupling_fmu_dir
 
 
 @pytest.fixture(scope="module")
@@ -152,20 +146,96 @@ def test_a_standard_reading_gauss_seidel_engine_gives_the_python_masters_path(fm
     assert np.abs(q - gs["q"][:n]).max() < 1e-8
 
 
-def test_c_program_runs_green_and_matches_the_python_master(fmu_dir, runs, tmp_path):
+@pytest.fixture(scope="module")
+def dependencies(fmu_dir):
+    from fmpy import read_model_description
+
+    return {c: output_dependencies(read_model_description(os.path.join(fmu_dir, f), validate=False))
+            for c, f in FILES.items()}
+
+
+def test_gauss_seidel_stages_set_every_input_before_the_outputs_that_depend_on_it(dependencies):
+    stages = gauss_seidel_stages(CONNECTIONS, dependencies)
+    assert sorted(map(repr, (c for s in stages for c in s))) == sorted(map(repr, CONNECTIONS))
+    connected = {c.end for c in CONNECTIONS}
+    set_before = set()
+    for stage in stages:
+        for c in stage:
+            comp, out = c.start
+            needs = {(comp, i) for i in dependencies[comp][out]} & connected
+            assert needs <= set_before, (c, needs - set_before)
+        set_before |= {c.end for c in stage}
+    # Nothing is delayed: the PCR outputs are read after their inputs are set.
+    first = {c.start for c in stages[0]}
+    assert ("forward", "tau[1]") not in first and ("inverse", "q[1]") not in first
+
+
+def test_an_algebraic_loop_is_refused(dependencies):
+    # Motors whose angle depends on their load torque close the loop
+    # motors -> PcrForward -> motors without a state in it.
+    deps = dict(dependencies, motors={o: ["tau_load[1]"] for o in dependencies["motors"]})
+    with pytest.raises(ValueError, match="algebraic loop"):
+        gauss_seidel_stages(CONNECTIONS, deps)
+
+
+def test_the_ssp_file_holds_the_wiring_the_masters_run(ssp_run, tmp_path):
+    import zipfile
+
+    path, _ = ssp_run
+    with zipfile.ZipFile(path) as z:
+        z.extractall(tmp_path)
+    comps, conns, _, _ = read_system(str(tmp_path))
+    assert list(comps) == list(FILES)
+    assert conns == list(CONNECTIONS)
+
+
+@pytest.fixture(scope="module")
+def c_program(tmp_path_factory):
     import fmpy
 
     gcc = shutil.which("gcc") or shutil.which("cc")
     assert gcc, "a C compiler is needed"
-    exe = str(tmp_path / "coupled_loop")
+    exe = str(tmp_path_factory.mktemp("c") / "coupled_loop")
     include = os.path.join(os.path.dirname(fmpy.__file__), "c-code")
     src = os.path.join(ROOT, "scripts", "coupling", "c", "coupled_loop.c")
     subprocess.run([gcc, "-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-I", include, src, "-ldl", "-lm",
                     "-o", exe], check=True)
+    return exe
+
+
+def test_c_program_runs_green_and_matches_the_python_master(fmu_dir, runs, c_program):
     cfg = fast_config(fmu_dir, payload=PAYLOAD)
-    proc, data = run_c(exe, fmu_dir, cfg, PAYLOAD[2])
+    proc, data = run_c(c_program, fmu_dir, cfg, PAYLOAD[2])
     assert proc.returncode == 0, proc.stdout + proc.stderr
     r = runs["payload"]
     assert len(data) == len(r["t"])
     assert np.abs(c_columns(data, "p", 3) - r["p"]).max() < 1e-8
     assert np.abs(c_columns(data, "tau_m", 6) - r["tau_m"]).max() < 1e-6
+
+
+def test_c_program_takes_every_model_number_from_its_arguments(fmu_dir, c_program):
+    """Another motor, other gains and another helix, given to the Python
+    master and the C program alike: the same path."""
+    motor = MotorParams(J_load=8e-3, R=2.0, k_t=0.03)
+    helix = HelixParams(radius=0.2, z_start=0.42, z_end=0.5, z_home=0.48, t_approach=0.4, t_helix=0.8,
+                        t_hold=0.2)
+    cfg = LoopConfig(fmu_dir=fmu_dir, h=5e-3, helix=helix, motor=motor, pid=pid_gains(motor, omega=45.0),
+                     payload=(0.0, 0.0, -3.0))
+    r = run_loop(cfg)
+    proc, data = run_c(c_program, fmu_dir, cfg, -3.0)
+    assert data is not None and len(data) == len(r["t"]), proc.stderr
+    assert np.abs(c_columns(data, "p_ref", 3) - r["p_ref"]).max() < 1e-12
+    assert np.abs(c_columns(data, "p", 3) - r["p"]).max() < 1e-8
+    assert np.abs(c_columns(data, "u", 6) - r["u"]).max() < 1e-6
+
+
+def test_c_program_refuses_a_missing_or_unknown_argument(fmu_dir, c_program, tmp_path):
+    from pcr_studies.coupling.run import c_parameters
+
+    args = [f"{k}={v!r}" for k, v in c_parameters(fast_config(fmu_dir), 0.0).items()]
+    fwd, inv, csv = (str(tmp_path / n) for n in ("fwd", "inv", "out.csv"))
+    for bad, message in ((args[1:], "missing parameter h=VALUE"), (args + ["J=1"], 'unknown parameter "J"'),
+                         (args[:-1] + ["u_max=volts"], "u_max")):
+        proc = subprocess.run([c_program, fwd, inv, csv, *bad], capture_output=True, text=True)
+        assert proc.returncode == 2 and message in proc.stderr, proc.stderr
+    assert not os.path.exists(csv)
