@@ -1,8 +1,8 @@
 //! The variable table and the model descriptions the packager writes from
 //! it: the committed copies (FMI 2.0 and FMI 3.0) are up to date and carry
 //! the library's tokens, the interface spec's names exist, value references
-//! do not overlap, the ModelStructure is right, the packaged FMUs have their
-//! files.
+//! do not overlap and keep those of every release (`tests/published/`), the
+//! ModelStructure is right, the packaged FMUs have their files.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -37,6 +37,101 @@ fn committed_model_descriptions_equal_the_generated_ones() {
          --write-model-descriptions`: {}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// The model descriptions of every release in `tests/published/`: (release,
+/// FMI version, model, text).
+fn published() -> Vec<(String, &'static str, Model, String)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/published");
+    let mut releases: Vec<PathBuf> = std::fs::read_dir(&root)
+        .unwrap_or_else(|e| panic!("{}: {e}", root.display()))
+        .map(|d| d.unwrap().path())
+        .filter(|p| p.is_dir())
+        .collect();
+    releases.sort();
+    let mut out = Vec::new();
+    for dir in releases {
+        let release = dir.file_name().unwrap().to_string_lossy().into_owned();
+        for version in ["fmi2", "fmi3"] {
+            for model in Model::ALL {
+                let path = dir
+                    .join("modelDescription")
+                    .join(version)
+                    .join(format!("{}.xml", model.identifier()));
+                let text = std::fs::read_to_string(&path)
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                out.push((release.clone(), version, model, text));
+            }
+        }
+    }
+    out
+}
+
+/// (name, value reference, type) of every variable of an FMI 3.0 model
+/// description or every scalar of an FMI 2.0 one; the type as the table
+/// names it (`Real`, `Integer`, `Boolean`, `Enumeration`).
+fn value_references(xml: &str) -> Vec<(String, u32, String)> {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let mut found: Vec<(String, u32, String)> = Vec::new();
+    loop {
+        match reader.read_event().unwrap() {
+            Event::Eof => break,
+            Event::Start(e) | Event::Empty(e) => {
+                let attr = |k: &str| {
+                    e.attributes()
+                        .flatten()
+                        .find(|a| a.key.as_ref() == k)
+                        .map(|a| a.value.to_string())
+                };
+                let ty = match e.name().as_ref() {
+                    "Float64" | "Real" => "Real",
+                    "Int32" | "Integer" => "Integer",
+                    "Boolean" => "Boolean",
+                    "Enumeration" => "Enumeration",
+                    _ => "",
+                };
+                match (attr("name"), attr("valueReference")) {
+                    // FMI 2.0: the type is the next element.
+                    (Some(name), Some(vr)) => {
+                        found.push((name, vr.parse().unwrap(), ty.to_string()))
+                    }
+                    _ => {
+                        if let Some(last) = found.last_mut().filter(|l| l.2.is_empty()) {
+                            last.2 = ty.to_string();
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    found
+}
+
+#[test]
+fn every_published_variable_keeps_its_value_reference_and_type() {
+    let published = published();
+    assert!(!published.is_empty(), "no release in tests/published");
+    for (release, version, model, xml) in published {
+        let vars = value_references(&xml);
+        assert!(!vars.is_empty(), "{release} {version} {model:?}: no variables");
+        for (name, vr, ty) in vars {
+            let now = if version == "fmi2" {
+                model.fmi2_scalar(&name).map(|(v, k)| (v.vr + k as u32, v.ty))
+            } else {
+                model.var(&name).map(|v| (v.vr, v.ty))
+            };
+            let (now_vr, now_ty) = now.unwrap_or_else(|| {
+                panic!("{version} {model:?}: `{name}` of release {release} is gone")
+            });
+            assert_eq!(
+                (now_vr, format!("{now_ty:?}")),
+                (vr, ty),
+                "{version} {model:?}: `{name}` had value reference {vr} in release {release}: \
+                 a published variable keeps its value reference and type"
+            );
+        }
+    }
 }
 
 #[test]

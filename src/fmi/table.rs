@@ -16,20 +16,27 @@
 //! A variable is a scalar or a row-major array ([`Var::dims`]). In FMI 3.0
 //! it is one variable with value reference [`Var::vr`]; in FMI 2.0 its
 //! elements are the scalars `name[i,j]` (1-based) with the value references
-//! `vr, vr + 1, ...` in row-major order. The value references follow from
-//! the order of the rows, in blocks that are the same for both models:
+//! `vr, vr + 1, ...` in row-major order.
 //!
-//! | first | what |
+//! Every value reference is fixed here, written beside its variable (the
+//! outputs' in `OUTPUT_VRS`): none follows from the order or the size of
+//! another row, so adding a variable leaves every published one where it
+//! was. A new variable takes a value reference no variable has had, in the
+//! range of its kind:
+//!
+//! | range | what |
 //! |---|---|
-//! | 0 | the motion outputs (pose, motor angles, torques, leg forces, joint angles), then the wrench `F`, `M`, then the quality outputs |
-//! | 100 | the parameters |
-//! | 200 | the loads outputs (stiffness `K`, rod base loads `n0`, `mz`) |
+//! | 0 .. 99 | the motion outputs (pose, motor angles, torques, leg forces, joint angles), the wrench `F`, `M`, the quality outputs |
+//! | 100 .. 199 | the parameters |
+//! | 200 .. 999 | the loads outputs (stiffness `K`, rod base loads `n0`, `mz`) |
 //! | 1000 | `time` |
 //!
-//! `tests/fmi_table.rs` checks that the blocks do not overlap.
+//! The variables of a model are listed in value-reference order; two that
+//! overlap do not compile. `tests/fmi_table.rs` checks every value
+//! reference against the model descriptions of the last release.
 
 use crate::model::RobotParams;
-use crate::solver::outputs::{self, Derivative, Group, Output, OUTPUTS};
+use crate::solver::outputs::{self, Derivative, Output, OUTPUTS};
 use crate::solver::{IN_F, IN_M, IN_POSE_OR_Q, IN_RPY};
 
 /// Which of the two FMUs.
@@ -212,12 +219,18 @@ impl PartialEq for Var {
 
 impl Var {
     /// Number of scalar elements.
-    pub fn len(&self) -> usize {
-        self.dims.iter().product()
+    pub const fn len(&self) -> usize {
+        let mut n = 1;
+        let mut d = 0;
+        while d < self.dims.len() {
+            n *= self.dims[d];
+            d += 1;
+        }
+        n
     }
 
     /// Whether the variable has no elements (never: kept for clippy).
-    pub fn is_empty(&self) -> bool {
+    pub const fn is_empty(&self) -> bool {
         self.len() == 0
     }
 
@@ -284,54 +297,95 @@ const fn real(
 
 use Causality::{Input, Output as Out, Parameter};
 
-/// First value reference of the motion outputs, the wrench and the quality
-/// outputs.
-const SIGNALS_VR: u32 = 0;
-/// First value reference of the parameters.
-const PARAMETERS_VR: u32 = 100;
-/// First value reference of the loads outputs.
-const LOADS_VR: u32 = 200;
-/// Value reference of `time`.
-const TIME_VR: u32 = 1000;
+/// The value reference of every row of the solver's output table, by name
+/// (the same in both models, also where the row is an input or absent).
+/// A new output needs a row here: without one the table does not compile.
+const OUTPUT_VRS: &[(&str, u32)] = &[
+    ("p", 0),
+    ("rpy", 3),
+    ("quat", 6),
+    ("q", 10),
+    ("tau", 16),
+    ("f_leg", 22),
+    ("q_u", 40),
+    ("residual_norm", 58),
+    ("iterations", 59),
+    ("converged", 60),
+    ("stable", 61),
+    ("stability_margin", 62),
+    ("error_estimate", 63),
+    ("branch_changed", 64),
+    ("failure", 65),
+    ("K", 200),
+    ("n0", 236),
+    ("mz", 254),
+];
 
-const F_VR: u32 = SIGNALS_VR + outputs::MOTION_LEN as u32;
-const F: Var = real(
-    "F",
-    F_VR,
-    Input,
-    &[3],
-    Some("N"),
-    "external force on the platform at its origin (x, y, z), world frame",
-    Binding::Input(IN_F),
-);
-const M: Var = real(
-    "M",
-    F_VR + 3,
-    Input,
-    &[3],
-    Some("N.m"),
-    "external moment on the platform about its origin (x, y, z), world frame",
-    Binding::Input(IN_M),
-);
+/// The wrench inputs.
+const WRENCH: [Var; 2] = [
+    real(
+        "F",
+        52,
+        Input,
+        &[3],
+        Some("N"),
+        "external force on the platform at its origin (x, y, z), world frame",
+        Binding::Input(IN_F),
+    ),
+    real(
+        "M",
+        55,
+        Input,
+        &[3],
+        Some("N.m"),
+        "external moment on the platform about its origin (x, y, z), world frame",
+        Binding::Input(IN_M),
+    ),
+];
 
-/// Value reference of the output `OUTPUTS[i]` (the same in both models).
-const fn output_vr(i: usize) -> u32 {
-    let o = &OUTPUTS[i];
-    let mut first = 0;
-    while !matches!(
-        (OUTPUTS[first].group, o.group),
-        (Group::Motion, Group::Motion)
-            | (Group::Quality, Group::Quality)
-            | (Group::Loads, Group::Loads)
-    ) {
-        first += 1;
+const TIME: Var = Var {
+    name: "time",
+    vr: 1000,
+    ty: VarType::Real,
+    causality: Causality::Independent,
+    variability: Variability::Continuous,
+    dims: &[],
+    unit: Some("s"),
+    description: "simulation time (advanced by the steps in Co-Simulation, set by the importer in Model Exchange)",
+    output: None,
+    binding: Binding::Time,
+};
+
+/// The variables of both models that are no row of the solver's output
+/// table: the wrench, the parameters and time.
+const OTHER_VARS: [&[Var]; 3] = [&WRENCH, &PARAMETERS, &[TIME]];
+
+/// Whether `a` and `b` are the same name (in a constant).
+const fn same(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
     }
-    let within = (outputs::offset_of_index(i) - outputs::offset_of_index(first)) as u32;
-    match o.group {
-        Group::Motion => SIGNALS_VR + within,
-        Group::Quality => M.vr + 3 + within,
-        Group::Loads => LOADS_VR + within,
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
     }
+    true
+}
+
+/// The value reference of the output `name` in `vrs`.
+const fn output_vr(vrs: &[(&str, u32)], name: &str) -> u32 {
+    let mut i = 0;
+    while i < vrs.len() {
+        if same(vrs[i].0, name) {
+            return vrs[i].1;
+        }
+        i += 1;
+    }
+    panic!("an output has no value reference: give it one in OUTPUT_VRS (src/fmi/table.rs)")
 }
 
 /// What a row of the solver's output table is in one model.
@@ -344,21 +398,21 @@ enum Role {
     Absent,
 }
 
-/// What output `OUTPUTS[i]` is in `model`.
-const fn role(model: Model, i: usize) -> Role {
+/// What the output `o` is in `model`.
+const fn role(model: Model, o: &Output) -> Role {
     match model {
-        Model::Forward if i == outputs::index("q") => Role::Input(IN_POSE_OR_Q),
-        Model::Inverse if i == outputs::index("p") => Role::Input(IN_POSE_OR_Q),
-        Model::Inverse if i == outputs::index("rpy") => Role::Input(IN_RPY),
-        Model::Inverse if i == outputs::index("quat") => Role::Absent,
+        Model::Forward if same(o.name, "q") => Role::Input(IN_POSE_OR_Q),
+        Model::Inverse if same(o.name, "p") => Role::Input(IN_POSE_OR_Q),
+        Model::Inverse if same(o.name, "rpy") => Role::Input(IN_RPY),
+        Model::Inverse if same(o.name, "quat") => Role::Absent,
         _ => Role::Output,
     }
 }
 
-/// The variable of output `OUTPUTS[i]` in `model`, if it has one.
-const fn output_var(model: Model, i: usize) -> Option<Var> {
-    let o: &'static Output = &OUTPUTS[i];
-    let (causality, variability, binding) = match role(model, i) {
+/// The variable of the output `o`, at `offset` of the flat output values,
+/// in `model`, if it has one.
+const fn output_var(model: Model, o: &'static Output, offset: usize, vr: u32) -> Option<Var> {
+    let (causality, variability, binding) = match role(model, o) {
         Role::Input(at) => (Input, Variability::Continuous, Binding::Input(at)),
         Role::Absent => return None,
         Role::Output => {
@@ -366,16 +420,12 @@ const fn output_var(model: Model, i: usize) -> Option<Var> {
                 VarType::Real => Variability::Continuous,
                 _ => Variability::Discrete,
             };
-            (
-                Out,
-                variability,
-                Binding::Output(outputs::offset_of_index(i)),
-            )
+            (Out, variability, Binding::Output(offset))
         }
     };
     Some(Var {
         name: o.name,
-        vr: output_vr(i),
+        vr,
         ty: o.kind,
         causality,
         variability,
@@ -387,96 +437,87 @@ const fn output_var(model: Model, i: usize) -> Option<Var> {
     })
 }
 
-const TIME: Var = Var {
-    name: "time",
-    vr: TIME_VR,
-    ty: VarType::Real,
-    causality: Causality::Independent,
-    variability: Variability::Continuous,
-    dims: &[],
-    unit: Some("s"),
-    description: "simulation time (advanced by the steps in Co-Simulation, set by the importer in Model Exchange)",
-    output: None,
-    binding: Binding::Time,
-};
-
-/// Elements of the parameters before `PARAMETERS[i]`.
-const fn parameter_offset(i: usize) -> u32 {
-    let mut at = 0;
-    let mut k = 0;
-    while k < i {
-        let mut n = 1;
-        let mut d = 0;
-        while d < PARAMETERS[k].dims.len() {
-            n *= PARAMETERS[k].dims[d];
-            d += 1;
-        }
-        at += n;
-        k += 1;
+/// Most variables a model of the output table `outputs` can have.
+const fn max_vars(outputs: &[Output]) -> usize {
+    let mut n = outputs.len();
+    let mut i = 0;
+    while i < OTHER_VARS.len() {
+        n += OTHER_VARS[i].len();
+        i += 1;
     }
-    at as u32
+    n
 }
 
 /// Most variables a model can have.
-const MAX_VARS: usize = OUTPUTS.len() + 2 + PARAMETERS.len() + 1;
+const MAX_VARS: usize = max_vars(OUTPUTS);
 
-/// The variables of `model` in value-reference order, and their number.
-const fn build(model: Model) -> ([Var; MAX_VARS], usize) {
-    let mut vars = [TIME; MAX_VARS];
+/// The variables of `model` from the output table `outputs` with the value
+/// references `vrs` and from [`OTHER_VARS`], in value-reference order, and
+/// their number (`N` at least [`max_vars`]). Variables whose value
+/// references overlap do not compile (in a static).
+const fn build<const N: usize>(
+    model: Model,
+    outputs: &'static [Output],
+    vrs: &[(&str, u32)],
+) -> ([Var; N], usize) {
+    assert!(N >= max_vars(outputs), "too few places for the variables");
+    let mut vars = [TIME; N];
     let mut n = 0;
-    let mut block = 0;
-    while block < 5 {
-        let mut i = 0;
-        let count = match block {
-            1 => 2,
-            3 => PARAMETERS.len(),
-            _ => OUTPUTS.len(),
-        };
-        while i < count {
-            let var = match block {
-                0 | 2 | 4 => {
-                    let group = match block {
-                        0 => Group::Motion,
-                        2 => Group::Quality,
-                        _ => Group::Loads,
-                    };
-                    if OUTPUTS[i].group as u8 == group as u8 {
-                        output_var(model, i)
-                    } else {
-                        None
-                    }
-                }
-                1 => Some(if i == 0 { F } else { M }),
-                _ => Some(Var {
-                    vr: PARAMETERS_VR + parameter_offset(i),
-                    ..PARAMETERS[i]
-                }),
-            };
-            if let Some(v) = var {
-                vars[n] = v;
-                n += 1;
-            }
-            i += 1;
+    let mut offset = 0;
+    let mut i = 0;
+    while i < outputs.len() {
+        let o = &outputs[i];
+        if let Some(v) = output_var(model, o, offset, output_vr(vrs, o.name)) {
+            vars[n] = v;
+            n += 1;
         }
-        block += 1;
+        offset += o.len();
+        i += 1;
     }
-    vars[n] = TIME;
-    (vars, n + 1)
+    let mut list = 0;
+    while list < OTHER_VARS.len() {
+        let mut k = 0;
+        while k < OTHER_VARS[list].len() {
+            vars[n] = OTHER_VARS[list][k];
+            n += 1;
+            k += 1;
+        }
+        list += 1;
+    }
+    // Insertion sort by value reference; then no variable may reach into
+    // the next.
+    let mut i = 1;
+    while i < n {
+        let mut j = i;
+        while j > 0 && vars[j - 1].vr > vars[j].vr {
+            vars.swap(j - 1, j);
+            j -= 1;
+        }
+        i += 1;
+    }
+    let mut i = 1;
+    while i < n {
+        assert!(
+            vars[i - 1].vr + vars[i - 1].len() as u32 <= vars[i].vr,
+            "two variables share a value reference (src/fmi/table.rs)"
+        );
+        i += 1;
+    }
+    (vars, n)
 }
 
-static FORWARD: ([Var; MAX_VARS], usize) = build(Model::Forward);
-static INVERSE: ([Var; MAX_VARS], usize) = build(Model::Inverse);
+static FORWARD: ([Var; MAX_VARS], usize) = build(Model::Forward, OUTPUTS, OUTPUT_VRS);
+static INVERSE: ([Var; MAX_VARS], usize) = build(Model::Inverse, OUTPUTS, OUTPUT_VRS);
 
-/// The parameters, in value-reference order from [`PARAMETERS_VR`] (their
-/// `vr` here is a placeholder: [`build`] assigns it by position), and
-/// [`RealParam`], the Real fields of [`RobotParams`] they bind. An entry is
-/// `name, type, variability, unit, dims, description => binding;`, the
-/// binding of a Real field `Real(Variant)`, after the list of the Real
-/// fields `Variant: field` (`field[k]` for an array).
+/// The parameters, and [`RealParam`], the Real fields of [`RobotParams`]
+/// they bind. An entry is `name @ value reference, type, variability, unit,
+/// dims, description => binding;`, the binding of a Real field
+/// `Real(Variant)`, after the list of the Real fields `Variant: field`
+/// (`field[k]` for an array).
 macro_rules! parameters {
     (
         reals($p:ident, $k:ident): $($real:ident: $field:ident$([$index:ident])?),*;
-        $($name:literal, $ty:ident, $variability:ident, $unit:expr, [$($dim:literal)?],
+        $($name:literal @ $vr:literal, $ty:ident, $variability:ident, $unit:expr, [$($dim:literal)?],
           $description:literal => $binding:ident$(($variant:ident))?;)*
     ) => {
         /// A Real field of [`RobotParams`].
@@ -508,7 +549,7 @@ macro_rules! parameters {
         const PARAMETERS: [Var; [$($name),*].len()] = [$(
             Var {
                 name: $name,
-                vr: 0,
+                vr: $vr,
                 ty: VarType::$ty,
                 causality: Parameter,
                 variability: Variability::$variability,
@@ -530,38 +571,93 @@ parameters! {
         RodRadius: rod_radius, YoungsModulus: youngs_modulus, PoissonRatio: poisson_ratio,
         Density: density, Precurvature: precurvature, PlatformMass: platform_mass,
         Gravity: gravity[k], Tolerance: tolerance;
-    "b", Real, Fixed, METRES, [], "edge of the base triangle" => Real(BaseEdge);
-    "D", Real, Fixed, METRES, [], "half spacing of a motor pair" => Real(MotorHalfSpacing);
-    "t", Real, Fixed, METRES, [], "edge of the end-effector triangle" => Real(PlatformEdge);
-    "d", Real, Fixed, METRES, [], "half spacing of a spherical-joint pair on the platform"
+    "b" @ 100, Real, Fixed, METRES, [], "edge of the base triangle" => Real(BaseEdge);
+    "D" @ 101, Real, Fixed, METRES, [], "half spacing of a motor pair" => Real(MotorHalfSpacing);
+    "t" @ 102, Real, Fixed, METRES, [], "edge of the end-effector triangle" => Real(PlatformEdge);
+    "d" @ 103, Real, Fixed, METRES, [], "half spacing of a spherical-joint pair on the platform"
         => Real(JointHalfSpacing);
-    "l1", Real, Fixed, METRES, [], "crank length (rigid)" => Real(CrankLength);
-    "L", Real, Fixed, METRES, [], "rod length (stress-free arc length)" => Real(RodLength);
-    "r", Real, Fixed, METRES, [], "rod radius (solid circular section)" => Real(RodRadius);
-    "E", Real, Fixed, Some("Pa"), [], "Young's modulus of the rods" => Real(YoungsModulus);
-    "nu", Real, Fixed, None, [], "Poisson's ratio of the rods, G = E / (2 (1 + nu))"
+    "l1" @ 104, Real, Fixed, METRES, [], "crank length (rigid)" => Real(CrankLength);
+    "L" @ 105, Real, Fixed, METRES, [], "rod length (stress-free arc length)" => Real(RodLength);
+    "r" @ 106, Real, Fixed, METRES, [], "rod radius (solid circular section)" => Real(RodRadius);
+    "E" @ 107, Real, Fixed, Some("Pa"), [], "Young's modulus of the rods" => Real(YoungsModulus);
+    "nu" @ 108, Real, Fixed, None, [], "Poisson's ratio of the rods, G = E / (2 (1 + nu))"
         => Real(PoissonRatio);
-    "rho", Real, Fixed, Some("kg/m3"), [], "density of the rods" => Real(Density);
-    "kappa", Real, Fixed, Some("1/m"), [],
+    "rho" @ 109, Real, Fixed, Some("kg/m3"), [], "density of the rods" => Real(Density);
+    "kappa" @ 110, Real, Fixed, Some("1/m"), [],
         "rod precurvature about the rod's local x axis, u* = (kappa, 0, 0)" => Real(Precurvature);
-    "m_platform", Real, Fixed, Some("kg"), [], "platform mass m_e, acting at the platform origin"
+    "m_platform" @ 111, Real, Fixed, Some("kg"), [], "platform mass m_e, acting at the platform origin"
         => Real(PlatformMass);
-    "gravity", Real, Fixed, Some("m/s2"), [3], "gravitational acceleration (x, y, z), world frame"
+    "gravity" @ 112, Real, Fixed, Some("m/s2"), [3], "gravitational acceleration (x, y, z), world frame"
         => Real(Gravity);
-    "tolerance", Real, Fixed, None, [],
+    "tolerance" @ 115, Real, Fixed, None, [],
         "solver acceptance bound on the residual max-norm (mixed units m, N, N.m)"
         => Real(Tolerance);
-    "max_iterations", Integer, Fixed, None, [], "iteration limit of one Newton solve"
+    "max_iterations" @ 116, Integer, Fixed, None, [], "iteration limit of one Newton solve"
         => MaxIterations;
-    "rod_steps", Integer, Fixed, None, [],
+    "rod_steps" @ 117, Integer, Fixed, None, [],
         "fixed number of Runge-Kutta (Dormand-Prince 8) steps along each rod" => RodSteps;
-    "legacy_bcs", Boolean, Fixed, None, [],
+    "legacy_bcs" @ 118, Boolean, Fixed, None, [],
         "use the authors' script boundary conditions (base moment (0, 0, mz), no p_e x W term)"
         => LegacyBcs;
-    "continue_on_failure", Boolean, Tunable, None, [],
+    "continue_on_failure" @ 119, Boolean, Tunable, None, [],
         "on a failed solve, a step holds the last converged outputs and returns a warning \
          instead of discard" => ContinueOnFailure;
-    "discard_unstable", Boolean, Tunable, None, [],
+    "discard_unstable" @ 120, Boolean, Tunable, None, [],
         "an unstable solution makes a step return discard (keeping the last stable state) \
          instead of a warning" => DiscardUnstable;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::outputs::{Group, Kind, Source};
+
+    /// A new motion output, among the motion rows (which come first).
+    const NEW: Output = Output {
+        name: "new_motion",
+        kind: Kind::Real,
+        group: Group::Motion,
+        dims: &[6],
+        unit: Some("m"),
+        description: "an output that is not in the table",
+        source: Source::Solution(|_, y| y.fill(0.0)),
+        derivative: Derivative::Jacobian,
+    };
+
+    /// The solver's output table with [`NEW`] after its last motion row.
+    const fn with_new_row() -> [Output; OUTPUTS.len() + 1] {
+        let at = outputs::index("q_u") + 1;
+        let mut rows = [NEW; OUTPUTS.len() + 1];
+        let mut i = 0;
+        while i < OUTPUTS.len() {
+            rows[if i < at { i } else { i + 1 }] = OUTPUTS[i];
+            i += 1;
+        }
+        rows
+    }
+
+    static WIDER: [Output; OUTPUTS.len() + 1] = with_new_row();
+
+    #[test]
+    fn adding_an_output_leaves_every_value_reference_in_place() {
+        let vrs: Vec<(&str, u32)> = OUTPUT_VRS.iter().copied().chain([(NEW.name, 66)]).collect();
+        for model in Model::ALL {
+            let (wider, n) = build::<{ MAX_VARS + 1 }>(model, &WIDER, &vrs);
+            let wider = &wider[..n];
+            assert_eq!(n, model.vars().len() + 1, "{model:?}");
+            for v in model.vars() {
+                let w = wider.iter().find(|w| w.name == v.name).unwrap();
+                assert_eq!(w.vr, v.vr, "{model:?}: {} moved", v.name);
+            }
+            let new = wider.iter().find(|w| w.name == NEW.name).unwrap();
+            assert_eq!((new.vr, new.causality), (66, Causality::Output));
+            assert!(wider.windows(2).all(|w| w[0].vr < w[1].vr));
+        }
+    }
+
+    #[test]
+    #[should_panic(expected = "no value reference")]
+    fn an_output_without_a_value_reference_is_refused() {
+        output_vr(OUTPUT_VRS, NEW.name);
+    }
 }
