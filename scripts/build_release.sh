@@ -6,6 +6,7 @@
 #                    libpcr_fmu.a; pcr_fmu.dll, its import library and libpcr_fmu.a)
 #                    and lib/<platform>/pkgconfig/pcr-fmu.pc
 #   include/pcr.h    the C API's header
+#   include/pcr_fmu_vr.h  the FMUs' value references, for C importers
 #   bin/<platform>/  the pcr command line (pcr, pcr.exe)
 #   examples/c/      the C API example
 #   cross-check/     the FMUs in the FMI Cross-Check layout, validated with fmpy
@@ -29,7 +30,7 @@ mkdir -p "$dist"/{fmus/fmi3,include,examples/c}
 scripts/build_fmus.sh --platforms "$platforms" >&2
 cp target/fmu/PcrForward.fmu target/fmu/PcrInverse.fmu "$dist/fmus/"
 cp target/fmu/fmi3/PcrForward.fmu target/fmu/fmi3/PcrInverse.fmu "$dist/fmus/fmi3/"
-cp include/pcr.h "$dist/include/"
+cp include/pcr.h include/pcr_fmu_vr.h "$dist/include/"
 cp examples/c/ik_helix.c "$dist/examples/c/"
 cp README.md LICENSE "$dist/"
 

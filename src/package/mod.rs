@@ -23,4 +23,4 @@ pub use docs::{
     documentation, markdown_tables, with_markdown_tables, LICENSE, MARKDOWN_BEGIN, MARKDOWN_END,
 };
 pub use target::{Platform, Version};
-pub use xml::{escape, format_real, DEFAULT_EXPERIMENT, UNITS};
+pub use xml::{causality, escape, format_real, DEFAULT_EXPERIMENT, UNITS};

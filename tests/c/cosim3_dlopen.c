@@ -22,10 +22,9 @@
 
 #include "dl.h"
 #include "fmi3FunctionTypes.h"
+#include "pcr_fmu_vr.h"
 
 static const double PI = 3.14159265358979323846;
-
-enum { VR_P = 0, VR_RPY = 3, VR_Q = 10, VR_TAU = 16, VR_F_LEG = 22, VR_F = 52, VR_M = 55, VR_CONVERGED = 60 };
 
 #include "check.h"
 
@@ -96,7 +95,7 @@ static fmi3Instance start(const Api *a, const char *token, const char *name) {
                                                 NULL, 0, NULL, logger, NULL);
     CHECK(c != NULL, "fmi3InstantiateCoSimulation(%s)", name);
     if (c == NULL) return NULL;
-    const fmi3ValueReference vr_f[1] = {VR_F};
+    const fmi3ValueReference vr_f[1] = {PCR_VR_F};
     const double force[3] = {0.0, 0.5, -3.0};
     OK(a->EnterInitializationMode(c, fmi3False, 0.0, 0.0, fmi3False, 0.0));
     OK(a->SetFloat64(c, vr_f, 1, force, 3));
@@ -136,8 +135,9 @@ int main(int argc, char **argv) {
     fmi3Instance fwd = start(B, argv[4], "forward");
     if (inv == NULL || fwd == NULL) return 1;
 
-    const fmi3ValueReference vr_pose[2] = {VR_P, VR_RPY}, vr_q[1] = {VR_Q}, vr_fleg[1] = {VR_F_LEG};
-    const fmi3ValueReference vr_conv[1] = {VR_CONVERGED}, vr_tau[1] = {VR_TAU};
+    const fmi3ValueReference vr_pose[2] = {PCR_VR_p, PCR_VR_rpy}, vr_q[1] = {PCR_VR_q};
+    const fmi3ValueReference vr_fleg[1] = {PCR_VR_f_leg};
+    const fmi3ValueReference vr_conv[1] = {PCR_VR_converged}, vr_tau[1] = {PCR_VR_tau};
     double worst = 0.0;
     const int n = 50;
     if (csv != NULL) {
@@ -182,7 +182,8 @@ int main(int argc, char **argv) {
     printf("cosim3_dlopen: helix round trip max error %.3e\n", worst);
 
     /* Adjoint against directional: <w, J v> = <J^T w, v>, J = d(q, tau)/d(p, rpy, F). */
-    const fmi3ValueReference unknowns[2] = {VR_Q, VR_TAU}, knowns[3] = {VR_P, VR_RPY, VR_F};
+    const fmi3ValueReference unknowns[2] = {PCR_VR_q, PCR_VR_tau};
+    const fmi3ValueReference knowns[3] = {PCR_VR_p, PCR_VR_rpy, PCR_VR_F};
     double v[9], w[12], jv[12], jtw[9], lhs = 0.0, rhs = 0.0;
     for (int i = 0; i < 9; i++) v[i] = sin(1.0 + i);
     for (int i = 0; i < 12; i++) w[i] = cos(2.0 + i);

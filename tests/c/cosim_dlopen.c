@@ -21,7 +21,8 @@
  *   process-wide state, so nothing leaks; tests/c/run.sh runs it under
  *   valgrind as well).
  * Exit code 0 when every status and value is as expected, 1 otherwise.
- * Headers: the FMI 2.0 headers shipped with fmpy (fmpy/c-code).
+ * Headers: the FMI 2.0 headers shipped with fmpy (fmpy/c-code), the value
+ * references of include/pcr_fmu_vr.h.
  */
 #define _GNU_SOURCE
 #include <math.h>
@@ -32,19 +33,7 @@
 
 #include "dl.h"
 #include "fmi2Functions.h"
-
-/* Value references, as in modelDescription/Pcr*.xml (the same in both). */
-enum {
-    VR_P = 0,      /* p[1..3], m */
-    VR_RPY = 3,    /* rpy[1..3], rad (ZYX) */
-    VR_Q = 10,     /* q[1..6], rad */
-    VR_TAU = 16,   /* tau[1..6], N.m */
-    VR_F_LEG = 22, /* f_leg[i,1..3], N, leg-major */
-    VR_F = 52,     /* F[1..3], N */
-    VR_M = 55,     /* M[1..3], N.m */
-    VR_CONVERGED = 60,
-    VR_M_PLATFORM = 111
-};
+#include "pcr_fmu_vr.h"
 
 #include "check.h"
 
@@ -157,7 +146,7 @@ static void pose_at(int k, int n, double pose[6]) {
 }
 
 static fmi2Boolean converged(const Api *a, fmi2Component c) {
-    fmi2ValueReference vr = VR_CONVERGED;
+    fmi2ValueReference vr = PCR_VR_converged;
     fmi2Boolean b = fmi2False;
     STATUS(a->GetBoolean(c, &vr, 1, &b), fmi2OK);
     return b;
@@ -217,7 +206,7 @@ int main(int argc, char **argv) {
     STATUS(fwd.EnterInitializationMode(cf), fmi2OK);
     /* A load on the platform, in both FMUs. */
     fmi2ValueReference vr_wrench[6];
-    range(vr_wrench, VR_F, 6);
+    range(vr_wrench, PCR_VR_F, 6);
     const double wrench[6] = {0.4, -0.3, -2.0, 0.01, 0.0, -0.02};
     STATUS(inv.SetReal(ci, vr_wrench, 6, wrench), fmi2OK);
     STATUS(fwd.SetReal(cf, vr_wrench, 6, wrench), fmi2OK);
@@ -225,9 +214,9 @@ int main(int argc, char **argv) {
     STATUS(fwd.ExitInitializationMode(cf), fmi2OK);
 
     fmi2ValueReference vr_pose[6], vr_q[6], vr_f_leg[18];
-    range(vr_pose, VR_P, 6);
-    range(vr_q, VR_Q, 6);
-    range(vr_f_leg, VR_F_LEG, 18);
+    range(vr_pose, PCR_VR_p, 6);
+    range(vr_q, PCR_VR_q, 6);
+    range(vr_f_leg, PCR_VR_f_leg, 18);
 
     /* Start values: the home pose p = (0, 0, 0.5), rpy = 0; unloaded, all six
        motor angles are equal by the robot's symmetry. */
@@ -291,7 +280,7 @@ int main(int argc, char **argv) {
     fmi2Component c2 = inv.Instantiate("inverse2", fmi2CoSimulation, argv[2], res, &cb_inv,
                                        fmi2False, fmi2False);
     CHECK(c2 != NULL, "second instance");
-    fmi2ValueReference vr_mass = VR_M_PLATFORM;
+    fmi2ValueReference vr_mass = PCR_VR_m_platform;
     const double mass = 0.7;
     STATUS(inv.SetupExperiment(c2, fmi2False, 0.0, 0.0, fmi2True, stop), fmi2OK);
     STATUS(inv.SetReal(c2, &vr_mass, 1, &mass), fmi2OK);

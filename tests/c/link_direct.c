@@ -7,15 +7,14 @@
  * central difference, PcrForward fed with the angles -> the pose back.
  *
  * Usage: link_direct INV_GUID FWD_GUID   (exit code 0 if all checks pass)
- * Build: gcc -I<fmpy/c-code> link_direct.c -Ltarget/release -lpcr_fmu -Wl,-rpath,...
+ * Build: gcc -I<fmpy/c-code> -Iinclude link_direct.c -Ltarget/release -lpcr_fmu -Wl,-rpath,...
  */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "fmi2Functions.h"
-
-enum { VR_P = 0, VR_Q = 10, VR_F = 52, VR_CONVERGED = 60 };
+#include "pcr_fmu_vr.h"
 
 #include "check.h"
 
@@ -27,7 +26,7 @@ static fmi2Component start(const char *guid, const char *name) {
     fmi2Component c = fmi2Instantiate(name, fmi2CoSimulation, guid, "", &cb, fmi2False, fmi2False);
     CHECK(c != NULL, "fmi2Instantiate(%s)", name);
     if (c == NULL) return NULL;
-    const fmi2ValueReference vr_f[3] = {VR_F, VR_F + 1, VR_F + 2};
+    const fmi2ValueReference vr_f[3] = {PCR_VR_F, PCR_VR_F + 1, PCR_VR_F + 2};
     const double force[3] = {0.0, 0.5, -3.0};
     OK(fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0));
     OK(fmi2EnterInitializationMode(c));
@@ -45,10 +44,10 @@ int main(int argc, char **argv) {
     fmi2Component fwd = start(argv[2], "forward");
     if (inv == NULL || fwd == NULL) return 1;
 
-    fmi2ValueReference vr_pose[6], vr_q[6], vr_conv = VR_CONVERGED;
+    fmi2ValueReference vr_pose[6], vr_q[6], vr_conv = PCR_VR_converged;
     for (int i = 0; i < 6; i++) {
-        vr_pose[i] = VR_P + i;
-        vr_q[i] = VR_Q + i;
+        vr_pose[i] = PCR_VR_p + i;
+        vr_q[i] = PCR_VR_q + i;
     }
     const double pose[6] = {0.03, -0.02, 0.47, 0.05, -0.04, 0.1};
     double q[6], back[6];
@@ -58,7 +57,7 @@ int main(int argc, char **argv) {
 
     /* dq/dz: exact (implicit function theorem) vs a central difference. */
     double dq[6], qp[6], qm[6], seed = 1.0, hz = 1e-6;
-    const fmi2ValueReference vr_z = VR_P + 2;
+    const fmi2ValueReference vr_z = PCR_VR_p + 2;
     OK(fmi2GetDirectionalDerivative(inv, vr_q, 6, &vr_z, 1, &seed, dq));
     double z = pose[2] + hz;
     OK(fmi2SetReal(inv, &vr_z, 1, &z));

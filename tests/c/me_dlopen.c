@@ -24,8 +24,7 @@
 
 #include "dl.h"
 #include "fmi2Functions.h"
-
-enum { VR_P = 0, VR_Q = 10, VR_CONVERGED = 60 };
+#include "pcr_fmu_vr.h"
 
 #include "check.h"
 
@@ -126,10 +125,10 @@ int main(int argc, char **argv) {
     fmi2Component cf = start(&fwd, argv[4], "forward-me", &cb);
     if (ci == NULL || cf == NULL) return 1;
 
-    fmi2ValueReference vr_pose[6], vr_q[6], vr_conv = VR_CONVERGED;
+    fmi2ValueReference vr_pose[6], vr_q[6], vr_conv = PCR_VR_converged;
     for (int i = 0; i < 6; i++) {
-        vr_pose[i] = VR_P + (fmi2ValueReference)i;
-        vr_q[i] = VR_Q + (fmi2ValueReference)i;
+        vr_pose[i] = PCR_VR_p + (fmi2ValueReference)i;
+        vr_q[i] = PCR_VR_q + (fmi2ValueReference)i;
     }
     double worst = 0.0;
     for (int k = 0; k <= n; k++) {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Build and run the C programs of the FMUs and of the plain C API, with gcc
-# -Wall -Wextra -Werror against the FMI 2.0 headers that ship with fmpy:
+# -Wall -Wextra -Werror against the FMI 2.0 headers that ship with fmpy and
+# the FMUs' value references of include/pcr_fmu_vr.h:
 #   cosim_dlopen  dlopen of the unpacked FMUs' binaries/linux64/<id>.so,
 #                 full co-simulation life cycle of PcrInverse + PcrForward;
 #   me_dlopen     the FMI 2.0 Model Exchange life cycle of both models, dlopen;
@@ -48,7 +49,7 @@ inv_guid="$(guid PcrInverse)"
 fwd_guid="$(guid PcrForward)"
 resources="file://$tmp/PcrInverse/resources"
 
-cflags=(-std=c11 -O1 -g -Wall -Wextra -Werror -I"$inc")
+cflags=(-std=c11 -O1 -g -Wall -Wextra -Werror -I"$inc" -I"$root/include")
 gcc "${cflags[@]}" tests/c/cosim_dlopen.c -o "$tmp/cosim_dlopen" -ldl -lm
 gcc "${cflags[@]}" tests/c/cosim3_dlopen.c -o "$tmp/cosim3_dlopen" -ldl -lm
 gcc "${cflags[@]}" tests/c/me_dlopen.c -o "$tmp/me_dlopen" -ldl -lm

@@ -167,7 +167,7 @@ fwd_token="$(token PcrForward)"
 native() { # PLATFORM PATH: the path as the platform's program sees it
   if [ "$1" = win64 ]; then echo "Z:${2//\//\\}"; else echo "$2"; fi
 }
-cflags=(-std=c11 -O1 -Wall -Wextra -Werror -I"$inc" -Itests/c)
+cflags=(-std=c11 -O1 -Wall -Wextra -Werror -I"$inc" -Itests/c -Iinclude)
 csvs=()
 for p in linux64 "${platforms[@]}"; do
   cc="$(scripts/cross.sh cc "$p")"

@@ -29,7 +29,7 @@ run() { # NAME COMMAND...
 
 run "SHA256SUMS match every file" bash -c "cd '$dist' && sha256sum --quiet -c SHA256SUMS"
 for f in fmus/PcrForward.fmu fmus/PcrInverse.fmu fmus/fmi3/PcrForward.fmu fmus/fmi3/PcrInverse.fmu \
-  include/pcr.h README.md LICENSE examples/c/ik_helix.c \
+  include/pcr.h include/pcr_fmu_vr.h README.md LICENSE examples/c/ik_helix.c \
   lib/linux64/libpcr_fmu.so lib/linux64/libpcr_fmu.a bin/linux64/pcr \
   lib/win64/pcr_fmu.dll lib/win64/libpcr_fmu.a bin/win64/pcr.exe \
   lib/aarch64-linux/libpcr_fmu.so lib/aarch64-linux/libpcr_fmu.a bin/aarch64-linux/pcr; do

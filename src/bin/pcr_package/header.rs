@@ -89,7 +89,7 @@ size_t pcr_result_size(void);
 "#;
 
 /// A comment of at most 76 columns per line, indented by `indent`.
-fn comment(text: &str, indent: &str) -> String {
+pub fn comment(text: &str, indent: &str) -> String {
     let mut lines = vec![String::new()];
     for word in text.split_whitespace() {
         let line = lines.last_mut().expect("one line");
