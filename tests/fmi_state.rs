@@ -183,6 +183,51 @@ fn blobs_of_another_model_version_or_corrupt_are_refused() {
     free(&inv, s);
 }
 
+/// The format version of a blob (after the 8-byte magic).
+fn format_version(b: &[u8]) -> u32 {
+    u32::from_le_bytes(b[8..12].try_into().unwrap())
+}
+
+/// Every PcrInverse FMI 2.0 Co-Simulation state a release wrote
+/// (`tests/published/`): one of this FMU's format restores, one of an older
+/// format is refused with a message that says so.
+#[test]
+fn published_blobs_are_read_or_refused_by_their_format() {
+    let inv = Fmu::new(Model::Inverse);
+    assert_eq!(inv.init(), OK);
+    let s = get_state(&inv);
+    let current = format_version(&blob(&inv, s));
+    free(&inv, s);
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/published");
+    let mut seen = 0;
+    for release in std::fs::read_dir(&root).unwrap() {
+        let path = release.unwrap().path().join("PcrInverse-fmi2cs.fmustate");
+        let Ok(b) = std::fs::read(&path) else {
+            continue;
+        };
+        seen += 1;
+        let version = format_version(&b);
+        assert!(version <= current, "{}: format {version}", path.display());
+        let (st, restored) = deserialize(&inv, &b);
+        if version == current {
+            assert_eq!(st, OK, "{}: {:?}", path.display(), inv.lines());
+            free(&inv, restored);
+        } else {
+            assert_eq!(st, ERROR, "{}", path.display());
+            assert!(restored.is_null());
+            assert!(
+                inv.logged(
+                    ERROR,
+                    &format!("format version {version}: an earlier release")
+                ),
+                "{:?}",
+                inv.lines()
+            );
+        }
+    }
+    assert!(seen > 0, "no published state in {}", root.display());
+}
+
 /// With `continue_on_failure`, a failed solve leaves the error of the last
 /// solve set; the serialised state keeps it, so after deserialize + set the
 /// next step returns fmi2Warning, as after the in-memory restore.

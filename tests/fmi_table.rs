@@ -114,10 +114,15 @@ fn every_published_variable_keeps_its_value_reference_and_type() {
     assert!(!published.is_empty(), "no release in tests/published");
     for (release, version, model, xml) in published {
         let vars = value_references(&xml);
-        assert!(!vars.is_empty(), "{release} {version} {model:?}: no variables");
+        assert!(
+            !vars.is_empty(),
+            "{release} {version} {model:?}: no variables"
+        );
         for (name, vr, ty) in vars {
             let now = if version == "fmi2" {
-                model.fmi2_scalar(&name).map(|(v, k)| (v.vr + k as u32, v.ty))
+                model
+                    .fmi2_scalar(&name)
+                    .map(|(v, k)| (v.vr + k as u32, v.ty))
             } else {
                 model.var(&name).map(|v| (v.vr, v.ty))
             };

@@ -282,7 +282,12 @@ macro_rules! fmu_state_functions {
                         $crate::fmi::shell::out(state, $arg)?,
                     )
                 };
-                let s = $crate::fmi::fmu_state::deserialize(inst.model, inst.interface, bytes)?;
+                let s = $crate::fmi::fmu_state::deserialize(
+                    inst.model,
+                    inst.interface,
+                    &inst.robot,
+                    bytes,
+                )?;
                 // SAFETY: `*slot` is NULL or a live state (importer's duty).
                 unsafe { $crate::fmi::fmu_state::put(slot, s) }
             })

@@ -7,10 +7,12 @@
 //! Steps are never asynchronous and never return early, so `stepInProgress`,
 //! `stepCanceled` and FMI 3.0's intermediate update mode are never entered.
 
+use serde::{Deserialize, Serialize};
+
 use super::table::{Causality, Var, VarType, Variability};
 
-/// State of an instance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// State of an instance (serialized by name in an FMU state).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub(crate) enum FmiState {
     /// After instantiation or reset.
     Instantiated,
@@ -32,18 +34,6 @@ pub(crate) enum FmiState {
 }
 
 impl FmiState {
-    /// Every state, in the order of the serialised FMU state's `state` record.
-    pub(crate) const ALL: [FmiState; 8] = [
-        FmiState::Instantiated,
-        FmiState::InitializationMode,
-        FmiState::StepMode,
-        FmiState::StepFailed,
-        FmiState::Terminated,
-        FmiState::Error,
-        FmiState::EventMode,
-        FmiState::ContinuousTimeMode,
-    ];
-
     /// Bit of this state in a mask.
     pub(crate) const fn bit(self) -> u16 {
         1 << self as u16

@@ -8,16 +8,6 @@ use super::table::Model;
 
 include!(concat!(env!("OUT_DIR"), "/tokens.rs"));
 
-/// The GUID (FMI 2.0) or instantiation token (FMI 3.0) of `model` for
-/// `interface`.
-pub(crate) fn token(model: Model, interface: Interface) -> &'static str {
-    let i = model as usize;
-    match interface {
-        Interface::Fmi2Cs | Interface::Fmi2Me => FMI2_GUID[i],
-        Interface::Fmi3Cs => FMI3_TOKEN[i],
-    }
-}
-
 /// The model whose token for `interface` and `robot` is `t` (never the
 /// empty one; [`FmuRobot::token`]).
 pub(crate) fn model_by_token(interface: Interface, robot: &FmuRobot, t: &str) -> Option<Model> {

@@ -7,7 +7,10 @@
 //!
 //! The blob layout is the one documented in `src/fmi/fmu_state.rs`: magic
 //! `PCRFMUST`, version u32, interface u8, GUID (u16 length + bytes), payload length u32,
-//! records `name length u8, name, tag, value`, CRC-32 of all before it.
+//! the payload in CBOR (a map: `variables` by name, `state` by name, ...), CRC-32 of
+//! all before it.
+
+use ciborium::Value;
 
 use crate::abi;
 use crate::driver::{crc32, Rng};
@@ -32,28 +35,44 @@ fn fix_crc(b: &mut [u8]) {
     b[n - 4..].copy_from_slice(&c.to_le_bytes());
 }
 
-/// Offset of the value of record `name` in the blob, and its tag.
-fn record(b: &[u8], name: &str) -> (usize, u8) {
+/// Where the payload of a blob starts, and the payload decoded.
+fn payload(b: &[u8]) -> (usize, Value) {
     let glen = u16::from_le_bytes([b[13], b[14]]) as usize;
-    let mut at = 15 + glen + 4;
-    let end = b.len() - 4;
-    while at < end {
-        let n = b[at] as usize;
-        let rname = &b[at + 1..at + 1 + n];
-        let tag = b[at + 1 + n];
-        let v = at + 2 + n;
-        if rname == name.as_bytes() {
-            return (v, tag);
-        }
-        at = v + match tag {
-            b'f' | b'i' => 8,
-            b'b' => 1,
-            b'a' => 2 + 8 * u16::from_le_bytes([b[v], b[v + 1]]) as usize,
-            b's' => 4 + u32::from_le_bytes([b[v], b[v + 1], b[v + 2], b[v + 3]]) as usize,
-            t => panic!("unknown tag {t}"),
-        };
-    }
-    panic!("no record {name}");
+    let at = 15 + glen + 4;
+    let v = ciborium::from_reader(&b[at..b.len() - 4]).expect("a CBOR payload");
+    (at, v)
+}
+
+/// `b` with the payload `v` (its length and the checksum made to fit).
+fn with_payload(b: &[u8], v: &Value) -> Vec<u8> {
+    let (at, _) = payload(b);
+    let mut p = Vec::new();
+    ciborium::into_writer(v, &mut p).expect("CBOR");
+    let mut out = b[..at - 4].to_vec();
+    out.extend_from_slice(&(p.len() as u32).to_le_bytes());
+    out.extend_from_slice(&p);
+    out.extend_from_slice(&[0; 4]);
+    fix_crc(&mut out);
+    out
+}
+
+/// The entry `name` of the CBOR map `v`.
+fn entry<'a>(v: &'a mut Value, name: &str) -> &'a mut Value {
+    let Value::Map(m) = v else {
+        panic!("not a map: {v:?}")
+    };
+    &mut m
+        .iter_mut()
+        .find(|(k, _)| k.as_text() == Some(name))
+        .unwrap_or_else(|| panic!("no entry {name}"))
+        .1
+}
+
+/// `b` with its payload changed by `change`.
+fn forged(b: &[u8], change: impl FnOnce(&mut Value)) -> Vec<u8> {
+    let (_, mut v) = payload(b);
+    change(&mut v);
+    with_payload(b, &v)
 }
 
 fn refused(f: &mut Fmu, blob: &[u8], what: &str) -> Vec<String> {
@@ -78,7 +97,8 @@ fn blobs_of_the_other_model_and_another_version_are_refused() {
         );
         assert!(msgs.iter().any(|m| m.contains("GUID")), "{msgs:?}");
         let (_, mut blob) = moved(model, 5);
-        for v in [0u32, 1, 3, 7, u32::MAX] {
+        let current = u32::from_le_bytes(blob[8..12].try_into().unwrap());
+        for v in [0, current - 1, current + 1, current + 4, u32::MAX] {
             blob[8..12].copy_from_slice(&v.to_le_bytes());
             fix_crc(&mut blob);
             let msgs = refused(&mut f, &blob, &format!("{model:?} version {v}"));
@@ -132,31 +152,45 @@ fn random_bytes_every_truncation_and_every_bit_flip_are_refused() {
 fn forged_blobs_with_a_valid_checksum_are_refused_or_well_defined() {
     for model in Model::ALL {
         let (mut f, blob) = moved(model, 3);
-        // a state index out of range
-        let (at, tag) = record(&blob, "state");
-        assert_eq!(tag, b'i');
-        let mut b = blob.clone();
-        b[at..at + 8].copy_from_slice(&99i64.to_le_bytes());
-        fix_crc(&mut b);
-        refused(&mut f, &b, "state index 99");
-        // an array record of the wrong length: change the u16 length
-        let (at, tag) = record(&blob, "F");
-        assert_eq!(tag, b'a');
-        let mut b = blob.clone();
-        b[at] = b[at].wrapping_sub(1);
-        fix_crc(&mut b);
-        refused(&mut f, &b, "F array one short");
-        // a record type tag that does not exist
-        let mut b = blob.clone();
-        b[at - 1] = b'z';
-        fix_crc(&mut b);
-        refused(&mut f, &b, "unknown record tag");
+        // the unchanged payload, encoded again, restores
+        let (s, st) = f.deserialize(&forged(&blob, |_| {}));
+        s.expect_ok("the same payload");
+        f.free_state(st).expect_ok("free");
+        // a state that does not exist, by name and by number
+        let b = forged(&blob, |v| {
+            *entry(v, "state") = Value::Text("Sleeping".into())
+        });
+        refused(&mut f, &b, "state Sleeping");
+        let b = forged(&blob, |v| *entry(v, "state") = Value::Integer(99.into()));
+        refused(&mut f, &b, "state 99");
+        // a variable of the wrong length, and one missing
+        let b = forged(&blob, |v| {
+            let Value::Array(x) = entry(entry(v, "variables"), "F") else {
+                panic!("F is no array")
+            };
+            x.pop();
+        });
+        refused(&mut f, &b, "F one short");
+        let b = forged(&blob, |v| {
+            let Value::Map(m) = entry(v, "variables") else {
+                panic!("no variables")
+            };
+            m.retain(|(k, _)| k.as_text() != Some("M"));
+        });
+        let msgs = refused(&mut f, &b, "M missing");
+        assert!(msgs.iter().any(|m| m.contains("`M`")), "{msgs:?}");
+        // a field of the wrong type, and one the format does not have
+        let b = forged(&blob, |v| *entry(v, "dirty") = Value::Text("yes".into()));
+        refused(&mut f, &b, "dirty = \"yes\"");
+        let b = forged(&blob, |v| {
+            let Value::Map(m) = v else { panic!("no map") };
+            m.push((Value::Text("extra".into()), Value::Bool(true)));
+        });
+        refused(&mut f, &b, "an unknown field");
         // an invalid parameter inside a blob whose solver is to be rebuilt
-        let (at, tag) = record(&blob, "nu");
-        assert_eq!(tag, b'a');
-        let mut b = blob.clone();
-        b[at + 2..at + 10].copy_from_slice(&0.7f64.to_le_bytes());
-        fix_crc(&mut b);
+        let b = forged(&blob, |v| {
+            *entry(entry(v, "variables"), "nu") = Value::Array(vec![Value::Float(0.7)]);
+        });
         let msgs = refused(&mut f, &b, "nu = 0.7 inside the blob");
         assert!(msgs.iter().any(|m| m.contains("nu")), "{msgs:?}");
     }
@@ -166,12 +200,8 @@ fn forged_blobs_with_a_valid_checksum_are_refused_or_well_defined() {
 fn a_state_restored_in_the_error_state_accepts_only_what_the_standard_allows() {
     for model in Model::ALL {
         let (mut f, blob) = moved(model, 3);
-        // forge the saved state machine state to `error` (index 5 of the
-        // documented state list)
-        let (at, _) = record(&blob, "state");
-        let mut b = blob.clone();
-        b[at..at + 8].copy_from_slice(&5i64.to_le_bytes());
-        fix_crc(&mut b);
+        // forge the saved state machine state to `Error`
+        let b = forged(&blob, |v| *entry(v, "state") = Value::Text("Error".into()));
         let (s, st) = f.deserialize(&b);
         s.expect_ok("deserialize a state saved in error");
         f.set_state(st).expect_ok("restore it");
