@@ -665,6 +665,12 @@ fn columns_pick_the_outputs_of_a_batch() {
             );
         }
     }
+    // `message`, always the last column, may be named
+    let (h_q, q) = run_csv(&["ik", "--poses", poses, "--columns", "q"]);
+    let (h_qm, qm) = run_csv(&["ik", "--poses", poses, "--columns", "q,message"]);
+    assert_eq!(h_qm, h_q);
+    assert_eq!(h_qm.last().map(String::as_str), Some("message"));
+    assert_eq!(qm, q);
     assert_usage_error(&["ik", "--poses", poses, "--columns", "q,torque"]);
     assert_usage_error(&["ik", "--pose", "0,0,0.5,0,0,0", "--columns", "q"]);
     let out = pcr(&["ik", "--poses", poses, "--columns", "q,torque"]);

@@ -82,7 +82,7 @@ f_leg[1,1]..f_leg[6,3] leg-major, ..., converged, ..., failure, K[1,1]..K[6,6],
 n0[1,1]..n0[6,3], mz[1]..mz[6]), then message
 (units as for the JSON output; names containing a comma are quoted, as CSV
 requires). --columns q,tau,stable writes only the outputs named (in the
-table's order), then message. The optional wrench columns fx,fy,fz (N) and mx,my,mz (N.m) are
+table's order), then message (always written, and accepted in the list). The optional wrench columns fx,fy,fz (N) and mx,my,mz (N.m) are
 world-frame, at the platform origin. Without wrench columns in the input, every
 row uses --force/--moment (default zero); with them, --force/--moment are not
 allowed.
@@ -284,7 +284,7 @@ pub struct Common {
     /// Batch only: solve on N threads (default: all cores); the results are the serial run's.
     #[arg(long, value_name = "N", value_parser = parse_jobs)]
     pub jobs: Option<usize>,
-    /// Batch only: write only these outputs (comma-separated names of `pcr --help`, e.g. `q,tau,stable`), in table order, then `message`; default all.
+    /// Batch only: write only these outputs (comma-separated names of `pcr --help`, e.g. `q,tau,stable`), in table order, then `message` (always written; it may be named); default all.
     #[arg(long, value_name = "NAMES")]
     pub columns: Option<String>,
     /// Single solve only: add the rods' centre lines (6 x N x 3, m, world) as `centerlines`.

@@ -11,6 +11,10 @@ use serde_json::{Map, Value};
 
 use crate::failure::Failure;
 
+/// Name of the last CSV column of a batch, and of the JSON key of a failed
+/// solve: why the solve failed (empty in a CSV row that converged).
+pub const MESSAGE: &str = "message";
+
 /// The outputs of one solve, laid out as the solver's output table
 /// ([`pcr_fmu::solver::outputs`]): JSON keys and CSV columns in its order,
 /// then `message`. A failed solve has `converged` false, its `failure`
@@ -68,7 +72,7 @@ impl Outputs {
             .filter(|(_, &picked)| picked)
             .flat_map(|(o, _)| (0..o.len()).map(|k| o.element_name(k)))
             .collect();
-        h.push("message".into());
+        h.push(MESSAGE.into());
         h
     }
 
@@ -144,7 +148,7 @@ impl Outputs {
             at += o.len();
         }
         if !self.message.is_empty() {
-            m.insert("message".into(), Value::from(self.message.clone()));
+            m.insert(MESSAGE.into(), Value::from(self.message.clone()));
         }
         if let Some(c) = &self.centerlines {
             m.insert("centerlines".into(), serde_json::json!(c));
@@ -242,14 +246,18 @@ impl Columns {
     }
 
     /// The outputs named in `list`, comma-separated (`q,tau,stable`); the
-    /// CSV keeps the table's order whatever the order of the list.
+    /// CSV keeps the table's order whatever the order of the list. The
+    /// last column, [`MESSAGE`], may be named too: it is always written.
     pub fn parse(list: &str) -> Result<Self, String> {
         let mut pick = vec![false; OUTPUTS.len()];
         for name in list.split(',').map(str::trim) {
+            if name == MESSAGE {
+                continue;
+            }
             let Some(i) = OUTPUTS.iter().position(|o| o.name == name) else {
                 let names: Vec<&str> = OUTPUTS.iter().map(|o| o.name).collect();
                 return Err(format!(
-                    "--columns: no output `{name}` (outputs: {})",
+                    "--columns: no output `{name}` (outputs: {}, and {MESSAGE}, always written)",
                     names.join(", ")
                 ));
             };
@@ -360,6 +368,9 @@ mod tests {
         out.write_csv(&c, &mut line).unwrap();
         let text = String::from_utf8(line).unwrap();
         assert_eq!(text.matches(',').count(), h.len() - 1, "{text}");
+        assert_eq!(Columns::parse("stable,q,message"), Ok(c.clone()));
+        let only = Columns::parse("message").unwrap();
+        assert_eq!(Outputs::csv_header(&only), [MESSAGE.to_string()]);
         let e = Columns::parse("q,nope").unwrap_err();
         assert!(e.contains("`nope`") && e.contains("stable"), "{e}");
         let every: Vec<&str> = OUTPUTS.iter().map(|o| o.name).collect();
