@@ -4,7 +4,8 @@
 //! Boolean output in table order (`int32_t`, Booleans 0 or 1). The header
 //! `include/pcr.h` names these fields (written by `pcr-package` from the
 //! same table); C's layout rules give them the offsets of the two arrays
-//! here, which `tests/c/capi_layout.c` checks.
+//! here, which `tests/c/capi.c` checks (the struct's size against
+//! `pcr_result_size()`, and the outputs of a solve in their fields).
 
 use crate::solver::outputs::{self, Kind, OUTPUTS};
 use crate::solver::{Solution, SolveError};
