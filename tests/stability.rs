@@ -7,6 +7,7 @@ mod common;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use pcr_fmu::model::rotation::exp_so3;
 use pcr_fmu::rod::{HeldTip, Rod, RodState, RodTangent};
+use pcr_fmu::solver::Stability;
 use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Wrench, LEGS};
 
 fn home_q(robot: &Robot) -> [f64; LEGS] {
@@ -30,7 +31,7 @@ fn fk_under(robot: &Robot, fz: f64) -> pcr_fmu::Solution {
     *fk.last().unwrap()
 }
 
-fn stability(sol: &pcr_fmu::Solution) -> pcr_fmu::solver::Stability {
+fn stability(sol: &pcr_fmu::Solution) -> Stability {
     sol.quality.stability.expect("the stability check is on")
 }
 
@@ -108,17 +109,36 @@ fn fd_stiffness(q: &[f64; LEGS], w: &Wrench, start: &ForwardSolver) -> Matrix6<f
     c.try_inverse().expect("compliance invertible")
 }
 
-fn scaled_min_eig(k: &Matrix6<f64>, radius: f64) -> f64 {
-    let d = Matrix6::from_diagonal(&Vector6::new(
-        1.0,
-        1.0,
-        1.0,
-        1.0 / radius,
-        1.0 / radius,
-        1.0 / radius,
-    ));
-    let ks = d * k * d;
-    ((ks + ks.transpose()) * 0.5).symmetric_eigenvalues().min()
+/// The margin of a stiffness, by its definition on cases whose smallest
+/// eigenvalue is known: a diagonal `K` whose rotational entries are so stiff
+/// that a translational entry is the smallest, one with a negative
+/// rotational entry, and the same with a skew-symmetric part added or
+/// transposed (the margin is that of the symmetric part).
+#[test]
+fn the_margin_of_a_stiffness_is_the_smallest_eigenvalue_of_its_symmetric_part() {
+    let robot = Robot::new(RobotParams::default()).unwrap();
+    let stiff = Matrix6::from_diagonal(&Vector6::new(300.0, 200.0, 500.0, 1e9, 1e9, 1e9));
+    let margin = |k: &Matrix6<f64>| Stability::margin_of(&robot, k);
+    assert!((margin(&stiff) - 200.0).abs() < 1e-6, "{}", margin(&stiff));
+    let mut soft = stiff;
+    soft[(4, 4)] = -1.0;
+    assert!(margin(&soft) < 0.0, "{}", margin(&soft));
+    let mut skew = Matrix6::zeros();
+    for (i, j, v) in [(0, 1, 40.0), (2, 4, 7e3), (3, 5, 2e6)] {
+        skew[(i, j)] = v;
+        skew[(j, i)] = -v;
+    }
+    for k in [stiff, soft] {
+        for other in [k + skew, k.transpose(), (k - skew).transpose()] {
+            assert!(
+                (margin(&other) - margin(&k)).abs() <= 1e-9 * margin(&k).abs(),
+                "{} vs {}",
+                margin(&other),
+                margin(&k)
+            );
+        }
+    }
+    assert!(margin(&Matrix6::from_element(f64::NAN)).is_nan());
 }
 
 #[test]
@@ -145,7 +165,6 @@ fn stiffness_matches_finite_differences_of_forward_solves() {
 fn stability_flag_crossing_agrees_with_the_eigenvalue_crossing() {
     let robot = Robot::new(RobotParams::default()).unwrap();
     let q = home_q(&robot);
-    let radius = robot.params().expect("PACOMA parameters").platform_edge / 3f64.sqrt();
     // the flag, by bisection on the load
     let (mut lo, mut hi): (f64, f64) = (-45.0, -55.0);
     while (hi - lo).abs() > 0.05 {
@@ -164,7 +183,7 @@ fn stability_flag_crossing_agrees_with_the_eigenvalue_crossing() {
         for k in 1..=n {
             fk.solve(&q, &load_z(fz * k as f64 / n as f64)).unwrap();
         }
-        scaled_min_eig(&fd_stiffness(&q, &load_z(fz), &fk), radius)
+        Stability::margin_of(&robot, &fd_stiffness(&q, &load_z(fz), &fk))
     };
     let (f1, f2) = (-47.0, -51.0);
     let (e1, e2) = (eig(f1), eig(f2));
@@ -310,7 +329,6 @@ fn leg_dirs(robot: &Robot, leg: usize, v: &pcr_fmu::solver::LegVars) -> [RodTang
 #[test]
 fn legacy_bcs_report_the_symmetric_part() {
     let robot = common::robot_with(|p| p.legacy_bcs = true);
-    let radius = robot.params().expect("PACOMA parameters").platform_edge / 3f64.sqrt();
     let q = home_q(&robot);
     let mut fk = ForwardSolver::new(robot.clone());
     // unloaded, the legacy model is nearly the corrected one
@@ -327,6 +345,6 @@ fn legacy_bcs_report_the_symmetric_part() {
         "legacy K\n{k}"
     );
     assert!(st.stable);
-    let expected = scaled_min_eig(&k, radius);
+    let expected = Stability::margin_of(&robot, &k);
     assert!((st.margin - expected).abs() < 1e-9 * expected.abs().max(1.0));
 }

@@ -42,8 +42,9 @@ pub struct Stability {
     /// definite.
     pub stable: bool,
     /// Smallest eigenvalue of the symmetric part of `K` with rotations
-    /// scaled by the platform radius `ρ = t/√3`
-    /// (`diag(1, 1, 1, 1/ρ, 1/ρ, 1/ρ) K diag(…)`), N/m. Negative: the
+    /// scaled by the platform radius `ρ` ([`Robot::platform_radius`];
+    /// PACOMA: `t/√3`) (`diag(1, 1, 1, 1/ρ, 1/ρ, 1/ρ) K diag(…)`), N/m
+    /// ([`Stability::margin_of`]). Negative: the
     /// platform is unstable. NaN where a rod's Jacobi matrix is singular at
     /// its tip (K does not exist there).
     pub margin: f64,
@@ -152,7 +153,7 @@ pub(crate) fn analyse(
     let shift = skew(&x.pose.position) * top;
     let bottom = s.fixed_rows::<3>(3) - shift;
     k.fixed_rows_mut::<3>(3).copy_from(&bottom);
-    let margin = scaled_margin(&k, robot.platform_radius());
+    let margin = Stability::margin_of(robot, &k);
     let st = Stability {
         stable: margin > 0.0 && conjugate_points.iter().all(Option::is_none),
         margin,
@@ -162,19 +163,26 @@ pub(crate) fn analyse(
     (st, found)
 }
 
-/// Smallest eigenvalue of the symmetric part of `K` with rotations scaled
-/// by `radius` (m): N/m.
-pub(crate) fn scaled_margin(k: &Matrix6<f64>, radius: f64) -> f64 {
-    let d = Matrix6::from_diagonal(&nalgebra::Vector6::new(
-        1.0,
-        1.0,
-        1.0,
-        1.0 / radius,
-        1.0 / radius,
-        1.0 / radius,
-    ));
-    let ks = d * k * d;
-    crate::linalg::smallest_symmetric_eigenvalue(&((ks + ks.transpose()) * 0.5))
+impl Stability {
+    /// The stability margin of a platform stiffness `k` of `robot` (rows
+    /// and columns as in [`Stability::stiffness`]), N/m: the smallest
+    /// eigenvalue of the symmetric part of `K` with rotations scaled by the
+    /// robot's [`Robot::platform_radius`] `ρ` (m; PACOMA: `t/√3`), as
+    /// [`Stability::margin`] holds it for its `stiffness`. NaN if `k` has a
+    /// NaN.
+    pub fn margin_of(robot: &Robot, k: &Matrix6<f64>) -> f64 {
+        let radius = robot.platform_radius();
+        let d = Matrix6::from_diagonal(&nalgebra::Vector6::new(
+            1.0,
+            1.0,
+            1.0,
+            1.0 / radius,
+            1.0 / radius,
+            1.0 / radius,
+        ));
+        let ks = d * k * d;
+        crate::linalg::smallest_symmetric_eigenvalue(&((ks + ks.transpose()) * 0.5))
+    }
 }
 
 #[cfg(test)]
