@@ -34,6 +34,11 @@ extern "C" {
 #define PCR_INVALID 2 /* bad input (NULL, non-finite, bad JSON or parameter) */
 #define PCR_PANIC 3   /* internal error (a bug): free the handle */
 
+/* Motor angle q1 (rad) of every leg at the unloaded home pose x, y, z =
+   0.0, 0.0, 0.5 m, roll, pitch, yaw = 0, with the default (PACOMA)
+   parameters: the start value of the FMU PcrForward's q. */
+#define PCR_HOME_Q 0.3949593287118365
+
 /* Codes of result.failure. */
 #define PCR_FAILURE_CONVERGED 0
   /* the solve converged */

@@ -14,9 +14,10 @@ pkg="$root/python/pcr_studies"
 out="$root/target/fmu"
 mkdir -p "$out"
 for model in ServoMotors PidControllers HelixReference; do
-  # the FMU scripts import drive_math as a top-level module, as it is in the FMU's resources
+  # the FMU scripts import drive_math as a top-level module, as it is in the FMU's resources;
+  # ServoMotors starts at the start values of PcrForward's model description
   PYTHONPATH="$pkg/coupling" "$PY" -m pythonfmu build -f "$src/fmus/$model.py" -d "$out" \
-    "$pkg/coupling/drive_math.py" "$pkg/reference_paths.json" >/dev/null
+    "$pkg/coupling/drive_math.py" "$pkg/reference_paths.json" "$root/modelDescription/fmi2/PcrForward.xml" >/dev/null
   "$PY" "$src/postprocess_fmu.py" "$out/$model.fmu"
   "$PY" - "$out/$model.fmu" <<'PYEOF'
 import sys

@@ -26,8 +26,10 @@ pub(crate) const INSTANCE_MAGIC: u64 = 0x5043_525f_494e_5354; // "PCR_INST"
 
 /// Motor angles `q1` (rad) of the unloaded home pose `p = (0, 0, 0.5)` m,
 /// `rpy = 0`, default (PACOMA) parameters: the start values of PcrForward's
-/// input `q`. `tests/fmi_table.rs` checks that they equal the inverse
-/// solution of the home pose.
+/// input `q`, and `PCR_HOME_Q` of the C header `include/pcr.h` (the one
+/// definition: the tests in C, Python and shell read it from the header or
+/// the model description). `tests/fmi_table.rs` checks that they equal the
+/// inverse solution of the home pose.
 pub const HOME_Q: [f64; LEGS] = [0.394_959_328_711_836_5; LEGS];
 
 /// Home platform position (m, world frame), PcrInverse's start of `p`.

@@ -33,7 +33,7 @@ int main(void) {
     EXPECT(pcr_ik(s, home, zero, &r) == PCR_OK);
     EXPECT(r.converged == 1 && r.failure == PCR_FAILURE_CONVERGED && r.stable == 1);
     EXPECT(r.p[2] == 0.5 && r.quat[0] == 1.0 && r.iterations > 0);
-    EXPECT(fabs(r.q[0] - 0.3949593287118365) < 1e-9 && fabs(r.q[5] - r.q[0]) < 1e-9);
+    EXPECT(fabs(r.q[0] - PCR_HOME_Q) < 1e-9 && fabs(r.q[5] - r.q[0]) < 1e-9);
     EXPECT(r.stability_margin > 0 && r.K[2][2] > 0 && r.error_estimate < 1e-8);
     double fz = 0;
     for (int i = 0; i < 6; i++) fz += r.f_leg[i][2];

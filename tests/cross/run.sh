@@ -217,6 +217,8 @@ done
 capi_flags=(-std=c11 -O1 -Wall -Wextra -Werror -pedantic -Iinclude)
 helix_rows() { "$@" 20 | tr -d '\r' | grep -c ' stable$'; }
 home_q1() { "$@" ik --pose 0,0,0.5,0,0,0 | "$PY" -c 'import json, sys; print(json.load(sys.stdin)["q"][0])'; }
+# the motor angle of the home pose, as the C header defines it
+home_q="$(sed -n 's/^#define PCR_HOME_Q //p' include/pcr.h)"
 for p in "${platforms[@]}"; do
   cc="$(scripts/cross.sh cc "$p")"
   out="$tmp/$p"
@@ -246,7 +248,7 @@ for p in "${platforms[@]}"; do
   cli="$(scripts/cross.sh outdir "$p")/pcr$exe"
   q1="$(home_q1 scripts/cross.sh run "$p" "$cli" || echo none)"
   run "$p pcr$exe ik --pose (home): q[1] = $q1" "$PY" -c \
-    'import sys; sys.exit(not abs(float(sys.argv[1]) - 0.3949593287118365) <= 1e-9)' "$q1"
+    'import sys; sys.exit(not abs(float(sys.argv[1]) - float(sys.argv[2])) <= 1e-9)' "$q1" "$home_q"
   timed "C API and CLI on $p"
 done
 

@@ -354,7 +354,8 @@ def test_single_solve_equals_the_cli_json_to_1e_12(slaves, pcr_cli, pose, m_plat
 # --------------------------------------------------------------------------
 # FMU state
 # --------------------------------------------------------------------------
-HOME_Q = 0.3949593287118365  # start value of q[1..6] (PcrForward)
+# the start values of PcrForward's q[1..6] (rad): the motor angles of the home pose
+HOME_Q = ModelDescription.read(os.path.join(ROOT, "modelDescription", "fmi2", "PcrForward.xml")).start("q").tolist()
 
 
 def inputs_near_home(model, k):
@@ -362,7 +363,7 @@ def inputs_near_home(model, k):
     if model == "PcrInverse":
         x = [0.02 * k, -0.01 * k, 0.5 - 0.01 * k, 0.02 * k, -0.01 * k, 0.03 * k]
         return dict(zip(POSE + WRENCH, x + list(LOAD)))
-    x = [HOME_Q + 0.02 * k * c for c in (1.0, -0.5, 0.8, -1.0, 0.3, 0.6)]
+    x = [q + 0.02 * k * c for q, c in zip(HOME_Q, (1.0, -0.5, 0.8, -1.0, 0.3, 0.6))]
     return dict(zip(Q + WRENCH, x + list(LOAD)))
 
 

@@ -21,7 +21,7 @@ from fmpy.validation import validate_fmu
 
 from pcr_studies.fmi import Fmu
 
-from test_fmus import LOAD, MODELS, POSE, Q, WRENCH, helix_table
+from test_fmus import HOME_Q, LOAD, MODELS, POSE, Q, WRENCH, helix_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 #: Folder of the validators fmuCheck.linux64 and fmusim (unset: those tests are skipped).
@@ -57,7 +57,7 @@ def test_fmpy_simulates_every_fmu_at_its_start_values(pcr_fmus, fmi3_fmus, model
                        output=[out, "converged"])
     assert len(res) >= 10 and res["converged"].all()
     y = np.asarray(res[out])
-    want = 0.5 if model == "PcrForward" else 0.3949593287118365  # the home pose and its angles
+    want = 0.5 if model == "PcrForward" else HOME_Q[0]  # the home pose and its angles
     first = y[:, 2] if y.ndim == 2 else y  # FMI 3.0 records the array p[3] as one column of rows
     assert np.allclose(first, want, atol=1e-9), first[:3]
 

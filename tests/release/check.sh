@@ -54,7 +54,9 @@ run "ik_helix built with pkg-config (shared)" test "$(rows "$tmp/ik_helix")" = 2
 run "ik_helix built with pkg-config (static)" test "$(rows "$tmp/ik_helix_static")" = 21
 
 q1() { "$@" ik --pose 0,0,0.5,0,0,0 | "$PY" -c 'import json, sys; print(json.load(sys.stdin)["q"][0])'; }
-home() { "$PY" -c 'import sys; sys.exit(not abs(float(sys.argv[1]) - 0.3949593287118365) <= 1e-9)' "$1"; }
+# the motor angle of the home pose, as the bundle's C header defines it
+home_q="$(sed -n 's/^#define PCR_HOME_Q //p' "$dist/include/pcr.h")"
+home() { "$PY" -c 'import sys; sys.exit(not abs(float(sys.argv[1]) - float(sys.argv[2])) <= 1e-9)' "$1" "$home_q"; }
 run "bin/linux64/pcr ik --pose" home "$(q1 "$dist/bin/linux64/pcr" || echo nan)"
 run "bin/win64/pcr.exe ik --pose under wine" home "$(q1 scripts/cross.sh run win64 "$dist/bin/win64/pcr.exe" || echo nan)"
 run "bin/aarch64-linux/pcr ik --pose under qemu" home "$(q1 scripts/cross.sh run aarch64-linux "$dist/bin/aarch64-linux/pcr" || echo nan)"

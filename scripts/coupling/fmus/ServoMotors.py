@@ -13,14 +13,22 @@ Parameters: R, L, k_t, J_rotor, b_rotor, N, J_load, q0[i] (initial angles).
 The outputs are states (no direct feedthrough). A step integrates the linear
 motor exactly with the inputs held over the step (zero-order hold).
 """
+import os
+import xml.etree.ElementTree as ET
+
 import numpy as np
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
 
 from drive_math import N_MOTORS, MotorParams, motor_matrices, zoh
 
-# Default start: the motor angles of PcrInverse at the home pose p = (0, 0, 0.5),
-# no rotation, no load (PACOMA defaults). A master sets q0 from PcrInverse.
-Q_HOME = [0.3949593287118365] * N_MOTORS
+
+def home_angles(resources) -> list:
+    """The start values of PcrForward's q[1..6] (rad), the motor angles of the home pose
+    p = (0, 0, 0.5) m, no rotation, no load (PACOMA defaults): read from its model
+    description in the FMU's resources (folder `resources`)."""
+    path = os.path.join(resources, "PcrForward.xml")
+    var = {sv.get("name"): sv for sv in ET.parse(path).getroot().iter("ScalarVariable")}
+    return [float(var[f"q[{k + 1}]"].find("Real").get("start")) for k in range(N_MOTORS)]
 
 
 class ServoMotors(Fmi2Slave):
@@ -30,7 +38,8 @@ class ServoMotors(Fmi2Slave):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.p = MotorParams()
-        self.q0 = np.array(Q_HOME, float)
+        # default start: the home pose's angles; a master sets q0 from PcrInverse
+        self.q0 = np.array(home_angles(self.resources), float)
         self.u = np.zeros(N_MOTORS)
         self.tau_load = np.zeros(N_MOTORS)
         self.x = None  # (3, 6): i, w, q; built at the end of initialization

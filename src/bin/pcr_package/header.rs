@@ -1,8 +1,10 @@
 //! `include/pcr.h`, the C API's header: the result struct from the
 //! solver's output table (Reals, then Integers and Booleans, each in table
 //! order, as `pcr_fmu::capi::pcr_result` lays them out), the failure codes
-//! from the failure table, and the functions of `src/capi/`.
+//! from the failure table, the motor angles of the home pose
+//! ([`pcr_fmu::fmi::HOME_Q`]), and the functions of `src/capi/`.
 
+use pcr_fmu::fmi::{HOME_P, HOME_Q};
 use pcr_fmu::solver::outputs::{Kind, OUTPUTS};
 use pcr_fmu::solver::FAILURES;
 
@@ -114,6 +116,21 @@ pub fn comment(text: &str, indent: &str) -> String {
 /// The text of `include/pcr.h`.
 pub fn header() -> String {
     let mut s = String::from(HEAD);
+    let [x, y, z] = HOME_P;
+    s.push('\n');
+    s.push_str(&comment(
+        &format!(
+            "Motor angle q1 (rad) of every leg at the unloaded home pose x, y, z = \
+             {x:?}, {y:?}, {z:?} m, roll, pitch, yaw = 0, with the default (PACOMA) \
+             parameters: the start value of the FMU PcrForward's q."
+        ),
+        "",
+    ));
+    assert!(
+        HOME_Q.iter().all(|&q| q == HOME_Q[0]),
+        "one angle for all legs"
+    );
+    s.push_str(&format!("#define PCR_HOME_Q {:?}\n", HOME_Q[0]));
     s.push_str("\n/* Codes of result.failure. */\n");
     for f in FAILURES {
         s.push_str(&format!(
