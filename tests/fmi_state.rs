@@ -7,7 +7,7 @@ use std::ptr::null_mut;
 use fmi_common::*;
 use pcr_fmu::fmi::fmi2::common::*;
 use pcr_fmu::fmi::fmi2::types::fmi2FMUstate;
-use pcr_fmu::fmi::Model;
+use pcr_fmu::fmi::{FmuRobot, Model, ROBOT_RESOURCE};
 
 const POSE: [&str; 6] = ["p[1]", "p[2]", "p[3]", "rpy[1]", "rpy[2]", "rpy[3]"];
 
@@ -181,6 +181,71 @@ fn blobs_of_another_model_version_or_corrupt_are_refused() {
     assert_eq!(ok, OK);
     free(&inv, back);
     free(&inv, s);
+}
+
+/// A state of an FMU for a described robot (the CSG benchmark, its
+/// description in the resources) restores in another instance of that FMU:
+/// the outputs and the next steps are the original's bit for bit. The
+/// shipped PcrInverse refuses the blob by its GUID, and the described FMU
+/// refuses a state of the shipped one, serialized or in memory.
+#[test]
+fn a_described_robots_state_restores_with_its_robot_and_only_there() {
+    let description = pcr_fmu::model::presets::csg_benchmark();
+    let dir = std::env::temp_dir()
+        .join(format!("pcr_fmi_state_{}", std::process::id()))
+        .join("resources");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = serde_json::to_string_pretty(&description).unwrap();
+    std::fs::write(dir.join(ROBOT_RESOURCE), &text).unwrap();
+    let guid = FmuRobot::from_text(&text)
+        .unwrap()
+        .token(Model::Inverse, false);
+    assert_ne!(guid, pcr_fmu::fmi::guid(Model::Inverse));
+    let uri = format!("file://{}", dir.display());
+    let described = || Fmu::with_resources(Model::Inverse, &guid, &uri, true).unwrap();
+    let home = description.home;
+    let run = |f: &Fmu, from: usize, to: usize| {
+        let all = f.real_outputs();
+        let mut bits = Vec::new();
+        for k in from..to {
+            let s = k as f64 * 0.002;
+            let [x, y, z] = home.position;
+            let [roll, pitch, yaw] = home.rpy;
+            let p = [x + s, y - s, z - s, roll, pitch, yaw + 5.0 * s];
+            assert_eq!(f.set_real(&POSE, &p), OK);
+            assert_eq!(f.step(k as f64 * 0.1, 0.1), OK, "{:?}", f.lines());
+            bits.extend(f.get_real_vr(&all).1.iter().map(|v| v.to_bits()));
+        }
+        bits
+    };
+    let a = described();
+    assert_eq!(a.init(), OK, "{:?}", a.lines());
+    run(&a, 0, 3);
+    let s = get_state(&a);
+    let b1 = blob(&a, s);
+    let (_, want) = a.get_real_vr(&a.real_outputs());
+    let b = described();
+    let (st, restored) = deserialize(&b, &b1);
+    assert_eq!(st, OK, "{:?}", b.lines());
+    // SAFETY: live state.
+    assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, OK);
+    assert_eq!(b.get_real_vr(&b.real_outputs()).1, want);
+    assert_eq!(run(&a, 3, 6), run(&b, 3, 6));
+    free(&a, s);
+    free(&b, restored);
+
+    let shipped = Fmu::new(Model::Inverse);
+    assert_eq!(deserialize(&shipped, &b1).0, ERROR);
+    assert!(shipped.logged(ERROR, "GUID"), "{:?}", shipped.lines());
+    assert_eq!(shipped.init(), OK);
+    let s = get_state(&shipped);
+    let theirs = blob(&shipped, s);
+    // SAFETY: a live state (of another instance, which is refused).
+    assert_eq!(unsafe { fmi2SetFMUstate(b.c, s) }, ERROR);
+    free(&shipped, s);
+    assert_eq!(deserialize(&b, &theirs).0, ERROR);
+    assert!(b.logged(ERROR, "GUID"), "{:?}", b.lines());
+    std::fs::remove_dir_all(dir.parent().unwrap()).unwrap();
 }
 
 /// The format version of a blob (after the 8-byte magic).

@@ -102,6 +102,17 @@ impl Fmu {
 
     /// Instantiate with an explicit GUID; None if the FMU refuses.
     pub fn try_new(model: Model, guid: &str, logging_on: bool) -> Option<Self> {
+        Self::with_resources(model, guid, "file:///tmp/pcr%20fmu/resources", logging_on)
+    }
+
+    /// Instantiate with an explicit GUID and resource location (a `file:`
+    /// URI); None if the FMU refuses.
+    pub fn with_resources(
+        model: Model,
+        guid: &str,
+        resources: &str,
+        logging_on: bool,
+    ) -> Option<Self> {
         let log: Box<Log> = Box::default();
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: logger(),
@@ -112,7 +123,7 @@ impl Fmu {
         });
         let name = CString::new("test").unwrap();
         let g = CString::new(guid).unwrap();
-        let res = CString::new("file:///tmp/pcr%20fmu/resources").unwrap();
+        let res = CString::new(resources).unwrap();
         // SAFETY: valid C strings and callbacks that outlive the instance.
         let c = unsafe {
             fmi2Instantiate(
