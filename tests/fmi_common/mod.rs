@@ -147,6 +147,17 @@ impl Fmu {
         })
     }
 
+    /// Instantiate with an explicit GUID and resource location (a `file:`
+    /// URI); None if the FMU refuses.
+    pub fn with_resources(
+        model: Model,
+        guid: &str,
+        resources: &str,
+        logging_on: bool,
+    ) -> Option<Self> {
+        Self::try_new_at(model, guid, resources, logging_on).ok()
+    }
+
     /// Value reference of `name` (panics if absent).
     pub fn vr(&self, name: &str) -> u32 {
         vr_of(self.model, name)
