@@ -670,3 +670,80 @@ fn columns_pick_the_outputs_of_a_batch() {
     let out = pcr(&["ik", "--poses", poses, "--columns", "q,torque"]);
     assert!(stderr(&out).contains("`torque`"), "{}", stderr(&out));
 }
+
+#[test]
+fn checks_off_gives_the_same_answers_without_the_checks() {
+    // The start of the CSG benchmark's zigzag: 1 mm up in y and z a row.
+    let rows: Vec<Vec<f64>> = (1..=12)
+        .map(|k| {
+            let s = 1e-3 * f64::from(k);
+            vec![0.0, 0.02 + s, 0.48 + s, 0.0, 0.0, 0.0]
+        })
+        .collect();
+    let poses = temp_file(
+        "cli_checks_csg.csv",
+        &rows_csv("x,y,z,roll,pitch,yaw", &rows),
+    );
+    let poses = poses.to_str().unwrap();
+    let base = [
+        "--robot",
+        "csg_benchmark",
+        "ik",
+        "--poses",
+        poses,
+        "--jobs",
+        "1",
+    ];
+    let with = |checks: &str| run_csv(&[&base[..], &["--checks", checks]].concat());
+    let (h_on, on) = with("on");
+    let (h_off, off) = with("off");
+    assert_eq!(h_on, h_off);
+    assert_eq!(h_on, expected_header());
+    assert_eq!((on.len(), off.len()), (rows.len(), rows.len()));
+    assert_eq!(
+        run_csv(&base),
+        (h_on.clone(), on.clone()),
+        "on is the default"
+    );
+    for k in 1..=6 {
+        let name = format!("q[{k}]");
+        for (a, b) in column(&h_on, &on, &name)
+            .iter()
+            .zip(column(&h_off, &off, &name))
+        {
+            assert!((a - b).abs() <= 1e-9, "{name}: {a} vs {b}");
+        }
+    }
+    let col = |h: &[String], name: &str| h.iter().position(|c| c == name).unwrap();
+    let unchecked = |name: &str| name.starts_with("K[") || name == "stability_margin";
+    for (r_on, r_off) in on.iter().zip(&off) {
+        for (k, name) in h_off.iter().enumerate() {
+            if unchecked(name) || name == "stable" || name == "error_estimate" {
+                assert_eq!(r_off[k], "", "{name} with the checks off");
+                assert!(!r_on[k].is_empty(), "{name} with the checks on");
+            } else if name != "message" {
+                assert!(!r_off[k].is_empty(), "{name} with the checks off");
+            }
+        }
+        assert_eq!(r_on[col(&h_on, "stable")], "1");
+        assert_eq!(r_off[col(&h_off, "converged")], "1");
+        let estimate: f64 = r_on[col(&h_on, "error_estimate")].parse().unwrap();
+        assert!(estimate < 1e-9, "error estimate {estimate}");
+    }
+    // A single solve: the checks' outputs are null in the JSON.
+    let v = json(&[
+        "--robot",
+        "csg_benchmark",
+        "ik",
+        "--pose",
+        "0,0.02,0.48,0,0,0",
+        "--checks",
+        "off",
+    ]);
+    assert_eq!(v["converged"], Value::Bool(true));
+    for key in ["stable", "stability_margin", "error_estimate"] {
+        assert_eq!(v[key], Value::Null, "{key}");
+    }
+    assert!(v["K"][0].as_array().unwrap().iter().all(Value::is_null));
+    assert_usage_error(&["ik", "--poses", poses, "--checks", "maybe"]);
+}

@@ -6,8 +6,9 @@
 
 use std::path::PathBuf;
 
-use clap::{ArgGroup, Args, Parser, Subcommand};
+use clap::{ArgGroup, Args, Parser, Subcommand, ValueEnum};
 use nalgebra::Vector3;
+use pcr_fmu::solver::Checks;
 use pcr_fmu::{Robot, Wrench};
 
 use crate::failure::Failure;
@@ -38,7 +39,9 @@ const LONG_ABOUT_TAIL: &str = "\
   centerlines[6][N][3], m: (with --centerlines) rod centre lines, world frame
 
 A solve that fails prints the same object with converged = false, its failure
-code, a message, and every other output null (see FAILURES below).
+code, a message, and every other output null (see FAILURES below). With
+--checks off the outputs of the checks are null: stable, stability_margin and
+K (no stability test) and error_estimate (no error estimate).
 
 Batch mode (ik --poses, fk --qs) writes CSV; see `pcr ik --help`.
 
@@ -96,6 +99,15 @@ margin relative to the largest entry of K; iterations may differ where a
 thread reuses its Newton matrix a row longer). Rows are
 written in input order. On a terminal, a progress bar appears on stderr once
 a batch has run for a second.
+
+--checks off solves without the stability test and the error estimate:
+stable, stability_margin, K and error_estimate are then empty fields (null in
+the JSON of a single solve). Without the estimate an automatic grid
+(rod_steps = 0) is not refined: it stays on the 4 steps it starts on, whatever
+their error. For a finer grid set rod_steps in a robot file (`pcr robot show
+NAME`), one that a run with --checks on shows to be fine enough; on the same
+grid the answers are those of --checks on within the solver tolerance.
+--checks on (the default) computes both for every row.
 
 A row that does not converge is written with converged = 0, its failure code
 and the reason in message; every other field of the row is empty (stable and
@@ -284,6 +296,9 @@ pub struct Common {
     /// Batch only: solve on N threads (default: all cores); the results are the serial run's.
     #[arg(long, value_name = "N", value_parser = parse_jobs)]
     pub jobs: Option<usize>,
+    /// The stability test (stable, stability_margin, K) and the error estimate (error_estimate) of every solve: on, or off (those outputs empty, null in JSON; an automatic grid stays on 4 steps).
+    #[arg(long, value_enum, value_name = "on|off", default_value_t = Switch::On)]
+    pub checks: Switch,
     /// Batch only: write only these outputs (comma-separated names of `pcr --help`, e.g. `q,tau,stable`), in table order, then `message`; default all.
     #[arg(long, value_name = "NAMES")]
     pub columns: Option<String>,
@@ -295,7 +310,25 @@ pub struct Common {
     pub pretty: bool,
 }
 
+/// A two-way choice, `on` or `off`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Switch {
+    /// Enabled.
+    On,
+    /// Disabled.
+    Off,
+}
+
 impl Common {
+    /// The solver checks of `--checks`: the default ones (stability test and
+    /// error estimate) for `on`, [`Checks::NONE`] for `off`.
+    pub fn checks(&self) -> Checks {
+        match self.checks {
+            Switch::On => Checks::default(),
+            Switch::Off => Checks::NONE,
+        }
+    }
+
     /// The robot `robot` (`--robot`: a preset or a file; default pacoma),
     /// with `--platform-mass` and `--legacy-bcs` applied, validated.
     pub fn robot(&self, robot: Option<&str>) -> Result<Robot, Failure> {

@@ -103,10 +103,11 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
     };
     let robot = common.robot(cli.robot.as_deref())?;
     let wrench = common.wrench();
-    let solver = match &cli.command {
+    let mut solver = match &cli.command {
         Command::Ik(_) => Solver::Inverse(InverseSolver::new(robot)),
         _ => Solver::Forward(ForwardSolver::new(robot)),
     };
+    solver.set_checks(common.checks());
     if let Some(path) = batch_file {
         let given = common.force.is_some() || common.moment.is_some();
         let rows = batch::read(path, input_columns, wrench, given)?;
@@ -140,7 +141,6 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
     }
     // clap's required group guarantees one of the two inputs.
     let input = single.ok_or_else(|| Failure::Usage("no input given".into()))?;
-    let mut solver = solver;
     single_solve(&mut solver, &input, &wrench, common)
 }
 

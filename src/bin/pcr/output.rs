@@ -15,7 +15,10 @@ use crate::failure::Failure;
 /// ([`pcr_fmu::solver::outputs`]): JSON keys and CSV columns in its order,
 /// then `message`. A failed solve has `converged` false, its `failure`
 /// code and `message`, and every other output empty (NaN here, an empty
-/// CSV field, `null` in JSON).
+/// CSV field, `null` in JSON). So are the outputs of the checks that a
+/// converged solve did not compute ([`pcr_fmu::solver::Checks`]): `stable`,
+/// `stability_margin` and `K` without the stability test,
+/// `error_estimate` without the error estimate.
 #[derive(Debug, Clone)]
 pub struct Outputs {
     /// The flat values of every output (see [`outputs::values`]).
@@ -27,10 +30,15 @@ pub struct Outputs {
 }
 
 impl Outputs {
-    /// Outputs of a converged solution.
+    /// Outputs of a converged solution (`stable` empty if its stability
+    /// was not tested).
     pub fn of(sol: &Solution) -> Self {
+        let mut values = outputs::values(Ok(sol));
+        if sol.quality.stability.is_none() {
+            values[outputs::offset("stable")] = f64::NAN;
+        }
         Self {
-            values: outputs::values(Ok(sol)),
+            values,
             message: String::new(),
             centerlines: None,
         }
@@ -75,7 +83,8 @@ impl Outputs {
     /// Append the CSV line (with its newline) matching
     /// [`Outputs::csv_header`] of `columns` to `out`: flags 1 or 0, numbers
     /// that parse back to the same f64 ([`push_number`]), empty fields for
-    /// the outputs of a failed solve, the message quoted as the `csv` crate
+    /// the outputs that are NaN (those of a failed solve, and those of the
+    /// checks not computed), the message quoted as the `csv` crate
     /// quotes it. Nothing is allocated for a converged row.
     pub fn write_csv(&self, columns: &Columns, out: &mut Vec<u8>) -> Result<(), Failure> {
         let failed = !self.message.is_empty();
@@ -87,7 +96,7 @@ impl Outputs {
             }
             for &x in &self.values[at..at + o.len()] {
                 match o.kind {
-                    _ if x.is_nan() && failed => {}
+                    _ if x.is_nan() => {}
                     Kind::Real => push_number(out, x),
                     Kind::Integer | Kind::Boolean | Kind::Enumeration => {
                         out.extend_from_slice(itoa::Buffer::new().format(x as i64).as_bytes())

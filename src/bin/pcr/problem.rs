@@ -6,6 +6,7 @@ use std::path::Path;
 use nalgebra::Vector3;
 use pcr_fmu::model::presets::PRESETS;
 use pcr_fmu::model::DescriptionError;
+use pcr_fmu::solver::Checks;
 use pcr_fmu::{
     ForwardSolver, InverseSolver, Pose, Robot, RobotParams, Solution, SolveError, Wrench,
 };
@@ -72,6 +73,14 @@ impl Solver {
         match self {
             Solver::Inverse(s) => s.robot(),
             Solver::Forward(s) => s.robot(),
+        }
+    }
+
+    /// Choose the qualities every solve computes (both by default).
+    pub fn set_checks(&mut self, checks: Checks) {
+        match self {
+            Solver::Inverse(s) => s.set_checks(checks),
+            Solver::Forward(s) => s.set_checks(checks),
         }
     }
 
