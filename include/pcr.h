@@ -80,9 +80,10 @@ typedef struct pcr_result {
        by the platform radius t/sqrt(3) (negative: unstable; NaN when the
        check is off) [N/m] */
     double stability_margin;
-    /* estimated discretisation error of the primary outputs, max-norm: q
-       (rad) for the inverse problem, p (m) and rpy (rad) for the forward
-       problem */
+    /* estimated error of the primary outputs (discretisation plus the
+       solver's residual), max-norm: q (rad) for the inverse problem, p (m)
+       and rpy (rad) for the forward problem; at most the parameter accuracy
+       where that is set */
     double error_estimate;
     /* platform stiffness with the motors held, K = d(F, M)/d(p, theta):
        change of the external wrench (at the platform origin, world frame)
@@ -122,10 +123,12 @@ typedef struct pcr_solver pcr_solver;
  * "csg_ik"), a robot description as JSON (an object with "legs", as
  * `pcr robot show` prints it; docs/robots.md), or a JSON object of PACOMA
  * parameters (b, D, t, d, l1, L, r, E, nu, rho, kappa, m_platform, gravity,
- * legacy_bcs, tolerance, max_iterations, rod_steps; SI units; missing ones
- * take the PACOMA defaults; NULL or "{}" for all defaults). The actuator
- * coordinates q are crank angles (rad) or inserted lengths (m) by the legs'
- * base joints. PCR_OK or PCR_INVALID. */
+ * legacy_bcs, tolerance, max_iterations, rod_steps, accuracy; SI units;
+ * missing ones take the PACOMA defaults; NULL or "{}" for all defaults).
+ * accuracy > 0 (solver.accuracy of a description) keeps every result's
+ * error_estimate at or below it, rad or m. The actuator coordinates q are
+ * crank angles (rad) or inserted lengths (m) by the legs' base joints.
+ * PCR_OK or PCR_INVALID. */
 int pcr_solver_new(const char *robot, pcr_solver **solver);
 
 /* Free a solver (NULL: nothing happens). */

@@ -169,6 +169,39 @@ fn bad_parameter_table() -> Vec<(&'static str, Edit, Kind, &'static str)> {
             OutOfRange,
             "rod_steps",
         ),
+        (
+            "accuracy < 0",
+            |p| p.accuracy = -1e-11,
+            OutOfRange,
+            "accuracy",
+        ),
+        (
+            "accuracy NaN",
+            |p| p.accuracy = f64::NAN,
+            OutOfRange,
+            "accuracy",
+        ),
+        (
+            "accuracy below rounding",
+            |p| p.accuracy = 1e-15,
+            OutOfRange,
+            "accuracy",
+        ),
+        (
+            "accuracy huge",
+            |p| p.accuracy = 0.1,
+            OutOfRange,
+            "accuracy",
+        ),
+        (
+            "accuracy on a fixed grid",
+            |p| {
+                p.accuracy = 1e-11;
+                p.rod_steps = 8;
+            },
+            Conflict,
+            "accuracy",
+        ),
     ]
 }
 

@@ -387,6 +387,41 @@ fn robot_file_is_honoured() {
     assert!((vec_of(&light, "p")[2] - p[2]).abs() > 1e-4);
 }
 
+/// `--accuracy` and the robot file's `accuracy` ask for the same target:
+/// the error estimate of the answer meets it (the default's does not); on a
+/// fixed grid it is refused.
+#[test]
+fn accuracy_is_met_from_the_option_and_from_the_robot_file() {
+    let side = "--force=3,-1,0";
+    let default = json(&["ik", "--pose", "0,0,0.5,0,0,0", side]);
+    let est = |v: &Value| v["error_estimate"].as_f64().expect("an error estimate");
+    assert!(est(&default) > 1e-11, "{}", est(&default));
+    let asked = json(&["ik", "--pose", "0,0,0.5,0,0,0", side, "--accuracy", "1e-11"]);
+    assert!(est(&asked) <= 1e-11, "{}", est(&asked));
+    let file = temp_file("cli_accuracy.json", r#"{"accuracy": 1e-11}"#);
+    let from_file = json(&[
+        "ik",
+        "--pose",
+        "0,0,0.5,0,0,0",
+        side,
+        "--robot",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(vec_of(&from_file, "q"), vec_of(&asked, "q"));
+    let fixed = temp_file("cli_accuracy_fixed.json", r#"{"rod_steps": 8}"#);
+    let out = pcr(&[
+        "ik",
+        "--pose",
+        "0,0,0.5,0,0,0",
+        "--accuracy",
+        "1e-11",
+        "--robot",
+        fixed.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stdout(&out));
+    assert!(stderr(&out).contains("`accuracy`"), "{}", stderr(&out));
+}
+
 /// Exit code 2, exactly one line on stderr, nothing on stdout.
 fn assert_usage_error(args: &[&str]) {
     let out = pcr(args);

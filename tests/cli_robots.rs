@@ -140,6 +140,14 @@ fn bad_descriptions_are_refused_naming_the_leg_and_the_field() {
     assert!(e.contains("leg 2") && e.contains("length"), "{e}");
     let e = refusal(|d| d["legs"][0]["base"]["limits"] = serde_json::json!([0.3, 0.1]));
     assert!(e.contains("leg 1") && e.contains("limits"), "{e}");
+    let e = refusal(|d| {
+        d["solver"]["accuracy"] = 1e-11.into();
+        d["solver"]["rod_steps"] = 8.into();
+    });
+    assert!(
+        e.contains("solver.accuracy") && e.contains("rod_steps"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -130,3 +130,53 @@ fn the_forward_fmu_starts_at_the_home_poses_actuators() {
     drop(fmu);
     cleanup(&dir);
 }
+
+/// The parameter `accuracy` reaches a described robot's solver: it starts
+/// at the description's `solver.accuracy`; set to 1e-11, the answer is the
+/// solver's with that accuracy, its error estimate within it (the
+/// default's is not).
+#[test]
+fn the_accuracy_parameter_reaches_a_described_robot() {
+    const ACCURACY: f64 = 1e-11;
+    let mut d = presets::csg_ik();
+    d.solver.accuracy = 1e-10;
+    let robot = FmuRobot::from_description(&d).expect("valid");
+    let (dir, uri) = resources("accuracy", &text_of(&robot));
+    let token = robot.token(Model::Inverse, false);
+    let start = Fmu::try_new_at(Model::Inverse, &token, &uri, true).expect("instantiated");
+    assert_eq!(start.init(), FMI2_OK, "{:?}", start.lines());
+    assert_eq!(start.get_real(&["accuracy"]), (FMI2_OK, vec![1e-10]));
+    drop(start);
+    let fmu = Fmu::try_new_at(Model::Inverse, &token, &uri, true).expect("instantiated");
+    assert_eq!(fmu.set_real(&["accuracy"], &[ACCURACY]), FMI2_OK);
+    let pose = [0.0, 0.0, 0.4, 0.0, 0.17, 0.0];
+    assert_eq!(fmu.set_real(&["p[1]", "p[2]", "p[3]"], &pose[..3]), FMI2_OK);
+    assert_eq!(
+        fmu.set_real(&["rpy[1]", "rpy[2]", "rpy[3]"], &pose[3..]),
+        FMI2_OK
+    );
+    assert_eq!(fmu.init(), FMI2_OK, "{:?}", fmu.lines());
+    let (status, got) = fmu.get_real(&["q[1]", "q[4]", "error_estimate"]);
+    assert_eq!(status, FMI2_OK);
+    let solve = |accuracy| {
+        let mut d = d.clone();
+        d.solver.accuracy = accuracy;
+        *InverseSolver::new(Robot::from_description(d).expect("valid"))
+            .solve(
+                &Pose::from_rpy(
+                    Vector3::new(pose[0], pose[1], pose[2]),
+                    Vector3::new(pose[3], pose[4], pose[5]),
+                ),
+                &Wrench::default(),
+            )
+            .expect("solved")
+    };
+    let want = solve(ACCURACY);
+    let estimate = want.quality.error_estimate;
+    assert_eq!(got, vec![want.q[0], want.q[3], estimate]);
+    assert!(estimate <= ACCURACY, "error estimate {estimate:e}");
+    let default = solve(0.0).quality.error_estimate;
+    assert!(default > ACCURACY, "the default's estimate {default:e}");
+    drop(fmu);
+    cleanup(&dir);
+}

@@ -78,6 +78,53 @@ fn outputs_equal_the_library_bit_for_bit() {
     );
 }
 
+/// The parameter `accuracy` reaches the solver: along a loaded path every
+/// error estimate is at most the accuracy asked for (the default's is not),
+/// and the outputs are the library's with the same `accuracy`, bit for bit.
+#[test]
+fn the_accuracy_parameter_bounds_the_error_estimate_of_every_step() {
+    const ACCURACY: f64 = 1e-11;
+    let fine = Fmu::new(Model::Inverse);
+    let plain = Fmu::new(Model::Inverse);
+    assert_eq!(fine.set_real(&["accuracy"], &[ACCURACY]), OK);
+    assert_eq!(fine.init(), OK);
+    assert_eq!(plain.init(), OK);
+    let params = RobotParams {
+        accuracy: ACCURACY,
+        ..RobotParams::default()
+    };
+    let mut lib = InverseSolver::new(Robot::new(params).unwrap());
+    lib.solve(&Pose::home(), &Wrench::default()).unwrap();
+    let w = Wrench::new(Vector3::new(2.0, 0.0, -5.0), Vector3::zeros());
+    let mut default_above = 0;
+    for k in 1..=6 {
+        let pose = helix(k);
+        let want = *lib
+            .solve(
+                &Pose::from_rpy(
+                    Vector3::new(pose[0], pose[1], pose[2]),
+                    Vector3::new(pose[3], pose[4], pose[5]),
+                ),
+                &w,
+            )
+            .unwrap();
+        for f in [&fine, &plain] {
+            assert_eq!(f.set_real(&POSE, &pose), OK);
+            assert_eq!(f.set_real(&["F[1]", "F[3]"], &[2.0, -5.0]), OK);
+        }
+        let (s, v) = fine.get_real(&["error_estimate", "q[1]", "q[4]"]);
+        assert_eq!(s, OK);
+        assert!(v[0] <= ACCURACY, "step {k}: error estimate {:e}", v[0]);
+        assert_eq!(v, vec![want.quality.error_estimate, want.q[0], want.q[3]]);
+        let (_, e) = plain.get_real(&["error_estimate"]);
+        default_above += usize::from(e[0] > ACCURACY);
+    }
+    assert!(
+        default_above > 0,
+        "the default meets 1e-11 too: nothing tested"
+    );
+}
+
 #[test]
 fn a_read_after_set_solves_once_and_reflects_the_new_inputs() {
     let f = Fmu::new(Model::Inverse);

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PcrForward" guid="{0c578e95-9f5a-57ee-aadf-db9a2349b612}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PcrForward" guid="{785464d1-5859-5bbe-8dfc-44b7eeb90606}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="PcrForward" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="PcrForward" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false"/>
   <UnitDefinitions>
@@ -259,7 +259,7 @@
     <ScalarVariable name="stability_margin" valueReference="62" description="smallest eigenvalue of the symmetric part of K with rotations scaled by the platform radius t/sqrt(3) (negative: unstable; NaN when the check is off)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <ScalarVariable name="error_estimate" valueReference="63" description="estimated discretisation error of the primary outputs, max-norm: q (rad) for the inverse problem, p (m) and rpy (rad) for the forward problem" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="error_estimate" valueReference="63" description="estimated error of the primary outputs (discretisation plus the solver&apos;s residual), max-norm: q (rad) for the inverse problem, p (m) and rpy (rad) for the forward problem; at most the parameter accuracy where that is set" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="branch_changed" valueReference="64" description="true if the solve did not continue the branch of the previous solution (a cold restart or a jump of a joint angle by more than 0.5 rad)" causality="output" variability="discrete" initial="calculated">
@@ -330,6 +330,9 @@
     </ScalarVariable>
     <ScalarVariable name="discard_unstable" valueReference="120" description="an unstable solution makes a step return discard (keeping the last stable state) instead of a warning" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="accuracy" valueReference="121" description="requested accuracy of the primary outputs (rad for q and rpy, m for p): every solve&apos;s error_estimate at most this; 0: the automatic grid&apos;s discretisation part at most 1e-9" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="K[1,1]" valueReference="200" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off; element K[1,1]" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
@@ -571,7 +574,6 @@
       <Unknown index="64" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
       <Unknown index="65" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
       <Unknown index="66" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
-      <Unknown index="88" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
       <Unknown index="89" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
       <Unknown index="90" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
       <Unknown index="91" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
@@ -631,122 +633,123 @@
       <Unknown index="145" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
       <Unknown index="146" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
       <Unknown index="147" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
+      <Unknown index="148" dependencies="11 12 13 14 15 16 53 54 55 56 57 58"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="1" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="2" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="3" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="4" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="5" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="6" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="7" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="8" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="9" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="10" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="17" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="18" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="19" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="20" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="21" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="22" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="23" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="24" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="25" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="26" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="27" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="28" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="29" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="30" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="31" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="32" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="33" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="34" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="35" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="36" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="37" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="38" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="39" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="40" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="41" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="42" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="43" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="44" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="45" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="46" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="47" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="48" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="49" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="50" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="51" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="52" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="59" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="60" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="61" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="62" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="63" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="64" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="65" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="66" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="88" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="89" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="90" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="91" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="92" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="93" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="94" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="95" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="96" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="97" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="98" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="99" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="100" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="101" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="102" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="103" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="104" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="105" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="106" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="107" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="108" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="109" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="110" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="111" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="112" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="113" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="114" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="115" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="116" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="117" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="118" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="119" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="120" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="121" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="122" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="123" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="124" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="125" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="126" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="127" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="128" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="129" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="130" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="131" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="132" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="133" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="134" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="135" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="136" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="137" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="138" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="139" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="140" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="141" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="142" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="143" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="144" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="145" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="146" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
-      <Unknown index="147" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85"/>
+      <Unknown index="1" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="2" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="3" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="4" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="5" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="6" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="7" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="8" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="9" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="10" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="17" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="18" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="19" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="20" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="21" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="22" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="23" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="24" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="25" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="26" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="27" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="28" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="29" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="30" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="31" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="32" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="33" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="34" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="35" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="36" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="37" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="38" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="39" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="40" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="41" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="42" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="43" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="44" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="45" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="46" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="47" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="48" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="49" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="50" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="51" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="52" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="59" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="60" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="61" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="62" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="63" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="64" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="65" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="66" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="89" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="90" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="91" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="92" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="93" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="94" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="95" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="96" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="97" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="98" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="99" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="100" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="101" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="102" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="103" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="104" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="105" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="106" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="107" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="108" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="109" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="110" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="111" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="112" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="113" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="114" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="115" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="116" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="117" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="118" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="119" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="120" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="121" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="122" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="123" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="124" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="125" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="126" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="127" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="128" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="129" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="130" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="131" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="132" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="133" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="134" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="135" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="136" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="137" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="138" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="139" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="140" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="141" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="142" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="143" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="144" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="145" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="146" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="147" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
+      <Unknown index="148" dependencies="11 12 13 14 15 16 53 54 55 56 57 58 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 88"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="PcrForward" instantiationToken="{724da8b9-f654-582f-8c96-e5dcc947aa4a}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="PcrForward" instantiationToken="{1bf18f9b-7230-5ae1-b208-a9f7856b5e52}" description="Forward kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): motor angles and external wrench -&gt; platform pose, leg forces, motor torques" version="0.1.0" license="MIT" generationTool="pcr-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="PcrForward" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="N/m">
@@ -101,7 +101,7 @@
     <Boolean name="converged" valueReference="60" description="true if the last solve met the tolerance; false: it failed (see failure)" causality="output" variability="discrete" initial="calculated"/>
     <Boolean name="stable" valueReference="61" description="true if the solution is a stable equilibrium with the motors held: platform stiffness K positive definite and no rod unstable under its end constraints (false when the stability check is off)" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="stability_margin" valueReference="62" description="smallest eigenvalue of the symmetric part of K with rotations scaled by the platform radius t/sqrt(3) (negative: unstable; NaN when the check is off)" causality="output" variability="continuous" initial="calculated" unit="N/m"/>
-    <Float64 name="error_estimate" valueReference="63" description="estimated discretisation error of the primary outputs, max-norm: q (rad) for the inverse problem, p (m) and rpy (rad) for the forward problem" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="error_estimate" valueReference="63" description="estimated error of the primary outputs (discretisation plus the solver&apos;s residual), max-norm: q (rad) for the inverse problem, p (m) and rpy (rad) for the forward problem; at most the parameter accuracy where that is set" causality="output" variability="continuous" initial="calculated"/>
     <Boolean name="branch_changed" valueReference="64" description="true if the solve did not continue the branch of the previous solution (a cold restart or a jump of a joint angle by more than 0.5 rad)" causality="output" variability="discrete" initial="calculated"/>
     <Enumeration name="failure" valueReference="65" description="why the last solve failed: a failure code, 0 if it converged" causality="output" variability="discrete" initial="calculated" declaredType="Failure"/>
     <Float64 name="b" valueReference="100" description="edge of the base triangle" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.21841"/>
@@ -125,6 +125,7 @@
     <Boolean name="legacy_bcs" valueReference="118" description="use the authors&apos; script boundary conditions (base moment (0, 0, mz), no p_e x W term)" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Boolean name="continue_on_failure" valueReference="119" description="on a failed solve, a step holds the last converged outputs and returns a warning instead of discard" causality="parameter" variability="tunable" initial="exact" start="false"/>
     <Boolean name="discard_unstable" valueReference="120" description="an unstable solution makes a step return discard (keeping the last stable state) instead of a warning" causality="parameter" variability="tunable" initial="exact" start="false"/>
+    <Float64 name="accuracy" valueReference="121" description="requested accuracy of the primary outputs (rad for q and rpy, m for p): every solve&apos;s error_estimate at most this; 0: the automatic grid&apos;s discretisation part at most 1e-9" causality="parameter" variability="fixed" initial="exact" start="0"/>
     <Float64 name="K" valueReference="200" description="platform stiffness with the motors held, K = d(F, M)/d(p, theta): change of the external wrench (at the platform origin, world frame) per platform displacement along equilibria, theta a world-frame rotation vector; rows F_x, F_y, F_z, M_x, M_y, M_z, columns x, y, z, theta_x, theta_y, theta_z; units N/m, N/rad (rows 1-3), N.m/m, N.m/rad (rows 4-6); NaN when the stability check is off" causality="output" variability="continuous" initial="calculated">
       <Dimension start="6"/>
       <Dimension start="6"/>
@@ -156,22 +157,22 @@
     <Output valueReference="200" dependencies="10 52 55"/>
     <Output valueReference="236" dependencies="10 52 55"/>
     <Output valueReference="254" dependencies="10 52 55"/>
-    <InitialUnknown valueReference="0" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="3" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="6" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="16" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="22" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="40" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="58" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="59" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="60" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="61" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="62" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="63" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="64" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="65" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="200" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="236" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
-    <InitialUnknown valueReference="254" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118"/>
+    <InitialUnknown valueReference="0" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="3" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="6" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="16" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="22" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="40" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="58" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="59" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="60" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="61" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="62" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="63" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="64" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="65" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="200" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="236" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
+    <InitialUnknown valueReference="254" dependencies="10 52 55 100 101 102 103 104 105 106 107 108 109 110 111 112 115 116 117 118 121"/>
   </ModelStructure>
 </fmiModelDescription>

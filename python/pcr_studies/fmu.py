@@ -10,7 +10,7 @@ Two ways, both by the variable names of the model description (docs/fmu.md):
 
 Parameters are passed as a dict keyed by the FMU parameter names (the
 model.md symbols b, D, t, d, l1, L, r, E, nu, rho, kappa, m_platform,
-legacy_bcs, tolerance, max_iterations, rod_steps) plus `gravity` as a
+legacy_bcs, tolerance, max_iterations, rod_steps, accuracy) plus `gravity` as a
 3-vector. What a `failure` code means is read from the model description
 (the items of the variable's declared enumeration type).
 """

@@ -160,14 +160,16 @@ fn report(ending: Result<&Solution, SolveError>, result: &mut pcr_result) -> Res
 
 /// Create a solver for the robot `robot`: a preset name (`"pacoma"`,
 /// `"csg_benchmark"`, `"csg_ik"`), a robot description as JSON (an object
-/// with `legs`, as `pcr robot show` prints it; docs/robots.md), or a JSON
-/// object with any of PACOMA's parameters (`b`, `D`, `t`, `d`, `l1`, `L`,
-/// `r`, `E`, `nu`, `rho`, `kappa`, `m_platform`, `gravity`, `legacy_bcs`,
-/// `tolerance`, `max_iterations`, `rod_steps`; SI units), the others taking
+/// with `legs`, as `pcr robot show` prints it; docs/robots.md; its
+/// `solver.accuracy` as below), or a JSON object with any of PACOMA's
+/// parameters (`b`, `D`, `t`, `d`, `l1`, `L`, `r`, `E`, `nu`, `rho`,
+/// `kappa`, `m_platform`, `gravity`, `legacy_bcs`, `tolerance`,
+/// `max_iterations`, `rod_steps`, `accuracy`; SI units), the others taking
 /// the PACOMA defaults; NULL or `"{}"` for PACOMA. On success `*solver` is
 /// the new handle (free it with [`pcr_solver_free`]). The actuator
 /// coordinates `q` of [`pcr_ik`] and [`pcr_fk`] are crank angles (rad) or
-/// inserted lengths (m), by the legs' base joints.
+/// inserted lengths (m), by the legs' base joints. `accuracy > 0` keeps
+/// every result's `error_estimate` at or below it (rad or m).
 ///
 /// Returns [`PCR_OK`], or [`PCR_INVALID`] (bad JSON, unknown field or
 /// preset, value out of range, a rod that cannot reach its platform joint,

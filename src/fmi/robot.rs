@@ -184,6 +184,7 @@ impl FmuRobot {
             p.tolerance = d.solver.tolerance;
             p.max_iterations = d.solver.max_iterations;
             p.rod_steps = d.solver.rod_steps;
+            p.accuracy = d.solver.accuracy;
             p.legacy_bcs = d.legacy_bcs;
         }
         p
@@ -201,6 +202,7 @@ impl FmuRobot {
                 d.solver.tolerance = p.tolerance;
                 d.solver.max_iterations = p.max_iterations;
                 d.solver.rod_steps = p.rod_steps;
+                d.solver.accuracy = p.accuracy;
                 Robot::from_description(d)
             }
         }

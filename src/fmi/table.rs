@@ -529,7 +529,7 @@ parameters! {
         CrankLength: crank_length, RodLength: rod_length,
         RodRadius: rod_radius, YoungsModulus: youngs_modulus, PoissonRatio: poisson_ratio,
         Density: density, Precurvature: precurvature, PlatformMass: platform_mass,
-        Gravity: gravity[k], Tolerance: tolerance;
+        Gravity: gravity[k], Tolerance: tolerance, Accuracy: accuracy;
     "b", Real, Fixed, METRES, [], "edge of the base triangle" => Real(BaseEdge);
     "D", Real, Fixed, METRES, [], "half spacing of a motor pair" => Real(MotorHalfSpacing);
     "t", Real, Fixed, METRES, [], "edge of the end-effector triangle" => Real(PlatformEdge);
@@ -564,4 +564,8 @@ parameters! {
     "discard_unstable", Boolean, Tunable, None, [],
         "an unstable solution makes a step return discard (keeping the last stable state) \
          instead of a warning" => DiscardUnstable;
+    "accuracy", Real, Fixed, None, [],
+        "requested accuracy of the primary outputs (rad for q and rpy, m for p): every solve's \
+         error_estimate at most this; 0: the automatic grid's discretisation part at most 1e-9"
+        => Real(Accuracy);
 }

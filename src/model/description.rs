@@ -56,7 +56,7 @@ pub struct RobotDescription {
     /// joint from the platform origin.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stability_radius: Option<f64>,
-    /// Newton tolerance, iteration limit and rod grid.
+    /// Newton tolerance, iteration limit, rod grid and requested accuracy.
     #[serde(default)]
     pub solver: SolverSettings,
 }
@@ -85,7 +85,25 @@ pub struct SolverSettings {
     /// Runge-Kutta steps along each rod: 0 (automatic grid, error
     /// estimate ≤ 1e-9) or a fixed grid.
     pub rod_steps: u32,
+    /// Requested accuracy of the primary outputs, rad or m: the actuator
+    /// coordinates `q` of the inverse problem (rad for a crank, m for an
+    /// inserted length), the platform position (m) and roll, pitch, yaw
+    /// (rad) of the forward problem, max-norm. 0 (the default): the
+    /// automatic grid keeps the discretisation part of the error estimate
+    /// at or below 1e-9 and Newton stops at `tolerance`. A value in
+    /// [`MIN_ACCURACY`, `MAX_ACCURACY`] keeps the whole estimate of every
+    /// solve at or below it: the automatic grid (which it needs,
+    /// `rod_steps = 0`) refines its discretisation part to half of it, and
+    /// Newton stops at a residual of at most a tenth of it and goes on
+    /// where the solver's part exceeds the other half.
+    pub accuracy: f64,
 }
+
+/// Smallest requested `accuracy` (rad or m): the solver's part of the
+/// estimate reaches rounding (about 1e-14) below it.
+pub const MIN_ACCURACY: f64 = 1e-12;
+/// Largest requested `accuracy` (rad or m).
+pub const MAX_ACCURACY: f64 = 1e-3;
 
 impl Default for SolverSettings {
     fn default() -> Self {
@@ -93,7 +111,34 @@ impl Default for SolverSettings {
             tolerance: 1e-10,
             max_iterations: 50,
             rod_steps: super::params::DEFAULT_ROD_STEPS,
+            accuracy: 0.0,
         }
+    }
+}
+
+impl SolverSettings {
+    /// `accuracy`, reported as the field `name`: 0, or within
+    /// [`MIN_ACCURACY`, `MAX_ACCURACY`] on the automatic grid.
+    pub(crate) fn check_accuracy(&self, name: &'static str) -> Result<(), ParamError> {
+        let a = self.accuracy;
+        if a == 0.0 {
+            return Ok(());
+        }
+        if !(MIN_ACCURACY..=MAX_ACCURACY).contains(&a) {
+            return Err(ParamError::OutOfRange {
+                name,
+                value: a,
+                min: MIN_ACCURACY,
+                max: MAX_ACCURACY,
+            });
+        }
+        if self.rod_steps != 0 {
+            return Err(ParamError::Conflict {
+                name,
+                reason: "needs the automatic grid, rod_steps = 0",
+            });
+        }
+        Ok(())
     }
 }
 
@@ -525,6 +570,7 @@ impl RobotDescription {
         )
         .map_err(robot)?;
         within("solver.rod_steps", f64::from(s.rod_steps), 0.0, 100_000.0).map_err(robot)?;
+        s.check_accuracy("solver.accuracy").map_err(robot)?;
         let mut legs = Vec::with_capacity(LEGS);
         for (i, leg) in self.legs.iter().enumerate() {
             let checked = leg

@@ -7,6 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::description::SolverSettings;
 use super::error::ParamError;
 
 /// All parameters of the 6-RUS parallel continuum robot and of its solver.
@@ -14,7 +15,8 @@ use super::error::ParamError;
 /// SI units throughout (m, kg, Pa, rad, m/s²). The serialised field names are
 /// the symbols of `model.md` (`b`, `D`, `t`, `d`, `l1`, `L`, `r`, `E`, `nu`,
 /// `rho`, `kappa`) plus `m_platform`, `gravity`, `legacy_bcs`, `tolerance`,
-/// `max_iterations` and `rod_steps`; missing fields take the PACOMA default.
+/// `max_iterations`, `rod_steps` and `accuracy`; missing fields take the
+/// PACOMA default.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RobotParams {
@@ -67,6 +69,9 @@ pub struct RobotParams {
     /// every solve stays at or below 1e-9 (rad or m); any other value is a
     /// fixed grid.
     pub rod_steps: u32,
+    /// Requested accuracy of the primary outputs, rad or m
+    /// ([`SolverSettings::accuracy`]); 0 (the default): none.
+    pub accuracy: f64,
 }
 
 /// Default `rod_steps`: 0, an automatic grid. It starts at 4 steps per rod
@@ -99,6 +104,7 @@ impl Default for RobotParams {
             tolerance: 1e-10,
             max_iterations: 50,
             rod_steps: DEFAULT_ROD_STEPS,
+            accuracy: 0.0,
         }
     }
 }
@@ -275,7 +281,18 @@ impl RobotParams {
                 max: 100_000.0,
             });
         }
-        Ok(())
+        self.solver_settings().check_accuracy("accuracy")
+    }
+
+    /// The solver settings of these parameters (`tolerance`,
+    /// `max_iterations`, `rod_steps`, `accuracy`).
+    pub fn solver_settings(&self) -> SolverSettings {
+        SolverSettings {
+            tolerance: self.tolerance,
+            max_iterations: self.max_iterations,
+            rod_steps: self.rod_steps,
+            accuracy: self.accuracy,
+        }
     }
 }
 

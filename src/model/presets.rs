@@ -126,11 +126,7 @@ pub fn pacoma(params: &RobotParams) -> RobotDescription {
         },
         legacy_bcs: p.legacy_bcs,
         stability_radius: Some(p.platform_edge / 3f64.sqrt()),
-        solver: SolverSettings {
-            tolerance: p.tolerance,
-            max_iterations: p.max_iterations,
-            rod_steps: p.rod_steps,
-        },
+        solver: p.solver_settings(),
     }
 }
 

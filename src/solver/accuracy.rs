@@ -18,6 +18,12 @@
 //! The `M = N/2` tips come free with the stability check, which integrates
 //! the rods on that grid. A 1-step grid has no half: it is compared with
 //! 2 steps instead, `e_1 ≈ x_2 − x_1`.
+//!
+//! What a solve aims at is its [`Aim`]: by default an automatic grid keeps
+//! the discretisation part at or below [`ERROR_TARGET`] and the Newton
+//! iteration stops at the residual `tolerance`; with a requested
+//! `accuracy` ([`SolverSettings::accuracy`]) the whole estimate is kept at or
+//! below it.
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -25,14 +31,80 @@ use serde::{Deserialize, Serialize};
 use super::leg::Q1;
 use super::newton::{Factored, Iterate};
 use super::system::{Mode, System, Tips, Unknowns, Vec42};
+use crate::model::description::SolverSettings;
 use crate::model::rotation::rpy_rate_matrix;
 use crate::model::LEGS;
 
-/// Error bound (rad or m) that an automatic grid (`rod_steps = 0`) meets.
+/// Bound (rad or m) on the discretisation part of the estimate that an
+/// automatic grid (`rod_steps = 0`) meets without a requested `accuracy`.
 pub const ERROR_TARGET: f64 = 1e-9;
-/// An automatic grid is refined to an estimate this far below
-/// [`ERROR_TARGET`], so that nearby solves need no refinement.
+/// An automatic grid is refined to an estimate this far below its bound,
+/// so that nearby solves need no refinement.
 const REFINE_MARGIN: f64 = 0.25;
+/// With a requested accuracy, the share of it left to the discretisation
+/// part of the estimate; the rest is the solver's part.
+const DISCRETISATION_SHARE: f64 = 0.5;
+/// With a requested accuracy `a`, the Newton iteration stops at a residual
+/// of at most this times `a` (mixed units m, N, N·m per rad or m): the
+/// solver's part of the estimate, `|H⁻¹ r|`, is then about `a / 10` or
+/// less (`tests/accuracy.rs`), below its share.
+const TOLERANCE_PER_ACCURACY: f64 = 0.1;
+/// A solve whose solver part exceeds its share goes on with the tolerance
+/// scaled by the share over that part, times this margin.
+const POLISH_MARGIN: f64 = 0.25;
+/// The Newton tolerance never goes below this (mixed units): the residual
+/// of a converged configuration rounds at about 1e-15.
+const MIN_TOLERANCE: f64 = 1e-14;
+
+/// What every solve of a robot aims at ([`SolverSettings::accuracy`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Aim {
+    /// Bound (rad or m) on the discretisation part of the estimate that an
+    /// automatic grid refines to meet.
+    pub discretisation: f64,
+    /// Bound (rad or m) on the solver's part, with a requested accuracy
+    /// (None: the part is reported, not bounded).
+    pub solver: Option<f64>,
+    /// Residual tolerance of the Newton iterations (max-norm, m, N, N·m).
+    pub tolerance: f64,
+}
+
+impl Aim {
+    /// The aim of `p`: [`ERROR_TARGET`] and `tolerance` for `accuracy = 0`;
+    /// for `accuracy = a > 0`, half of `a` for each part of the estimate
+    /// and a tolerance of at most `a / 10`.
+    pub fn of(p: &SolverSettings) -> Self {
+        match p.accuracy {
+            a if a > 0.0 => Self {
+                discretisation: DISCRETISATION_SHARE * a,
+                solver: Some((1.0 - DISCRETISATION_SHARE) * a),
+                tolerance: p.tolerance.min(TOLERANCE_PER_ACCURACY * a),
+            },
+            _ => Self {
+                discretisation: ERROR_TARGET,
+                solver: None,
+                tolerance: p.tolerance,
+            },
+        }
+    }
+
+    /// The tolerance that brings the solver's part `est` of a solve that
+    /// stopped at the residual `residual` within its bound, if it is above
+    /// it and a tighter tolerance is left (the part scales with the
+    /// residual).
+    pub fn polish_tolerance(&self, est: &Estimate, residual: f64) -> Option<f64> {
+        let bound = self.solver?;
+        if est.solver <= bound || !residual.is_finite() {
+            return None;
+        }
+        let ratio = match est.solver.is_finite() {
+            true => bound / est.solver,
+            false => TOLERANCE_PER_ACCURACY,
+        };
+        let tol = (residual.min(self.tolerance) * ratio * POLISH_MARGIN).max(MIN_TOLERANCE);
+        (tol < residual).then_some(tol)
+    }
+}
 /// Convergence order of the Runge-Kutta method.
 const ORDER: f64 = 8.0;
 
@@ -151,13 +223,13 @@ fn primary(sys: &System, x: &Unknowns, dx: Option<Vec42>) -> f64 {
 
 /// The coarser grid that an automatic grid of `steps` with the
 /// discretisation error `est` returns to: half the steps, but not below the
-/// start grid `min`, if that grid still meets [`ERROR_TARGET`] by the
+/// start grid `min`, if that grid still meets the bound `target` by the
 /// refinement margin (its error grows by the step ratio to the method's
 /// order, 256 times for half the steps).
-pub(crate) fn coarser_steps(steps: u32, est: f64, min: u32) -> Option<u32> {
+pub(crate) fn coarser_steps(steps: u32, est: f64, min: u32, target: f64) -> Option<u32> {
     let coarse = (steps / 2).max(min);
     let growth = (f64::from(steps) / f64::from(coarse)).powf(ORDER);
-    (coarse < steps && est * growth < REFINE_MARGIN * ERROR_TARGET).then_some(coarse)
+    (coarse < steps && est * growth < REFINE_MARGIN * target).then_some(coarse)
 }
 
 /// A refined grid has at least this many times the steps (its error is
@@ -167,12 +239,12 @@ pub(crate) fn coarser_steps(steps: u32, est: f64, min: u32) -> Option<u32> {
 const MIN_REFINEMENT: f64 = 1.5;
 
 /// Steps that bring the estimate `est` of a grid of `steps` to
-/// [`REFINE_MARGIN`] × [`ERROR_TARGET`] at the method's order, at least
+/// [`REFINE_MARGIN`] × `target` at the method's order, at least
 /// [`MIN_REFINEMENT`] times the steps (4 times for an estimate that is not
 /// finite) and at most `max`.
-pub(crate) fn refined_steps(steps: u32, est: f64, max: u32) -> u32 {
+pub(crate) fn refined_steps(steps: u32, est: f64, max: u32, target: f64) -> u32 {
     let factor = if est.is_finite() {
-        let ratio = (est / (REFINE_MARGIN * ERROR_TARGET)).max(1.0);
+        let ratio = (est / (REFINE_MARGIN * target)).max(1.0);
         ratio.powf(1.0 / ORDER).max(MIN_REFINEMENT)
     } else {
         4.0
@@ -186,31 +258,78 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_default_aims_at_the_error_target_and_the_tolerance() {
+        let p = SolverSettings::default();
+        let aim = Aim {
+            discretisation: ERROR_TARGET,
+            solver: None,
+            tolerance: p.tolerance,
+        };
+        assert_eq!(Aim::of(&p), aim);
+        let asked = Aim::of(&SolverSettings {
+            accuracy: 1e-11,
+            ..p
+        });
+        assert_eq!(asked.discretisation + asked.solver.unwrap(), 1e-11);
+        assert!(asked.tolerance <= 1e-12, "{asked:?}");
+        // A loose accuracy keeps the tighter tolerance of the parameters.
+        let loose = Aim::of(&SolverSettings {
+            accuracy: 1e-6,
+            ..p
+        });
+        assert_eq!(loose.tolerance, p.tolerance);
+    }
+
+    #[test]
+    fn polishing_scales_the_tolerance_by_the_excess_of_the_solver_part() {
+        let aim = Aim::of(&SolverSettings {
+            accuracy: 1e-11,
+            ..SolverSettings::default()
+        });
+        let est = |solver| Estimate {
+            discretisation: 0.0,
+            solver,
+        };
+        // Within its half of 1e-11: nothing to do.
+        assert_eq!(aim.polish_tolerance(&est(4e-12), 1e-12), None);
+        // Four times its bound: the residual divided by 4, with the margin.
+        let tol = aim.polish_tolerance(&est(2e-11), 8e-13).unwrap();
+        assert!((tol - 8e-13 / 4.0 * POLISH_MARGIN).abs() < 1e-27, "{tol:e}");
+        // Never below rounding, and not at all where the residual is there.
+        assert_eq!(aim.polish_tolerance(&est(1.0), 1e-12), Some(MIN_TOLERANCE));
+        assert_eq!(aim.polish_tolerance(&est(1e-10), MIN_TOLERANCE), None);
+        assert_eq!(aim.polish_tolerance(&est(f64::NAN), f64::NAN), None);
+        // The default reports the solver part, never polishes.
+        let default = Aim::of(&SolverSettings::default());
+        assert_eq!(default.polish_tolerance(&est(1.0), 1e-10), None);
+    }
+
+    #[test]
     fn refinement_takes_the_smallest_grid_that_meets_the_margin() {
         // 4 steps leaving 3e-9: the error must shrink 12 times, 12^(1/8) =
         // 1.36, so 1.5 times the steps.
-        assert_eq!(refined_steps(4, 3e-9, 1024), 6);
+        assert_eq!(refined_steps(4, 3e-9, 1024, ERROR_TARGET), 6);
         // 1e-6: 4000 times, 4000^(1/8) = 2.82, 11.3 steps.
-        assert_eq!(refined_steps(4, 1e-6, 1024), 12);
+        assert_eq!(refined_steps(4, 1e-6, 1024, ERROR_TARGET), 12);
         // Just above the bound: still at least 1.5 times.
-        assert_eq!(refined_steps(8, 1.01e-9, 1024), 12);
-        assert_eq!(refined_steps(4, f64::INFINITY, 1024), 16);
-        assert_eq!(refined_steps(4, f64::NAN, 1024), 16);
-        assert_eq!(refined_steps(600, 1e-6, 1024), 1024);
+        assert_eq!(refined_steps(8, 1.01e-9, 1024, ERROR_TARGET), 12);
+        assert_eq!(refined_steps(4, f64::INFINITY, 1024, ERROR_TARGET), 16);
+        assert_eq!(refined_steps(4, f64::NAN, 1024, ERROR_TARGET), 16);
+        assert_eq!(refined_steps(600, 1e-6, 1024, ERROR_TARGET), 1024);
         // A one-step grid still gains a step.
-        assert_eq!(refined_steps(1, 2e-9, 1024), 2);
+        assert_eq!(refined_steps(1, 2e-9, 1024, ERROR_TARGET), 2);
     }
 
     #[test]
     fn coarsening_returns_towards_the_start_grid_with_the_margin() {
         // 6 back to 4 multiplies the error by 1.5^8 = 25.6.
-        assert_eq!(coarser_steps(6, 9e-12, 4), Some(4));
-        assert_eq!(coarser_steps(6, 1.1e-11, 4), None);
+        assert_eq!(coarser_steps(6, 9e-12, 4, ERROR_TARGET), Some(4));
+        assert_eq!(coarser_steps(6, 1.1e-11, 4, ERROR_TARGET), None);
         // 16 to 8: 256 times.
-        assert_eq!(coarser_steps(16, 9e-13, 4), Some(8));
-        assert_eq!(coarser_steps(16, 1e-12, 4), None);
-        assert_eq!(coarser_steps(4, 0.0, 4), None);
-        assert_eq!(coarser_steps(5, f64::NAN, 4), None);
+        assert_eq!(coarser_steps(16, 9e-13, 4, ERROR_TARGET), Some(8));
+        assert_eq!(coarser_steps(16, 1e-12, 4, ERROR_TARGET), None);
+        assert_eq!(coarser_steps(4, 0.0, 4, ERROR_TARGET), None);
+        assert_eq!(coarser_steps(5, f64::NAN, 4, ERROR_TARGET), None);
     }
 
     #[test]
@@ -218,14 +337,14 @@ mod tests {
         // After a refinement the estimate is near the margin; the coarser
         // grid it came from would exceed it, so the grid stays.
         for est in [1.01e-9, 3e-9, 1e-7, 1e-5] {
-            let fine = refined_steps(4, est, 1024);
+            let fine = refined_steps(4, est, 1024, ERROR_TARGET);
             let est_fine = est * (4.0 / f64::from(fine)).powf(ORDER);
             assert!(
                 est_fine <= REFINE_MARGIN * ERROR_TARGET * 1.0001,
                 "{est}: {fine} steps"
             );
             assert_eq!(
-                coarser_steps(fine, est_fine, 4),
+                coarser_steps(fine, est_fine, 4, ERROR_TARGET),
                 None,
                 "{est}: {fine} steps"
             );

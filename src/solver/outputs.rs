@@ -317,8 +317,9 @@ pub const OUTPUTS: &[Output] = &[
         Quality,
         &[],
         None,
-        "estimated discretisation error of the primary outputs, max-norm: q (rad) for the \
-         inverse problem, p (m) and rpy (rad) for the forward problem",
+        "estimated error of the primary outputs (discretisation plus the solver's residual), \
+         max-norm: q (rad) for the inverse problem, p (m) and rpy (rad) for the forward problem; \
+         at most the parameter accuracy where that is set",
         |s, y| y[0] = s.quality.error_estimate,
     ),
     scalar(

@@ -1,7 +1,7 @@
 //! The stateful shooting solver shared by [`super::InverseSolver`] and
 //! [`super::ForwardSolver`]: warm starts, continuation, cold starts.
 
-use super::accuracy::{self, Checks, HalfGrid, ERROR_TARGET};
+use super::accuracy::{self, Aim, Checks, HalfGrid};
 use super::blocks::Blocks;
 use super::continuation;
 use super::error::SolveError;
@@ -27,6 +27,10 @@ use serde::{Deserialize, Serialize};
 const QUICK_ITERATIONS: u32 = 8;
 /// Most rod steps an automatic grid refines to.
 const AUTO_MAX_STEPS: u32 = 1024;
+/// With a requested accuracy, the most times a solve goes on with Newton
+/// at a tighter tolerance to bring the solver's part of its estimate
+/// within its bound (once is the rule: the part scales with the residual).
+const MAX_POLISH: u32 = 2;
 /// Without the stability test, a warm answer takes the Newton matrix's
 /// blocks (sensitivities on a quarter of the grid) if the newest kept ones
 /// are this many solves old: along a path the matrix is extrapolated
@@ -369,14 +373,20 @@ impl Shooting {
             tips,
         };
         let max = max_iterations.min(p.max_iterations);
-        two_grid::solve(&sys, track, start, p.tolerance, max, h)
+        two_grid::solve(&sys, track, start, self.aim().tolerance, max, h)
+    }
+
+    /// What every solve aims at ([`Aim::of`] the robot's solver settings).
+    fn aim(&self) -> Aim {
+        Aim::of(self.robot.settings())
     }
 
     /// Accept a converged point: qualify it ([`Shooting::qualify`]: error
-    /// estimate, stability, an automatic grid refined to meet
-    /// [`ERROR_TARGET`]) and keep it as the warm start, with the Newton
-    /// matrix's blocks at the answer ([`Shooting::fresh_blocks`]) and the
-    /// next solve's matrix ([`Shooting::extrapolated_matrix`]).
+    /// estimate, stability, an automatic grid refined and with a requested
+    /// accuracy Newton taken further to meet the [`Aim`]) and keep it as the
+    /// warm start, with the Newton matrix's blocks at the answer
+    /// ([`Shooting::fresh_blocks`]) and the next solve's matrix
+    /// ([`Shooting::extrapolated_matrix`]).
     fn commit(
         &mut self,
         c: newton::Converged,
@@ -418,12 +428,15 @@ impl Shooting {
     }
 
     /// The checks of a converged point `c` of `target`: the stability test
-    /// and the error estimate as [`Shooting::checks`] asks, on an automatic
-    /// grid refined (and `c` solved again on it) until the estimate's
-    /// discretisation part meets [`ERROR_TARGET`] or the grid has
-    /// [`AUTO_MAX_STEPS`]. `defect` is the grid defect that the two-grid
-    /// iteration took, if any; `h` the Newton matrix (rebuilt on a refined
-    /// grid).
+    /// and the error estimate as [`Shooting::checks`] asks (the estimate
+    /// always with a requested accuracy), on an automatic grid refined (and
+    /// `c` solved again on it) until the estimate's discretisation part
+    /// meets its bound ([`Aim::discretisation`]) or the grid has
+    /// [`AUTO_MAX_STEPS`]; with a requested accuracy, `c` is then taken on
+    /// by Newton to a tighter tolerance where the solver's part exceeds its
+    /// bound ([`Aim::polish_tolerance`], at most [`MAX_POLISH`] times).
+    /// `defect` is the grid defect that the two-grid iteration took, if
+    /// any; `h` the Newton matrix (rebuilt on a refined grid).
     fn qualify(
         &mut self,
         mut c: newton::Converged,
@@ -432,6 +445,8 @@ impl Shooting {
         defect: Option<&GridDefect>,
     ) -> Result<Qualified, SolveError> {
         let wrench = *target.wrench();
+        let aim = self.aim();
+        let mut polished = 0;
         loop {
             let (stability, sensitivities) = match self.checks.stability {
                 true => {
@@ -447,20 +462,50 @@ impl Shooting {
                 sensitivities,
                 half_tips: None,
             };
-            if !self.checks.error_estimate {
+            // A requested accuracy needs the estimate, whatever the checks.
+            if !self.checks.error_estimate && aim.solver.is_none() {
                 return Ok(q);
             }
             let (est, half_tips) = self.estimate_at(&q, &wrench, h, defect);
             let auto = self.robot.settings().rod_steps == 0;
             // Only the discretisation part is the grid's to fix; the part
-            // left by the solver's residual is reported, not refined away.
-            if !auto || est.discretisation <= ERROR_TARGET || self.rod_steps() >= AUTO_MAX_STEPS {
-                q.error_estimate = Some(est);
-                q.half_tips = half_tips;
-                return Ok(q);
+            // left by the solver's residual is reported, or with a requested
+            // accuracy taken down by more Newton iterations.
+            if auto && est.discretisation > aim.discretisation && self.rod_steps() < AUTO_MAX_STEPS
+            {
+                c = self.solve_finer(q.c, target, &est, h)?;
+                continue;
             }
-            c = self.solve_finer(q.c, target, &est, h)?;
+            let polish = aim.polish_tolerance(&est, q.c.residual);
+            if let Some(more) = polish
+                .filter(|_| polished < MAX_POLISH)
+                .and_then(|tol| self.polish(&q.c, &wrench, tol, h))
+            {
+                polished += 1;
+                c = more;
+                continue;
+            }
+            q.error_estimate = Some(est);
+            q.half_tips = half_tips;
+            return Ok(q);
         }
+    }
+
+    /// `c` taken on by Newton on its grid to the residual tolerance `tol`;
+    /// None where rounding stops it first (the estimate then says so).
+    fn polish(
+        &self,
+        c: &newton::Converged,
+        wrench: &Wrench,
+        tol: f64,
+        h: &mut Option<Factored>,
+    ) -> Option<newton::Converged> {
+        let sys = self.system(wrench);
+        let more = newton::solve(&sys, c.point, tol, QUICK_ITERATIONS, h).ok()?;
+        Some(newton::Converged {
+            iterations: c.iterations + more.iterations,
+            ..more
+        })
     }
 
     /// The error estimate of the qualified point `q` and the rod tips on
@@ -505,7 +550,12 @@ impl Shooting {
         est: &accuracy::Estimate,
         h: &mut Option<Factored>,
     ) -> Result<newton::Converged, SolveError> {
-        let steps = accuracy::refined_steps(self.rod_steps(), est.discretisation, AUTO_MAX_STEPS);
+        let steps = accuracy::refined_steps(
+            self.rod_steps(),
+            est.discretisation,
+            AUTO_MAX_STEPS,
+            self.aim().discretisation,
+        );
         let saved = self.rod_steps();
         *h = None;
         self.set_rod_steps(steps);
@@ -583,7 +633,8 @@ impl Shooting {
 
     /// A grid refined for a hard configuration returns to a coarser one for
     /// the next solve once that one meets the bound by the margin
-    /// ([`accuracy::coarser_steps`]); automatic grids only.
+    /// ([`accuracy::coarser_steps`], the bound of the [`Aim`]); automatic
+    /// grids only.
     fn coarsen_grid(&mut self, estimate: Option<accuracy::Estimate>) {
         let auto = self.robot.settings().rod_steps == 0;
         let coarser = estimate.filter(|_| auto).and_then(|e| {
@@ -591,6 +642,7 @@ impl Shooting {
                 self.rod_steps(),
                 e.discretisation,
                 self.robot.initial_rod_steps(),
+                self.aim().discretisation,
             )
         });
         if let Some(steps) = coarser {
@@ -769,9 +821,8 @@ impl Shooting {
             }
         }
         let warm = self.warm.as_ref().ok_or(SolveError::NoSolution)?;
-        let p = self.robot.settings();
         let settings = continuation::Settings {
-            tol: p.tolerance,
+            tol: self.aim().tolerance,
             first_dt: 1.0 / f64::from(n0),
         };
         let followed = continuation::follow(

@@ -1,7 +1,7 @@
 /* The plain C API (include/pcr.h) from C: the result's layout against the
  * library, IK/FK round trip, failures that keep the last good solution,
  * bad input (NULL, NaN, bad JSON, an unknown preset) refused with a
- * message, and a preset robot by name.
+ * message, a preset robot by name, and the requested accuracy met.
  * Usage: capi            Exit 0 when every check passes. */
 #include <math.h>
 #include <stdio.h>
@@ -58,6 +58,19 @@ int main(void) {
     EXPECT(pcr_ik(s, NULL, zero, &r) == PCR_INVALID && strstr(pcr_last_error(), "pose"));
     EXPECT(pcr_ik(NULL, home, zero, &r) == PCR_INVALID);
     EXPECT(pcr_fk(s, r.q, zero, NULL) == PCR_INVALID);
+
+    /* the field accuracy: under a side load the default's estimate misses
+       1e-11, the requested one meets it; on a fixed grid it is refused */
+    const double side[6] = {3, -1, 0, 0, 0, 0};
+    pcr_solver *fine = NULL;
+    EXPECT(pcr_ik(s, home, side, &r) == PCR_OK && r.error_estimate > 1e-11);
+    EXPECT(pcr_solver_new("{\"accuracy\": 1e-11}", &fine) == PCR_OK);
+    EXPECT(pcr_ik(fine, home, side, &r) == PCR_OK && r.error_estimate <= 1e-11);
+    EXPECT(pcr_ik(fine, tilt, zero, &r) == PCR_OK && r.error_estimate <= 1e-11);
+    pcr_solver_free(fine);
+    fine = NULL;
+    EXPECT(pcr_solver_new("{\"accuracy\": 1e-11, \"rod_steps\": 8}", &fine) == PCR_INVALID && fine == NULL);
+    EXPECT(strstr(pcr_last_error(), "`accuracy`"));
 
     pcr_solver_free(s);
     pcr_solver_free(NULL);

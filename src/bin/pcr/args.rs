@@ -108,10 +108,20 @@ Robot (--robot NAME|FILE.json, before or after the subcommand): a preset
 with `legs`, as `pcr robot show NAME` prints it; docs/robots.md), or PACOMA
 parameters (a JSON object with any of the fields b, D, t, d, l1, L, r, E, nu,
 rho, kappa, m_platform, gravity, legacy_bcs, tolerance, max_iterations,
-rod_steps; SI units, defaults: PACOMA). Unknown fields are an error.
---platform-mass and --legacy-bcs override the robot's. The actuator
-coordinates q are crank angles (rad) or inserted lengths (m), and tau their
-efforts (N.m or N), by the legs' base joints.";
+rod_steps, accuracy; SI units, defaults: PACOMA). Unknown fields are an error.
+--platform-mass, --legacy-bcs and --accuracy override the robot's. The
+actuator coordinates q are crank angles (rad) or inserted lengths (m), and
+tau their efforts (N.m or N), by the legs' base joints.
+
+Accuracy (--accuracy A, the field accuracy of PACOMA parameters, or
+solver.accuracy of a description): the error_estimate output of every solve
+(q in rad or m for ik; p in m and rpy in rad for fk) is kept at or below A
+(1e-12 to 1e-3): the automatic rod grid (rod_steps = 0, which it needs)
+refines until the discretisation part is at most A/2, and Newton stops at a
+residual of at most A/10 (m, N, N.m) and goes on where the solver's part
+exceeds A/2. The default, 0, keeps the discretisation part at most 1e-9 with
+the residual at most tolerance (1e-10): the fastest grid, its estimate
+reported as it is.";
 
 /// `pcr`: command line of the 6-RUS PCR statics solver.
 #[derive(Debug, Parser)]
@@ -278,6 +288,9 @@ pub struct Common {
     /// Use the authors' script boundary conditions (model.md; overrides --robot).
     #[arg(long)]
     pub legacy_bcs: bool,
+    /// Requested accuracy of the primary outputs (q in rad or m for ik; p in m and rpy in rad for fk): every solve's error_estimate at most A, on a grid refined to meet it; 0 (default): the automatic grid's discretisation part at most 1e-9 (overrides --robot).
+    #[arg(long, value_name = "A", value_parser = parse_number)]
+    pub accuracy: Option<f64>,
     /// Batch only: solve every row cold (from the rigid-model guess), no warm start.
     #[arg(long)]
     pub cold: bool,
@@ -297,9 +310,10 @@ pub struct Common {
 
 impl Common {
     /// The robot `robot` (`--robot`: a preset or a file; default pacoma),
-    /// with `--platform-mass` and `--legacy-bcs` applied, validated.
+    /// with `--platform-mass`, `--legacy-bcs` and `--accuracy` applied,
+    /// validated.
     pub fn robot(&self, robot: Option<&str>) -> Result<Robot, Failure> {
-        robot_from(robot, self.platform_mass, self.legacy_bcs)
+        robot_from(robot, self.platform_mass, self.legacy_bcs, self.accuracy)
     }
 
     /// The wrench of `--force` and `--moment` (N, N·m, world), zero if absent.

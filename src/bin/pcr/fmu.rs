@@ -65,7 +65,7 @@ pub fn make(args: &FmuArgs, spec: Option<&str>) -> Result<(), Failure> {
     } else {
         Version::Fmi2
     };
-    let robot = robot_from(spec, None, false)?;
+    let robot = robot_from(spec, None, false, None)?;
     let fmu_robot = match spec.unwrap_or("pacoma") {
         "pacoma" => FmuRobot::Pacoma,
         _ => FmuRobot::from_description(robot.description())

@@ -16,7 +16,8 @@ const PARAMS_HELP: &str = "\
 Prints the robot parameters (RobotParams) as one JSON object with the field
 names of --robot FILE.json and of the FMU parameters: b, D, t, d, l1, L, r,
 E, nu, rho, kappa, m_platform, gravity, legacy_bcs, tolerance,
-max_iterations, rod_steps (SI units). Without --robot: the PACOMA defaults.";
+max_iterations, rod_steps, accuracy (SI units). Without --robot: the PACOMA
+defaults.";
 
 /// Arguments of `pcr params`.
 #[derive(Debug, Args)]
@@ -32,7 +33,7 @@ pub struct ParamsArgs {
 
 /// `pcr params`: the validated parameters on stdout.
 pub fn print(args: &ParamsArgs, robot: Option<&str>) -> Result<ExitCode, Failure> {
-    let robot = robot_from(robot, None, false)?;
+    let robot = robot_from(robot, None, false, None)?;
     let params = robot.params().ok_or_else(|| {
         Failure::Usage(
             "this robot is a description, not PACOMA parameters: print it with `pcr robot show`"
@@ -54,7 +55,7 @@ pub fn list() -> Result<ExitCode, Failure> {
 /// `pcr robot show [NAME]`: the description of preset `name`, or of the
 /// `--robot` robot, as pretty JSON.
 pub fn show(name: Option<&str>, robot: Option<&str>) -> Result<ExitCode, Failure> {
-    let robot = robot_from(name.or(robot), None, false)?;
+    let robot = robot_from(name.or(robot), None, false, None)?;
     print_json(robot.description(), true)?;
     Ok(ExitCode::SUCCESS)
 }

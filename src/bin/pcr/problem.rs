@@ -14,11 +14,12 @@ pub use crate::failure::Failure;
 
 /// The robot `spec` (`--robot`: a preset name, or a JSON file with a
 /// description or PACOMA parameters; default pacoma), with the platform
-/// mass and `legacy_bcs` overrides applied, validated.
+/// mass, `legacy_bcs` and `accuracy` overrides applied, validated.
 pub fn robot_from(
     spec: Option<&str>,
     platform_mass: Option<f64>,
     legacy_bcs: bool,
+    accuracy: Option<f64>,
 ) -> Result<Robot, Failure> {
     let spec = spec.unwrap_or("pacoma");
     let invalid = |e: DescriptionError| Failure::Usage(format!("--robot {spec}: {e}"));
@@ -30,13 +31,14 @@ pub fn robot_from(
             .map_err(|e| Failure::Usage(format!("cannot read --robot {spec}: {e}")))?;
         Robot::from_json(&text).map_err(invalid)?
     };
-    if platform_mass.is_none() && !legacy_bcs {
+    if platform_mass.is_none() && !legacy_bcs && accuracy.is_none() {
         return Ok(robot);
     }
     if let Some(&params) = robot.params() {
         let params = RobotParams {
             platform_mass: platform_mass.unwrap_or(params.platform_mass),
             legacy_bcs: params.legacy_bcs || legacy_bcs,
+            accuracy: accuracy.unwrap_or(params.accuracy),
             ..params
         };
         return Robot::new(params).map_err(|e| invalid(DescriptionError::Robot(e)));
@@ -46,6 +48,9 @@ pub fn robot_from(
         d.platform_mass = m;
     }
     d.legacy_bcs |= legacy_bcs;
+    if let Some(a) = accuracy {
+        d.solver.accuracy = a;
+    }
     Robot::from_description(d).map_err(invalid)
 }
 

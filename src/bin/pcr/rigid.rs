@@ -16,7 +16,7 @@ use crate::problem::{robot_from, Failure};
 
 /// `pcr urdf`: the URDF of the rigid robot on stdout.
 pub fn urdf(args: &UrdfArgs, robot: Option<&str>) -> Result<ExitCode, Failure> {
-    let robot = robot_from(robot, args.platform_mass, false)?;
+    let robot = robot_from(robot, args.platform_mass, false, None)?;
     rus_only(&robot)?;
     let text = Urdf::new(&RigidRobot::new(&robot)).xml();
     let mut stdout = std::io::stdout().lock();
@@ -107,7 +107,7 @@ fn solve(
 
 /// `pcr rigid-fk`: one JSON object (`--q`) or a CSV (`--qs`).
 pub fn fk(args: &RigidFkArgs, robot: Option<&str>) -> Result<ExitCode, Failure> {
-    let robot = robot_from(robot, None, false)?;
+    let robot = robot_from(robot, None, false, None)?;
     rus_only(&robot)?;
     let rigid = RigidRobot::new(&robot);
     if let Some(path) = &args.qs {

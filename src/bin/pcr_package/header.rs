@@ -52,10 +52,12 @@ typedef struct pcr_solver pcr_solver;
  * "csg_ik"), a robot description as JSON (an object with "legs", as
  * `pcr robot show` prints it; docs/robots.md), or a JSON object of PACOMA
  * parameters (b, D, t, d, l1, L, r, E, nu, rho, kappa, m_platform, gravity,
- * legacy_bcs, tolerance, max_iterations, rod_steps; SI units; missing ones
- * take the PACOMA defaults; NULL or "{}" for all defaults). The actuator
- * coordinates q are crank angles (rad) or inserted lengths (m) by the legs'
- * base joints. PCR_OK or PCR_INVALID. */
+ * legacy_bcs, tolerance, max_iterations, rod_steps, accuracy; SI units;
+ * missing ones take the PACOMA defaults; NULL or "{}" for all defaults).
+ * accuracy > 0 (solver.accuracy of a description) keeps every result's
+ * error_estimate at or below it, rad or m. The actuator coordinates q are
+ * crank angles (rad) or inserted lengths (m) by the legs' base joints.
+ * PCR_OK or PCR_INVALID. */
 int pcr_solver_new(const char *robot, pcr_solver **solver);
 
 /* Free a solver (NULL: nothing happens). */
