@@ -106,6 +106,7 @@ class PcrFmu(Fmu):
                 self._keep_snapshots = True
         super().__init__(path, instance_name or f"pcr_{kind}", logging=logging, init=False,
                          description=info)
+        self._start_values = values
         try:
             self.enter_initialization_mode(0.0)
             self.set(values)
@@ -118,6 +119,22 @@ class PcrFmu(Fmu):
         self.params = dict(params or {})
         outs = self.info.names("output")
         self._outputs = [self.info.signal(n) for n in outs]
+
+    def restart(self, inputs: dict) -> bool:
+        """Reset the instance and initialise it again with its parameters and the
+        start inputs `inputs` ({'q'|'p'|'rpy'|'F'|'M': values}): the FMU solves them
+        afresh, from the rigid model's guess, ignoring every earlier solution.
+        True if it converged; if not, the instance stays in initialization mode
+        until a set_state. The FMU states taken before stay valid."""
+        self.raw.reset()
+        self.time = 0.0
+        self.enter_initialization_mode(0.0)
+        self.set({**self._start_values, **inputs})
+        try:
+            self.raw.exitInitializationMode()
+        except FMICallException:
+            return False
+        return True
 
     def step(self, h: float = 1.0) -> bool:
         """One doStep; False if the FMU discarded it (no convergence), its last good state kept."""

@@ -20,9 +20,14 @@ its PcrInverse instance between levels, and each level starts from the
 FMU state of the home pose. Within a level the points are visited in
 nearest-neighbour order, and each solve starts from the FMU state of the
 nearest point solved within the motor limits so far, so the continuation
-path is short. Every point that fails is solved again from a second,
-different neighbour. The time per point is the wall time of its
-set-state/set-inputs/doStep/get-outputs in the worker, retry included.
+path is short. No point is called unreachable on one solve: every point
+that is not reachable, but for a proof that no rod spans it, is solved
+again from the other STARTS until one reaches it: a second, different
+neighbour; a cold solve from the rigid model's guess; walks in steps of at
+most WALK_STEP from the nearest reachable points. points.csv records which
+start reached each point (`start`, an index in STARTS). The time per point
+is the wall time of its set-state/set-inputs/doStep/get-outputs in the
+worker (a reset and initialisation for the cold solve), retries included.
 """
 
 from __future__ import annotations
@@ -147,14 +152,20 @@ class _Lean:
 _LEAN: _Lean | None = None
 
 
-def solve_point(xyz) -> tuple:
-    """IK of one point in this worker's FMU, from the FMU's current state:
-    (class, residual, q[6], seconds, stable, stability margin)."""
+def solve_point(xyz, cold: bool = False) -> tuple:
+    """IK of one point in this worker's FMU, from the FMU's current state (with
+    `cold`: afresh, from the rigid model's guess, PcrFmu.restart):
+    (class, residual, q[6], seconds, stable, stability margin). A cold solve
+    that fails leaves the FMU readable only after a set_state, and says no
+    reason: "gave_up"."""
     t0 = time.perf_counter()
     slave = _FMU.raw
     try:
-        slave.setReal(_LEAN.p, [float(v) for v in xyz])
-        _FMU.step()
+        if cold and not _FMU.restart({"p": [float(v) for v in xyz], "rpy": [0.0, 0.0, 0.0]}):
+            return "gave_up", np.nan, np.full(6, np.nan), time.perf_counter() - t0, False, np.nan
+        if not cold:
+            slave.setReal(_LEAN.p, [float(v) for v in xyz])
+            _FMU.step()
         reals = slave.getReal(_LEAN.reals)
         converged, stable = slave.getBoolean(_LEAN.bools)
         failure = slave.getInteger(_LEAN.ints)[0]
@@ -181,53 +192,173 @@ def _warm_from_limits(cls: str) -> bool:
     return cls in ("reachable", "unstable")
 
 
+#: The starts a point is solved from, in the order they are tried; the
+#: `start` column of points.csv is the index of the one that reached the
+#: point (-1: none did).
+#:
+#: - "neighbour": the FMU state of the nearest point solved within the motor
+#:   limits so far (in the level's nearest-neighbour order);
+#: - "second_neighbour": that of the nearest such point other than the first,
+#:   among all the level's solved points;
+#: - "rigid": a cold solve from the rigid model's guess at the point (the FMU
+#:   reset and initialised there: closed-form IK of straight rigid legs, each
+#:   crank on the branch of the home pose, below its leg), where a warm solve
+#:   has ended beyond 90 deg near the rigid model's other branch of a crank;
+#: - "walk": walks in steps of at most WALK_STEP from the WALKS nearest
+#:   reachable points, each step warm from the last.
+STARTS = ("neighbour", "second_neighbour", "rigid", "walk")
+#: Largest step of a walk, m.
+WALK_STEP = 0.005
+#: Walks from this many nearest reachable points.
+WALKS = 2
+#: Every class but a proof that no rod spans the pose is retried from the
+#: other starts before the point is called unreachable: a solve that
+#: converged outside the motor limits or unstable may have landed on another
+#: branch, a fold holds for the branch followed from one neighbour only.
+RETRIED = ("unstable", "outside_motor_limits", "fold", "gave_up")
+
+
+class _Level:
+    """The points of one level solved so far within the motor limits: their
+    positions, classes and FMU states (the warm starts of the level), the
+    first the level's centre (or the home pose, class "home", where the
+    centre is not solved within the limits); room for `capacity` of them."""
+
+    def __init__(self, xyz, state, cls, capacity: int):
+        self.xyz = np.empty((capacity, 3))
+        self.reachable = np.zeros(capacity, dtype=bool)
+        self.states = []
+        self._keep(xyz, state, cls)
+
+    def _keep(self, xyz, state, cls):
+        n = len(self.states)
+        self.xyz[n], self.reachable[n] = xyz, cls == "reachable"
+        self.states.append(state)
+
+    def add(self, xyz, cls):
+        """Keep the FMU's current state as the solution at `xyz` of class `cls`."""
+        self._keep(xyz, _FMU.get_state(), cls)
+
+    def nearest(self, xyz, exclude=(), reachable_only=False, count=1) -> list[int]:
+        """Indices of the `count` solved points nearest `xyz` (horizontally: a
+        level is one height), not in `exclude`, reachable ones only if asked."""
+        n = len(self.states)
+        d = np.linalg.norm(self.xyz[:n, :2] - np.asarray(xyz)[:2], axis=1)
+        d[list(exclude)] = np.inf
+        if reachable_only:
+            d[~self.reachable[:n]] = np.inf
+        order = np.argsort(d, kind="stable")[:count]
+        return [int(i) for i in order if np.isfinite(d[i])]
+
+    def free(self):
+        for st in self.states:
+            _FMU.free_state(st)
+
+
+def _walk(level: _Level, i: int, target) -> tuple | None:
+    """Solve `target` by a walk from the solved point `i` of `level` in equal
+    steps of at most WALK_STEP, each warm from the last; the result of
+    solve_point at the target, or None where a step on the way does not
+    converge within the motor limits (the walk says nothing about the target)."""
+    _FMU.set_state(level.states[i])
+    start, target = level.xyz[i], np.asarray(target, float)
+    n = max(1, int(np.ceil(np.linalg.norm(target - start) / WALK_STEP)))
+    for k in range(1, n + 1):
+        r = solve_point(start + (target - start) * (k / n))
+        if k == n:
+            return r
+        if not _warm_from_limits(r[0]):
+            return None
+    return None
+
+
+def _retry(level: _Level, xyz, first: int):
+    """The other starts of STARTS for the point `xyz`, whose first solve came
+    from the solved point `first` of `level`, until one reaches it: (result of
+    solve_point, index in STARTS), or the results of those that arrived with no
+    reach (a list of results) and None."""
+    arrived = []
+    second = level.nearest(xyz, exclude=[first])
+    if second:
+        _FMU.set_state(level.states[second[0]])
+        r = solve_point(xyz)
+        if r[0] == "reachable":
+            return r, STARTS.index("second_neighbour")
+        arrived.append(r)
+    r = solve_point(xyz, cold=True)
+    if r[0] == "reachable":
+        return r, STARTS.index("rigid")
+    arrived.append(r)
+    for i in level.nearest(xyz, reachable_only=True, count=WALKS):
+        r = _walk(level, i, xyz)
+        if r is not None and r[0] == "reachable":
+            return r, STARTS.index("walk")
+        if r is not None:
+            arrived.append(r)
+    return arrived, None
+
+
 def _solve_level(chunk: np.ndarray):
     """One level: from home straight up/down to the level's centre (a stepping
     stone, not a sample), then the points in their nearest-neighbour order, each
     from the FMU state of its nearest point solved within the motor limits so
-    far. Then every point that failed is solved again from a second, different
-    such neighbour (the nearest one other than the first, among all the level's
-    solved points); its class is the retry's if that reaches it.
+    far. Then every point of a class in RETRIED is solved again from the other
+    STARTS, in order, until one reaches it (the point then joins the level's
+    solved points); its class stays that of the first solve unless a retry
+    reaches it, or the first solve gave up and a retry proves a reason.
 
-    Returns one (class, residual, q, seconds, stable, margin, retried) per point;
-    seconds include the retry."""
+    Returns one (class, residual, q, seconds, stable, margin, retried, start)
+    per point: `start` the index in STARTS of the start that reached the point
+    (-1 if none did); seconds include the retries."""
     _FMU.set_state(_HOME)
     centre = np.array([0.0, 0.0, chunk[0, 3]])
-    solve_point(centre)  # if the centre is out of reach, the FMU keeps the home state
-    xy = [centre[:2]]
-    states = [_FMU.get_state()]
+    cls = solve_point(centre)[0]
+    if not _warm_from_limits(cls):  # out of reach, or another branch: start from home
+        _FMU.set_state(_HOME)
+        centre, cls = np.asarray(HOME_POSITION, float), "home"
+    # every point may join the level's solved points twice: on its first
+    # solve (unstable) and on a retry (reachable)
+    level = _Level(centre, _FMU.get_state(), cls, capacity=2 * len(chunk) + 1)
     neighbour = np.zeros(len(chunk), dtype=int)
     out = []
     try:
         for k, row in enumerate(chunk):
             t0 = time.perf_counter()
-            d = np.linalg.norm(np.asarray(xy) - row[1:3], axis=1)
-            neighbour[k] = int(np.argmin(d))
-            _FMU.set_state(states[neighbour[k]])
+            neighbour[k] = level.nearest(row[1:])[0]
+            _FMU.set_state(level.states[neighbour[k]])
             r = solve_point(row[1:])
             if _warm_from_limits(r[0]):
-                xy.append(row[1:3])
-                states.append(_FMU.get_state())
-            out.append([*r[:3], time.perf_counter() - t0, *r[4:], False])
-        pts = np.asarray(xy)
+                level.add(row[1:], r[0])
+            start = STARTS.index("neighbour") if r[0] == "reachable" else -1
+            out.append([*r[:3], time.perf_counter() - t0, *r[4:], False, start])
         for k, row in enumerate(chunk):
-            if out[k][0] not in ("fold", "gave_up"):
+            if out[k][0] not in RETRIED:
                 continue
             t0 = time.perf_counter()
-            d = np.linalg.norm(pts - row[1:3], axis=1)
-            d[neighbour[k]] = np.inf
-            if not np.isfinite(d).any():
-                continue
-            _FMU.set_state(states[int(np.argmin(d))])
-            r = solve_point(row[1:])
-            retry = time.perf_counter() - t0
-            if r[0] in ("fold", "gave_up") and out[k][0] == "fold":
-                r = out[k][:6]  # keep the first attempt's proof
-            out[k] = [*r[:3], out[k][3] + retry, *r[4:6], True]
+            r, start = _retry(level, row[1:], neighbour[k])
+            if start is not None:
+                level.add(row[1:], r[0])
+                result = r
+            else:
+                proofs = [a for a in r if a[0] != "gave_up"]
+                result = proofs[0] if out[k][0] == "gave_up" and proofs else out[k]
+                start = -1
+            out[k] = [*result[:3], out[k][3] + time.perf_counter() - t0, *result[4:6], True, start]
     finally:
-        for st in states:
-            _FMU.free_state(st)
+        level.free()
     return out
+
+
+def solve_levels(levels, per_level: int = 250, params: dict | None = None):
+    """The points of `levels` of the paper's sampling with `per_level` points per
+    level, solved in this process as run() solves each level: the rows (level, x,
+    y, z) and one (class, residual, q, seconds, stable, margin, retried, start)
+    per row (_solve_level)."""
+    pts = sample_points(per_level)
+    cluster.worker_cache().pop("workspace", None)  # a fresh FMU
+    _init_worker({**SOLVER, **(params or {})})
+    chunks = [pts[pts[:, 0] == lev] for lev in levels]
+    return np.vstack(chunks), [r for chunk in chunks for r in _solve_level(chunk)]
 
 
 def run(out_dir, fast: bool = False, processes: int = 2, scheduler: str | None = None) -> dict:
@@ -268,12 +399,13 @@ def run(out_dir, fast: bool = False, processes: int = 2, scheduler: str | None =
     stable = np.array([r[4] for r in flat])
     margin = np.array([r[5] for r in flat])
     retried = np.array([r[6] for r in flat])
+    start = np.array([r[7] for r in flat])
     classes = {c: int((cls == c).sum()) for c in CLASSES}
     code = np.array([CLASSES.index(c) for c in cls])
 
     header = ["level", "x", "y", "z", "reachable", "class", "residual_norm"] + \
-             [f"q{i}" for i in range(1, 7)] + ["seconds", "stable", "stability_margin", "retried"]
-    out.csv("points", header, np.column_stack([pts, reach, code, resid, q, dt, stable, margin, retried]))
+             [f"q{i}" for i in range(1, 7)] + ["seconds", "stable", "stability_margin", "retried", "start"]
+    out.csv("points", header, np.column_stack([pts, reach, code, resid, q, dt, stable, margin, retried, start]))
     per_level_rows = []
     for lev, (z, r) in enumerate(zip(HEIGHTS, RADII)):
         sel = pts[:, 0] == lev
@@ -290,8 +422,10 @@ def run(out_dir, fast: bool = False, processes: int = 2, scheduler: str | None =
         "classes": classes,
         "class_codes": {c: i for i, c in enumerate(CLASSES)},
         "unreachable_reasons": {c: classes[c] for c in CLASSES if c != "reachable"},
-        "retried_from_a_second_neighbour": int(retried.sum()),
+        "starts": list(STARTS),
+        "retried": int(retried.sum()),
         "reached_on_retry": int((retried & reach).sum()),
+        "reached_from": {name: int((start == i).sum()) for i, name in enumerate(STARTS)},
         "time_per_point_mean_s": dt.mean(),
         "time_per_point_std_s": dt.std(),
         "time_per_point_median_s": float(np.median(dt)),

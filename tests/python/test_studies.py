@@ -170,12 +170,19 @@ def test_workspace_contains_home_and_excludes_a_far_point(run_fast):
     assert reasons["gave_up"] == 0, reasons
     assert reasons["fold"] > 0
     assert s["far_point_class"] == "out_of_reach"
-    assert 0 < s["retried_from_a_second_neighbour"] <= reasons["fold"] + s["reached_on_retry"]
+    # every point not reached on its first solve is retried from the other
+    # starts; the start that reached each reachable point is recorded
+    from pcr_studies.workspace import RETRIED, STARTS
+    assert s["starts"] == list(STARTS)
+    assert s["retried"] == sum(reasons[c] for c in RETRIED) + s["reached_on_retry"] > 0
+    assert sum(s["reached_from"].values()) == s["reachable"]
+    assert s["reached_from"]["neighbour"] == s["reachable"] - s["reached_on_retry"]
     with (folder / "points.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     # every reachable point is stable; the class codes agree with the counts; the
     # per-point times add up to the reported mean
     assert all(float(r["stable"]) == 1.0 for r in rows if float(r["reachable"]) == 1.0)
+    assert all((float(r["start"]) >= 0) == (float(r["reachable"]) == 1.0) for r in rows)
     codes = s["class_codes"]
     for name, n in c.items():
         assert sum(int(float(r["class"])) == codes[name] for r in rows) == n, name
