@@ -74,9 +74,10 @@
    platform radius t/sqrt(3) (negative: unstable; NaN when the check is off) */
 #define PCR_VR_stability_margin 62
 
-/* error_estimate (PcrForward output, PcrInverse output): estimated
-   discretisation error of the primary outputs, max-norm: q (rad) for the
-   inverse problem, p (m) and rpy (rad) for the forward problem */
+/* error_estimate (PcrForward output, PcrInverse output): estimated error of
+   the primary outputs (discretisation plus the solver's residual),
+   max-norm: q (rad) for the inverse problem, p (m) and rpy (rad) for the
+   forward problem; at most the parameter accuracy where that is set */
 #define PCR_VR_error_estimate 63
 
 /* branch_changed (PcrForward output, PcrInverse output): true if the solve
@@ -164,6 +165,12 @@
    unstable solution makes a step return discard (keeping the last stable
    state) instead of a warning */
 #define PCR_VR_discard_unstable 120
+
+/* accuracy (PcrForward parameter, PcrInverse parameter): requested accuracy
+   of the primary outputs (rad for q and rpy, m for p): every solve's
+   error_estimate at most this; 0: the automatic grid's discretisation part
+   at most 1e-9 */
+#define PCR_VR_accuracy 121
 
 /* K[6][6] (PcrForward output, PcrInverse output): platform stiffness with
    the motors held, K = d(F, M)/d(p, theta): change of the external wrench
