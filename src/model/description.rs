@@ -73,6 +73,12 @@ pub struct HomePose {
     pub rpy: [f64; 3],
 }
 
+/// Default `rod_steps`: 0, an automatic grid. It starts at 4 steps per rod
+/// (order-8 Runge-Kutta, 12 stages each), which at the PACOMA defaults is
+/// within about 1e-9 of a 16× finer run (`tests/robot_convergence.rs`), and
+/// refines where the error estimate of a solve exceeds 1e-9.
+pub const DEFAULT_ROD_STEPS: u32 = 0;
+
 /// Settings of the shooting solver.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -110,7 +116,7 @@ impl Default for SolverSettings {
         Self {
             tolerance: 1e-10,
             max_iterations: 50,
-            rod_steps: super::params::DEFAULT_ROD_STEPS,
+            rod_steps: DEFAULT_ROD_STEPS,
             accuracy: 0.0,
         }
     }

@@ -10,8 +10,9 @@ pub mod presets;
 mod robot;
 pub mod rotation;
 
+pub use description::DEFAULT_ROD_STEPS;
 pub use description::{BaseKind, RobotDescription, TipKind, LEGS, MAX_ACCURACY, MIN_ACCURACY};
 pub use error::{DescriptionError, ParamError};
-pub use params::{RobotParams, AUTO_START_STEPS, DEFAULT_ROD_STEPS};
+pub use params::{RobotParams, AUTO_START_STEPS};
 pub use presets::MOTOR_LIMITS;
 pub use robot::{Leg, Pose, Robot, Wrench};

@@ -7,7 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::description::SolverSettings;
+use super::description::{SolverSettings, DEFAULT_ROD_STEPS};
 use super::error::ParamError;
 
 /// All parameters of the 6-RUS parallel continuum robot and of its solver.
@@ -73,12 +73,6 @@ pub struct RobotParams {
     /// ([`SolverSettings::accuracy`]); 0 (the default): none.
     pub accuracy: f64,
 }
-
-/// Default `rod_steps`: 0, an automatic grid. It starts at 4 steps per rod
-/// (order-8 Runge-Kutta, 12 stages each), which at the PACOMA defaults is
-/// within about 1e-9 of a 16× finer run (`tests/robot_convergence.rs`), and
-/// refines where the error estimate of a solve exceeds 1e-9.
-pub const DEFAULT_ROD_STEPS: u32 = 0;
 
 /// Rod steps an automatic grid (`rod_steps = 0`) starts from.
 pub const AUTO_START_STEPS: u32 = 4;
