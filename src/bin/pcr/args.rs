@@ -105,9 +105,12 @@ stable, stability_margin, K and error_estimate are then empty fields (null in
 the JSON of a single solve). Without the estimate an automatic grid
 (rod_steps = 0) is not refined: it stays on the 4 steps it starts on, whatever
 their error. For a finer grid set rod_steps in a robot file (`pcr robot show
-NAME`), one that a run with --checks on shows to be fine enough; on the same
-grid the answers are those of --checks on within the solver tolerance.
---checks on (the default) computes both for every row.
+NAME`), one that a finer grid or a run with --checks on shows to be fine
+enough; on the same grid the answers are those of --checks on within the
+solver tolerance.
+--checks on (the default) computes both for every row. Any output without a
+value is an empty field: those of the checks with --checks off, and K and
+stability_margin where a rod's Jacobi matrix is singular at its tip.
 
 A row that does not converge is written with converged = 0, its failure code
 and the reason in message; every other field of the row is empty (stable and
