@@ -771,6 +771,15 @@ fn checks_off_gives_the_same_answers_without_the_checks() {
         let estimate: f64 = r_on[col(&h_on, "error_estimate")].parse().unwrap();
         assert!(estimate < 1e-9, "error estimate {estimate}");
     }
+    // An accuracy needs the estimate: with one, the checks off leave out
+    // the stability test alone.
+    let (h_acc, acc) = run_csv(&[&base[..], &["--checks", "off", "--accuracy", "1e-9"]].concat());
+    for r in &acc {
+        assert_eq!(r[col(&h_acc, "stable")], "");
+        assert_eq!(r[col(&h_acc, "stability_margin")], "");
+        let estimate: f64 = r[col(&h_acc, "error_estimate")].parse().unwrap();
+        assert!(estimate <= 1e-9, "error estimate {estimate}");
+    }
     // A single solve: the checks' outputs are null in the JSON.
     let v = json(&[
         "--robot",

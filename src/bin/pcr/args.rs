@@ -107,9 +107,11 @@ the JSON of a single solve). Without the estimate an automatic grid
 their error. For a finer grid set rod_steps in a robot file (`pcr robot show
 NAME`), one that a finer grid or a run with --checks on shows to be fine
 enough; on the same grid the answers are those of --checks on within the
-solver tolerance.
---checks on (the default) computes both for every row. Any output without a
-value is an empty field: those of the checks with --checks off, and K and
+solver tolerance. An accuracy (--accuracy, below) needs the estimate: with
+one, --checks off leaves out the stability test alone, and the estimate is
+written and refines the grid. --checks on (the default) computes both for
+every row. Any output without a value is an empty field: those of the checks
+with --checks off, and K and
 stability_margin where a rod's Jacobi matrix is singular at its tip.
 
 A row that does not converge is written with converged = 0, its failure code
@@ -312,7 +314,7 @@ pub struct Common {
     /// Batch only: solve on N threads (default: all cores); the results are the serial run's.
     #[arg(long, value_name = "N", value_parser = parse_jobs)]
     pub jobs: Option<usize>,
-    /// The stability test (stable, stability_margin, K) and the error estimate (error_estimate) of every solve: on, or off (those outputs empty, null in JSON; an automatic grid is not refined: it stays on its first grid).
+    /// The stability test (stable, stability_margin, K) and the error estimate (error_estimate) of every solve: on, or off (those outputs empty, null in JSON; an automatic grid is not refined: it stays on its first grid; with --accuracy the estimate is still made).
     #[arg(long, value_enum, value_name = "on|off", default_value_t = Switch::On)]
     pub checks: Switch,
     /// Batch only: write only these outputs (comma-separated names of `pcr --help`, e.g. `q,tau,stable`), in table order, then `message` (always written; it may be named); default all.
