@@ -5,7 +5,7 @@
 #
 #   scripts/bench_zigzag.sh [RUNS] [ROD_STEPS]    default 5 runs, 8 steps
 #
-# The poses (shared/spec/robots.md, "The benchmark"): the start pose
+# The poses (Till's zigzag, docs/performance.md): the start pose
 # p = (0, 0.02, 0.48) m, R = I, no load, then 50,000 steps of a zigzag:
 # for k = 0 .. 49,999, y and z both +1 mm if k mod 200 < 100, else both
 # -1 mm, each from the pose before: 50,001 rows, the first solved cold,
