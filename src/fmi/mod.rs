@@ -49,7 +49,7 @@ pub use instance::{HOME_P, HOME_Q};
 pub use robot::{FmuRobot, ROBOT_RESOURCE};
 pub use table::Model;
 pub use tokens::{guid, instantiation_token};
-pub use values::start_values;
+pub use values::{start_values, StartValues};
 
 /// A log category the FMUs declare: `(name, description)`, in
 /// `<LogCategories>` order.

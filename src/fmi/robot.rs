@@ -136,14 +136,12 @@ impl FmuRobot {
         };
         match k {
             Some(k) if !var.dims.is_empty() => {
-                let unit = self
-                    .element_unit(var, k)
-                    .map_or(String::new(), |u| format!(" ({u})"));
-                let unit = if matches!(var.name, "q" | "tau") && *self != FmuRobot::Pacoma {
-                    unit
-                } else {
-                    String::new()
+                // A described robot's actuators name each element's unit.
+                let unit = match (self, var.name) {
+                    (FmuRobot::Described(_), "q" | "tau") => self.element_unit(var, k),
+                    _ => None,
                 };
+                let unit = unit.map_or(String::new(), |u| format!(" ({u})"));
                 format!("{base}; element {}{unit}", var.element_name(k))
             }
             _ => base.to_string(),

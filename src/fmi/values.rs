@@ -152,12 +152,28 @@ impl ModelData {
     }
 }
 
+/// The start values of a fresh instance of one model for one robot,
+/// computed once (for a described robot's PcrForward they take an inverse
+/// solve at its home pose).
+pub struct StartValues(ModelData);
+
+impl StartValues {
+    /// The start values of `model` for `robot`.
+    pub fn new(model: Model, robot: &FmuRobot) -> Self {
+        Self(ModelData::start(model, robot))
+    }
+
+    /// The start values of `var` (None for outputs).
+    pub fn of(&self, var: &Var) -> Option<Vec<f64>> {
+        var.has_start()
+            .then(|| (0..var.len()).map(|k| self.0.read(var, k)).collect())
+    }
+}
+
 /// The start values of `var` in `model` for `robot` (None for outputs):
-/// the values of a fresh instance.
+/// the values of a fresh instance ([`StartValues`] for many variables).
 pub fn start_values(model: Model, robot: &FmuRobot, var: &Var) -> Option<Vec<f64>> {
-    let d = ModelData::start(model, robot);
-    var.has_start()
-        .then(|| (0..var.len()).map(|k| d.read(var, k)).collect())
+    StartValues::new(model, robot).of(var)
 }
 
 impl Instance {

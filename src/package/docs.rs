@@ -2,7 +2,7 @@
 //! (the model, conventions and every variable) and the licence.
 
 use crate::fmi::table::{Causality, Var, VarType};
-use crate::fmi::{FmuRobot, Model};
+use crate::fmi::{FmuRobot, Model, StartValues};
 
 use super::target::Version;
 use super::xml::{causality, escape, names, starts};
@@ -22,6 +22,7 @@ pub fn documentation(model: Model, version: Version, robot: &FmuRobot, token: &s
             .collect(),
         Version::Fmi3 => robot.vars(model).map(|v| (v, None)).collect(),
     };
+    let start_values = StartValues::new(model, robot);
     let mut rows = String::new();
     for (v, k) in entries {
         let ty = match (version, v.ty) {
@@ -32,7 +33,7 @@ pub fn documentation(model: Model, version: Version, robot: &FmuRobot, token: &s
             (Version::Fmi3, VarType::Real) => "Float64",
             (Version::Fmi3, VarType::Integer) => "Int32",
         };
-        let starts = starts(model, robot, v);
+        let starts = starts(&start_values, v);
         let (name, vr, start) = match k {
             Some(k) => (
                 v.element_name(k),
@@ -180,6 +181,7 @@ pub const MARKDOWN_END: &str = "<!-- end of the generated part -->";
 /// The variables of both FMUs, the parameters and the failure codes as
 /// Markdown tables, between [`MARKDOWN_BEGIN`] and [`MARKDOWN_END`].
 pub fn markdown_tables() -> String {
+    let inverse_starts = StartValues::new(Model::Inverse, &FmuRobot::Pacoma);
     let mut names: Vec<&'static str> = Vec::new();
     for m in [Model::Inverse, Model::Forward] {
         for v in m.vars() {
@@ -226,9 +228,7 @@ pub fn markdown_tables() -> String {
             .or_else(|| Model::Forward.var(name))
             .expect("a name of one of the models");
         if v.causality == Causality::Parameter {
-            let start = starts(Model::Inverse, &FmuRobot::Pacoma, v)
-                .unwrap_or_default()
-                .join(", ");
+            let start = starts(&inverse_starts, v).unwrap_or_default().join(", ");
             params.push_str(&format!(
                 "| {} | {} | {start} | {} | {} | {} |\n",
                 shape(v),

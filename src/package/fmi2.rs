@@ -2,7 +2,7 @@
 //! one description: every array of the table expanded to its scalars.
 
 use crate::fmi::table::{Causality, VarType};
-use crate::fmi::{FmuRobot, Model};
+use crate::fmi::{FmuRobot, Model, StartValues};
 
 use crate::solver::outputs::ENUMERATION;
 
@@ -40,8 +40,9 @@ pub fn description(model: Model, robot: &FmuRobot) -> (String, String) {
     s.push_str(&log_categories());
     s.push_str(&default_experiment());
     s.push_str("  <ModelVariables>\n");
+    let start_values = StartValues::new(model, robot);
     for (v, k) in robot.fmi2_scalars(model) {
-        let start = starts(model, robot, v).map(|xs| xs[k].clone());
+        let start = starts(&start_values, v).map(|xs| xs[k].clone());
         let mut attrs = format!(
             "name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
             escape(&v.element_name(k)),

@@ -2,7 +2,7 @@
 //! table as arrays with `<Dimension>`, row-major.
 
 use crate::fmi::table::{Causality, VarType};
-use crate::fmi::{FmuRobot, Model};
+use crate::fmi::{FmuRobot, Model, StartValues};
 
 use crate::solver::outputs::ENUMERATION;
 
@@ -38,6 +38,7 @@ pub fn description(model: Model, robot: &FmuRobot) -> (String, String) {
     s.push_str(&log_categories());
     s.push_str(&default_experiment());
     s.push_str("  <ModelVariables>\n");
+    let start_values = StartValues::new(model, robot);
     for v in robot.vars(model) {
         let tag = match v.ty {
             VarType::Real => "Float64",
@@ -62,7 +63,7 @@ pub fn description(model: Model, robot: &FmuRobot) -> (String, String) {
         if v.ty == VarType::Enumeration {
             attrs.push_str(&format!(" declaredType=\"{ENUMERATION}\""));
         }
-        if let Some(xs) = starts(model, robot, v) {
+        if let Some(xs) = starts(&start_values, v) {
             attrs.push_str(&format!(" start=\"{}\"", xs.join(" ")));
         }
         if v.dims.is_empty() {

@@ -2,7 +2,7 @@
 //! formatting, units, the GUID / instantiation token, the header attributes.
 
 use crate::fmi::table::{Causality, Var, VarType, Variability};
-use crate::fmi::{start_values, FmuRobot, Model};
+use crate::fmi::{FmuRobot, Model, StartValues};
 use uuid::Uuid;
 
 use super::target::Version;
@@ -37,9 +37,11 @@ pub fn start_text(ty: VarType, x: f64) -> String {
     }
 }
 
-/// The start values of `var` for `robot` (None for outputs), as XML text.
-pub fn starts(model: Model, robot: &FmuRobot, var: &Var) -> Option<Vec<String>> {
-    start_values(model, robot, var).map(|xs| xs.iter().map(|&x| start_text(var.ty, x)).collect())
+/// The start values `starts` of `var` (None for outputs), as XML text.
+pub fn starts(starts: &StartValues, var: &Var) -> Option<Vec<String>> {
+    starts
+        .of(var)
+        .map(|xs| xs.iter().map(|&x| start_text(var.ty, x)).collect())
 }
 
 /// `causality` attribute value.

@@ -15,7 +15,7 @@ use super::outputs::{self, MOTION_LEN};
 use super::system::{leg_column, Mode, System, Tips, Unknowns, Vec42};
 use crate::model::rotation::rpy_rate_matrix;
 use crate::model::{Robot, LEGS};
-use crate::rod::TipHold;
+use crate::rod::{Rods, TipHold};
 
 /// Number of inputs.
 pub const INPUTS: usize = 12;
@@ -51,18 +51,20 @@ pub(crate) fn output_jacobian(sys: &System, x: &Unknowns) -> Result<OutputJacobi
     let (_, jac) = sys.residual_jacobian(x);
     let lu = jac.lu();
     let tips = sys.tips(x);
+    // The rods at the actuators of `x` (prismatic legs' lengths).
+    let rods = leg::rods_at(sys.robot, sys.rod, &x.legs);
     let mut out = OutputJacobian::zeros();
     for c in 0..INPUTS {
         let du = SVector::<f64, INPUTS>::ith(c, 1.0);
-        let ru = input_column(sys, x, &tips, c);
+        let ru = input_column(sys, x, &rods, &tips, c);
         let dx = -lu.solve(&ru).ok_or(SolveError::Singular { iteration: 0 })?;
         out.set_column(c, &output_differential(sys, x, &dx, &du));
     }
     Ok(out)
 }
 
-/// Column `c` of `∂r/∂u` at the rod tips `tips` of `x`.
-fn input_column(sys: &System, x: &Unknowns, tips: &Tips, c: usize) -> Vec42 {
+/// Column `c` of `∂r/∂u` at the rod tips `tips` of `x` on its rods `rods`.
+fn input_column(sys: &System, x: &Unknowns, rods: &Rods, tips: &Tips, c: usize) -> Vec42 {
     let robot = sys.robot;
     let legacy = robot.legacy_bcs();
     let w = robot.total_force(&sys.wrench);
@@ -110,8 +112,7 @@ fn input_column(sys: &System, x: &Unknowns, tips: &Tips, c: usize) -> Vec42 {
         }
         Mode::Forward => {
             let i = c;
-            let rods = leg::rods_at(robot, sys.rod, &x.legs);
-            let d = leg::actuator_tangent(robot, &rods, i, &x.legs[i], &tips[i]);
+            let d = leg::actuator_tangent(robot, rods, i, &x.legs[i], &tips[i]);
             let held = leg::held_tip(robot, i, &x.pose);
             let (top, bottom) = leg_column(held.hold, &held.target, &tips[i], &d);
             r.fixed_rows_mut::<6>(6 * i).copy_from(&top);
