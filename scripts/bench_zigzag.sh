@@ -11,12 +11,15 @@
 # -1 mm, each from the pose before: 50,001 rows, the first solved cold,
 # every later one warm from the row before.
 #
-# Four runs of the batch, each the whole process with every output
+# Five runs of the batch, each the whole process with every output
 # written to a file:
 #   - `--checks off` on a fixed grid of ROD_STEPS steps per rod (the
 #     preset with `solver.rod_steps` set, target/bench_zigzag/grid.json):
 #     without the error estimate an automatic grid is not refined;
 #   - `--checks on` on the same grid;
+#   - `--checks off` on the preset itself (the automatic grid, which
+#     without the estimate keeps the rods resolved), the benchmark's
+#     command as the issue of a user would type it;
 #   - `--checks on` on the preset itself (the automatic grid);
 #   - `--checks off --accuracy 1e-9` on the preset: the error estimate
 #     that the accuracy needs, and the automatic grid, without the
@@ -62,11 +65,12 @@ grid "$steps" > "$out/grid.json"
 grid $((4 * steps)) > "$out/fine.json"
 
 # The runs: name, output file, and the arguments of pcr.
-names=("checks off, $steps steps" "checks on, $steps steps" "checks on, automatic grid"
-  "checks off, accuracy 1e-9")
-files=(off_grid on_grid on_auto off_accuracy)
+names=("checks off, $steps steps" "checks on, $steps steps" "checks off, automatic grid"
+  "checks on, automatic grid" "checks off, accuracy 1e-9")
+files=(off_grid on_grid off_auto on_auto off_accuracy)
 args=("--robot $out/grid.json ik --checks off" "--robot $out/grid.json ik --checks on"
-  "--robot csg_benchmark ik --checks on" "--robot csg_benchmark ik --checks off --accuracy 1e-9")
+  "--robot csg_benchmark ik --checks off" "--robot csg_benchmark ik --checks on"
+  "--robot csg_benchmark ik --checks off --accuracy 1e-9")
 fixed=2 # the first two are on the fixed grid
 batch=(--poses "$out/zigzag.csv" --jobs 1)
 # shellcheck disable=SC2086 # the arguments of a run are split on blanks
@@ -148,6 +152,12 @@ for k, (n, rows) in enumerate(runs.items()):
     both = [(x, y) for x, y in zip(rows, fine) if x["converged"] == y["converged"] == "1"]
     dq = max((abs(float(x[c]) - float(y[c])) for x, y in both for c in q), default=math.nan)
     line += f"; q at most {dq:.2e} m from the grid 4 times finer"
+    if estimates:
+        # Rows with an estimate under 1e-11 are left out: there the fine
+        # grid's own solver error (tolerance 1e-10) is not small enough.
+        ratios = [max(abs(float(x[c]) - float(y[c])) for c in q) / float(x["error_estimate"])
+                  for x, y in both if x["error_estimate"] and float(x["error_estimate"]) >= 1e-11]
+        line += f", at most {max(ratios, default=math.nan):.2f} times its estimate"
     if k < fixed:
         ok &= dq < 1e-9
     print(line)

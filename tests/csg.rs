@@ -284,6 +284,88 @@ fn a_warm_zigzag_walk_keeps_its_branch_and_quality_and_ends_on_the_reference() {
     }
 }
 
+/// The poses of Till's zigzag from its start up to the top of its first
+/// leg, `p = (0, 0.02 + k mm, 0.48 + k mm)` for `k = 0 ..= 100`, every
+/// `every`th.
+fn zigzag_up(every: usize) -> Vec<(usize, Pose)> {
+    (0..=100)
+        .map(|k| {
+            let d = 1e-3 * k as f64;
+            let pose = Pose {
+                position: Vector3::new(0.0, 0.02 + d, 0.48 + d),
+                rotation: Matrix3::identity(),
+            };
+            (k, pose)
+        })
+        .filter(|(k, _)| k % every == 0)
+        .collect()
+}
+
+/// The inserted lengths of the reference at `pose`, unloaded.
+fn reference_lengths(pose: &Pose) -> [f64; 6] {
+    let case = Case {
+        name: "csg_benchmark",
+        clamped: false,
+        pose: *pose,
+        wrench: Wrench::default(),
+    };
+    case.reference().lengths
+}
+
+#[test]
+fn the_error_estimate_along_the_zigzag_bounds_the_true_error() {
+    // Warm solves on the preset's automatic grid, checked at every fourth
+    // row against the reference: the rods are long and loaded, so that
+    // the estimate compares with twice the grid where half of it does
+    // not resolve them.
+    let mut ik = InverseSolver::new(Robot::preset("csg_benchmark").expect("a preset"));
+    let checked: Vec<usize> = zigzag_up(4).into_iter().map(|(k, _)| k).collect();
+    for (k, pose) in zigzag_up(1) {
+        let s = ik.solve(&pose, &Wrench::default()).expect("a warm solve");
+        let est = s.quality.error_estimate;
+        assert!(est <= 1e-9, "row {k}: estimate {est:e}");
+        if !checked.contains(&k) {
+            continue;
+        }
+        let q = s.q;
+        let truth = reference_lengths(&pose);
+        let err = q
+            .iter()
+            .zip(truth)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            err <= 3.0 * est.max(1e-12),
+            "row {k}: true error {err:e} against the estimate {est:e} on {} steps",
+            ik.rod_steps()
+        );
+    }
+}
+
+#[test]
+fn without_the_checks_the_automatic_grid_keeps_the_rods_resolved() {
+    // The zigzag's first leg, up to where 4 steps have no solution.
+    let mut ik = InverseSolver::new(Robot::preset("csg_benchmark").expect("a preset"));
+    ik.set_checks(pcr_fmu::solver::Checks::NONE);
+    let mut steps = Vec::new();
+    for (k, pose) in zigzag_up(1) {
+        let q = ik.solve(&pose, &Wrench::default()).expect("a warm solve").q;
+        steps.push(ik.rod_steps());
+        if k % 25 == 0 {
+            let truth = reference_lengths(&pose);
+            for (i, (a, b)) in q.iter().zip(truth).enumerate() {
+                assert!(
+                    (a - b).abs() < LENGTH_BOUND,
+                    "row {k}, leg {}: {a} vs {b}",
+                    i + 1
+                );
+            }
+        }
+    }
+    let finest = steps.iter().max().copied().unwrap_or(0);
+    assert!(finest > 4, "the grid stayed on {finest} steps");
+}
+
 #[test]
 fn an_unreachable_pose_fails_with_its_code_and_keeps_the_last_solution() {
     let mut ik = InverseSolver::new(Robot::preset("csg_benchmark").expect("a preset"));

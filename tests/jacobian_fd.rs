@@ -435,7 +435,17 @@ fn csg_residual_jacobians_match_central_differences() {
 #[test]
 fn csg_output_jacobians_match_resolved_differences() {
     let (pose, wrench) = csg_case();
+    // On a fixed grid: an automatic one may solve the perturbed inputs on
+    // another grid than the centre, and its jump is not the derivative.
     for robot in csg_robots(1e-13) {
+        let robot = Robot::from_description(pcr_fmu::model::RobotDescription {
+            solver: pcr_fmu::model::description::SolverSettings {
+                rod_steps: 8,
+                ..*robot.settings()
+            },
+            ..robot.description().clone()
+        })
+        .expect("the robot on 8 steps");
         let q = InverseSolver::new(robot.clone())
             .solve(&pose, &wrench)
             .unwrap()

@@ -84,17 +84,25 @@ pub struct RodStability {
 }
 
 impl Rod {
-    /// Grid step (m) fine enough that no two conjugate points fall between
-    /// two grid points: half the shortest half-wavelength of a Jacobi field,
-    /// `π / max(√(|n|/EI), |u|)`, bounded with the largest force
-    /// `|n(0)| + |f| L` and curvature `|kappa| + |m(0)|/EI + |n| L / EI`.
-    fn conjugate_resolution(&self, base: &RodState) -> f64 {
+    /// Bound (1/m) on how fast the state of this rod can change along its
+    /// length from `base`: the larger of the wavenumber of a Jacobi field
+    /// `√(|n|/EI)` and the curvature `|u*| + |m(0)|/EI + |n| L / EI`, with
+    /// the largest force `|n| = |n(0)| + |f| L` (`EI` the smaller bending
+    /// stiffness). A grid step of `φ / wavenumber` spans at most about `φ`
+    /// rad of bending.
+    pub(crate) fn wavenumber(&self, base: &RodState) -> f64 {
         let (_, kbt_inv, ustar, weight) = self.constants();
         let flex = kbt_inv.x.max(kbt_inv.y);
         let n = base.n.norm() + weight.norm() * self.length();
         let u = ustar.norm() + (base.m.norm() + n * self.length()) * flex;
-        let wave = (n * flex).sqrt().max(u).max(1e-12);
-        0.5 * std::f64::consts::PI / wave
+        (n * flex).sqrt().max(u).max(1e-12)
+    }
+
+    /// Grid step (m) fine enough that no two conjugate points fall between
+    /// two grid points: half the shortest half-wavelength of a Jacobi field,
+    /// `π / 2` over the [`Rod::wavenumber`].
+    fn conjugate_resolution(&self, base: &RodState) -> f64 {
+        0.5 * std::f64::consts::PI / self.wavenumber(base)
     }
 
     /// Sign of the Jacobi determinant of a very short piece of this rod

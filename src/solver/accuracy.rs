@@ -16,8 +16,20 @@
 //! the primary outputs: the motor angles (rad) for the inverse problem, the
 //! platform position (m) and roll, pitch, yaw (rad) for the forward problem.
 //! The `M = N/2` tips come free with the stability check, which integrates
-//! the rods on that grid. A 1-step grid has no half: it is compared with
-//! 2 steps instead, `e_1 ≈ x_2 − x_1`.
+//! the rods on that grid.
+//!
+//! Richardson's ratio holds only where the half grid resolves the rods:
+//! on a grid too coarse for a rod's bending, the errors of `M` and `N`
+//! steps need not shrink by the method's order and can even be alike, and
+//! `x_M − x_N` then says little of `e_N` (on the continuum Stewart–Gough's
+//! long, loaded rods, 4 steps against 2 understate the error up to 29 times).
+//! Where one step of the half grid spans more than [`RESOLVED_BENDING`]
+//! rad of a rod's bending ([`bending_per_step`]), and on a 1-step grid, the
+//! solution is compared with twice the steps instead: `x_2N` is solved for
+//! by chord steps from `x_N` (one step with an approximate Newton matrix
+//! is not enough there), and `e_N ≈ |x_N − x_2N|`, which is exact to
+//! `1/256` in the asymptotic range and within 2× wherever the finer grid
+//! at least halves the error.
 //!
 //! What a solve aims at is its [`Aim`]: by default an automatic grid keeps
 //! the discretisation part at or below [`ERROR_TARGET`] and the Newton
@@ -28,8 +40,8 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use super::leg::Q1;
-use super::newton::{Factored, Iterate};
+use super::leg::{self, Q1};
+use super::newton::{self, Factored, Iterate};
 use super::system::{Mode, System, Tips, Unknowns, Vec42};
 use crate::model::description::SolverSettings;
 use crate::model::rotation::rpy_rate_matrix;
@@ -108,6 +120,41 @@ impl Aim {
 /// Convergence order of the Runge-Kutta method.
 const ORDER: f64 = 8.0;
 
+/// A grid resolves the rods where none of its steps spans more than this
+/// bending (rad; [`bending_per_step`]). The half grids of the 6-RUS robots
+/// of `tests/error_estimate.rs`, thin and thick rods under heavy loads
+/// included, span at most 2.1 rad, and there Richardson's ratio holds;
+/// those of the continuum Stewart–Gough on 4 steps span 3.4 to 17 rad.
+pub(crate) const RESOLVED_BENDING: f64 = 2.5;
+/// Chord steps at most, on twice the grid, of the comparison with it.
+const DOUBLE_ITERATIONS: u32 = 8;
+/// The comparison with twice the grid stops where a chord step is this
+/// share of the difference (or below [`DOUBLE_FLOOR`]).
+const DOUBLE_CONVERGED: f64 = 1e-2;
+/// Differences (rad or m) below this are rounding.
+const DOUBLE_FLOOR: f64 = 1e-15;
+
+/// The most bending (rad) that one step of a grid of `steps` spans on any
+/// rod of `sys` at `x`: the rod's length times its
+/// [`crate::rod::Rod::wavenumber`] at its base, over the steps.
+pub(crate) fn bending_per_step(sys: &System, x: &Unknowns, steps: u32) -> f64 {
+    let rods = leg::rods_at(sys.robot, sys.rod, &x.legs);
+    let most = (0..LEGS)
+        .map(|i| {
+            let rod = rods.rod(i);
+            rod.length() * rod.wavenumber(&x.legs[i].base_state(sys.robot, i))
+        })
+        .fold(0.0, f64::max);
+    most / f64::from(steps.max(1))
+}
+
+/// Steps (at least `steps`, at most `max`) on which no step of a grid
+/// spans more than [`RESOLVED_BENDING`] at `x`.
+pub(crate) fn resolving_steps(sys: &System, x: &Unknowns, steps: u32, max: u32) -> u32 {
+    let needed = (bending_per_step(sys, x, 1) / RESOLVED_BENDING).ceil();
+    (needed.min(f64::from(max)) as u32).max(steps)
+}
+
 /// Which qualities every solve computes (both by default).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Checks {
@@ -151,7 +198,8 @@ impl Estimate {
     }
 }
 
-/// The solution on half the grid, for [`estimate`].
+/// The solution on half the grid, for [`estimate`] where the half grid
+/// resolves the rods.
 pub(crate) enum HalfGrid<'a> {
     /// The rod tips of the solution on half the grid.
     Tips(&'a Tips),
@@ -161,9 +209,10 @@ pub(crate) enum HalfGrid<'a> {
 }
 
 /// Error estimate (rad or m) of the primary outputs of the converged
-/// `point` of `sys`, with the Newton matrix `h`; `half` compares it with
-/// half the grid, which a grid of two or more steps must give (`None`
-/// only for a one-step grid, compared with two steps).
+/// `point` of `sys`, with the Newton matrix `h`: compared with the
+/// solution on half the grid `half`, or without one with twice the steps
+/// ([`against_double`]; for a one-step grid, and where the half grid does
+/// not resolve the rods, [`bending_per_step`]).
 pub(crate) fn estimate(
     sys: &System,
     point: &Iterate,
@@ -172,31 +221,56 @@ pub(crate) fn estimate(
 ) -> Estimate {
     let x = &point.x;
     let n = sys.rod.steps();
-    debug_assert_eq!(half.is_some(), n >= 2, "half-grid solution of {n} steps");
-    // `r_other − r_N` at x: the other grid's residual less this one's.
-    let (difference, divisor) = match half {
+    debug_assert!(half.is_none() || n >= 2, "half-grid solution of {n} steps");
+    let discretisation = match half {
         Some(half) => {
             let ratio = (f64::from(n) / f64::from(n / 2)).powf(ORDER);
+            // `r_M − r_N` at x: the half grid's residual less this one's.
             let difference = match half {
                 HalfGrid::Tips(tips) => sys.residual_from_tips(x, tips) - point.r,
                 HalfGrid::Defect(d) => -d,
             };
-            (difference, 0.5 * (ratio - 1.0))
+            primary(sys, x, h.solve(&difference)) / (0.5 * (ratio - 1.0))
         }
-        None => {
-            let double = sys.rod.with_steps(2 * n);
-            let other = System {
-                rod: &double,
-                ..*sys
-            }
-            .residual(x);
-            (other - point.r, 1.0)
-        }
+        None => against_double(sys, point, h),
     };
     Estimate {
-        discretisation: primary(sys, x, h.solve(&difference)) / divisor,
+        discretisation,
         solver: primary(sys, x, h.solve(&point.r)),
     }
+}
+
+/// `|x_2N − x_N|` on the primary outputs (rad or m): the solution on twice
+/// the steps of `sys`, by chord steps with `h` from `point` towards the
+/// residual `r_N(x_N)` (so that the solver's part is not counted here), at
+/// most [`DOUBLE_ITERATIONS`], until a step is [`DOUBLE_CONVERGED`] of the
+/// difference; again with a Newton matrix at `point` where `h` does not
+/// get there; infinite where neither does.
+fn against_double(sys: &System, point: &Iterate, h: &Factored) -> f64 {
+    let double = sys.rod.with_steps(2 * sys.rod.steps());
+    let fine = System {
+        rod: &double,
+        ..*sys
+    };
+    let chord = |h: &Factored| {
+        let mut y = point.x;
+        for _ in 0..DOUBLE_ITERATIONS {
+            let dx = h.solve(&(fine.residual(&y) - point.r))?;
+            y = fine.apply(&y, &dx, -1.0);
+            let step = primary(sys, &y, Some(dx));
+            let total = primary(sys, &point.x, Some(sys.delta(&point.x, &y)));
+            if !total.is_finite() {
+                return None;
+            }
+            if step <= DOUBLE_CONVERGED * total.max(DOUBLE_FLOOR) {
+                return Some(total);
+            }
+        }
+        None
+    };
+    chord(h)
+        .or_else(|| chord(&newton::factor(sys, &point.x)?))
+        .unwrap_or(f64::INFINITY)
 }
 
 /// Max-norm of the primary outputs of the unknown step `dx` (infinite if

@@ -421,7 +421,7 @@ impl Shooting {
         if let Some(next) = self.extrapolated_matrix(&kept) {
             h = Some(next);
         }
-        self.coarsen_grid(q.error_estimate);
+        self.coarsen_grid(q.error_estimate, &wrench, &x);
         let track = Track { defect, miss };
         self.keep_warm(target, h, q.c.point, solution, track, kept);
         self.last().ok_or(SolveError::NoSolution)
@@ -462,18 +462,30 @@ impl Shooting {
                 sensitivities,
                 half_tips: None,
             };
+            let auto = self.robot.settings().rod_steps == 0;
             // A requested accuracy needs the estimate, whatever the checks.
+            // Without it, an automatic grid keeps the rods resolved.
             if !self.checks.error_estimate && aim.solver.is_none() {
+                let steps = self.resolving_steps(&wrench, &q.c.point.x);
+                if auto && steps > self.rod_steps() {
+                    c = self.solve_on(q.c, target, steps, h)?;
+                    continue;
+                }
                 return Ok(q);
             }
             let (est, half_tips) = self.estimate_at(&q, &wrench, h, defect);
-            let auto = self.robot.settings().rod_steps == 0;
             // Only the discretisation part is the grid's to fix; the part
             // left by the solver's residual is reported, or with a requested
             // accuracy taken down by more Newton iterations.
             if auto && est.discretisation > aim.discretisation && self.rod_steps() < AUTO_MAX_STEPS
             {
-                c = self.solve_finer(q.c, target, &est, h)?;
+                let steps = accuracy::refined_steps(
+                    self.rod_steps(),
+                    est.discretisation,
+                    AUTO_MAX_STEPS,
+                    aim.discretisation,
+                );
+                c = self.solve_on(q.c, target, steps, h)?;
                 continue;
             }
             let polish = aim.polish_tolerance(&est, q.c.residual);
@@ -512,7 +524,10 @@ impl Shooting {
     /// half the grid it integrated (if any): those of the stability test
     /// where its grid is half the grid; else the grid defect `defect` where
     /// the two-grid iteration took it at this point on this grid, which
-    /// stands for the tips on half the grid; else the tips integrated.
+    /// stands for the tips on half the grid; else the tips integrated. On
+    /// one step, or where half the grid does not resolve the rods
+    /// ([`accuracy::bending_per_step`]), compared with twice the grid and
+    /// without tips.
     fn estimate_at(
         &self,
         q: &Qualified,
@@ -522,6 +537,11 @@ impl Shooting {
     ) -> (accuracy::Estimate, Option<Tips>) {
         let steps = self.rod_steps();
         let x = &q.c.point.x;
+        let sys = self.system(wrench);
+        if steps < 2 || accuracy::bending_per_step(&sys, x, steps / 2) > accuracy::RESOLVED_BENDING
+        {
+            return (self.error_estimate(&q.c.point, wrench, h, None), None);
+        }
         let shared = stability::stability_steps(steps) == steps / 2;
         let tips = q
             .sensitivities
@@ -541,21 +561,15 @@ impl Shooting {
         (self.error_estimate(&q.c.point, wrench, h, half), half_tips)
     }
 
-    /// `c` solved again on the grid that the estimate `est` asks for, from
-    /// `c` itself; on failure the grid is restored.
-    fn solve_finer(
+    /// `c` solved again on a grid of `steps`, from `c` itself; on failure
+    /// the grid is restored.
+    fn solve_on(
         &mut self,
         c: newton::Converged,
         target: &Target,
-        est: &accuracy::Estimate,
+        steps: u32,
         h: &mut Option<Factored>,
     ) -> Result<newton::Converged, SolveError> {
-        let steps = accuracy::refined_steps(
-            self.rod_steps(),
-            est.discretisation,
-            AUTO_MAX_STEPS,
-            self.aim().discretisation,
-        );
         let saved = self.rod_steps();
         *h = None;
         self.set_rod_steps(steps);
@@ -633,21 +647,38 @@ impl Shooting {
 
     /// A grid refined for a hard configuration returns to a coarser one for
     /// the next solve once that one meets the bound by the margin
-    /// ([`accuracy::coarser_steps`], the bound of the [`Aim`]); automatic
-    /// grids only.
-    fn coarsen_grid(&mut self, estimate: Option<accuracy::Estimate>) {
-        let auto = self.robot.settings().rod_steps == 0;
-        let coarser = estimate.filter(|_| auto).and_then(|e| {
-            accuracy::coarser_steps(
+    /// ([`accuracy::coarser_steps`], the bound of the [`Aim`]), or without
+    /// an estimate to the coarsest that resolves the rods at `x`
+    /// ([`Shooting::resolving_steps`]); automatic grids only.
+    fn coarsen_grid(
+        &mut self,
+        estimate: Option<accuracy::Estimate>,
+        wrench: &Wrench,
+        x: &Unknowns,
+    ) {
+        if self.robot.settings().rod_steps != 0 {
+            return;
+        }
+        let coarser = match estimate {
+            Some(e) => accuracy::coarser_steps(
                 self.rod_steps(),
                 e.discretisation,
                 self.robot.initial_rod_steps(),
                 self.aim().discretisation,
-            )
-        });
+            ),
+            None => Some(self.resolving_steps(wrench, x)).filter(|&s| s < self.rod_steps()),
+        };
         if let Some(steps) = coarser {
             self.set_rod_steps(steps);
         }
+    }
+
+    /// The fewest steps, from the start grid up to [`AUTO_MAX_STEPS`], on
+    /// which no step spans more than [`accuracy::RESOLVED_BENDING`] of the
+    /// rods' bending at `x`: an automatic grid without the error estimate.
+    fn resolving_steps(&self, wrench: &Wrench, x: &Unknowns) -> u32 {
+        let start = self.robot.initial_rod_steps();
+        accuracy::resolving_steps(&self.system(wrench), x, start, AUTO_MAX_STEPS)
     }
 
     /// Keep the answer as the warm start: the fields of an existing warm
@@ -733,7 +764,7 @@ impl Shooting {
     /// Error estimate of the primary outputs at the converged `point`
     /// ([`accuracy::estimate`]) with the Newton matrix `h` (built at the
     /// point when there is none); `half` is the solution on half the grid
-    /// (`None` for a one-step grid).
+    /// (`None`: compare with twice the grid).
     fn error_estimate(
         &self,
         point: &Iterate,

@@ -103,10 +103,11 @@ a batch has run for a second.
 --checks off solves without the stability test and the error estimate:
 stable, stability_margin, K and error_estimate are then empty fields (null in
 the JSON of a single solve). Without the estimate an automatic grid
-(rod_steps = 0) is not refined: it stays on the 4 steps it starts on, whatever
-their error. For a finer grid set rod_steps in a robot file (`pcr robot show
-NAME`), one that a finer grid or a run with --checks on shows to be fine
-enough; on the same grid the answers are those of --checks on within the
+(rod_steps = 0) keeps the rods resolved: the fewest steps, from 4 up, on which
+no step spans more than 2.5 rad of a rod's bending (docs/model.md); their error
+is not known. For a grid of your choice set rod_steps in a robot file (`pcr
+robot show NAME`), one that a finer grid or a run with --checks on shows to be
+fine enough; on the same grid the answers are those of --checks on within the
 solver tolerance. An accuracy (--accuracy, below) needs the estimate: with
 one, --checks off leaves out the stability test alone, and the estimate is
 written and refines the grid. --checks on (the default) computes both for
@@ -314,7 +315,7 @@ pub struct Common {
     /// Batch only: solve on N threads (default: all cores); the results are the serial run's.
     #[arg(long, value_name = "N", value_parser = parse_jobs)]
     pub jobs: Option<usize>,
-    /// The stability test (stable, stability_margin, K) and the error estimate (error_estimate) of every solve: on, or off (those outputs empty, null in JSON; an automatic grid is not refined: it stays on its first grid; with --accuracy the estimate is still made).
+    /// The stability test (stable, stability_margin, K) and the error estimate (error_estimate) of every solve: on, or off (those outputs empty, null in JSON; an automatic grid then keeps the rods resolved, without an estimate of its error; with --accuracy the estimate is still made).
     #[arg(long, value_enum, value_name = "on|off", default_value_t = Switch::On)]
     pub checks: Switch,
     /// Batch only: write only these outputs (comma-separated names of `pcr --help`, e.g. `q,tau,stable`), in table order, then `message` (always written; it may be named); default all.
