@@ -184,6 +184,16 @@ impl ForwardSolver {
         self.core.last_wrench()
     }
 
+    /// [`ForwardSolver::restore`] of a snapshot taken on a robot of the
+    /// same legs and joints but other rod or platform parameters (E,
+    /// precurvature, lengths, masses): the next solve starts from the
+    /// snapshot's configuration and solves this robot's equations.
+    pub(crate) fn restore_rebased(&mut self, snapshot: &Snapshot) -> Result<(), SolveError> {
+        self.core.restore(snapshot)?;
+        self.core.rebase();
+        Ok(())
+    }
+
     common_api!();
 }
 

@@ -262,6 +262,22 @@ impl Shooting {
         })
     }
 
+    /// Re-evaluate the warm point's rod tips and residual on this solver's
+    /// robot and forget the grid defect's prediction: after a restore of a
+    /// snapshot taken on a robot with other rod or platform parameters,
+    /// the next warm solve then starts from the old configuration but
+    /// solves the new robot's equations.
+    pub(crate) fn rebase(&mut self) {
+        let Some(warm) = self.warm.as_ref() else {
+            return;
+        };
+        let point = Iterate::at(&self.system(warm.target.wrench()), warm.point.x);
+        if let Some(warm) = self.warm.as_mut() {
+            warm.point = point;
+            warm.track = Track::default();
+        }
+    }
+
     /// Restore a [`Snapshot`] taken from a solver of the same problem and
     /// robot; a snapshot of the other problem is refused.
     pub fn restore(&mut self, snap: &Snapshot) -> Result<(), SolveError> {
