@@ -18,8 +18,8 @@
 //! sensitivities `∂pose/∂q`; those of the other parameters from central
 //! finite differences ([`JacobianMethod`]). Every forward solve starts from
 //! the same sample's solution at the last accepted parameters (the first
-//! ones from the previous sample's), on the robot's first rod grid with the
-//! solver's checks off (`rod_steps`, or 4 steps for an automatic grid).
+//! ones from the previous sample's), with the error estimate on (so an
+//! automatic rod grid refines as in any solve) and the stability test off.
 //!
 //! The covariance of the fit is `s² (JᵀJ)⁻¹` with the residual variance
 //! `s² = Σ|r_k|² / (6N − P)` (N samples, P parameters); parameters whose
@@ -33,11 +33,11 @@ mod synthetic;
 pub use parameters::{expand, Group, JacobianMethod, Model, Parameter, GROUP_NAMES};
 pub use synthetic::{synthesize, Synthesis};
 
-use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::model::rotation::{rpy_rate_matrix, skew};
+use crate::model::rotation::{matrix_to_quat_wxyz, rpy_rate_matrix, skew};
 use crate::model::{DescriptionError, Pose, Robot, Wrench, LEGS};
 use crate::solver::{Checks, Snapshot, IN_POSE_OR_Q, OUT_P, OUT_RPY};
 use crate::{ForwardSolver, SolveError};
@@ -177,9 +177,11 @@ pub struct Options {
     /// Levenberg–Marquardt iteration limit (each iteration one accepted or
     /// rejected step).
     pub max_iterations: u32,
-    /// Stop once every step is below this fraction of its parameter's
-    /// standard error.
-    pub step_tolerance: f64,
+    /// Stop once the Gauss–Newton step would lower the cost `½ Σ |r_k|²`
+    /// (dimensionless: residuals in standard deviations) by less than
+    /// this. `1e-6` leaves the parameters about `1e-3` of their standard
+    /// errors from the minimum.
+    pub cost_tolerance: f64,
     /// Smallest accepted relative eigenvalue of the normalised information
     /// matrix (its condition number is at most the inverse).
     pub identifiability: f64,
@@ -190,7 +192,7 @@ impl Default for Options {
         Self {
             weights: Weights::default(),
             max_iterations: 50,
-            step_tolerance: 1e-4,
+            cost_tolerance: 1e-6,
             identifiability: 1e-8,
         }
     }
@@ -306,8 +308,8 @@ pub struct Calibration {
     pub min_relative_eigenvalue: f64,
     /// Levenberg–Marquardt iterations.
     pub iterations: u32,
-    /// Whether the step test of [`Options::step_tolerance`] was met (else
-    /// the iteration limit or a step that no damping improves ended it).
+    /// Whether the test of [`Options::cost_tolerance`] was met (else the
+    /// iteration limit or a step that no damping improves ended it).
     pub converged: bool,
 }
 
@@ -344,6 +346,12 @@ pub fn calibrate(
         iterations += 1;
         let a = jac.transpose() * &jac;
         let g = jac.transpose() * &current.r;
+        // The decrease of the cost that the Gauss–Newton step predicts.
+        let predicted = a.clone().cholesky().map(|c| 0.5 * g.dot(&c.solve(&g)));
+        if predicted.is_some_and(|d| d < options.cost_tolerance) {
+            converged = true;
+            break;
+        }
         let mut damped = a.clone();
         for k in 0..params.len() {
             damped[(k, k)] += lambda * a[(k, k)].max(f64::MIN_POSITIVE);
@@ -358,24 +366,11 @@ pub fn calibrate(
         let trial = ev.evaluate(&trial_model, &params, true);
         match trial {
             Ok(t) if 0.5 * t.r.norm_squared() <= cost => {
-                // The step's size against the standard errors at the
-                // last point.
-                let s2 = t.r.norm_squared() / dof as f64;
-                let small = a.clone().try_inverse().is_some_and(|inv| {
-                    (0..params.len()).all(|k| {
-                        let se = (s2 * inv[(k, k)]).sqrt();
-                        step[k].abs() <= options.step_tolerance * se
-                    })
-                });
                 theta = trial_theta;
                 ev.warm.clone_from(&t.snapshots);
                 current = t;
                 jac = ev.jacobian(&trial_model, &params, &theta, &current)?;
                 lambda = (lambda / 10.0).max(1e-12);
-                if small {
-                    converged = true;
-                    break;
-                }
             }
             Ok(_)
             | Err(CalibrationError::Solve { .. })
@@ -524,9 +519,18 @@ fn identifiable(
     })
 }
 
-/// The rotation vector (axis × angle, rad) of the rotation matrix `r`.
+/// The rotation vector (axis × angle, rad, angle in [0, π]) of the
+/// rotation matrix `r`, from its quaternion `(w, v)` with `w ≥ 0`: angle
+/// `2 atan2(|v|, w)` (accurate near the identity, where `acos` of the trace
+/// is not).
 fn rotation_vector(r: &Matrix3<f64>) -> Vector3<f64> {
-    Rotation3::from_matrix_unchecked(*r).scaled_axis()
+    let [w, x, y, z] = matrix_to_quat_wxyz(r);
+    let v = Vector3::new(x, y, z);
+    let s = v.norm();
+    if s < 1e-300 {
+        return Vector3::zeros();
+    }
+    v * (2.0 * s.atan2(w) / s)
 }
 
 /// `J_r⁻¹(φ)`, the inverse right Jacobian of SO(3) at the rotation vector
@@ -599,7 +603,10 @@ impl<'a> Evaluator<'a> {
             }
         })?;
         let mut solver = ForwardSolver::new(robot);
-        solver.set_checks(Checks::NONE);
+        solver.set_checks(Checks {
+            error_estimate: true,
+            stability: false,
+        });
         let n = self.samples.len();
         let mut r = DVector::zeros(PER_SAMPLE * n);
         let mut cols = offsets.then(|| DMatrix::zeros(PER_SAMPLE * n, LEGS));
@@ -711,6 +718,52 @@ mod tests {
         let lhs = rotation_vector(&(exp_so3(&phi) * exp_so3(&d)));
         let rhs = phi + inverse_right_jacobian(&phi) * d;
         assert!((lhs - rhs).amax() < 1e-13, "{}", (lhs - rhs).amax());
+    }
+
+    #[test]
+    fn rotation_vectors_are_accurate_near_the_identity() {
+        for phi in [
+            Vector3::new(3e-9, -1e-9, 2e-9),
+            Vector3::new(0.4, 1.1, -0.7),
+        ] {
+            let back = rotation_vector(&exp_so3(&phi));
+            assert!(
+                (back - phi).amax() < 1e-15 * (1.0 + phi.norm()) * 10.0,
+                "{back}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_offsets_columns_are_the_finite_differences_of_the_residuals() {
+        let robot = Robot::preset("pacoma").unwrap();
+        let truth = Model::new(robot.description().clone());
+        let spec = Synthesis {
+            samples: 3,
+            ..Synthesis::default()
+        };
+        let samples = synthesize(&truth, &spec).unwrap();
+        let mut model = truth.clone();
+        model.offsets = [0.01, -0.02, 0.0, 0.015, 0.0, -0.01];
+        let ev = Evaluator::new(&samples, spec.noise);
+        let at = ev.evaluate(&model, &[], true).unwrap();
+        let cols = at.offset_columns.as_ref().unwrap();
+        let h = 1e-6;
+        for i in 0..LEGS {
+            let p = Parameter::Offset(i);
+            let side = |sign: f64| {
+                let mut m = model.clone();
+                m.set(p, model.get(p) + sign * h);
+                ev.evaluate(&m, &[], false).unwrap().r
+            };
+            let fd = (side(1.0) - side(-1.0)) / (2.0 * h);
+            let scale = fd.amax();
+            let diff = (fd - cols.column(i)).amax();
+            assert!(
+                scale > 1.0 && diff < 1e-5 * scale,
+                "offset {i}: {diff} of {scale}"
+            );
+        }
     }
 
     #[test]

@@ -174,6 +174,9 @@ pub enum Command {
     /// A robot's full description as JSON (`pcr robot show NAME > my.json`, then `--robot my.json`).
     #[command(subcommand)]
     Robot(RobotCommand),
+    /// Fit model parameters (E, precurvature, lengths, mass, actuator offsets) to measured poses.
+    #[command(after_long_help = crate::calibrate::CALIBRATE_HELP)]
+    Calibrate(crate::calibrate::CalibrateArgs),
     /// An FMU for the --robot robot, with the binaries of the shipped FMUs (docs/robots.md).
     Fmu(crate::fmu::FmuArgs),
 }
