@@ -27,147 +27,28 @@
 //! [`Options::identifiability`] are named in a
 //! [`CalibrationError::Unidentifiable`] rather than fitted.
 
+mod error;
 mod parameters;
+mod sample;
 mod synthetic;
 
+pub use error::CalibrationError;
 pub use parameters::{expand, Group, JacobianMethod, Model, Parameter, GROUP_NAMES};
+pub use sample::{ErrorSummary, PoseError, Sample, Weights};
 pub use synthetic::{synthesize, Synthesis};
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use serde::Serialize;
-use thiserror::Error;
 
-use crate::model::rotation::{matrix_to_quat_wxyz, rpy_rate_matrix, skew};
-use crate::model::{DescriptionError, Pose, Robot, Wrench, LEGS};
+use crate::model::rotation::{rpy_rate_matrix, skew};
+use crate::model::{Robot, LEGS};
 use crate::solver::{Checks, Snapshot, IN_POSE_OR_Q, OUT_P, OUT_RPY};
-use crate::{ForwardSolver, SolveError};
+use crate::ForwardSolver;
 
 /// Residuals per sample: 3 of position, 3 of orientation.
 const PER_SAMPLE: usize = 6;
 /// Relative finite-difference step: `1e-4` of [`Parameter`]'s scale.
 const FD_STEP: f64 = 1e-4;
-
-/// What went wrong in a calibration, with the numbers.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum CalibrationError {
-    /// A parameter group name that is not one of [`GROUP_NAMES`].
-    #[error("no parameter group `{0}` (groups: E, precurvature, lengths, mass, offsets)")]
-    UnknownGroup(String),
-    /// No parameter to fit.
-    #[error("no parameter to fit")]
-    NoParameters,
-    /// A parameter that this robot does not have or cannot fit.
-    #[error("cannot fit `{parameter}`: {reason}")]
-    NotApplicable {
-        /// The parameter or group.
-        parameter: String,
-        /// Why.
-        reason: String,
-    },
-    /// Not more residuals than parameters.
-    #[error("{residuals} residuals (6 per sample) cannot fit {parameters} parameters: more samples are needed")]
-    TooFewResiduals {
-        /// 6 per sample.
-        residuals: usize,
-        /// Parameters to fit.
-        parameters: usize,
-    },
-    /// A standard deviation that is not finite and > 0.
-    #[error("the standard deviation `{name}` = {value} must be finite and > 0")]
-    BadWeight {
-        /// `position` (m) or `rotation` (rad).
-        name: &'static str,
-        /// The value given.
-        value: f64,
-    },
-    /// A sample with a NaN or infinite value.
-    #[error("sample {sample}: a value is not finite")]
-    NonFiniteSample {
-        /// The sample, 1-based.
-        sample: usize,
-    },
-    /// The model at some parameter values is not a valid robot.
-    #[error("the model at {values} is not a valid robot: {source}")]
-    Description {
-        /// The parameters and their values.
-        values: String,
-        /// Why.
-        source: DescriptionError,
-    },
-    /// The forward solve of a sample failed.
-    #[error("sample {sample}: the forward solve failed at {values}: {source}")]
-    Solve {
-        /// The sample, 1-based.
-        sample: usize,
-        /// The parameters and their values.
-        values: String,
-        /// The solver's error.
-        source: SolveError,
-    },
-    /// The samples cannot tell some parameters apart: the normalised
-    /// information matrix `D⁻¹JᵀJD⁻¹` (`D` the column norms of `J`) has an
-    /// eigenvalue below `threshold` times its largest.
-    #[error(
-        "the data cannot identify {} (relative eigenvalue {ratio:.3e} of the information \
-         matrix at the {at} values, threshold {threshold:.1e}): fit fewer parameters or \
-         record more varied samples",
-        parameters.join(", ")
-    )]
-    Unidentifiable {
-        /// The parameters of the weakest directions (each entry of an
-        /// eigenvector at or above 0.2 in magnitude), or with a zero column.
-        parameters: Vec<String>,
-        /// Smallest relative eigenvalue (0 for a zero column).
-        ratio: f64,
-        /// [`Options::identifiability`].
-        threshold: f64,
-        /// `initial` or `fitted`.
-        at: &'static str,
-    },
-    /// Synthetic data: too many of the drawn poses had no inverse solution.
-    #[error("synthesis: only {solved} of {drawn} drawn poses could be solved (wanted {wanted})")]
-    Synthesis {
-        /// Poses drawn.
-        drawn: usize,
-        /// Poses solved.
-        solved: usize,
-        /// Samples wanted.
-        wanted: usize,
-    },
-}
-
-/// One measurement: the actuators as read, the measured pose, the load.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
-    /// Actuator coordinates as measured (encoders), rad for a crank, m for
-    /// an insertion; the model's are `q + offsets`.
-    pub q: [f64; LEGS],
-    /// Measured platform pose, world frame (m; rotation platform → world).
-    pub pose: Pose,
-    /// Wrench applied to the platform at its origin, world frame (N, N·m),
-    /// besides the platform's weight.
-    pub wrench: Wrench,
-}
-
-/// The standard deviations of a pose measurement, which weight the
-/// residuals.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Weights {
-    /// Of each position coordinate, m.
-    pub position: f64,
-    /// Of each component of the orientation's rotation vector, rad.
-    pub rotation: f64,
-}
-
-impl Default for Weights {
-    /// 0.1 mm and 1 mrad, a typical optical tracker.
-    fn default() -> Self {
-        Self {
-            position: 1e-4,
-            rotation: 1e-3,
-        }
-    }
-}
 
 /// Settings of [`calibrate`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -194,67 +75,6 @@ impl Default for Options {
             max_iterations: 50,
             cost_tolerance: 1e-6,
             identifiability: 1e-8,
-        }
-    }
-}
-
-/// The pose error of one sample, measured minus model, world frame.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct PoseError {
-    /// `p_measured − p_model`, m.
-    pub position: [f64; 3],
-    /// `log(R_measured R_modelᵀ)`, the rotation vector, rad.
-    pub rotation: [f64; 3],
-}
-
-impl PoseError {
-    /// `measured − model` of two poses.
-    pub fn between(measured: &Pose, model: &Pose) -> Self {
-        let dp = measured.position - model.position;
-        Self {
-            position: dp.into(),
-            rotation: rotation_vector(&(measured.rotation * model.rotation.transpose())).into(),
-        }
-    }
-
-    /// Length of the position error, m.
-    pub fn position_norm(&self) -> f64 {
-        Vector3::from(self.position).norm()
-    }
-
-    /// Angle of the orientation error, rad.
-    pub fn rotation_norm(&self) -> f64 {
-        Vector3::from(self.rotation).norm()
-    }
-}
-
-/// Root mean square and largest of the position (m) and orientation (rad)
-/// error lengths of a set of samples.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ErrorSummary {
-    /// RMS of the position error lengths, m.
-    pub position_rms: f64,
-    /// Largest position error length, m.
-    pub position_max: f64,
-    /// RMS of the orientation error angles, rad.
-    pub rotation_rms: f64,
-    /// Largest orientation error angle, rad.
-    pub rotation_max: f64,
-}
-
-impl ErrorSummary {
-    /// The summary of `errors`.
-    pub fn of(errors: &[PoseError]) -> Self {
-        let n = errors.len().max(1) as f64;
-        let rms = |f: &dyn Fn(&PoseError) -> f64| {
-            (errors.iter().map(|e| f(e).powi(2)).sum::<f64>() / n).sqrt()
-        };
-        let max = |f: &dyn Fn(&PoseError) -> f64| errors.iter().map(f).fold(0.0, f64::max);
-        Self {
-            position_rms: rms(&PoseError::position_norm),
-            position_max: max(&PoseError::position_norm),
-            rotation_rms: rms(&PoseError::rotation_norm),
-            rotation_max: max(&PoseError::rotation_norm),
         }
     }
 }
@@ -519,20 +339,6 @@ fn identifiable(
     })
 }
 
-/// The rotation vector (axis × angle, rad, angle in [0, π]) of the
-/// rotation matrix `r`, from its quaternion `(w, v)` with `w ≥ 0`: angle
-/// `2 atan2(|v|, w)` (accurate near the identity, where `acos` of the trace
-/// is not).
-fn rotation_vector(r: &Matrix3<f64>) -> Vector3<f64> {
-    let [w, x, y, z] = matrix_to_quat_wxyz(r);
-    let v = Vector3::new(x, y, z);
-    let s = v.norm();
-    if s < 1e-300 {
-        return Vector3::zeros();
-    }
-    v * (2.0 * s.atan2(w) / s)
-}
-
 /// `J_r⁻¹(φ)`, the inverse right Jacobian of SO(3) at the rotation vector
 /// `φ`: `log(exp(φ) exp(δ)) = φ + J_r⁻¹(φ) δ + O(δ²)`.
 fn inverse_right_jacobian(phi: &Vector3<f64>) -> Matrix3<f64> {
@@ -708,6 +514,7 @@ impl<'a> Evaluator<'a> {
 
 #[cfg(test)]
 mod tests {
+    use super::sample::rotation_vector;
     use super::*;
     use crate::model::rotation::exp_so3;
 

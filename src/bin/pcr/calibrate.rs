@@ -81,7 +81,7 @@ or no convergence; 2 bad arguments, robot or data file.";
 #[derive(Debug, Args)]
 #[command(group(clap::ArgGroup::new("input").required(true).args(["data", "synthesize"])))]
 pub struct CalibrateArgs {
-    /// The measured samples: CSV with header q1..q6,x,y,z,roll,pitch,yaw[,fx,fy,fz,mx,my,mz] (rad or m, m, rad, N, N.m).
+    /// The measured samples: CSV with header q1..q6,x,y,z,roll,pitch,yaw, optionally then fx,fy,fz,mx,my,mz (rad or m, m, rad, N, N.m).
     #[arg(long, value_name = "FILE.csv")]
     pub data: Option<PathBuf>,
     /// The parameters to fit: comma-separated groups of E, precurvature, lengths, mass, offsets.

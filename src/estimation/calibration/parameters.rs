@@ -6,7 +6,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use super::CalibrationError;
+use super::error::CalibrationError;
 use crate::model::{BaseKind, RobotDescription, TipKind, LEGS};
 
 /// A group of parameters as the user names it (`--fit E,precurvature,…`).

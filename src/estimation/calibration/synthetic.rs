@@ -7,7 +7,9 @@ use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 
-use super::{CalibrationError, Model, Sample, Weights};
+use super::error::CalibrationError;
+use super::parameters::Model;
+use super::sample::{Sample, Weights};
 use crate::model::rotation::exp_so3;
 use crate::model::{Pose, Robot, Wrench, LEGS};
 use crate::InverseSolver;
