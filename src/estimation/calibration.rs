@@ -574,6 +574,36 @@ mod tests {
     }
 
     #[test]
+    fn a_rebased_warm_start_solves_the_new_robot() {
+        let old = Model::new(Robot::preset("pacoma").unwrap().description().clone());
+        let mut new = old.clone();
+        new.set(
+            Parameter::YoungsModulus,
+            1.05 * old.get(Parameter::YoungsModulus),
+        );
+        new.set(Parameter::Length(2), old.get(Parameter::Length(2)) + 2e-3);
+        let robot = |m: &Model| Robot::from_description(m.description.clone()).unwrap();
+        let q = [0.4, 0.35, 0.45, 0.4, 0.3, 0.42];
+        let w = crate::Wrench::default();
+        let mut first = ForwardSolver::new(robot(&old));
+        let before = first.solve(&q, &w).unwrap().pose;
+        let snap = first.snapshot().unwrap();
+        let mut warm = ForwardSolver::new(robot(&new));
+        // Without the checks nothing but the residual decides convergence
+        // (a restored snapshot's rod tips are the old robot's, whose
+        // residual at the old configuration is zero but for the platform's
+        // balance, which the rods' parameters do not enter).
+        warm.set_checks(Checks::NONE);
+        warm.restore_rebased(&snap).unwrap();
+        let rebased = warm.solve(&q, &w).unwrap().pose;
+        let cold = ForwardSolver::new(robot(&new)).solve(&q, &w).unwrap().pose;
+        assert!((rebased.position - cold.position).amax() < 1e-9);
+        assert!((rebased.rotation - cold.rotation).amax() < 1e-9);
+        // The parameters move the pose by far more than that.
+        assert!((before.position - cold.position).amax() > 1e-4);
+    }
+
+    #[test]
     fn group_names_parse_and_unknown_ones_are_refused() {
         assert_eq!(
             Group::parse_list("E, lengths,offsets,E").unwrap(),

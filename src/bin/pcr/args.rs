@@ -49,6 +49,10 @@ The rigid 6-RUS of model.md (straight chord legs): `pcr rigid-fk --q ...`
 is its forward kinematics, `pcr urdf > pcr_rigid.urdf` its URDF (PyBullet,
 ROS/RViz); see their --help.
 
+Calibration from measured poses: `pcr calibrate --data samples.csv --fit
+E,precurvature,lengths,mass,offsets` fits the --robot model to them, `pcr
+calibrate --synthesize N` writes synthetic samples; see its --help.
+
 Examples:
   pcr ik --pose 0,0,0.5,0.1745,0,0 --legacy-bcs
   pcr fk --q 0.39,0.39,0.39,0.39,0.39,0.39 --force=0,0,-5 --pretty
