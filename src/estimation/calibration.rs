@@ -491,10 +491,14 @@ impl<'a> Evaluator<'a> {
                     Err(e) => Err(e),
                 }
             };
+            // A one-sided difference takes its centre from the same warm
+            // starts as its side (not `at`, solved from the last ones), so
+            // that a parameter without effect gives a zero column.
+            let centre = || side(0.0).map(|c| c.unwrap_or_else(|| at.r.clone()));
             let column = match (side(1.0)?, side(-1.0)?) {
                 (Some(up), Some(down)) => (up - down) / (2.0 * h),
-                (Some(up), None) => (up - &at.r) / h,
-                (None, Some(down)) => (&at.r - down) / h,
+                (Some(up), None) => (up - centre()?) / h,
+                (None, Some(down)) => (centre()? - down) / h,
                 (None, None) => {
                     return Err(CalibrationError::NotApplicable {
                         parameter: p.name(),

@@ -25,11 +25,12 @@
 //! long, loaded rods, 4 steps against 2 understate the error up to 29 times).
 //! Where one step of the half grid spans more than [`RESOLVED_BENDING`]
 //! rad of a rod's bending ([`bending_per_step`]), and on a 1-step grid, the
-//! solution is compared with twice the steps instead: `x_2N` is solved for
-//! by chord steps from `x_N` (one step with an approximate Newton matrix
-//! is not enough there), and `e_N ≈ |x_N − x_2N|`, which is exact to
-//! `1/256` in the asymptotic range and within 2× wherever the finer grid
-//! at least halves the error.
+//! solution is compared with twice the steps instead, by one Newton step
+//! on `2N` steps with the Jacobian on the `N` grid itself (the solve's
+//! Newton matrix, from a coarser grid, does not resolve those rods either,
+//! and a step with it can be 10 times off), and `e_N ≈ |x_N − x_2N|`,
+//! which is exact to `1/256` in the asymptotic range and within 2× wherever
+//! the finer grid at least halves the error.
 //!
 //! What a solve aims at is its [`Aim`]: by default an automatic grid keeps
 //! the discretisation part at or below [`ERROR_TARGET`] and the Newton
@@ -126,13 +127,6 @@ const ORDER: f64 = 8.0;
 /// included, span at most 2.1 rad, and there Richardson's ratio holds;
 /// those of the continuum Stewart–Gough on 4 steps span 3.4 to 17 rad.
 pub(crate) const RESOLVED_BENDING: f64 = 2.5;
-/// Chord steps at most, on twice the grid, of the comparison with it.
-const DOUBLE_ITERATIONS: u32 = 8;
-/// The comparison with twice the grid stops where a chord step is this
-/// share of the difference (or below [`DOUBLE_FLOOR`]).
-const DOUBLE_CONVERGED: f64 = 1e-2;
-/// Differences (rad or m) below this are rounding.
-const DOUBLE_FLOOR: f64 = 1e-15;
 
 /// The most bending (rad) that one step of a grid of `steps` spans on any
 /// rod of `sys` at `x`: the rod's length times its
@@ -211,7 +205,7 @@ pub(crate) enum HalfGrid<'a> {
 /// Error estimate (rad or m) of the primary outputs of the converged
 /// `point` of `sys`, with the Newton matrix `h`: compared with the
 /// solution on half the grid `half`, or without one with twice the steps
-/// ([`against_double`]; for a one-step grid, and where the half grid does
+/// ([`against_double`]: for a one-step grid, and where the half grid does
 /// not resolve the rods, [`bending_per_step`]).
 pub(crate) fn estimate(
     sys: &System,
@@ -222,6 +216,7 @@ pub(crate) fn estimate(
     let x = &point.x;
     let n = sys.rod.steps();
     debug_assert!(half.is_none() || n >= 2, "half-grid solution of {n} steps");
+    let solver = primary(sys, x, h.solve(&point.r));
     let discretisation = match half {
         Some(half) => {
             let ratio = (f64::from(n) / f64::from(n / 2)).powf(ORDER);
@@ -232,45 +227,33 @@ pub(crate) fn estimate(
             };
             primary(sys, x, h.solve(&difference)) / (0.5 * (ratio - 1.0))
         }
-        None => against_double(sys, point, h),
+        None => against_double(sys, point),
     };
     Estimate {
         discretisation,
-        solver: primary(sys, x, h.solve(&point.r)),
+        solver,
     }
 }
 
-/// `|x_2N − x_N|` on the primary outputs (rad or m): the solution on twice
-/// the steps of `sys`, by chord steps with `h` from `point` towards the
-/// residual `r_N(x_N)` (so that the solver's part is not counted here), at
-/// most [`DOUBLE_ITERATIONS`], until a step is [`DOUBLE_CONVERGED`] of the
-/// difference; again with a Newton matrix at `point` where `h` does not
-/// get there; infinite where neither does.
-fn against_double(sys: &System, point: &Iterate, h: &Factored) -> f64 {
+/// `|x_2N − x_N|` on the primary outputs (rad or m): one Newton step on
+/// twice the steps of `sys` from `point`, `J⁻¹ (r_2N(x_N) − r_N(x_N))`,
+/// with the Jacobian `J` on the grid of `sys` itself (not the coarser
+/// Newton matrix of the solve, which need not resolve the rods either);
+/// infinite where `J` is singular.
+fn against_double(sys: &System, point: &Iterate) -> f64 {
     let double = sys.rod.with_steps(2 * sys.rod.steps());
     let fine = System {
         rod: &double,
         ..*sys
     };
-    let chord = |h: &Factored| {
-        let mut y = point.x;
-        for _ in 0..DOUBLE_ITERATIONS {
-            let dx = h.solve(&(fine.residual(&y) - point.r))?;
-            y = fine.apply(&y, &dx, -1.0);
-            let step = primary(sys, &y, Some(dx));
-            let total = primary(sys, &point.x, Some(sys.delta(&point.x, &y)));
-            if !total.is_finite() {
-                return None;
-            }
-            if step <= DOUBLE_CONVERGED * total.max(DOUBLE_FLOOR) {
-                return Some(total);
-            }
-        }
-        None
+    let exact = System {
+        jacobian_rod: sys.rod,
+        ..*sys
     };
-    chord(h)
-        .or_else(|| chord(&newton::factor(sys, &point.x)?))
-        .unwrap_or(f64::INFINITY)
+    let difference = fine.residual(&point.x) - point.r;
+    newton::factor(&exact, &point.x).map_or(f64::INFINITY, |j| {
+        primary(sys, &point.x, j.solve(&difference))
+    })
 }
 
 /// Max-norm of the primary outputs of the unknown step `dx` (infinite if
