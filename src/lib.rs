@@ -12,6 +12,7 @@
 //! - [`rod`]: one Cosserat rod and its Runge-Kutta integration with sensitivities;
 //! - [`rigid`]: the rigid 6-RUS baseline;
 //! - [`solver`]: the 42-unknown shooting solver, forward and inverse;
+//! - [`estimation`]: the external wrench from the actuators' efforts;
 //! - [`fmi`]: the variable table and the FMI 2.0 / FMI 3.0 C ABI;
 //! - [`package`]: the FMU packager (model descriptions and archives);
 //! - [`capi`]: the plain C API of `include/pcr.h`, beside the FMI layer.
@@ -22,6 +23,7 @@
 #![warn(missing_docs)]
 
 pub mod capi;
+pub mod estimation;
 mod ffi;
 pub mod fmi;
 mod linalg;
