@@ -40,6 +40,7 @@ use nalgebra::{Matrix6, Vector3, Vector6};
 use thiserror::Error;
 
 use crate::model::{Robot, Wrench, LEGS};
+use crate::solver::outputs::Kind;
 use crate::solver::{ForwardSolver, Solution, SolveError, IN_F, OUT_TAU};
 
 /// Settings of the sensing Newton iteration.
@@ -491,6 +492,218 @@ fn condition_number(a: &Matrix6<f64>, (rows, cols): &(Vector6<f64>, Vector6<f64>
     } else {
         f64::INFINITY
     }
+}
+
+/// One output of a sensing that the solver's output table
+/// ([`crate::solver::outputs`]) does not have: the wrench and its quality.
+/// The CLI's `pcr wrench`, the C API's `pcr_wrench` and the `PcrWrench`
+/// FMU show these rows beside the solver's (pose, leg forces, ...).
+#[derive(Debug, Clone, Copy)]
+pub struct Sensed {
+    /// Name (FMU variable, JSON key, CSV column stem).
+    pub name: &'static str,
+    /// Base type (Real, Integer or Boolean).
+    pub kind: Kind,
+    /// Array dimensions, row-major (empty for a scalar).
+    pub dims: &'static [usize],
+    /// Unit of every element (None: dimensionless or mixed, see the
+    /// description).
+    pub unit: Option<&'static str>,
+    /// Meaning, with units and frames.
+    pub description: &'static str,
+    /// Write the values of a sensing that ended as given.
+    pub read: fn(Result<&WrenchEstimate, &SensingError>, &mut [f64]),
+}
+
+impl Sensed {
+    /// Number of scalar elements.
+    pub const fn len(&self) -> usize {
+        match self.dims {
+            [] => 1,
+            [n] => *n,
+            [n, m] => *n * *m,
+            _ => panic!("at most two dimensions"),
+        }
+    }
+
+    /// Whether the output has no elements (never).
+    pub const fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Name of element `k`, 1-based (`W_cov[2,3]`).
+    pub fn element_name(&self, k: usize) -> String {
+        crate::solver::outputs::element_name(self.name, self.dims, k)
+    }
+}
+
+fn estimate_or_nan(
+    ending: Result<&WrenchEstimate, &SensingError>,
+    out: &mut [f64],
+    f: impl Fn(&WrenchEstimate, &mut [f64]),
+) {
+    match ending {
+        Ok(e) => f(e, out),
+        Err(_) => out.fill(f64::NAN),
+    }
+}
+
+/// The sensing outputs, in layout order.
+pub const SENSED: &[Sensed] = &[
+    Sensed {
+        name: "F",
+        kind: Kind::Real,
+        dims: &[3],
+        unit: Some("N"),
+        description: "sensed external force on the platform at its origin (x, y, z), world frame",
+        read: |e, y| estimate_or_nan(e, y, |e, y| y.copy_from_slice(e.wrench.force.as_slice())),
+    },
+    Sensed {
+        name: "M",
+        kind: Kind::Real,
+        dims: &[3],
+        unit: Some("N.m"),
+        description: "sensed external moment on the platform about its origin (x, y, z), world \
+                      frame",
+        read: |e, y| estimate_or_nan(e, y, |e, y| y.copy_from_slice(e.wrench.moment.as_slice())),
+    },
+    Sensed {
+        name: "F_std",
+        kind: Kind::Real,
+        dims: &[3],
+        unit: Some("N"),
+        description: "standard deviation of F (x, y, z) propagated from tau_std",
+        read: |e, y| {
+            estimate_or_nan(e, y, |e, y| {
+                let sd = e.std_dev().unwrap_or([f64::NAN; 6]);
+                y.copy_from_slice(&sd[..3]);
+            })
+        },
+    },
+    Sensed {
+        name: "M_std",
+        kind: Kind::Real,
+        dims: &[3],
+        unit: Some("N.m"),
+        description: "standard deviation of M (x, y, z) propagated from tau_std",
+        read: |e, y| {
+            estimate_or_nan(e, y, |e, y| {
+                let sd = e.std_dev().unwrap_or([f64::NAN; 6]);
+                y.copy_from_slice(&sd[3..]);
+            })
+        },
+    },
+    Sensed {
+        name: "W_cov",
+        kind: Kind::Real,
+        dims: &[6, 6],
+        unit: None,
+        description: "covariance of (F_x, F_y, F_z, M_x, M_y, M_z) propagated from tau_std, \
+                      C = A^-1 diag(tau_std^2) A^-T with A = dtau/d(F, M); units N^2 (F block), \
+                      N.N.m (off-diagonal blocks), N^2.m^2 (M block)",
+        read: |e, y| {
+            estimate_or_nan(e, y, |e, y| match e.covariance {
+                Some(c) => {
+                    for (k, v) in y.iter_mut().enumerate() {
+                        *v = c[(k / 6, k % 6)];
+                    }
+                }
+                None => y.fill(f64::NAN),
+            })
+        },
+    },
+    Sensed {
+        name: "condition",
+        kind: Kind::Real,
+        dims: &[],
+        unit: None,
+        description: "condition number of dtau/d(F, M) with efforts in N.m and wrenches as \
+                      (F l, M), l the platform radius (dimensionless)",
+        read: |e, y| {
+            y[0] = match e {
+                Ok(e) => e.condition,
+                Err(SensingError::IllConditioned { condition, .. }) => *condition,
+                Err(_) => f64::NAN,
+            }
+        },
+    },
+    Sensed {
+        name: "ill_conditioned",
+        kind: Kind::Boolean,
+        dims: &[],
+        unit: None,
+        description: "true if the condition number exceeds the limit (the estimate is refused)",
+        read: |e, y| y[0] = f64::from(u8::from(e.err().map(SensingError::code) == Some(3))),
+    },
+    Sensed {
+        name: "effort_residual",
+        kind: Kind::Real,
+        dims: &[],
+        unit: None,
+        description: "max-norm of tau(F, M) - tau at the estimate (N.m for a crank, N for an \
+                      insertion)",
+        read: |e, y| estimate_or_nan(e, y, |e, y| y[0] = e.effort_residual),
+    },
+    Sensed {
+        name: "sensing_iterations",
+        kind: Kind::Integer,
+        dims: &[],
+        unit: None,
+        description: "Newton iterations on the wrench (forward solves accepted)",
+        read: |e, y| estimate_or_nan(e, y, |e, y| y[0] = f64::from(e.iterations)),
+    },
+    Sensed {
+        name: "converged",
+        kind: Kind::Boolean,
+        dims: &[],
+        unit: None,
+        description: "true if the wrench was sensed; false: see failure",
+        read: |e, y| y[0] = f64::from(u8::from(e.is_ok())),
+    },
+    Sensed {
+        name: "failure",
+        kind: Kind::Integer,
+        dims: &[],
+        unit: None,
+        description: "why the last sensing failed, 0 if it converged: 1 not_converged, \
+                      2 solve_failed, 3 ill_conditioned, 4 invalid",
+        read: |e, y| y[0] = f64::from(e.err().map_or(0, SensingError::code)),
+    },
+];
+
+/// Number of values of all [`SENSED`] outputs.
+pub const SENSED_LEN: usize = {
+    let mut n = 0;
+    let mut i = 0;
+    while i < SENSED.len() {
+        n += SENSED[i].len();
+        i += 1;
+    }
+    n
+};
+
+/// Offset of the sensing output `name` in the flat layout of [`SENSED`].
+pub fn sensed_offset(name: &str) -> Option<usize> {
+    let mut at = 0;
+    for s in SENSED {
+        if s.name == name {
+            return Some(at);
+        }
+        at += s.len();
+    }
+    None
+}
+
+/// The flat values of every [`SENSED`] output of a sensing that ended as
+/// `ending`.
+pub fn sensed_values(ending: Result<&WrenchEstimate, &SensingError>) -> [f64; SENSED_LEN] {
+    let mut y = [0.0; SENSED_LEN];
+    let mut at = 0;
+    for s in SENSED {
+        (s.read)(ending, &mut y[at..at + s.len()]);
+        at += s.len();
+    }
+    y
 }
 
 #[cfg(test)]

@@ -45,6 +45,9 @@ K (no stability test) and error_estimate (no error estimate).
 
 Batch mode (ik --poses, fk --qs) writes CSV; see `pcr ik --help`.
 
+Wrench sensing: `pcr wrench --q ... --tau ...` finds the external wrench
+that the measured actuator efforts tau balance; see `pcr wrench --help`.
+
 The rigid 6-RUS of model.md (straight chord legs): `pcr rigid-fk --q ...`
 is its forward kinematics, `pcr urdf > pcr_rigid.urdf` its URDF (PyBullet,
 ROS/RViz); see their --help.
@@ -176,6 +179,8 @@ pub enum Command {
     Robot(RobotCommand),
     /// An FMU for the --robot robot, with the binaries of the shipped FMUs (docs/robots.md).
     Fmu(crate::fmu::FmuArgs),
+    /// Wrench sensing: actuator coordinates + measured efforts -> external wrench (docs/estimation.md).
+    Wrench(crate::sense::WrenchArgs),
 }
 
 /// `pcr robot …`.

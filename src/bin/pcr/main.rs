@@ -7,7 +7,8 @@
 //! (`jobs.rs`). Units SI (m, rad, N, N·m, kg), world frame; see
 //! `pcr --help`. `pcr rigid-fk` is the rigid 6-RUS's forward kinematics and
 //! `pcr urdf` prints its URDF (`rigid.rs`); `pcr params` prints the robot
-//! parameters as JSON (`params.rs`). Exit codes: 0 success, 1 a solve failed,
+//! parameters as JSON (`params.rs`); `pcr wrench` senses the external
+//! wrench from the actuators' efforts (`sense.rs`). Exit codes: 0 success, 1 a solve failed,
 //! 2 bad arguments or input.
 
 mod args;
@@ -20,6 +21,7 @@ mod params;
 mod problem;
 mod progress;
 mod rigid;
+mod sense;
 
 use std::process::ExitCode;
 
@@ -75,6 +77,7 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Urdf(a) => return rigid::urdf(a, cli.robot.as_deref()),
         Command::Params(a) => return params::print(a, cli.robot.as_deref()),
         Command::Robots => return params::list(),
+        Command::Wrench(a) => return sense::run(a, cli.robot.as_deref()),
         Command::Fmu(a) => return fmu::make(a, cli.robot.as_deref()).map(|()| ExitCode::SUCCESS),
         Command::Robot(args::RobotCommand::Show { name }) => {
             return params::show(name.as_deref(), cli.robot.as_deref())

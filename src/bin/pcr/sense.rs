@@ -1,0 +1,313 @@
+//! `pcr wrench`: the external wrench on the platform from the actuator
+//! coordinates and the measured efforts (`pcr_fmu::estimation::wrench`),
+//! one sample as JSON or a CSV of samples (warm-started) as CSV.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{ArgGroup, Args};
+use pcr_fmu::estimation::wrench::{
+    sensed_values, SensingError, WrenchEstimate, WrenchSensor, SENSED, SENSING_FAILURES,
+};
+use pcr_fmu::solver::outputs::{self, Kind, Source, OUTPUTS};
+use pcr_fmu::LEGS;
+use serde_json::{Map, Value};
+
+use crate::args::{parse_number, parse_vec, Switch};
+use crate::batch::csv_line;
+use crate::output::{print_json, push_number, Outputs, MESSAGE};
+use crate::problem::{robot_from, Failure};
+
+const WRENCH_HELP: &str = "\
+Solves the forward problem at the actuator coordinates q together with the
+external wrench (F, M) at the platform origin (world frame) that makes the
+actuator efforts equal the measured tau: Newton on the wrench, each step one
+forward solve warm from the last, with the exact sensitivity dtau/d(F, M)
+(docs/estimation.md). Units: q in rad (crank) or m (insertion); tau and
+tau_std in N.m (crank) or N (insertion); F in N, M in N.m; the platform
+weight m_platform * g is part of the model, not of F.
+
+Output of one sample: a JSON object with the forward solution's outputs of
+`pcr --help` (p, rpy, quat, q, tau (the model's efforts at the estimate),
+f_leg, q_u, residual_norm, iterations, stable, ... K, n0, mz) and then:
+F[3], M[3], F_std[3], M_std[3], W_cov[6][6] (null without --tau-std),
+condition, ill_conditioned, effort_residual, sensing_iterations, converged,
+failure; message when it failed.
+
+Batch (--samples FILE.csv): header q1..q6,tau1..tau6, optionally then
+tau_std1..tau_std6 (without them every row uses --tau-std). CSV output: one
+row per sample, the columns of the JSON keys with FMI element names (p[1],
+..., W_cov[6,6]), then message. A row that fails is written with converged
+= 0, its failure code and message, every other field empty; the exit code
+is then 1.";
+
+/// The failure codes of sensing, one line each.
+fn failure_help() -> String {
+    let mut s = format!("{WRENCH_HELP}\n\nFAILURES (the failure output):\n");
+    for f in SENSING_FAILURES {
+        s.push_str(&format!("  {} {}: {}\n", f.code, f.name, f.description));
+    }
+    s
+}
+
+/// Arguments of `pcr wrench`.
+#[derive(Debug, Args)]
+#[command(group(ArgGroup::new("input").required(true).args(["q", "samples"])))]
+#[command(after_long_help = failure_help())]
+pub struct WrenchArgs {
+    /// Actuator coordinates of legs 1-6: crank angles (rad) or inserted lengths (m).
+    #[arg(long, value_name = "Q1,...,Q6", value_parser = parse_vec::<6>,
+          allow_hyphen_values = true, requires = "tau")]
+    pub q: Option<[f64; 6]>,
+    /// Measured actuator efforts of legs 1-6: motor torques (N.m) or insertion forces (N).
+    #[arg(long, value_name = "T1,...,T6", value_parser = parse_vec::<6>,
+          allow_hyphen_values = true, conflicts_with = "samples")]
+    pub tau: Option<[f64; 6]>,
+    /// Standard deviations of the efforts (N.m or N): the wrench covariance W_cov.
+    #[arg(long, value_name = "S1,...,S6", value_parser = parse_vec::<6>)]
+    pub tau_std: Option<[f64; 6]>,
+    /// Batch: CSV with header q1..q6,tau1..tau6, optionally then tau_std1..tau_std6.
+    #[arg(long, value_name = "FILE.csv")]
+    pub samples: Option<PathBuf>,
+    /// Platform mass m_platform, kg, acting at the platform origin (overrides --robot).
+    #[arg(long, value_name = "KG", value_parser = parse_number, allow_hyphen_values = true)]
+    pub platform_mass: Option<f64>,
+    /// Requested accuracy of the forward solves (as for `pcr fk`; overrides --robot).
+    #[arg(long, value_name = "A", value_parser = parse_number)]
+    pub accuracy: Option<f64>,
+    /// The stability test and the error estimate of the forward solves: on or off.
+    #[arg(long, value_enum, value_name = "on|off", default_value_t = Switch::On)]
+    pub checks: Switch,
+    /// Single sample only: pretty-print the JSON.
+    #[arg(long, conflicts_with = "samples")]
+    pub pretty: bool,
+}
+
+/// One sample: coordinates, efforts, standard deviations, line.
+struct Sample {
+    q: [f64; LEGS],
+    tau: [f64; LEGS],
+    tau_std: Option<[f64; LEGS]>,
+    line: u64,
+}
+
+/// `pcr wrench`.
+pub fn run(args: &WrenchArgs, spec: Option<&str>) -> Result<ExitCode, Failure> {
+    let robot = robot_from(spec, args.platform_mass, false, args.accuracy)?;
+    let mut sensor = WrenchSensor::new(robot);
+    if args.checks == Switch::Off {
+        sensor
+            .forward_solver()
+            .set_checks(pcr_fmu::solver::Checks::NONE);
+    }
+    if let Some(path) = &args.samples {
+        let samples = read(path, args.tau_std)?;
+        return batch(&mut sensor, &samples);
+    }
+    let (q, tau) = match (args.q, args.tau) {
+        (Some(q), Some(tau)) => (q, tau),
+        _ => return Err(Failure::Usage("--q needs --tau".into())),
+    };
+    let ending = sensor.sense(&q, &tau, args.tau_std.as_ref()).copied();
+    print_json(&json(ending.as_ref()), args.pretty)?;
+    match ending {
+        Ok(_) => Ok(ExitCode::SUCCESS),
+        Err(e) if e.is_convergence_failure() => Err(Failure::Run(format!("wrench failed: {e}"))),
+        Err(e) => Err(Failure::Usage(format!("wrench: {e}"))),
+    }
+}
+
+/// Whether the solver output `o` is written (the solver's own `converged`
+/// and `failure` give way to those of sensing).
+fn shown(o: &outputs::Output) -> bool {
+    !matches!(o.source, Source::Ending(_))
+}
+
+fn scalar(kind: Kind, x: f64) -> Value {
+    match kind {
+        _ if x.is_nan() => Value::Null,
+        Kind::Real => Value::from(x + 0.0),
+        Kind::Integer | Kind::Enumeration => Value::from(x as i64),
+        Kind::Boolean => Value::Bool(x != 0.0),
+    }
+}
+
+fn array(kind: Kind, dims: &[usize], xs: &[f64]) -> Value {
+    match dims {
+        [] => scalar(kind, xs[0]),
+        [_] => xs.iter().map(|&x| scalar(kind, x)).collect(),
+        [_, n] => xs
+            .chunks(*n)
+            .map(|row| Value::Array(row.iter().map(|&x| scalar(kind, x)).collect()))
+            .collect(),
+        _ => unreachable!("at most two dimensions"),
+    }
+}
+
+/// The JSON object of one sensing.
+fn json(ending: Result<&WrenchEstimate, &SensingError>) -> Value {
+    let mut m = Map::new();
+    let solution = match ending {
+        Ok(e) => Outputs::of(&e.solution).values().to_vec(),
+        Err(_) => vec![f64::NAN; outputs::LEN],
+    };
+    let mut at = 0;
+    for o in OUTPUTS {
+        if shown(o) {
+            m.insert(
+                o.name.into(),
+                array(o.kind, o.dims, &solution[at..at + o.len()]),
+            );
+        }
+        at += o.len();
+    }
+    let sensed = sensed_values(ending);
+    let mut at = 0;
+    for s in SENSED {
+        m.insert(
+            s.name.into(),
+            array(s.kind, s.dims, &sensed[at..at + s.len()]),
+        );
+        at += s.len();
+    }
+    if let Err(e) = ending {
+        m.insert(MESSAGE.into(), Value::from(e.to_string()));
+    }
+    Value::Object(m)
+}
+
+/// The CSV header of a batch.
+fn header() -> Vec<String> {
+    let mut h: Vec<String> = OUTPUTS
+        .iter()
+        .filter(|o| shown(o))
+        .flat_map(|o| (0..o.len()).map(|k| o.element_name(k)))
+        .collect();
+    h.extend(
+        SENSED
+            .iter()
+            .flat_map(|s| (0..s.len()).map(|k| s.element_name(k))),
+    );
+    h.push(MESSAGE.into());
+    h
+}
+
+fn push_values(out: &mut Vec<u8>, kind: Kind, xs: &[f64]) {
+    for &x in xs {
+        match kind {
+            _ if x.is_nan() => {}
+            Kind::Real => push_number(out, x),
+            _ => out.extend_from_slice(itoa::Buffer::new().format(x as i64).as_bytes()),
+        }
+        out.push(b',');
+    }
+}
+
+/// One CSV line of a sensing.
+fn csv_row(ending: Result<&WrenchEstimate, &SensingError>) -> Result<Vec<u8>, Failure> {
+    let mut out = Vec::with_capacity(4096);
+    let solution = match ending {
+        Ok(e) => Outputs::of(&e.solution).values().to_vec(),
+        Err(_) => vec![f64::NAN; outputs::LEN],
+    };
+    let mut at = 0;
+    for o in OUTPUTS {
+        if shown(o) {
+            push_values(&mut out, o.kind, &solution[at..at + o.len()]);
+        }
+        at += o.len();
+    }
+    let sensed = sensed_values(ending);
+    let mut at = 0;
+    for s in SENSED {
+        push_values(&mut out, s.kind, &sensed[at..at + s.len()]);
+        at += s.len();
+    }
+    match ending {
+        Ok(_) => out.push(b'\n'),
+        Err(e) => out.extend_from_slice(&csv_line(&[e.to_string()])?),
+    }
+    Ok(out)
+}
+
+/// Read the samples of `path`; rows without standard deviations get
+/// `tau_std`.
+fn read(path: &Path, tau_std: Option<[f64; LEGS]>) -> Result<Vec<Sample>, Failure> {
+    let shown = path.display();
+    let usage = |m: String| Failure::Usage(format!("{shown}: {m}"));
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| usage(e.to_string()))?;
+    let header = reader.headers().map_err(|e| usage(e.to_string()))?.clone();
+    let names: Vec<String> = header.iter().map(str::to_ascii_lowercase).collect();
+    let expected = |stems: &[&str]| -> Vec<String> {
+        stems
+            .iter()
+            .flat_map(|s| (1..=LEGS).map(move |i| format!("{s}{i}")))
+            .collect()
+    };
+    let with_std = if names == expected(&["q", "tau"]) {
+        false
+    } else if names == expected(&["q", "tau", "tau_std"]) {
+        if tau_std.is_some() {
+            return Err(usage(
+                "--tau-std cannot be combined with tau_std columns in the file".into(),
+            ));
+        }
+        true
+    } else {
+        return Err(usage(format!(
+            "header must be `q1,...,q6,tau1,...,tau6` optionally followed by \
+             `tau_std1,...,tau_std6`, found `{}`",
+            header.iter().collect::<Vec<_>>().join(",")
+        )));
+    };
+    let mut rows = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| usage(e.to_string()))?;
+        let line = record.position().map_or(0, |p| p.line());
+        let mut v = [0.0; 3 * LEGS];
+        for (k, (slot, field)) in v.iter_mut().zip(record.iter()).enumerate() {
+            *slot = parse_number(field)
+                .map_err(|e| usage(format!("line {line}, column `{}`: {e}", names[k])))?;
+        }
+        let six = |at: usize| -> [f64; LEGS] { std::array::from_fn(|i| v[at + i]) };
+        rows.push(Sample {
+            q: six(0),
+            tau: six(LEGS),
+            tau_std: if with_std {
+                Some(six(2 * LEGS))
+            } else {
+                tau_std
+            },
+            line,
+        });
+    }
+    Ok(rows)
+}
+
+/// Sense every sample in order (warm), writing CSV to stdout.
+fn batch(sensor: &mut WrenchSensor, samples: &[Sample]) -> Result<ExitCode, Failure> {
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    out.write_all(&csv_line(&header())?)?;
+    let mut failed = 0;
+    for (k, s) in samples.iter().enumerate() {
+        let ending = sensor.sense(&s.q, &s.tau, s.tau_std.as_ref()).copied();
+        if let Err(e) = &ending {
+            failed += 1;
+            eprintln!("pcr wrench: row {} (line {}) failed: {e}", k + 1, s.line);
+        }
+        out.write_all(&csv_row(ending.as_ref())?)?;
+    }
+    out.flush()?;
+    if failed > 0 {
+        eprintln!(
+            "pcr wrench: {failed} of {} rows did not converge",
+            samples.len()
+        );
+        return Ok(ExitCode::from(1));
+    }
+    Ok(ExitCode::SUCCESS)
+}
