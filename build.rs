@@ -46,9 +46,11 @@ fn main() {
     ] {
         let f = token(version, "PcrForward", attribute);
         let i = token(version, "PcrInverse", attribute);
+        let w = token(version, "PcrWrench", attribute);
         out.push_str(&format!(
-            "/// `{attribute}` of `modelDescription/{version}/{{PcrForward,PcrInverse}}.xml`.\n\
-             pub(crate) const {konst}: [&str; 2] = [{f:?}, {i:?}];\n"
+            "/// `{attribute}` of \
+             `modelDescription/{version}/{{PcrForward,PcrInverse,PcrWrench}}.xml`.\n\
+             pub(crate) const {konst}: [&str; 3] = [{f:?}, {i:?}, {w:?}];\n"
         ));
     }
     let dir = std::env::var("OUT_DIR").expect("cargo sets OUT_DIR");

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Build both FMUs into target/fmu/ (FMI 2.0: Co-Simulation + Model Exchange)
+# Build the three FMUs into target/fmu/ (FMI 2.0: Co-Simulation + Model Exchange)
 # and target/fmu/fmi3/ (FMI 3.0 Co-Simulation), each carrying the binaries
 # of Linux x86-64, Windows x86-64 and Linux ARM64: the release cdylib of
 # each platform, then the packager (model descriptions from the variable
@@ -62,4 +62,4 @@ for p in "${list[@]}"; do
   libs+=(--lib "$p=$(scripts/cross.sh lib "$p")")
 done
 cargo run --release --quiet --bin pcr-package -- "${libs[@]}" ${pass[@]+"${pass[@]}"}
-echo "FMUs in $(pwd)/target/fmu/: PcrForward.fmu PcrInverse.fmu (FMI 2.0), fmi3/ (FMI 3.0); platforms: ${list[*]}"
+echo "FMUs in $(pwd)/target/fmu/: PcrForward.fmu PcrInverse.fmu PcrWrench.fmu (FMI 2.0), fmi3/ (FMI 3.0); platforms: ${list[*]}"

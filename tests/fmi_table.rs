@@ -58,6 +58,10 @@ fn published() -> Vec<(String, &'static str, Model, String)> {
                     .join("modelDescription")
                     .join(version)
                     .join(format!("{}.xml", model.identifier()));
+                if model == Model::Wrench && !path.exists() {
+                    // PcrWrench is newer than this release.
+                    continue;
+                }
                 let text = std::fs::read_to_string(&path)
                     .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
                 out.push((release.clone(), version, model, text));
@@ -195,11 +199,12 @@ fn every_name_of_the_interface_spec_exists_with_its_causality() {
     ] {
         common.push((n.into(), Causality::Parameter));
     }
-    for model in Model::ALL {
+    for model in [Model::Forward, Model::Inverse] {
         let mut want = common.clone();
         let (q, pose) = match model {
             Model::Forward => (Causality::Input, Causality::Output),
             Model::Inverse => (Causality::Output, Causality::Input),
+            Model::Wrench => unreachable!("PcrWrench has its own test"),
         };
         for i in 1..=6 {
             want.push((format!("q[{i}]"), q));
@@ -234,6 +239,49 @@ fn every_name_of_the_interface_spec_exists_with_its_causality() {
             }
         }
     }
+}
+
+#[test]
+fn pcr_wrench_has_the_efforts_as_inputs_and_the_wrench_as_outputs() {
+    let m = Model::Wrench;
+    let mut want: Vec<(String, Causality)> = Vec::new();
+    for i in 1..=6 {
+        want.push((format!("q[{i}]"), Causality::Input));
+        want.push((format!("tau[{i}]"), Causality::Input));
+        want.push((format!("tau_std[{i}]"), Causality::Parameter));
+        for j in 1..=6 {
+            want.push((format!("W_cov[{i},{j}]"), Causality::Output));
+        }
+    }
+    for k in 1..=3 {
+        for n in ["F", "M", "F_std", "M_std", "p", "rpy"] {
+            want.push((format!("{n}[{k}]"), Causality::Output));
+        }
+    }
+    for n in [
+        "condition",
+        "ill_conditioned",
+        "converged",
+        "failure",
+        "stable",
+    ] {
+        want.push((n.into(), Causality::Output));
+    }
+    for (name, c) in want {
+        let (v, _) = m.fmi2_scalar(&name).unwrap_or_else(|| panic!("no {name}"));
+        assert_eq!(v.causality, c, "{name}");
+    }
+    // The wrench keeps the value references of the other models' inputs.
+    for n in ["F", "M", "q", "tau", "converged"] {
+        assert_eq!(
+            m.var(n).unwrap().vr,
+            Model::Forward.var(n).unwrap().vr,
+            "{n}"
+        );
+    }
+    assert!(!m.provides_derivatives());
+    let vrs: BTreeSet<_> = m.fmi2_scalars().map(|(v, k)| v.vr + k as u32).collect();
+    assert_eq!(vrs.len(), m.fmi2_scalars().count());
 }
 
 /// (name, causality) of every ScalarVariable, and the Unknown elements

@@ -238,6 +238,7 @@ pub struct WrenchSensor {
     fk: ForwardSolver,
     settings: SensingSettings,
     last: Option<WrenchEstimate>,
+    warm: Wrench,
 }
 
 fn wrench_vec(w: &Wrench) -> Vector6<f64> {
@@ -280,6 +281,7 @@ impl WrenchSensor {
             fk: ForwardSolver::new(robot),
             settings,
             last: None,
+            warm: Wrench::default(),
         }
     }
 
@@ -303,11 +305,28 @@ impl WrenchSensor {
         &mut self.fk
     }
 
+    /// The forward solver, read only.
+    pub fn forward(&self) -> &ForwardSolver {
+        &self.fk
+    }
+
+    /// The wrench the next estimate starts from (N, N·m, world): the last
+    /// estimate's, zero before the first.
+    pub fn warm_wrench(&self) -> Wrench {
+        self.warm
+    }
+
+    /// Start the next estimate from `w` (a restored state's last wrench).
+    pub fn set_warm_wrench(&mut self, w: Wrench) {
+        self.warm = w;
+    }
+
     /// Forget the warm start (the next estimate starts from a zero wrench
     /// and a cold forward solve).
     pub fn reset(&mut self) {
         self.fk.reset();
         self.last = None;
+        self.warm = Wrench::default();
     }
 
     /// Sense the wrench from the actuator coordinates `q` (rad or m) and the
@@ -332,9 +351,9 @@ impl WrenchSensor {
             }
         }
         let backup = self.fk.clone();
-        let start = self.last.map_or(Wrench::default(), |e| e.wrench);
-        match self.iterate(q, tau, tau_std, start) {
+        match self.iterate(q, tau, tau_std, self.warm) {
             Ok(est) => {
+                self.warm = est.wrench;
                 self.last = Some(est);
                 Ok(self.last.as_ref().expect("just set"))
             }
@@ -356,7 +375,7 @@ impl WrenchSensor {
     }
 
     /// The forward solution at `w` and its effort sensitivity.
-    fn forward(
+    fn forward_at(
         &mut self,
         q: &[f64; LEGS],
         w: &Vector6<f64>,
@@ -379,10 +398,12 @@ impl WrenchSensor {
         let (row_scale, _) = self.scales();
         let scaled = |r: &Vector6<f64>| r.component_mul(&row_scale).amax();
         let mut w = wrench_vec(&start);
-        let (mut sol, mut a) = self.forward(q, &w).map_err(|source| SensingError::Solve {
-            iteration: 0,
-            source,
-        })?;
+        let (mut sol, mut a) = self
+            .forward_at(q, &w)
+            .map_err(|source| SensingError::Solve {
+                iteration: 0,
+                source,
+            })?;
         let mut iterations = 0;
         loop {
             let r = tau_m - Vector6::from_column_slice(&sol.tau);
@@ -410,7 +431,7 @@ impl WrenchSensor {
             let mut last_error = None;
             let accepted = loop {
                 let trial = w + step * t;
-                match self.forward(q, &trial) {
+                match self.forward_at(q, &trial) {
                     Ok((ts, ta)) => {
                         let tr = tau_m - Vector6::from_column_slice(&ts.tau);
                         if scaled(&tr) < scaled(&r) || tr.amax() <= s.effort_tolerance {

@@ -259,6 +259,8 @@ impl Payload {
             discard_unstable: _,
             inputs: _,
             outputs: _,
+            sensed: _,
+            tau_std: _,
             time: _,
             solver,
             solver_params,
@@ -352,6 +354,7 @@ impl Payload {
                     .restore(snap)
                     .map_err(|e| bad(&format!("the solver state cannot be restored: {e}")))?;
             }
+            solver.restore_warm_wrench(&d.sensed);
             d.solved_inputs = solved_inputs;
             d.solver = Some(solver);
             d.solver_params = Some(p);

@@ -14,7 +14,8 @@ use super::robot::FmuRobot;
 use super::solvers::ModelSolver;
 use super::state::FmiState;
 use super::status::{self, FmiError, FmiResult, Outcome, SolveContext};
-use super::table::Model;
+use super::table::{Model, IN_TAU};
+use crate::estimation::wrench::{sensed_offset, SENSED_LEN};
 use crate::model::{ParamError, RobotParams, LEGS};
 use crate::solver::outputs;
 use crate::solver::{
@@ -106,6 +107,14 @@ pub(crate) struct ModelData {
     /// last converged solution, with `converged` and `failure` of the last
     /// solve.
     pub(crate) outputs: [f64; outputs::LEN],
+    /// PcrWrench: the sensing outputs in the flat layout of
+    /// [`crate::estimation::wrench::SENSED`], of the last good estimate
+    /// with `converged`, `failure`, `ill_conditioned` and `condition` of
+    /// the last sensing (NaN in the other models).
+    pub(crate) sensed: [f64; SENSED_LEN],
+    /// PcrWrench: the efforts' standard deviations (N·m or N), the
+    /// parameter `tau_std`.
+    pub(crate) tau_std: [f64; LEGS],
     /// Error of the last solve, if it failed.
     pub(crate) last_error: Option<SolveError>,
     /// Inputs of the last converged solve (None before the first).
@@ -145,6 +154,11 @@ impl ModelData {
                 inputs[IN_POSE_OR_Q..IN_POSE_OR_Q + 3].copy_from_slice(&d.home.position);
                 inputs[IN_RPY..IN_RPY + 3].copy_from_slice(&d.home.rpy);
             }
+            (Model::Wrench, _) => {
+                let (q, tau) = home_q_tau(robot, params);
+                inputs[IN_POSE_OR_Q..IN_POSE_OR_Q + 6].copy_from_slice(&q);
+                inputs[IN_TAU..IN_TAU + 6].copy_from_slice(&tau);
+            }
         }
         Self {
             state: FmiState::Instantiated,
@@ -157,6 +171,8 @@ impl ModelData {
             solver: None,
             solver_params: None,
             outputs: [0.0; outputs::LEN],
+            sensed: [f64::NAN; SENSED_LEN],
+            tau_std: [0.0; LEGS],
             last_error: None,
             solved_inputs: None,
             dirty: true,
@@ -197,13 +213,21 @@ impl ModelData {
 /// load (NaN where the robot does not build or the solve fails: the
 /// description was checked when the FMU was made and instantiated).
 fn home_q(robot: &FmuRobot, params: RobotParams) -> [f64; LEGS] {
+    home_q_tau(robot, params).0
+}
+
+/// The actuator coordinates and efforts (N·m or N) of the robot at its
+/// home pose without external load (NaN as for [`home_q`]): PcrWrench's
+/// start inputs.
+fn home_q_tau(robot: &FmuRobot, params: RobotParams) -> ([f64; LEGS], [f64; LEGS]) {
+    let nan = ([f64::NAN; LEGS], [f64::NAN; LEGS]);
     let Ok(r) = robot.build(params) else {
-        return [f64::NAN; LEGS];
+        return nan;
     };
     let home = r.home();
     let mut ik = crate::solver::InverseSolver::new(r);
     ik.solve(&home, &crate::model::Wrench::default())
-        .map_or([f64::NAN; LEGS], |s| s.q)
+        .map_or(nan, |s| (s.q, s.tau))
 }
 
 /// One FMU instance.
@@ -335,12 +359,13 @@ impl Instance {
         self.data.dirty = false;
         self.data.jacobian = None;
         let u = self.data.inputs;
+        let tau_std = self.data.tau_std;
         let discard_unstable = self.data.discard_unstable;
         let Some(solver) = self.data.solver.as_mut() else {
             unreachable!("ensure_solver built the solver")
         };
         let before = discard_unstable.then(|| solver.clone());
-        match solver.solve(&u) {
+        match solver.solve(&u, &tau_std) {
             Ok(s) if s.stable() != Some(true) && discard_unstable => {
                 if let Some(b) = before {
                     *solver = b;
@@ -357,6 +382,13 @@ impl Instance {
     /// The inputs, named, for log messages.
     fn describe_inputs(&self) -> String {
         let u = &self.data.inputs;
+        if self.model == Model::Wrench {
+            return format!(
+                "q = {:?}, tau = {:?}",
+                &u[IN_POSE_OR_Q..IN_POSE_OR_Q + 6],
+                &u[IN_TAU..IN_TAU + 6]
+            );
+        }
         let wrench = format!(
             "F = {:?} N, M = {:?} N.m",
             &u[IN_F..IN_F + 3],
@@ -364,7 +396,7 @@ impl Instance {
         );
         match self.model {
             Model::Forward => format!("q = {:?} rad, {wrench}", &u[IN_POSE_OR_Q..IN_POSE_OR_Q + 6]),
-            Model::Inverse => format!(
+            Model::Inverse | Model::Wrench => format!(
                 "p = {:?} m, rpy = {:?} rad, {wrench}",
                 &u[IN_POSE_OR_Q..IN_POSE_OR_Q + 3],
                 &u[IN_RPY..IN_RPY + 3]
@@ -425,6 +457,9 @@ impl Instance {
     fn accept_solution(&mut self, s: Solution, u: [f64; INPUTS]) -> Outcome {
         let d = &mut self.data;
         d.outputs = outputs::values(Ok(&s));
+        if let Some((sensed, _)) = d.solver.as_ref().and_then(ModelSolver::sensing) {
+            d.sensed = *sensed;
+        }
         d.last_error = None;
         d.solved_inputs = Some(u);
         if self.log.enabled(Category::Solver) {
@@ -450,6 +485,7 @@ impl Instance {
     fn reject(&mut self, ctx: SolveContext, e: SolveError) -> FmiResult {
         self.data.last_error = Some(e);
         outputs::write_ending(&mut self.data.outputs, Some(&e));
+        self.write_sensing_ending();
         if self.data.solved_inputs.is_none() {
             // Nothing has converged yet, so there are no outputs to keep: a
             // retried call must solve again (and fail again), not read
@@ -460,6 +496,24 @@ impl Instance {
         let outcome = status::solve_failure(ctx, &e)?;
         self.log_failure(outcome, &e);
         Ok(outcome)
+    }
+
+    /// PcrWrench after a failed sensing: the outputs that say how it ended
+    /// (`converged`, `failure`, `ill_conditioned`, `condition`) from it,
+    /// the others kept from the last good estimate; the sensing error
+    /// logged.
+    fn write_sensing_ending(&mut self) {
+        let Some((sensed, error)) = self.data.solver.as_ref().and_then(ModelSolver::sensing) else {
+            return;
+        };
+        for name in ["converged", "failure", "ill_conditioned", "condition"] {
+            let at = sensed_offset(name).expect("a sensing output");
+            self.data.sensed[at] = sensed[at];
+        }
+        if let Some(e) = error {
+            let msg = format!("t = {}: wrench sensing failed: {e}", self.data.time);
+            self.log.log(Level::Warning, Category::StatusWarning, &msg);
+        }
     }
 
     /// Log a failed solve that left the last converged outputs in place.

@@ -96,12 +96,13 @@ impl FmuRobot {
     }
 
     /// The unit of element `k` of `var`: for the actuator coordinates `q`
-    /// rad (crank) or m (insertion), for the efforts `tau` N.m or N, by leg;
+    /// rad (crank) or m (insertion), for the efforts `tau` and their
+    /// standard deviations `tau_std` N.m or N, by leg;
     /// else [`Var::element_unit`].
     pub fn element_unit(&self, var: &Var, k: usize) -> Option<&'static str> {
         match var.name {
             "q" => Some(if self.revolute(k) { "rad" } else { "m" }),
-            "tau" => Some(if self.revolute(k) { "N.m" } else { "N" }),
+            "tau" | "tau_std" => Some(if self.revolute(k) { "N.m" } else { "N" }),
             _ => var.element_unit(k),
         }
     }
@@ -111,7 +112,7 @@ impl FmuRobot {
     pub fn unit(&self, var: &Var) -> Option<&'static str> {
         let first = self.element_unit(var, 0);
         match var.name {
-            "q" | "tau" => (1..LEGS)
+            "q" | "tau" | "tau_std" => (1..LEGS)
                 .all(|k| self.element_unit(var, k) == first)
                 .then_some(first)
                 .flatten(),

@@ -11,11 +11,16 @@
 //! - an unstable solution refused because of `discard_unstable`: as a solve
 //!   that does not converge;
 //! - an unstable solution (without `discard_unstable`) or a change of
-//!   branch: a warning with the solution ([`quality_warning`]).
+//!   branch: a warning with the solution ([`quality_warning`]);
+//! - PcrWrench: a sensing that finds no wrench (not converged, a failed
+//!   forward solve, ill-conditioned) as a solve that does not converge; a
+//!   non-finite input or a negative `tau_std` is an error
+//!   ([`sensing_as_solve`]).
 
 use thiserror::Error;
 
 use super::logging::Level;
+use crate::estimation::wrench::SensingError;
 use crate::model::{DescriptionError, ParamError};
 use crate::solver::SolveError;
 
@@ -125,6 +130,34 @@ pub(crate) fn quality_warning(unstable: bool, branch_changed: bool) -> Outcome {
         Outcome::Warning
     } else {
         Outcome::Ok
+    }
+}
+
+/// The solve error a failed sensing of PcrWrench counts as in the status
+/// mapping ([`solve_failure`]): the forward solve's own error; no
+/// convergence as [`SolveError::NotConverged`]; an ill-conditioned
+/// sensitivity as [`SolveError::Singular`] (a convergence failure: outputs
+/// keep the last estimate); a non-finite input or a negative standard
+/// deviation as [`SolveError::NonFiniteInput`] (an error). The sensing
+/// outputs `failure` and the log say which.
+pub(crate) fn sensing_as_solve(e: &SensingError) -> SolveError {
+    match *e {
+        SensingError::Solve { source, .. } => source,
+        SensingError::NotConverged {
+            iterations,
+            residual,
+        } => SolveError::NotConverged {
+            iterations,
+            residual,
+        },
+        SensingError::IllConditioned { .. } => SolveError::Singular { iteration: 0 },
+        SensingError::NonFiniteInput { name, value, .. } => {
+            SolveError::NonFiniteInput { name, value }
+        }
+        SensingError::NegativeStd { value, .. } => SolveError::NonFiniteInput {
+            name: "tau_std",
+            value,
+        },
     }
 }
 

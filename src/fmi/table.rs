@@ -1,5 +1,5 @@
-//! THE variable table of both FMUs: one static list per model, the single
-//! source of truth for all three interfaces.
+//! THE variable table of the three FMUs: one static list per model, the
+//! single source of truth for all three interfaces.
 //!
 //! - the packager (`pcr-package`) writes the FMI 2.0 and FMI 3.0 model
 //!   descriptions from it;
@@ -8,10 +8,13 @@
 //! - the FMU state serialises every variable it lists, by name.
 //!
 //! The outputs are the rows of the solver's output table
-//! ([`crate::solver::outputs`]), each becoming a variable of both models
+//! ([`crate::solver::outputs`]), each becoming a variable of every model
 //! (PcrForward's `q` and PcrInverse's `p` and `rpy` become inputs;
-//! PcrInverse has no `quat`); this file adds the wrench inputs, the
-//! parameters and time.
+//! PcrInverse has no `quat`; PcrWrench's `q` and `tau` are inputs and its
+//! `converged` and `failure` are those of sensing); this file adds the
+//! wrench inputs (PcrForward, PcrInverse), the sensing outputs
+//! ([`crate::estimation::wrench::SENSED`], PcrWrench), the parameters and
+//! time.
 //!
 //! A variable is a scalar or a row-major array ([`Var::dims`]). In FMI 3.0
 //! it is one variable with value reference [`Var::vr`]; in FMI 2.0 its
@@ -28,35 +31,40 @@
 //! |---|---|
 //! | 0 .. 99 | the motion outputs (pose, motor angles, torques, leg forces, joint angles), the wrench `F`, `M`, the quality outputs |
 //! | 100 .. 199 | the parameters |
-//! | 200 .. 999 | the loads outputs (stiffness `K`, rod base loads `n0`, `mz`) |
+//! | 200 .. 999 | the loads outputs (stiffness `K`, rod base loads `n0`, `mz`), PcrWrench's covariance `W_cov` |
 //! | 1000 | `time` |
 //!
 //! The variables of a model are listed in value-reference order; two that
 //! overlap do not compile. `tests/fmi_table.rs` checks every value
 //! reference against the model descriptions of the last release.
 
+use crate::estimation::wrench::{Sensed, SENSED};
 use crate::model::RobotParams;
 use crate::solver::outputs::{self, Derivative, Output, OUTPUTS};
 use crate::solver::{IN_F, IN_M, IN_POSE_OR_Q, IN_RPY};
 
-/// Which of the two FMUs.
+/// Which of the three FMUs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Model {
     /// `PcrForward`: motor angles + wrench → pose, leg forces, torques.
     Forward,
     /// `PcrInverse`: pose + wrench → motor angles, leg forces, torques.
     Inverse,
+    /// `PcrWrench`: actuator coordinates + measured efforts → pose and
+    /// the external wrench with its covariance.
+    Wrench,
 }
 
 impl Model {
-    /// Both models.
-    pub const ALL: [Model; 2] = [Model::Forward, Model::Inverse];
+    /// Every model.
+    pub const ALL: [Model; 3] = [Model::Forward, Model::Inverse, Model::Wrench];
 
     /// `modelIdentifier` and `modelName`.
     pub fn identifier(self) -> &'static str {
         match self {
             Model::Forward => "PcrForward",
             Model::Inverse => "PcrInverse",
+            Model::Wrench => "PcrWrench",
         }
     }
 
@@ -71,7 +79,18 @@ impl Model {
                 "Inverse kinetostatics of the 6-RUS parallel continuum robot (Cosserat rods): \
                  platform pose and external wrench -> motor angles, leg forces, motor torques"
             }
+            Model::Wrench => {
+                "Wrench sensing of the 6-RUS parallel continuum robot (Cosserat rods): motor \
+                 angles and measured motor torques -> platform pose and external wrench with its \
+                 covariance"
+            }
         }
+    }
+
+    /// Whether the FMU provides directional (and adjoint) derivatives: the
+    /// kinetostatics models do, PcrWrench does not.
+    pub fn provides_derivatives(self) -> bool {
+        self != Model::Wrench
     }
 
     /// The variables of this model, in `<ModelVariables>` order.
@@ -79,6 +98,7 @@ impl Model {
         match self {
             Model::Forward => &FORWARD.0[..FORWARD.1],
             Model::Inverse => &INVERSE.0[..INVERSE.1],
+            Model::Wrench => &WRENCH_MODEL.0[..WRENCH_MODEL.1],
         }
     }
 
@@ -167,6 +187,11 @@ pub(crate) enum Binding {
     ContinueOnFailure,
     /// The current time, s.
     Time,
+    /// Entries `at..` of the flat sensing values
+    /// ([`crate::estimation::wrench::sensed_offset`]; PcrWrench).
+    Sensed(usize),
+    /// The efforts' standard deviations `tau_std` (PcrWrench).
+    TauStd,
     /// `discard_unstable` (Boolean, FMU layer only).
     DiscardUnstable,
 }
@@ -356,9 +381,89 @@ const TIME: Var = Var {
     binding: Binding::Time,
 };
 
-/// The variables of both models that are no row of the solver's output
-/// table: the wrench, the parameters and time.
+/// The variables of PcrForward and PcrInverse that are no row of the
+/// solver's output table: the wrench, the parameters and time.
 const OTHER_VARS: [&[Var]; 3] = [&WRENCH, &PARAMETERS, &[TIME]];
+
+/// The value reference of every row of the sensing outputs
+/// ([`SENSED`], PcrWrench), by name. `F`, `M`, `converged` and `failure`
+/// take those of the variables of the same name in the other models.
+const SENSED_VRS: &[(&str, u32)] = &[
+    ("F", 52),
+    ("M", 55),
+    ("F_std", 66),
+    ("M_std", 69),
+    ("W_cov", 300),
+    ("condition", 72),
+    ("ill_conditioned", 73),
+    ("effort_residual", 74),
+    ("sensing_iterations", 75),
+    ("converged", 60),
+    ("failure", 65),
+];
+
+/// The standard deviations of the efforts, a parameter of PcrWrench.
+const TAU_STD: Var = Var {
+    name: "tau_std",
+    vr: 122,
+    ty: VarType::Real,
+    causality: Causality::Parameter,
+    variability: Variability::Fixed,
+    dims: &[6],
+    unit: None,
+    description: "standard deviations of the measured efforts tau (N.m for a crank, N for an \
+                  insertion), independent errors: the covariance W_cov",
+    output: None,
+    binding: Binding::TauStd,
+};
+
+/// The variable of the sensing output `s` at `offset` of the flat sensing
+/// values.
+const fn sensed_var(s: &Sensed, offset: usize) -> Var {
+    let variability = match s.kind {
+        VarType::Real => Variability::Continuous,
+        _ => Variability::Discrete,
+    };
+    Var {
+        name: s.name,
+        vr: output_vr(SENSED_VRS, s.name),
+        ty: s.kind,
+        causality: Out,
+        variability,
+        dims: s.dims,
+        unit: s.unit,
+        description: s.description,
+        output: None,
+        binding: Binding::Sensed(offset),
+    }
+}
+
+/// The variables of the sensing outputs and `tau_std`.
+const fn sensing_vars() -> [Var; SENSED.len() + 1] {
+    let mut vars = [TAU_STD; SENSED.len() + 1];
+    let mut offset = 0;
+    let mut i = 0;
+    while i < SENSED.len() {
+        vars[i] = sensed_var(&SENSED[i], offset);
+        offset += SENSED[i].len();
+        i += 1;
+    }
+    vars
+}
+
+const SENSING_VARS: [Var; SENSED.len() + 1] = sensing_vars();
+
+/// The variables of PcrWrench that are no row of the solver's output
+/// table: the sensing outputs, `tau_std`, the parameters and time.
+const WRENCH_OTHER_VARS: [&[Var]; 3] = [&SENSING_VARS, &PARAMETERS, &[TIME]];
+
+/// The variables of `model` that are no row of the solver's output table.
+const fn other_vars(model: Model) -> &'static [&'static [Var]; 3] {
+    match model {
+        Model::Wrench => &WRENCH_OTHER_VARS,
+        _ => &OTHER_VARS,
+    }
+}
 
 /// Whether `a` and `b` are the same name (in a constant).
 const fn same(a: &str, b: &str) -> bool {
@@ -394,7 +499,9 @@ enum Role {
     Output,
     /// An input, at this offset of the input vector.
     Input(usize),
-    /// No variable (PcrInverse's `quat`, a function of its inputs).
+    /// No variable (PcrInverse's `quat`, a function of its inputs;
+    /// PcrWrench's solver `converged` and `failure`, given way to those of
+    /// sensing).
     Absent,
 }
 
@@ -405,6 +512,9 @@ const fn role(model: Model, o: &Output) -> Role {
         Model::Inverse if same(o.name, "p") => Role::Input(IN_POSE_OR_Q),
         Model::Inverse if same(o.name, "rpy") => Role::Input(IN_RPY),
         Model::Inverse if same(o.name, "quat") => Role::Absent,
+        Model::Wrench if same(o.name, "q") => Role::Input(IN_POSE_OR_Q),
+        Model::Wrench if same(o.name, "tau") => Role::Input(IN_TAU),
+        Model::Wrench if same(o.name, "converged") || same(o.name, "failure") => Role::Absent,
         _ => Role::Output,
     }
 }
@@ -439,13 +549,22 @@ const fn output_var(model: Model, o: &'static Output, offset: usize, vr: u32) ->
 
 /// Most variables a model of the output table `outputs` can have.
 const fn max_vars(outputs: &[Output]) -> usize {
-    let mut n = outputs.len();
-    let mut i = 0;
-    while i < OTHER_VARS.len() {
-        n += OTHER_VARS[i].len();
-        i += 1;
+    let lists = [&OTHER_VARS, &WRENCH_OTHER_VARS];
+    let mut most = 0;
+    let mut l = 0;
+    while l < lists.len() {
+        let mut n = outputs.len();
+        let mut i = 0;
+        while i < lists[l].len() {
+            n += lists[l][i].len();
+            i += 1;
+        }
+        if n > most {
+            most = n;
+        }
+        l += 1;
     }
-    n
+    most
 }
 
 /// Most variables a model can have.
@@ -474,11 +593,12 @@ const fn build<const N: usize>(
         offset += o.len();
         i += 1;
     }
+    let others = other_vars(model);
     let mut list = 0;
-    while list < OTHER_VARS.len() {
+    while list < others.len() {
         let mut k = 0;
-        while k < OTHER_VARS[list].len() {
-            vars[n] = OTHER_VARS[list][k];
+        while k < others[list].len() {
+            vars[n] = others[list][k];
             n += 1;
             k += 1;
         }
@@ -508,6 +628,11 @@ const fn build<const N: usize>(
 
 static FORWARD: ([Var; MAX_VARS], usize) = build(Model::Forward, OUTPUTS, OUTPUT_VRS);
 static INVERSE: ([Var; MAX_VARS], usize) = build(Model::Inverse, OUTPUTS, OUTPUT_VRS);
+static WRENCH_MODEL: ([Var; MAX_VARS], usize) = build(Model::Wrench, OUTPUTS, OUTPUT_VRS);
+
+/// Offset of `tau[1..6]` (PcrWrench's measured efforts) in the input
+/// vector: the places of `F` and `M` in the other models.
+pub(crate) const IN_TAU: usize = IN_F;
 
 /// The parameters, and [`RealParam`], the Real fields of [`RobotParams`]
 /// they bind. An entry is `name @ value reference, type, variability, unit,
@@ -644,7 +769,7 @@ mod tests {
 
     #[test]
     fn adding_an_output_leaves_every_value_reference_in_place() {
-        let vrs: Vec<(&str, u32)> = OUTPUT_VRS.iter().copied().chain([(NEW.name, 66)]).collect();
+        let vrs: Vec<(&str, u32)> = OUTPUT_VRS.iter().copied().chain([(NEW.name, 76)]).collect();
         for model in Model::ALL {
             let (wider, n) = build::<{ MAX_VARS + 1 }>(model, &WIDER, &vrs);
             let wider = &wider[..n];
@@ -654,7 +779,7 @@ mod tests {
                 assert_eq!(w.vr, v.vr, "{model:?}: {} moved", v.name);
             }
             let new = wider.iter().find(|w| w.name == NEW.name).unwrap();
-            assert_eq!((new.vr, new.causality), (66, Causality::Output));
+            assert_eq!((new.vr, new.causality), (76, Causality::Output));
             assert!(wider.windows(2).all(|w| w[0].vr < w[1].vr));
         }
     }

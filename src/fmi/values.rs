@@ -126,6 +126,8 @@ impl ModelData {
             Binding::ContinueOnFailure => f64::from(u8::from(self.continue_on_failure)),
             Binding::Time => self.time,
             Binding::DiscardUnstable => f64::from(u8::from(self.discard_unstable)),
+            Binding::Sensed(at) => self.sensed[at + k],
+            Binding::TauStd => self.tau_std[k],
         }
     }
 
@@ -148,6 +150,13 @@ impl ModelData {
             Binding::ContinueOnFailure => self.continue_on_failure = x != 0.0,
             Binding::Time => self.time = x,
             Binding::DiscardUnstable => self.discard_unstable = x != 0.0,
+            Binding::Sensed(at) => self.sensed[at + k] = x,
+            Binding::TauStd => {
+                if self.tau_std[k].to_bits() != x.to_bits() {
+                    self.tau_std[k] = x;
+                    self.dirty = true;
+                }
+            }
         }
     }
 }
@@ -264,7 +273,7 @@ impl Instance {
         let sets_q = selections
             .iter()
             .any(|s| s.var.causality == Causality::Input && s.var.name == "q");
-        if self.model != Model::Forward || !sets_q {
+        if !matches!(self.model, Model::Forward | Model::Wrench) || !sets_q {
             return Ok(Outcome::Ok);
         }
         let q = &self.data.inputs[IN_POSE_OR_Q..IN_POSE_OR_Q + 6];

@@ -23,9 +23,12 @@ pub fn description(model: Model, robot: &FmuRobot) -> (String, String) {
         escape(&name),
         escape(&about)
     ));
-    let common = "needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" \
-                  canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
-                  canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"";
+    let common = format!(
+        "needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" \
+         canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
+         canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"{}\"",
+        model.provides_derivatives()
+    );
     s.push_str(&format!(
         "  <ModelExchange modelIdentifier=\"{id}\" {common} \
          completedIntegratorStepNotNeeded=\"true\"/>\n"

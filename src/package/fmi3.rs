@@ -13,6 +13,7 @@ use super::xml::*;
 /// token.
 pub fn description(model: Model, robot: &FmuRobot) -> (String, String) {
     let id = model.identifier();
+    let derivatives = model.provides_derivatives();
     let (name, about) = names(model, robot);
     let version = env!("CARGO_PKG_VERSION");
     let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
@@ -26,8 +27,8 @@ pub fn description(model: Model, robot: &FmuRobot) -> (String, String) {
     s.push_str(&format!(
         "  <CoSimulation modelIdentifier=\"{id}\" needsExecutionTool=\"false\" \
          canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" \
-         canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"true\" \
-         providesAdjointDerivatives=\"true\" providesPerElementDependencies=\"false\" \
+         canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"{derivatives}\" \
+         providesAdjointDerivatives=\"{derivatives}\" providesPerElementDependencies=\"false\" \
          canHandleVariableCommunicationStepSize=\"true\" maxOutputDerivativeOrder=\"0\" \
          providesIntermediateUpdate=\"false\" mightReturnEarlyFromDoStep=\"false\" \
          canReturnEarlyAfterIntermediateUpdate=\"false\" hasEventMode=\"false\" \

@@ -211,6 +211,10 @@ pub fn names(model: Model, robot: &FmuRobot) -> (String, String) {
                     "Forward kinetostatics: actuator coordinates and external wrench -> \
                      platform pose, leg forces, actuator efforts"
                 }
+                Model::Wrench => {
+                    "Wrench sensing: actuator coordinates and measured actuator efforts -> \
+                     platform pose and external wrench with its covariance"
+                }
             };
             (
                 format!("{} ({})", model.identifier(), d.name),

@@ -19,12 +19,14 @@ pub enum ModelArg {
     Inverse,
     /// Actuator coordinates + wrench -> platform pose (`PcrForward`).
     Forward,
+    /// Actuator coordinates + measured efforts -> pose and external wrench (`PcrWrench`).
+    Wrench,
 }
 
 /// Arguments of `pcr fmu`.
 #[derive(Debug, Args)]
 pub struct FmuArgs {
-    /// The problem: inverse (PcrInverse) or forward (PcrForward).
+    /// The problem: inverse (PcrInverse), forward (PcrForward) or wrench (PcrWrench).
     #[arg(long, value_enum)]
     pub model: ModelArg,
     /// FMI version: 2 (Co-Simulation and Model Exchange) or 3 (Co-Simulation).
@@ -34,7 +36,7 @@ pub struct FmuArgs {
     #[arg(long, value_name = "FILE.fmu")]
     pub out: PathBuf,
     /// The folder of the shipped FMUs whose binaries the FMU takes
-    /// (`PcrInverse.fmu`, `PcrForward.fmu`, `fmi3/…`) [default: the release
+    /// (`PcrInverse.fmu`, `PcrForward.fmu`, `PcrWrench.fmu`, `fmi3/…`) [default: the release
     /// bundle's `fmus/` beside `bin/`, or `target/fmu` of a build tree].
     #[arg(long, value_name = "DIR")]
     pub from: Option<PathBuf>,
@@ -59,6 +61,7 @@ pub fn make(args: &FmuArgs, spec: Option<&str>) -> Result<(), Failure> {
     let model = match args.model {
         ModelArg::Inverse => Model::Inverse,
         ModelArg::Forward => Model::Forward,
+        ModelArg::Wrench => Model::Wrench,
     };
     let version = if args.fmi == "3" {
         Version::Fmi3
@@ -86,7 +89,7 @@ pub fn make(args: &FmuArgs, spec: Option<&str>) -> Result<(), Failure> {
             .collect();
         return Err(Failure::Usage(format!(
             "no shipped FMU to take the binaries from (looked for {}); give --from DIR, the \
-             folder of PcrInverse.fmu and PcrForward.fmu",
+             folder of PcrInverse.fmu, PcrForward.fmu and PcrWrench.fmu",
             looked.join(", ")
         )));
     };
