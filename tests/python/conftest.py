@@ -1,7 +1,7 @@
 """Shared pytest fixtures of tests/python: the PCR FMUs, built once per session.
 
-`pcr_fmus` runs scripts/build_fmus.sh when target/fmu/PcrForward.fmu or
-PcrInverse.fmu is missing or older than the sources (src/, modelDescription/,
+`pcr_fmus` runs scripts/build_fmus.sh when target/fmu/PcrForward.fmu,
+PcrInverse.fmu or PcrWrench.fmu is missing or older than the sources (src/, modelDescription/,
 Cargo.toml, Cargo.lock, the packager script), and returns {model: path}.
 `coupling_fmu_dir` is target/fmu with the PCR FMUs (built if missing) and the
 coupling's pythonfmu FMUs (scripts/build_coupling_fmus.sh).
@@ -15,6 +15,8 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 FMU_DIR = os.path.join(ROOT, "target", "fmu")
 MODELS = ("PcrForward", "PcrInverse")
+#: Every shipped FMU, the wrench sensing one too (tests/python/test_wrench_fmus.py).
+ALL_MODELS = MODELS + ("PcrWrench",)
 
 
 def newest_source_mtime(root=ROOT):
@@ -29,8 +31,9 @@ def newest_source_mtime(root=ROOT):
 @pytest.fixture(scope="session")
 def pcr_fmus():
     fmus = {m: os.path.join(FMU_DIR, f"{m}.fmu") for m in MODELS}
+    shipped = [os.path.join(FMU_DIR, f"{m}.fmu") for m in ALL_MODELS]
     newest = newest_source_mtime()
-    if any(not os.path.exists(p) or os.path.getmtime(p) < newest for p in fmus.values()):
+    if any(not os.path.exists(p) or os.path.getmtime(p) < newest for p in shipped):
         subprocess.run(["bash", os.path.join(ROOT, "scripts", "build_fmus.sh")], check=True,
                        stdout=subprocess.DEVNULL)
     return fmus
