@@ -120,8 +120,61 @@ typedef struct pcr_result {
     int32_t failure;
 } pcr_result;
 
-/* A solver of one robot (opaque): inverse and forward, each warm-started
- * from its last converged solution. */
+/* Codes of pcr_wrench_result.failure. */
+#define PCR_SENSING_CONVERGED 0
+  /* the wrench was sensed */
+#define PCR_SENSING_NOT_CONVERGED 1
+  /* no wrench found that explains the efforts to the tolerance */
+#define PCR_SENSING_SOLVE_FAILED 2
+  /* the forward solve at an iterate failed (the efforts ask for a wrench
+     the robot cannot carry at these actuator coordinates) */
+#define PCR_SENSING_ILL_CONDITIONED 3
+  /* the efforts barely see some wrench direction (condition number above
+     the limit) */
+#define PCR_SENSING_INVALID 4
+  /* an input is not finite or a standard deviation is negative */
+
+/* The outputs of one wrench sensing: the forward solution at the sensed
+ * wrench, then the Real sensing outputs and the Integer and Boolean ones
+ * (0 or 1), each group in the order of the sensing table. */
+typedef struct pcr_wrench_result {
+    /* the forward solution at the sensed wrench (NaN or 0 but converged and
+       failure if the sensing failed) */
+    pcr_result solution;
+    /* sensed external force on the platform at its origin (x, y, z), world
+       frame [N] */
+    double F[3];
+    /* sensed external moment on the platform about its origin (x, y, z),
+       world frame [N.m] */
+    double M[3];
+    /* standard deviation of F (x, y, z) propagated from tau_std [N] */
+    double F_std[3];
+    /* standard deviation of M (x, y, z) propagated from tau_std [N.m] */
+    double M_std[3];
+    /* covariance of (F_x, F_y, F_z, M_x, M_y, M_z) propagated from tau_std,
+       C = A^-1 diag(tau_std^2) A^-T with A = dtau/d(F, M); units N^2 (F
+       block), N.N.m (off-diagonal blocks), N^2.m^2 (M block) */
+    double W_cov[6][6];
+    /* condition number of dtau/d(F, M) with efforts in N.m and wrenches as
+       (F l, M), l the platform radius (dimensionless) */
+    double condition;
+    /* max-norm of tau(F, M) - tau at the estimate (N.m for a crank, N for
+       an insertion) */
+    double effort_residual;
+    /* true if the condition number exceeds the limit (the estimate is
+       refused) */
+    int32_t ill_conditioned;
+    /* Newton iterations on the wrench (forward solves accepted) */
+    int32_t sensing_iterations;
+    /* true if the wrench was sensed; false: see failure */
+    int32_t converged;
+    /* why the last sensing failed, 0 if it converged: 1 not_converged, 2
+       solve_failed, 3 ill_conditioned, 4 invalid */
+    int32_t failure;
+} pcr_wrench_result;
+
+/* A solver of one robot (opaque): inverse, forward and wrench sensing,
+ * each warm-started from its last converged solution. */
 typedef struct pcr_solver pcr_solver;
 
 /* Create a solver for a robot: a preset name ("pacoma", "csg_benchmark",
@@ -158,6 +211,18 @@ const char *pcr_version(void);
 
 /* sizeof(pcr_result) as the library lays it out. */
 size_t pcr_result_size(void);
+
+/* Wrench sensing: q[6] (actuator coordinates, rad or m) and the measured
+ * efforts tau[6] (N.m for a crank, N for an insertion) -> the external
+ * wrench F, M at the platform origin (world frame) with its covariance
+ * W_cov from the efforts' standard deviations tau_std[6] (NULL: none, W_cov
+ * NaN) and its condition number; warm from the last sensed wrench.
+ * PCR_OK, PCR_FAILED (result.failure: PCR_SENSING_*) or PCR_INVALID. */
+int pcr_wrench(pcr_solver *solver, const double q[6], const double tau[6],
+               const double tau_std[6], pcr_wrench_result *result);
+
+/* sizeof(pcr_wrench_result) as the library lays it out. */
+size_t pcr_wrench_result_size(void);
 
 #ifdef __cplusplus
 }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerate the study figures under docs/figures/ (one small PNG per study,
-# shown in the README and docs/studies.md) from full runs of the six studies,
+# shown in the README and docs/studies.md) from full runs of the seven studies,
 # docs/figures/numbers.json with the summaries they came from, and the table
 # of docs/studies.md rendered from it (python -m pcr_studies.docs_table).
 #   scripts/make_docs_figures.sh [--fast]
@@ -28,6 +28,7 @@ picks = {
     "workspace": "workspace_3d.png",
     "rigid": "circle_200mm.png",
     "pybullet": "circles.png",
+    "wrench": "wrench_error.png",
 }
 numbers = {}
 for study, fig in picks.items():

@@ -77,6 +77,7 @@ fn check(model: Model) {
             vec!["q[1]", "q[4]", "F[2]", "F[3]", "M[1]"],
             vec![0.45, 0.35, -0.6, -3.0, 0.05],
         ),
+        Model::Wrench => unreachable!("PcrWrench provides no derivatives"),
     };
     assert_eq!(f.set_real(&names, &values), OK);
     let unknown: Vec<u32> = f

@@ -248,6 +248,7 @@ fn trajectory(model: Model, steps: usize) -> Vec<u64> {
                     .collect();
                 assert_eq!(f.set_real(&Q, &q), OK);
             }
+            Model::Wrench => unreachable!("the kinetostatics models only"),
         }
         assert_eq!(f.set_real(&["F[3]"], &[-(k as f64) * 0.1]), OK);
         assert_eq!(f.step(t, 1e-3), OK);

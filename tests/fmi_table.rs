@@ -58,10 +58,6 @@ fn published() -> Vec<(String, &'static str, Model, String)> {
                     .join("modelDescription")
                     .join(version)
                     .join(format!("{}.xml", model.identifier()));
-                if model == Model::Wrench && !path.exists() {
-                    // PcrWrench is newer than this release.
-                    continue;
-                }
                 let text = std::fs::read_to_string(&path)
                     .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
                 out.push((release.clone(), version, model, text));
@@ -199,7 +195,7 @@ fn every_name_of_the_interface_spec_exists_with_its_causality() {
     ] {
         common.push((n.into(), Causality::Parameter));
     }
-    for model in [Model::Forward, Model::Inverse] {
+    for model in Model::ALL {
         let mut want = common.clone();
         let (q, pose) = match model {
             Model::Forward => (Causality::Input, Causality::Output),
@@ -336,7 +332,7 @@ fn parse(xml: &str) -> Parsed {
 
 #[test]
 fn model_structure_indices_are_positions_sorted_and_complete() {
-    for model in Model::ALL {
+    for model in Model::SHIPPED {
         let (vars, outs, inits) = parse(&xml(model));
         assert_eq!(vars.len(), model.fmi2_scalars().count());
         let outputs: Vec<usize> = (1..=vars.len())
@@ -374,7 +370,7 @@ fn uuid_of_content(xml: &str, token: &str) -> uuid::Uuid {
 
 #[test]
 fn tokens_are_uuids_derived_from_the_content_and_built_into_the_library() {
-    for model in Model::ALL {
+    for model in Model::SHIPPED {
         for (version, attr, token) in [
             ("fmi2", "guid", guid(model)),
             ("fmi3", "instantiationToken", instantiation_token(model)),
@@ -391,12 +387,13 @@ fn tokens_are_uuids_derived_from_the_content_and_built_into_the_library() {
         }
     }
     assert_ne!(guid(Model::Forward), guid(Model::Inverse));
+    assert_ne!(guid(Model::Wrench), guid(Model::Inverse));
     assert_ne!(guid(Model::Forward), instantiation_token(Model::Forward));
 }
 
 #[test]
 fn fmi3_descriptions_declare_the_arrays_with_their_dimensions() {
-    for model in Model::ALL {
+    for model in Model::SHIPPED {
         let xml = committed("fmi3", model);
         let mut reader = quick_xml::Reader::from_str(&xml);
         let mut found: Vec<(String, u32, Vec<usize>)> = Vec::new();
@@ -453,7 +450,7 @@ fn the_fmu_archives_hold_their_files() {
         .unwrap();
     assert!(status.success());
     for (version, sub, platform) in [("fmi2", "", "linux64"), ("fmi3", "fmi3", "x86_64-linux")] {
-        for model in Model::ALL {
+        for model in Model::SHIPPED {
             let id = model.identifier();
             let path: PathBuf = dir.join(sub).join(format!("{id}.fmu"));
             let mut zip = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();

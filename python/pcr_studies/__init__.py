@@ -6,10 +6,11 @@ tables), geometry (model.md layout, rigid closed form; the default
 parameters from `pcr params --json`), reference (the paths of
 reference_paths.json), cli (rod centre lines from `pcr`), draw, output, and
 one module per study: trajectories, stiffness, rotation, workspace, rigid,
-pybullet (the poster's rigid PKM in PyBullet, from `pcr urdf`); design,
+pybullet (the poster's rigid PKM in PyBullet, from `pcr urdf`), wrench
+(wrench sensing along the helix with PcrWrench); design,
 design_space, design_table, design_plots and cluster (the design sweep on
 Dask); coupling (the FMUs in a closed loop). Entry point: python -m
 pcr_studies (scripts/run_studies.py).
 """
 
-STUDIES = ("trajectories", "stiffness", "rotation", "workspace", "rigid", "pybullet")
+STUDIES = ("trajectories", "stiffness", "rotation", "workspace", "rigid", "pybullet", "wrench")

@@ -5,7 +5,7 @@ Usage (also scripts/run_studies.py, or the pcr-studies command):
                         [--workers N] [--scheduler ADDRESS]
 
 STUDY is one of trajectories, stiffness, rotation, workspace, rigid, pybullet,
-or all (default: all). Each study writes into DIR/<study>/ (default
+wrench, or all (default: all). Each study writes into DIR/<study>/ (default
 out/studies/<study>/) and prints where its files went. --fast runs few
 samples (the test mode). The workspace study runs on Dask: a LocalCluster
 of --workers processes (default 2), or the existing cluster at --scheduler

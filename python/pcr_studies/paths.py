@@ -10,7 +10,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 
 #: FMU file names (docs/fmu.md), by kind.
-FMU_NAMES = {"forward": "PcrForward.fmu", "inverse": "PcrInverse.fmu"}
+FMU_NAMES = {"forward": "PcrForward.fmu", "inverse": "PcrInverse.fmu", "wrench": "PcrWrench.fmu"}
 
 
 def fmu_dir() -> Path:
@@ -19,7 +19,8 @@ def fmu_dir() -> Path:
 
 
 def fmu_path(kind: str) -> Path:
-    """Path of PcrForward.fmu ("forward") or PcrInverse.fmu ("inverse"); FileNotFoundError if missing."""
+    """Path of PcrForward.fmu ("forward"), PcrInverse.fmu ("inverse") or PcrWrench.fmu ("wrench");
+    FileNotFoundError if missing."""
     path = fmu_dir() / FMU_NAMES[kind]
     if not path.is_file():
         raise FileNotFoundError(f"{path} not found: build the FMUs with scripts/build_fmus.sh")

@@ -22,8 +22,9 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use nalgebra::Vector3;
 use thiserror::Error;
 
-pub use result::{pcr_result, INTEGERS, REALS};
+pub use result::{pcr_result, pcr_wrench_result, INTEGERS, REALS, SENSED_INTEGERS, SENSED_REALS};
 
+use crate::estimation::wrench::{SensingError, WrenchSensor};
 use crate::ffi::panic_message;
 use crate::model::{DescriptionError, ParamError, Pose, Robot, RobotParams, Wrench, LEGS};
 use crate::solver::{ForwardSolver, InverseSolver, Solution, SolveError};
@@ -49,6 +50,7 @@ pub struct pcr_solver {
     magic: u64,
     inverse: InverseSolver,
     forward: ForwardSolver,
+    sensor: WrenchSensor,
 }
 
 /// Why a C API call failed.
@@ -69,6 +71,9 @@ enum CallError {
     /// The solve failed.
     #[error(transparent)]
     Solve(#[from] SolveError),
+    /// The wrench sensing failed.
+    #[error(transparent)]
+    Sensing(#[from] SensingError),
     /// A panic (a bug).
     #[error("internal error (panic): {0}")]
     Panic(String),
@@ -79,7 +84,9 @@ impl CallError {
     fn status(&self) -> c_int {
         match self {
             CallError::Solve(e) if e.is_convergence_failure() => PCR_FAILED,
+            CallError::Sensing(e) if e.is_convergence_failure() => PCR_FAILED,
             CallError::Null(_)
+            | CallError::Sensing(_)
             | CallError::Json(_)
             | CallError::Params(_)
             | CallError::Robot(_)
@@ -198,7 +205,8 @@ pub unsafe extern "C" fn pcr_solver_new(
         *out = Box::into_raw(Box::new(pcr_solver {
             magic: SOLVER_MAGIC,
             inverse: InverseSolver::new(robot.clone()),
-            forward: ForwardSolver::new(robot),
+            forward: ForwardSolver::new(robot.clone()),
+            sensor: WrenchSensor::new(robot),
         }));
         Ok(())
     })
@@ -287,6 +295,56 @@ pub unsafe extern "C" fn pcr_fk(
         let q: [f64; LEGS] = *q;
         report(s.forward.solve(&q, &self::wrench(w)), result)
     })
+}
+
+/// Wrench sensing: the external wrench (`F` in N, `M` in N·m, world
+/// frame, at the platform origin) that the measured actuator efforts
+/// `tau` (N·m for a crank, N for an insertion; legs 1-6) balance at the
+/// actuator coordinates `q` (rad or m), with its covariance from the
+/// efforts' standard deviations `tau_std` (same units as `tau`; NULL: no
+/// covariance, `W_cov` NaN) and the condition number. Warm from this
+/// solver's last sensed wrench. `result->solution` is the forward solution
+/// at the sensed wrench (pose, leg forces, ...).
+///
+/// Returns [`PCR_OK`], [`PCR_FAILED`] with `result->failure` saying why
+/// (1 not converged, 2 a forward solve failed, 3 ill-conditioned) and the
+/// last estimate kept for the next call, or [`PCR_INVALID`] (NULL, a
+/// non-finite number, a negative standard deviation).
+///
+/// # Safety
+/// As for [`pcr_ik`], with `q` and `tau` pointing to six doubles each,
+/// `tau_std` NULL or pointing to six doubles, and `result` to a writable
+/// `pcr_wrench_result`.
+#[no_mangle]
+pub unsafe extern "C" fn pcr_wrench(
+    solver: *mut pcr_solver,
+    q: *const f64,
+    tau: *const f64,
+    tau_std: *const f64,
+    result: *mut pcr_wrench_result,
+) -> c_int {
+    shell("pcr_wrench", || {
+        // SAFETY: the pointers are NULL or valid (the caller's duty).
+        let (s, q, tau, result) = unsafe {
+            (
+                self::solver(solver)?,
+                six(q, "q")?,
+                six(tau, "tau")?,
+                result.as_mut().ok_or(CallError::Null("result"))?,
+            )
+        };
+        // SAFETY: `tau_std` is NULL or points to six doubles (the caller's duty).
+        let tau_std = unsafe { tau_std.cast::<[f64; 6]>().as_ref() };
+        let ending = s.sensor.sense(q, tau, tau_std).copied();
+        *result = pcr_wrench_result::of(ending.as_ref());
+        ending.map(|_| ()).map_err(CallError::from)
+    })
+}
+
+/// `sizeof(pcr_wrench_result)` as this library lays it out.
+#[no_mangle]
+pub extern "C" fn pcr_wrench_result_size() -> usize {
+    std::mem::size_of::<pcr_wrench_result>()
 }
 
 /// The message of the last call on this thread that did not return

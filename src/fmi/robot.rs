@@ -167,7 +167,7 @@ impl FmuRobot {
     /// The model whose token for this robot ([`FmuRobot::token`]) is `t`
     /// (never the empty one).
     pub(crate) fn model_of_token(&self, fmi3: bool, t: &str) -> Option<Model> {
-        Model::ALL
+        Model::SHIPPED
             .into_iter()
             .find(|m| !t.is_empty() && self.token(*m, fmi3) == t)
     }

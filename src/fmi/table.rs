@@ -56,8 +56,12 @@ pub enum Model {
 }
 
 impl Model {
-    /// Every model.
-    pub const ALL: [Model; 3] = [Model::Forward, Model::Inverse, Model::Wrench];
+    /// The two kinetostatics models (inputs: a pose or actuator
+    /// coordinates, and the wrench).
+    pub const ALL: [Model; 2] = [Model::Forward, Model::Inverse];
+
+    /// Every shipped FMU: the kinetostatics models and PcrWrench.
+    pub const SHIPPED: [Model; 3] = [Model::Forward, Model::Inverse, Model::Wrench];
 
     /// `modelIdentifier` and `modelName`.
     pub fn identifier(self) -> &'static str {
@@ -770,7 +774,7 @@ mod tests {
     #[test]
     fn adding_an_output_leaves_every_value_reference_in_place() {
         let vrs: Vec<(&str, u32)> = OUTPUT_VRS.iter().copied().chain([(NEW.name, 76)]).collect();
-        for model in Model::ALL {
+        for model in Model::SHIPPED {
             let (wider, n) = build::<{ MAX_VARS + 1 }>(model, &WIDER, &vrs);
             let wider = &wider[..n];
             assert_eq!(n, model.vars().len() + 1, "{model:?}");

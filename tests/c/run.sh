@@ -11,6 +11,8 @@
 #                 trip, adjoint vs directional derivative, serialized state;
 #   capi          the plain C API (include/pcr.h): layout, round trip,
 #                 failures and bad input; shared and static library;
+#   capi_wrench   its wrench sensing: layout, the wrench of an IK solve back,
+#                 covariance, failures and bad input; shared and static;
 #   ik_helix      the C API example (examples/c/), shared and static.
 # They also run under valgrind memcheck when valgrind is installed. The same
 # sources build for Windows and ARM64 Linux (dl.h): tests/cross/run.sh.
@@ -58,7 +60,7 @@ gcc "${cflags[@]}" tests/c/link_direct.c -o "$tmp/link_direct" \
 # The plain C API (include/pcr.h): its test and the example, linked with the
 # shared library and with the static one.
 capi_flags=(-std=c11 -O1 -g -Wall -Wextra -Werror -pedantic -I"$root/include")
-for prog in tests/c/capi.c examples/c/ik_helix.c; do
+for prog in tests/c/capi.c tests/c/capi_wrench.c examples/c/ik_helix.c; do
   name="$(basename "$prog" .c)"
   gcc "${capi_flags[@]}" "$prog" -o "$tmp/$name" -L"$root/target/release" -lpcr_fmu \
     -Wl,-rpath,"$root/target/release" -lm
@@ -92,6 +94,8 @@ cosim3_args=("$tmp/fmi3/PcrInverse/binaries/x86_64-linux/PcrInverse.so" "$(token
 run cosim3_dlopen "$tmp/cosim3_dlopen" "${cosim3_args[@]}"
 run capi "$tmp/capi"
 run "capi (static)" "$tmp/capi_static"
+run capi_wrench "$tmp/capi_wrench"
+run "capi_wrench (static)" "$tmp/capi_wrench_static"
 # The example's helix: 21 poses, each printed with its motor angles, stable.
 helix_rows() { "$@" 20 | grep -c ' stable$'; }
 run "ik_helix" test "$(helix_rows "$tmp/ik_helix")" = 21
@@ -103,6 +107,7 @@ if command -v valgrind >/dev/null; then
   run "link_direct (valgrind)" "${vg[@]}" "$tmp/link_direct" "$inv_guid" "$fwd_guid"
   run "cosim3_dlopen (valgrind)" "${vg[@]}" "$tmp/cosim3_dlopen" "${cosim3_args[@]}"
   run "capi (valgrind)" "${vg[@]}" "$tmp/capi"
+  run "capi_wrench (valgrind)" "${vg[@]}" "$tmp/capi_wrench"
   run "me_dlopen (valgrind)" "${vg[@]}" "$tmp/me_dlopen" "${me_args[@]}"
   # Unloading must not leak either (the library keeps no process-wide cache).
   run "cosim_dlopen --dlclose (valgrind)" "${vg[@]}" "$tmp/cosim_dlopen" "${dlopen_args[@]}" --dlclose

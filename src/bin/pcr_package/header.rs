@@ -4,6 +4,7 @@
 //! from the failure table, the motor angles of the home pose
 //! ([`pcr_fmu::fmi::HOME_Q`]), and the functions of `src/capi/`.
 
+use pcr_fmu::estimation::wrench::{SENSED, SENSING_FAILURES};
 use pcr_fmu::fmi::{HOME_P, HOME_Q};
 use pcr_fmu::solver::outputs::{Kind, OUTPUTS};
 use pcr_fmu::solver::FAILURES;
@@ -46,8 +47,8 @@ extern "C" {
 "#;
 
 const TAIL: &str = r#"
-/* A solver of one robot (opaque): inverse and forward, each warm-started
- * from its last converged solution. */
+/* A solver of one robot (opaque): inverse, forward and wrench sensing,
+ * each warm-started from its last converged solution. */
 typedef struct pcr_solver pcr_solver;
 
 /* Create a solver for a robot: a preset name ("pacoma", "csg_benchmark",
@@ -84,6 +85,18 @@ const char *pcr_version(void);
 
 /* sizeof(pcr_result) as the library lays it out. */
 size_t pcr_result_size(void);
+
+/* Wrench sensing: q[6] (actuator coordinates, rad or m) and the measured
+ * efforts tau[6] (N.m for a crank, N for an insertion) -> the external
+ * wrench F, M at the platform origin (world frame) with its covariance
+ * W_cov from the efforts' standard deviations tau_std[6] (NULL: none, W_cov
+ * NaN) and its condition number; warm from the last sensed wrench.
+ * PCR_OK, PCR_FAILED (result.failure: PCR_SENSING_*) or PCR_INVALID. */
+int pcr_wrench(pcr_solver *solver, const double q[6], const double tau[6],
+               const double tau_std[6], pcr_wrench_result *result);
+
+/* sizeof(pcr_wrench_result) as the library lays it out. */
+size_t pcr_wrench_result_size(void);
 
 #ifdef __cplusplus
 }
@@ -157,6 +170,37 @@ pub fn header() -> String {
         }
     }
     s.push_str("} pcr_result;\n");
+    s.push_str("\n/* Codes of pcr_wrench_result.failure. */\n");
+    for f in SENSING_FAILURES {
+        s.push_str(&format!(
+            "#define PCR_SENSING_{} {}\n",
+            f.name.to_uppercase(),
+            f.code
+        ));
+        s.push_str(&comment(f.description, "  "));
+    }
+    s.push_str(
+        "\n/* The outputs of one wrench sensing: the forward solution at the sensed\n \
+         * wrench, then the Real sensing outputs and the Integer and Boolean ones\n \
+         * (0 or 1), each group in the order of the sensing table. */\n\
+         typedef struct pcr_wrench_result {\n",
+    );
+    s.push_str(&comment(
+        "the forward solution at the sensed wrench (NaN or 0 but converged and failure if the \
+         sensing failed)",
+        "    ",
+    ));
+    s.push_str("    pcr_result solution;\n");
+    for real in [true, false] {
+        for o in SENSED.iter().filter(|o| (o.kind == Kind::Real) == real) {
+            let unit = o.unit.map(|u| format!(" [{u}]")).unwrap_or_default();
+            s.push_str(&comment(&format!("{}{unit}", o.description), "    "));
+            let ty = if real { "double" } else { "int32_t" };
+            let dims: String = o.dims.iter().map(|d| format!("[{d}]")).collect();
+            s.push_str(&format!("    {ty} {}{dims};\n", o.name));
+        }
+    }
+    s.push_str("} pcr_wrench_result;\n");
     s.push_str(TAIL);
     s
 }

@@ -105,7 +105,7 @@ fn main() -> ExitCode {
     }
     let mut ok = true;
     for version in Version::ALL {
-        for model in Model::ALL {
+        for model in Model::SHIPPED {
             let path = committed(&root, version, model);
             let (xml, _) = description(version, model, &FmuRobot::Pacoma);
             if write {
@@ -225,7 +225,7 @@ fn main() -> ExitCode {
             Version::Fmi2 => out.clone(),
             Version::Fmi3 => out.join("fmi3"),
         };
-        for model in Model::ALL {
+        for model in Model::SHIPPED {
             match archive::write_fmu(model, version, &binaries, &dir) {
                 Ok(p) => println!("{}", p.display()),
                 Err(e) => {

@@ -35,14 +35,14 @@ fn role(model: Model, name: &str) -> String {
 
 /// The text of `include/pcr_fmu_vr.h`.
 pub fn header() -> String {
-    let mut vars: Vec<&Var> = Model::ALL.iter().flat_map(|m| m.vars()).collect();
+    let mut vars: Vec<&Var> = Model::SHIPPED.iter().flat_map(|m| m.vars()).collect();
     vars.sort_by_key(|v| v.vr);
     vars.dedup_by_key(|v| v.name);
     let mut s = String::from(HEAD);
     for v in vars {
         let dims: String = v.dims.iter().map(|d| format!("[{d}]")).collect();
         let unit = v.unit.map(|u| format!(", {u}")).unwrap_or_default();
-        let roles: Vec<String> = Model::ALL
+        let roles: Vec<String> = Model::SHIPPED
             .iter()
             .map(|&m| format!("{} {}", m.identifier(), role(m, v.name)))
             .collect();
