@@ -146,7 +146,7 @@ fn a_batch_of_csg_benchmark_samples_returns_each_wrench() {
         assert_eq!(&row[col("converged")], "1");
         assert_eq!(&row[col("W_cov[1,1]")], "", "no covariance without tau_std");
     }
-    assert_eq!(header.iter().last(), Some("message"));
+    assert_eq!(header.iter().next_back(), Some("message"));
 }
 
 #[test]
