@@ -180,7 +180,7 @@ pub enum Command {
     /// An FMU for the --robot robot, with the binaries of the shipped FMUs (docs/robots.md).
     Fmu(crate::fmu::FmuArgs),
     /// Wrench sensing: actuator coordinates + measured efforts -> external wrench (docs/estimation.md).
-    Wrench(crate::sense::WrenchArgs),
+    Wrench(WrenchArgs),
 }
 
 /// `pcr robot …`.
@@ -283,6 +283,71 @@ pub struct FkArgs {
     /// Options shared with `ik`.
     #[command(flatten)]
     pub common: Common,
+}
+
+const WRENCH_HELP: &str = "\
+Solves the forward problem at the actuator coordinates q together with the
+external wrench (F, M) at the platform origin (world frame) that makes the
+actuator efforts equal the measured tau: Newton on the wrench, each step one
+forward solve warm from the last, with the exact sensitivity dtau/d(F, M)
+(docs/estimation.md). Units: q in rad (crank) or m (insertion); tau and
+tau_std in N.m (crank) or N (insertion); F in N, M in N.m; the platform
+weight m_platform * g is part of the model, not of F.
+
+Output of one sample: a JSON object with the forward solution's outputs of
+`pcr --help` (p, rpy, quat, q, tau (the model's efforts at the estimate),
+f_leg, q_u, residual_norm, iterations, stable, ... K, n0, mz) and then:
+F[3], M[3], F_std[3], M_std[3], W_cov[6][6] (null without --tau-std),
+condition, ill_conditioned, effort_residual, sensing_iterations, converged,
+failure; message when it failed.
+
+Batch (--samples FILE.csv): header q1..q6,tau1..tau6, optionally then
+tau_std1..tau_std6 (without them every row uses --tau-std). CSV output: one
+row per sample, the columns of the JSON keys with FMI element names (p[1],
+..., W_cov[6,6]), then message. A row that fails is written with converged
+= 0, its failure code and message, every other field empty; the exit code
+is then 1.";
+
+/// `pcr wrench --help`'s tail: the method and the failure codes of sensing.
+fn wrench_help() -> String {
+    let mut s = format!("{WRENCH_HELP}\n\nFAILURES (the failure output):\n");
+    for f in pcr_fmu::estimation::wrench::SENSING_FAILURES {
+        s.push_str(&format!("  {} {}: {}\n", f.code, f.name, f.description));
+    }
+    s
+}
+
+/// Arguments of `pcr wrench`.
+#[derive(Debug, Args)]
+#[command(group(ArgGroup::new("input").required(true).args(["q", "samples"])))]
+#[command(after_long_help = wrench_help())]
+pub struct WrenchArgs {
+    /// Actuator coordinates of legs 1-6: crank angles (rad) or inserted lengths (m).
+    #[arg(long, value_name = "Q1,...,Q6", value_parser = parse_vec::<6>,
+          allow_hyphen_values = true, requires = "tau")]
+    pub q: Option<[f64; 6]>,
+    /// Measured actuator efforts of legs 1-6: motor torques (N.m) or insertion forces (N).
+    #[arg(long, value_name = "T1,...,T6", value_parser = parse_vec::<6>,
+          allow_hyphen_values = true, conflicts_with = "samples")]
+    pub tau: Option<[f64; 6]>,
+    /// Standard deviations of the efforts (N.m or N): the wrench covariance W_cov.
+    #[arg(long, value_name = "S1,...,S6", value_parser = parse_vec::<6>)]
+    pub tau_std: Option<[f64; 6]>,
+    /// Batch: CSV with header q1..q6,tau1..tau6, optionally then tau_std1..tau_std6.
+    #[arg(long, value_name = "FILE.csv")]
+    pub samples: Option<PathBuf>,
+    /// Platform mass m_platform, kg, acting at the platform origin (overrides --robot).
+    #[arg(long, value_name = "KG", value_parser = parse_number, allow_hyphen_values = true)]
+    pub platform_mass: Option<f64>,
+    /// Requested accuracy of the forward solves (as for `pcr fk`; overrides --robot).
+    #[arg(long, value_name = "A", value_parser = parse_number)]
+    pub accuracy: Option<f64>,
+    /// The stability test and the error estimate of the forward solves: on or off.
+    #[arg(long, value_enum, value_name = "on|off", default_value_t = Switch::On)]
+    pub checks: Switch,
+    /// Single sample only: pretty-print the JSON.
+    #[arg(long, conflicts_with = "samples")]
+    pub pretty: bool,
 }
 
 /// Options of both problems.
