@@ -12,7 +12,8 @@
 //! - [`rod`]: one Cosserat rod and its Runge-Kutta integration with sensitivities;
 //! - [`rigid`]: the rigid 6-RUS baseline;
 //! - [`solver`]: the 42-unknown shooting solver, forward and inverse;
-//! - [`estimation`]: the external wrench from the actuators' efforts;
+//! - [`estimation`]: the external wrench from the actuators' efforts, and
+//!   model parameters fitted to measured samples (calibration);
 //! - [`fmi`]: the variable table and the FMI 2.0 / FMI 3.0 C ABI;
 //! - [`package`]: the FMU packager (model descriptions and archives);
 //! - [`capi`]: the plain C API of `include/pcr.h`, beside the FMI layer.

@@ -52,6 +52,10 @@ The rigid 6-RUS of model.md (straight chord legs): `pcr rigid-fk --q ...`
 is its forward kinematics, `pcr urdf > pcr_rigid.urdf` its URDF (PyBullet,
 ROS/RViz); see their --help.
 
+Calibration from measured poses: `pcr calibrate --data samples.csv --fit
+E,precurvature,lengths,mass,offsets` fits the --robot model to them, `pcr
+calibrate --synthesize N` writes synthetic samples; see its --help.
+
 Examples:
   pcr ik --pose 0,0,0.5,0.1745,0,0 --legacy-bcs
   pcr fk --q 0.39,0.39,0.39,0.39,0.39,0.39 --force=0,0,-5 --pretty
@@ -106,10 +110,11 @@ a batch has run for a second.
 --checks off solves without the stability test and the error estimate:
 stable, stability_margin, K and error_estimate are then empty fields (null in
 the JSON of a single solve). Without the estimate an automatic grid
-(rod_steps = 0) is not refined: it stays on the 4 steps it starts on, whatever
-their error. For a finer grid set rod_steps in a robot file (`pcr robot show
-NAME`), one that a finer grid or a run with --checks on shows to be fine
-enough; on the same grid the answers are those of --checks on within the
+(rod_steps = 0) keeps the rods resolved: the fewest steps, from 4 up, on which
+no step spans more than 2.5 rad of a rod's bending (docs/model.md); their error
+is not known. For a grid of your choice set rod_steps in a robot file (`pcr
+robot show NAME`), one that a finer grid or a run with --checks on shows to be
+fine enough; on the same grid the answers are those of --checks on within the
 solver tolerance. An accuracy (--accuracy, below) needs the estimate: with
 one, --checks off leaves out the stability test alone, and the estimate is
 written and refines the grid. --checks on (the default) computes both for
@@ -177,6 +182,9 @@ pub enum Command {
     /// A robot's full description as JSON (`pcr robot show NAME > my.json`, then `--robot my.json`).
     #[command(subcommand)]
     Robot(RobotCommand),
+    /// Fit model parameters (E, precurvature, lengths, mass, actuator offsets) to measured poses.
+    #[command(after_long_help = CALIBRATE_HELP)]
+    Calibrate(CalibrateArgs),
     /// An FMU for the --robot robot, with the binaries of the shipped FMUs (docs/robots.md).
     Fmu(crate::fmu::FmuArgs),
     /// Wrench sensing: actuator coordinates + measured efforts -> external wrench (docs/estimation.md).
@@ -384,7 +392,7 @@ pub struct Common {
     /// Batch only: solve on N threads (default: all cores); the results are the serial run's.
     #[arg(long, value_name = "N", value_parser = parse_jobs)]
     pub jobs: Option<usize>,
-    /// The stability test (stable, stability_margin, K) and the error estimate (error_estimate) of every solve: on, or off (those outputs empty, null in JSON; an automatic grid is not refined: it stays on its first grid; with --accuracy the estimate is still made).
+    /// The stability test (stable, stability_margin, K) and the error estimate (error_estimate) of every solve: on, or off (those outputs empty, null in JSON; an automatic grid then keeps the rods resolved, without an estimate of its error; with --accuracy the estimate is still made).
     #[arg(long, value_enum, value_name = "on|off", default_value_t = Switch::On)]
     pub checks: Switch,
     /// Batch only: write only these outputs (comma-separated names of `pcr --help`, e.g. `q,tau,stable`), in table order, then `message` (always written; it may be named); default all.
@@ -429,6 +437,111 @@ impl Common {
         let v = |a: Option<[f64; 3]>| Vector3::from(a.unwrap_or([0.0; 3]));
         Wrench::new(v(self.force), v(self.moment))
     }
+}
+
+/// Long help of `pcr calibrate`.
+pub const CALIBRATE_HELP: &str = "\
+Fits parameters of the --robot model to measured samples by weighted
+Levenberg-Marquardt on the forward statics (docs/estimation.md).
+
+Input (--data FILE.csv), one row per sample, header
+  q1,q2,q3,q4,q5,q6,x,y,z,roll,pitch,yaw[,fx,fy,fz,mx,my,mz]
+  q1..q6            actuators as read: crank angles (rad) or inserted lengths (m)
+  x,y,z             measured platform origin, world frame, m
+  roll,pitch,yaw    measured platform orientation, ZYX, rad
+  fx,fy,fz          (optional) applied force at the platform origin, world, N
+  mx,my,mz          (optional) applied moment, world, N.m
+The platform's own weight is the model's (platform_mass * gravity); without
+the wrench columns no other load is applied.
+
+Parameters (--fit, comma-separated groups):
+  E             Young's modulus of all rods, Pa (G follows E where the rod gives nu)
+  precurvature  x component of all rods' precurvature u*, 1/m
+  lengths       stress-free length L[i] of each fixed-length rod, m (6 values;
+                revolute legs only: a prismatic leg's length offset is its offset)
+  mass          platform mass, kg
+  offsets       actuator zero offsets offset[i] (6 values; rad or m):
+                q_model = q_measured + offset
+Residual of a sample: measured - model position (m) and the rotation vector
+log(R_measured R_model^T) (rad, world), divided by --std. The Jacobian columns
+of the offsets come from the solver's sensitivities dpose/dq, the others from
+central finite differences (step 1e-4 of the value); the output says which.
+
+Output (stdout, JSON): parameters (name, unit, jacobian, initial, value,
+std_error), correlation (matrix in the order of parameters), before/after
+(RMS and largest position error in m, orientation error in rad), cost_before,
+cost_after (1/2 sum of squared weighted residuals), residual_variance
+(s^2 = sum r^2 / dof; about 1 where --std are the true deviations), dof,
+min_relative_eigenvalue, iterations, converged. The standard errors are
+sqrt(diag(s^2 (J^T J)^-1)). --out FILE.json writes the fitted robot
+description (`--robot FILE.json` reads it; the offsets are not part of a
+description: add them to the encoder readings). --residuals FILE.csv writes
+each sample's errors before and after (columns sample, before_dx, before_dy,
+before_dz, before_rx, before_ry, before_rz, after_dx, ..., after_rz; m, rad).
+
+Parameters that the data cannot identify (a relative eigenvalue of the
+column-normalised information matrix below --identifiability, default 1e-8)
+are named on stderr and nothing is fitted (exit code 1).
+
+Synthetic data (--synthesize N): N samples of the --robot robot taken as the
+truth, written as the CSV above to stdout: poses uniform within --spread of
+its home pose, the actuators of its inverse solution minus --offsets (an
+encoder whose zero is off), loads uniform within --load, the pose with
+Gaussian noise --noise. Example:
+  pcr robot show pacoma > truth.json   # edit E, kappa, lengths, ...
+  pcr calibrate --robot truth.json --synthesize 40 --load 2,0.1 > samples.csv
+  pcr calibrate --robot pacoma --data samples.csv --fit E,precurvature,lengths,mass,offsets \\
+      --out fitted.json --residuals residuals.csv --pretty
+
+Exit codes: 0 fitted; 1 a solve failed, the data cannot identify a parameter,
+or no convergence; 2 bad arguments, robot or data file.";
+
+/// Arguments of `pcr calibrate`.
+#[derive(Debug, Args)]
+#[command(group(ArgGroup::new("input").required(true).args(["data", "synthesize"])))]
+pub struct CalibrateArgs {
+    /// The measured samples: CSV with header q1..q6,x,y,z,roll,pitch,yaw, optionally then fx,fy,fz,mx,my,mz (rad or m, m, rad, N, N.m).
+    #[arg(long, value_name = "FILE.csv")]
+    pub data: Option<PathBuf>,
+    /// The parameters to fit: comma-separated groups of E, precurvature, lengths, mass, offsets.
+    #[arg(long, value_name = "GROUPS", required_unless_present = "synthesize")]
+    pub fit: Option<String>,
+    /// Standard deviations of the measured position (m) and orientation (rad) [default: 1e-4,1e-3].
+    #[arg(long, value_name = "M,RAD", value_parser = parse_vec::<2>)]
+    pub std: Option<[f64; 2]>,
+    /// Write the fitted robot description (JSON, for --robot) to this file.
+    #[arg(long, value_name = "FILE.json", conflicts_with = "synthesize")]
+    pub out: Option<PathBuf>,
+    /// Write each sample's pose errors before and after the fit (CSV, m and rad) to this file.
+    #[arg(long, value_name = "FILE.csv", conflicts_with = "synthesize")]
+    pub residuals: Option<PathBuf>,
+    /// Levenberg-Marquardt iteration limit.
+    #[arg(long, value_name = "N", default_value_t = 50)]
+    pub max_iterations: u32,
+    /// Smallest accepted relative eigenvalue of the normalised information matrix.
+    #[arg(long, value_name = "R", value_parser = parse_number, default_value_t = 1e-8)]
+    pub identifiability: f64,
+    /// Pretty-print the JSON report.
+    #[arg(long)]
+    pub pretty: bool,
+    /// Write N synthetic samples of the --robot robot (the truth) as CSV to stdout instead of fitting.
+    #[arg(long, value_name = "N", conflicts_with_all = ["data", "fit"])]
+    pub synthesize: Option<usize>,
+    /// Synthesis: half-widths of the uniform spread of the position (m) and of roll, pitch, yaw (rad) about home [default: 0.02,0.1].
+    #[arg(long, value_name = "M,RAD", value_parser = parse_vec::<2>, requires = "synthesize")]
+    pub spread: Option<[f64; 2]>,
+    /// Synthesis: half-widths of the uniform spread of each applied force (N) and moment (N.m) component [default: 0,0].
+    #[arg(long, value_name = "N,NM", value_parser = parse_vec::<2>, requires = "synthesize")]
+    pub load: Option<[f64; 2]>,
+    /// Synthesis: standard deviations of the noise on the position (m) and orientation (rad) [default: 1e-4,1e-3].
+    #[arg(long, value_name = "M,RAD", value_parser = parse_vec::<2>, requires = "synthesize")]
+    pub noise: Option<[f64; 2]>,
+    /// Synthesis: the true actuator offsets (rad or m; the CSV holds q_true - offset) [default: 0].
+    #[arg(long, value_name = "O1,...,O6", value_parser = parse_vec::<6>, allow_hyphen_values = true, requires = "synthesize")]
+    pub offsets: Option<[f64; 6]>,
+    /// Synthesis: seed of the random draws.
+    #[arg(long, value_name = "S", default_value_t = 1, requires = "synthesize")]
+    pub seed: u64,
 }
 
 /// Parse `N` comma-separated finite numbers, e.g. `0,0,0.5,0,0,0`.
