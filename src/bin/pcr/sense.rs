@@ -3,7 +3,7 @@
 //! one sample as JSON or a CSV of samples (warm-started) as CSV.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 
 use pcr_fmu::estimation::wrench::{
