@@ -200,6 +200,7 @@ fn every_name_of_the_interface_spec_exists_with_its_causality() {
         let (q, pose) = match model {
             Model::Forward => (Causality::Input, Causality::Output),
             Model::Inverse => (Causality::Output, Causality::Input),
+            Model::Wrench => unreachable!("PcrWrench has its own test"),
         };
         for i in 1..=6 {
             want.push((format!("q[{i}]"), q));
@@ -234,6 +235,49 @@ fn every_name_of_the_interface_spec_exists_with_its_causality() {
             }
         }
     }
+}
+
+#[test]
+fn pcr_wrench_has_the_efforts_as_inputs_and_the_wrench_as_outputs() {
+    let m = Model::Wrench;
+    let mut want: Vec<(String, Causality)> = Vec::new();
+    for i in 1..=6 {
+        want.push((format!("q[{i}]"), Causality::Input));
+        want.push((format!("tau[{i}]"), Causality::Input));
+        want.push((format!("tau_std[{i}]"), Causality::Parameter));
+        for j in 1..=6 {
+            want.push((format!("W_cov[{i},{j}]"), Causality::Output));
+        }
+    }
+    for k in 1..=3 {
+        for n in ["F", "M", "F_std", "M_std", "p", "rpy"] {
+            want.push((format!("{n}[{k}]"), Causality::Output));
+        }
+    }
+    for n in [
+        "condition",
+        "ill_conditioned",
+        "converged",
+        "failure",
+        "stable",
+    ] {
+        want.push((n.into(), Causality::Output));
+    }
+    for (name, c) in want {
+        let (v, _) = m.fmi2_scalar(&name).unwrap_or_else(|| panic!("no {name}"));
+        assert_eq!(v.causality, c, "{name}");
+    }
+    // The wrench keeps the value references of the other models' inputs.
+    for n in ["F", "M", "q", "tau", "converged"] {
+        assert_eq!(
+            m.var(n).unwrap().vr,
+            Model::Forward.var(n).unwrap().vr,
+            "{n}"
+        );
+    }
+    assert!(!m.provides_derivatives());
+    let vrs: BTreeSet<_> = m.fmi2_scalars().map(|(v, k)| v.vr + k as u32).collect();
+    assert_eq!(vrs.len(), m.fmi2_scalars().count());
 }
 
 /// (name, causality) of every ScalarVariable, and the Unknown elements
@@ -288,7 +332,7 @@ fn parse(xml: &str) -> Parsed {
 
 #[test]
 fn model_structure_indices_are_positions_sorted_and_complete() {
-    for model in Model::ALL {
+    for model in Model::SHIPPED {
         let (vars, outs, inits) = parse(&xml(model));
         assert_eq!(vars.len(), model.fmi2_scalars().count());
         let outputs: Vec<usize> = (1..=vars.len())
@@ -326,7 +370,7 @@ fn uuid_of_content(xml: &str, token: &str) -> uuid::Uuid {
 
 #[test]
 fn tokens_are_uuids_derived_from_the_content_and_built_into_the_library() {
-    for model in Model::ALL {
+    for model in Model::SHIPPED {
         for (version, attr, token) in [
             ("fmi2", "guid", guid(model)),
             ("fmi3", "instantiationToken", instantiation_token(model)),
@@ -343,12 +387,13 @@ fn tokens_are_uuids_derived_from_the_content_and_built_into_the_library() {
         }
     }
     assert_ne!(guid(Model::Forward), guid(Model::Inverse));
+    assert_ne!(guid(Model::Wrench), guid(Model::Inverse));
     assert_ne!(guid(Model::Forward), instantiation_token(Model::Forward));
 }
 
 #[test]
 fn fmi3_descriptions_declare_the_arrays_with_their_dimensions() {
-    for model in Model::ALL {
+    for model in Model::SHIPPED {
         let xml = committed("fmi3", model);
         let mut reader = quick_xml::Reader::from_str(&xml);
         let mut found: Vec<(String, u32, Vec<usize>)> = Vec::new();
@@ -405,7 +450,7 @@ fn the_fmu_archives_hold_their_files() {
         .unwrap();
     assert!(status.success());
     for (version, sub, platform) in [("fmi2", "", "linux64"), ("fmi3", "fmi3", "x86_64-linux")] {
-        for model in Model::ALL {
+        for model in Model::SHIPPED {
             let id = model.identifier();
             let path: PathBuf = dir.join(sub).join(format!("{id}.fmu"));
             let mut zip = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
