@@ -10,6 +10,10 @@
 //! `cargo run --bin pcr-package -- --write-model-descriptions`. (A
 //! description that no longer matches the table is found by `pcr-package`,
 //! which then writes no archive, and by `tests/fmi_table.rs`.)
+//!
+//! On macOS the shared library's install name is `@rpath/libpcr_fmu.dylib`,
+//! so that a program linked to it finds it through its own run paths and
+//! never through the folder it was built in.
 
 use std::path::Path;
 
@@ -53,5 +57,8 @@ fn main() {
     }
     let dir = std::env::var("OUT_DIR").expect("cargo sets OUT_DIR");
     std::fs::write(Path::new(&dir).join("tokens.rs"), out).expect("OUT_DIR is writable");
+    if std::env::var("CARGO_CFG_TARGET_OS").as_deref() == Ok("macos") {
+        println!("cargo:rustc-cdylib-link-arg=-Wl,-install_name,@rpath/libpcr_fmu.dylib");
+    }
     println!("cargo:rerun-if-changed=build.rs");
 }

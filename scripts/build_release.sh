@@ -3,8 +3,8 @@
 #   fmus/            the four FMUs (PcrForward, PcrInverse; FMI 2.0 CS+ME, FMI 3.0 CS),
 #                    each with the binaries of every platform
 #   lib/<platform>/  the C API's shared and static libraries (libpcr_fmu.so and
-#                    libpcr_fmu.a; pcr_fmu.dll, its import library and libpcr_fmu.a)
-#                    and lib/<platform>/pkgconfig/pcr-fmu.pc
+#                    libpcr_fmu.a; pcr_fmu.dll, its import library and libpcr_fmu.a;
+#                    libpcr_fmu.dylib and libpcr_fmu.a) and lib/<platform>/pkgconfig/pcr-fmu.pc
 #   include/pcr.h    the C API's header
 #   include/pcr_fmu_vr.h  the FMUs' value references, for C importers
 #   bin/<platform>/  the pcr command line (pcr, pcr.exe)
@@ -12,12 +12,13 @@
 #   cross-check/     the FMUs in the FMI Cross-Check layout, validated with fmpy
 #   README.md, LICENSE, SHA256SUMS (of every other file)
 #
-# Usage: scripts/build_release.sh [--platforms LIST]   (default: all three, as
-# scripts/build_fmus.sh). Cross builds go through scripts/cross.sh.
+# Usage: scripts/build_release.sh [--platforms LIST]   (default: all five, as
+# scripts/build_fmus.sh). Every build goes through scripts/cross.sh (the Linux
+# binaries for glibc 2.17 and newer).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$(pwd)"
-platforms="${PCR_PLATFORMS:-linux64,win64,aarch64-linux}"
+platforms="${PCR_PLATFORMS:-linux64,win64,aarch64-linux,darwin64,aarch64-darwin}"
 if [ "${1:-}" = --platforms ]; then
   platforms="$2"
 fi
@@ -36,13 +37,8 @@ cp README.md LICENSE "$dist/"
 
 for p in "${list[@]}"; do
   start=$SECONDS
-  if [ "$p" = linux64 ]; then
-    cargo build --release --quiet --lib --bin pcr
-    out=target/release
-  else
-    scripts/cross.sh cargo "$p" build --release --quiet --lib --bin pcr
-    out="$(scripts/cross.sh outdir "$p")"
-  fi
+  scripts/cross.sh cargo "$p" build --release --quiet --lib --bin pcr
+  out="$(scripts/cross.sh outdir "$p")"
   mkdir -p "$dist/lib/$p/pkgconfig" "$dist/bin/$p"
   case "$p" in
     win64)
@@ -51,6 +47,11 @@ for p in "${list[@]}"; do
       if [ -f "$out/libpcr_fmu.dll.a" ]; then cp "$out/libpcr_fmu.dll.a" "$dist/lib/$p/"; fi
       cp "$out/pcr.exe" "$dist/bin/$p/"
       libs_private="-lws2_32 -lntdll -luserenv -lbcrypt"
+      ;;
+    darwin64 | aarch64-darwin)
+      cp "$out/libpcr_fmu.dylib" "$out/libpcr_fmu.a" "$dist/lib/$p/"
+      cp "$out/pcr" "$dist/bin/$p/"
+      libs_private="-lSystem"
       ;;
     *)
       cp "$out/libpcr_fmu.so" "$out/libpcr_fmu.a" "$dist/lib/$p/"
@@ -74,7 +75,14 @@ PC
 done
 
 PY="$(scripts/venv.sh)"
-"$PY" -m pcr_studies.cross_check "$dist/cross-check" "$dist/fmus" target/release/pcr "$version" "${list[@]}"
+# The references of the cross-check layout come from the bundle's own CLI
+# (the host's build where the list has no linux64).
+cli="$dist/bin/linux64/pcr"
+if [ ! -x "$cli" ]; then
+  cargo build --release --quiet --bin pcr
+  cli=target/release/pcr
+fi
+"$PY" -m pcr_studies.cross_check "$dist/cross-check" "$dist/fmus" "$cli" "$version" "${list[@]}"
 
 (cd "$dist" && find . -type f ! -name SHA256SUMS -print0 | sort -z | xargs -0 sha256sum >SHA256SUMS)
 echo "release bundle: $dist"

@@ -7,7 +7,7 @@
 # Needs the FMUs (built here) and uses the pcr CLI for the rod centre lines.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/build_fmus.sh
+scripts/build_fmus.sh --host
 cargo build --release --quiet --bin pcr
 PY="$(scripts/venv.sh)"
 export PCR_CLI="$PWD/target/release/pcr"

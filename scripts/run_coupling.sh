@@ -9,7 +9,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 PY="$("$root/scripts/venv.sh")"
 export PY
 if [ ! -f "$root/target/fmu/PcrForward.fmu" ] || [ ! -f "$root/target/fmu/PcrInverse.fmu" ]; then
-  bash "$root/scripts/build_fmus.sh"
+  bash "$root/scripts/build_fmus.sh" --host
 fi
 bash "$root/scripts/build_coupling_fmus.sh" >/dev/null
 mkdir -p "$root/target/coupling"

@@ -10,13 +10,13 @@
 #   --out DIR            output folder (default out/design): designs.parquet,
 #                        designs.csv, pareto.png, sensitivity.png; a re-run
 #                        with the same DIR skips the designs already done
-# Builds the FMUs first if they are missing (scripts/build_fmus.sh), and the pcr
+# Builds the FMUs first if they are missing (scripts/build_fmus.sh --host), and the pcr
 # CLI (the default parameters: pcr params --json) if there is none.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 case "${1:-}" in -h|--help) sed -n '2,14p' "$0"; exit 0 ;; esac
 if [ ! -f "$root/target/fmu/PcrForward.fmu" ] || [ ! -f "$root/target/fmu/PcrInverse.fmu" ]; then
-  bash "$root/scripts/build_fmus.sh" >&2
+  bash "$root/scripts/build_fmus.sh" --host >&2
 fi
 if [ -z "${PCR_CLI:-}" ] && [ ! -x "$root/target/release/pcr" ] && [ ! -x "$root/target/debug/pcr" ]; then
   (cd "$root" && cargo build --release --quiet --bin pcr) >&2

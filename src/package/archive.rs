@@ -1,8 +1,9 @@
 //! Writing one `.fmu` archive (zip): `modelDescription.xml`, one binary per
-//! platform (`binaries/<folder>/<modelIdentifier>.<so|dll>`, the folders of
-//! [`Platform::folder`]: `linux64`, `win64`, `aarch64-linux` in FMI 2.0,
-//! `x86_64-linux`, `x86_64-windows`, `aarch64-linux` in FMI 3.0),
-//! `documentation/index.html`, `licenses/LICENSE.txt`.
+//! platform (`binaries/<folder>/<modelIdentifier>.<so|dll|dylib>`, the
+//! folders of [`Platform::folder`]: `linux64`, `win64`, `aarch64-linux`,
+//! `darwin64`, `aarch64-darwin` in FMI 2.0, `x86_64-linux`,
+//! `x86_64-windows`, `aarch64-linux`, `x86_64-darwin`, `aarch64-darwin` in
+//! FMI 3.0), `documentation/index.html`, `licenses/LICENSE.txt`.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -15,12 +16,12 @@ use super::docs::{documentation, LICENSE};
 use super::target::{Platform, Version};
 
 /// Write `<out_dir>/<modelIdentifier>.fmu` of `version` with the shared
-/// libraries `binaries` (the bytes of `libpcr_fmu.so` / `pcr_fmu.dll` of
-/// each platform). Returns the path written.
+/// libraries `binaries` (the bytes of `libpcr_fmu.so` / `pcr_fmu.dll` /
+/// `libpcr_fmu.dylib` of each platform). Returns the path written.
 pub fn write_fmu(
     model: Model,
     version: Version,
-    binaries: &[(Platform, Vec<u8>)],
+    binaries: &[(Platform, &[u8])],
     out_dir: &Path,
 ) -> std::io::Result<PathBuf> {
     std::fs::create_dir_all(out_dir)?;
@@ -50,7 +51,7 @@ pub fn write_fmu_file(
     let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
     for (platform, bytes) in binaries {
         let (dir, ext) = (platform.folder(version), platform.extension());
-        entries.push((format!("binaries/{dir}/{id}.{ext}"), bytes));
+        entries.push((format!("binaries/{dir}/{id}.{ext}"), *bytes));
     }
     entries.push(("documentation/index.html".into(), doc.as_bytes()));
     if let FmuRobot::Described(d) = robot {

@@ -32,11 +32,21 @@ pub enum Platform {
     Win64,
     /// Linux ARM64 (AArch64, glibc).
     Aarch64Linux,
+    /// macOS x86-64.
+    Darwin64,
+    /// macOS ARM64 (Apple silicon).
+    Aarch64Darwin,
 }
 
 impl Platform {
     /// Every platform, in the order of the archives' binaries.
-    pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Aarch64Linux];
+    pub const ALL: [Platform; 5] = [
+        Platform::Linux64,
+        Platform::Win64,
+        Platform::Aarch64Linux,
+        Platform::Darwin64,
+        Platform::Aarch64Darwin,
+    ];
 
     /// The name in `--lib NAME=PATH` (and `scripts/build_fmus.sh --platforms`).
     pub fn name(self) -> &'static str {
@@ -44,6 +54,8 @@ impl Platform {
             Platform::Linux64 => "linux64",
             Platform::Win64 => "win64",
             Platform::Aarch64Linux => "aarch64-linux",
+            Platform::Darwin64 => "darwin64",
+            Platform::Aarch64Darwin => "aarch64-darwin",
         }
     }
 
@@ -59,7 +71,11 @@ impl Platform {
     /// the name FMI 2.0 importers that support ARM64 Linux use; `linux64`
     /// stays the x86-64 one, which FMI 2.0 importers on x86-64 Linux load.
     /// (fmpy's FMI 2.0 loader looks in `linux64` on any Linux machine, so
-    /// on ARM64 fmpy takes the FMI 3.0 archive: docs/fmu.md, Platforms.)
+    /// on ARM64 fmpy takes the FMI 3.0 archive: docs/platforms.md.) macOS
+    /// alike: `darwin64` is FMI 2.0's name, which every FMI 2.0 importer on
+    /// a Mac loads whatever its processor (which is why the packager makes
+    /// the FMI 2.0 `darwin64` binary a universal one when it has both macOS
+    /// libraries), and the ARM64 one is also in `aarch64-darwin`.
     pub fn folder(self, version: Version) -> &'static str {
         match (self, version) {
             (Platform::Linux64, Version::Fmi2) => "linux64",
@@ -67,6 +83,9 @@ impl Platform {
             (Platform::Win64, Version::Fmi2) => "win64",
             (Platform::Win64, Version::Fmi3) => "x86_64-windows",
             (Platform::Aarch64Linux, _) => "aarch64-linux",
+            (Platform::Darwin64, Version::Fmi2) => "darwin64",
+            (Platform::Darwin64, Version::Fmi3) => "x86_64-darwin",
+            (Platform::Aarch64Darwin, _) => "aarch64-darwin",
         }
     }
 
@@ -75,18 +94,55 @@ impl Platform {
         match self {
             Platform::Win64 => "dll",
             Platform::Linux64 | Platform::Aarch64Linux => "so",
+            Platform::Darwin64 | Platform::Aarch64Darwin => "dylib",
         }
     }
 
-    /// Whether `bytes` look like a shared library of this platform: an ELF
-    /// or PE file, of this machine where the header is long enough to say.
+    /// The Mach-O CPU type (`cputype` of `<mach-o/machine.h>`) of a macOS
+    /// platform: `CPU_TYPE_X86_64`, `CPU_TYPE_ARM64`.
+    pub fn macho_cpu(self) -> Option<u32> {
+        match self {
+            Platform::Darwin64 => Some(0x0100_0007),
+            Platform::Aarch64Darwin => Some(0x0100_000c),
+            _ => None,
+        }
+    }
+
+    /// Whether `bytes` look like a shared library of this platform: an ELF,
+    /// PE or 64-bit Mach-O file, of this machine where the header is long
+    /// enough to say (and a Mach-O one a dylib).
     pub fn check(self, bytes: &[u8]) -> Result<(), String> {
         let u16_at = |i: usize| {
             bytes
                 .get(i..i + 2)
                 .map(|b| u16::from_le_bytes([b[0], b[1]]))
         };
+        let u32_at = |i: usize| {
+            bytes
+                .get(i..i + 4)
+                .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        };
         match self {
+            Platform::Darwin64 | Platform::Aarch64Darwin => {
+                // mach_header_64: magic MH_MAGIC_64, cputype, cpusubtype, filetype.
+                const MH_MAGIC_64: u32 = 0xfeed_facf;
+                const MH_DYLIB: u32 = 6;
+                if u32_at(0) != Some(MH_MAGIC_64) {
+                    return Err("not a 64-bit Mach-O (macOS) file".into());
+                }
+                let want = self.macho_cpu();
+                match (u32_at(4), u32_at(12)) {
+                    (Some(cpu), _) if Some(cpu) != want => Err(format!(
+                        "a Mach-O file for CPU type {cpu:#x}, not {:#x}",
+                        want.unwrap_or_default()
+                    )),
+                    (Some(_), Some(MH_DYLIB)) => Ok(()),
+                    (Some(_), Some(kind)) => {
+                        Err(format!("a Mach-O file of type {kind}, not a dylib"))
+                    }
+                    _ => Err("a truncated Mach-O file".into()),
+                }
+            }
             Platform::Linux64 | Platform::Aarch64Linux => {
                 if !bytes.starts_with(b"\x7fELF") {
                     return Err("not an ELF file".into());
@@ -116,4 +172,23 @@ impl Platform {
             }
         }
     }
+}
+
+/// The CPU types of the slices of a universal ("fat") Mach-O file (`fat_header`
+/// and `fat_arch` of `<mach-o/fat.h>`, big-endian), or `None` if `bytes` is
+/// not one.
+pub fn universal_cpus(bytes: &[u8]) -> Option<Vec<u32>> {
+    const FAT_MAGIC: u32 = 0xcafe_babe;
+    let u32_at = |i: usize| {
+        bytes
+            .get(i..i + 4)
+            .map(|b| u32::from_be_bytes([b[0], b[1], b[2], b[3]]))
+    };
+    if u32_at(0)? != FAT_MAGIC {
+        return None;
+    }
+    // Each fat_arch: cputype, cpusubtype, offset, size, align (20 bytes).
+    (0..u32_at(4)? as usize)
+        .map(|i| u32_at(8 + 20 * i))
+        .collect()
 }

@@ -5,7 +5,8 @@
 #   cosim_dlopen  dlopen of the unpacked FMUs' binaries/linux64/<id>.so,
 #                 full co-simulation life cycle of PcrInverse + PcrForward;
 #   me_dlopen     the FMI 2.0 Model Exchange life cycle of both models, dlopen;
-#   link_direct   linked with -lpcr_fmu (target/release/libpcr_fmu.so);
+#   link_direct   linked with -lpcr_fmu (the shipped Linux x86-64 library,
+#                 scripts/cross.sh lib linux64);
 #   cosim3_dlopen dlopen of the FMI 3.0 FMUs' binaries (target/fmu/fmi3/),
 #                 against the FMI 3.0 headers of fmpy: arrays, helix round
 #                 trip, adjoint vs directional derivative, serialized state;
@@ -20,8 +21,9 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 root="$(pwd)"
 
+libdir="$(dirname "$(scripts/cross.sh lib linux64)")"
 fmus=(target/fmu/PcrInverse.fmu target/fmu/PcrForward.fmu target/fmu/fmi3/PcrInverse.fmu
-  target/fmu/fmi3/PcrForward.fmu target/release/libpcr_fmu.so target/release/libpcr_fmu.a)
+  target/fmu/fmi3/PcrForward.fmu "$libdir/libpcr_fmu.so" "$libdir/libpcr_fmu.a")
 stale=0
 for f in "${fmus[@]}"; do
   if [ ! -f "$f" ] || [ -n "$(find src modelDescription Cargo.toml Cargo.lock -newer "$f" -print -quit)" ]; then
@@ -54,15 +56,15 @@ gcc "${cflags[@]}" tests/c/cosim_dlopen.c -o "$tmp/cosim_dlopen" -ldl -lm
 gcc "${cflags[@]}" tests/c/cosim3_dlopen.c -o "$tmp/cosim3_dlopen" -ldl -lm
 gcc "${cflags[@]}" tests/c/me_dlopen.c -o "$tmp/me_dlopen" -ldl -lm
 gcc "${cflags[@]}" tests/c/link_direct.c -o "$tmp/link_direct" \
-  -L"$root/target/release" -lpcr_fmu -Wl,-rpath,"$root/target/release" -lm
+  -L"$libdir" -lpcr_fmu -Wl,-rpath,"$libdir" -lm
 # The plain C API (include/pcr.h): its test and the example, linked with the
 # shared library and with the static one.
 capi_flags=(-std=c11 -O1 -g -Wall -Wextra -Werror -pedantic -I"$root/include")
 for prog in tests/c/capi.c examples/c/ik_helix.c; do
   name="$(basename "$prog" .c)"
-  gcc "${capi_flags[@]}" "$prog" -o "$tmp/$name" -L"$root/target/release" -lpcr_fmu \
-    -Wl,-rpath,"$root/target/release" -lm
-  gcc "${capi_flags[@]}" "$prog" -o "$tmp/${name}_static" "$root/target/release/libpcr_fmu.a" \
+  gcc "${capi_flags[@]}" "$prog" -o "$tmp/$name" -L"$libdir" -lpcr_fmu \
+    -Wl,-rpath,"$libdir" -lm
+  gcc "${capi_flags[@]}" "$prog" -o "$tmp/${name}_static" "$libdir/libpcr_fmu.a" \
     -lm -lpthread -ldl
 done
 

@@ -3,11 +3,13 @@
 # and qemu-aarch64 (scripts/cross.sh run), against the FMUs that
 # scripts/build_fmus.sh wrote (target/fmu/, target/fmu/fmi3/):
 #
-#   archives  each of the four archives holds the binary of every platform,
-#             fmpy's validate_fmu reports no problem and lists the platforms;
+#   archives  each of the four archives holds the binary of every platform
+#             (the macOS ones included, which tests/release/binaries.sh
+#             checks), fmpy's validate_fmu reports no problem and lists the
+#             platforms;
 #   deps      the Windows DLL imports only Windows system DLLs (objdump -p);
-#             the ARM64 .so needs only glibc's libraries and libgcc_s, and no
-#             newer glibc than docs/platforms.md states (objdump -T);
+#             the ARM64 .so needs only glibc's libraries, and no newer glibc
+#             than docs/platforms.md states (objdump -T);
 #   C         tests/c's importers (FMI 2.0 CS + ME instantiation, FMI 3.0 CS,
 #             direct link) built with mingw-w64 / aarch64 gcc and run on the
 #             binaries unpacked from the archives;
@@ -66,9 +68,18 @@ folder() { # PLATFORM VERSION -> binaries/ folder (as the packager writes it)
     win64/2) echo win64 ;;
     win64/3) echo x86_64-windows ;;
     aarch64-linux/*) echo aarch64-linux ;;
+    darwin64/2) echo darwin64 ;;
+    darwin64/3) echo x86_64-darwin ;;
+    aarch64-darwin/*) echo aarch64-darwin ;;
   esac
 }
-ext() { if [ "$1" = win64 ]; then echo dll; else echo so; fi; }
+ext() {
+  case "$1" in
+    win64) echo dll ;;
+    darwin64 | aarch64-darwin) echo dylib ;;
+    *) echo so ;;
+  esac
+}
 archive() { if [ "$2" = 2 ]; then echo "target/fmu/$1.fmu"; else echo "target/fmu/fmi3/$1.fmu"; fi; }
 
 # --- archives ---------------------------------------------------------------
@@ -77,7 +88,7 @@ for m in "${models[@]}"; do
     a="$(archive "$m" "$v")"
     [ -f "$a" ] || { echo "$a missing: run scripts/build_fmus.sh" >&2; exit 1; }
     "$PY" -c 'import sys, zipfile; zipfile.ZipFile(sys.argv[1]).extractall(sys.argv[2])' "$a" "$tmp/fmi$v/$m"
-    for p in linux64 "${platforms[@]}"; do
+    for p in linux64 "${platforms[@]}" darwin64 aarch64-darwin; do
       f="$tmp/fmi$v/$m/binaries/$(folder "$p" "$v")/$m.$(ext "$p")"
       if [ -f "$f" ]; then ok "$a holds $p"; else fail "$a has no $p binary ($f)"; fi
     done
@@ -92,7 +103,7 @@ bad = 0
 for path in sys.argv[1:]:
     problems = validate_fmu(path)
     found = set(supported_platforms(path))
-    if problems or not {"linux64", "win64"} <= found:
+    if problems or not {"linux64", "win64", "darwin64"} <= found:
         print(f"{path}: validate_fmu {problems}, supported_platforms {sorted(found)}", file=sys.stderr)
         bad += 1
 sys.exit(bad)
@@ -104,7 +115,7 @@ run "fmpy validate_fmu and supported_platforms of the four archives" check_archi
 timed "archives"
 
 # --- dependencies -----------------------------------------------------------
-glibc_stated="$(sed -n 's/.*ARM64 binaries need glibc \([0-9][0-9.]*\) or newer.*/\1/p' docs/platforms.md | head -n 1)"
+glibc_stated="$(sed -n 's/.*Linux binaries need glibc \([0-9][0-9.]*\) or newer.*/\1/p' docs/platforms.md | head -n 1)"
 check_win_imports() { # DLL: imports only Windows system DLLs, exports the FMI functions
   local dump dlls
   dump="$(x86_64-w64-mingw32-objdump -p "$1")"
@@ -124,7 +135,7 @@ check_win_imports() { # DLL: imports only Windows system DLLs, exports the FMI f
   done
   grep -qw fmi2DoStep <<<"$dump" && grep -qw fmi3DoStep <<<"$dump"
 }
-check_arm_deps() { # SO: AArch64, only glibc + libgcc_s, glibc versions <= stated
+check_arm_deps() { # SO: AArch64, only glibc's libraries, glibc versions <= stated
   aarch64-linux-gnu-objdump -f "$1" | grep -q 'architecture: aarch64' || return 1
   local needed newest
   needed="$(aarch64-linux-gnu-readelf -d "$1" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p' | sort -u)"

@@ -3,8 +3,11 @@
 # its checksums, its files for every platform, the C example built with
 # pkg-config against the bundle (shared and static, Linux x64), the
 # Windows CLI under wine and the ARM64 CLI under qemu, an FMU for another
-# robot made by the bundle's CLI, and fmpy's validation of the cross-check
-# layout (pcr_studies.cross_check).
+# robot made by the bundle's CLI, every binary of the bundle and of its FMUs
+# as far as it can be checked unrun (tests/release/binaries.sh: glibc 2.17
+# for the Linux ones; the macOS ones' Mach-O headers, exports, libraries and
+# symbols), and fmpy's validation of the cross-check layout
+# (pcr_studies.cross_check).
 # Usage: tests/release/check.sh DIST    Last line: "Release: N passed, M failed".
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -32,10 +35,12 @@ for f in fmus/PcrForward.fmu fmus/PcrInverse.fmu fmus/fmi3/PcrForward.fmu fmus/f
   include/pcr.h include/pcr_fmu_vr.h README.md LICENSE examples/c/ik_helix.c \
   lib/linux64/libpcr_fmu.so lib/linux64/libpcr_fmu.a bin/linux64/pcr \
   lib/win64/pcr_fmu.dll lib/win64/libpcr_fmu.a bin/win64/pcr.exe \
-  lib/aarch64-linux/libpcr_fmu.so lib/aarch64-linux/libpcr_fmu.a bin/aarch64-linux/pcr; do
+  lib/aarch64-linux/libpcr_fmu.so lib/aarch64-linux/libpcr_fmu.a bin/aarch64-linux/pcr \
+  lib/darwin64/libpcr_fmu.dylib lib/darwin64/libpcr_fmu.a bin/darwin64/pcr \
+  lib/aarch64-darwin/libpcr_fmu.dylib lib/aarch64-darwin/libpcr_fmu.a bin/aarch64-darwin/pcr; do
   run "$f" test -s "$dist/$f"
 done
-for p in linux64 win64 aarch64-linux; do
+for p in linux64 win64 aarch64-linux darwin64 aarch64-darwin; do
   run "lib/$p/pkgconfig/pcr-fmu.pc" test -s "$dist/lib/$p/pkgconfig/pcr-fmu.pc"
 done
 
@@ -78,8 +83,11 @@ sys.exit(not all(abs(res[f"q[{i + 1}]"][-1] - q[i]) < 1e-12 for i in range(6)))'
 }
 run "bin/linux64/pcr fmu --robot csg_benchmark: validated, simulated to the CLI's q" csg_fmu
 
+run "every binary of the bundle and its FMUs (tests/release/binaries.sh)" \
+  tests/release/binaries.sh "$dist/lib/linux64/libpcr_fmu.so" "$dist/lib" "$dist/bin" "$dist/fmus"
+
 entries="$(find "$dist/cross-check/fmus" -name '*.fmu' | wc -l)"
-run "cross-check: 18 entries (FMI 2.0 cs + me, 3.0 cs; 3 platforms; 2 models)" test "$entries" = 18
+run "cross-check: 30 entries (FMI 2.0 cs + me, 3.0 cs; 5 platforms; 2 models)" test "$entries" = 30
 run "cross-check: fmpy validates every entry and its simulation matches the reference" \
   "$PY" -c '
 import sys

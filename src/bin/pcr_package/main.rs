@@ -21,19 +21,22 @@
 //! pcr-package [--lib PLATFORM=PATH]... [--out DIR] [--write-model-descriptions] [--check]
 //! ```
 //!
-//! `PLATFORM` is `linux64`, `win64` or `aarch64-linux`; `--lib PATH` is
-//! `--lib linux64=PATH`, and with no `--lib` the archives carry the host's
-//! `target/release/libpcr_fmu.so`. Each file must exist and be a library of
-//! its platform (ELF or PE, and the machine when the header says it), so a
-//! missing build is an error, never a smaller FMU. `scripts/build_fmus.sh`
-//! builds the libraries and passes them. `--check`: only compare the
-//! committed descriptions, write no archive.
+//! `PLATFORM` is `linux64`, `win64`, `aarch64-linux`, `darwin64` or
+//! `aarch64-darwin`; `--lib PATH` is `--lib linux64=PATH`, and with no
+//! `--lib` the archives carry the host's `target/release/libpcr_fmu.so`.
+//! Each file must exist and be a library of its platform (ELF, PE or
+//! Mach-O, and the machine when the header says it), so a missing build is
+//! an error, never a smaller FMU. With both macOS libraries, the FMI 2.0
+//! `darwin64` binary is a universal file of the two (x86-64 and ARM64),
+//! made by `llvm-lipo -create` (`$PCR_LIPO`, else `llvm-lipo` on the
+//! `PATH`). `scripts/build_fmus.sh` builds the libraries and passes them.
+//! `--check`: only compare the committed descriptions, write no archive.
 
 mod header;
 mod vr_header;
 
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
+use std::process::{Command, ExitCode};
 
 use pcr_fmu::fmi::Model;
 
@@ -55,6 +58,42 @@ fn usage() -> ExitCode {
         Platform::ALL.map(Platform::name).join(", ")
     );
     ExitCode::FAILURE
+}
+
+/// The universal Mach-O file of the macOS libraries `x86` (x86-64) and
+/// `arm` (ARM64), made by `llvm-lipo -create` (`$PCR_LIPO`, else
+/// `llvm-lipo`) in `scratch` and checked to hold both CPU types.
+fn universal(x86: &Path, arm: &Path, scratch: &Path) -> Result<Vec<u8>, String> {
+    let lipo = std::env::var_os("PCR_LIPO").unwrap_or_else(|| "llvm-lipo".into());
+    let path = scratch.join("darwin64-universal.dylib");
+    std::fs::create_dir_all(scratch).map_err(|e| format!("{}: {e}", scratch.display()))?;
+    let status = Command::new(&lipo)
+        .arg("-create")
+        .arg(x86)
+        .arg(arm)
+        .arg("-output")
+        .arg(&path)
+        .status()
+        .map_err(|e| format!("cannot run {} ({e}); set PCR_LIPO", lipo.to_string_lossy()))?;
+    if !status.success() {
+        return Err(format!(
+            "{} -create failed ({status})",
+            lipo.to_string_lossy()
+        ));
+    }
+    let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    // The file is only a step towards the archives.
+    let _ = std::fs::remove_file(&path);
+    let cpus = target::universal_cpus(&bytes).unwrap_or_default();
+    let want = [Platform::Darwin64, Platform::Aarch64Darwin].map(|p| p.macho_cpu());
+    if want.iter().all(|w| w.is_some_and(|w| cpus.contains(&w))) {
+        Ok(bytes)
+    } else {
+        Err(format!(
+            "{} holds the CPU types {cpus:x?}, not both macOS ones",
+            path.display()
+        ))
+    }
 }
 
 /// `PLATFORM=PATH`, or `PATH` for linux64.
@@ -220,13 +259,31 @@ fn main() -> ExitCode {
         }
         binaries.push((*platform, bytes));
     }
+    let mac = |p: Platform| libs.iter().find(|(q, _)| *q == p).map(|(_, path)| path);
+    let darwin64_fmi2 = match (mac(Platform::Darwin64), mac(Platform::Aarch64Darwin)) {
+        (Some(x86), Some(arm)) => match universal(x86, arm, &out) {
+            Ok(bytes) => Some(bytes),
+            Err(e) => {
+                eprintln!("the FMI 2.0 darwin64 binary: {e}");
+                return ExitCode::FAILURE;
+            }
+        },
+        _ => None,
+    };
     for version in Version::ALL {
         let dir = match version {
             Version::Fmi2 => out.clone(),
             Version::Fmi3 => out.join("fmi3"),
         };
+        let files: Vec<(Platform, &[u8])> = binaries
+            .iter()
+            .map(|(p, bytes)| match (&darwin64_fmi2, p, version) {
+                (Some(fat), Platform::Darwin64, Version::Fmi2) => (*p, fat.as_slice()),
+                _ => (*p, bytes.as_slice()),
+            })
+            .collect();
         for model in Model::ALL {
-            match archive::write_fmu(model, version, &binaries, &dir) {
+            match archive::write_fmu(model, version, &files, &dir) {
                 Ok(p) => println!("{}", p.display()),
                 Err(e) => {
                     eprintln!("cannot write the {} FMU: {e}", model.identifier());
@@ -260,6 +317,47 @@ mod tests {
         b
     }
 
+    /// A 32-byte 64-bit Mach-O header for `cpu` of file type `filetype`.
+    fn macho(cpu: u32, filetype: u32) -> Vec<u8> {
+        let mut b = vec![0u8; 32];
+        b[..4].copy_from_slice(&0xfeed_facfu32.to_le_bytes());
+        b[4..8].copy_from_slice(&cpu.to_le_bytes());
+        b[12..16].copy_from_slice(&filetype.to_le_bytes());
+        b
+    }
+
+    /// A universal header with slices of `cpus` (the slices themselves left out).
+    fn fat(cpus: &[u32]) -> Vec<u8> {
+        let mut b = 0xcafe_babeu32.to_be_bytes().to_vec();
+        b.extend((cpus.len() as u32).to_be_bytes());
+        for cpu in cpus {
+            b.extend(cpu.to_be_bytes());
+            b.extend([0u8; 16]);
+        }
+        b
+    }
+
+    #[test]
+    fn macos_platforms_take_only_dylibs_of_their_cpu() {
+        let (x86, arm) = (0x0100_0007, 0x0100_000c);
+        assert!(Platform::Darwin64.check(&macho(x86, 6)).is_ok());
+        assert!(Platform::Darwin64.check(&macho(arm, 6)).is_err());
+        assert!(Platform::Aarch64Darwin.check(&macho(arm, 6)).is_ok());
+        assert!(Platform::Aarch64Darwin.check(&macho(x86, 6)).is_err());
+        // MH_EXECUTE = 2: a program, not a library.
+        assert!(Platform::Aarch64Darwin.check(&macho(arm, 2)).is_err());
+        assert!(Platform::Darwin64.check(&elf(62)).is_err());
+        assert!(Platform::Linux64.check(&macho(x86, 6)).is_err());
+        // A universal file is no thin library of either.
+        assert!(Platform::Darwin64.check(&fat(&[x86, arm])).is_err());
+        assert_eq!(
+            target::universal_cpus(&fat(&[x86, arm])),
+            Some(vec![x86, arm])
+        );
+        assert_eq!(target::universal_cpus(&fat(&[x86])[..10]), None);
+        assert_eq!(target::universal_cpus(&macho(x86, 6)), None);
+    }
+
     #[test]
     fn each_platform_takes_only_its_own_libraries() {
         assert!(Platform::Linux64.check(&elf(62)).is_ok());
@@ -283,7 +381,11 @@ mod tests {
             parse_lib("x.so").unwrap(),
             (Platform::Linux64, PathBuf::from("x.so"))
         );
-        assert!(parse_lib("darwin64=x.dylib").is_err());
+        assert_eq!(
+            parse_lib("darwin64=x.dylib").unwrap(),
+            (Platform::Darwin64, PathBuf::from("x.dylib"))
+        );
+        assert!(parse_lib("darwin=x.dylib").is_err());
         assert!(parse_lib("win64=").is_err());
     }
 
@@ -292,11 +394,23 @@ mod tests {
         let folders = |v| Platform::ALL.map(|p| format!("{}.{}", p.folder(v), p.extension()));
         assert_eq!(
             folders(Version::Fmi2),
-            ["linux64.so", "win64.dll", "aarch64-linux.so"]
+            [
+                "linux64.so",
+                "win64.dll",
+                "aarch64-linux.so",
+                "darwin64.dylib",
+                "aarch64-darwin.dylib"
+            ]
         );
         assert_eq!(
             folders(Version::Fmi3),
-            ["x86_64-linux.so", "x86_64-windows.dll", "aarch64-linux.so"]
+            [
+                "x86_64-linux.so",
+                "x86_64-windows.dll",
+                "aarch64-linux.so",
+                "x86_64-darwin.dylib",
+                "aarch64-darwin.dylib"
+            ]
         );
     }
 }
