@@ -48,7 +48,8 @@
 # their own venv, target/cross/zig/venv. zig links a Linux binary against
 # the symbol versions of an older glibc (GLIBC below), so that it loads on
 # every glibc since, and a macOS binary against zig's own stubs of
-# libSystem, with no SDK. The macOS builds keep their symbol tables
+# libSystem, with no SDK, for the oldest macOS below (MACOS_*), signed ad
+# hoc as Apple silicon requires. The macOS builds keep their symbol tables
 # (CARGO_PROFILE_RELEASE_STRIP=none): rustc strips a Mach-O file with a tool
 # that is not here. Windows is linked by mingw-w64 gcc.
 #
@@ -78,6 +79,10 @@ LLVM_PKG=llvm-14
 LLVM_BIN=/usr/lib/llvm-14/bin
 # The oldest glibc that the Linux binaries load on (manylinux2014's).
 GLIBC="2.17"
+# The oldest macOS that the macOS binaries load on (rustc's deployment
+# targets; zig's linker would write its own, newer, default).
+MACOS_X86_64="10.12"
+MACOS_ARM64="11.0"
 
 PLATFORMS=(linux64 win64 aarch64-linux darwin64 aarch64-darwin)
 
@@ -100,8 +105,8 @@ zig_target() {
   case "$1" in
     linux64) echo "x86_64-linux-gnu.$GLIBC" ;;
     aarch64-linux) echo "aarch64-linux-gnu.$GLIBC" ;;
-    darwin64) echo x86_64-macos-none ;;
-    aarch64-darwin) echo aarch64-macos-none ;;
+    darwin64) echo "x86_64-macos.$MACOS_X86_64-none" ;;
+    aarch64-darwin) echo "aarch64-macos.$MACOS_ARM64-none" ;;
   esac
 }
 
@@ -259,8 +264,13 @@ cargo_for() {
         "CARGO_TARGET_${up}_RUNNER=$root/scripts/cross.sh run aarch64-linux"
         "CC_aarch64_unknown_linux_gnu=aarch64-linux-gnu-gcc")
       ;;
-    darwin64 | aarch64-darwin)
-      env+=("CARGO_TARGET_${up}_LINKER=$(zig_linker "$p")" CARGO_PROFILE_RELEASE_STRIP=none)
+    darwin64)
+      env+=("CARGO_TARGET_${up}_LINKER=$(zig_linker "$p")" CARGO_PROFILE_RELEASE_STRIP=none
+        "MACOSX_DEPLOYMENT_TARGET=$MACOS_X86_64")
+      ;;
+    aarch64-darwin)
+      env+=("CARGO_TARGET_${up}_LINKER=$(zig_linker "$p")" CARGO_PROFILE_RELEASE_STRIP=none
+        "MACOSX_DEPLOYMENT_TARGET=$MACOS_ARM64")
       ;;
   esac
   (cd "$root" && exec env -u RUSTFLAGS "${env[@]}" "$DEB_CARGO" "$sub" --target "$t" \

@@ -14,6 +14,10 @@
 #             binaries/, a program under bin/
 #           - a dylib exports exactly the fmi2*, fmi3* and pcr_* functions
 #             that LINUX_LIB (the Linux x86-64 library) exports
+#           - it loads on macOS 10.12 (x86_64) and 11.0 (arm64) and newer
+#             (LC_BUILD_VERSION minos, LC_VERSION_MIN_MACOSX), and an arm64
+#             slice is signed (LC_CODE_SIGNATURE: Apple silicon runs only
+#             signed code, an ad-hoc signature is enough)
 #           - it loads no library but libSystem (LC_LOAD_DYLIB)
 #           - a dylib's install name (LC_ID_DYLIB) is @rpath/...
 #           - every undefined symbol is bound to libSystem (nm -m)
@@ -27,6 +31,8 @@ cd "$(dirname "$0")/../.."
 linux_lib="$1"
 shift
 GLIBC_MAX=2.17
+MACOS_X86_64=10.12
+MACOS_ARM64=11.0
 llvm="$(scripts/cross.sh llvm-dir)"
 if [ ! -x "$llvm/llvm-objdump" ]; then
   scripts/cross.sh setup darwin64 >/dev/null
@@ -125,6 +131,16 @@ check_macho() { # FILE KIND (DYLIB or EXECUTE)
     echo "    $a: header $header"
     [ "$header" = "MH_MAGIC_64 $cpu $kind" ] || return 1
     "$llvm/llvm-objdump" --macho --private-headers --arch="$a" "$f" >"$tmp/headers"
+    local minos oldest
+    minos="$(awk '/cmd LC_BUILD_VERSION$/ {b = 1} b && $1 == "minos" {print $2; exit}
+      /cmd LC_VERSION_MIN_MACOSX$/ {v = 1} v && $1 == "version" {print $2; exit}' "$tmp/headers")"
+    case "$a" in x86_64) oldest=$MACOS_X86_64 ;; arm64) oldest=$MACOS_ARM64 ;; esac
+    echo "    $a: macOS $minos and newer"
+    [ -n "$minos" ] && ! newer_than "$minos" "$oldest" || return 1
+    if [ "$a" = arm64 ] && ! grep -q 'cmd LC_CODE_SIGNATURE$' "$tmp/headers"; then
+      echo "    $a: not signed (no LC_CODE_SIGNATURE)" >&2
+      return 1
+    fi
     loads="$(awk '/cmd LC_(LOAD|LOAD_WEAK|REEXPORT|LAZY_LOAD|LOAD_UPWARD)_DYLIB$/ {getline; getline; print $2}' "$tmp/headers" | sort -u)"
     echo "    $a: loads $(echo $loads)"
     [ "$loads" = /usr/lib/libSystem.B.dylib ] || return 1
