@@ -70,7 +70,13 @@ else
   done
   platforms="${list[*]}"
 fi
-# The FMI 2.0 darwin64 binary is made universal with llvm-lipo (pcr-package).
-PCR_LIPO="$(scripts/cross.sh llvm-dir)/llvm-lipo" \
-  cargo run --release --quiet --bin pcr-package -- "${libs[@]}" ${pass[@]+"${pass[@]}"}
+# The packager, built as the libraries were (--host: by the host's toolchain;
+# else as linux64, which shares that build's dependencies). It makes the FMI
+# 2.0 darwin64 binary universal with llvm-lipo.
+if [ "$host" = 1 ]; then
+  package=(cargo run --release --quiet --bin pcr-package --)
+else
+  package=(scripts/cross.sh cargo linux64 run --release --quiet --bin pcr-package --)
+fi
+PCR_LIPO="$(scripts/cross.sh llvm-dir)/llvm-lipo" "${package[@]}" "${libs[@]}" ${pass[@]+"${pass[@]}"}
 echo "FMUs in $(pwd)/target/fmu/: PcrForward.fmu PcrInverse.fmu (FMI 2.0), fmi3/ (FMI 3.0); platforms: $platforms"

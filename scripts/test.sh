@@ -35,10 +35,14 @@ if [ "$(uname -m)" = x86_64 ]; then
 fi
 
 if [ -x scripts/build_fmus.sh ]; then
-  step "build the FMUs"
+  step "build the FMUs (every platform)"
   scripts/build_fmus.sh
+  # The shipped Linux x86-64 build (scripts/cross.sh), whose dependencies
+  # the FMUs' build has compiled: the C and Python tests run on it.
   step "build the pcr CLI (release: the Python studies call it)"
-  cargo build --release --quiet --bin pcr
+  scripts/cross.sh cargo linux64 build --release --quiet --bin pcr
+  PCR_CLI="$(scripts/cross.sh outdir linux64)/pcr"
+  export PCR_CLI
 fi
 
 if [ -x scripts/build_release.sh ]; then

@@ -124,9 +124,12 @@ def unpacked(pcr_fmus, tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def pcr_cli():
-    """The `pcr` CLI of this checkout (cargo rebuilds it if stale)."""
-    subprocess.run(["cargo", "build", "--release", "--quiet", "--bin", "pcr"], cwd=ROOT, check=True)
-    exe = os.path.join(ROOT, "target", "release", "pcr")
+    """The `pcr` CLI of this checkout: $PCR_CLI (scripts/test.sh builds it and sets it), else
+    target/release/pcr (cargo rebuilds it if stale)."""
+    exe = os.environ.get("PCR_CLI")
+    if not exe:
+        subprocess.run(["cargo", "build", "--release", "--quiet", "--bin", "pcr"], cwd=ROOT, check=True)
+        exe = os.path.join(ROOT, "target", "release", "pcr")
 
     def run(*args):
         out = subprocess.run([exe, *args], cwd=ROOT, check=True, capture_output=True, text=True)
