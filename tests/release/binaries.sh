@@ -144,8 +144,10 @@ check_macho() { # FILE KIND (DYLIB or EXECUTE)
     loads="$(awk '/cmd LC_(LOAD|LOAD_WEAK|REEXPORT|LAZY_LOAD|LOAD_UPWARD)_DYLIB$/ {getline; getline; print $2}' "$tmp/headers" | sort -u)"
     echo "    $a: loads $(echo $loads)"
     [ "$loads" = /usr/lib/libSystem.B.dylib ] || return 1
-    undef="$("$llvm/llvm-nm" -m --undefined-only --arch="$a" "$f" | grep -vc '(from libSystem)$' || true)"
-    echo "    $a: $("$llvm/llvm-nm" --undefined-only --arch="$a" "$f" | wc -l) undefined symbols, $undef not from libSystem"
+    "$llvm/llvm-nm" -m --undefined-only --arch="$a" "$f" | grep '(undefined)' >"$tmp/undefined" || true
+    undef="$(grep -vc '(from libSystem)$' "$tmp/undefined" || true)"
+    echo "    $a: $(wc -l <"$tmp/undefined") undefined symbols, $undef not from libSystem"
+    [ -s "$tmp/undefined" ] || return 1
     [ "$undef" = 0 ] || return 1
     if [ "$kind" = DYLIB ]; then
       id="$(awk '/cmd LC_ID_DYLIB$/ {getline; getline; print $2}' "$tmp/headers")"
