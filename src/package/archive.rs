@@ -38,7 +38,7 @@ pub fn write_fmu_file(
     model: Model,
     version: Version,
     robot: &FmuRobot,
-    binaries: &[(Platform, Vec<u8>)],
+    binaries: &[(Platform, &[u8])],
 ) -> std::io::Result<()> {
     let id = model.identifier();
     let file = std::fs::File::create(path)?;

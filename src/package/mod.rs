@@ -22,5 +22,5 @@ pub use description::description;
 pub use docs::{
     documentation, markdown_tables, with_markdown_tables, LICENSE, MARKDOWN_BEGIN, MARKDOWN_END,
 };
-pub use target::{Platform, Version};
+pub use target::{universal_cpus, Platform, Version};
 pub use xml::{causality, escape, format_real, DEFAULT_EXPERIMENT, UNITS};

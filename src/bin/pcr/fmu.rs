@@ -91,7 +91,8 @@ pub fn make(args: &FmuArgs, spec: Option<&str>) -> Result<(), Failure> {
         )));
     };
     let binaries = shipped_binaries(&shipped, model, version)?;
-    package::write_fmu_file(&args.out, model, version, &fmu_robot, &binaries)
+    let files: Vec<(Platform, &[u8])> = binaries.iter().map(|(p, b)| (*p, b.as_slice())).collect();
+    package::write_fmu_file(&args.out, model, version, &fmu_robot, &files)
         .map_err(|e| Failure::Run(format!("cannot write {}: {e}", args.out.display())))?;
     println!("{}", args.out.display());
     Ok(())

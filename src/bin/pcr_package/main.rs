@@ -84,7 +84,7 @@ fn universal(x86: &Path, arm: &Path, scratch: &Path) -> Result<Vec<u8>, String> 
     let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     // The file is only a step towards the archives.
     let _ = std::fs::remove_file(&path);
-    let cpus = target::universal_cpus(&bytes).unwrap_or_default();
+    let cpus = archive::universal_cpus(&bytes).unwrap_or_default();
     let want = [Platform::Darwin64, Platform::Aarch64Darwin].map(|p| p.macho_cpu());
     if want.iter().all(|w| w.is_some_and(|w| cpus.contains(&w))) {
         Ok(bytes)
@@ -351,11 +351,11 @@ mod tests {
         // A universal file is no thin library of either.
         assert!(Platform::Darwin64.check(&fat(&[x86, arm])).is_err());
         assert_eq!(
-            target::universal_cpus(&fat(&[x86, arm])),
+            archive::universal_cpus(&fat(&[x86, arm])),
             Some(vec![x86, arm])
         );
-        assert_eq!(target::universal_cpus(&fat(&[x86])[..10]), None);
-        assert_eq!(target::universal_cpus(&macho(x86, 6)), None);
+        assert_eq!(archive::universal_cpus(&fat(&[x86])[..10]), None);
+        assert_eq!(archive::universal_cpus(&macho(x86, 6)), None);
     }
 
     #[test]
