@@ -13,7 +13,10 @@
 //!
 //! On macOS the shared library's install name is `@rpath/libpcr_fmu.dylib`,
 //! so that a program linked to it finds it through its own run paths and
-//! never through the folder it was built in.
+//! never through the folder it was built in; and every binary of the crate
+//! is linked with `-dead_strip_dylibs`, so that it loads no library it takes
+//! no symbol from (the `libc` crate asks for `libiconv` on macOS, which the
+//! crate never calls): `libSystem` alone.
 
 use std::path::Path;
 
@@ -59,6 +62,7 @@ fn main() {
     std::fs::write(Path::new(&dir).join("tokens.rs"), out).expect("OUT_DIR is writable");
     if std::env::var("CARGO_CFG_TARGET_OS").as_deref() == Ok("macos") {
         println!("cargo:rustc-cdylib-link-arg=-Wl,-install_name,@rpath/libpcr_fmu.dylib");
+        println!("cargo:rustc-link-arg=-Wl,-dead_strip_dylibs");
     }
     println!("cargo:rerun-if-changed=build.rs");
 }
