@@ -181,8 +181,11 @@ while IFS= read -r -d '' f; do
       ;;
     cffaedfe | cafebabe)
       machos=$((machos + 1))
-      case "$f" in */bin/*) kind=EXECUTE ;; *) kind=DYLIB ;; esac
-      run "$name: Mach-O $(echo "$kind" | tr 'A-Z' 'a-z') for $(macho_archs "$f" | sed 's/ / + /'), libSystem only, API of the Linux library" \
+      case "$f" in
+        */bin/*) kind=EXECUTE what="program" ;;
+        *) kind=DYLIB what="dylib, @rpath, API of the Linux library" ;;
+      esac
+      run "$name: Mach-O for $(macho_archs "$f" | sed 's/ / + /'), $what, libSystem only" \
         check_macho "$f" "$kind"
       ;;
   esac
