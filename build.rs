@@ -10,6 +10,13 @@
 //! `cargo run --bin pcr-package -- --write-model-descriptions`. (A
 //! description that no longer matches the table is found by `pcr-package`,
 //! which then writes no archive, and by `tests/fmi_table.rs`.)
+//!
+//! On macOS the shared library's install name is `@rpath/libpcr_fmu.dylib`,
+//! so that a program linked to it finds it through its own run paths and
+//! never through the folder it was built in; and every binary of the crate
+//! is linked with `-dead_strip_dylibs`, so that it loads no library it takes
+//! no symbol from (the `libc` crate asks for `libiconv` on macOS, which the
+//! crate never calls): `libSystem` alone.
 
 use std::path::Path;
 
@@ -55,5 +62,9 @@ fn main() {
     }
     let dir = std::env::var("OUT_DIR").expect("cargo sets OUT_DIR");
     std::fs::write(Path::new(&dir).join("tokens.rs"), out).expect("OUT_DIR is writable");
+    if std::env::var("CARGO_CFG_TARGET_OS").as_deref() == Ok("macos") {
+        println!("cargo:rustc-cdylib-link-arg=-Wl,-install_name,@rpath/libpcr_fmu.dylib");
+        println!("cargo:rustc-link-arg=-Wl,-dead_strip_dylibs");
+    }
     println!("cargo:rerun-if-changed=build.rs");
 }
