@@ -41,14 +41,9 @@ pub fn read(
     default_wrench: Wrench,
     wrench_given: bool,
 ) -> Result<Vec<Row>, Failure> {
-    let shown = path.display();
-    let usage = |m: String| Failure::Usage(format!("{shown}: {m}"));
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| usage(e.to_string()))?;
-    let header = reader.headers().map_err(|e| usage(e.to_string()))?.clone();
-    let names: Vec<&str> = header.iter().collect();
+    let mut table = NumberTable::open(path)?;
+    let usage = |m: String| table.usage(m);
+    let names: Vec<&str> = table.names.iter().map(String::as_str).collect();
     let with_wrench = check_header(&names, columns).ok_or_else(|| {
         usage(format!(
             "header must be `{}` optionally followed by `{}`, found `{}`",
@@ -63,14 +58,7 @@ pub fn read(
         ));
     }
     let mut rows = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| usage(e.to_string()))?;
-        let line = record.position().map_or(0, |p| p.line());
-        let mut values = [0.0; 12];
-        for (k, (slot, field)) in values.iter_mut().zip(record.iter()).enumerate() {
-            *slot = parse_number(field)
-                .map_err(|e| usage(format!("line {line}, column `{}`: {e}", names[k])))?;
-        }
+    for (line, values) in table.rows::<12>()? {
         let wrench = if with_wrench {
             Wrench::new(
                 Vector3::new(values[6], values[7], values[8]),
@@ -87,6 +75,65 @@ pub fn read(
         });
     }
     Ok(rows)
+}
+
+/// A CSV file of numbers under a header line, fields trimmed; its
+/// messages name the file.
+pub(crate) struct NumberTable {
+    reader: csv::Reader<std::fs::File>,
+    /// The header's column names, as written.
+    pub names: Vec<String>,
+    shown: String,
+}
+
+impl NumberTable {
+    /// Open `path` and read its header.
+    pub fn open(path: &Path) -> Result<Self, Failure> {
+        let shown = path.display().to_string();
+        let usage = |m: String| Failure::Usage(format!("{shown}: {m}"));
+        let mut reader = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .from_path(path)
+            .map_err(|e| usage(e.to_string()))?;
+        let names = reader
+            .headers()
+            .map_err(|e| usage(e.to_string()))?
+            .iter()
+            .map(str::to_owned)
+            .collect();
+        Ok(Self {
+            reader,
+            names,
+            shown,
+        })
+    }
+
+    /// A usage failure about this file.
+    pub fn usage(&self, message: String) -> Failure {
+        Failure::Usage(format!("{}: {message}", self.shown))
+    }
+
+    /// Every record with its line number, its fields parsed as numbers
+    /// into the first of `N` values (the rest 0); a field that is no
+    /// number fails with its line and column.
+    pub fn rows<const N: usize>(&mut self) -> Result<Vec<(u64, [f64; N])>, Failure> {
+        let mut rows = Vec::new();
+        for record in self.reader.records() {
+            let record = record.map_err(|e| Failure::Usage(format!("{}: {e}", self.shown)))?;
+            let line = record.position().map_or(0, |p| p.line());
+            let mut values = [0.0; N];
+            for (k, (slot, field)) in values.iter_mut().zip(record.iter()).enumerate() {
+                *slot = parse_number(field).map_err(|e| {
+                    Failure::Usage(format!(
+                        "{}: line {line}, column `{}`: {e}",
+                        self.shown, self.names[k]
+                    ))
+                })?;
+            }
+            rows.push((line, values));
+        }
+        Ok(rows)
+    }
 }
 
 /// `Some(with_wrench)` if `names` is `columns` or `columns` + wrench

@@ -14,8 +14,8 @@ use pcr_fmu::estimation::calibration::{
 use pcr_fmu::{Pose, Wrench};
 use serde_json::json;
 
-use crate::args::{parse_number, CalibrateArgs};
-use crate::batch::{POSE_COLUMNS, Q_COLUMNS, WRENCH_COLUMNS};
+use crate::args::CalibrateArgs;
+use crate::batch::{NumberTable, POSE_COLUMNS, Q_COLUMNS, WRENCH_COLUMNS};
 use crate::output::print_json;
 use crate::problem::{robot_from, Failure};
 
@@ -115,18 +115,8 @@ fn header(with_wrench: bool) -> Vec<&'static str> {
 
 /// Read the samples of `path` (header of [`header`], case-insensitive).
 fn read(path: &Path) -> Result<Vec<Sample>, Failure> {
-    let shown = path.display();
-    let usage = |m: String| Failure::Usage(format!("{shown}: {m}"));
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| usage(e.to_string()))?;
-    let names: Vec<String> = reader
-        .headers()
-        .map_err(|e| usage(e.to_string()))?
-        .iter()
-        .map(str::to_owned)
-        .collect();
+    let mut table = NumberTable::open(path)?;
+    let names = table.names.clone();
     let same = |h: &[&str]| {
         h.len() == names.len() && h.iter().zip(&names).all(|(a, b)| a.eq_ignore_ascii_case(b))
     };
@@ -135,7 +125,7 @@ fn read(path: &Path) -> Result<Vec<Sample>, Failure> {
     } else if same(&header(true)) {
         true
     } else {
-        return Err(usage(format!(
+        return Err(table.usage(format!(
             "header must be `{}` optionally followed by `{}`, found `{}`",
             header(false).join(","),
             WRENCH_COLUMNS.join(","),
@@ -143,14 +133,7 @@ fn read(path: &Path) -> Result<Vec<Sample>, Failure> {
         )));
     };
     let mut samples = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| usage(e.to_string()))?;
-        let line = record.position().map_or(0, |p| p.line());
-        let mut v = [0.0; 18];
-        for (k, (slot, field)) in v.iter_mut().zip(record.iter()).enumerate() {
-            *slot = parse_number(field)
-                .map_err(|e| usage(format!("line {line}, column `{}`: {e}", names[k])))?;
-        }
+    for (_, v) in table.rows::<18>()? {
         let vec3 = |k: usize| Vector3::new(v[k], v[k + 1], v[k + 2]);
         samples.push(Sample {
             q: std::array::from_fn(|i| v[i]),
@@ -163,7 +146,7 @@ fn read(path: &Path) -> Result<Vec<Sample>, Failure> {
         });
     }
     if samples.is_empty() {
-        return Err(usage("no samples".into()));
+        return Err(table.usage("no samples".into()));
     }
     Ok(samples)
 }

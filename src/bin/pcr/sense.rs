@@ -13,8 +13,8 @@ use pcr_fmu::solver::outputs::{self, Kind, Source, OUTPUTS};
 use pcr_fmu::LEGS;
 use serde_json::{Map, Value};
 
-use crate::args::{parse_number, Switch, WrenchArgs};
-use crate::batch::csv_line;
+use crate::args::{Switch, WrenchArgs};
+use crate::batch::{csv_line, NumberTable};
 use crate::output::{print_json, push_number, Outputs, MESSAGE};
 use crate::problem::{robot_from, Failure};
 
@@ -168,14 +168,10 @@ fn csv_row(ending: Result<&WrenchEstimate, &SensingError>) -> Result<Vec<u8>, Fa
 /// Read the samples of `path`; rows without standard deviations get
 /// `tau_std`.
 fn read(path: &Path, tau_std: Option<[f64; LEGS]>) -> Result<Vec<Sample>, Failure> {
-    let shown = path.display();
-    let usage = |m: String| Failure::Usage(format!("{shown}: {m}"));
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| usage(e.to_string()))?;
-    let header = reader.headers().map_err(|e| usage(e.to_string()))?.clone();
-    let names: Vec<String> = header.iter().map(str::to_ascii_lowercase).collect();
+    let mut table = NumberTable::open(path)?;
+    let written = table.names.join(",");
+    let names: Vec<String> = table.names.iter().map(|n| n.to_ascii_lowercase()).collect();
+    let usage = |m: String| Failure::Usage(format!("{}: {m}", path.display()));
     let expected = |stems: &[&str]| -> Vec<String> {
         stems
             .iter()
@@ -195,18 +191,11 @@ fn read(path: &Path, tau_std: Option<[f64; LEGS]>) -> Result<Vec<Sample>, Failur
         return Err(usage(format!(
             "header must be `q1,...,q6,tau1,...,tau6` optionally followed by \
              `tau_std1,...,tau_std6`, found `{}`",
-            header.iter().collect::<Vec<_>>().join(",")
+            written
         )));
     };
     let mut rows = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| usage(e.to_string()))?;
-        let line = record.position().map_or(0, |p| p.line());
-        let mut v = [0.0; 3 * LEGS];
-        for (k, (slot, field)) in v.iter_mut().zip(record.iter()).enumerate() {
-            *slot = parse_number(field)
-                .map_err(|e| usage(format!("line {line}, column `{}`: {e}", names[k])))?;
-        }
+    for (line, v) in table.rows::<{ 3 * LEGS }>()? {
         let six = |at: usize| -> [f64; LEGS] { std::array::from_fn(|i| v[at + i]) };
         rows.push(Sample {
             q: six(0),
