@@ -19,6 +19,38 @@ MODELS = ("PcrForward", "PcrInverse")
 ALL_MODELS = MODELS + ("PcrWrench",)
 
 
+#: Folder of the validators fmuCheck.linux64 and fmusim (unset: their tests are skipped).
+TOOLS = os.environ.get("PCR_FMI_TOOLS")
+
+
+def tool(name):
+    """The validator `name` in $PCR_FMI_TOOLS, or a skip that says why there is none."""
+    if not TOOLS:
+        pytest.skip(f"PCR_FMI_TOOLS is not set: no folder with {name}")
+    path = os.path.join(TOOLS, name)
+    if not os.access(path, os.X_OK):
+        pytest.skip(f"{name} is not an executable in PCR_FMI_TOOLS={TOOLS}")
+    return path
+
+
+def assert_fmucheck_accepts(fmu, kind, tmp_path):
+    """The FMU Compliance Checker simulates the FMI 2.0 `fmu` as `kind` (cs or me) with no
+    warning or error of the FMU or of the checker."""
+    exe = tool("fmuCheck.linux64")
+    r = subprocess.run([exe, "-k", kind, "-h", "0.001", "-s", "0.01", "-o", str(tmp_path / "out.csv"),
+                        fmu], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out[-3000:]
+    assert "FMU reported:\n\t0 warning(s) and error(s)" in out, out[-3000:]
+    assert "Checker reported:\n\t0 Warning(s)\n\t0 Error(s)" in out, out[-3000:]
+
+
+def assert_fmusim_validates(fmu, label):
+    """fmusim validates `fmu`; `label` names it in a failure."""
+    r = subprocess.run([tool("fmusim"), "validate", fmu], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, (label, r.stdout[-2000:], r.stderr[-2000:])
+
+
 def newest_source_mtime(root=ROOT):
     """Latest modification time (s) of the files the FMUs are built from."""
     paths = [os.path.join(root, f) for f in ("Cargo.toml", "Cargo.lock", "scripts/build_fmus.sh")]

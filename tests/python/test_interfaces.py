@@ -21,11 +21,10 @@ from fmpy.validation import validate_fmu
 
 from pcr_studies.fmi import Fmu
 
+from conftest import assert_fmucheck_accepts, assert_fmusim_validates
 from test_fmus import HOME_Q, LOAD, MODELS, POSE, Q, WRENCH, helix_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-#: Folder of the validators fmuCheck.linux64 and fmusim (unset: those tests are skipped).
-TOOLS = os.environ.get("PCR_FMI_TOOLS")
 
 
 @pytest.fixture(scope="session")
@@ -199,30 +198,14 @@ def test_fmi3_event_mode_is_refused_at_instantiation(fmi3_fmus):
     s.freeInstance()
 
 
-def tool(name):
-    """The validator `name` in $PCR_FMI_TOOLS, or a skip that says why there is none."""
-    if not TOOLS:
-        pytest.skip(f"PCR_FMI_TOOLS is not set: no folder with {name}")
-    path = os.path.join(TOOLS, name)
-    if not os.access(path, os.X_OK):
-        pytest.skip(f"{name} is not an executable in PCR_FMI_TOOLS={TOOLS}")
-    return path
 
 
 @pytest.mark.parametrize("kind", ["cs", "me"])
 @pytest.mark.parametrize("model", MODELS)
 def test_fmu_compliance_checker_reports_nothing(pcr_fmus, model, kind, tmp_path):
-    exe = tool("fmuCheck.linux64")
-    r = subprocess.run([exe, "-k", kind, "-h", "0.001", "-s", "0.01", "-o", str(tmp_path / "out.csv"),
-                        pcr_fmus[model]], cwd=tmp_path, capture_output=True, text=True, timeout=300)
-    out = r.stdout + r.stderr
-    assert r.returncode == 0, out[-3000:]
-    assert "FMU reported:\n\t0 warning(s) and error(s)" in out, out[-3000:]
-    assert "Checker reported:\n\t0 Warning(s)\n\t0 Error(s)" in out, out[-3000:]
+    assert_fmucheck_accepts(pcr_fmus[model], kind, tmp_path)
 
 
 def test_fmusim_validates_every_fmu(pcr_fmus, fmi3_fmus):
-    exe = tool("fmusim")
     for kind, model, path in all_fmus(pcr_fmus, fmi3_fmus):
-        r = subprocess.run([exe, "validate", path], capture_output=True, text=True, timeout=300)
-        assert r.returncode == 0, (kind, model, r.stdout[-2000:], r.stderr[-2000:])
+        assert_fmusim_validates(path, (kind, model))

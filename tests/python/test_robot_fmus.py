@@ -22,10 +22,8 @@ from fmpy.validation import validate_fmu
 
 from pcr_studies.fmi import Fmu
 
-from conftest import FMU_DIR, MODELS
+from conftest import FMU_DIR, MODELS, assert_fmucheck_accepts, assert_fmusim_validates
 
-#: Folder of the validators fmuCheck.linux64 and fmusim (unset: those tests are skipped).
-TOOLS = os.environ.get("PCR_FMI_TOOLS")
 ROBOT = "csg_benchmark"
 #: The benchmark's start pose: x, y, z (m), roll, pitch, yaw (rad).
 START = [0.0, 0.02, 0.48, 0.0, 0.0, 0.0]
@@ -120,31 +118,14 @@ def test_an_edited_robot_resource_is_refused(csg_fmus, tmp_path):
     shutil.rmtree(d, ignore_errors=True)
 
 
-def tool(name):
-    """The validator `name` in $PCR_FMI_TOOLS, or a skip that says why there is none."""
-    if not TOOLS:
-        pytest.skip(f"PCR_FMI_TOOLS is not set: no folder with {name}")
-    path = os.path.join(TOOLS, name)
-    if not os.access(path, os.X_OK):
-        pytest.skip(f"{name} is not an executable in PCR_FMI_TOOLS={TOOLS}")
-    return path
 
 
 @pytest.mark.parametrize("model", MODELS)
 @pytest.mark.parametrize("kind", ["cs", "me"])
 def test_fmucheck_accepts_the_generated_fmi2_fmus(csg_fmus, tmp_path, model, kind):
-    exe = tool("fmuCheck.linux64")
-    r = subprocess.run([exe, "-k", kind, "-h", "0.001", "-s", "0.01", "-o", str(tmp_path / "out.csv"),
-                        csg_fmus[("fmi2", model)]], cwd=tmp_path, capture_output=True, text=True,
-                       timeout=300)
-    out = r.stdout + r.stderr
-    assert r.returncode == 0, out[-3000:]
-    assert "FMU reported:\n\t0 warning(s) and error(s)" in out, out[-3000:]
-    assert "Checker reported:\n\t0 Warning(s)\n\t0 Error(s)" in out, out[-3000:]
+    assert_fmucheck_accepts(csg_fmus[("fmi2", model)], kind, tmp_path)
 
 
 def test_fmusim_validates_the_generated_fmus(csg_fmus):
-    exe = tool("fmusim")
     for key, path in csg_fmus.items():
-        r = subprocess.run([exe, "validate", path], capture_output=True, text=True, timeout=300)
-        assert r.returncode == 0, (key, r.stdout[-2000:], r.stderr[-2000:])
+        assert_fmusim_validates(path, key)

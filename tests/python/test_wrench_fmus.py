@@ -19,10 +19,8 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2Discard
 from fmpy.validation import validate_fmu
 
-from conftest import FMU_DIR
+from conftest import FMU_DIR, assert_fmucheck_accepts, assert_fmusim_validates
 
-#: Folder of the validators fmuCheck.linux64 and fmusim (unset: those tests are skipped).
-TOOLS = os.environ.get("PCR_FMI_TOOLS")
 KINDS = [("fmi2", "2"), ("fmi3", "3")]
 #: robot: (pose x,y,z,roll,pitch,yaw (m, rad), force (N), moment (N.m), tau_std)
 CASES = {
@@ -72,14 +70,6 @@ def samples():
     return out
 
 
-def tool(name):
-    """The validator `name` in $PCR_FMI_TOOLS, or a skip that says why there is none."""
-    if not TOOLS:
-        pytest.skip(f"PCR_FMI_TOOLS is not set: no folder with {name}")
-    path = os.path.join(TOOLS, name)
-    if not os.access(path, os.X_OK):
-        pytest.skip(f"{name} is not an executable in PCR_FMI_TOOLS={TOOLS}")
-    return path
 
 
 def test_fmpy_validates_every_wrench_fmu(wrench_fmus):
@@ -99,21 +89,12 @@ def test_fmpy_validates_every_wrench_fmu(wrench_fmus):
 @pytest.mark.parametrize("robot", list(CASES))
 @pytest.mark.parametrize("kind", ["cs", "me"])
 def test_fmucheck_accepts_the_fmi2_wrench_fmus(wrench_fmus, tmp_path, robot, kind):
-    exe = tool("fmuCheck.linux64")
-    r = subprocess.run([exe, "-k", kind, "-h", "0.001", "-s", "0.01", "-o", str(tmp_path / "out.csv"),
-                        wrench_fmus[(robot, "fmi2")]], cwd=tmp_path, capture_output=True, text=True,
-                       timeout=300)
-    out = r.stdout + r.stderr
-    assert r.returncode == 0, out[-3000:]
-    assert "FMU reported:\n\t0 warning(s) and error(s)" in out, out[-3000:]
-    assert "Checker reported:\n\t0 Warning(s)\n\t0 Error(s)" in out, out[-3000:]
+    assert_fmucheck_accepts(wrench_fmus[(robot, "fmi2")], kind, tmp_path)
 
 
 def test_fmusim_validates_every_wrench_fmu(wrench_fmus):
-    exe = tool("fmusim")
     for key, path in wrench_fmus.items():
-        r = subprocess.run([exe, "validate", path], capture_output=True, text=True, timeout=300)
-        assert r.returncode == 0, (key, r.stdout[-2000:], r.stderr[-2000:])
+        assert_fmusim_validates(path, key)
 
 
 def start_values(kind, q, tau, std):
