@@ -367,6 +367,39 @@ fn without_the_checks_the_automatic_grid_keeps_the_rods_resolved() {
 }
 
 #[test]
+fn equally_spaced_solves_start_where_the_last_solutions_extrapolate() {
+    // Checks off on a fixed grid of 8 steps, whose half grid does not
+    // resolve the rods: once six solutions are known, each solve starts
+    // from the polynomial through them and takes at most one chord step (a
+    // solve from the last solution alone takes three or four), and the
+    // answers stay on the reference.
+    let robot = preset_with("csg_benchmark", |d| d.solver.rod_steps = 8);
+    let mut ik = InverseSolver::new(robot);
+    ik.set_checks(pcr_fmu::solver::Checks::NONE);
+    for (k, pose) in zigzag_up(1) {
+        let s = ik.solve(&pose, &Wrench::default()).expect("a warm solve");
+        assert!(
+            s.residual_norm <= 1e-10,
+            "row {k}: residual {:e}",
+            s.residual_norm
+        );
+        if k >= 6 {
+            assert!(s.iterations <= 1, "row {k}: {} iterations", s.iterations);
+        }
+        if k % 25 == 0 {
+            let truth = reference_lengths(&pose);
+            for (i, (a, b)) in s.q.iter().zip(truth).enumerate() {
+                assert!(
+                    (a - b).abs() < LENGTH_BOUND,
+                    "row {k}, leg {}: {a} vs {b}",
+                    i + 1
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn an_unreachable_pose_fails_with_its_code_and_keeps_the_last_solution() {
     let mut ik = InverseSolver::new(Robot::preset("csg_benchmark").expect("a preset"));
     let start = Pose {

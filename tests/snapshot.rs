@@ -1,7 +1,7 @@
 //! A solver snapshot (the warm state as plain data) restores bit for bit,
 //! through serde, in a fresh solver.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use pcr_fmu::solver::{Checks, Snapshot};
 use pcr_fmu::{ForwardSolver, InverseSolver, Pose, Robot, RobotParams, SolveError, Wrench};
 
@@ -104,5 +104,42 @@ fn restore_along_a_path(checks: Checks) {
     match checks.stability {
         true => assert_eq!(quadratic, 0, "{checks:?}"),
         false => assert!(quadratic >= 5, "{checks:?}: {quadratic} of 10 quadratic"),
+    }
+}
+
+#[test]
+fn a_snapshot_along_the_zigzag_restores_the_solutions_the_next_start_extrapolates() {
+    // The continuum Stewart-Gough on 8 steps with the checks off: its warm
+    // solves start from the polynomial through the last solutions, which
+    // the snapshot must carry for the solves after a restore to be the
+    // same bit for bit.
+    let mut d = pcr_fmu::model::presets::preset("csg_benchmark").unwrap();
+    d.solver.rod_steps = 8;
+    let robot = Robot::from_description(d).unwrap();
+    let zigzag = |k: usize| Pose {
+        position: Vector3::new(0.0, 0.02 + 1e-3 * k as f64, 0.48 + 1e-3 * k as f64),
+        rotation: Matrix3::identity(),
+    };
+    let w = Wrench::default();
+    let mut a = InverseSolver::new(robot.clone());
+    a.set_checks(Checks::NONE);
+    let mut solved = Vec::new();
+    let mut snaps = Vec::new();
+    for k in 0..14 {
+        solved.push(format!("{:?}", a.solve(&zigzag(k), &w).unwrap()));
+        snaps.push(a.snapshot().unwrap());
+    }
+    for k in [3, 7, 9] {
+        let snap = serde_json::to_string(&snaps[k]).unwrap();
+        let mut b = InverseSolver::new(robot.clone());
+        b.set_checks(Checks::NONE);
+        b.restore(&serde_json::from_str(&snap).unwrap()).unwrap();
+        for (j, sa) in solved.iter().enumerate().skip(k + 1) {
+            let sb = format!("{:?}", b.solve(&zigzag(j), &w).unwrap());
+            assert!(
+                sb == *sa,
+                "solve {j} after a restore at {k} must be bit-identical"
+            );
+        }
     }
 }

@@ -41,7 +41,7 @@ pub(crate) const STATE_MAGIC: u64 = 0x5043_525f_5354_4154; // "PCR_STAT"
 const BLOB_MAGIC: &[u8; 8] = b"PCRFMUST";
 /// Version of the blob format: a new one for every change of the shape of
 /// [`Payload`].
-pub(crate) const FORMAT_VERSION: u32 = 3;
+pub(crate) const FORMAT_VERSION: u32 = 4;
 
 /// A saved FMU state (`fmi2FMUstate` / `fmi3FMUState` points to one).
 #[derive(Clone)]

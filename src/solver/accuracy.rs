@@ -142,6 +142,13 @@ pub(crate) fn bending_per_step(sys: &System, x: &Unknowns, steps: u32) -> f64 {
     most / f64::from(steps.max(1))
 }
 
+/// Whether half the grid of `sys` (at least 2 steps) spans at most
+/// `bending` rad a step on every rod at `x` ([`bending_per_step`]).
+pub(crate) fn half_grid_within(sys: &System, x: &Unknowns, bending: f64) -> bool {
+    let steps = sys.rod.steps();
+    steps >= 2 && bending_per_step(sys, x, steps / 2) <= bending
+}
+
 /// Steps (at least `steps`, at most `max`) on which no step of a grid
 /// spans more than [`RESOLVED_BENDING`] at `x`.
 pub(crate) fn resolving_steps(sys: &System, x: &Unknowns, steps: u32, max: u32) -> u32 {

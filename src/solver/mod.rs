@@ -13,6 +13,7 @@ mod bordered;
 mod continuation;
 mod error;
 mod guess;
+mod history;
 mod leg;
 mod newton;
 pub mod outputs;

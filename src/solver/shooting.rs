@@ -6,6 +6,7 @@ use super::blocks::Blocks;
 use super::continuation;
 use super::error::SolveError;
 use super::guess;
+use super::history::{Entry, History};
 use super::newton::{self, Basis, Factored, Iterate, Origin, Path};
 #[cfg(doc)]
 use super::predictor::Pattern;
@@ -25,6 +26,11 @@ use serde::{Deserialize, Serialize};
 /// good start converges in 3 to 5; one that needs more than 8 hands over to
 /// continuation (or, for the retry, fails) rather than wander.
 const QUICK_ITERATIONS: u32 = 8;
+/// Newton iterations from an extrapolated start ([`History`]) before the
+/// solve starts again from the last solution: the start is within the
+/// path's curvature over a few steps, one chord step reaches
+/// the tolerance.
+const EXTRAPOLATED_ITERATIONS: u32 = QUICK_ITERATIONS;
 /// Most rod steps an automatic grid refines to.
 const AUTO_MAX_STEPS: u32 = 1024;
 /// With a requested accuracy, the most times a solve goes on with Newton
@@ -53,6 +59,11 @@ struct Warm {
     track: Track,
     /// The Newton matrix's blocks at the last solutions that took them.
     kept: KeptBlocks,
+    /// The last solutions on this branch, for an extrapolated start.
+    history: History,
+    /// Whether the next warm solve is a two-grid one ([`two_grid::serves`]
+    /// at `point`), else one from the history where it extrapolates.
+    two_grid: bool,
 }
 
 /// The Newton matrix's blocks at a solution, for the next solves'
@@ -181,6 +192,9 @@ pub struct Snapshot {
     /// The last first step's miss, for the next warm solve's predictor.
     #[serde(default)]
     miss: Option<Miss>,
+    /// The last solutions on the branch, for the next start.
+    #[serde(default)]
+    history: History,
 }
 
 /// Solver core: robot, rod and the last converged solution.
@@ -259,6 +273,7 @@ impl Shooting {
             rod_steps: self.rod_steps(),
             defect: w.track.defect,
             miss: w.track.miss,
+            history: w.history.clone(),
         })
     }
 
@@ -272,9 +287,12 @@ impl Shooting {
             return;
         };
         let point = Iterate::at(&self.system(warm.target.wrench()), warm.point.x);
+        let two_grid = self.two_grid_at(&warm.target, &point.x);
         if let Some(warm) = self.warm.as_mut() {
             warm.point = point;
             warm.track = Track::default();
+            warm.history.clear();
+            warm.two_grid = two_grid;
         }
     }
 
@@ -321,6 +339,8 @@ impl Shooting {
                 miss: snap.miss,
             },
             kept,
+            history: snap.history.clone(),
+            two_grid: self.two_grid_at(&snap.target, &snap.point.x),
         });
         Ok(())
     }
@@ -439,7 +459,8 @@ impl Shooting {
         }
         self.coarsen_grid(q.error_estimate, &wrench, &x);
         let track = Track { defect, miss };
-        self.keep_warm(target, h, q.c.point, solution, track, kept);
+        let same_branch = warm && !branch_changed;
+        self.keep_warm(target, h, q.c.point, solution, track, kept, same_branch);
         self.last().ok_or(SolveError::NoSolution)
     }
 
@@ -482,8 +503,11 @@ impl Shooting {
             // A requested accuracy needs the estimate, whatever the checks.
             // Without it, an automatic grid keeps the rods resolved.
             if !self.checks.error_estimate && aim.solver.is_none() {
-                let steps = self.resolving_steps(&wrench, &q.c.point.x);
-                if auto && steps > self.rod_steps() {
+                let steps = match auto {
+                    true => self.resolving_steps(&wrench, &q.c.point.x),
+                    false => self.rod_steps(),
+                };
+                if steps > self.rod_steps() {
                     c = self.solve_on(q.c, target, steps, h)?;
                     continue;
                 }
@@ -554,8 +578,7 @@ impl Shooting {
         let steps = self.rod_steps();
         let x = &q.c.point.x;
         let sys = self.system(wrench);
-        if steps < 2 || accuracy::bending_per_step(&sys, x, steps / 2) > accuracy::RESOLVED_BENDING
-        {
+        if !accuracy::half_grid_within(&sys, x, accuracy::RESOLVED_BENDING) {
             return (self.error_estimate(&q.c.point, wrench, h, None), None);
         }
         let shared = stability::stability_steps(steps) == steps / 2;
@@ -700,6 +723,9 @@ impl Shooting {
     /// Keep the answer as the warm start: the fields of an existing warm
     /// state are overwritten one by one (its 14 KB matrix is not rebuilt and
     /// moved in).
+    /// The answer joins the history of its branch ([`History::push`]); a
+    /// cold one, or one on another branch, starts it afresh.
+    #[allow(clippy::too_many_arguments)]
     fn keep_warm(
         &mut self,
         target: Target,
@@ -708,17 +734,28 @@ impl Shooting {
         solution: Solution,
         track: Track,
         kept: KeptBlocks,
+        same_branch: bool,
     ) {
+        let steps = self.rod_steps();
+        let entry = Entry { target, x: point.x };
+        let two_grid = self.two_grid_at(&target, &point.x);
         match &mut self.warm {
             Some(w) => {
+                w.two_grid = two_grid;
                 w.target = target;
                 w.h = h;
                 w.point = point;
                 w.solution = solution;
                 w.track = track;
                 w.kept = kept;
+                if !same_branch {
+                    w.history.clear();
+                }
+                w.history.push(entry, steps);
             }
             None => {
+                let mut history = History::default();
+                history.push(entry, steps);
                 self.warm = Some(Warm {
                     target,
                     h,
@@ -726,6 +763,8 @@ impl Shooting {
                     solution,
                     track,
                     kept,
+                    history,
+                    two_grid,
                 })
             }
         }
@@ -857,7 +896,24 @@ impl Shooting {
         let mut track = warm.track;
         let warm = self.warm.as_ref().ok_or(SolveError::NoSolution)?;
         let n0 = warm.target.substeps_to(target);
-        if let Ok((c, jumped)) = self.walk(warm, target, n0, &mut h, &mut track) {
+        let extrapolated = match n0 {
+            1 => self.solve_from_history(warm, target, &mut h),
+            _ => None,
+        };
+        let walked = match extrapolated {
+            Some(c) => {
+                // The two-grid iteration did not run: its miss and the
+                // defect's slope are of an older solve.
+                track.miss = None;
+                if let Some(d) = track.defect.as_mut() {
+                    d.slope = None;
+                }
+                let jumped = joint_jump(&warm.point.x, &c.point.x) > JUMP_ANGLE;
+                Ok((c, jumped))
+            }
+            None => self.walk(warm, target, n0, &mut h, &mut track),
+        };
+        if let Ok((c, jumped)) = walked {
             let kept = self.warm.as_mut().map(|w| std::mem::take(&mut w.kept));
             let arrival = Arrival::Warm(kept.unwrap_or_default());
             if self
@@ -892,6 +948,34 @@ impl Shooting {
             )
             .map(|_| ())
         })
+    }
+
+    /// Whether the warm solve after the answer `x` of `target` is a
+    /// two-grid one ([`Warm::two_grid`]).
+    fn two_grid_at(&self, target: &Target, x: &Unknowns) -> bool {
+        two_grid::serves(&self.system(target.wrench()), x)
+    }
+
+    /// Newton on the full grid from the start that the last solutions on
+    /// the branch extrapolate to `target` ([`History::start`]), if they do
+    /// and it converges within [`EXTRAPOLATED_ITERATIONS`]: along an
+    /// equally spaced path one evaluation of the residual at the start and
+    /// one after a chord step. Only where a two-grid solve does not serve
+    /// at the last solution ([`two_grid::serves`]): where it does, it costs
+    /// less, its first evaluation on half the grid.
+    fn solve_from_history(
+        &self,
+        warm: &Warm,
+        target: &Target,
+        h: &mut Option<Factored>,
+    ) -> Option<newton::Converged> {
+        if warm.two_grid {
+            return None;
+        }
+        let sys = self.system(target.wrench());
+        let x = warm.history.start(&sys, target, self.rod_steps())?;
+        let tol = self.aim().tolerance;
+        newton::solve(&sys, Iterate::at(&sys, x), tol, EXTRAPOLATED_ITERATIONS, h).ok()
     }
 
     /// Walk from `warm` to `target` in `n` equal increments of the inputs;
@@ -1021,6 +1105,8 @@ impl Shooting {
             point: c.point,
             track: Track::default(),
             kept: KeptBlocks::default(),
+            history: History::default(),
+            two_grid: ik.two_grid_at(&start, &c.point.x),
         });
         if self.solve_warm(&target, branch_changed).is_err() {
             self.warm = saved;

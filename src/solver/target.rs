@@ -1,6 +1,6 @@
 //! Inputs of one solve and their checks and interpolation (for continuation).
 
-use nalgebra::{Rotation3, UnitQuaternion, Vector3};
+use nalgebra::{Rotation3, SVector, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::error::SolveError;
@@ -21,6 +21,10 @@ pub(crate) struct Target {
     /// External wrench.
     pub wrench: Wrench,
 }
+
+/// The inputs of one target relative to another's ([`Target::offset_from`]),
+/// dimensionless.
+pub(crate) type InputOffset = SVector<f64, 12>;
 
 /// Safe platform travel per increment, m.
 const MAX_TRAVEL_STEP: f64 = 0.02;
@@ -133,6 +137,37 @@ impl Target {
         } else {
             MAX_SUBSTEPS
         }
+    }
+
+    /// The inputs of `self` relative to those of `base` (same mode), each
+    /// in units of its safe increment ([`Target::substeps_to`]), so that
+    /// the norm is dimensionless: the position change (m) over 0.02 m,
+    /// the rotation vector from `base`'s orientation to `self`'s in the
+    /// world frame (rad) or the motor angle changes (rad) over 0.1 rad,
+    /// then the force (N) over 10 N and the moment (N·m) over 1 N·m.
+    pub fn offset_from(&self, base: &Target) -> InputOffset {
+        let mut d = InputOffset::zeros();
+        match self.mode {
+            Mode::Inverse => {
+                let (a, b) = (&base.pose, &self.pose);
+                let turn = Rotation3::from_matrix_unchecked(b.rotation * a.rotation.transpose());
+                let moved = (b.position - a.position) / MAX_TRAVEL_STEP;
+                d.fixed_rows_mut::<3>(0).copy_from(&moved);
+                let turned = turn.scaled_axis() / MAX_ANGLE_STEP;
+                d.fixed_rows_mut::<3>(3).copy_from(&turned);
+            }
+            Mode::Forward => {
+                for (i, (x, y)) in base.q.iter().zip(&self.q).enumerate() {
+                    d[i] = (y - x) / MAX_ANGLE_STEP;
+                }
+            }
+        }
+        let (wa, wb) = (base.wrench(), self.wrench());
+        let force = (wb.force - wa.force) / MAX_FORCE_STEP;
+        d.fixed_rows_mut::<3>(6).copy_from(&force);
+        let moment = (wb.moment - wa.moment) / MAX_MOMENT_STEP;
+        d.fixed_rows_mut::<3>(9).copy_from(&moment);
+        d
     }
 
     /// Point at fraction `t ∈ [0, 1]` from `self` to `to` (same mode):

@@ -16,6 +16,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::accuracy;
 use super::error::SolveError;
 use super::newton::{self, Converged, Factored, Iterate};
 use super::predictor::{Miss, Pattern, PERIOD};
@@ -197,6 +198,23 @@ pub(crate) fn solve(
         ..end
     })
 }
+
+/// Whether the warm solve after the answer `x` of `sys` is a two-grid one:
+/// where no step of half the grid spans more than [`TWO_GRID_BENDING`] on
+/// any rod ([`accuracy::bending_per_step`]).
+pub(crate) fn serves(sys: &System, x: &Unknowns) -> bool {
+    accuracy::half_grid_within(sys, x, TWO_GRID_BENDING)
+}
+
+/// Most bending (rad) a step of half the grid spans where a warm solve
+/// takes its first steps there. The grid defect must be predicted to a
+/// tenth of the tolerance, and its error grows fast with the bending a
+/// step spans: along the paper's helix PACOMA's half grid spans about
+/// 1.0 rad (1.4 rad under 5 N), and a two-grid solve takes 2.0 iterations,
+/// one of them on half the grid; along Till's zigzag the continuum
+/// Stewart–Gough's half grid of 4 steps spans 1.7 to 8.4 rad, and a
+/// two-grid solve takes 3 to 7, two of them on the full grid.
+const TWO_GRID_BENDING: f64 = 1.5;
 
 /// The coarse phase ends where the residual predicted after its next step
 /// is below this fraction of the tolerance: that step's full-grid residual
