@@ -30,8 +30,13 @@ grep -E '^test result: ' target/cargo-test.log | awk '{p+=$4; f+=$6} END {printf
 if [ "$(uname -m)" = x86_64 ]; then
   # The default build runs the AVX-512 kernels where the CPU has them; this
   # one runs the AVX2 kernels and their four-lane passes (src/rod/lanes.rs).
+  # On a CPU without AVX-512 the default build's tests above ran those.
   step "rod kernels without AVX-512, bit for bit against one rod"
-  RUSTFLAGS="--cfg pcr_no_avx512" cargo test --quiet --lib --target-dir target/no-avx512 rod::
+  if grep -q -w avx512f /proc/cpuinfo; then
+    RUSTFLAGS="--cfg pcr_no_avx512" cargo test --quiet --lib --target-dir target/no-avx512 rod::
+  else
+    echo "skipped: this CPU has no AVX-512, so 'cargo test' ran the AVX2 kernels"
+  fi
 fi
 
 if [ -x scripts/build_fmus.sh ]; then
