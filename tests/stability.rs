@@ -272,6 +272,72 @@ fn straight_rod_buckles_at_the_euler_load() {
     );
 }
 
+/// Six such columns at once, in the SIMD lanes, on a grid of 2 steps that
+/// resolves none of the loaded ones: those are scanned together on the
+/// finest grid any of them needs, and find the same conjugate points as
+/// each alone on its own grid, at `π √(EI/P)`.
+#[test]
+fn six_columns_in_the_lanes_find_the_conjugate_points_of_each_alone() {
+    use pcr_fmu::rod::Rods;
+    let (e, nu, r, l) = (110.3e9, 0.31, 0.002, 0.53);
+    let g = e / (2.0 * (1.0 + nu));
+    let a = std::f64::consts::PI * r * r;
+    let i = std::f64::consts::PI * r.powi(4) / 4.0;
+    let kse_inv = Vector3::new(1.0 / (g * a), 1.0 / (g * a), 1.0 / (e * a));
+    let kbt_inv = Vector3::new(1.0 / (e * i), 1.0 / (e * i), 1.0 / (2.0 * g * i));
+    let rod = Rod::new(kse_inv, kbt_inv, Vector3::zeros(), Vector3::zeros(), l, 2);
+    let euler = std::f64::consts::PI.powi(2) * e * i / (l * l);
+    let z = Vector3::zeros();
+    let t = |th: Vector3<f64>, dn: Vector3<f64>, dm: Vector3<f64>| RodTangent {
+        dp: z,
+        theta: th,
+        dn,
+        dm,
+    };
+    let dirs = [
+        t(z, Vector3::x(), z),
+        t(z, Vector3::y(), z),
+        t(z, Vector3::z(), z),
+        t(z, z, Vector3::z()),
+        t(Vector3::y(), z, z),
+        t(Vector3::x(), z, z),
+    ];
+    let loads = [0.0, 0.5, 1.5, 4.0, 9.0, 30.0].map(|k| k * euler);
+    let bases = loads.map(|p| RodState {
+        p: z,
+        r: Matrix3::identity(),
+        n: Vector3::new(0.0, 0.0, -p),
+        m: z,
+    });
+    let reference = rod.jacobi_reference_sign(&bases[0], &dirs, &HeldTip::BALL);
+    let rods = Rods::same(rod.clone());
+    let mut six = [dirs; LEGS];
+    let together = rods.integrate_six_with_stability(
+        &bases,
+        &mut six,
+        &[HeldTip::BALL; LEGS],
+        &[reference; LEGS],
+    );
+    for (k, p) in loads.iter().enumerate() {
+        let mut d = dirs;
+        let alone = rod.integrate_with_stability(&bases[k], &mut d, &HeldTip::BALL, reference);
+        assert_eq!(together[k].tip, alone.tip, "load {p} N: the tips");
+        assert_eq!(six[k], d, "load {p} N: the tip tangents");
+        match (together[k].conjugate_point, alone.conjugate_point) {
+            (None, None) => assert!(*p < euler, "load {p} N: no conjugate point"),
+            (Some(s6), Some(s1)) => {
+                let expected = std::f64::consts::PI * (e * i / p).sqrt();
+                let step = expected / 4.0;
+                assert!(
+                    (s6 - expected).abs() < step && (s6 - s1).abs() < step,
+                    "load {p} N: {s6} m in the lanes, {s1} m alone, {expected} m expected"
+                );
+            }
+            (s6, s1) => panic!("load {p} N: {s6:?} in the lanes, {s1:?} alone"),
+        }
+    }
+}
+
 /// The stable sign of the Jacobi determinant is the same for every state
 /// of a leg (what lets the solver compute it once).
 #[test]

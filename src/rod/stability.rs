@@ -198,9 +198,12 @@ impl Rod {
 impl Rods {
     /// [`Rod::integrate_with_stability`] of the six rods at once (a rod per
     /// SIMD lane, [`Rods::integrate_six_with_tangents_observed`]), rod `i`
-    /// held as `held[i]` with the stable sign `reference[i]`, with the same
-    /// results bit for bit. A rod whose grid is too coarse for its scan is
-    /// scanned again on its own finer grid.
+    /// held as `held[i]` with the stable sign `reference[i]`: the same tips
+    /// and tangents bit for bit. The rods whose grid is too coarse for
+    /// their scan are scanned again together, in the lanes, on the finest
+    /// grid any of them needs (a rod alone would take its own, so where a
+    /// conjugate point is found its arc length may differ in the digits
+    /// that the interpolation between grid points sets).
     pub fn integrate_six_with_stability(
         &self,
         bases: &[RodState; RODS],
@@ -243,9 +246,12 @@ impl Rods {
         let jacobi: [Matrix6<f64>; RODS] =
             std::array::from_fn(|i| held[i].jacobi(&tips[i], &dirs[i], true));
         let at_tips = Lu6::new_many(jacobi.each_ref());
+        let finest = (0..RODS).filter(|&i| fine[i]).map(|i| scan_steps[i]).max();
+        let fine_found =
+            finest.map(|steps| self.fine_scans(bases, &start, held, reference, fine, steps));
         let stability = std::array::from_fn(|i| {
-            let conjugate_point = if fine[i] {
-                rod(i).fine_scan(&bases[i], &start[i], &held[i], reference[i], scan_steps[i])
+            let conjugate_point = if let Some(found) = fine_found.filter(|_| fine[i]) {
+                found[i]
             } else {
                 // The last grid point, as the Runge-Kutta loop computes it.
                 let tip_s = f64::from(self.steps()) * h(i);
@@ -260,6 +266,46 @@ impl Rods {
             }
         });
         (stability, at_tips)
+    }
+}
+
+impl Rods {
+    /// The conjugate-point scans of the rods marked `fine` (the first
+    /// conjugate point of each, if any, m) on a grid of `steps` for every
+    /// rod, in the SIMD lanes, from `bases` with the base tangents `start`:
+    /// [`Rod::fine_scan`] of each on that grid.
+    fn fine_scans(
+        &self,
+        bases: &[RodState; RODS],
+        start: &[[RodTangent; 6]; RODS],
+        held: &[HeldTip; RODS],
+        reference: &[f64; RODS],
+        fine: [bool; RODS],
+        steps: u32,
+    ) -> [Option<f64>; RODS] {
+        let grid = self.with_steps(steps);
+        let rod = |i: usize| self.rod(i);
+        let h = |i: usize| rod(i).length() / f64::from(steps);
+        let mut scans: [Scan; RODS] = std::array::from_fn(|i| Scan::new(reference[i], held[i]));
+        let mut observe = |s: f64, i: usize, y: &RodState, d: &[RodTangent; 6]| {
+            if fine[i] {
+                let det = || det(&held[i].jacobi(y, d, false));
+                scans[i].sample(rod(i), &bases[i], &start[i], h(i), s, det);
+            }
+        };
+        let mut dirs = *start;
+        let tips = grid.integrate_six_with_tangents_observed(bases, &mut dirs, Some(&mut observe));
+        std::array::from_fn(|i| {
+            if !fine[i] {
+                return None;
+            }
+            // The last grid point, as the Runge-Kutta loop computes it.
+            let tip_s = f64::from(steps) * h(i);
+            let det = || det(&held[i].jacobi(&tips[i], &dirs[i], true));
+            scans[i].sample(rod(i), &bases[i], &start[i], h(i), tip_s, det);
+            scans[i].finish(rod(i), &bases[i], &start[i], h(i));
+            scans[i].found
+        })
     }
 }
 
