@@ -310,7 +310,7 @@ fn six_columns_in_the_lanes_find_the_conjugate_points_of_each_alone() {
         m: z,
     });
     let reference = rod.jacobi_reference_sign(&bases[0], &dirs, &HeldTip::BALL);
-    let rods = Rods::same(rod.clone());
+    let rods = Rods::same(rod);
     let mut six = [dirs; LEGS];
     let together = rods.integrate_six_with_stability(
         &bases,
