@@ -15,9 +15,11 @@
 //! amplified by at most `2^(ORDER+1) − 1`. A solve takes it as its start
 //! where the same polynomial through the inputs gives the new input, to
 //! [`UNIFORM`] of the input step: the path is then equally spaced and
-//! smooth. On the paper's helix and Till's zigzag that start often meets
-//! the tolerance as it is, and a solve costs one evaluation of the
-//! residual.
+//! smooth; after a turn of the path, a polynomial of lower degree through
+//! the solutions since. Along Till's zigzag the start of degree 5 is off
+//! by a residual of 1e-10 to 1e-9: one solve in seven meets the tolerance
+//! there, the others after one chord step (`docs/model.md`, "Warm solves
+//! from the solution history").
 
 use serde::{Deserialize, Serialize};
 
