@@ -200,35 +200,74 @@ fn stability_flag_crossing_agrees_with_the_eigenvalue_crossing() {
     );
 }
 
+/// A straight titanium column of 4 mm (kappa = 0) on a grid of `steps`, in
+/// a leg's end conditions, with the six base tangents of those conditions.
+struct Column {
+    rod: Rod,
+    dirs: [RodTangent; 6],
+    /// Euler's pinned-pinned load `π² EI / L²`, N.
+    euler: f64,
+    /// Bending stiffness, N·m².
+    ei: f64,
+    /// Length, m.
+    length: f64,
+}
+
+impl Column {
+    fn new(steps: u32) -> Self {
+        let (e, nu, r, l) = (110.3e9, 0.31, 0.002, 0.53);
+        let g = e / (2.0 * (1.0 + nu));
+        let a = std::f64::consts::PI * r * r;
+        let i = std::f64::consts::PI * r.powi(4) / 4.0;
+        let kse_inv = Vector3::new(1.0 / (g * a), 1.0 / (g * a), 1.0 / (e * a));
+        let kbt_inv = Vector3::new(1.0 / (e * i), 1.0 / (e * i), 1.0 / (2.0 * g * i));
+        let rod = Rod::new(
+            kse_inv,
+            kbt_inv,
+            Vector3::zeros(),
+            Vector3::zeros(),
+            l,
+            steps,
+        );
+        let z = Vector3::zeros();
+        let t = |th: Vector3<f64>, dn: Vector3<f64>, dm: Vector3<f64>| RodTangent {
+            dp: z,
+            theta: th,
+            dn,
+            dm,
+        };
+        let dirs = [
+            t(z, Vector3::x(), z),
+            t(z, Vector3::y(), z),
+            t(z, Vector3::z(), z),
+            t(z, z, Vector3::z()),
+            t(Vector3::y(), z, z),
+            t(Vector3::x(), z, z),
+        ];
+        Self {
+            rod,
+            dirs,
+            euler: std::f64::consts::PI.powi(2) * e * i / (l * l),
+            ei: e * i,
+            length: l,
+        }
+    }
+}
+
 /// A straight rod (kappa = 0) in a leg's end conditions: base point held
 /// with the two universal-joint rotations free and torsion held, tip point
 /// held with the ball joint free. It buckles at Euler's pinned-pinned load
 /// `π² EI / L²`.
 #[test]
 fn straight_rod_buckles_at_the_euler_load() {
-    let (e, nu, r, l) = (110.3e9, 0.31, 0.002, 0.53);
-    let g = e / (2.0 * (1.0 + nu));
-    let a = std::f64::consts::PI * r * r;
-    let i = std::f64::consts::PI * r.powi(4) / 4.0;
-    let kse_inv = Vector3::new(1.0 / (g * a), 1.0 / (g * a), 1.0 / (e * a));
-    let kbt_inv = Vector3::new(1.0 / (e * i), 1.0 / (e * i), 1.0 / (2.0 * g * i));
-    let rod = Rod::new(kse_inv, kbt_inv, Vector3::zeros(), Vector3::zeros(), l, 16);
-    let euler = std::f64::consts::PI.powi(2) * e * i / (l * l);
+    let Column {
+        rod,
+        dirs,
+        euler,
+        ei,
+        length: l,
+    } = Column::new(16);
     let z = Vector3::zeros();
-    let t = |th: Vector3<f64>, dn: Vector3<f64>, dm: Vector3<f64>| RodTangent {
-        dp: z,
-        theta: th,
-        dn,
-        dm,
-    };
-    let dirs = [
-        t(z, Vector3::x(), z),
-        t(z, Vector3::y(), z),
-        t(z, Vector3::z(), z),
-        t(z, z, Vector3::z()),
-        t(Vector3::y(), z, z),
-        t(Vector3::x(), z, z),
-    ];
     let base = |p: f64| RodState {
         p: z,
         r: Matrix3::identity(),
@@ -265,7 +304,7 @@ fn straight_rod_buckles_at_the_euler_load() {
         .integrate_with_stability(&base(p), &mut d, &HeldTip::BALL, reference)
         .conjugate_point
         .unwrap();
-    let expected = std::f64::consts::PI * (e * i / p).sqrt();
+    let expected = std::f64::consts::PI * (ei / p).sqrt();
     assert!(
         (s - expected).abs() < l / 16.0,
         "conjugate point {s} m, expected {expected} m"
@@ -279,29 +318,14 @@ fn straight_rod_buckles_at_the_euler_load() {
 #[test]
 fn six_columns_in_the_lanes_find_the_conjugate_points_of_each_alone() {
     use pcr_fmu::rod::Rods;
-    let (e, nu, r, l) = (110.3e9, 0.31, 0.002, 0.53);
-    let g = e / (2.0 * (1.0 + nu));
-    let a = std::f64::consts::PI * r * r;
-    let i = std::f64::consts::PI * r.powi(4) / 4.0;
-    let kse_inv = Vector3::new(1.0 / (g * a), 1.0 / (g * a), 1.0 / (e * a));
-    let kbt_inv = Vector3::new(1.0 / (e * i), 1.0 / (e * i), 1.0 / (2.0 * g * i));
-    let rod = Rod::new(kse_inv, kbt_inv, Vector3::zeros(), Vector3::zeros(), l, 2);
-    let euler = std::f64::consts::PI.powi(2) * e * i / (l * l);
+    let Column {
+        rod,
+        dirs,
+        euler,
+        ei,
+        ..
+    } = Column::new(2);
     let z = Vector3::zeros();
-    let t = |th: Vector3<f64>, dn: Vector3<f64>, dm: Vector3<f64>| RodTangent {
-        dp: z,
-        theta: th,
-        dn,
-        dm,
-    };
-    let dirs = [
-        t(z, Vector3::x(), z),
-        t(z, Vector3::y(), z),
-        t(z, Vector3::z(), z),
-        t(z, z, Vector3::z()),
-        t(Vector3::y(), z, z),
-        t(Vector3::x(), z, z),
-    ];
     let loads = [0.0, 0.5, 1.5, 4.0, 9.0, 30.0].map(|k| k * euler);
     let bases = loads.map(|p| RodState {
         p: z,
@@ -326,7 +350,7 @@ fn six_columns_in_the_lanes_find_the_conjugate_points_of_each_alone() {
         match (together[k].conjugate_point, alone.conjugate_point) {
             (None, None) => assert!(*p < euler, "load {p} N: no conjugate point"),
             (Some(s6), Some(s1)) => {
-                let expected = std::f64::consts::PI * (e * i / p).sqrt();
+                let expected = std::f64::consts::PI * (ei / p).sqrt();
                 let step = expected / 4.0;
                 assert!(
                     (s6 - expected).abs() < step && (s6 - s1).abs() < step,

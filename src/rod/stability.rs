@@ -253,12 +253,8 @@ impl Rods {
             let conjugate_point = if let Some(found) = fine_found.filter(|_| fine[i]) {
                 found[i]
             } else {
-                // The last grid point, as the Runge-Kutta loop computes it.
-                let tip_s = f64::from(self.steps()) * h(i);
                 let det = || at_tips[i].determinant();
-                scans[i].sample(rod(i), &bases[i], &start[i], h(i), tip_s, det);
-                scans[i].finish(rod(i), &bases[i], &start[i], h(i));
-                scans[i].found
+                scans[i].at_tip(rod(i), &bases[i], &start[i], self.steps(), det)
             };
             RodStability {
                 tip: tips[i],
@@ -299,12 +295,8 @@ impl Rods {
             if !fine[i] {
                 return None;
             }
-            // The last grid point, as the Runge-Kutta loop computes it.
-            let tip_s = f64::from(steps) * h(i);
             let det = || det(&held[i].jacobi(&tips[i], &dirs[i], true));
-            scans[i].sample(rod(i), &bases[i], &start[i], h(i), tip_s, det);
-            scans[i].finish(rod(i), &bases[i], &start[i], h(i));
-            scans[i].found
+            scans[i].at_tip(rod(i), &bases[i], &start[i], steps, det)
         })
     }
 }
@@ -410,6 +402,25 @@ impl Scan {
             }
         }
         self.prev = [self.prev[1], Some((s, g))];
+    }
+
+    /// The last sample, at the tip of `rod`'s grid of `steps` with the
+    /// Jacobi determinant `det()` there, and [`Scan::finish`]: the first
+    /// conjugate point, if any (m).
+    fn at_tip(
+        &mut self,
+        rod: &Rod,
+        base: &RodState,
+        start: &[RodTangent; 6],
+        steps: u32,
+        det: impl FnOnce() -> f64,
+    ) -> Option<f64> {
+        let h = rod.length() / f64::from(steps);
+        // The last grid point, as the Runge-Kutta loop computes it.
+        let tip_s = f64::from(steps) * h;
+        self.sample(rod, base, start, h, tip_s, det);
+        self.finish(rod, base, start, h);
+        self.found
     }
 
     /// A dip towards the tip: the ratio fell steeply over the last interval.

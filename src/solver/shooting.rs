@@ -26,11 +26,6 @@ use serde::{Deserialize, Serialize};
 /// good start converges in 3 to 5; one that needs more than 8 hands over to
 /// continuation (or, for the retry, fails) rather than wander.
 const QUICK_ITERATIONS: u32 = 8;
-/// Newton iterations from an extrapolated start ([`History`]) before the
-/// solve starts again from the last solution: the start is within the
-/// path's curvature over a few steps, one chord step reaches
-/// the tolerance.
-const EXTRAPOLATED_ITERATIONS: u32 = QUICK_ITERATIONS;
 /// Most rod steps an automatic grid refines to.
 const AUTO_MAX_STEPS: u32 = 1024;
 /// With a requested accuracy, the most times a solve goes on with Newton
@@ -61,9 +56,6 @@ struct Warm {
     kept: KeptBlocks,
     /// The last solutions on this branch, for an extrapolated start.
     history: History,
-    /// Whether the next warm solve is a two-grid one ([`two_grid::serves`]
-    /// at `point`), else one from the history where it extrapolates.
-    two_grid: bool,
 }
 
 /// The Newton matrix's blocks at a solution, for the next solves'
@@ -287,12 +279,10 @@ impl Shooting {
             return;
         };
         let point = Iterate::at(&self.system(warm.target.wrench()), warm.point.x);
-        let two_grid = self.two_grid_at(&warm.target, &point.x);
         if let Some(warm) = self.warm.as_mut() {
             warm.point = point;
             warm.track = Track::default();
             warm.history.clear();
-            warm.two_grid = two_grid;
         }
     }
 
@@ -340,7 +330,6 @@ impl Shooting {
             },
             kept,
             history: snap.history.clone(),
-            two_grid: self.two_grid_at(&snap.target, &snap.point.x),
         });
         Ok(())
     }
@@ -738,10 +727,8 @@ impl Shooting {
     ) {
         let steps = self.rod_steps();
         let entry = Entry { target, x: point.x };
-        let two_grid = self.two_grid_at(&target, &point.x);
         match &mut self.warm {
             Some(w) => {
-                w.two_grid = two_grid;
                 w.target = target;
                 w.h = h;
                 w.point = point;
@@ -764,7 +751,6 @@ impl Shooting {
                     track,
                     kept,
                     history,
-                    two_grid,
                 })
             }
         }
@@ -950,15 +936,9 @@ impl Shooting {
         })
     }
 
-    /// Whether the warm solve after the answer `x` of `target` is a
-    /// two-grid one ([`Warm::two_grid`]).
-    fn two_grid_at(&self, target: &Target, x: &Unknowns) -> bool {
-        two_grid::serves(&self.system(target.wrench()), x)
-    }
-
     /// Newton on the full grid from the start that the last solutions on
     /// the branch extrapolate to `target` ([`History::start`]), if they do
-    /// and it converges within [`EXTRAPOLATED_ITERATIONS`]: along an
+    /// and it converges within [`QUICK_ITERATIONS`]: along an
     /// equally spaced path one evaluation of the residual at the start and
     /// one after a chord step. Only where a two-grid solve does not serve
     /// at the last solution ([`two_grid::serves`]): where it does, it costs
@@ -969,13 +949,13 @@ impl Shooting {
         target: &Target,
         h: &mut Option<Factored>,
     ) -> Option<newton::Converged> {
-        if warm.two_grid {
+        let sys = self.system(target.wrench());
+        if two_grid::serves(&sys, &warm.point.x) {
             return None;
         }
-        let sys = self.system(target.wrench());
         let x = warm.history.start(&sys, target, self.rod_steps())?;
         let tol = self.aim().tolerance;
-        newton::solve(&sys, Iterate::at(&sys, x), tol, EXTRAPOLATED_ITERATIONS, h).ok()
+        newton::solve(&sys, Iterate::at(&sys, x), tol, QUICK_ITERATIONS, h).ok()
     }
 
     /// Walk from `warm` to `target` in `n` equal increments of the inputs;
@@ -1106,7 +1086,6 @@ impl Shooting {
             track: Track::default(),
             kept: KeptBlocks::default(),
             history: History::default(),
-            two_grid: ik.two_grid_at(&start, &c.point.x),
         });
         if self.solve_warm(&target, branch_changed).is_err() {
             self.warm = saved;

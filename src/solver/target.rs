@@ -115,23 +115,13 @@ impl Target {
     /// of platform or motor rotation, 10 N of force, 1 N·m of moment. A warm
     /// Newton solve over such a step stays on the solution branch.
     pub fn substeps_to(&self, to: &Target) -> u32 {
-        let (wa, wb) = (self.wrench(), to.wrench());
-        let mut d = ((wb.force - wa.force).norm() / MAX_FORCE_STEP)
-            .max((wb.moment - wa.moment).norm() / MAX_MOMENT_STEP);
-        match self.mode {
-            Mode::Inverse => {
-                let (a, b) = (&self.pose, &to.pose);
-                let rel = Rotation3::from_matrix_unchecked(a.rotation.transpose() * b.rotation);
-                d = d
-                    .max((b.position - a.position).norm() / MAX_TRAVEL_STEP)
-                    .max(rel.angle() / MAX_ANGLE_STEP);
-            }
-            Mode::Forward => {
-                for (x, y) in self.q.iter().zip(&to.q) {
-                    d = d.max((y - x).abs() / MAX_ANGLE_STEP);
-                }
-            }
-        }
+        let d = to.offset_from(self);
+        let norm = |from: usize| d.fixed_rows::<3>(from).norm();
+        let travel = match self.mode {
+            Mode::Inverse => norm(0).max(norm(3)),
+            Mode::Forward => d.rows(0, LEGS).amax(),
+        };
+        let d = travel.max(norm(6)).max(norm(9));
         if d.is_finite() {
             (d.ceil() as u32).clamp(1, MAX_SUBSTEPS)
         } else {
