@@ -343,6 +343,36 @@ fn the_error_estimate_along_the_zigzag_bounds_the_true_error() {
 }
 
 #[test]
+fn the_platform_stiffness_where_half_the_grid_does_not_resolve_the_rods_is_that_of_a_finer_grid() {
+    // On 8 steps, from 12 mm up the zigzag's first rise on, half the grid
+    // does not resolve these rods (a step of it spans more than 2.5 rad of
+    // bending), so the stability test runs on the grid itself: there its K
+    // is that of a grid four times as fine to 1e-6 of its largest entry
+    // (on a quarter of the grid, 2 steps, it is 5e-3 off at the top).
+    // Below 12 mm the test runs on the quarter grid, within 1e-4.
+    let stiffness = |steps: u32| -> Vec<nalgebra::Matrix6<f64>> {
+        let robot = preset_with("csg_benchmark", |d| d.solver.rod_steps = steps);
+        let mut ik = InverseSolver::new(robot);
+        zigzag_up(4)
+            .into_iter()
+            .map(|(k, pose)| {
+                let s = ik.solve(&pose, &Wrench::default()).expect("a warm solve");
+                let st = s.quality.stability.expect("the stability test ran");
+                assert!(st.stable, "row {k}: unstable");
+                st.stiffness
+            })
+            .collect()
+    };
+    let (grid, fine) = (stiffness(8), stiffness(32));
+    for (k, (a, b)) in grid.iter().zip(&fine).enumerate() {
+        let off = (a - b).amax() / b.amax();
+        let row = 4 * k;
+        let bound = if row >= 12 { 1e-6 } else { 1e-4 };
+        assert!(off <= bound, "row {row}: K {off:e} off (relative)");
+    }
+}
+
+#[test]
 fn without_the_checks_the_automatic_grid_keeps_the_rods_resolved() {
     // The zigzag's first leg, up to where 4 steps have no solution.
     let mut ik = InverseSolver::new(Robot::preset("csg_benchmark").expect("a preset"));

@@ -15,7 +15,7 @@
 //! first vanishes (a conjugate point). So the rod is stable when `det J(s)`
 //! keeps, on `(0, L]`, the sign it has on a very short piece of the rod.
 
-use nalgebra::{Matrix3, Matrix6};
+use nalgebra::{Matrix3, Matrix6, Vector3};
 
 use super::tip::{self, TipHold};
 use super::{Rod, RodState, RodTangent, Rods, RODS};
@@ -98,13 +98,6 @@ impl Rod {
         (n * flex).sqrt().max(u).max(1e-12)
     }
 
-    /// Grid step (m) fine enough that no two conjugate points fall between
-    /// two grid points: half the shortest half-wavelength of a Jacobi field,
-    /// `π / 2` over the [`Rod::wavenumber`].
-    fn conjugate_resolution(&self, base: &RodState) -> f64 {
-        0.5 * std::f64::consts::PI / self.wavenumber(base)
-    }
-
     /// Sign of the Jacobi determinant of a very short piece of this rod
     /// (a ten-thousandth of its length) from `base` with the base tangents
     /// `dirs`: the sign of a stable rod. A short piece is stable whatever
@@ -137,10 +130,11 @@ impl Rod {
     ///   without changing sign (two buckling modes at once, as in a straight
     ///   rod of circular section).
     ///
-    /// The scan runs on this rod's grid, refined where that grid is too
-    /// coarse to resolve the Jacobi fields (steps of at most half the shortest
-    /// half-wavelength of a Jacobi field, `π / max(√(|n|/EI), |u|)`);
-    /// the tip and tangents come from the rod's own grid either way.
+    /// The scan runs on this rod's grid for as long as its steps resolve
+    /// the Jacobi fields (an eighth wave a step, from the
+    /// moments at the grid points). Past a step that does not, a conjugate
+    /// point not yet found is looked for again on a grid that resolves every
+    /// step; the tip and tangents come from the rod's own grid either way.
     pub fn integrate_with_stability(
         &self,
         base: &RodState,
@@ -148,26 +142,29 @@ impl Rod {
         held: &HeldTip,
         reference: f64,
     ) -> RodStability {
-        let scan_steps = self.scan_steps(base);
-        if scan_steps > self.steps() {
-            let conjugate_point = self.fine_scan(base, dirs, held, reference, scan_steps);
-            let tip = self.integrate_with_tangents(base, dirs);
-            return RodStability {
-                tip,
-                conjugate_point,
-            };
-        }
-        let h = self.length() / f64::from(scan_steps);
+        let steps = self.steps();
+        let h = self.length() / f64::from(steps);
         let start = *dirs;
         let mut scan = Scan::new(reference, *held);
+        let mut resolution = Resolution::new(self, base, steps);
         let tip = self.integrate_with_tangents_observed(base, dirs, |s, y, d| {
-            let at_tip = s == f64::from(scan_steps) * h;
-            scan.sample(self, base, &start, h, s, || det(&held.jacobi(y, d, at_tip)))
+            let at_tip = s == f64::from(steps) * h;
+            if resolution.step(&y.m) {
+                scan.sample(self, base, &start, h, s, || det(&held.jacobi(y, d, at_tip)));
+            }
         });
-        scan.finish(self, base, &start, h);
+        let conjugate_point = match resolution.finer_steps(self) {
+            Some(fine) if scan.found.is_none() => {
+                self.fine_scan(base, &start, held, reference, fine)
+            }
+            _ => {
+                scan.finish(self, base, &start, h);
+                scan.found
+            }
+        };
         RodStability {
             tip,
-            conjugate_point: scan.found,
+            conjugate_point,
         }
     }
 
@@ -229,15 +226,16 @@ impl Rods {
         reference: &[f64; RODS],
     ) -> ([RodStability; RODS], [Lu6; RODS]) {
         let start = *dirs;
+        let steps = self.steps();
         let rod = |i: usize| self.rod(i);
-        let h = |i: usize| rod(i).length() / f64::from(self.steps());
-        // Rods whose grid is too coarse for the scan are scanned on their
-        // own finer grid (and skipped in the lanes' scan).
-        let scan_steps: [u32; RODS] = std::array::from_fn(|i| rod(i).scan_steps(&bases[i]));
-        let fine = scan_steps.map(|n| n > self.steps());
+        let h = |i: usize| rod(i).length() / f64::from(steps);
         let mut scans: [Scan; RODS] = std::array::from_fn(|i| Scan::new(reference[i], held[i]));
+        let mut resolution: [Resolution; RODS] =
+            std::array::from_fn(|i| Resolution::new(rod(i), &bases[i], steps));
+        // A rod is scanned on this grid for as long as its steps resolve
+        // its Jacobi fields.
         let mut observe = |s: f64, i: usize, y: &RodState, d: &[RodTangent; 6]| {
-            if !fine[i] {
+            if resolution[i].step(&y.m) {
                 let det = || det(&held[i].jacobi(y, d, false));
                 scans[i].sample(rod(i), &bases[i], &start[i], h(i), s, det);
             }
@@ -246,15 +244,26 @@ impl Rods {
         let jacobi: [Matrix6<f64>; RODS] =
             std::array::from_fn(|i| held[i].jacobi(&tips[i], &dirs[i], true));
         let at_tips = Lu6::new_many(jacobi.each_ref());
-        let finest = (0..RODS).filter(|&i| fine[i]).map(|i| scan_steps[i]).max();
+        // The rods that an unresolved step leaves without a verdict are
+        // scanned again on a grid that resolves them all.
+        let resolved: [bool; RODS] = std::array::from_fn(|i| resolution[i].step(&tips[i].m));
+        let finer: [Option<u32>; RODS] = std::array::from_fn(|i| {
+            resolution[i]
+                .finer_steps(rod(i))
+                .filter(|_| scans[i].found.is_none())
+        });
+        let fine = finer.map(|n| n.is_some());
+        let finest = finer.iter().flatten().copied().max();
         let fine_found =
             finest.map(|steps| self.fine_scans(bases, &start, held, reference, fine, steps));
         let stability = std::array::from_fn(|i| {
-            let conjugate_point = if let Some(found) = fine_found.filter(|_| fine[i]) {
-                found[i]
-            } else {
-                let det = || at_tips[i].determinant();
-                scans[i].at_tip(rod(i), &bases[i], &start[i], self.steps(), det)
+            let conjugate_point = match fine_found.filter(|_| fine[i]) {
+                Some(found) => found[i],
+                None if !resolved[i] => scans[i].found,
+                None => {
+                    let det = || at_tips[i].determinant();
+                    scans[i].at_tip(rod(i), &bases[i], &start[i], steps, det)
+                }
             };
             RodStability {
                 tip: tips[i],
@@ -301,18 +310,95 @@ impl Rods {
     }
 }
 
-impl Rod {
-    /// Steps of the conjugate-point scan from `base`: the rod's grid, or a
-    /// finer one where that is too coarse (at most [`MAX_SCAN_STEPS`]).
-    fn scan_steps(&self, base: &RodState) -> u32 {
-        let needed = (self.length() / self.conjugate_resolution(base)).ceil();
-        if needed > f64::from(self.steps()) {
-            needed.min(f64::from(MAX_SCAN_STEPS)) as u32
-        } else {
-            self.steps()
+/// Whether the steps of a rod's grid resolve its Jacobi fields, grid
+/// point by grid point from the moments found there: a step resolves them
+/// where it spans at most [`RESOLVED_PHASE`] over the wavenumber of a
+/// Jacobi field, so that no two conjugate points fall between two grid
+/// points. On a step of length `h` that wavenumber is at most the larger
+/// of `√(|n|/EI)` and the curvature `|u*| + M / EI`, with `M` the largest
+/// moment on the step: between grid moments `m_a` and `m_b` it is at most
+/// `(|m_a| + |m_b| + c h) / 2`, as `|m'| = |p' × n| ≤ c` with
+/// `c = |n| (|v*| + |n| max Kse⁻¹)` (`|n|` the largest force along the
+/// rod, `EI` the smaller bending stiffness), and never more than the bound
+/// at the base [`Rod::wavenumber`].
+/// The most phase (rad) of a Jacobi field that a step of a grid spans where
+/// it resolves the field: an eighth wave. On quarter-wave steps no two
+/// conjugate points fall between grid points either, but the determinant
+/// changes so much from one to the next that the scan's dip test searches
+/// for double roots in vain, at more cost than the finer grid.
+const RESOLVED_PHASE: f64 = 0.25 * std::f64::consts::PI;
+
+struct Resolution {
+    /// Step length (m).
+    h: f64,
+    /// `1 / EI` (1/(N·m²)).
+    flex: f64,
+    /// `|u*|` (1/m).
+    ustar: f64,
+    /// `√(|n| / EI)` (1/m).
+    force_wave: f64,
+    /// `c h` (N·m): how far the moment can change over one step.
+    moment_step: f64,
+    /// [`Rod::wavenumber`] at the base (1/m), the bound of every step.
+    bound: f64,
+    /// `|m|` at the last grid point (N·m).
+    last: f64,
+    /// The largest wavenumber bound of the steps so far (1/m).
+    peak: f64,
+    /// Whether every step so far resolves the Jacobi fields.
+    resolved: bool,
+}
+
+impl Resolution {
+    /// Before the first step of `rod` on a grid of `steps` from `base`.
+    fn new(rod: &Rod, base: &RodState, steps: u32) -> Self {
+        let (kse_inv, kbt_inv, ustar, weight) = rod.constants();
+        let flex = kbt_inv.x.max(kbt_inv.y);
+        let n = base.n.norm() + weight.norm() * rod.length();
+        let h = rod.length() / f64::from(steps);
+        let stretch = 1.0 + n * kse_inv.amax();
+        Self {
+            h,
+            flex,
+            ustar: ustar.norm(),
+            force_wave: (n * flex).sqrt(),
+            moment_step: n * stretch * h,
+            bound: rod.wavenumber(base),
+            last: base.m.norm(),
+            peak: 0.0,
+            resolved: true,
         }
     }
 
+    /// The step to the next grid point, with the moment `m` (N·m) there:
+    /// whether it and every step before it resolve the Jacobi fields.
+    fn step(&mut self, m: &Vector3<f64>) -> bool {
+        let next = m.norm();
+        let moment = 0.5 * (self.last + next + self.moment_step);
+        let wave = self
+            .force_wave
+            .max(self.ustar + moment * self.flex)
+            .min(self.bound)
+            .max(1e-12);
+        self.last = next;
+        self.peak = self.peak.max(wave);
+        self.resolved &= self.h * wave <= RESOLVED_PHASE;
+        self.resolved
+    }
+
+    /// After the last step of `rod`: None where every step resolves the
+    /// Jacobi fields, else the steps of a grid of `rod` that resolves them
+    /// ([`RESOLVED_PHASE`] over the largest wavenumber bound of a step, at
+    /// most [`MAX_SCAN_STEPS`]).
+    fn finer_steps(&self, rod: &Rod) -> Option<u32> {
+        let needed = (rod.length() * self.peak / RESOLVED_PHASE)
+            .ceil()
+            .min(f64::from(MAX_SCAN_STEPS));
+        (!self.resolved).then_some(needed as u32)
+    }
+}
+
+impl Rod {
     /// The Jacobi matrix at arc length `s` (m) under `held` (inside the
     /// rod), integrated afresh from `base` with steps of at most `h`.
     fn jacobi_at(
@@ -480,5 +566,103 @@ impl Rod {
         }
         let (x, gm) = if g1 < g2 { (x1, g1) } else { (x2, g2) };
         (gm < DOUBLE_ROOT * scale).then_some(x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A precurved rod of `steps` with a weight, and a base state whose
+    /// moment bends it more than its force.
+    fn loaded(steps: u32) -> (Rod, RodState) {
+        let rod = Rod::new(
+            Vector3::new(2e-6, 2e-6, 1e-6),
+            Vector3::new(20.0, 25.0, 15.0),
+            Vector3::new(1.5, -0.5, 0.2),
+            Vector3::new(0.0, 0.0, -0.3),
+            0.5,
+            steps,
+        );
+        let base = RodState {
+            p: Vector3::zeros(),
+            r: Matrix3::identity(),
+            n: Vector3::new(0.1, -0.05, -0.2),
+            m: Vector3::new(0.15, 0.1, -0.05),
+        };
+        (rod, base)
+    }
+
+    /// The bound of a grid of `steps` from the moments at its grid points.
+    fn resolution(rod: &Rod, base: &RodState) -> Resolution {
+        let mut r = Resolution::new(rod, base, rod.steps());
+        let mut dirs: [RodTangent; 0] = [];
+        rod.integrate_with_tangents_observed(base, &mut dirs, |_, y, _| {
+            r.step(&y.m);
+        });
+        r
+    }
+
+    #[test]
+    fn the_wavenumber_bound_from_four_grid_points_bounds_the_curvature_between_them() {
+        let (rod, base) = loaded(4);
+        let bound = resolution(&rod, &base).peak;
+        let (_, kbt_inv, ustar, _) = rod.constants();
+        // The curvature |u| at 400 points along the rod.
+        let mut largest: f64 = 0.0;
+        let mut dirs: [RodTangent; 0] = [];
+        rod.with_steps(400)
+            .integrate_with_tangents_observed(&base, &mut dirs, |_, y, _| {
+                let u = ustar + kbt_inv.component_mul(&(y.r.transpose() * y.m));
+                largest = largest.max(u.norm());
+            });
+        assert!(
+            largest <= bound,
+            "curvature {largest} above the bound {bound}"
+        );
+        assert!(
+            bound < rod.wavenumber(&base),
+            "no tighter than the base bound"
+        );
+    }
+
+    #[test]
+    fn a_grid_resolves_a_straight_column_while_its_steps_span_an_eighth_wave() {
+        // Under an axial load P alone the moments stay zero: the bound is
+        // the larger of √(P/EI) and P h / (2 EI), here the first.
+        let load = 40.0;
+        let ei = 1.0 / 20.0;
+        let column = |steps| {
+            Rod::new(
+                Vector3::new(1e-7, 1e-7, 1e-7),
+                Vector3::new(20.0, 20.0, 15.0),
+                Vector3::zeros(),
+                Vector3::zeros(),
+                0.5,
+                steps,
+            )
+        };
+        let base = RodState {
+            p: Vector3::zeros(),
+            r: Matrix3::identity(),
+            n: Vector3::new(0.0, 0.0, -load),
+            m: Vector3::zeros(),
+        };
+        let wave = (load / ei).sqrt();
+        let needed = (0.5 * wave / (0.25 * std::f64::consts::PI)).ceil() as u32;
+        for steps in [needed - 1, needed] {
+            let rod = column(steps);
+            let r = resolution(&rod, &base);
+            assert!(
+                (r.peak - wave).abs() <= 1e-9 * wave,
+                "{steps} steps: {}",
+                r.peak
+            );
+            let finer = r.finer_steps(&rod);
+            match steps == needed {
+                true => assert_eq!(finer, None, "{steps} steps"),
+                false => assert_eq!(finer, Some(needed), "{steps} steps"),
+            }
+        }
     }
 }

@@ -28,7 +28,8 @@
 //! solution is compared with twice the steps instead, by one Newton step
 //! on `2N` steps with the Jacobian on the `N` grid itself (the solve's
 //! Newton matrix, from a coarser grid, does not resolve those rods either,
-//! and a step with it can be 10 times off), and `e_N ≈ |x_N − x_2N|`,
+//! and a step with it can be 10 times off; the stability test integrates
+//! the tangents on that grid there, [`Compared::Double`]), and `e_N ≈ |x_N − x_2N|`,
 //! which is exact to `1/256` in the asymptotic range and within 2× wherever
 //! the finer grid at least halves the error.
 //!
@@ -41,8 +42,9 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::blocks::Blocks;
 use super::leg::{self, Q1};
-use super::newton::{self, Factored, Iterate};
+use super::newton::{self, Basis, Factored, Iterate, Origin};
 use super::system::{Mode, System, Tips, Unknowns, Vec42};
 use crate::model::description::SolverSettings;
 use crate::model::rotation::rpy_rate_matrix;
@@ -209,23 +211,31 @@ pub(crate) enum HalfGrid<'a> {
     Defect(&'a Vec42),
 }
 
+/// What a solution is compared with for its error estimate.
+pub(crate) enum Compared<'a> {
+    /// The solution on half the grid, where half the grid resolves the rods.
+    Half(HalfGrid<'a>),
+    /// Twice the steps ([`against_double`]: on a one-step grid, and where
+    /// the half grid does not resolve the rods, [`bending_per_step`]), with
+    /// the Jacobian blocks on the grid itself if at hand (the stability
+    /// test's, [`super::stability::Sensitivities`]), else integrated.
+    Double(Option<&'a Blocks>),
+}
+
 /// Error estimate (rad or m) of the primary outputs of the converged
-/// `point` of `sys`, with the Newton matrix `h`: compared with the
-/// solution on half the grid `half`, or without one with twice the steps
-/// ([`against_double`]: for a one-step grid, and where the half grid does
-/// not resolve the rods, [`bending_per_step`]).
+/// `point` of `sys`, with the Newton matrix `h`, compared with `compared`.
 pub(crate) fn estimate(
     sys: &System,
     point: &Iterate,
     h: &Factored,
-    half: Option<HalfGrid>,
+    compared: Compared,
 ) -> Estimate {
     let x = &point.x;
     let n = sys.rod.steps();
-    debug_assert!(half.is_none() || n >= 2, "half-grid solution of {n} steps");
     let solver = primary(sys, x, h.solve(&point.r));
-    let discretisation = match half {
-        Some(half) => {
+    let discretisation = match compared {
+        Compared::Half(half) => {
+            debug_assert!(n >= 2, "half-grid solution of {n} steps");
             let ratio = (f64::from(n) / f64::from(n / 2)).powf(ORDER);
             // `r_M − r_N` at x: the half grid's residual less this one's.
             let difference = match half {
@@ -234,7 +244,7 @@ pub(crate) fn estimate(
             };
             primary(sys, x, h.solve(&difference)) / (0.5 * (ratio - 1.0))
         }
-        None => against_double(sys, point),
+        Compared::Double(exact) => against_double(sys, point, exact),
     };
     Estimate {
         discretisation,
@@ -245,20 +255,35 @@ pub(crate) fn estimate(
 /// `|x_2N − x_N|` on the primary outputs (rad or m): one Newton step on
 /// twice the steps of `sys` from `point`, `J⁻¹ (r_2N(x_N) − r_N(x_N))`,
 /// with the Jacobian `J` on the grid of `sys` itself (not the coarser
-/// Newton matrix of the solve, which need not resolve the rods either);
+/// Newton matrix of the solve, which need not resolve the rods either):
+/// the blocks `exact` of it at `point`, or integrated there without them;
 /// infinite where `J` is singular.
-fn against_double(sys: &System, point: &Iterate) -> f64 {
+fn against_double(sys: &System, point: &Iterate, exact: Option<&Blocks>) -> f64 {
     let double = sys.rod.with_steps(2 * sys.rod.steps());
     let fine = System {
         rod: &double,
         ..*sys
     };
-    let exact = System {
+    let on_grid = System {
         jacobian_rod: sys.rod,
         ..*sys
     };
     let difference = fine.residual(&point.x) - point.r;
-    newton::factor(&exact, &point.x).map_or(f64::INFINITY, |j| {
+    let j = match exact {
+        Some(blocks) => {
+            let origin = Origin {
+                at: Basis {
+                    x: point.x,
+                    wrench: sys.wrench,
+                    steps: sys.rod.steps(),
+                },
+                path: None,
+            };
+            newton::factor_blocks(&on_grid, blocks, origin)
+        }
+        None => newton::factor(&on_grid, &point.x),
+    };
+    j.map_or(f64::INFINITY, |j| {
         primary(sys, &point.x, j.solve(&difference))
     })
 }

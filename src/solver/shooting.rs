@@ -1,7 +1,7 @@
 //! The stateful shooting solver shared by [`super::InverseSolver`] and
 //! [`super::ForwardSolver`]: warm starts, continuation, cold starts.
 
-use super::accuracy::{self, Aim, Checks, HalfGrid};
+use super::accuracy::{self, Aim, Checks, Compared, HalfGrid};
 use super::blocks::Blocks;
 use super::continuation;
 use super::error::SolveError;
@@ -568,7 +568,13 @@ impl Shooting {
         let x = &q.c.point.x;
         let sys = self.system(wrench);
         if !accuracy::half_grid_within(&sys, x, accuracy::RESOLVED_BENDING) {
-            return (self.error_estimate(&q.c.point, wrench, h, None), None);
+            let exact = q
+                .sensitivities
+                .as_ref()
+                .filter(|f| f.steps == steps)
+                .map(|f| self.mode_blocks(f.forward_blocks.clone(), &f.legs, x, wrench));
+            let compared = Compared::Double(exact.as_deref());
+            return (self.error_estimate(&q.c.point, wrench, h, compared), None);
         }
         let shared = stability::stability_steps(steps) == steps / 2;
         let tips = q
@@ -581,12 +587,15 @@ impl Shooting {
             Some(_) => None,
             None => tips.or_else(|| self.half_tips(wrench, x)),
         };
-        let half = match (&half_tips, fresh) {
-            (Some(t), _) => Some(HalfGrid::Tips(t)),
-            (None, Some(d)) => Some(HalfGrid::Defect(&d.r)),
-            (None, None) => None,
+        let compared = match (&half_tips, fresh) {
+            (Some(t), _) => Compared::Half(HalfGrid::Tips(t)),
+            (None, Some(d)) => Compared::Half(HalfGrid::Defect(&d.r)),
+            (None, None) => Compared::Double(None),
         };
-        (self.error_estimate(&q.c.point, wrench, h, half), half_tips)
+        (
+            self.error_estimate(&q.c.point, wrench, h, compared),
+            half_tips,
+        )
     }
 
     /// `c` solved again on a grid of `steps`, from `c` itself; on failure
@@ -655,21 +664,30 @@ impl Shooting {
         };
         match sensitivities {
             Some(found) => {
-                let blocks = match self.mode {
-                    Mode::Forward => found.forward_blocks,
-                    Mode::Inverse => self.system(wrench).inverse_from_forward(
-                        found.forward_blocks,
-                        x,
-                        &found.legs,
-                    ),
-                };
-                (Some(fresh(blocks, self.stability_rod.steps())), 2)
+                let blocks = self.mode_blocks(found.forward_blocks, &found.legs, x, wrench);
+                (Some(fresh(blocks, found.steps)), 2)
             }
             None if take => {
                 let blocks = self.system(wrench).jacobian_blocks(x);
                 (Some(fresh(blocks, self.jacobian_rod.steps())), 3)
             }
             None => (None, 3),
+        }
+    }
+
+    /// The Newton matrix blocks of this solver's problem at `x` under
+    /// `wrench` from the forward problem's blocks `forward` of the legs
+    /// `legs` ([`System::inverse_from_forward`] for the inverse problem).
+    fn mode_blocks(
+        &self,
+        forward: Box<Blocks>,
+        legs: &super::leg::Legs,
+        x: &Unknowns,
+        wrench: &Wrench,
+    ) -> Box<Blocks> {
+        match self.mode {
+            Mode::Forward => forward,
+            Mode::Inverse => self.system(wrench).inverse_from_forward(forward, x, legs),
         }
     }
 
@@ -792,33 +810,40 @@ impl Shooting {
     }
 
     /// Stability of the configuration `x` under `wrench` with the motors
-    /// held, and the sensitivities on the stability grid.
+    /// held, and the sensitivities on the stability grid: a quarter of the
+    /// grid ([`stability::stability_steps`]) where half the grid resolves
+    /// the rods at `x`, else the grid itself (whose Jacobian the error
+    /// estimate then takes, [`accuracy::Compared::Double`]).
     pub(crate) fn stability(
         &self,
         wrench: &Wrench,
         x: &Unknowns,
     ) -> (stability::Stability, stability::Sensitivities) {
-        let rod = &self.stability_rod;
+        let resolved =
+            accuracy::half_grid_within(&self.system(wrench), x, accuracy::RESOLVED_BENDING);
+        let rod = match resolved || self.rod.steps() <= self.stability_rod.steps() {
+            true => &self.stability_rod,
+            false => &self.rod,
+        };
         stability::analyse(&self.robot, rod, &self.stable_sign, wrench, x)
     }
 
     /// Error estimate of the primary outputs at the converged `point`
     /// ([`accuracy::estimate`]) with the Newton matrix `h` (built at the
-    /// point when there is none); `half` is the solution on half the grid
-    /// (`None`: compare with twice the grid).
+    /// point when there is none), compared with `compared`.
     fn error_estimate(
         &self,
         point: &Iterate,
         wrench: &Wrench,
         h: &mut Option<Factored>,
-        half: Option<HalfGrid>,
+        compared: Compared,
     ) -> accuracy::Estimate {
         let sys = self.system(wrench);
         if h.is_none() {
             *h = newton::factor(&sys, &point.x);
         }
         match h {
-            Some(hm) => accuracy::estimate(&sys, point, hm, half),
+            Some(hm) => accuracy::estimate(&sys, point, hm, compared),
             None => accuracy::Estimate {
                 discretisation: f64::INFINITY,
                 solver: f64::INFINITY,
@@ -1180,9 +1205,10 @@ mod tests {
             let tips = fk
                 .half_tips(&load, &warm.point.x)
                 .expect("6 steps have a half");
-            let from_tips = accuracy::estimate(&sys, &warm.point, h, Some(HalfGrid::Tips(&tips)));
+            let half = |g| Compared::Half(g);
+            let from_tips = accuracy::estimate(&sys, &warm.point, h, half(HalfGrid::Tips(&tips)));
             let from_defect =
-                accuracy::estimate(&sys, &warm.point, h, Some(HalfGrid::Defect(&d.r)));
+                accuracy::estimate(&sys, &warm.point, h, half(HalfGrid::Defect(&d.r)));
             let (a, b) = (from_defect.discretisation, from_tips.discretisation);
             assert!(
                 (a - b).abs() <= 1e-2 * b,

@@ -87,9 +87,12 @@ pub(crate) fn reference_signs(robot: &Robot, rods: &Rods) -> [f64; LEGS] {
 }
 
 /// Rod grid of the stability test and of `K` for a residual grid of
-/// `steps`: a quarter of it, at least 2 steps (so 2 for the usual 4 to 8).
-/// Its tangents are within about 1e-6 (relative) of those of the residual
-/// grid (`tests/stability.rs` compares K with finite differences).
+/// `steps` whose half resolves the rods ([`super::accuracy::RESOLVED_BENDING`]):
+/// a quarter of it, at least 2 steps (so 2 for the usual 4 to 8). Its
+/// tangents are within about 1e-6 (relative) of those of the residual
+/// grid (`tests/stability.rs` compares K with finite differences). Where
+/// half the grid does not resolve the rods, the test runs on the residual
+/// grid itself.
 pub(crate) fn stability_steps(steps: u32) -> u32 {
     (steps / 4).max(2)
 }
@@ -101,6 +104,8 @@ pub(crate) struct Sensitivities {
     /// The forward problem's Newton matrix blocks from `legs`
     /// ([`System::blocks_from_legs`]), whose Schur complement gives `K`.
     pub forward_blocks: Box<Blocks>,
+    /// Rod steps of the grid they are integrated on.
+    pub steps: u32,
 }
 
 /// Stability of the configuration `x` of `robot` (integrated with `rod`,
@@ -131,6 +136,7 @@ pub(crate) fn analyse(
     let found = Sensitivities {
         legs,
         forward_blocks,
+        steps: rod.steps(),
     };
     let Some(mut s) = schur else {
         let st = Stability {
