@@ -401,11 +401,12 @@ fn equally_spaced_solves_start_where_the_last_solutions_extrapolate() {
     // Checks off on a fixed grid of 8 steps, whose half grid does not
     // resolve the rods: once six solutions are known, each solve starts
     // from the polynomial through them and takes at most one chord step (a
-    // solve from the last solution alone takes three or four), and the
-    // answers stay on the reference.
+    // solve from the last solution alone takes three or four), nine in ten
+    // none at all, and the answers stay on the reference.
     let robot = preset_with("csg_benchmark", |d| d.solver.rod_steps = 8);
     let mut ik = InverseSolver::new(robot);
     ik.set_checks(pcr_fmu::solver::Checks::NONE);
+    let mut at_the_start = 0;
     for (k, pose) in zigzag_up(1) {
         let s = ik.solve(&pose, &Wrench::default()).expect("a warm solve");
         assert!(
@@ -415,6 +416,7 @@ fn equally_spaced_solves_start_where_the_last_solutions_extrapolate() {
         );
         if k >= 6 {
             assert!(s.iterations <= 1, "row {k}: {} iterations", s.iterations);
+            at_the_start += usize::from(s.iterations == 0);
         }
         if k % 25 == 0 {
             let truth = reference_lengths(&pose);
@@ -427,6 +429,11 @@ fn equally_spaced_solves_start_where_the_last_solutions_extrapolate() {
             }
         }
     }
+    // Rows 6 to 100.
+    assert!(
+        at_the_start >= 86,
+        "{at_the_start} of 95 rows met the tolerance at the start"
+    );
 }
 
 #[test]

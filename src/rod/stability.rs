@@ -310,24 +310,33 @@ impl Rods {
     }
 }
 
+/// The most phase (rad) of a Jacobi field that a step of a grid spans where
+/// it resolves the field by the bound from the grid's moments: an eighth
+/// wave. Where two buckling modes coincide (a straight rod of circular
+/// section), the determinant goes as the square of a Jacobi field and
+/// touches zero every half wave; on quarter-wave steps three samples around
+/// such a double root can be equal, and the dip test would miss it.
+const RESOLVED_PHASE: f64 = 0.25 * std::f64::consts::PI;
+
+/// The most phase (rad) that a step spans by the bound at the base,
+/// [`Rod::wavenumber`], where it resolves the field: a quarter wave. That
+/// bound exceeds the force's wavenumber `√(|n|/EI)` by the force's phase
+/// along the rod, `L √(|n|/EI)` (its term `|n| L / EI`), which is at least
+/// about π/2 wherever the force can make a conjugate point at all, so a
+/// quarter wave of it is at most about an eighth wave of the force's.
+const BASE_PHASE: f64 = 0.5 * std::f64::consts::PI;
+
 /// Whether the steps of a rod's grid resolve its Jacobi fields, grid
 /// point by grid point from the moments found there: a step resolves them
 /// where it spans at most [`RESOLVED_PHASE`] over the wavenumber of a
-/// Jacobi field, so that no two conjugate points fall between two grid
-/// points. On a step of length `h` that wavenumber is at most the larger
-/// of `√(|n|/EI)` and the curvature `|u*| + M / EI`, with `M` the largest
-/// moment on the step: between grid moments `m_a` and `m_b` it is at most
-/// `(|m_a| + |m_b| + c h) / 2`, as `|m'| = |p' × n| ≤ c` with
-/// `c = |n| (|v*| + |n| max Kse⁻¹)` (`|n|` the largest force along the
-/// rod, `EI` the smaller bending stiffness), and never more than the bound
-/// at the base [`Rod::wavenumber`].
-/// The most phase (rad) of a Jacobi field that a step of a grid spans where
-/// it resolves the field: an eighth wave. On quarter-wave steps no two
-/// conjugate points fall between grid points either, but the determinant
-/// changes so much from one to the next that the scan's dip test searches
-/// for double roots in vain, at more cost than the finer grid.
-const RESOLVED_PHASE: f64 = 0.25 * std::f64::consts::PI;
-
+/// Jacobi field, or every step does by the bound at the base (at most
+/// [`BASE_PHASE`] over [`Rod::wavenumber`]), so that no two conjugate points
+/// fall between two grid points. On a step of length `h` that wavenumber
+/// is at most the larger of `√(|n|/EI)` and the curvature `|u*| + M / EI`,
+/// with `M` the largest moment on the step: between grid moments `m_a` and
+/// `m_b` it is at most `(|m_a| + |m_b| + c h) / 2`, as `|m'| = |p' × n| ≤ c`
+/// with `c = |n| (|v*| + |n| max Kse⁻¹)` (`|n|` the largest force along the
+/// rod, `EI` the smaller bending stiffness).
 struct Resolution {
     /// Step length (m).
     h: f64,
@@ -339,7 +348,7 @@ struct Resolution {
     force_wave: f64,
     /// `c h` (N·m): how far the moment can change over one step.
     moment_step: f64,
-    /// [`Rod::wavenumber`] at the base (1/m), the bound of every step.
+    /// [`Rod::wavenumber`] at the base (1/m), a bound on every step.
     bound: f64,
     /// `|m|` at the last grid point (N·m).
     last: f64,
@@ -378,20 +387,23 @@ impl Resolution {
         let wave = self
             .force_wave
             .max(self.ustar + moment * self.flex)
-            .min(self.bound)
             .max(1e-12);
         self.last = next;
         self.peak = self.peak.max(wave);
-        self.resolved &= self.h * wave <= RESOLVED_PHASE;
+        self.resolved &= self.h * wave <= RESOLVED_PHASE || self.h * self.bound <= BASE_PHASE;
         self.resolved
     }
 
     /// After the last step of `rod`: None where every step resolves the
-    /// Jacobi fields, else the steps of a grid of `rod` that resolves them
-    /// ([`RESOLVED_PHASE`] over the largest wavenumber bound of a step, at
-    /// most [`MAX_SCAN_STEPS`]).
+    /// Jacobi fields, else the steps of a grid of `rod` that resolves them,
+    /// the fewer of [`RESOLVED_PHASE`] over the largest wavenumber bound of
+    /// a step and [`BASE_PHASE`] over the bound at the base (at most
+    /// [`MAX_SCAN_STEPS`]).
     fn finer_steps(&self, rod: &Rod) -> Option<u32> {
-        let needed = (rod.length() * self.peak / RESOLVED_PHASE)
+        let by_moments = rod.length() * self.peak / RESOLVED_PHASE;
+        let by_base = rod.length() * self.bound / BASE_PHASE;
+        let needed = by_moments
+            .min(by_base)
             .ceil()
             .min(f64::from(MAX_SCAN_STEPS));
         (!self.resolved).then_some(needed as u32)

@@ -11,14 +11,17 @@
 //! ```
 //!
 //! off by the curve's difference of order `ORDER + 1` (for steps `h` along
-//! the path, `O(h^(ORDER+1))`), and by the solutions' own residual errors
-//! amplified by at most `2^(ORDER+1) − 1`. A solve takes it as its start
-//! where the same polynomial through the inputs gives the new input, to
-//! [`UNIFORM`] of the input step: the path is then equally spaced and
-//! smooth; after a turn of the path, a polynomial of lower degree through
-//! the solutions since. Along Till's zigzag the start of degree 5 is off
-//! by a residual of 1e-10 to 1e-9: one solve in seven meets the tolerance
-//! there, the others after one chord step (`docs/model.md`, "Warm solves
+//! the path, `O(h^(ORDER+1))`), and by the solutions' own errors amplified
+//! by at most `2^(ORDER+1) − 1`. So the history keeps each answer taken one
+//! chord step on, with its solve's Newton matrix and the residual that
+//! solve ended on (no evaluation more): converged to a fraction of the
+//! tolerance, where the answer itself may sit just under it. A solve takes
+//! the extrapolation as its start where the same polynomial through the
+//! inputs gives the new input, to [`UNIFORM`] of the input step: the path
+//! is then equally spaced and smooth; after a turn of the path, a
+//! polynomial of lower degree through the solutions since. Along Till's
+//! zigzag the start of degree 5 is off by a residual of 1e-12 to 1e-11
+//! and meets the tolerance with no iteration (`docs/model.md`, "Warm solves
 //! from the solution history").
 
 use serde::{Deserialize, Serialize};
@@ -38,7 +41,8 @@ const POINTS: usize = ORDER + 1;
 /// the path counts as equally spaced.
 const UNIFORM: f64 = 1e-3;
 
-/// One solution on the path: its inputs and its configuration.
+/// One solution on the path: its inputs and its configuration (the
+/// answer taken one chord step on, as the module says).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub(crate) struct Entry {
     pub target: Target,

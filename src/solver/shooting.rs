@@ -441,6 +441,14 @@ impl Shooting {
         // `BLOCKS_EVERY`th solve; a cold one does not, as the next solve is
         // often cold too.
         let take = warm && !kept.skip_next();
+        // The history keeps the answer taken one chord step on with the
+        // solve's own matrix and last residual (a back-substitution): its
+        // extrapolation would amplify the answer's own error
+        // ([`super::history`]).
+        let polished = h
+            .as_ref()
+            .and_then(|hm| hm.solve(&(-q.c.point.r)))
+            .map_or(x, |dx| self.system(&wrench).apply(&x, &dx, 1.0));
         let (fresh, keep) = self.fresh_blocks(q.sensitivities, take, &x, &wrench);
         let kept = kept.push(fresh, keep);
         if let Some(next) = self.extrapolated_matrix(&kept) {
@@ -449,7 +457,16 @@ impl Shooting {
         self.coarsen_grid(q.error_estimate, &wrench, &x);
         let track = Track { defect, miss };
         let same_branch = warm && !branch_changed;
-        self.keep_warm(target, h, q.c.point, solution, track, kept, same_branch);
+        self.keep_warm(
+            target,
+            h,
+            q.c.point,
+            polished,
+            solution,
+            track,
+            kept,
+            same_branch,
+        );
         self.last().ok_or(SolveError::NoSolution)
     }
 
@@ -738,13 +755,17 @@ impl Shooting {
         target: Target,
         h: Option<Factored>,
         point: Iterate,
+        polished: Unknowns,
         solution: Solution,
         track: Track,
         kept: KeptBlocks,
         same_branch: bool,
     ) {
         let steps = self.rod_steps();
-        let entry = Entry { target, x: point.x };
+        let entry = Entry {
+            target,
+            x: polished,
+        };
         match &mut self.warm {
             Some(w) => {
                 w.target = target;
