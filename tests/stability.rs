@@ -230,19 +230,13 @@ impl Column {
             steps,
         );
         let z = Vector3::zeros();
-        let t = |th: Vector3<f64>, dn: Vector3<f64>, dm: Vector3<f64>| RodTangent {
-            dp: z,
-            theta: th,
-            dn,
-            dm,
-        };
         let dirs = [
-            t(z, Vector3::x(), z),
-            t(z, Vector3::y(), z),
-            t(z, Vector3::z(), z),
-            t(z, z, Vector3::z()),
-            t(Vector3::y(), z, z),
-            t(Vector3::x(), z, z),
+            base_tangent(z, Vector3::x(), z),
+            base_tangent(z, Vector3::y(), z),
+            base_tangent(z, Vector3::z(), z),
+            base_tangent(z, z, Vector3::z()),
+            base_tangent(Vector3::y(), z, z),
+            base_tangent(Vector3::x(), z, z),
         ];
         Self {
             rod,
@@ -393,26 +387,32 @@ fn reference_sign_is_the_same_for_every_leg_state() {
     );
 }
 
+/// A base tangent that turns the rod frame by `theta` (rod frame, rad) and
+/// changes the base force by `dn` (N) and moment by `dm` (N·m), the base
+/// held in place.
+fn base_tangent(theta: Vector3<f64>, dn: Vector3<f64>, dm: Vector3<f64>) -> RodTangent {
+    RodTangent {
+        dp: Vector3::zeros(),
+        theta,
+        dn,
+        dm,
+    }
+}
+
 fn leg_dirs(robot: &Robot, leg: usize, v: &pcr_fmu::solver::LegVars) -> [RodTangent; 6] {
     let (s3, c3) = v.q3.sin_cos();
     let z = Vector3::zeros();
-    let t = |th: Vector3<f64>, dn: Vector3<f64>, dm: Vector3<f64>| RodTangent {
-        dp: z,
-        theta: th,
-        dn,
-        dm,
-    };
     [
-        t(z, Vector3::x(), z),
-        t(z, Vector3::y(), z),
-        t(z, Vector3::z(), z),
-        t(z, z, robot.base_moment_dir(leg, v.q2)),
-        t(
+        base_tangent(z, Vector3::x(), z),
+        base_tangent(z, Vector3::y(), z),
+        base_tangent(z, Vector3::z(), z),
+        base_tangent(z, z, robot.base_moment_dir(leg, v.q2)),
+        base_tangent(
             Vector3::new(0.0, c3, -s3),
             z,
             robot.base_moment_dir_dq2(leg, v.q2) * v.mz,
         ),
-        t(Vector3::x(), z, z),
+        base_tangent(Vector3::x(), z, z),
     ]
 }
 

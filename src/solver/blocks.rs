@@ -4,7 +4,7 @@
 //! where those blocks sit in the 42×42 matrix.
 
 use arrayvec::ArrayVec;
-use nalgebra::{Matrix6, SMatrix};
+use nalgebra::{Matrix6, SMatrix, SVector, Vector6};
 
 use super::leg::{MZ, N0X, Q1, Q2, Q3};
 use crate::model::LEGS;
@@ -48,19 +48,45 @@ impl Blocks {
     /// two solves back that is `2 B₁ − B₂`. Written in place: a returned
     /// value of this size is moved through a copy.
     pub fn extrapolate(&mut self, points: &[(&Blocks, u32)]) {
-        assert!((1..=3).contains(&points.len()), "one to three points");
-        let ages: ArrayVec<f64, 3> = points.iter().map(|&(_, a)| f64::from(a)).collect();
-        let weight = |k: usize| {
-            let others = ages.iter().enumerate().filter(|&(j, _)| j != k);
-            others.map(|(_, aj)| aj / (aj - ages[k])).product::<f64>()
-        };
-        let w: ArrayVec<f64, 3> = (0..points.len()).map(weight).collect();
+        let w = lagrange_weights(points);
         for i in 0..LEGS {
             self.a[i] = combined(points, &w, |b| &b.a[i]);
             self.b[i] = combined(points, &w, |b| &b.b[i]);
             self.c[i] = combined(points, &w, |b| &b.c[i]);
         }
         self.d = combined(points, &w, |b| &b.d);
+    }
+
+    /// `H v` for the matrix `H` of the blocks [`Blocks::extrapolate`] makes
+    /// from `points`, with the columns `layout`, without forming them:
+    /// `Σ w_k (H_k v)`.
+    pub fn extrapolated_product(
+        points: &[(&Blocks, u32)],
+        layout: &Layout,
+        v: &SVector<f64, SIZE>,
+    ) -> SVector<f64, SIZE> {
+        let w = lagrange_weights(points);
+        points
+            .iter()
+            .zip(&w)
+            .fold(SVector::zeros(), |sum, (&(b, _), &wk)| {
+                sum + b.product(layout, v) * wk
+            })
+    }
+
+    /// `H v` for the matrix `H` of these blocks with the columns `layout`.
+    fn product(&self, layout: &Layout, v: &SVector<f64, SIZE>) -> SVector<f64, SIZE> {
+        let border = Vector6::from_fn(|k, _| v[layout.border[k]]);
+        let mut out = SVector::<f64, SIZE>::zeros();
+        let mut balance = self.d * border;
+        for i in 0..LEGS {
+            let inner = Vector6::from_fn(|k, _| v[layout.inner[i][k]]);
+            let rows = self.a[i] * inner + self.b[i] * border;
+            out.fixed_rows_mut::<6>(6 * i).copy_from(&rows);
+            balance += self.c[i] * inner;
+        }
+        out.fixed_rows_mut::<6>(6 * LEGS).copy_from(&balance);
+        out
     }
 
     /// The 42×42 matrix of these blocks with the columns `layout` (zero
@@ -116,6 +142,18 @@ impl Layout {
         };
         Some(Self { inner, border })
     }
+}
+
+/// The Lagrange weights of one to three `points` (distinct ages, in
+/// solves before the one extrapolated to), at age 0.
+fn lagrange_weights(points: &[(&Blocks, u32)]) -> ArrayVec<f64, 3> {
+    assert!((1..=3).contains(&points.len()), "one to three points");
+    let ages: ArrayVec<f64, 3> = points.iter().map(|&(_, a)| f64::from(a)).collect();
+    let weight = |k: usize| {
+        let others = ages.iter().enumerate().filter(|&(j, _)| j != k);
+        others.map(|(_, aj)| aj / (aj - ages[k])).product::<f64>()
+    };
+    (0..points.len()).map(weight).collect()
 }
 
 /// `Σ w_k block(B_k)` over one to three `points`, summed newest first:
@@ -192,5 +230,33 @@ mod tests {
             two.extrapolate(&[(&b[0], ages[0]), (&b[1], ages[1])]);
             assert!(max_diff(&two, &at(0.0, parabola)) > 1.0, "{ages:?}");
         }
+    }
+
+    #[test]
+    fn the_extrapolated_product_is_that_of_the_extrapolated_matrix() {
+        let wave = |t: f64| (0.3 * t).sin() + 0.1 * t;
+        let ages = [2, 5, 8];
+        let b: Vec<Blocks> = ages.iter().map(|&a| at(-f64::from(a), wave)).collect();
+        let points = [(&b[0], ages[0]), (&b[1], ages[1]), (&b[2], ages[2])];
+        let mut h = Blocks::zeros();
+        h.extrapolate(&points);
+        // The inverse problem's layout: the motor angles after each leg's
+        // inner unknowns.
+        let layout = Layout {
+            inner: std::array::from_fn(|i| std::array::from_fn(|k| 7 * i + k)),
+            border: std::array::from_fn(|i| 7 * i + 6),
+        };
+        let v = SVector::<f64, SIZE>::from_fn(|k, _| (k as f64 * 0.37).cos());
+        let want = h.to_matrix(&layout) * v;
+        let got = Blocks::extrapolated_product(&points, &layout, &v);
+        assert!(
+            (got - want).amax() < 1e-12 * want.amax(),
+            "{}",
+            (got - want).amax()
+        );
+        // Each block row and column counts: a product of one point is that
+        // point's matrix.
+        let one = Blocks::extrapolated_product(&points[..1], &layout, &v);
+        assert!((one - b[0].to_matrix(&layout) * v).amax() < 1e-12 * want.amax());
     }
 }

@@ -14,7 +14,7 @@ use super::predictor::{Miss, PERIOD};
 use super::reach;
 use super::solution::{Quality, Solution};
 use super::stability;
-use super::system::{Mode, System, Tips, Unknowns};
+use super::system::{Mode, System, Tips, Unknowns, Vec42};
 use super::target::Target;
 use super::two_grid::{self, GridDefect, Track};
 use crate::model::{Robot, Wrench, LEGS};
@@ -32,12 +32,19 @@ const AUTO_MAX_STEPS: u32 = 1024;
 /// at a tighter tolerance to bring the solver's part of its estimate
 /// within its bound (once is the rule: the part scales with the residual).
 const MAX_POLISH: u32 = 2;
-/// Without the stability test, a warm answer takes the Newton matrix's
-/// blocks (sensitivities on a quarter of the grid) if the newest kept ones
-/// are this many solves old: along a path the matrix is extrapolated
-/// quadratically from blocks this many solves apart, and the first steps'
-/// misses repeat with this period ([`Pattern::Periodic`]).
+/// Without the stability test, a warm answer of a two-grid solve takes the
+/// Newton matrix's blocks (sensitivities on a quarter of the grid) if the
+/// newest kept ones are this many solves old: along a path the matrix is
+/// extrapolated quadratically from blocks this many solves apart, and the
+/// first steps' misses repeat with this period ([`Pattern::Periodic`]).
 const BLOCKS_EVERY: u32 = PERIOD;
+/// [`BLOCKS_EVERY`] where the solves start from the solution history
+/// ([`Shooting::solve_from_history`]): there the matrix serves the chord
+/// step that takes each answer on for the history, and the iterations
+/// after a turn of the path. Blocks four solves apart, extrapolated
+/// quadratically, still contract that step's residual by far more than
+/// the history's extrapolation amplifies it (63 times).
+const HISTORY_BLOCKS_EVERY: u32 = 4;
 /// A joint angle that moves by more than this (rad) within one Newton
 /// solve of a walk increment has jumped to another branch.
 const JUMP_ANGLE: f64 = 0.5;
@@ -78,8 +85,10 @@ struct SolutionBlocks {
 /// The blocks of the last solutions that took them, newest first, all on
 /// one grid: with the stability test, which takes them at every solve, the
 /// last two, extrapolated linearly; without it, where a warm solve takes
-/// them at every [`BLOCKS_EVERY`]th answer ([`Shooting::commit`]), the last
-/// three, extrapolated quadratically ([`Blocks::extrapolate`]).
+/// them at every [`BLOCKS_EVERY`]th answer (every
+/// [`HISTORY_BLOCKS_EVERY`]th from the solution history,
+/// [`Shooting::commit`]), the last three, extrapolated quadratically
+/// ([`Blocks::extrapolate`]).
 #[derive(Clone, Default)]
 struct KeptBlocks(ArrayVec<SolutionBlocks, 3>);
 
@@ -99,11 +108,11 @@ impl KeptBlocks {
         self
     }
 
-    /// Whether the newest blocks are less than [`BLOCKS_EVERY`] solves
-    /// older than the next answer, and there are enough to extrapolate from
-    /// without that one's.
-    fn skip_next(&self) -> bool {
-        self.0.len() >= 2 && self.0[0].age + 1 < BLOCKS_EVERY
+    /// Whether the newest blocks are less than `every` solves older than
+    /// the next answer, and there are enough to extrapolate from without
+    /// that one's.
+    fn skip_next(&self, every: u32) -> bool {
+        self.0.len() >= 2 && self.0[0].age + 1 < every
     }
 
     /// Where the next solve's matrix comes from: the blocks extrapolated
@@ -123,6 +132,24 @@ impl KeptBlocks {
         })
     }
 
+    /// The kept blocks with their ages at the next solve: the points of
+    /// its extrapolation ([`KeptBlocks::origin`]).
+    fn next_points(&self) -> ArrayVec<(&Blocks, u32), 3> {
+        self.0.iter().map(|b| (&*b.blocks, b.age + 1)).collect()
+    }
+
+    /// Whether `h` is the extrapolation of the same blocks as the next
+    /// solve's ([`KeptBlocks::origin`]) to an earlier solve.
+    fn lags(&self, h: &Origin) -> bool {
+        let (Some(path), [at, before, rest @ ..]) = (&h.path, &self.0[..]) else {
+            return false;
+        };
+        at.basis == h.at
+            && before.basis == path.before
+            && rest.first().map(|e| e.basis) == path.earlier
+            && at.age + 1 != path.ages[0]
+    }
+
     /// The kept blocks at `basis`, if any.
     fn at(&self, basis: &Basis) -> Option<&Blocks> {
         self.0
@@ -139,10 +166,17 @@ enum Arrival {
     /// From the rigid-model guess: no path behind it, and often another
     /// cold solve after it.
     Cold,
-    /// From the last solution, by a walk or continuation; with the Newton
-    /// matrix's blocks at the last solutions that took them (none after a
-    /// continuation).
-    Warm(KeptBlocks),
+    /// From the last solution, by a walk or continuation, or from the
+    /// solution history.
+    Warm {
+        /// The Newton matrix's blocks at the last solutions that took them
+        /// (none after a continuation).
+        kept: KeptBlocks,
+        /// Whether the solves here start from the solution history (half
+        /// the grid does not serve a two-grid solve at the last solution,
+        /// [`two_grid::serves`]), which is then read at the next one too.
+        from_history: bool,
+    },
 }
 
 /// A converged point with what its checks found ([`Shooting::qualify`]).
@@ -153,10 +187,23 @@ struct Qualified {
     stability: Option<stability::Stability>,
     /// The error estimate, if it was computed.
     error_estimate: Option<accuracy::Estimate>,
-    /// The stability test's sensitivities, if it ran.
-    sensitivities: Option<stability::Sensitivities>,
+    /// What the stability test's sensitivities give the other checks and
+    /// the next solve, if it ran.
+    tested: Option<Tested>,
     /// The point's rod tips on half the grid, if they were integrated.
     half_tips: Option<Tips>,
+}
+
+/// The stability test's sensitivities at a converged point, as the error
+/// estimate and the next solve's matrix take them.
+struct Tested {
+    /// The Newton matrix's blocks of this solver's problem
+    /// ([`Shooting::mode_blocks`]).
+    blocks: Box<Blocks>,
+    /// The rod tips.
+    tips: Tips,
+    /// Rod steps of the grid they are integrated on.
+    steps: u32,
 }
 
 /// Everything a solver carries from one solve to the next, as plain data
@@ -422,9 +469,9 @@ impl Shooting {
         arrival: Arrival,
     ) -> Result<&Solution, SolveError> {
         let Track { defect, miss } = track;
-        let (warm, kept) = match arrival {
-            Arrival::Cold => (false, KeptBlocks::default()),
-            Arrival::Warm(kept) => (true, kept),
+        let (warm, kept, from_history) = match arrival {
+            Arrival::Cold => (false, KeptBlocks::default(), true),
+            Arrival::Warm { kept, from_history } => (true, kept, from_history),
         };
         let wrench = *target.wrench();
         let q = self.qualify(c, &target, &mut h, defect.as_ref())?;
@@ -438,21 +485,39 @@ impl Shooting {
         let solution = Solution::new(&self.robot, &x, q.c.iterations, q.c.residual, quality);
         let defect = self.next_defect(defect, &q, &wrench);
         // Without the stability test a warm answer takes its blocks at every
-        // `BLOCKS_EVERY`th solve; a cold one does not, as the next solve is
-        // often cold too.
-        let take = warm && !kept.skip_next();
-        // The history keeps the answer taken one chord step on with the
-        // solve's own matrix and last residual (a back-substitution): its
-        // extrapolation would amplify the answer's own error
-        // ([`super::history`]).
+        // `BLOCKS_EVERY`th solve (`HISTORY_BLOCKS_EVERY`th from the
+        // history); a cold one does not, as the next solve is often cold
+        // too.
+        let every = match from_history {
+            true => HISTORY_BLOCKS_EVERY,
+            false => BLOCKS_EVERY,
+        };
+        let take = warm && !kept.skip_next(every);
+        // Where the next solve reads the history, it keeps the answer taken
+        // one chord step on with the solve's own matrix and last residual (a
+        // back-substitution): its extrapolation would amplify the answer's
+        // own error ([`super::history`]).
         let polished = h
             .as_ref()
-            .and_then(|hm| hm.solve(&(-q.c.point.r)))
+            .filter(|_| from_history)
+            .and_then(|hm| self.history_step(&wrench, &q.c.point.r, hm, &kept))
             .map_or(x, |dx| self.system(&wrench).apply(&x, &dx, 1.0));
-        let (fresh, keep) = self.fresh_blocks(q.sensitivities, take, &x, &wrench);
+        let (fresh, keep) = self.fresh_blocks(q.tested, take, &x, &wrench);
         let kept = kept.push(fresh, keep);
-        if let Some(next) = self.extrapolated_matrix(&kept) {
-            h = Some(next);
+        // From the history, a solve that met the tolerance at its start
+        // keeps its matrix, factored for an earlier solve from the same
+        // blocks, and the next history step makes up the lag
+        // (`history_step`). The matrix is factored afresh where blocks are
+        // taken, and where the solve iterated (as after a turn of the
+        // path, where a lagging matrix slows the iterations, and the
+        // answers of the next solves stay further from the history's
+        // start).
+        let at_start = q.c.iterations == 0;
+        let lagging = || h.as_ref().is_some_and(|hm| kept.lags(&hm.origin));
+        if !(from_history && at_start && lagging()) {
+            if let Some(next) = self.extrapolated_matrix(&kept) {
+                h = Some(next);
+            }
         }
         self.coarsen_grid(q.error_estimate, &wrench, &x);
         let track = Track { defect, miss };
@@ -468,6 +533,30 @@ impl Shooting {
             same_branch,
         );
         self.last().ok_or(SolveError::NoSolution)
+    }
+
+    /// The chord step `H⁻¹(−r)` that takes an answer of residual `r` under
+    /// `wrench` on for the history, `H` the `kept` blocks extrapolated to
+    /// this solve. Where `h` is the matrix of the same extrapolation to an
+    /// earlier solve (from the history between the solves that take
+    /// blocks, [`Shooting::commit`]), the step `dx = h⁻¹(−r)` is refined
+    /// once with `H` itself (not factored): `dx + h⁻¹(−r − H dx)`, whose
+    /// error is that of `dx` times `h⁻¹ (H − h)` once more.
+    fn history_step(
+        &self,
+        wrench: &Wrench,
+        r: &Vec42,
+        h: &Factored,
+        kept: &KeptBlocks,
+    ) -> Option<Vec42> {
+        let rhs = -r;
+        let dx = h.solve(&rhs)?;
+        if !kept.lags(&h.origin) {
+            return Some(dx);
+        }
+        let layout = self.system(wrench).layout()?;
+        let h_dx = Blocks::extrapolated_product(&kept.next_points(), &layout, &dx);
+        Some(dx + h.solve(&(rhs - h_dx))?)
     }
 
     /// The checks of a converged point `c` of `target`: the stability test
@@ -491,10 +580,26 @@ impl Shooting {
         let aim = self.aim();
         let mut polished = 0;
         loop {
-            let (stability, sensitivities) = match self.checks.stability {
+            // A requested accuracy needs the estimate, whatever the checks.
+            let estimate = self.checks.error_estimate || aim.solver.is_some();
+            // Whether half the grid resolves the rods, for the stability
+            // test's grid and the error estimate's comparison.
+            let resolved = (self.checks.stability || estimate)
+                && accuracy::half_grid_within(
+                    &self.system(&wrench),
+                    &c.point.x,
+                    accuracy::RESOLVED_BENDING,
+                );
+            let (stability, tested) = match self.checks.stability {
                 true => {
-                    let (st, found) = self.stability(&wrench, &c.point.x);
-                    (Some(st), Some(found))
+                    let (st, found) = self.stability(&wrench, &c.point.x, resolved);
+                    let x = &c.point.x;
+                    let tested = Tested {
+                        tips: found.legs.map(|(tip, _)| tip),
+                        blocks: self.mode_blocks(found.forward_blocks, &found.legs, x, &wrench),
+                        steps: found.steps,
+                    };
+                    (Some(st), Some(tested))
                 }
                 false => (None, None),
             };
@@ -502,13 +607,13 @@ impl Shooting {
                 c,
                 stability,
                 error_estimate: None,
-                sensitivities,
+                tested,
                 half_tips: None,
             };
             let auto = self.robot.settings().rod_steps == 0;
-            // A requested accuracy needs the estimate, whatever the checks.
-            // Without it, an automatic grid keeps the rods resolved.
-            if !self.checks.error_estimate && aim.solver.is_none() {
+            // Without the estimate, an automatic grid keeps the rods
+            // resolved.
+            if !estimate {
                 let steps = match auto {
                     true => self.resolving_steps(&wrench, &q.c.point.x),
                     false => self.rod_steps(),
@@ -519,7 +624,7 @@ impl Shooting {
                 }
                 return Ok(q);
             }
-            let (est, half_tips) = self.estimate_at(&q, &wrench, h, defect);
+            let (est, half_tips) = self.estimate_at(&q, &wrench, h, defect, resolved);
             // Only the discretisation part is the grid's to fix; the part
             // left by the solver's residual is reported, or with a requested
             // accuracy taken down by more Newton iterations.
@@ -571,34 +676,26 @@ impl Shooting {
     /// where its grid is half the grid; else the grid defect `defect` where
     /// the two-grid iteration took it at this point on this grid, which
     /// stands for the tips on half the grid; else the tips integrated. On
-    /// one step, or where half the grid does not resolve the rods
-    /// ([`accuracy::bending_per_step`]), compared with twice the grid and
-    /// without tips.
+    /// one step, or where half the grid does not resolve the rods (not
+    /// `resolved`, [`accuracy::half_grid_within`]), compared with twice the
+    /// grid and without tips.
     fn estimate_at(
         &self,
         q: &Qualified,
         wrench: &Wrench,
         h: &mut Option<Factored>,
         defect: Option<&GridDefect>,
+        resolved: bool,
     ) -> (accuracy::Estimate, Option<Tips>) {
         let steps = self.rod_steps();
         let x = &q.c.point.x;
-        let sys = self.system(wrench);
-        if !accuracy::half_grid_within(&sys, x, accuracy::RESOLVED_BENDING) {
-            let exact = q
-                .sensitivities
-                .as_ref()
-                .filter(|f| f.steps == steps)
-                .map(|f| self.mode_blocks(f.forward_blocks.clone(), &f.legs, x, wrench));
-            let compared = Compared::Double(exact.as_deref());
+        if !resolved {
+            let exact = q.tested.as_ref().filter(|t| t.steps == steps);
+            let compared = Compared::Double(exact.map(|t| &*t.blocks));
             return (self.error_estimate(&q.c.point, wrench, h, compared), None);
         }
         let shared = stability::stability_steps(steps) == steps / 2;
-        let tips = q
-            .sensitivities
-            .as_ref()
-            .filter(|_| shared)
-            .map(|f| f.legs.map(|(tip, _)| tip));
+        let tips = q.tested.as_ref().filter(|_| shared).map(|t| t.tips);
         let fresh = defect.filter(|d| tips.is_none() && d.steps == steps && d.at == *x);
         let half_tips = match fresh {
             Some(_) => None,
@@ -659,13 +756,11 @@ impl Shooting {
     }
 
     /// The Newton matrix's blocks at the answer `x` under `wrench`, and how
-    /// many kept blocks they join: from the stability test's
-    /// `sensitivities` (the forward problem's blocks; the inverse problem's
-    /// differ in `B_i` and `D`), two kept; without them, if `take`, on the
-    /// Newton matrix's grid, three kept.
+    /// many kept blocks they join: from the stability test's, two kept;
+    /// without them, if `take`, on the Newton matrix's grid, three kept.
     fn fresh_blocks(
         &self,
-        sensitivities: Option<stability::Sensitivities>,
+        tested: Option<Tested>,
         take: bool,
         x: &Unknowns,
         wrench: &Wrench,
@@ -679,11 +774,8 @@ impl Shooting {
             },
             age: 0,
         };
-        match sensitivities {
-            Some(found) => {
-                let blocks = self.mode_blocks(found.forward_blocks, &found.legs, x, wrench);
-                (Some(fresh(blocks, found.steps)), 2)
-            }
+        match tested {
+            Some(t) => (Some(fresh(t.blocks, t.steps)), 2),
             None if take => {
                 let blocks = self.system(wrench).jacobian_blocks(x);
                 (Some(fresh(blocks, self.jacobian_rod.steps())), 3)
@@ -806,14 +898,8 @@ impl Shooting {
     /// solve) with fewer than two kept.
     fn extrapolated_matrix(&self, kept: &KeptBlocks) -> Option<Factored> {
         let origin = kept.origin()?;
-        let points: ArrayVec<(&Blocks, u32), 3> = kept
-            .0
-            .iter()
-            .zip(origin.points())
-            .map(|(b, (_, age))| (&*b.blocks, age))
-            .collect();
         let mut blocks = Blocks::zeros();
-        blocks.extrapolate(&points);
+        blocks.extrapolate(&kept.next_points());
         newton::factor_blocks(&self.system(&origin.at.wrench), &blocks, origin)
     }
 
@@ -833,15 +919,15 @@ impl Shooting {
     /// Stability of the configuration `x` under `wrench` with the motors
     /// held, and the sensitivities on the stability grid: a quarter of the
     /// grid ([`stability::stability_steps`]) where half the grid resolves
-    /// the rods at `x`, else the grid itself (whose Jacobian the error
-    /// estimate then takes, [`accuracy::Compared::Double`]).
-    pub(crate) fn stability(
+    /// the rods at `x` (`resolved`, [`accuracy::half_grid_within`]), else
+    /// the grid itself (whose Jacobian the error estimate then takes,
+    /// [`accuracy::Compared::Double`]).
+    fn stability(
         &self,
         wrench: &Wrench,
         x: &Unknowns,
+        resolved: bool,
     ) -> (stability::Stability, stability::Sensitivities) {
-        let resolved =
-            accuracy::half_grid_within(&self.system(wrench), x, accuracy::RESOLVED_BENDING);
         let rod = match resolved || self.rod.steps() <= self.stability_rod.steps() {
             true => &self.stability_rod,
             false => &self.rod,
@@ -928,9 +1014,10 @@ impl Shooting {
         let mut track = warm.track;
         let warm = self.warm.as_ref().ok_or(SolveError::NoSolution)?;
         let n0 = warm.target.substeps_to(target);
-        let extrapolated = match n0 {
-            1 => self.solve_from_history(warm, target, &mut h),
-            _ => None,
+        let from_history = !two_grid::serves(&self.system(target.wrench()), &warm.point.x);
+        let extrapolated = match n0 == 1 && from_history {
+            true => self.solve_from_history(warm, target, &mut h),
+            false => None,
         };
         let walked = match extrapolated {
             Some(c) => {
@@ -947,7 +1034,10 @@ impl Shooting {
         };
         if let Ok((c, jumped)) = walked {
             let kept = self.warm.as_mut().map(|w| std::mem::take(&mut w.kept));
-            let arrival = Arrival::Warm(kept.unwrap_or_default());
+            let arrival = Arrival::Warm {
+                kept: kept.unwrap_or_default(),
+                from_history,
+            };
             if self
                 .commit(c, *target, h, jumped || mark_branch, track, arrival)
                 .is_ok()
@@ -976,7 +1066,10 @@ impl Shooting {
                 None,
                 jumped || mark_branch,
                 Track::default(),
-                Arrival::Warm(KeptBlocks::default()),
+                Arrival::Warm {
+                    kept: KeptBlocks::default(),
+                    from_history,
+                },
             )
             .map(|_| ())
         })
@@ -986,9 +1079,9 @@ impl Shooting {
     /// the branch extrapolate to `target` ([`History::start`]), if they do
     /// and it converges within [`QUICK_ITERATIONS`]: along an
     /// equally spaced path one evaluation of the residual at the start and
-    /// one after a chord step. Only where a two-grid solve does not serve
-    /// at the last solution ([`two_grid::serves`]): where it does, it costs
-    /// less, its first evaluation on half the grid.
+    /// one after a chord step. Taken only where a two-grid solve does not
+    /// serve at the last solution ([`two_grid::serves`]): where it does, it
+    /// costs less, its first evaluation on half the grid.
     fn solve_from_history(
         &self,
         warm: &Warm,
@@ -996,9 +1089,6 @@ impl Shooting {
         h: &mut Option<Factored>,
     ) -> Option<newton::Converged> {
         let sys = self.system(target.wrench());
-        if two_grid::serves(&sys, &warm.point.x) {
-            return None;
-        }
         let x = warm.history.start(&sys, target, self.rod_steps())?;
         let tol = self.aim().tolerance;
         newton::solve(&sys, Iterate::at(&sys, x), tol, QUICK_ITERATIONS, h).ok()

@@ -295,10 +295,24 @@ pub fn push_number(out: &mut Vec<u8>, x: f64) {
         out.extend_from_slice(x.to_string().as_bytes());
         return;
     }
-    let mut buf = ryu::Buffer::new();
-    let s = buf.format_finite(x);
-    out.extend_from_slice(s.strip_suffix(".0").unwrap_or(s).as_bytes());
+    // Written in place: a copy from a buffer of Ryū's costs a call to
+    // `memcpy` per number.
+    out.reserve(RYU_MAX_LEN);
+    let start = out.len();
+    // SAFETY: `reserve` leaves at least `RYU_MAX_LEN` bytes of spare
+    // capacity after `start`, all that `format64` writes for a finite `x`
+    // (its docs), and it initialises the `n` bytes it reports, ASCII.
+    unsafe {
+        let n = ryu::raw::format64(x, out.as_mut_ptr().add(start));
+        out.set_len(start + n);
+    }
+    if out[start..].ends_with(b".0") {
+        out.truncate(out.len() - 2);
+    }
 }
+
+/// The most bytes Ryū writes for one `f64` (`ryu::raw::format64`).
+const RYU_MAX_LEN: usize = 24;
 
 #[cfg(test)]
 mod tests {
