@@ -1333,6 +1333,47 @@ mod tests {
         );
     }
 
+    /// Along the first rise of Till's zigzag (checks off, 8 steps), where
+    /// the solves start from the history, the Newton matrix stays factored
+    /// for an earlier solve between the answers that take blocks, and the
+    /// history's chord step refined once with the blocks extrapolated to
+    /// the next solve comes within 1e-2 of the step with that matrix
+    /// factored, where the lagging matrix's own step is further off.
+    #[test]
+    fn the_refined_history_step_is_that_of_the_matrix_it_stands_for() {
+        let mut d = crate::model::presets::preset("csg_benchmark").expect("a preset");
+        d.solver.rod_steps = 8;
+        let robot = Robot::from_description(d).expect("a valid description");
+        let mut ik = Shooting::new(robot, Mode::Inverse);
+        ik.set_checks(Checks::NONE);
+        let mut lagging = 0;
+        for k in 0..40 {
+            let step = 1e-3 * f64::from(k);
+            let position = Vector3::new(0.0, 0.02 + step, 0.48 + step);
+            let pose = Pose::from_rpy(position, Vector3::zeros());
+            ik.solve(Target::inverse(pose, Wrench::default()))
+                .expect("IK along the zigzag");
+            let warm = ik.warm.as_ref().expect("a solution");
+            let Some(h) = warm.h.as_ref().filter(|h| warm.kept.lags(&h.origin)) else {
+                continue;
+            };
+            lagging += 1;
+            let r = Vec42::from_fn(|i, _| 1e-11 * (0.7 * i as f64).sin());
+            let wrench = Wrench::default();
+            let refined = ik.history_step(&wrench, &r, h, &warm.kept).expect("a step");
+            let fresh = ik.extrapolated_matrix(&warm.kept).expect("a matrix");
+            let exact = fresh.solve(&(-r)).expect("a step");
+            let plain = h.solve(&(-r)).expect("a step");
+            let (err, lag) = ((refined - exact).amax(), (plain - exact).amax());
+            assert!(
+                err <= 1e-2 * exact.amax() && err < lag,
+                "row {k}: refined {err:e}, lagging {lag:e} off a step of {:e}",
+                exact.amax()
+            );
+        }
+        assert!(lagging >= 15, "{lagging} of 40 rows kept a lagging matrix");
+    }
+
     /// Along a path of equal steps, a warm solve (checks on or off)
     /// predicts its first step from the misses of the last solves: one
     /// evaluation on half the grid and one on the full grid. Its answers
