@@ -469,6 +469,7 @@ impl Shooting {
         arrival: Arrival,
     ) -> Result<&Solution, SolveError> {
         let Track { defect, miss } = track;
+        // A cold answer starts the history, which the next solve may read.
         let (warm, kept, from_history) = match arrival {
             Arrival::Cold => (false, KeptBlocks::default(), true),
             Arrival::Warm { kept, from_history } => (true, kept, from_history),
@@ -512,9 +513,10 @@ impl Shooting {
         // path, where a lagging matrix slows the iterations, and the
         // answers of the next solves stay further from the history's
         // start).
-        let at_start = q.c.iterations == 0;
-        let lagging = || h.as_ref().is_some_and(|hm| kept.lags(&hm.origin));
-        if !(from_history && at_start && lagging()) {
+        let keep_h = from_history
+            && q.c.iterations == 0
+            && h.as_ref().is_some_and(|hm| kept.lags(&hm.origin));
+        if !keep_h {
             if let Some(next) = self.extrapolated_matrix(&kept) {
                 h = Some(next);
             }
