@@ -135,7 +135,8 @@ impl History {
     }
 
     /// Add the newest solution, solved on a grid of `steps`: a solution of
-    /// another grid starts the history afresh.
+    /// another grid starts the history afresh, unless the history was
+    /// carried over to that grid first ([`History::carry_to`]).
     pub fn push(&mut self, entry: Entry, steps: u32) {
         if steps != self.steps {
             self.clear();
@@ -150,17 +151,18 @@ impl History {
         }
     }
 
-    /// The start for `target` on a grid of `steps` that the last solutions
-    /// extrapolate to, with `target`'s inputs put in: by the polynomial of
-    /// the highest degree, from [`ORDER`] down to [`LOWEST_ORDER`], through
-    /// solutions whose inputs and `target`'s are equally spaced along a
-    /// smooth path ([`UNIFORM`]); after a turn of the path, the points
-    /// since. None where there is no such degree (too few solutions on
-    /// this grid, a path that is not equally spaced) or the inputs do not
-    /// change.
-    pub fn start(&self, sys: &System, target: &Target, steps: u32) -> Option<Unknowns> {
+    /// The start for `target` that the last solutions extrapolate to, with
+    /// `target`'s inputs put in: by the polynomial of the highest degree,
+    /// from [`ORDER`] down to [`LOWEST_ORDER`], through solutions whose
+    /// inputs and `target`'s are equally spaced along a smooth path
+    /// ([`UNIFORM`]); after a turn of the path, the points since. None where
+    /// there is no such degree (too few solutions, a path that is not
+    /// equally spaced) or the inputs do not change. On another grid than
+    /// the history's, the start is off by the grids' discretisation
+    /// difference, which the next [`History::carry_to`] takes up.
+    pub fn start(&self, sys: &System, target: &Target) -> Option<Unknowns> {
         let top = self.ring.len().checked_sub(1)?.min(ORDER);
-        if top < LOWEST_ORDER || steps != self.steps {
+        if top < LOWEST_ORDER {
             return None;
         }
         let base = self.get(0);
@@ -184,6 +186,32 @@ impl History {
         dx.iter()
             .all(|v| v.is_finite())
             .then(|| target.apply_to(&sys.apply(&base.x, &dx, 1.0)))
+    }
+
+    /// Carry the history over to the grid of `steps`, on which `entry` was
+    /// solved, before it is pushed: where that is another grid, every
+    /// solution is moved by the difference between `entry` and their
+    /// extrapolation to its inputs ([`History::start`]), the two grids'
+    /// discretisation difference there. That difference changes along the
+    /// path by far less from one solution to the next than the solutions
+    /// do, so the solutions moved extrapolate on the new grid to within its
+    /// change over a few steps, where a history restarted there would take
+    /// its first starts from a line, a parabola, and so on. A history that
+    /// does not extrapolate to `entry` is cleared.
+    pub fn carry_to(&mut self, sys: &System, entry: &Entry, steps: u32) {
+        if steps == self.steps || self.ring.is_empty() {
+            return;
+        }
+        match self.start(sys, &entry.target) {
+            Some(old) => {
+                let shift = sys.delta(&old, &entry.x);
+                for e in &mut self.ring {
+                    e.x = sys.apply(&e.x, &shift, 1.0);
+                }
+                self.steps = steps;
+            }
+            None => self.clear(),
+        }
     }
 }
 
@@ -280,7 +308,7 @@ mod tests {
         let quartic = |k: f64| 0.1 + 0.02 * k - 0.003 * k * k + 1e-4 * k.powi(4);
         let h = history((0..7).map(f64::from), &quartic);
         let target = Target::inverse(pose(7.0), Wrench::default());
-        let x = h.start(&sys, &target, 4).expect("a start");
+        let x = h.start(&sys, &target).expect("a start");
         let want = along(7.0, quartic);
         let off = sys.delta(&want, &x).amax();
         assert!(off < 1e-12, "off by {off:e}");
@@ -288,28 +316,61 @@ mod tests {
     }
 
     #[test]
-    fn unequal_steps_another_grid_or_too_few_points_give_no_start() {
+    fn unequal_steps_or_too_few_points_give_no_start() {
         let s = Setup::new();
         let sys = s.system();
         let line = |k: f64| 0.1 * k;
         let h = history((0..POINTS).map(|k| k as f64), &line);
         let next = |k: f64| Target::inverse(pose(k), Wrench::default());
         let end = POINTS as f64;
-        assert!(h.start(&sys, &next(end), 4).is_some());
-        assert!(
-            h.start(&sys, &next(end + 0.1), 4).is_none(),
-            "a longer step"
-        );
-        assert!(h.start(&sys, &next(end - 1.0), 4).is_none(), "no step");
-        assert!(h.start(&sys, &next(end), 8).is_none(), "another grid");
+        assert!(h.start(&sys, &next(end)).is_some());
+        assert!(h.start(&sys, &next(end + 0.1)).is_none(), "a longer step");
+        assert!(h.start(&sys, &next(end - 1.0)).is_none(), "no step");
         let short = history((0..LOWEST_ORDER).map(|k| k as f64), &line);
         let after = LOWEST_ORDER as f64;
-        assert!(
-            short.start(&sys, &next(after), 4).is_none(),
-            "too few points"
-        );
+        assert!(short.start(&sys, &next(after)).is_none(), "too few points");
         let loaded = Target::inverse(pose(5.0), Wrench::new(Vector3::x(), Vector3::zeros()));
-        assert!(h.start(&sys, &loaded, 4).is_none(), "a load step");
+        assert!(h.start(&sys, &loaded).is_none(), "a load step");
+    }
+
+    /// A history of one grid carried over to another by an entry of it:
+    /// where the grids' solutions differ by a constant, the next start is
+    /// that of the new grid's solutions; where the difference changes
+    /// along the path, it is off by the difference's change over a step.
+    #[test]
+    fn a_history_carried_to_another_grid_is_off_by_the_change_of_the_grids_difference() {
+        let s = Setup::new();
+        let sys = s.system();
+        let quartic = |k: f64| 0.1 + 0.02 * k - 0.003 * k * k + 1e-4 * k.powi(4);
+        let target = |k: f64| Target::inverse(pose(k), Wrench::default());
+        for slope in [0.0, 1e-6] {
+            let fine = |k: f64| quartic(k) + 1e-4 + slope * k;
+            let mut h = history((0..7).map(f64::from), &quartic);
+            let entry = Entry {
+                target: target(7.0),
+                x: along(7.0, fine),
+            };
+            h.carry_to(&sys, &entry, 8);
+            h.push(entry, 8);
+            let x = h.start(&sys, &target(8.0)).expect("a start");
+            let off = sys.delta(&along(8.0, fine), &x).amax();
+            // The largest leg variable is 2 × the polynomial (`q2`).
+            let change = 2.0 * slope;
+            assert!(
+                (off - change).abs() <= 1e-12 + 1e-3 * change,
+                "slope {slope:e}: off by {off:e}, the change over a step {change:e}"
+            );
+        }
+        let mut turned = history((0..7).map(f64::from), &quartic);
+        let back = Entry {
+            target: target(5.0),
+            x: along(5.0, quartic),
+        };
+        turned.carry_to(&sys, &back, 8);
+        assert!(
+            turned.ring.is_empty(),
+            "a history that does not extrapolate"
+        );
     }
 
     #[test]

@@ -521,14 +521,20 @@ impl Shooting {
                 h = Some(next);
             }
         }
+        let solved_on = self.rod_steps();
         self.coarsen_grid(q.error_estimate, &wrench, &x);
         let track = Track { defect, miss };
         let same_branch = warm && !branch_changed;
+        let entry = Entry {
+            target,
+            x: polished,
+        };
         self.keep_warm(
             target,
             h,
             q.c.point,
-            polished,
+            entry,
+            solved_on,
             solution,
             track,
             kept,
@@ -841,24 +847,30 @@ impl Shooting {
     /// Keep the answer as the warm start: the fields of an existing warm
     /// state are overwritten one by one (its 14 KB matrix is not rebuilt and
     /// moved in).
-    /// The answer joins the history of its branch ([`History::push`]); a
-    /// cold one, or one on another branch, starts it afresh.
+    /// The answer, `entry` solved on a grid of `steps`, joins the history
+    /// of its branch, carried over to that grid if it is another
+    /// ([`History::carry_to`]); a cold one, or one on another branch,
+    /// starts it afresh.
     #[allow(clippy::too_many_arguments)]
     fn keep_warm(
         &mut self,
         target: Target,
         h: Option<Factored>,
         point: Iterate,
-        polished: Unknowns,
+        entry: Entry,
+        steps: u32,
         solution: Solution,
         track: Track,
         kept: KeptBlocks,
         same_branch: bool,
     ) {
-        let steps = self.rod_steps();
-        let entry = Entry {
-            target,
-            x: polished,
+        // The fields apart, as the warm state is borrowed mutably below.
+        let sys = System {
+            robot: &self.robot,
+            rod: &self.rod,
+            jacobian_rod: &self.jacobian_rod,
+            mode: self.mode,
+            wrench: *target.wrench(),
         };
         match &mut self.warm {
             Some(w) => {
@@ -871,6 +883,7 @@ impl Shooting {
                 if !same_branch {
                     w.history.clear();
                 }
+                w.history.carry_to(&sys, &entry, steps);
                 w.history.push(entry, steps);
             }
             None => {
@@ -1091,7 +1104,7 @@ impl Shooting {
         h: &mut Option<Factored>,
     ) -> Option<newton::Converged> {
         let sys = self.system(target.wrench());
-        let x = warm.history.start(&sys, target, self.rod_steps())?;
+        let x = warm.history.start(&sys, target)?;
         let tol = self.aim().tolerance;
         newton::solve(&sys, Iterate::at(&sys, x), tol, QUICK_ITERATIONS, h).ok()
     }
