@@ -530,7 +530,6 @@ impl Shooting {
             x: polished,
         };
         self.keep_warm(
-            target,
             h,
             q.c.point,
             entry,
@@ -854,7 +853,6 @@ impl Shooting {
     #[allow(clippy::too_many_arguments)]
     fn keep_warm(
         &mut self,
-        target: Target,
         h: Option<Factored>,
         point: Iterate,
         entry: Entry,
@@ -870,8 +868,9 @@ impl Shooting {
             rod: &self.rod,
             jacobian_rod: &self.jacobian_rod,
             mode: self.mode,
-            wrench: *target.wrench(),
+            wrench: *entry.target.wrench(),
         };
+        let target = entry.target;
         match &mut self.warm {
             Some(w) => {
                 w.target = target;
