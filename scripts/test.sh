@@ -4,6 +4,9 @@
 # Usage: scripts/test.sh        (installs what it needs: a Python venv)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# A whole run builds each crate once: incremental caches would only cost
+# their writing (an edit loop keeps cargo's default).
+export CARGO_INCREMENTAL=0
 # Each step prints its wall time (CI time).
 last=""
 t_step=$SECONDS

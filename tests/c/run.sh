@@ -70,18 +70,8 @@ for prog in tests/c/capi.c tests/c/capi_wrench.c examples/c/ik_helix.c; do
     -lm -lpthread -ldl
 done
 
-passed=0
-failed=0
-run() {
-  local name="$1"
-  shift
-  if "$@"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "C: $name FAILED" >&2
-  fi
-}
+TALLY=C
+source tests/tally.sh
 
 dlopen_args=("$tmp/PcrInverse/binaries/linux64/PcrInverse.so" "$inv_guid"
   "$tmp/PcrForward/binaries/linux64/PcrForward.so" "$fwd_guid" "$resources")
@@ -117,5 +107,4 @@ else
   echo "valgrind not found: memcheck runs skipped"
 fi
 
-echo "C: $passed passed, $failed failed"
-[ "$failed" = 0 ]
+tally

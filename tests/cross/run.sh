@@ -20,7 +20,8 @@
 #   cargo     the crate's core tests (lib unit tests with the SIMD lanes ==
 #             one rod, rod_closed_form, check_values, round_trips, stability,
 #             error_estimate) for each target through the cargo runner, in
-#             the release profile of the shipped binaries.
+#             the cross-test profile (Cargo.toml: the release profile's
+#             optimisation, without its LTO and single codegen unit).
 #
 # Usage: tests/cross/run.sh [--no-cargo]   (PCR_CROSS_PLATFORMS: comma list,
 # default win64,aarch64-linux). Every tool missing is installed
@@ -39,21 +40,8 @@ inc="$("$PY" -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
-passed=0
-failed=0
-ok() {
-  passed=$((passed + 1))
-  echo "  ok: $*"
-}
-fail() {
-  failed=$((failed + 1))
-  echo "Cross: FAILED: $*" >&2
-}
-run() { # NAME COMMAND...: counts the command's exit status
-  local name="$1"
-  shift
-  if "$@"; then ok "$name"; else fail "$name"; fi
-}
+TALLY=Cross
+source tests/tally.sh
 t0=$SECONDS
 timed() { # report the time of the step just done
   echo "[cross] $1: $((SECONDS - t0)) s"
@@ -269,9 +257,10 @@ run "helix outputs of ${platforms[*]} agree with linux64 within 1e-9" \
 timed "helix comparison"
 
 # --- the crate's core tests on each target ----------------------------------
-# The release profile, as the FMU build: the standard library built for it
-# is shared (the dev-dependencies and the test executables are built anew).
-test_profile=(--release)
+# The release profile's optimisation and target features, compiled in
+# parallel codegen units without LTO (Cargo.toml, cross-test): the standard
+# library and the dependencies built for it are kept in the target folder.
+test_profile=(--profile cross-test)
 if [ "$cargo_tests" = 1 ]; then
   for p in "${platforms[@]}"; do
     log="$root/target/cross/test-$p.log"
@@ -292,5 +281,4 @@ if [ "$cargo_tests" = 1 ]; then
   done
 fi
 
-echo "Cross: $passed passed, $failed failed"
-[ "$failed" = 0 ]
+tally

@@ -41,19 +41,8 @@ PY="$(scripts/venv.sh)"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
-passed=0
-failed=0
-run() { # NAME COMMAND...: counts the command's exit status
-  local name="$1"
-  shift
-  if "$@"; then
-    passed=$((passed + 1))
-    echo "  ok: $name"
-  else
-    failed=$((failed + 1))
-    echo "Binaries: FAILED: $name" >&2
-  fi
-}
+TALLY=Binaries
+source tests/tally.sh
 
 # The FMI and C API functions of the Linux library, the reference list.
 api() { grep -E '^(fmi2|fmi3|pcr_)' | sort -u; }
@@ -193,5 +182,4 @@ done < <(find "$@" "${roots[@]}" -type f ! -name '*.fmu' -print0 | sort -z)
 run "ELF files found: $elves" test "$elves" -gt 0
 run "Mach-O files found: $machos" test "$machos" -gt 0
 
-echo "Binaries: $passed passed, $failed failed"
-[ "$failed" = 0 ]
+tally

@@ -16,19 +16,8 @@ dist="$(cd "$1" && pwd)"
 PY="$(scripts/venv.sh)"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-run() { # NAME COMMAND...
-  local name="$1"
-  shift
-  if "$@"; then
-    passed=$((passed + 1))
-    echo "  ok: $name"
-  else
-    failed=$((failed + 1))
-    echo "Release: FAILED: $name" >&2
-  fi
-}
+TALLY=Release
+source tests/tally.sh
 
 run "SHA256SUMS match every file" bash -c "cd '$dist' && sha256sum --quiet -c SHA256SUMS"
 for f in fmus/PcrForward.fmu fmus/PcrInverse.fmu fmus/PcrWrench.fmu fmus/fmi3/PcrForward.fmu \
@@ -99,5 +88,4 @@ problems = [q for d in dirs for q in check(d)]
 print("\n".join(problems), file=sys.stderr)
 sys.exit(1 if problems or not dirs else 0)' "$dist/cross-check"
 
-echo "Release: $passed passed, $failed failed"
-[ "$failed" = 0 ]
+tally
