@@ -133,17 +133,41 @@ impl FmuRobot {
                  revolute_universal legs) or insertion force along the hole axis (N, positive \
                  pushes the rod in; prismatic legs)"
             }
+            (FmuRobot::Described(_), "q_u") => {
+                "universal-joint angles (q2, q3) of leg i (row i), rad: those of a \
+                 revolute_universal leg; 0 for a prismatic leg, which has no universal joint"
+            }
+            (FmuRobot::Described(_), "mz") => {
+                "base moment coordinate of leg i: for a revolute_universal leg the magnitude mz \
+                 of m_i(0) = mz Rm_i Ry(q2) e_z (world frame); for a prismatic leg the component \
+                 of m_i(0) along its hole frame's x axis"
+            }
+            (FmuRobot::Described(_), "n0") => {
+                "base force n_i(0) of rod i (force of the rod on its crank tip or its hole; row \
+                 i: x, y, z), world frame"
+            }
             _ => var.description,
         };
         match k {
             Some(k) if !var.dims.is_empty() => {
-                // A described robot's actuators name each element's unit.
+                // A described robot's actuators name each element's unit,
+                // and the leg outputs whose meaning follows from the joint
+                // name that joint.
                 let unit = match (self, var.name) {
                     (FmuRobot::Described(_), "q" | "tau") => self.element_unit(var, k),
                     _ => None,
                 };
                 let unit = unit.map_or(String::new(), |u| format!(" ({u})"));
-                format!("{base}; element {}{unit}", var.element_name(k))
+                let joint = match (self.description(), var.name) {
+                    (Some(d), "q_u" | "mz") => {
+                        let leg = k / var.dims.get(1).copied().unwrap_or(1);
+                        d.legs.get(leg).map_or(String::new(), |l| {
+                            format!(", a {} leg", l.base.joint.name())
+                        })
+                    }
+                    _ => String::new(),
+                };
+                format!("{base}; element {}{unit}{joint}", var.element_name(k))
             }
             _ => base.to_string(),
         }
@@ -254,5 +278,57 @@ impl Binding {
             Binding::LegacyBcs => true,
             _ => false,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{presets, BaseKind};
+
+    fn var(name: &str) -> &'static Var {
+        Model::Inverse
+            .vars()
+            .iter()
+            .find(|v| v.name == name)
+            .expect("a variable of PcrInverse")
+    }
+
+    #[test]
+    fn the_joint_names_are_those_of_the_description_format() {
+        for kind in [
+            BaseKind::RevoluteUniversal,
+            BaseKind::Prismatic,
+            BaseKind::PrismaticFreeTwist,
+        ] {
+            let json = serde_json::to_string(&kind).expect("a joint serialises");
+            assert_eq!(json, format!("\"{}\"", kind.name()));
+        }
+    }
+
+    #[test]
+    fn the_leg_outputs_of_a_described_robot_name_each_legs_joint() {
+        let mut d = presets::csg_benchmark();
+        d.legs[2].base.joint = BaseKind::Prismatic;
+        let robot = FmuRobot::from_description(&d).expect("a valid description");
+        let q_u = var("q_u");
+        // q_u[3,2]: row-major element 5 belongs to leg 3.
+        let text = robot.var_description(q_u, Some(5));
+        assert!(text.contains("0 for a prismatic leg"), "{text}");
+        assert!(
+            text.ends_with("element q_u[3,2], a prismatic leg"),
+            "{text}"
+        );
+        let text = robot.var_description(q_u, Some(0));
+        assert!(
+            text.ends_with("element q_u[1,1], a prismatic_free_twist leg"),
+            "{text}"
+        );
+        let text = robot.var_description(var("mz"), Some(2));
+        assert!(text.contains("hole frame's x axis"), "{text}");
+        assert!(text.ends_with("element mz[3], a prismatic leg"), "{text}");
+        // PACOMA's texts are the table's.
+        let pacoma = FmuRobot::Pacoma.var_description(var("mz"), Some(2));
+        assert_eq!(pacoma, format!("{}; element mz[3]", var("mz").description));
     }
 }

@@ -249,13 +249,7 @@ impl PartialEq for Var {
 impl Var {
     /// Number of scalar elements.
     pub const fn len(&self) -> usize {
-        let mut n = 1;
-        let mut d = 0;
-        while d < self.dims.len() {
-            n *= self.dims[d];
-            d += 1;
-        }
-        n
+        outputs::element_count(self.dims)
     }
 
     /// Whether the variable has no elements (never: kept for clippy).

@@ -269,6 +269,16 @@ pub enum TipKind {
 }
 
 impl BaseKind {
+    /// The joint's name in a description: `revolute_universal`,
+    /// `prismatic` or `prismatic_free_twist`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::RevoluteUniversal => "revolute_universal",
+            Self::Prismatic => "prismatic",
+            Self::PrismaticFreeTwist => "prismatic_free_twist",
+        }
+    }
+
     /// The unit of the actuator coordinate: `rad` (crank) or `m`
     /// (inserted length).
     pub fn actuator_unit(self) -> &'static str {

@@ -93,13 +93,7 @@ pub struct Output {
 impl Output {
     /// Number of scalar elements.
     pub const fn len(&self) -> usize {
-        let mut n = 1;
-        let mut i = 0;
-        while i < self.dims.len() {
-            n *= self.dims[i];
-            i += 1;
-        }
-        n
+        element_count(self.dims)
     }
 
     /// Whether the output has no elements (never).
@@ -138,6 +132,17 @@ impl Output {
             (Source::Ending(f), Err((e, _))) => out[0] = f(Some(e)),
         }
     }
+}
+
+/// Number of scalar elements of an array of `dims` (1 for a scalar).
+pub const fn element_count(dims: &[usize]) -> usize {
+    let mut n = 1;
+    let mut i = 0;
+    while i < dims.len() {
+        n *= dims[i];
+        i += 1;
+    }
+    n
 }
 
 /// Name of element `k` of an array `name` of `dims`, 1-based.

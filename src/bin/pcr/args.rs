@@ -14,12 +14,14 @@ use pcr_fmu::{Robot, Wrench};
 use crate::failure::Failure;
 use crate::problem::robot_from;
 
-const ABOUT: &str = "Statics of the 6-RUS parallel continuum robot (PACOMA) with Cosserat rods";
+const ABOUT: &str =
+    "Statics of six-legged parallel continuum robots with Cosserat rods (PACOMA by default)";
 
 const LONG_ABOUT_HEAD: &str = "\
-Statics (kinetostatics) of the 6-RUS parallel continuum robot (PACOMA) with
-coupled Cosserat rods: inverse (pose + wrench -> motor angles) and forward
-(motor angles + wrench -> pose), tolerance 1e-10 by default.
+Statics (kinetostatics) of six-legged parallel continuum robots with coupled
+Cosserat rods (the 6-RUS PACOMA by default, any robot with --robot): inverse
+(pose + wrench -> actuator coordinates) and forward (actuator coordinates +
+wrench -> pose), tolerance 1e-10 by default.
 
 Units are SI: m, rad, N, N.m, kg. Angles are in radians.
 
@@ -163,10 +165,10 @@ pub struct Cli {
 /// The two problems, and the rigid 6-RUS baseline.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Inverse statics: platform pose (+ wrench) -> motor angles.
+    /// Inverse statics: platform pose (+ wrench) -> actuator coordinates.
     #[command(after_long_help = BATCH_HELP)]
     Ik(IkArgs),
-    /// Forward statics: motor angles (+ wrench) -> platform pose.
+    /// Forward statics: actuator coordinates (+ wrench) -> platform pose.
     #[command(after_long_help = BATCH_HELP)]
     Fk(FkArgs),
     /// Forward kinematics of the rigid 6-RUS (straight chord legs): motor angles -> pose.
@@ -277,7 +279,8 @@ pub struct IkArgs {
 #[derive(Debug, Args)]
 #[command(group(ArgGroup::new("input").required(true).args(["q", "batch"])))]
 pub struct FkArgs {
-    /// Motor angles q1 of legs 1-6, rad (q1 = 0: crank horizontal, outwards).
+    /// Actuator coordinates of legs 1-6: crank angles (rad; PACOMA's q1 = 0
+    /// is the crank horizontal, outwards) or inserted lengths (m, prismatic legs).
     #[arg(
         long,
         value_name = "Q1,...,Q6",
