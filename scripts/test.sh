@@ -23,8 +23,9 @@ cargo fmt --all -- --check
 step "cargo clippy --all-targets -- -D warnings"
 cargo clippy --quiet --all-targets -- -D warnings
 
-step "cargo doc --no-deps"
+step "cargo doc --no-deps (the public items, then every item)"
 RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps
+RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps --document-private-items
 
 step "cargo test"
 cargo test --quiet 2>&1 | tee target/cargo-test.log

@@ -25,7 +25,7 @@
 //!
 //! Lanes without a rod repeat the pass's last rod and are ignored. The
 //! kernels are compiled for AVX-512 and AVX2 as well as the baseline target
-//! and picked at run time ([`multiversion`]). Built with `--cfg
+//! and picked at run time ([`multiversion`](mod@multiversion)). Built with `--cfg
 //! pcr_no_avx512` (in `RUSTFLAGS`), they leave AVX-512 out and run as on a
 //! CPU without it: the AVX2 kernels and their lanes, measured or tested
 //! on an AVX-512 machine.

@@ -53,7 +53,7 @@ pub(crate) fn leg_factors(blocks: &Blocks) -> [Lu6; LEGS] {
     fs
 }
 
-/// [`leg_factors`] into `fs`.
+/// The factorisations of the leg blocks `A_i` into `fs`, interleaved.
 fn leg_factors_into(blocks: &Blocks, fs: &mut [Lu6; LEGS]) {
     let [a0, a1, a2, a3, a4, a5] = &blocks.a;
     Lu6::factor_many([a0, a1, a2, a3, a4, a5], fs);

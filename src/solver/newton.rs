@@ -1,7 +1,7 @@
 //! Newton iteration with a reused factorisation and a backtracking line search.
 //!
 //! The Newton matrix comes from the structured Jacobian (per-leg forward
-//! sensitivities on a coarser rod grid, see [`System::jacobian`]) and is kept
+//! sensitivities on a coarser rod grid, see [`System::jacobian_blocks`]) and is kept
 //! factored by its bordered block structure ([`Bordered`]) across iterations
 //! and solves (a chord method). Along a path a solver extrapolates it from
 //! the sensitivities of its last solutions ([`Origin`],
