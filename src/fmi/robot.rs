@@ -16,7 +16,7 @@ use uuid::Uuid;
 
 use super::table::{Binding, Model, Var};
 use super::tokens;
-use crate::model::{DescriptionError, Robot, RobotDescription, RobotParams, LEGS};
+use crate::model::{BaseKind, DescriptionError, Robot, RobotDescription, RobotParams, LEGS};
 
 /// File name of the robot description in a generated FMU's `resources/`.
 pub const ROBOT_RESOURCE: &str = "robot.json";
@@ -89,10 +89,10 @@ impl FmuRobot {
             .flat_map(|v| (0..v.len()).map(move |k| (v, k)))
     }
 
-    /// Whether leg `leg` is actuated by a crank (else by an insertion).
-    fn revolute(&self, leg: usize) -> bool {
+    /// The base joint of leg `leg` (PACOMA's: a crank).
+    fn base_joint(&self, leg: usize) -> BaseKind {
         self.description()
-            .is_none_or(|d| d.legs[leg].base.joint == crate::model::BaseKind::RevoluteUniversal)
+            .map_or(BaseKind::RevoluteUniversal, |d| d.legs[leg].base.joint)
     }
 
     /// The unit of element `k` of `var`: for the actuator coordinates `q`
@@ -101,8 +101,8 @@ impl FmuRobot {
     /// else [`Var::element_unit`].
     pub fn element_unit(&self, var: &Var, k: usize) -> Option<&'static str> {
         match var.name {
-            "q" => Some(if self.revolute(k) { "rad" } else { "m" }),
-            "tau" | "tau_std" => Some(if self.revolute(k) { "N.m" } else { "N" }),
+            "q" => Some(self.base_joint(k).actuator_unit()),
+            "tau" | "tau_std" => Some(self.base_joint(k).effort_unit()),
             _ => var.element_unit(k),
         }
     }
@@ -158,12 +158,10 @@ impl FmuRobot {
                     _ => None,
                 };
                 let unit = unit.map_or(String::new(), |u| format!(" ({u})"));
-                let joint = match (self.description(), var.name) {
-                    (Some(d), "q_u" | "mz") => {
+                let joint = match (self, var.name) {
+                    (FmuRobot::Described(_), "q_u" | "mz") => {
                         let leg = k / var.dims.get(1).copied().unwrap_or(1);
-                        d.legs.get(leg).map_or(String::new(), |l| {
-                            format!(", a {} leg", l.base.joint.name())
-                        })
+                        format!(", a {} leg", self.base_joint(leg).name())
                     }
                     _ => String::new(),
                 };
@@ -284,7 +282,7 @@ impl Binding {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{presets, BaseKind};
+    use crate::model::presets;
 
     fn var(name: &str) -> &'static Var {
         Model::Inverse
