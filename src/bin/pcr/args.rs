@@ -150,7 +150,7 @@ exceeds A/2. The default, 0, keeps the discretisation part at most 1e-9 with
 the residual at most tolerance (1e-10): the fastest grid, its estimate
 reported as it is.";
 
-/// `pcr`: command line of the 6-RUS PCR statics solver.
+/// `pcr`: command line of the statics solver of six-legged PCRs.
 #[derive(Debug, Parser)]
 #[command(name = "pcr", version, about = ABOUT, long_about = long_about())]
 pub struct Cli {

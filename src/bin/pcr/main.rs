@@ -1,4 +1,5 @@
-//! `pcr`: command line of the 6-RUS parallel continuum robot statics.
+//! `pcr`: command line of the statics of six-legged parallel continuum
+//! robots (PACOMA's 6-RUS by default, any robot with `--robot`).
 //!
 //! `pcr ik --pose x,y,z,roll,pitch,yaw` and `pcr fk --q q1,...,q6` print the
 //! solution as JSON with the FMU variable names; `--poses FILE.csv` and
