@@ -144,7 +144,7 @@ zig_setup() {
     mkdir -p "$zig_dir"
     python3 -m venv "$venv" >&2
     # shellcheck disable=SC2086
-    "$venv/bin/python" -m pip install --quiet --disable-pip-version-check $want >&2
+    "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-cache-dir $want >&2
     echo "$want" >"$venv/.pins"
   fi
   local p t w

@@ -7,11 +7,22 @@ cd "$(dirname "$0")/.."
 # A whole run builds each crate once: incremental caches would only cost
 # their writing (an edit loop keeps cargo's default).
 export CARGO_INCREMENTAL=0
-# Each step prints its wall time (CI time).
+# Each step prints its wall time (CI time) and the disk space left.
 last=""
 t_step=$SECONDS
+disk_free() { df -h --output=avail . | tail -n 1 | tr -d ' '; }
+# Disk: a run on a fresh machine writes about 12 GB (the cross toolchains
+# from apt and pip, the builds of five platforms, the venv; docs/platforms.md
+# has the figures). Where less than PCR_SPARE_GB (default 12) is left after
+# the Rust steps, their build folders, which no later step reads, are removed.
+spare_gb="${PCR_SPARE_GB:-12}"
+free_gb() { echo $(($(df -k --output=avail . | tail -n 1) / 1048576)); }
+echo "disk: $(disk_free) free in $(pwd)"
+if [ "$(free_gb)" -lt "$spare_gb" ]; then
+  echo "disk: less than $spare_gb GB free; a run on a fresh machine needs about 12 GB" >&2
+fi
 step() {
-  if [ -n "$last" ]; then printf '    (%s: %d s)\n' "$last" $((SECONDS - t_step)); fi
+  if [ -n "$last" ]; then printf '    (%s: %d s; %s free)\n' "$last" $((SECONDS - t_step)) "$(disk_free)"; fi
   last="$*"
   t_step=$SECONDS
   printf '\n==> %s\n' "$*"
@@ -41,6 +52,12 @@ if [ "$(uname -m)" = x86_64 ]; then
   else
     echo "skipped: this CPU has no AVX-512, so 'cargo test' ran the AVX2 kernels"
   fi
+fi
+
+if [ "$(free_gb)" -lt "$spare_gb" ]; then
+  step "free disk space: remove the Rust steps' build folders"
+  echo "$(disk_free) free, less than $spare_gb GB: removing target/debug and target/no-avx512"
+  rm -rf target/debug target/no-avx512
 fi
 
 if [ -x scripts/build_fmus.sh ]; then

@@ -14,8 +14,8 @@ if [ ! -x "$venv/bin/python" ]; then
   python3 -m venv "$venv" >&2
 fi
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
-  "$venv/bin/python" -m pip install --quiet --upgrade pip >&2
-  "$venv/bin/python" -m pip install --quiet -r "$req" -e "$root[pybullet]" >&2
+  "$venv/bin/python" -m pip install --quiet --no-cache-dir --upgrade pip >&2
+  "$venv/bin/python" -m pip install --quiet --no-cache-dir -r "$req" -e "$root[pybullet]" >&2
   printf '%s\n' "$want" > "$stamp"
 fi
 echo "$venv/bin/python"

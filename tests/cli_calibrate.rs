@@ -14,6 +14,18 @@ fn pcr(args: &[&str]) -> Output {
         .expect("pcr runs")
 }
 
+/// `pcr args`, which must succeed: its standard output.
+fn pcr_ok(args: &[&str]) -> Vec<u8> {
+    let out = pcr(args);
+    assert!(
+        out.status.success(),
+        "pcr {}: {}",
+        args.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
 /// A fresh scratch directory for one test.
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("pcr_cli_calibrate_{name}_{}", std::process::id()));
@@ -29,9 +41,7 @@ fn s(p: &Path) -> &str {
 #[test]
 fn calibrate_recovers_a_perturbed_pacoma_and_writes_a_robot_that_fk_reads() {
     let dir = scratch("fit");
-    let shown = pcr(&["robot", "show", "pacoma"]);
-    assert!(shown.status.success());
-    let mut truth: Value = serde_json::from_slice(&shown.stdout).unwrap();
+    let mut truth: Value = serde_json::from_slice(&pcr_ok(&["robot", "show", "pacoma"])).unwrap();
     let e_true = 1.04 * truth["legs"][0]["rod"]["E"].as_f64().unwrap();
     for leg in truth["legs"].as_array_mut().unwrap() {
         leg["rod"]["E"] = e_true.into();
@@ -41,7 +51,7 @@ fn calibrate_recovers_a_perturbed_pacoma_and_writes_a_robot_that_fk_reads() {
     std::fs::write(&truth_file, truth.to_string()).unwrap();
     let offsets = [0.01, -0.01, 0.005, 0.0, -0.005, 0.01];
     let list = offsets.map(|o| o.to_string()).join(",");
-    let synth = pcr(&[
+    let synth = pcr_ok(&[
         "calibrate",
         "--robot",
         s(&truth_file),
@@ -56,18 +66,13 @@ fn calibrate_recovers_a_perturbed_pacoma_and_writes_a_robot_that_fk_reads() {
         "--seed",
         "3",
     ]);
-    assert!(
-        synth.status.success(),
-        "{}",
-        String::from_utf8_lossy(&synth.stderr)
-    );
-    let csv = String::from_utf8(synth.stdout).unwrap();
+    let csv = String::from_utf8(synth).unwrap();
     assert!(csv.starts_with("q1,q2,q3,q4,q5,q6,x,y,z,roll,pitch,yaw,fx,fy,fz,mx,my,mz\n"));
     assert_eq!(csv.lines().count(), 41);
     let data = dir.join("samples.csv");
     std::fs::write(&data, &csv).unwrap();
     let (fitted, residuals) = (dir.join("fitted.json"), dir.join("residuals.csv"));
-    let out = pcr(&[
+    let out = pcr_ok(&[
         "calibrate",
         "--robot",
         "pacoma",
@@ -80,12 +85,7 @@ fn calibrate_recovers_a_perturbed_pacoma_and_writes_a_robot_that_fk_reads() {
         "--residuals",
         s(&residuals),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let report: Value = serde_json::from_slice(&out).unwrap();
     let params = report["parameters"].as_array().unwrap();
     assert_eq!(params.len(), 8);
     let truth_of = |name: &str| match name {
@@ -115,21 +115,16 @@ fn calibrate_recovers_a_perturbed_pacoma_and_writes_a_robot_that_fk_reads() {
     assert_eq!(report["converged"], true);
     assert!(
         report["after"]["position_rms"].as_f64().unwrap()
-            < 1e-3 * report["before"]["position_rms"].as_f64().unwrap() * 1e2
+            < 0.1 * report["before"]["position_rms"].as_f64().unwrap()
     );
     // The fitted robot is a --robot file with the fitted E and mass.
-    let fk = pcr(&[
+    pcr_ok(&[
         "fk",
         "--robot",
         s(&fitted),
         "--q",
         "0.3,0.3,0.3,0.3,0.3,0.3",
     ]);
-    assert!(
-        fk.status.success(),
-        "{}",
-        String::from_utf8_lossy(&fk.stderr)
-    );
     let robot: Value = serde_json::from_str(&std::fs::read_to_string(&fitted).unwrap()).unwrap();
     assert_eq!(robot["legs"][3]["rod"]["E"], e["value"]);
     assert_eq!(robot["platform_mass"], params[1]["value"]);
@@ -147,14 +142,9 @@ fn calibrate_recovers_a_perturbed_pacoma_and_writes_a_robot_that_fk_reads() {
 #[test]
 fn calibrate_names_what_the_data_cannot_identify_and_refuses_bad_files() {
     let dir = scratch("bad");
-    let synth = pcr(&["calibrate", "--robot", "csg_benchmark", "--synthesize", "6"]);
-    assert!(
-        synth.status.success(),
-        "{}",
-        String::from_utf8_lossy(&synth.stderr)
-    );
+    let synth = pcr_ok(&["calibrate", "--robot", "csg_benchmark", "--synthesize", "6"]);
     let data = dir.join("samples.csv");
-    std::fs::write(&data, &synth.stdout).unwrap();
+    std::fs::write(&data, &synth).unwrap();
     let out = pcr(&[
         "calibrate",
         "--robot",
