@@ -89,8 +89,8 @@ def fresh_pcr_cli():
     The studies call the CLI (centre lines; `pcr urdf` and `pcr rigid-fk` for
     the PyBullet study), and a target/release/pcr left from an older build
     may lack a subcommand. Takes target/release/pcr or target/debug/pcr if
-    newer than the sources, else builds the debug one (`cargo test` has
-    already compiled it in scripts/test.sh, so this takes seconds).
+    newer than the sources, else builds the debug one (seconds where
+    `cargo test` has compiled the crate). scripts/test.sh sets PCR_CLI.
     """
     if os.environ.get("PCR_CLI"):
         yield os.environ["PCR_CLI"]
