@@ -11,15 +11,17 @@ export CARGO_INCREMENTAL=0
 last=""
 t_step=$SECONDS
 disk_free() { df -h --output=avail . | tail -n 1 | tr -d ' '; }
-# Disk: a run on a fresh machine writes about 12 GB (the cross toolchains
+# Disk: a run on a fresh machine writes about fresh_gb GB (the cross toolchains
 # from apt and pip, the builds of five platforms, the venv; docs/platforms.md
-# has the figures). Where less than PCR_SPARE_GB (default 12) is left after
-# the Rust steps, their build folders, which no later step reads, are removed.
-spare_gb="${PCR_SPARE_GB:-12}"
+# has the figures). Where less than PCR_SPARE_GB (default fresh_gb) is left
+# after the Rust steps, their build folders, which no later step reads, are
+# removed.
+fresh_gb=12
+spare_gb="${PCR_SPARE_GB:-$fresh_gb}"
 free_gb() { echo $(($(df -k --output=avail . | tail -n 1) / 1048576)); }
 echo "disk: $(disk_free) free in $(pwd)"
-if [ "$(free_gb)" -lt "$spare_gb" ]; then
-  echo "disk: less than $spare_gb GB free; a run on a fresh machine needs about 12 GB" >&2
+if [ "$(free_gb)" -lt "$fresh_gb" ]; then
+  echo "disk: less than $fresh_gb GB free, which a run on a fresh machine needs" >&2
 fi
 step() {
   if [ -n "$last" ]; then printf '    (%s: %d s; %s free)\n' "$last" $((SECONDS - t_step)) "$(disk_free)"; fi
